@@ -1,0 +1,49 @@
+# uavtrack: sparse-LiDAR multi-UAV detection and tracking as a gRPC service.
+cmake_minimum_required(VERSION 3.25)
+
+# C is enabled on purpose: Debian's PCL pulls in VTK, whose CMake config needs
+# the C language (FindMPI's MPI::MPI_C) even though no C is compiled here.
+project(uavtrack VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(UAVTRACK_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(UAVTRACK_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
+option(UAVTRACK_WERROR "Treat compiler warnings as errors" OFF)
+
+# Warnings apply to our own targets only (system headers stay quiet).
+add_library(uavtrack_warnings INTERFACE)
+target_compile_options(uavtrack_warnings INTERFACE -Wall -Wextra)
+if(UAVTRACK_WERROR)
+  target_compile_options(uavtrack_warnings INTERFACE -Werror)
+endif()
+
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(absl REQUIRED CONFIG)
+find_package(Protobuf REQUIRED)
+find_package(gRPC REQUIRED CONFIG)
+# Only the PCL components the detector, its I/O and its reference tests use.
+find_package(PCL 1.12 REQUIRED COMPONENTS common filters io search kdtree segmentation)
+
+add_subdirectory(proto)
+add_subdirectory(lib)
+add_subdirectory(tools)
+
+if(UAVTRACK_BUILD_TESTS)
+  find_package(GTest REQUIRED CONFIG)
+  enable_testing()
+  include(GoogleTest)
+  add_subdirectory(tests)
+endif()
+
+if(UAVTRACK_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED CONFIG)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,36 @@
+# One library per directory; each directory is one layer of the architecture.
+# Includes are rooted at the repository ("lib/detect/dbscan.h").
+
+# PCL's headers are not ours to warn about.
+add_library(uavtrack_pcl INTERFACE)
+target_include_directories(uavtrack_pcl SYSTEM INTERFACE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(uavtrack_pcl INTERFACE ${PCL_DEFINITIONS})
+
+function(uavtrack_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_library(${name} ${ARG_SOURCES})
+  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(${name} PUBLIC ${ARG_DEPS} PRIVATE uavtrack_warnings)
+endfunction()
+
+uavtrack_library(uavtrack_core
+  SOURCES core/pose.cc core/trajectory.cc
+  DEPS Eigen3::Eigen absl::status absl::statusor absl::strings absl::span)
+
+uavtrack_library(uavtrack_config
+  SOURCES config/proto_file.cc config/field_checks.cc
+  DEPS protobuf::libprotobuf absl::status absl::strings)
+
+uavtrack_library(uavtrack_detect
+  SOURCES
+    detect/detector_config.cc
+    detect/roi_filter.cc
+    detect/voxel_downsample.cc
+    detect/dbscan.cc
+    detect/cluster_shape.cc
+    detect/geometry_validator.cc
+    detect/jump_validator.cc
+    detect/consistency_validator.cc
+    detect/detector.cc
+  DEPS uavtrack_core uavtrack_config uavtrack_proto uavtrack_pcl
+       ${PCL_COMMON_LIBRARIES} ${PCL_FILTERS_LIBRARIES})

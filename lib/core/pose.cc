@@ -1,0 +1,38 @@
+#include "lib/core/pose.h"
+
+#include <cmath>
+
+#include "absl/status/status.h"
+#include "absl/strings/str_cat.h"
+
+namespace uavtrack {
+
+absl::StatusOr<Pose> ValidatePose(const Pose& pose) {
+  if (!pose.position.allFinite()) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "pose position is not finite: (", pose.position.x(), ", ",
+        pose.position.y(), ", ", pose.position.z(), ")"));
+  }
+  const Eigen::Vector4d q = pose.orientation.coeffs();
+  if (!q.allFinite()) {
+    return absl::InvalidArgumentError("pose quaternion is not finite");
+  }
+  const double norm = q.norm();
+  if (std::abs(norm - 1.0) > kQuaternionNormTolerance) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("pose quaternion is not unit: norm ", norm,
+                     " (tolerance ", kQuaternionNormTolerance, ")"));
+  }
+  Pose out = pose;
+  out.orientation.normalize();
+  return out;
+}
+
+Pose InterpolatePose(const Pose& a, const Pose& b, double w) {
+  Pose out;
+  out.position = (1.0 - w) * a.position + w * b.position;
+  out.orientation = a.orientation.slerp(w, b.orientation);
+  return out;
+}
+
+}  // namespace uavtrack

@@ -1,0 +1,61 @@
+#include "lib/core/trajectory.h"
+
+#include <algorithm>
+#include <utility>
+
+#include "absl/strings/str_cat.h"
+
+namespace uavtrack {
+
+absl::StatusOr<Trajectory> Trajectory::Create(std::vector<StampedPose> poses,
+                                              int64_t max_gap_ns) {
+  for (size_t i = 0; i < poses.size(); ++i) {
+    absl::StatusOr<Pose> valid = ValidatePose(poses[i].pose);
+    if (!valid.ok()) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("pose ", i, ": ", valid.status().message()));
+    }
+    poses[i].pose = *valid;
+    if (i > 0 && poses[i].t_ns <= poses[i - 1].t_ns) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("pose ", i, ": time ", poses[i].t_ns,
+                       " ns is not after the previous pose's ",
+                       poses[i - 1].t_ns, " ns"));
+    }
+  }
+  return Trajectory(std::move(poses), max_gap_ns);
+}
+
+absl::StatusOr<Pose> Trajectory::At(int64_t t_ns) const {
+  if (poses_.empty()) {
+    return absl::OutOfRangeError("no ego poses");
+  }
+  const auto after = std::lower_bound(
+      poses_.begin(), poses_.end(), t_ns,
+      [](const StampedPose& p, int64_t t) { return p.t_ns < t; });
+  if (after != poses_.end() && after->t_ns == t_ns) return after->pose;
+
+  auto too_far = [&](int64_t gap) {
+    return absl::OutOfRangeError(absl::StrCat(
+        "no ego pose near t = ", t_ns, " ns: the nearest poses are ", gap,
+        " ns apart, more than the allowed ", max_gap_ns_, " ns"));
+  };
+  if (after == poses_.begin()) {
+    const int64_t gap = after->t_ns - t_ns;
+    if (gap > max_gap_ns_) return too_far(gap);
+    return after->pose;
+  }
+  const auto before = std::prev(after);
+  if (after == poses_.end()) {
+    const int64_t gap = t_ns - before->t_ns;
+    if (gap > max_gap_ns_) return too_far(gap);
+    return before->pose;
+  }
+  const int64_t gap = after->t_ns - before->t_ns;
+  if (gap > max_gap_ns_) return too_far(gap);
+  const double w = static_cast<double>(t_ns - before->t_ns) /
+                   static_cast<double>(gap);
+  return InterpolatePose(before->pose, after->pose, w);
+}
+
+}  // namespace uavtrack

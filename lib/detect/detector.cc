@@ -1,0 +1,110 @@
+#include "lib/detect/detector.h"
+
+#include <algorithm>
+#include <utility>
+
+#include "absl/strings/str_cat.h"
+#include "lib/core/status_macros.h"
+#include "lib/detect/cluster_shape.h"
+#include "lib/detect/consistency_validator.h"
+#include "lib/detect/dbscan.h"
+#include "lib/detect/geometry_validator.h"
+#include "lib/detect/jump_validator.h"
+#include "lib/detect/voxel_downsample.h"
+
+namespace uavtrack::detect {
+
+absl::StatusOr<Detector> Detector::Create(const DetectorConfig& config) {
+  UAVTRACK_ASSIGN_OR_RETURN(DetectorConfig resolved, ResolveDetectorConfig(config));
+  return Detector(std::move(resolved));
+}
+
+Detector::Detector(DetectorConfig config)
+    : config_(std::move(config)),
+      // Layer 2 needs the previous scan, Layer 3 the last k.
+      history_(std::max(1, config_.consistency().k())) {}
+
+absl::Status Detector::CheckInput(const Scan& scan) const {
+  if (last_t_ns_.has_value() && scan.t_ns <= *last_t_ns_) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("scan t_ns = ", scan.t_ns, " is not after the previous scan's ",
+                     *last_t_ns_));
+  }
+  if (static_cast<int64_t>(scan.points.size()) > config_.max_points()) {
+    return absl::ResourceExhaustedError(
+        absl::StrCat("scan has ", scan.points.size(), " points, more than max_points = ",
+                     config_.max_points()));
+  }
+  if (!scan.time_offset_ns.empty() && scan.time_offset_ns.size() != scan.points.size()) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("scan time_offset_ns has ", scan.time_offset_ns.size(),
+                     " entries for ", scan.points.size(), " points"));
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<DetectorOutput> Detector::Process(const Scan& scan, const Pose& raw_pose) {
+  UAVTRACK_RETURN_IF_ERROR(CheckInput(scan));
+  UAVTRACK_ASSIGN_OR_RETURN(const Pose pose, ValidatePose(raw_pose));
+
+  DetectorOutput out;
+  DetectorStats& stats = out.stats;
+  stats.input_points = static_cast<int64_t>(scan.points.size());
+
+  RoiResult roi = ApplyRoiFilter(config_.roi(), scan.points, pose.orientation);
+  stats.roi = roi.counts;
+  stats.mean_range = roi.mean_range;
+
+  const auto& clustering = config_.clustering();
+  UAVTRACK_ASSIGN_OR_RETURN(std::vector<Eigen::Vector3f> voxels,
+                            VoxelDownsample(roi.points, clustering.voxel_size()));
+  stats.voxels = static_cast<int64_t>(voxels.size());
+
+  Clustering clusters;
+  if (clustering.eps_mode() == v1::EPS_PER_POINT_RANGE) {
+    std::vector<float> eps(voxels.size());
+    for (size_t i = 0; i < voxels.size(); ++i) {
+      eps[i] = static_cast<float>(AdaptiveEps(clustering, voxels[i].norm()));
+    }
+    stats.eps = clustering.eps0();
+    clusters = DbscanPerPointEps(voxels, eps, clustering.min_pts());
+  } else {
+    stats.eps = AdaptiveEps(clustering, roi.mean_range);
+    clusters = Dbscan(voxels, static_cast<float>(stats.eps), clustering.min_pts());
+  }
+  stats.clusters = clusters.num_clusters();
+
+  ScanCandidates candidates{scan.t_ns, {}};
+  for (int c = 0; c < clusters.num_clusters(); ++c) {
+    const ClusterShape shape = MeasureCluster(voxels, clusters.cluster(c));
+    if (!PassesGeometry(config_.geometry(), shape)) {
+      ++stats.rejected_geometry;
+      continue;
+    }
+    const Eigen::Vector3d global = pose.ToGlobal(shape.centroid);
+    candidates.positions.push_back(global);
+    if (!PassesJump(config_.jump(), history_, scan.t_ns, global)) {
+      ++stats.rejected_jump;
+      continue;
+    }
+    if (!PassesConsistency(config_.consistency(), history_, scan.t_ns, global)) {
+      ++stats.rejected_consistency;
+      continue;
+    }
+    Detection& d = out.detections.emplace_back();
+    d.t_ns = scan.t_ns;
+    d.sensor_id = scan.sensor_id;
+    d.position_sensor = shape.centroid;
+    d.position_global = global;
+    d.point_count = shape.count;
+    d.extent = shape.extent;
+    d.range = shape.centroid.norm();
+  }
+  stats.detections = static_cast<int>(out.detections.size());
+
+  history_.Push(std::move(candidates));
+  last_t_ns_ = scan.t_ns;
+  return out;
+}
+
+}  // namespace uavtrack::detect

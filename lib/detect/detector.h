@@ -1,0 +1,73 @@
+// The sparse-LiDAR UAV detector of the paper (Sec. III-B), one scan at a time:
+// ROI filter -> voxel grid -> range-adaptive DBSCAN -> Layer 1 (geometry) ->
+// centroid -> Layer 2 (spatial jump) and Layer 3 (temporal consistency) in
+// the global frame -> detections.
+//
+// One Detector follows one sensor: Layers 2 and 3 remember that sensor's
+// recent candidates. It is not thread-safe; independent Detectors are.
+#ifndef UAVTRACK_DETECT_DETECTOR_H_
+#define UAVTRACK_DETECT_DETECTOR_H_
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "lib/core/detection.h"
+#include "lib/core/pose.h"
+#include "lib/core/scan.h"
+#include "lib/detect/candidate_history.h"
+#include "lib/detect/detector_config.h"
+#include "lib/detect/roi_filter.h"
+
+namespace uavtrack::detect {
+
+// What happened to one scan, stage by stage; every count is exact.
+struct DetectorStats {
+  int64_t input_points = 0;
+  RoiCounts roi;
+  int64_t voxels = 0;           // points after the voxel grid
+  double mean_range = 0.0;      // r of eq. 2
+  double eps = 0.0;             // eps(r) of eq. 2 (scan-mean mode; else eps0)
+  int clusters = 0;
+  int rejected_geometry = 0;    // Layer 1
+  int rejected_jump = 0;        // Layer 2
+  int rejected_consistency = 0; // Layer 3 (only counts Layer-2 survivors)
+  int detections = 0;
+};
+
+struct DetectorOutput {
+  std::vector<Detection> detections;
+  DetectorStats stats;
+};
+
+class Detector {
+ public:
+  // Resolves the preset and validates; InvalidArgument/NotFound naming the
+  // offending field otherwise.
+  static absl::StatusOr<Detector> Create(const DetectorConfig& config);
+
+  // Detects UAVs in `scan`, whose ego pose (L in G at scan.t_ns) is `pose`.
+  // InvalidArgument, with the detector's state untouched, when: the scan is
+  // not later than the previous one, the pose is not finite or its quaternion
+  // not unit, time_offset_ns is neither empty nor one per point. The scan is
+  // refused with ResourceExhausted when it has more than max_points points.
+  // An empty scan, or one whose points are all non-finite, is valid: no
+  // detections, the drops counted in the stats.
+  absl::StatusOr<DetectorOutput> Process(const Scan& scan, const Pose& pose);
+
+  const DetectorConfig& config() const { return config_; }
+
+ private:
+  explicit Detector(DetectorConfig config);
+
+  absl::Status CheckInput(const Scan& scan) const;
+
+  DetectorConfig config_;
+  CandidateHistory history_;
+  std::optional<int64_t> last_t_ns_;
+};
+
+}  // namespace uavtrack::detect
+
+#endif  // UAVTRACK_DETECT_DETECTOR_H_

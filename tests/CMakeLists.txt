@@ -1,0 +1,35 @@
+# One test binary per library module; names mirror lib/ (lib/detect/dbscan.cc
+# is tested by tests/detect/dbscan_test.cc). Every TEST is its own ctest test.
+
+function(uavtrack_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gmock GTest::gtest_main uavtrack_warnings)
+  gtest_discover_tests(${name}
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+    PROPERTIES ENVIRONMENT "UAVTRACK_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+    DISCOVERY_TIMEOUT 60)
+endfunction()
+
+uavtrack_test(core_test
+  SOURCES core/pose_test.cc core/trajectory_test.cc
+  DEPS uavtrack_core)
+
+uavtrack_test(config_test
+  SOURCES config/proto_file_test.cc config/field_checks_test.cc
+  DEPS uavtrack_config uavtrack_proto)
+
+uavtrack_test(detect_test
+  SOURCES
+    detect/detector_config_test.cc
+    detect/roi_filter_test.cc
+    detect/voxel_downsample_test.cc
+    detect/dbscan_test.cc
+    detect/cluster_shape_test.cc
+    detect/geometry_validator_test.cc
+    detect/jump_validator_test.cc
+    detect/consistency_validator_test.cc
+    detect/detector_test.cc
+  DEPS uavtrack_detect
+       ${PCL_SEARCH_LIBRARIES} ${PCL_KDTREE_LIBRARIES} ${PCL_SEGMENTATION_LIBRARIES})

@@ -1,0 +1,241 @@
+#include "lib/detect/detector.h"
+
+#include <cmath>
+#include <limits>
+
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+
+namespace uavtrack::detect {
+namespace {
+
+using ::testing::HasSubstr;
+
+constexpr int64_t kScanNs = 100'000'000;  // 10 Hz
+
+// A scan with a two-point target at `target` (sensor frame), a wall of 400
+// points 12 m away, and ground 15 m below.
+Scan MakeScan(int64_t t_ns, const Eigen::Vector3f& target) {
+  Scan s;
+  s.t_ns = t_ns;
+  s.sensor_id = "mid360";
+  s.points.push_back({target.x(), target.y(), target.z(), 10});
+  s.points.push_back({target.x() + 0.2f, target.y() + 0.1f, target.z(), 10});
+  for (int i = 0; i < 20; ++i)
+    for (int j = 0; j < 20; ++j) s.points.push_back({-12.0f, -2.0f + 0.1f * i, 0.1f * j, 50});
+  for (int i = 0; i < 200; ++i) s.points.push_back({0.3f * (i % 20), 0.3f * (i / 20), -15.0f, 5});
+  return s;
+}
+
+Pose At(double x, double y, double z) {
+  Pose p;
+  p.position = Eigen::Vector3d(x, y, z);
+  return p;
+}
+
+Detector MakeDetector(const std::string& preset, void (*tweak)(DetectorConfig*) = nullptr) {
+  DetectorConfig c;
+  c.set_preset(preset);
+  if (tweak) tweak(&c);
+  auto d = Detector::Create(c);
+  EXPECT_TRUE(d.ok()) << d.status();
+  return std::move(d).value();
+}
+
+TEST(DetectorTest, FindsASparseTargetAndPlacesItInTheGlobalFrame) {
+  Detector d = MakeDetector("O");
+  const Eigen::Vector3f target(15, 3, 2);
+  auto out = d.Process(MakeScan(kScanNs, target), At(100, 200, 30));
+  ASSERT_TRUE(out.ok()) << out.status();
+  ASSERT_EQ(out->detections.size(), 1u);
+  const Detection& det = out->detections[0];
+  EXPECT_EQ(det.t_ns, kScanNs);
+  EXPECT_EQ(det.sensor_id, "mid360");
+  EXPECT_EQ(det.point_count, 2);
+  EXPECT_NEAR((det.position_sensor - Eigen::Vector3d(15.1, 3.05, 2)).norm(), 0, 0.03);
+  EXPECT_NEAR((det.position_global - Eigen::Vector3d(115.1, 203.05, 32)).norm(), 0, 0.03);
+  EXPECT_NEAR(det.range, det.position_sensor.norm(), 1e-12);
+
+  const DetectorStats& s = out->stats;
+  EXPECT_EQ(s.input_points, 602);
+  EXPECT_EQ(s.roi.below_floor, 200);  // the ground
+  EXPECT_EQ(s.roi.kept, 402);
+  EXPECT_EQ(s.rejected_geometry, 1);  // the wall: 400 points, 1.9 m wide
+  EXPECT_EQ(s.detections, 1);
+}
+
+TEST(DetectorTest, RotatedPoseTransformsDetections) {
+  Detector d = MakeDetector("O");
+  Pose pose = At(1, 2, 3);
+  pose.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()));
+  auto out = d.Process(MakeScan(kScanNs, {15, 0, 2}), pose);
+  ASSERT_TRUE(out.ok());
+  ASSERT_EQ(out->detections.size(), 1u);
+  // 90 degrees about z: sensor (15.1, 0.05, 2) -> global (1 - 0.05, 2 + 15.1, 5).
+  EXPECT_NEAR((out->detections[0].position_global - Eigen::Vector3d(0.95, 17.1, 5)).norm(), 0, 0.03);
+}
+
+TEST(DetectorTest, JumpLayerJudgesMotionInTheGlobalFrame) {
+  // The observer flies at 30 m/s past a hovering target: in the sensor frame
+  // the target jumps 3 m per scan (over the 1.5 m bound), in G it stays put.
+  Detector moving = MakeDetector("O");
+  for (int k = 0; k < 5; ++k) {
+    const float x = 15.0f - 3.0f * k;
+    auto out = moving.Process(MakeScan((k + 1) * kScanNs, {x, 3, 2}), At(3.0 * k, 0, 30));
+    ASSERT_TRUE(out.ok());
+    EXPECT_EQ(out->detections.size(), 1u) << "scan " << k;
+    EXPECT_EQ(out->stats.rejected_jump, 0) << "scan " << k;
+  }
+  // The same returns with a fixed pose are a real 3 m jump and are rejected
+  // (the first scan has no reference and passes).
+  Detector fixed = MakeDetector("O");
+  for (int k = 0; k < 5; ++k) {
+    const float x = 15.0f - 3.0f * k;
+    auto out = fixed.Process(MakeScan((k + 1) * kScanNs, {x, 3, 2}), At(0, 0, 30));
+    ASSERT_TRUE(out.ok());
+    EXPECT_EQ(out->stats.rejected_jump, k == 0 ? 0 : 1) << "scan " << k;
+  }
+}
+
+TEST(DetectorTest, ConsistencyLayerNeedsMOfTheLastKScans) {
+  // MR: Layer 3 on, m = 2 of k = 5. The target is accepted from the third
+  // scan on, once two earlier scans hold it.
+  Detector d = MakeDetector("MR");
+  for (int k = 0; k < 4; ++k) {
+    auto out = d.Process(MakeScan((k + 1) * kScanNs, {15, 3, 2}), At(0, 0, 30));
+    ASSERT_TRUE(out.ok());
+    EXPECT_EQ(out->detections.size(), k >= 2 ? 1u : 0u) << "scan " << k;
+    EXPECT_EQ(out->stats.rejected_consistency, k >= 2 ? 0 : 1) << "scan " << k;
+  }
+}
+
+TEST(DetectorTest, IsolatedReturnsDoNotSurviveTheConsistencyLayer) {
+  DetectorConfig c;
+  c.set_preset("S1");  // min_pts 1: every isolated return is a cluster
+  auto d = Detector::Create(c);
+  ASSERT_TRUE(d.ok());
+  int detections = 0;
+  for (int k = 0; k < 20; ++k) {
+    Scan s;
+    s.t_ns = (k + 1) * kScanNs;
+    // One return at a new place every scan, 5 m from the last.
+    s.points.push_back({10.0f + 5.0f * (k % 4), 5.0f * (k / 4), 1.0f, 1});
+    auto out = d->Process(s, At(0, 0, 30));
+    ASSERT_TRUE(out.ok());
+    detections += static_cast<int>(out->detections.size());
+  }
+  EXPECT_EQ(detections, 0);
+}
+
+TEST(DetectorTest, EmptyAndAllNonFiniteScansAreValidAndCounted) {
+  Detector d = MakeDetector("MR");
+  Scan empty;
+  empty.t_ns = kScanNs;
+  auto a = d.Process(empty, At(0, 0, 0));
+  ASSERT_TRUE(a.ok());
+  EXPECT_TRUE(a->detections.empty());
+  EXPECT_EQ(a->stats.input_points, 0);
+
+  Scan nan_scan;
+  nan_scan.t_ns = 2 * kScanNs;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float inf = std::numeric_limits<float>::infinity();
+  nan_scan.points.assign(1000, {nan, 0, inf, 0});
+  auto b = d.Process(nan_scan, At(0, 0, 0));
+  ASSERT_TRUE(b.ok());
+  EXPECT_TRUE(b->detections.empty());
+  EXPECT_EQ(b->stats.roi.non_finite, 1000);
+  EXPECT_EQ(b->stats.voxels, 0);
+}
+
+TEST(DetectorTest, RejectsScansThatDoNotMoveForwardInTime) {
+  Detector d = MakeDetector("O");
+  ASSERT_TRUE(d.Process(MakeScan(2 * kScanNs, {15, 3, 2}), At(0, 0, 30)).ok());
+  for (int64_t t : {2 * kScanNs, kScanNs}) {
+    auto out = d.Process(MakeScan(t, {15, 3, 2}), At(0, 0, 30));
+    EXPECT_EQ(out.status().code(), absl::StatusCode::kInvalidArgument);
+    EXPECT_THAT(out.status().message(), HasSubstr("not after the previous scan"));
+  }
+}
+
+TEST(DetectorTest, RejectsBadPoses) {
+  Detector d = MakeDetector("O");
+  Pose nan_position = At(std::nan(""), 0, 0);
+  auto a = d.Process(MakeScan(kScanNs, {15, 3, 2}), nan_position);
+  EXPECT_EQ(a.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(a.status().message(), HasSubstr("position"));
+
+  Pose non_unit = At(0, 0, 0);
+  non_unit.orientation = Eigen::Quaterniond(2, 0, 0, 0);
+  auto b = d.Process(MakeScan(kScanNs, {15, 3, 2}), non_unit);
+  EXPECT_EQ(b.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(b.status().message(), HasSubstr("not unit"));
+
+  Pose nan_quaternion = At(0, 0, 0);
+  nan_quaternion.orientation = Eigen::Quaterniond(std::nan(""), 0, 0, 0);
+  auto c = d.Process(MakeScan(kScanNs, {15, 3, 2}), nan_quaternion);
+  EXPECT_EQ(c.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(c.status().message(), HasSubstr("quaternion"));
+}
+
+TEST(DetectorTest, RefusesTenMillionPointsWithoutProcessingThem) {
+  Detector d = MakeDetector("MR");
+  Scan huge;
+  huge.t_ns = kScanNs;
+  huge.points.assign(10'000'000, {1, 2, 3, 0});
+  auto out = d.Process(huge, At(0, 0, 0));
+  EXPECT_EQ(out.status().code(), absl::StatusCode::kResourceExhausted);
+  EXPECT_THAT(out.status().message(), HasSubstr("10000000 points"));
+  EXPECT_THAT(out.status().message(), HasSubstr("max_points"));
+}
+
+TEST(DetectorTest, RejectsTimeOffsetsThatDoNotMatchThePoints) {
+  Detector d = MakeDetector("O");
+  Scan s = MakeScan(kScanNs, {15, 3, 2});
+  s.time_offset_ns.assign(3, 0);
+  auto out = d.Process(s, At(0, 0, 0));
+  EXPECT_EQ(out.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(out.status().message(), HasSubstr("time_offset_ns"));
+  s.time_offset_ns.assign(s.points.size(), 5);
+  EXPECT_TRUE(d.Process(s, At(0, 0, 0)).ok());
+}
+
+TEST(DetectorTest, ARejectedScanLeavesTheStateUntouched) {
+  // Two detectors see the same good scans; one also gets bad ones in
+  // between. Their outputs must stay identical (Layers 2 and 3 remember).
+  Detector clean = MakeDetector("MR");
+  Detector bothered = MakeDetector("MR");
+  Pose bad = At(0, 0, 0);
+  bad.orientation = Eigen::Quaterniond(0, 0, 0, 0);
+  for (int k = 0; k < 6; ++k) {
+    const Scan s = MakeScan((k + 1) * kScanNs, {15.0f + 0.3f * k, 3, 2});
+    ASSERT_FALSE(bothered.Process(MakeScan((k + 1) * kScanNs, {-8, 0, 0}), bad).ok());
+    auto a = clean.Process(s, At(0, 0, 30));
+    auto b = bothered.Process(s, At(0, 0, 30));
+    ASSERT_TRUE(a.ok() && b.ok());
+    ASSERT_EQ(a->detections.size(), b->detections.size()) << "scan " << k;
+    for (size_t i = 0; i < a->detections.size(); ++i) {
+      EXPECT_EQ(a->detections[i].position_global, b->detections[i].position_global);
+    }
+  }
+}
+
+TEST(DetectorTest, CreateRejectsInvalidConfigs) {
+  DetectorConfig c;
+  c.mutable_clustering()->set_voxel_size(-1);
+  auto d = Detector::Create(c);
+  EXPECT_EQ(d.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(d.status().message(), HasSubstr("clustering.voxel_size"));
+}
+
+TEST(DetectorTest, PerPointEpsModeRuns) {
+  Detector d = MakeDetector("C", [](DetectorConfig* c) {
+    c->mutable_clustering()->set_eps_mode(v1::EPS_PER_POINT_RANGE);
+  });
+  auto out = d.Process(MakeScan(kScanNs, {25, 3, 2}), At(0, 0, 30));
+  ASSERT_TRUE(out.ok());
+  EXPECT_EQ(out->detections.size(), 1u);
+}
+
+}  // namespace
+}  // namespace uavtrack::detect
