@@ -34,3 +34,19 @@ uavtrack_library(uavtrack_detect
     detect/detector.cc
   DEPS uavtrack_core uavtrack_config uavtrack_proto uavtrack_pcl
        ${PCL_COMMON_LIBRARIES} ${PCL_FILTERS_LIBRARIES})
+
+uavtrack_library(uavtrack_io
+  SOURCES
+    io/text_file.cc
+    io/pcd_file.cc
+    io/tum_file.cc
+    io/ground_truth_file.cc
+    io/detection_file.cc
+    io/recorded_log.cc
+  DEPS uavtrack_core uavtrack_pcl ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES})
+
+# --- lib/sim: simulated Mid-360 scans of a scene with target UAVs ---
+uavtrack_library(uavtrack_sim
+  SOURCES
+    sim/placeholder.cc
+  DEPS uavtrack_core Eigen3::Eigen absl::status absl::statusor absl::strings)

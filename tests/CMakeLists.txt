@@ -33,3 +33,18 @@ uavtrack_test(detect_test
     detect/detector_test.cc
   DEPS uavtrack_detect
        ${PCL_SEARCH_LIBRARIES} ${PCL_KDTREE_LIBRARIES} ${PCL_SEGMENTATION_LIBRARIES})
+
+# --- tests/sim ---
+uavtrack_test(sim_test
+  SOURCES sim/placeholder_test.cc
+  DEPS uavtrack_sim)
+
+uavtrack_test(io_test
+  SOURCES
+    io/text_file_test.cc
+    io/pcd_file_test.cc
+    io/tum_file_test.cc
+    io/ground_truth_file_test.cc
+    io/detection_file_test.cc
+    io/recorded_log_test.cc
+  DEPS uavtrack_io)

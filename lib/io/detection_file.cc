@@ -1,0 +1,76 @@
+#include "lib/io/detection_file.h"
+
+#include "absl/strings/ascii.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "absl/strings/str_split.h"
+#include "lib/io/text_file.h"
+
+namespace uavtrack::io {
+
+absl::StatusOr<std::string> FormatDetectionRow(const Detection& d) {
+  if (d.sensor_id.find_first_of(",\"\r\n") != std::string::npos) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("sensor id '", d.sensor_id, "' holds a comma, quote or line break"));
+  }
+  // Nine significant digits round-trip a float and keep mm in 1e5 m.
+  return absl::StrFormat("%d,%s,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%.9g,%.9g,%.9g,%.9g", d.t_ns,
+                         d.sensor_id, d.position_global.x(), d.position_global.y(),
+                         d.position_global.z(), d.position_sensor.x(), d.position_sensor.y(),
+                         d.position_sensor.z(), d.point_count, d.extent.x(), d.extent.y(),
+                         d.extent.z(), d.range);
+}
+
+absl::Status WriteDetectionFile(const std::string& path, const std::vector<Detection>& detections) {
+  std::string text = absl::StrCat(kDetectionHeader, "\n");
+  for (const Detection& d : detections) {
+    absl::StatusOr<std::string> row = FormatDetectionRow(d);
+    if (!row.ok()) return absl::InvalidArgumentError(absl::StrCat(path, ": ", row.status().message()));
+    absl::StrAppend(&text, *row, "\n");
+  }
+  return WriteTextFileAtomically(path, text);
+}
+
+absl::StatusOr<std::vector<Detection>> ReadDetectionFile(const std::string& path) {
+  absl::StatusOr<std::string> text = ReadTextFile(path);
+  if (!text.ok()) return text.status();
+  const std::vector<TextLine> lines = DataLines(*text);
+  if (lines.empty() || absl::StripAsciiWhitespace(lines[0].text) != kDetectionHeader) {
+    return LineError(path, lines.empty() ? 1 : lines[0].number,
+                     absl::StrCat("expected the header '", kDetectionHeader, "'"));
+  }
+  static constexpr const char* kNames[] = {"t_ns", "sensor_id", "x", "y", "z", "x_sensor", "y_sensor",
+                                           "z_sensor", "points", "extent_x", "extent_y", "extent_z", "range"};
+  std::vector<Detection> out;
+  for (size_t k = 1; k < lines.size(); ++k) {
+    const TextLine& line = lines[k];
+    const std::vector<absl::string_view> f = absl::StrSplit(line.text, ',');
+    if (f.size() != 13) return LineError(path, line.number, absl::StrCat("expected 13 fields, got ", f.size()));
+    Detection d;
+    absl::StatusOr<int64_t> t = ParseInt64(kNames[0], f[0]);
+    if (!t.ok()) return LineError(path, line.number, t.status().message());
+    d.t_ns = *t;
+    d.sensor_id = std::string(f[1]);
+    double v[11];
+    for (int i = 0; i < 11; ++i) {
+      absl::StatusOr<double> x = ParseDouble(kNames[i + 2], f[i + 2]);
+      if (!x.ok()) return LineError(path, line.number, x.status().message());
+      v[i] = *x;
+    }
+    d.position_global = Eigen::Vector3d(v[0], v[1], v[2]);
+    d.position_sensor = Eigen::Vector3d(v[3], v[4], v[5]);
+    d.point_count = static_cast<int>(v[6]);
+    if (d.point_count != v[6] || d.point_count < 1) {
+      return LineError(path, line.number, absl::StrCat("points: not a positive integer: '", f[8], "'"));
+    }
+    d.extent = Eigen::Vector3d(v[7], v[8], v[9]);
+    d.range = v[10];
+    if (!out.empty() && d.t_ns < out.back().t_ns) {
+      return LineError(path, line.number, absl::StrCat("t_ns ", d.t_ns, " is before the previous row's"));
+    }
+    out.push_back(std::move(d));
+  }
+  return out;
+}
+
+}  // namespace uavtrack::io

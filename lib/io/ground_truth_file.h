@@ -1,0 +1,31 @@
+// Ground truth of a recorded log, ground_truth.csv: a header line
+// "t_ns,target_id,x,y,z,visible", then one row per target per scan, position
+// of the target's centre in G (metres), visible 1 or 0 (inside the sensor's
+// field of view and range and not occluded).
+#ifndef UAVTRACK_IO_GROUND_TRUTH_FILE_H_
+#define UAVTRACK_IO_GROUND_TRUTH_FILE_H_
+
+#include <string>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "lib/core/ground_truth.h"
+
+namespace uavtrack::io {
+
+inline constexpr char kGroundTruthHeader[] = "t_ns,target_id,x,y,z,visible";
+
+// Rows in file order. Errors name the file and line: a missing or wrong
+// header, a wrong field count, a bad number, visible not 0/1, a time earlier
+// than the previous row's, a target listed twice for the same time.
+absl::StatusOr<std::vector<TargetTruth>> ReadGroundTruthFile(const std::string& path);
+
+absl::Status WriteGroundTruthFile(const std::string& path, const std::vector<TargetTruth>& rows);
+
+// One row as written, without the newline.
+std::string FormatGroundTruthRow(const TargetTruth& row);
+
+}  // namespace uavtrack::io
+
+#endif  // UAVTRACK_IO_GROUND_TRUTH_FILE_H_

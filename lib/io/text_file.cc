@@ -1,0 +1,118 @@
+#include "lib/io/text_file.h"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "absl/strings/ascii.h"
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+
+namespace uavtrack::io {
+
+absl::StatusOr<std::string> ReadTextFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return absl::NotFoundError(absl::StrCat(path, ": cannot open"));
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  if (in.bad()) return absl::DataLossError(absl::StrCat(path, ": read error"));
+  return buffer.str();
+}
+
+absl::Status WriteTextFileAtomically(const std::string& path, absl::string_view text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) return absl::PermissionDeniedError(absl::StrCat(tmp, ": cannot create"));
+    out.write(text.data(), static_cast<std::streamsize>(text.size()));
+    out.close();
+    if (!out) return absl::DataLossError(absl::StrCat(tmp, ": write failed"));
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    return absl::PermissionDeniedError(absl::StrCat(path, ": cannot replace with ", tmp));
+  }
+  return absl::OkStatus();
+}
+
+std::vector<TextLine> DataLines(absl::string_view text) {
+  std::vector<TextLine> lines;
+  int number = 0;
+  while (!text.empty()) {
+    ++number;
+    const size_t end = text.find('\n');
+    absl::string_view line = text.substr(0, end);
+    text = end == absl::string_view::npos ? absl::string_view() : text.substr(end + 1);
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    const absl::string_view stripped = absl::StripAsciiWhitespace(line);
+    if (stripped.empty() || stripped.front() == '#') continue;
+    lines.push_back({number, line});
+  }
+  return lines;
+}
+
+absl::Status LineError(absl::string_view path, int line, absl::string_view message) {
+  return absl::InvalidArgumentError(absl::StrCat(path, ":", line, ": ", message));
+}
+
+absl::StatusOr<int64_t> ParseInt64(absl::string_view field_name, absl::string_view text) {
+  int64_t value = 0;
+  if (!absl::SimpleAtoi(absl::StripAsciiWhitespace(text), &value)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(field_name, ": not an integer: '", text, "'"));
+  }
+  return value;
+}
+
+absl::StatusOr<double> ParseDouble(absl::string_view field_name, absl::string_view text) {
+  double value = 0;
+  if (!absl::SimpleAtod(absl::StripAsciiWhitespace(text), &value)) {
+    return absl::InvalidArgumentError(absl::StrCat(field_name, ": not a number: '", text, "'"));
+  }
+  return value;
+}
+
+absl::StatusOr<int64_t> ParseSecondsAsNs(absl::string_view field_name, absl::string_view text) {
+  const absl::string_view t = absl::StripAsciiWhitespace(text);
+  auto bad = [&] {
+    return absl::InvalidArgumentError(absl::StrCat(field_name, ": not a time in seconds: '", text, "'"));
+  };
+  if (t.find_first_of("eE") != absl::string_view::npos) {
+    double seconds = 0;
+    if (!absl::SimpleAtod(t, &seconds) || !(std::abs(seconds) < 9.2e9)) return bad();
+    return static_cast<int64_t>(std::llround(seconds * 1e9));
+  }
+  absl::string_view digits = t;
+  bool negative = false;
+  if (!digits.empty() && (digits.front() == '-' || digits.front() == '+')) {
+    negative = digits.front() == '-';
+    digits.remove_prefix(1);
+  }
+  const size_t dot = digits.find('.');
+  const absl::string_view whole = digits.substr(0, dot);
+  absl::string_view fraction =
+      dot == absl::string_view::npos ? absl::string_view() : digits.substr(dot + 1);
+  if (whole.empty() && fraction.empty()) return bad();
+  if (fraction.size() > 9) return bad();
+  int64_t seconds = 0, nanos = 0;
+  if (!whole.empty() && (!absl::SimpleAtoi(whole, &seconds) || seconds < 0 || seconds > 9'000'000'000)) {
+    return bad();
+  }
+  for (size_t i = 0; i < 9; ++i) {
+    const char c = i < fraction.size() ? fraction[i] : '0';
+    if (c < '0' || c > '9') return bad();
+    nanos = nanos * 10 + (c - '0');
+  }
+  const int64_t ns = seconds * 1'000'000'000 + nanos;
+  return negative ? -ns : ns;
+}
+
+std::string FormatNsAsSeconds(int64_t t_ns) {
+  const bool negative = t_ns < 0;
+  const uint64_t magnitude = negative ? 0 - static_cast<uint64_t>(t_ns) : static_cast<uint64_t>(t_ns);
+  return absl::StrFormat("%s%d.%09d", negative ? "-" : "", magnitude / 1'000'000'000,
+                         magnitude % 1'000'000'000);
+}
+
+}  // namespace uavtrack::io

@@ -1,0 +1,50 @@
+// Small text formats (CSV, TUM) read line by line, with errors a person can
+// act on: "dir/scans.csv:17: t_ns: not an integer: '12a'".
+#ifndef UAVTRACK_IO_TEXT_FILE_H_
+#define UAVTRACK_IO_TEXT_FILE_H_
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
+
+namespace uavtrack::io {
+
+// The whole file; NotFound when it cannot be opened.
+absl::StatusOr<std::string> ReadTextFile(const std::string& path);
+
+// Writes `text` to path.tmp, then renames it over `path`, so that a reader
+// never sees half a file.
+absl::Status WriteTextFileAtomically(const std::string& path, absl::string_view text);
+
+// One non-blank line of a file and its 1-based number.
+struct TextLine {
+  int number = 0;
+  absl::string_view text;  // without the line ending
+};
+
+// Lines of `text`, "\n" or "\r\n" terminated, skipping blank lines and lines
+// whose first non-blank character is '#'.
+std::vector<TextLine> DataLines(absl::string_view text);
+
+// InvalidArgument "path:line: message".
+absl::Status LineError(absl::string_view path, int line, absl::string_view message);
+
+// Field parsers; the error names the field and quotes the text.
+absl::StatusOr<int64_t> ParseInt64(absl::string_view field_name, absl::string_view text);
+absl::StatusOr<double> ParseDouble(absl::string_view field_name, absl::string_view text);
+
+// Seconds written as a decimal ("1700000000.100000000") to nanoseconds,
+// exactly: a double holds UNIX time only to ~0.2 us. Accepts a sign and up to
+// nine fractional digits; exponent forms go through double.
+absl::StatusOr<int64_t> ParseSecondsAsNs(absl::string_view field_name, absl::string_view text);
+
+// Nanoseconds as seconds with nine decimals, the inverse of ParseSecondsAsNs.
+std::string FormatNsAsSeconds(int64_t t_ns);
+
+}  // namespace uavtrack::io
+
+#endif  // UAVTRACK_IO_TEXT_FILE_H_

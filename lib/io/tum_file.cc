@@ -1,0 +1,59 @@
+#include "lib/io/tum_file.h"
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "absl/strings/str_split.h"
+#include "lib/io/text_file.h"
+
+namespace uavtrack::io {
+
+absl::StatusOr<std::vector<StampedPose>> ReadTumFile(const std::string& path) {
+  absl::StatusOr<std::string> text = ReadTextFile(path);
+  if (!text.ok()) return text.status();
+  std::vector<StampedPose> poses;
+  static constexpr const char* kNames[] = {"t_s", "tx", "ty", "tz", "qx", "qy", "qz", "qw"};
+  for (const TextLine& line : DataLines(*text)) {
+    const std::vector<absl::string_view> fields =
+        absl::StrSplit(line.text, absl::ByAnyChar(" \t"), absl::SkipEmpty());
+    if (fields.size() != 8) {
+      return LineError(path, line.number,
+                       absl::StrCat("expected 8 fields (t_s tx ty tz qx qy qz qw), got ", fields.size()));
+    }
+    StampedPose p;
+    absl::StatusOr<int64_t> t = ParseSecondsAsNs(kNames[0], fields[0]);
+    if (!t.ok()) return LineError(path, line.number, t.status().message());
+    p.t_ns = *t;
+    double v[7];
+    for (int i = 0; i < 7; ++i) {
+      absl::StatusOr<double> d = ParseDouble(kNames[i + 1], fields[i + 1]);
+      if (!d.ok()) return LineError(path, line.number, d.status().message());
+      v[i] = *d;
+    }
+    p.pose.position = Eigen::Vector3d(v[0], v[1], v[2]);
+    p.pose.orientation = Eigen::Quaterniond(v[6], v[3], v[4], v[5]);  // (w, x, y, z)
+    absl::StatusOr<Pose> valid = ValidatePose(p.pose);
+    if (!valid.ok()) return LineError(path, line.number, valid.status().message());
+    p.pose = *valid;
+    if (!poses.empty() && p.t_ns <= poses.back().t_ns) {
+      return LineError(path, line.number,
+                       absl::StrCat("time ", fields[0], " s is not after the previous pose's"));
+    }
+    poses.push_back(p);
+  }
+  return poses;
+}
+
+std::string FormatTumLine(const StampedPose& p) {
+  const Eigen::Vector3d& t = p.pose.position;
+  const Eigen::Quaterniond& q = p.pose.orientation;
+  return absl::StrFormat("%s %.9f %.9f %.9f %.9f %.9f %.9f %.9f", FormatNsAsSeconds(p.t_ns), t.x(),
+                         t.y(), t.z(), q.x(), q.y(), q.z(), q.w());
+}
+
+absl::Status WriteTumFile(const std::string& path, const std::vector<StampedPose>& poses) {
+  std::string text = "# t_s tx ty tz qx qy qz qw (pose of the sensor frame L in G)\n";
+  for (const StampedPose& p : poses) absl::StrAppend(&text, FormatTumLine(p), "\n");
+  return WriteTextFileAtomically(path, text);
+}
+
+}  // namespace uavtrack::io

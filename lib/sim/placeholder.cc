@@ -1,0 +1,1 @@
+// Removed when lib/sim has real sources.

@@ -1,0 +1,61 @@
+#include "lib/io/ground_truth_file.h"
+
+#include <fstream>
+
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "tests/testing/temp_dir.h"
+
+namespace uavtrack::io {
+namespace {
+
+using ::testing::HasSubstr;
+
+std::string Write(const std::string& text) {
+  const std::string path = testing_util::MakeTempDir() + "/ground_truth.csv";
+  std::ofstream(path) << text;
+  return path;
+}
+
+TEST(GroundTruthFileTest, RoundTrips) {
+  std::vector<TargetTruth> rows = {{100, 1, {1.5, -2.25, 10}, true},
+                                   {100, 2, {30, 40, 5.125}, false},
+                                   {200, 1, {1.6, -2.2, 10.01}, true}};
+  const std::string path = testing_util::MakeTempDir() + "/gt.csv";
+  ASSERT_TRUE(WriteGroundTruthFile(path, rows).ok());
+  auto back = ReadGroundTruthFile(path);
+  ASSERT_TRUE(back.ok()) << back.status();
+  ASSERT_EQ(back->size(), rows.size());
+  for (size_t i = 0; i < rows.size(); ++i) {
+    EXPECT_EQ((*back)[i].t_ns, rows[i].t_ns);
+    EXPECT_EQ((*back)[i].target_id, rows[i].target_id);
+    EXPECT_NEAR(((*back)[i].position - rows[i].position).norm(), 0, 1e-6);
+    EXPECT_EQ((*back)[i].visible, rows[i].visible);
+  }
+}
+
+TEST(GroundTruthFileTest, ErrorsNameFileAndLine) {
+  const std::string h = "t_ns,target_id,x,y,z,visible\n";
+  struct Case {
+    std::string text;
+    const char* message;
+  };
+  const Case cases[] = {
+      {"t,id,x,y,z,v\n", ":1: expected the header"},
+      {h + "1,1,0,0,0\n", ":2: expected 6 fields, got 5"},
+      {h + "1,1,0,0,0,2\n", ":2: visible: expected 0 or 1"},
+      {h + "1,1,0,zz,0,1\n", ":2: y: not a number"},
+      {h + "2,1,0,0,0,1\n1,2,0,0,0,1\n", ":3: t_ns 1 is before"},
+      {h + "1,1,0,0,0,1\n1,1,5,0,0,1\n", ":3: target 1 appears twice"},
+      {h + "1,1,0,0,inf,1\n", ":2: position is not finite"},
+  };
+  for (const Case& c : cases) {
+    const std::string path = Write(c.text);
+    auto rows = ReadGroundTruthFile(path);
+    EXPECT_EQ(rows.status().code(), absl::StatusCode::kInvalidArgument) << c.text;
+    EXPECT_THAT(rows.status().message(), HasSubstr(path + c.message)) << c.text;
+  }
+}
+
+}  // namespace
+}  // namespace uavtrack::io

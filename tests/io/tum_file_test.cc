@@ -1,0 +1,69 @@
+#include "lib/io/tum_file.h"
+
+#include <fstream>
+
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "tests/testing/temp_dir.h"
+
+namespace uavtrack::io {
+namespace {
+
+using ::testing::HasSubstr;
+
+std::string Write(const std::string& text) {
+  const std::string path = testing_util::MakeTempDir() + "/poses.txt";
+  std::ofstream(path) << text;
+  return path;
+}
+
+TEST(TumFileTest, RoundTrips) {
+  std::vector<StampedPose> poses(3);
+  for (int i = 0; i < 3; ++i) {
+    poses[i].t_ns = 1700000000000000000 + i * 100'000'001;
+    poses[i].pose.position = {1.25 * i, -3.5, 14.0 + 1e-6 * i};
+    poses[i].pose.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.3 * i, Eigen::Vector3d(1, 2, 3).normalized()));
+  }
+  const std::string path = testing_util::MakeTempDir() + "/p.txt";
+  ASSERT_TRUE(WriteTumFile(path, poses).ok());
+  auto back = ReadTumFile(path);
+  ASSERT_TRUE(back.ok()) << back.status();
+  ASSERT_EQ(back->size(), 3u);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ((*back)[i].t_ns, poses[i].t_ns);
+    EXPECT_NEAR(((*back)[i].pose.position - poses[i].pose.position).norm(), 0, 1e-9);
+    EXPECT_NEAR((*back)[i].pose.orientation.angularDistance(poses[i].pose.orientation), 0, 1e-8);
+  }
+}
+
+TEST(TumFileTest, ReadsCommentsAndTabs) {
+  auto p = ReadTumFile(Write("# header\n0.5\t1 2 3  0 0 0 1\n\n1.0 1 2 3 0 0 0.7071068 0.7071068\n"));
+  ASSERT_TRUE(p.ok()) << p.status();
+  ASSERT_EQ(p->size(), 2u);
+  EXPECT_EQ((*p)[0].t_ns, 500000000);
+  EXPECT_NEAR((*p)[1].pose.orientation.z(), std::sqrt(0.5), 1e-7);
+}
+
+TEST(TumFileTest, ErrorsNameFileAndLine) {
+  struct Case {
+    const char* text;
+    const char* message;
+  };
+  const Case cases[] = {
+      {"0 1 2 3 0 0 0\n", ":1: expected 8 fields"},
+      {"0 1 2 3 0 0 0 1\n1 1 2 x 0 0 0 1\n", ":2: tz: not a number: 'x'"},
+      {"0 1 2 3 0 0 0 2\n", ":1: pose quaternion is not unit"},
+      {"0 1 2 3 0 0 0 1\n# c\n0 1 2 3 0 0 0 1\n", ":3: time 0 s is not after"},
+      {"0 nan 2 3 0 0 0 1\n", ":1: pose position is not finite"},
+  };
+  for (const Case& c : cases) {
+    const std::string path = Write(c.text);
+    auto p = ReadTumFile(path);
+    EXPECT_EQ(p.status().code(), absl::StatusCode::kInvalidArgument) << c.text;
+    EXPECT_THAT(p.status().message(), HasSubstr(path + c.message)) << c.text;
+  }
+  EXPECT_EQ(ReadTumFile("/nonexistent/poses.txt").status().code(), absl::StatusCode::kNotFound);
+}
+
+}  // namespace
+}  // namespace uavtrack::io
