@@ -45,6 +45,14 @@ uavtrack_library(uavtrack_io
     io/recorded_log.cc
   DEPS uavtrack_core uavtrack_pcl ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES})
 
+uavtrack_library(uavtrack_assign
+  SOURCES assign/linear_assignment.cc
+  DEPS Eigen3::Eigen)
+
+uavtrack_library(uavtrack_eval
+  SOURCES eval/detection_metrics.cc
+  DEPS uavtrack_core uavtrack_assign absl::strings absl::str_format absl::span)
+
 # --- lib/sim: simulated Mid-360 scans of a scene with target UAVs ---
 uavtrack_library(uavtrack_sim
   SOURCES

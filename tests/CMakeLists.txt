@@ -34,6 +34,14 @@ uavtrack_test(detect_test
   DEPS uavtrack_detect
        ${PCL_SEARCH_LIBRARIES} ${PCL_KDTREE_LIBRARIES} ${PCL_SEGMENTATION_LIBRARIES})
 
+uavtrack_test(assign_test
+  SOURCES assign/linear_assignment_test.cc
+  DEPS uavtrack_assign)
+
+uavtrack_test(eval_test
+  SOURCES eval/detection_metrics_test.cc
+  DEPS uavtrack_eval)
+
 # --- tests/sim ---
 uavtrack_test(sim_test
   SOURCES sim/placeholder_test.cc
