@@ -1,0 +1,8 @@
+# Google Benchmark binaries: speed is measured here, never asserted in tests.
+# Figures and the machine they came from: bench/README.md.
+add_executable(detector_benchmark detector_benchmark.cc)
+target_include_directories(detector_benchmark PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(detector_benchmark PRIVATE
+  uavtrack_detect uavtrack_sim benchmark::benchmark
+  ${PCL_SEARCH_LIBRARIES} ${PCL_KDTREE_LIBRARIES} ${PCL_SEGMENTATION_LIBRARIES}
+  uavtrack_warnings)

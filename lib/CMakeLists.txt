@@ -26,6 +26,7 @@ uavtrack_library(uavtrack_detect
     detect/detector_config.cc
     detect/roi_filter.cc
     detect/voxel_downsample.cc
+    detect/point_grid.cc
     detect/dbscan.cc
     detect/cluster_shape.cc
     detect/geometry_validator.cc
@@ -50,11 +51,28 @@ uavtrack_library(uavtrack_assign
   DEPS Eigen3::Eigen)
 
 uavtrack_library(uavtrack_eval
-  SOURCES eval/detection_metrics.cc
-  DEPS uavtrack_core uavtrack_assign absl::strings absl::str_format absl::span)
+  SOURCES eval/detection_metrics.cc eval/detector_replay.cc
+  DEPS uavtrack_core uavtrack_assign uavtrack_detect uavtrack_io
+       absl::strings absl::str_format absl::span)
+
+uavtrack_library(uavtrack_cli
+  SOURCES cli/command_line.cc
+  DEPS absl::flags absl::flags_parse absl::flags_usage absl::flags_reflection absl::strings)
 
 # --- lib/sim: simulated Mid-360 scans of a scene with target UAVs ---
 uavtrack_library(uavtrack_sim
   SOURCES
-    sim/placeholder.cc
-  DEPS uavtrack_core Eigen3::Eigen absl::status absl::statusor absl::strings)
+    sim/shapes.cc
+    sim/quadrotor.cc
+    sim/scene.cc
+    sim/mid360_pattern.cc
+    sim/sensor_mount.cc
+    sim/lidar_model.cc
+    sim/visibility.cc
+    sim/sim_frame.cc
+    sim/mocap_track.cc
+    sim/scenery.cc
+    sim/flight_scenario.cc
+    sim/benchmark_frame.cc
+  DEPS uavtrack_core Eigen3::Eigen absl::status absl::statusor absl::strings
+       absl::flat_hash_set)

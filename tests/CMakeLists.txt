@@ -25,6 +25,7 @@ uavtrack_test(detect_test
     detect/detector_config_test.cc
     detect/roi_filter_test.cc
     detect/voxel_downsample_test.cc
+    detect/point_grid_test.cc
     detect/dbscan_test.cc
     detect/cluster_shape_test.cc
     detect/geometry_validator_test.cc
@@ -44,8 +45,22 @@ uavtrack_test(eval_test
 
 # --- tests/sim ---
 uavtrack_test(sim_test
-  SOURCES sim/placeholder_test.cc
+  SOURCES
+    sim/shapes_test.cc
+    sim/quadrotor_test.cc
+    sim/scene_test.cc
+    sim/mid360_pattern_test.cc
+    sim/sensor_mount_test.cc
+    sim/lidar_model_test.cc
+    sim/visibility_test.cc
+    sim/mocap_track_test.cc
+    sim/scenery_test.cc
+    sim/flight_scenario_test.cc
+    sim/benchmark_frame_test.cc
   DEPS uavtrack_sim)
+# The recorded flights the scenarios replay (data/mocap/README.md).
+target_compile_definitions(sim_test PRIVATE
+  UAVTRACK_SIM_MOCAP_DIR="${PROJECT_SOURCE_DIR}/data/mocap")
 
 uavtrack_test(io_test
   SOURCES

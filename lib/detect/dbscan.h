@@ -17,8 +17,10 @@
 // components of the neighbour graph: exactly PCL's EuclideanClusterExtraction
 // with the same tolerance (tests/detect/dbscan_test.cc shows it).
 //
-// The neighbour search is a uniform grid of cells of side eps, sorted by cell,
-// so that the cost is linear in the number of neighbour pairs visited.
+// The neighbour search is a PointGrid of cells of side eps / sqrt(3): all
+// points of a cell are neighbours of each other, so a cell holding min_pts
+// points is core without a distance test, and clusters are joined cell by
+// cell, each pair of cells searched only until one core pair is found.
 #ifndef UAVTRACK_DETECT_DBSCAN_H_
 #define UAVTRACK_DETECT_DBSCAN_H_
 
@@ -27,6 +29,7 @@
 #include <Eigen/Core>
 
 #include "absl/types/span.h"
+#include "lib/detect/point_grid.h"
 #include "uavtrack/v1/detector_config.pb.h"
 
 namespace uavtrack::detect {
@@ -49,10 +52,35 @@ struct Clustering {
 // eq. 2: eps(r) = eps0 + alpha * max(r - r_ref, 0).
 double AdaptiveEps(const v1::ClusteringConfig& config, double range);
 
-// DBSCAN with one radius for all points. eps > 0, min_pts >= 1; points finite.
+// Runs DBSCAN again and again on new clouds, keeping its working memory:
+// once warm it allocates nothing per scan (fresh megabytes per scan cost
+// more in page faults than the clustering itself). Not thread-safe.
+class DbscanClusterer {
+ public:
+  // One radius for all points. eps > 0, min_pts >= 1; points finite. The
+  // result stays valid until the next call.
+  const Clustering& Run(absl::Span<const Eigen::Vector3f> points, float eps, int min_pts);
+
+  // A radius per point (eps.size() == points.size(), all > 0).
+  const Clustering& RunPerPointEps(absl::Span<const Eigen::Vector3f> points,
+                                   absl::Span<const float> eps, int min_pts);
+
+ private:
+  template <typename Radius>
+  void Cluster(absl::Span<const Eigen::Vector3f> points, double min_eps, double max_eps,
+               int min_pts, Radius radius);
+
+  Clustering result_;
+  PointGrid grid_;
+  std::vector<float> r2_, sorted_r2_;
+  std::vector<char> core_, cell_has_core_;
+  std::vector<int> parent_, anchor_, sorted_position_, cluster_of_root_, size_, fill_;
+};
+
+// One-off DBSCAN with one radius (a fresh DbscanClusterer).
 Clustering Dbscan(absl::Span<const Eigen::Vector3f> points, float eps, int min_pts);
 
-// DBSCAN with a radius per point (eps.size() == points.size(), all > 0).
+// One-off DBSCAN with a radius per point.
 Clustering DbscanPerPointEps(absl::Span<const Eigen::Vector3f> points,
                              absl::Span<const float> eps, int min_pts);
 

@@ -5,14 +5,30 @@
 
 #include "absl/strings/str_cat.h"
 #include "lib/core/status_macros.h"
-#include "lib/detect/cluster_shape.h"
 #include "lib/detect/consistency_validator.h"
 #include "lib/detect/dbscan.h"
 #include "lib/detect/geometry_validator.h"
 #include "lib/detect/jump_validator.h"
+#include "lib/detect/point_grid.h"
 #include "lib/detect/voxel_downsample.h"
 
 namespace uavtrack::detect {
+
+DetectorStats& DetectorStats::operator+=(const DetectorStats& o) {
+  input_points += o.input_points;
+  roi.non_finite += o.roi.non_finite;
+  roi.beyond_range += o.roi.beyond_range;
+  roi.self_return += o.roi.self_return;
+  roi.below_floor += o.roi.below_floor;
+  roi.kept += o.roi.kept;
+  voxels += o.voxels;
+  clusters += o.clusters;
+  rejected_geometry += o.rejected_geometry;
+  rejected_jump += o.rejected_jump;
+  rejected_consistency += o.rejected_consistency;
+  detections += o.detections;
+  return *this;
+}
 
 absl::StatusOr<Detector> Detector::Create(const DetectorConfig& config) {
   UAVTRACK_ASSIGN_OR_RETURN(DetectorConfig resolved, ResolveDetectorConfig(config));
@@ -60,34 +76,54 @@ absl::StatusOr<DetectorOutput> Detector::Process(const Scan& scan, const Pose& r
                             VoxelDownsample(roi.points, clustering.voxel_size()));
   stats.voxels = static_cast<int64_t>(voxels.size());
 
-  Clustering clusters;
+  const Clustering* clustered = nullptr;
   if (clustering.eps_mode() == v1::EPS_PER_POINT_RANGE) {
     std::vector<float> eps(voxels.size());
     for (size_t i = 0; i < voxels.size(); ++i) {
       eps[i] = static_cast<float>(AdaptiveEps(clustering, voxels[i].norm()));
     }
     stats.eps = clustering.eps0();
-    clusters = DbscanPerPointEps(voxels, eps, clustering.min_pts());
+    clustered = &clusterer_.RunPerPointEps(voxels, eps, clustering.min_pts());
   } else {
     stats.eps = AdaptiveEps(clustering, roi.mean_range);
-    clusters = Dbscan(voxels, static_cast<float>(stats.eps), clustering.min_pts());
+    clustered = &clusterer_.Run(voxels, static_cast<float>(stats.eps), clustering.min_pts());
   }
+  const Clustering& clusters = *clustered;
   stats.clusters = clusters.num_clusters();
 
-  ScanCandidates candidates{scan.t_ns, {}};
+  // The clearance check's index, built for the first cluster that needs it.
+  bool clearance_grid_built = false;
+  ScanCandidates history_entry{scan.t_ns, {}};
+  out.candidates.reserve(clusters.num_clusters());
   for (int c = 0; c < clusters.num_clusters(); ++c) {
-    const ClusterShape shape = MeasureCluster(voxels, clusters.cluster(c));
+    Candidate& candidate = out.candidates.emplace_back();
+    candidate.shape = MeasureCluster(voxels, clusters.cluster(c));
+    const ClusterShape& shape = candidate.shape;
+    candidate.position_global = pose.ToGlobal(shape.centroid);
+    const Eigen::Vector3d& global = candidate.position_global;
     if (!PassesGeometry(config_.geometry(), shape)) {
+      candidate.verdict = Verdict::kGeometry;
       ++stats.rejected_geometry;
       continue;
     }
-    const Eigen::Vector3d global = pose.ToGlobal(shape.centroid);
-    candidates.positions.push_back(global);
+    if (config_.geometry().clearance() > 0.0 && !clearance_grid_built) {
+      clearance_grid_.Assign(voxels, config_.geometry().clearance());
+      clearance_grid_built = true;
+    }
+    if (clearance_grid_built &&
+        !PassesClearance(config_.geometry(), clearance_grid_, clusters.label, c, shape.centroid)) {
+      candidate.verdict = Verdict::kClearance;
+      ++stats.rejected_geometry;
+      continue;
+    }
+    history_entry.positions.push_back(global);
     if (!PassesJump(config_.jump(), history_, scan.t_ns, global)) {
+      candidate.verdict = Verdict::kJump;
       ++stats.rejected_jump;
       continue;
     }
     if (!PassesConsistency(config_.consistency(), history_, scan.t_ns, global)) {
+      candidate.verdict = Verdict::kConsistency;
       ++stats.rejected_consistency;
       continue;
     }
@@ -102,7 +138,7 @@ absl::StatusOr<DetectorOutput> Detector::Process(const Scan& scan, const Pose& r
   }
   stats.detections = static_cast<int>(out.detections.size());
 
-  history_.Push(std::move(candidates));
+  history_.Push(std::move(history_entry));
   last_t_ns_ = scan.t_ns;
   return out;
 }

@@ -17,6 +17,9 @@
 #include "lib/core/pose.h"
 #include "lib/core/scan.h"
 #include "lib/detect/candidate_history.h"
+#include "lib/detect/cluster_shape.h"
+#include "lib/detect/dbscan.h"
+#include "lib/detect/point_grid.h"
 #include "lib/detect/detector_config.h"
 #include "lib/detect/roi_filter.h"
 
@@ -30,14 +33,32 @@ struct DetectorStats {
   double mean_range = 0.0;      // r of eq. 2
   double eps = 0.0;             // eps(r) of eq. 2 (scan-mean mode; else eps0)
   int clusters = 0;
-  int rejected_geometry = 0;    // Layer 1
+  int rejected_geometry = 0;    // Layer 1 (size, extent, clearance)
   int rejected_jump = 0;        // Layer 2
   int rejected_consistency = 0; // Layer 3 (only counts Layer-2 survivors)
   int detections = 0;
+
+  // Sums the counts of `other` into this (mean_range and eps are per scan
+  // and are left as they are).
+  DetectorStats& operator+=(const DetectorStats& other);
+};
+
+// Why a cluster did not become a detection (kAccepted: it did).
+enum class Verdict { kAccepted, kGeometry, kClearance, kJump, kConsistency };
+
+// One cluster of the scan and its fate: for diagnostics ("why was my target
+// not detected?") and for evaluating the layers one by one.
+struct Candidate {
+  Eigen::Vector3d position_global = Eigen::Vector3d::Zero();
+  ClusterShape shape;  // in the sensor frame
+  Verdict verdict = Verdict::kAccepted;
 };
 
 struct DetectorOutput {
   std::vector<Detection> detections;
+  // Every cluster of the scan, in cluster order; the accepted ones are the
+  // detections, in the same order.
+  std::vector<Candidate> candidates;
   DetectorStats stats;
 };
 
@@ -66,6 +87,9 @@ class Detector {
   DetectorConfig config_;
   CandidateHistory history_;
   std::optional<int64_t> last_t_ns_;
+  // Working memory kept across scans.
+  DbscanClusterer clusterer_;
+  PointGrid clearance_grid_;
 };
 
 }  // namespace uavtrack::detect

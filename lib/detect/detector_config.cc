@@ -96,6 +96,8 @@ absl::Status ValidateDetectorConfig(const DetectorConfig& c) {
   UAVTRACK_RETURN_IF_ERROR(CheckIntInRange("geometry.n_min", g.n_min(), 1, 1 << 30));
   UAVTRACK_RETURN_IF_ERROR(CheckIntInRange("geometry.n_max", g.n_max(), g.n_min(), 1 << 30));
   UAVTRACK_RETURN_IF_ERROR(CheckAbove("geometry.e_max", g.e_max(), 0.0, false));
+  UAVTRACK_RETURN_IF_ERROR(CheckInRange("geometry.clearance", g.clearance(), 0.0, 100.0));
+  UAVTRACK_RETURN_IF_ERROR(CheckIntInRange("geometry.max_foreign", g.max_foreign(), 0, 1 << 30));
 
   const auto& j = c.jump();
   UAVTRACK_RETURN_IF_ERROR(CheckAbove("jump.tau_min", j.tau_min(), 0.0, true));

@@ -21,8 +21,8 @@ double DetectionMetrics::f1() const { return Ratio(2.0 * tp, 2.0 * tp + fp + fn)
 double DetectionMetrics::detection_rate() const { return Ratio(detected_frames, visible_frames); }
 double DetectionMetrics::rmse() const { return std::sqrt(Ratio(sum_squared_error, tp)); }
 
-void DetectionEvaluator::AddFrame(absl::Span<const TargetTruth> truth,
-                                  absl::Span<const Detection> detections) {
+std::vector<int64_t> DetectionEvaluator::AddFrame(absl::Span<const TargetTruth> truth,
+                                                  absl::Span<const Detection> detections) {
   std::vector<const TargetTruth*> visible;
   for (const TargetTruth& t : truth) {
     if (t.visible) visible.push_back(&t);
@@ -42,14 +42,18 @@ void DetectionEvaluator::AddFrame(absl::Span<const TargetTruth> truth,
   m.tp += match.pairs;
   m.fp += static_cast<int64_t>(detections.size()) - match.pairs;
   m.fn += static_cast<int64_t>(visible.size()) - match.pairs;
+  std::vector<int64_t> target_of_detection(detections.size(), kNoTarget);
   for (size_t i = 0; i < visible.size(); ++i) {
     const int j = match.col_of_row[i];
-    if (j != assign::kUnassigned) m.sum_squared_error += cost(i, j) * cost(i, j);
+    if (j == assign::kUnassigned) continue;
+    m.sum_squared_error += cost(i, j) * cost(i, j);
+    target_of_detection[j] = visible[i]->target_id;
   }
   if (!visible.empty()) {
     ++m.visible_frames;
     if (match.pairs > 0) ++m.detected_frames;
   }
+  return target_of_detection;
 }
 
 void DetectionEvaluator::AddTargetReturns(const Scan& scan, const Pose& pose,

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "absl/types/span.h"
 #include "lib/core/detection.h"
@@ -29,6 +30,9 @@ struct DetectionMatchOptions {
   // 450 mm quadrotor plus range noise.
   double target_radius = 0.5;
 };
+
+// A detection that matched no visible target: a false positive.
+inline constexpr int64_t kNoTarget = -1;
 
 struct DetectionMetrics {
   int64_t frames = 0;           // scans scored
@@ -55,7 +59,9 @@ class DetectionEvaluator {
 
   // Scores one scan. `truth` holds the scan's ground-truth rows (invisible
   // targets are ignored); detections are compared in the global frame.
-  void AddFrame(absl::Span<const TargetTruth> truth, absl::Span<const Detection> detections);
+  // Returns, per detection, the id of the target it matched or kNoTarget.
+  std::vector<int64_t> AddFrame(absl::Span<const TargetTruth> truth,
+                                absl::Span<const Detection> detections);
 
   // Adds the returns on each visible target of a scan to the histogram.
   void AddTargetReturns(const Scan& scan, const Pose& pose, absl::Span<const TargetTruth> truth);

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <map>
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -235,6 +236,61 @@ TEST(DetectorTest, PerPointEpsModeRuns) {
   auto out = d.Process(MakeScan(kScanNs, {25, 3, 2}), At(0, 0, 30));
   ASSERT_TRUE(out.ok());
   EXPECT_EQ(out->detections.size(), 1u);
+}
+
+}  // namespace
+}  // namespace uavtrack::detect
+
+namespace uavtrack::detect {
+namespace {
+
+TEST(DetectorTest, EveryClusterIsReportedWithItsVerdict) {
+  Detector d = MakeDetector("O");
+  Scan s = MakeScan(kScanNs, {15, 3, 2});
+  // A fragment of a sparsely sampled roof: a two-point cluster with five
+  // more returns 1-2 m around it (each too far from the next to cluster).
+  const Eigen::Vector3f roof(20, -10, -4);
+  s.points.push_back({roof.x(), roof.y(), roof.z(), 30});
+  s.points.push_back({roof.x() + 0.2f, roof.y(), roof.z(), 30});
+  for (int k = 0; k < 5; ++k) {
+    const float a = 1.2f * k;
+    s.points.push_back({roof.x() + 1.5f * std::cos(a), roof.y() + 1.5f * std::sin(a), roof.z(), 30});
+  }
+  auto out = d.Process(s, At(0, 0, 30));
+  ASSERT_TRUE(out.ok());
+  std::map<Verdict, int> verdicts;
+  for (const Candidate& c : out->candidates) ++verdicts[c.verdict];
+  EXPECT_EQ(verdicts[Verdict::kAccepted], 1);   // the target
+  EXPECT_EQ(verdicts[Verdict::kGeometry], 1);   // the wall
+  EXPECT_EQ(verdicts[Verdict::kClearance], 1);  // the roof fragment
+  ASSERT_EQ(out->detections.size(), 1u);
+  EXPECT_NEAR(out->detections[0].position_sensor.x(), 15.1, 0.03);
+  // Without the clearance check (the paper's Layer 1), the fragment passes.
+  Detector paper = MakeDetector("O", [](DetectorConfig* c) { c->mutable_geometry()->set_clearance(0); });
+  EXPECT_EQ(paper.Process(s, At(0, 0, 30))->detections.size(), 2u);
+}
+
+TEST(DetectorTest, VerdictsNameTheRejectingLayer) {
+  Detector d = MakeDetector("MR");
+  ASSERT_TRUE(d.Process(MakeScan(kScanNs, {15, 3, 2}), At(0, 0, 30)).ok());
+  // Next scan: the target jumped 8 m (Layer 2) ...
+  auto jumped = d.Process(MakeScan(2 * kScanNs, {15, 11, 2}), At(0, 0, 30));
+  ASSERT_TRUE(jumped.ok());
+  int jump = 0;
+  for (const Candidate& c : jumped->candidates) jump += c.verdict == Verdict::kJump;
+  EXPECT_EQ(jump, 1);
+  // ... and back where it was first seen: within reach of nothing in the
+  // previous scan but the jumped one (8 m away), so Layer 2 again.
+  auto back = d.Process(MakeScan(3 * kScanNs, {15, 3, 2}), At(0, 0, 30));
+  ASSERT_TRUE(back.ok());
+  EXPECT_EQ(back->stats.rejected_jump, 1);
+  // Staying put now: Layer 2 passes, and two earlier scans (the first and
+  // the third) hold a candidate within d_cons: Layer 3 accepts (m = 2).
+  auto stay = d.Process(MakeScan(4 * kScanNs, {15, 3, 2}), At(0, 0, 30));
+  ASSERT_TRUE(stay.ok());
+  EXPECT_EQ(stay->stats.rejected_jump, 0);
+  EXPECT_EQ(stay->stats.rejected_consistency, 0);  // scans 1 and 3 hold it
+  EXPECT_EQ(stay->detections.size(), 1u);
 }
 
 }  // namespace

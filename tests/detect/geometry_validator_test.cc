@@ -1,5 +1,7 @@
 #include "lib/detect/geometry_validator.h"
 
+#include <vector>
+
 #include "gtest/gtest.h"
 
 namespace uavtrack::detect {
@@ -35,6 +37,46 @@ TEST(GeometryValidatorTest, DisabledLayerPassesEverything) {
   v1::GeometryConfig c;
   c.set_enabled(false);
   EXPECT_TRUE(PassesGeometry(c, Shape(100000, 50.0)));
+}
+
+}  // namespace
+}  // namespace uavtrack::detect
+
+namespace uavtrack::detect {
+namespace {
+
+TEST(ClearanceTest, CountsOnlyOtherClustersReturnsWithinTheRadius) {
+  v1::GeometryConfig c;
+  c.set_clearance(2.0);
+  c.set_max_foreign(2);
+  // Cluster 0 at the origin (two points); others at 1.5 m (inside), 1.9 m
+  // (inside), 2.5 m (outside); noise (-1) counts like any other return.
+  const std::vector<Eigen::Vector3f> points = {{0, 0, 0}, {0.1f, 0, 0}, {1.5f, 0, 0}, {0, 1.9f, 0}, {0, 0, 2.5f}};
+  std::vector<int> label = {0, 0, 1, -1, 2};
+  for (double cell : {0.3, 2.0, 10.0}) {  // the answer must not depend on the grid
+    const PointGrid grid(points, cell);
+    c.set_clearance(2.0);
+    c.set_max_foreign(2);
+    EXPECT_TRUE(PassesClearance(c, grid, label, 0, {0.05, 0, 0})) << cell;  // 2 foreign: allowed
+    c.set_max_foreign(1);
+    EXPECT_FALSE(PassesClearance(c, grid, label, 0, {0.05, 0, 0})) << cell;
+    c.set_clearance(1.0);
+    EXPECT_TRUE(PassesClearance(c, grid, label, 0, {0.05, 0, 0})) << cell;  // none within 1 m
+  }
+}
+
+TEST(ClearanceTest, ZeroClearanceOrDisabledLayerSkipsTheCheck) {
+  v1::GeometryConfig c;
+  c.set_max_foreign(0);
+  const std::vector<Eigen::Vector3f> points = {{0, 0, 0}, {0.5f, 0, 0}};
+  const std::vector<int> label = {0, 1};
+  const PointGrid grid(points, 1.0);
+  EXPECT_FALSE(PassesClearance(c, grid, label, 0, {0, 0, 0}));
+  c.set_clearance(0.0);
+  EXPECT_TRUE(PassesClearance(c, grid, label, 0, {0, 0, 0}));
+  c.set_clearance(2.0);
+  c.set_enabled(false);
+  EXPECT_TRUE(PassesClearance(c, grid, label, 0, {0, 0, 0}));
 }
 
 }  // namespace

@@ -18,10 +18,11 @@ TEST(DetectionEvaluatorTest, HandWorkedFrames) {
   e.AddFrame(f1, std::vector<Detection>{At(10.5, 0, 0), At(30, 0, 0)});
   // Frame 2: two visible targets 1 m apart; detections swapped in order.
   const std::vector<TargetTruth> f2 = {{2, 1, {0, 0, 0}, true}, {2, 2, {1, 0, 0}, true}};
-  e.AddFrame(f2, std::vector<Detection>{At(1.1, 0, 0), At(-0.1, 0, 0)});
+  const std::vector<int64_t> matched = e.AddFrame(f2, std::vector<Detection>{At(1.1, 0, 0), At(-0.1, 0, 0)});
+  EXPECT_EQ(matched, (std::vector<int64_t>{2, 1}));
   // Frame 3: visible target missed; an invisible target's neighbour is FP.
   const std::vector<TargetTruth> f3 = {{3, 1, {5, 5, 5}, true}, {3, 2, {-5, 0, 0}, false}};
-  e.AddFrame(f3, std::vector<Detection>{At(-5, 0, 0)});
+  EXPECT_EQ(e.AddFrame(f3, std::vector<Detection>{At(-5, 0, 0)}), std::vector<int64_t>{kNoTarget});
   // Frame 4: nothing visible, nothing detected.
   const std::vector<TargetTruth> f4 = {{4, 1, {5, 5, 5}, false}};
   e.AddFrame(f4, {});

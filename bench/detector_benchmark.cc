@@ -1,0 +1,198 @@
+// Speed of the detector on one realistic Mid-360 frame (20,000 returns:
+// ground, courtyard walls, five sparse targets), stage by stage and whole,
+// and of PCL's EuclideanClusterExtraction on the same points with the same
+// tolerance. The clustering comparison is only reported when both give the
+// identical partition at min_pts = 1. Figures: bench/README.md.
+#include <algorithm>
+#include <memory>
+#include <set>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+#include <pcl/search/kdtree.h>
+#include <pcl/segmentation/extract_clusters.h>
+
+#include "lib/detect/cluster_shape.h"
+#include "lib/detect/dbscan.h"
+#include "lib/detect/detector.h"
+#include "lib/detect/point_grid.h"
+#include "lib/detect/roi_filter.h"
+#include "lib/detect/voxel_downsample.h"
+#include "lib/sim/benchmark_frame.h"
+
+namespace uavtrack {
+namespace {
+
+using Points = std::vector<Eigen::Vector3f>;
+
+// The frame and the intermediate clouds of the MR preset, computed once.
+struct Inputs {
+  sim::SimFrame frame;
+  detect::DetectorConfig config;
+  Points roi;     // after the ROI filter
+  Points voxels;  // after the voxel grid
+  float eps = 0;
+};
+
+const Inputs& GetInputs() {
+  static const Inputs* inputs = [] {
+    auto* in = new Inputs;
+    in->frame = sim::MakeBenchmarkFrame(1).value();
+    in->config = detect::ResolveDetectorConfig(detect::DetectorPreset("MR").value()).value();
+    const detect::RoiResult roi =
+        detect::ApplyRoiFilter(in->config.roi(), in->frame.scan.points, in->frame.sensor_pose.orientation);
+    in->roi = roi.points;
+    in->voxels = detect::VoxelDownsample(in->roi, in->config.clustering().voxel_size()).value();
+    in->eps = static_cast<float>(detect::AdaptiveEps(in->config.clustering(), roi.mean_range));
+    return in;
+  }();
+  return *inputs;
+}
+
+std::vector<pcl::PointIndices> PclClusters(const Points& points, float tolerance) {
+  auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  cloud->reserve(points.size());
+  for (const auto& p : points) cloud->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
+  auto tree = std::make_shared<pcl::search::KdTree<pcl::PointXYZ>>();
+  tree->setInputCloud(cloud);
+  pcl::EuclideanClusterExtraction<pcl::PointXYZ> ece;
+  ece.setClusterTolerance(tolerance);
+  ece.setMinClusterSize(1);
+  ece.setMaxClusterSize(std::numeric_limits<int>::max());
+  ece.setSearchMethod(tree);
+  ece.setInputCloud(cloud);
+  std::vector<pcl::PointIndices> clusters;
+  ece.extract(clusters);
+  return clusters;
+}
+
+bool SamePartition(const detect::Clustering& ours, const std::vector<pcl::PointIndices>& pcl) {
+  std::set<std::vector<int>> a, b;
+  for (int c = 0; c < ours.num_clusters(); ++c) a.emplace(ours.cluster(c).begin(), ours.cluster(c).end());
+  for (const auto& c : pcl) {
+    std::vector<int> idx(c.indices.begin(), c.indices.end());
+    std::sort(idx.begin(), idx.end());
+    b.insert(idx);
+  }
+  return a == b;
+}
+
+const Points& CloudFor(const benchmark::State& state) {
+  return state.range(0) == 0 ? GetInputs().roi : GetInputs().voxels;
+}
+
+void BM_RoiFilter(benchmark::State& state) {
+  const Inputs& in = GetInputs();
+  for (auto _ : state) {
+    auto r = detect::ApplyRoiFilter(in.config.roi(), in.frame.scan.points, in.frame.sensor_pose.orientation);
+    benchmark::DoNotOptimize(r);
+  }
+  state.counters["points_in"] = static_cast<double>(in.frame.scan.points.size());
+  state.counters["points_out"] = static_cast<double>(in.roi.size());
+}
+BENCHMARK(BM_RoiFilter)->Unit(benchmark::kMicrosecond);
+
+void BM_VoxelDownsample(benchmark::State& state) {
+  const Inputs& in = GetInputs();
+  for (auto _ : state) {
+    auto v = detect::VoxelDownsample(in.roi, in.config.clustering().voxel_size());
+    benchmark::DoNotOptimize(v);
+  }
+  state.counters["points_in"] = static_cast<double>(in.roi.size());
+  state.counters["voxels"] = static_cast<double>(in.voxels.size());
+}
+BENCHMARK(BM_VoxelDownsample)->Unit(benchmark::kMicrosecond);
+
+// Arg: 0 = the ROI cloud (before the voxel grid), 1 = the voxel cloud.
+// A warm DbscanClusterer, as the detector keeps one across scans.
+void BM_Dbscan(benchmark::State& state) {
+  const Inputs& in = GetInputs();
+  const Points& cloud = CloudFor(state);
+  const int min_pts = static_cast<int>(state.range(1));
+  detect::DbscanClusterer clusterer;
+  for (auto _ : state) {
+    const detect::Clustering& c = clusterer.Run(cloud, in.eps, min_pts);
+    benchmark::DoNotOptimize(&c);
+  }
+  state.counters["points"] = static_cast<double>(cloud.size());
+  state.counters["clusters"] = detect::Dbscan(cloud, in.eps, min_pts).num_clusters();
+}
+BENCHMARK(BM_Dbscan)->ArgsProduct({{0, 1}, {1, 2}})->ArgNames({"voxelised", "min_pts"})->Unit(benchmark::kMicrosecond);
+
+// The spatial index alone; Arg: cell side in cm, reach of the neighbour lists.
+void BM_PointGrid(benchmark::State& state) {
+  const Inputs& in = GetInputs();
+  const double side = state.range(0) / 100.0;
+  const int reach = static_cast<int>(state.range(1));
+  int cells = 0;
+  detect::PointGrid grid;
+  for (auto _ : state) {
+    grid.Assign(in.voxels, side);
+    if (reach > 0) grid.BuildNeighbourLists(reach);
+    cells = grid.num_cells();
+    benchmark::DoNotOptimize(grid);
+  }
+  state.counters["cells"] = cells;
+}
+BENCHMARK(BM_PointGrid)->ArgsProduct({{46, 80}, {0, 1, 2}})->ArgNames({"side_cm", "reach"})->Unit(benchmark::kMicrosecond);
+
+void BM_PclEuclideanClusterExtraction(benchmark::State& state) {
+  const Inputs& in = GetInputs();
+  const Points& cloud = CloudFor(state);
+  if (!SamePartition(detect::Dbscan(cloud, in.eps, 1), PclClusters(cloud, in.eps))) {
+    state.SkipWithError("DBSCAN(min_pts = 1) and PCL disagree: no comparison");
+    return;
+  }
+  for (auto _ : state) {
+    auto c = PclClusters(cloud, in.eps);
+    benchmark::DoNotOptimize(c);
+  }
+  state.counters["points"] = static_cast<double>(cloud.size());
+  state.counters["clusters"] = static_cast<double>(PclClusters(cloud, in.eps).size());
+}
+BENCHMARK(BM_PclEuclideanClusterExtraction)->Arg(0)->Arg(1)->ArgName("voxelised")->Unit(benchmark::kMicrosecond);
+
+void BM_ClusterShapesAndLayerOne(benchmark::State& state) {
+  const Inputs& in = GetInputs();
+  const detect::Clustering clusters = detect::Dbscan(in.voxels, in.eps, in.config.clustering().min_pts());
+  for (auto _ : state) {
+    int passed = 0;
+    for (int c = 0; c < clusters.num_clusters(); ++c) {
+      const detect::ClusterShape shape = detect::MeasureCluster(in.voxels, clusters.cluster(c));
+      passed += shape.count <= in.config.geometry().n_max() && shape.extent.maxCoeff() < in.config.geometry().e_max();
+    }
+    benchmark::DoNotOptimize(passed);
+  }
+  state.counters["clusters"] = clusters.num_clusters();
+}
+BENCHMARK(BM_ClusterShapesAndLayerOne)->Unit(benchmark::kMicrosecond);
+
+// The whole Detector::Process for a preset, Layers 2 and 3 included (the
+// same frame every 100 ms, so the history holds real candidates).
+void BM_Detector(benchmark::State& state, const char* preset, bool per_point_eps) {
+  const Inputs& in = GetInputs();
+  detect::DetectorConfig config = detect::DetectorPreset(preset).value();
+  if (per_point_eps) config.mutable_clustering()->set_eps_mode(v1::EPS_PER_POINT_RANGE);
+  detect::Detector detector = detect::Detector::Create(config).value();
+  Scan scan = in.frame.scan;
+  int detections = 0;
+  for (auto _ : state) {
+    scan.t_ns += 100'000'000;
+    auto out = detector.Process(scan, in.frame.sensor_pose);
+    detections = out->stats.detections;
+    benchmark::DoNotOptimize(out);
+  }
+  state.counters["points"] = static_cast<double>(scan.points.size());
+  state.counters["detections"] = detections;
+}
+BENCHMARK_CAPTURE(BM_Detector, MR, "MR", false)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Detector, S1, "S1", false)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Detector, B, "B", false)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Detector, C_per_point_eps, "C", true)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace uavtrack
+
+BENCHMARK_MAIN();

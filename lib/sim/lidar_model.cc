@@ -1,0 +1,89 @@
+#include "lib/sim/lidar_model.h"
+
+#include <cmath>
+#include <optional>
+#include <utility>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/strings/str_cat.h"
+
+namespace uavtrack::sim {
+namespace {
+
+// The data sheet's two points.
+constexpr double kDimReflectivity = 0.1;
+constexpr double kDimRange = 40.0;
+constexpr double kBrightReflectivity = 0.8;
+constexpr double kBrightRange = 70.0;
+
+}  // namespace
+
+double MaxRangeForReflectivity(double reflectivity) {
+  static const double exponent =
+      std::log(kBrightRange / kDimRange) /
+      std::log(kBrightReflectivity / kDimReflectivity);
+  return kDimRange * std::pow(reflectivity / kDimReflectivity, exponent);
+}
+
+absl::StatusOr<LidarModel> LidarModel::Create(LidarOptions options) {
+  if (!(options.range_noise_stddev_m >= 0.0 &&
+        std::isfinite(options.range_noise_stddev_m))) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("range_noise_stddev_m = ", options.range_noise_stddev_m,
+                     ": must be finite and >= 0"));
+  }
+  if (!(options.min_range_m >= 0.0 && std::isfinite(options.min_range_m))) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "min_range_m = ", options.min_range_m, ": must be finite and >= 0"));
+  }
+  absl::StatusOr<Scene> airframe = Scene::Create(options.airframe, {});
+  if (!airframe.ok()) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("airframe: ", airframe.status().message()));
+  }
+  return LidarModel(std::move(options), *std::move(airframe));
+}
+
+RenderedScan LidarModel::Render(const Scene& scene, const Pose& sensor_pose,
+                                int64_t t_ns) {
+  // Nothing, however bright, returns from beyond this.
+  static const double kFarthestReturn = MaxRangeForReflectivity(1.0);
+
+  RenderedScan out;
+  out.scan.t_ns = t_ns;
+  out.scan.sensor_id = options_.sensor_id;
+  out.returns_per_target.assign(scene.targets().size(), 0);
+  const std::vector<PatternDirection> shots = pattern_.NextFrame();
+  out.scan.points.reserve(shots.size());
+  out.scan.time_offset_ns.reserve(shots.size());
+  for (const PatternDirection& shot : shots) {
+    // The airframe is cast in L, the world in G; the nearer hit stops the
+    // beam.
+    const std::optional<RayHit> airframe_hit =
+        airframe_.RayCast(Ray{Eigen::Vector3d::Zero(), shot.direction},
+                          options_.min_range_m, kFarthestReturn);
+    const std::optional<RayHit> world_hit = scene.RayCast(
+        Ray{sensor_pose.position, sensor_pose.orientation * shot.direction},
+        options_.min_range_m,
+        airframe_hit ? airframe_hit->range : kFarthestReturn);
+    const std::optional<RayHit>& hit = world_hit ? world_hit : airframe_hit;
+    if (!hit || hit->range > MaxRangeForReflectivity(hit->reflectivity)) {
+      continue;
+    }
+    if (world_hit && world_hit->kind == HitKind::kTarget) {
+      ++out.returns_per_target[world_hit->index];
+    }
+    const double range =
+        hit->range + options_.range_noise_stddev_m * unit_normal_(rng_);
+    const Eigen::Vector3d p = range * shot.direction;
+    out.scan.points.push_back({static_cast<float>(p.x()),
+                               static_cast<float>(p.y()),
+                               static_cast<float>(p.z()),
+                               static_cast<float>(255.0 * hit->reflectivity)});
+    out.scan.time_offset_ns.push_back(shot.time_offset_ns);
+  }
+  return out;
+}
+
+}  // namespace uavtrack::sim

@@ -1,0 +1,78 @@
+// The simulated Mid-360 as an instrument: it fires the scan pattern into a
+// scene and reports the returns as the real sensor would, in its own frame L,
+// with range noise, a blind zone, a reach that depends on how bright the
+// surface is, and no point at all for a beam that hits nothing.
+#ifndef UAVTRACK_SIM_LIDAR_MODEL_H_
+#define UAVTRACK_SIM_LIDAR_MODEL_H_
+
+#include <cstdint>
+#include <random>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "lib/core/pose.h"
+#include "lib/core/scan.h"
+#include "lib/sim/mid360_pattern.h"
+#include "lib/sim/scene.h"
+#include "lib/sim/shapes.h"
+
+namespace uavtrack::sim {
+
+// The farthest range at which a surface of the given reflectivity in [0, 1]
+// still returns: 40 m at 10 % and 70 m at 80 % (the Mid-360's data sheet),
+// joined by the power law 40 m * (reflectivity / 0.1)^k with
+// k = ln(70 / 40) / ln 8 = 0.269. It passes through both data-sheet points,
+// grows with reflectivity and gives nothing from a perfectly black surface.
+double MaxRangeForReflectivity(double reflectivity);
+
+struct LidarOptions {
+  uint64_t seed = 1;  // of the range noise
+  // Gaussian range noise along the beam, 1 sigma (the data sheet's 2 cm).
+  double range_noise_stddev_m = 0.02;
+  // The blind zone: surfaces nearer than this give no return.
+  double min_range_m = 0.1;
+  std::string sensor_id = "mid360-sim";
+  // The observer's own airframe (landing gear, arms) in frame L: it moves
+  // with the sensor, so it is placed there rather than in the scene.
+  std::vector<Shape> airframe;
+};
+
+struct RenderedScan {
+  Scan scan;
+  // One entry per target of the scene, in Scene::targets() order: how many of
+  // the scan's points are returns from that target, from the ray caster's
+  // exact labels.
+  std::vector<int> returns_per_target;
+};
+
+class LidarModel {
+ public:
+  // InvalidArgument naming the offending option: a negative or non-finite
+  // noise or minimum range, or an airframe shape that fails ValidateShape.
+  static absl::StatusOr<LidarModel> Create(LidarOptions options);
+
+  // The next frame of the pattern seen from `sensor_pose` (L in G), stamped
+  // t_ns, with the per-point firing times. The scene is taken as frozen over
+  // the frame's 100 ms: nothing is smeared by motion within the frame, so
+  // the points need no de-skewing.
+  RenderedScan Render(const Scene& scene, const Pose& sensor_pose,
+                      int64_t t_ns);
+
+ private:
+  LidarModel(LidarOptions options, Scene airframe)
+      : options_(std::move(options)),
+        airframe_(std::move(airframe)),
+        rng_(options_.seed) {}
+
+  LidarOptions options_;
+  Scene airframe_;  // static shapes in frame L
+  Mid360Pattern pattern_;
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> unit_normal_{0.0, 1.0};
+};
+
+}  // namespace uavtrack::sim
+
+#endif  // UAVTRACK_SIM_LIDAR_MODEL_H_

@@ -1,1 +1,0 @@
-// Removed when lib/sim has real sources.

@@ -1,0 +1,80 @@
+// The simulated world at one instant: static scenery and target UAVs, and the
+// ray caster that tells the LiDAR model what each beam hits first.
+#ifndef UAVTRACK_SIM_SCENE_H_
+#define UAVTRACK_SIM_SCENE_H_
+
+#include <cstdint>
+#include <optional>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "absl/status/statusor.h"
+#include "lib/sim/quadrotor.h"
+#include "lib/sim/shapes.h"
+
+namespace uavtrack::sim {
+
+struct Target {
+  int64_t id = 0;  // stable identity, as in TargetTruth
+  QuadrotorModel model;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // body centre
+  double yaw_rad = 0.0;  // heading: rotation of the body about the z axis
+};
+
+enum class HitKind { kStatic, kTarget };
+
+struct RayHit {
+  double range = 0.0;  // distance along the ray, metres
+  double reflectivity = 0.0;
+  HitKind kind = HitKind::kStatic;
+  // Index into static_shapes() or targets(), according to kind.
+  int index = 0;
+};
+
+// Immutable: a moving world is a new Scene per instant, which is cheap for a
+// few dozen objects and keeps every query free of time.
+class Scene {
+ public:
+  // InvalidArgument naming the static shape or target (by index) whose shape
+  // fails ValidateShape, a target part that is an unbounded plane, a
+  // non-finite target position or yaw, or a repeated target id.
+  static absl::StatusOr<Scene> Create(std::vector<Shape> static_shapes,
+                                      std::vector<Target> targets);
+
+  // The nearest surface the ray crosses at a distance in (min_range,
+  // max_range), or nothing. `ignored_target`, if set, is a target id the ray
+  // passes through.
+  std::optional<RayHit> RayCast(
+      const Ray& ray, double min_range, double max_range,
+      std::optional<int64_t> ignored_target = std::nullopt) const;
+
+  const std::vector<Shape>& static_shapes() const { return static_shapes_; }
+  const std::vector<Target>& targets() const { return targets_; }
+
+ private:
+  // What RayCast needs per target, computed once.
+  struct PlacedTarget {
+    BoundingSphere bounds;
+    Eigen::Quaterniond world_to_body;
+  };
+
+  Scene(std::vector<Shape> static_shapes,
+        std::vector<std::optional<BoundingSphere>> static_bounds,
+        std::vector<Target> targets, std::vector<PlacedTarget> placed)
+      : static_shapes_(std::move(static_shapes)),
+        static_bounds_(std::move(static_bounds)),
+        targets_(std::move(targets)),
+        placed_(std::move(placed)) {}
+
+  std::vector<Shape> static_shapes_;
+  std::vector<std::optional<BoundingSphere>> static_bounds_;  // per shape
+  std::vector<Target> targets_;
+  std::vector<PlacedTarget> placed_;  // per target
+};
+
+}  // namespace uavtrack::sim
+
+#endif  // UAVTRACK_SIM_SCENE_H_
