@@ -33,16 +33,22 @@ ClusterShape MeasureCluster(absl::Span<const Eigen::Vector3f> points,
     sum += p;
   }
   shape.extent = hi - lo;
-  if (shape.count < kMedianMinPoints) {
-    shape.centroid = sum / shape.count;
-    return shape;
+  shape.centroid = sum / shape.count;
+  return shape;
+}
+
+Eigen::Vector3d RobustCentroid(absl::Span<const Eigen::Vector3f> points,
+                               absl::Span<const int> indices) {
+  if (static_cast<int>(indices.size()) < kMedianMinPoints) {
+    return MeasureCluster(points, indices).centroid;
   }
+  Eigen::Vector3d centroid;
   std::vector<double> axis(indices.size());
   for (int a = 0; a < 3; ++a) {
     for (size_t k = 0; k < indices.size(); ++k) axis[k] = points[indices[k]][a];
-    shape.centroid[a] = Median(&axis);
+    centroid[a] = Median(&axis);
   }
-  return shape;
+  return centroid;
 }
 
 }  // namespace uavtrack::detect

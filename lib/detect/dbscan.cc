@@ -57,11 +57,6 @@ void Union(std::vector<int>& parent, int a, int b) {
   parent[b] = a;
 }
 
-// Below eps / sqrt(3) a cell's diagonal is shorter than eps, so all points of
-// one cell are neighbours of each other; the margin keeps that true after
-// float rounding of the distance test.
-constexpr double kCliqueCellFactor = (1.0 - 1e-4) / 1.7320508075688772;
-
 }  // namespace
 
 double AdaptiveEps(const v1::ClusteringConfig& config, double range) {
@@ -69,8 +64,8 @@ double AdaptiveEps(const v1::ClusteringConfig& config, double range) {
 }
 
 template <typename Radius>
-void DbscanClusterer::Cluster(absl::Span<const Eigen::Vector3f> points, double min_eps,
-                              double max_eps, int min_pts, Radius radius) {
+void DbscanClusterer::Cluster(absl::Span<const Eigen::Vector3f> points, double max_eps,
+                              int min_pts, Radius radius) {
   Clustering& result = result_;
   const int n = static_cast<int>(points.size());
   result.label.assign(n, kNoise);
@@ -78,11 +73,13 @@ void DbscanClusterer::Cluster(absl::Span<const Eigen::Vector3f> points, double m
   result.offset.assign(1, 0);
   if (n == 0) return;
 
+  // Cells a little wider than the largest eps: the margin covers float
+  // rounding in the distance test, which can call a pair neighbours when
+  // its true distance exceeds eps by ~1e-7 eps. Neighbours then lie in the
+  // same or adjacent cells.
   PointGrid& grid = grid_;
-  grid.Assign(points, min_eps * kCliqueCellFactor);
-  // Any two neighbours (closer than max_eps, plus float slop) lie this many
-  // cells apart at most.
-  grid.BuildNeighbourLists(static_cast<int>(std::ceil(max_eps * (1.0 + 1e-5) / grid.cell_side())));
+  grid.Assign(points, max_eps * (1.0 + 1e-5));
+  grid.BuildNeighbourRanges(1);
   if constexpr (std::is_same_v<Radius, PerPointRadius>) {
     sorted_r2_.resize(n);
     for (int s = 0; s < n; ++s) sorted_r2_[s] = r2_[grid.original(s)];
@@ -91,51 +88,91 @@ void DbscanClusterer::Cluster(absl::Span<const Eigen::Vector3f> points, double m
   auto neighbours = [&](int a, int b) {
     return SquaredDistance(grid.x(a), grid.y(a), grid.z(a), grid.x(b), grid.y(b), grid.z(b)) < radius(a, b);
   };
-
-  // Core points: at least min_pts neighbours, the point itself included. A
-  // cell holding min_pts points makes all of them core at once.
   const int cells = grid.num_cells();
+
+  // Core points: at least min_pts neighbours, the point itself included;
+  // counting stops at min_pts. The point's own cell goes first: on a
+  // surface it usually holds enough neighbours to end the count at once.
   std::vector<char>& core = core_;
-  std::vector<char>& cell_has_core = cell_has_core_;
-  core.assign(n, 0);
-  cell_has_core.assign(cells, 0);
-  for (int c = 0; c < cells; ++c) {
-    if (grid.cell_end(c) - grid.cell_begin(c) >= min_pts) {
-      std::fill(core.begin() + grid.cell_begin(c), core.begin() + grid.cell_end(c), 1);
-      cell_has_core[c] = 1;
-      continue;
-    }
-    for (int i = grid.cell_begin(c); i < grid.cell_end(c); ++i) {
-      int count = 0;
-      for (int other : grid.neighbour_cells(c)) {
-        for (int j = grid.cell_begin(other); j < grid.cell_end(other) && count < min_pts; ++j) {
+  core.assign(n, min_pts <= 1 ? 1 : 0);
+  if (min_pts > 1) {
+    for (int c = 0; c < cells; ++c) {
+      for (int i = grid.cell_begin(c); i < grid.cell_end(c); ++i) {
+        int count = 0;
+        for (int j = grid.cell_begin(c); j < grid.cell_end(c) && count < min_pts; ++j) {
           count += neighbours(i, j);
         }
-        if (count >= min_pts) break;
+        for (const PointGrid::CellRange& r : grid.neighbour_ranges(c)) {
+          if (count >= min_pts) break;
+          for (int other = r.begin; other < r.end && count < min_pts; ++other) {
+            if (other == c) continue;
+            for (int j = grid.cell_begin(other); j < grid.cell_end(other) && count < min_pts; ++j) {
+              count += neighbours(i, j);
+            }
+          }
+        }
+        core[i] = count >= min_pts;
       }
-      core[i] = count >= min_pts;
-      cell_has_core[c] |= core[i];
+    }
+  }
+  // Per cell: its first core point (-1: none), and whether all its core
+  // points are already one cluster (once true, unions keep it true).
+  std::vector<int>& first_core = first_core_;
+  first_core.assign(cells, -1);
+  for (int c = 0; c < cells; ++c) {
+    for (int i = grid.cell_begin(c); i < grid.cell_end(c); ++i) {
+      if (core[i]) {
+        first_core[c] = i;
+        break;
+      }
     }
   }
 
-  // The core points of one cell are neighbours, so one cluster: clusters are
-  // joined cell by cell. Two cells are joined by the first core pair found
-  // closer than eps, and not searched at all once already joined.
+  // Core points that are neighbours share a cluster (union-find over sorted
+  // positions). First within each cell, then between neighbouring cells: a
+  // pair of cells whose core points already form one cluster each, the same
+  // one, is skipped without a distance test, and the search between two
+  // such cells stops at the first neighbour pair.
   std::vector<int>& parent = parent_;
-  parent.resize(cells);
+  parent.resize(n);
   std::iota(parent.begin(), parent.end(), 0);
+  std::vector<char>& whole = whole_;
+  whole.assign(cells, 0);
+  auto is_whole = [&](int c) {
+    if (whole[c]) return true;
+    const int root = Find(parent, first_core[c]);
+    for (int i = first_core[c] + 1; i < grid.cell_end(c); ++i) {
+      if (core[i] && Find(parent, i) != root) return false;
+    }
+    whole[c] = 1;
+    return true;
+  };
   for (int c = 0; c < cells; ++c) {
-    if (!cell_has_core[c]) continue;
-    for (int other : grid.neighbour_cells(c)) {
-      if (other <= c || !cell_has_core[other] || Find(parent, c) == Find(parent, other)) continue;
-      bool joined = false;
-      for (int i = grid.cell_begin(c); i < grid.cell_end(c) && !joined; ++i) {
-        if (!core[i]) continue;
-        for (int j = grid.cell_begin(other); j < grid.cell_end(other); ++j) {
-          if (core[j] && neighbours(i, j)) {
-            Union(parent, c, other);
-            joined = true;
-            break;
+    if (first_core[c] < 0) continue;
+    for (int i = first_core[c]; i < grid.cell_end(c); ++i) {
+      if (!core[i]) continue;
+      for (int j = i + 1; j < grid.cell_end(c); ++j) {
+        if (core[j] && Find(parent, i) != Find(parent, j) && neighbours(i, j)) Union(parent, i, j);
+      }
+    }
+  }
+  for (int c = 0; c < cells; ++c) {
+    if (first_core[c] < 0) continue;
+    for (const PointGrid::CellRange& r : grid.neighbour_ranges(c)) {
+      for (int other = std::max(r.begin, c + 1); other < r.end; ++other) {
+        if (first_core[other] < 0) continue;
+        const bool both_whole = is_whole(c) && is_whole(other);
+        if (both_whole && Find(parent, first_core[c]) == Find(parent, first_core[other])) continue;
+        bool done = false;
+        for (int i = first_core[c]; i < grid.cell_end(c) && !done; ++i) {
+          if (!core[i]) continue;
+          for (int j = first_core[other]; j < grid.cell_end(other); ++j) {
+            if (!core[j] || Find(parent, i) == Find(parent, j) || !neighbours(i, j)) continue;
+            Union(parent, i, j);
+            if (both_whole) {  // one pair joins the two cells entirely
+              done = true;
+              break;
+            }
           }
         }
       }
@@ -146,20 +183,24 @@ void DbscanClusterer::Cluster(absl::Span<const Eigen::Vector3f> points, double m
   // tie); -1 marks noise. anchor: the core point (sorted position) followed.
   std::vector<int>& anchor = anchor_;
   anchor.assign(n, -1);
-  for (int i = 0; i < n; ++i) {
-    if (core[i]) {
-      anchor[i] = i;
-      continue;
-    }
-    float best = std::numeric_limits<float>::infinity();
-    for (int other : grid.neighbour_cells(grid.cell_of(i))) {
-      if (!cell_has_core[other]) continue;
-      for (int j = grid.cell_begin(other); j < grid.cell_end(other); ++j) {
-        if (!core[j] || !neighbours(i, j)) continue;
-        const float d2 = SquaredDistance(grid.x(i), grid.y(i), grid.z(i), grid.x(j), grid.y(j), grid.z(j));
-        if (d2 < best || (d2 == best && grid.original(j) < grid.original(anchor[i]))) {
-          best = d2;
-          anchor[i] = j;
+  for (int c = 0; c < cells; ++c) {
+    for (int i = grid.cell_begin(c); i < grid.cell_end(c); ++i) {
+      if (core[i]) {
+        anchor[i] = i;
+        continue;
+      }
+      float best = std::numeric_limits<float>::infinity();
+      for (const PointGrid::CellRange& r : grid.neighbour_ranges(c)) {
+        for (int other = r.begin; other < r.end; ++other) {
+          if (first_core[other] < 0) continue;
+          for (int j = first_core[other]; j < grid.cell_end(other); ++j) {
+            if (!core[j] || !neighbours(i, j)) continue;
+            const float d2 = SquaredDistance(grid.x(i), grid.y(i), grid.z(i), grid.x(j), grid.y(j), grid.z(j));
+            if (d2 < best || (d2 == best && grid.original(j) < grid.original(anchor[i]))) {
+              best = d2;
+              anchor[i] = j;
+            }
+          }
         }
       }
     }
@@ -170,13 +211,13 @@ void DbscanClusterer::Cluster(absl::Span<const Eigen::Vector3f> points, double m
   sorted_position.resize(n);
   for (int s = 0; s < n; ++s) sorted_position[grid.original(s)] = s;
   std::vector<int>& cluster_of_root = cluster_of_root_;
-  cluster_of_root.assign(cells, -1);
+  cluster_of_root.assign(n, -1);
   std::vector<int>& size = size_;
   size.clear();
   for (int i = 0; i < n; ++i) {
     const int a = anchor[sorted_position[i]];
     if (a < 0) continue;
-    int& cluster = cluster_of_root[Find(parent, grid.cell_of(a))];
+    int& cluster = cluster_of_root[Find(parent, a)];
     if (cluster < 0) {
       cluster = static_cast<int>(size.size());
       size.push_back(0);
@@ -195,20 +236,19 @@ void DbscanClusterer::Cluster(absl::Span<const Eigen::Vector3f> points, double m
 
 const Clustering& DbscanClusterer::Run(absl::Span<const Eigen::Vector3f> points, float eps,
                                        int min_pts) {
-  Cluster(points, eps, eps, min_pts, FixedRadius{SquaredRadius(eps)});
+  Cluster(points, eps, min_pts, FixedRadius{SquaredRadius(eps)});
   return result_;
 }
 
 const Clustering& DbscanClusterer::RunPerPointEps(absl::Span<const Eigen::Vector3f> points,
                                                   absl::Span<const float> eps, int min_pts) {
   r2_.resize(eps.size());
-  float min_eps = std::numeric_limits<float>::infinity(), max_eps = 0.0f;
+  float max_eps = 0.0f;
   for (size_t i = 0; i < eps.size(); ++i) {
     r2_[i] = SquaredRadius(eps[i]);
-    min_eps = std::min(min_eps, eps[i]);
     max_eps = std::max(max_eps, eps[i]);
   }
-  Cluster(points, min_eps, max_eps, min_pts, PerPointRadius{nullptr});
+  Cluster(points, max_eps, min_pts, PerPointRadius{nullptr});
   return result_;
 }
 

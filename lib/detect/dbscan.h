@@ -17,10 +17,12 @@
 // components of the neighbour graph: exactly PCL's EuclideanClusterExtraction
 // with the same tolerance (tests/detect/dbscan_test.cc shows it).
 //
-// The neighbour search is a PointGrid of cells of side eps / sqrt(3): all
-// points of a cell are neighbours of each other, so a cell holding min_pts
-// points is core without a distance test, and clusters are joined cell by
-// cell, each pair of cells searched only until one core pair is found.
+// The neighbour search is a PointGrid of cells of side eps: a point's
+// neighbours lie in its 3x3x3 block of cells. Core points are joined first
+// within each cell, then cell to cell; once the core points of two cells are
+// each one cluster, the same one, the pair is skipped, and two such cells are
+// joined by the first neighbour pair found. On dense walls this visits a
+// small fraction of the neighbour pairs.
 #ifndef UAVTRACK_DETECT_DBSCAN_H_
 #define UAVTRACK_DETECT_DBSCAN_H_
 
@@ -65,16 +67,20 @@ class DbscanClusterer {
   const Clustering& RunPerPointEps(absl::Span<const Eigen::Vector3f> points,
                                    absl::Span<const float> eps, int min_pts);
 
+  // The index the last run built over its points (cells of side ~eps), for
+  // further neighbourhood queries on the same points; empty before a run or
+  // after a run on no points.
+  const PointGrid& grid() const { return grid_; }
+
  private:
   template <typename Radius>
-  void Cluster(absl::Span<const Eigen::Vector3f> points, double min_eps, double max_eps,
-               int min_pts, Radius radius);
+  void Cluster(absl::Span<const Eigen::Vector3f> points, double max_eps, int min_pts, Radius radius);
 
   Clustering result_;
   PointGrid grid_;
   std::vector<float> r2_, sorted_r2_;
-  std::vector<char> core_, cell_has_core_;
-  std::vector<int> parent_, anchor_, sorted_position_, cluster_of_root_, size_, fill_;
+  std::vector<char> core_, whole_;
+  std::vector<int> first_core_, parent_, anchor_, sorted_position_, cluster_of_root_, size_, fill_;
 };
 
 // One-off DBSCAN with one radius (a fresh DbscanClusterer).

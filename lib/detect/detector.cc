@@ -9,7 +9,6 @@
 #include "lib/detect/dbscan.h"
 #include "lib/detect/geometry_validator.h"
 #include "lib/detect/jump_validator.h"
-#include "lib/detect/point_grid.h"
 #include "lib/detect/voxel_downsample.h"
 
 namespace uavtrack::detect {
@@ -91,27 +90,23 @@ absl::StatusOr<DetectorOutput> Detector::Process(const Scan& scan, const Pose& r
   const Clustering& clusters = *clustered;
   stats.clusters = clusters.num_clusters();
 
-  // The clearance check's index, built for the first cluster that needs it.
-  bool clearance_grid_built = false;
   ScanCandidates history_entry{scan.t_ns, {}};
   out.candidates.reserve(clusters.num_clusters());
   for (int c = 0; c < clusters.num_clusters(); ++c) {
     Candidate& candidate = out.candidates.emplace_back();
     candidate.shape = MeasureCluster(voxels, clusters.cluster(c));
-    const ClusterShape& shape = candidate.shape;
-    candidate.position_global = pose.ToGlobal(shape.centroid);
-    const Eigen::Vector3d& global = candidate.position_global;
+    ClusterShape& shape = candidate.shape;
     if (!PassesGeometry(config_.geometry(), shape)) {
+      candidate.position_global = pose.ToGlobal(shape.centroid);  // the mean
       candidate.verdict = Verdict::kGeometry;
       ++stats.rejected_geometry;
       continue;
     }
-    if (config_.geometry().clearance() > 0.0 && !clearance_grid_built) {
-      clearance_grid_.Assign(voxels, config_.geometry().clearance());
-      clearance_grid_built = true;
-    }
-    if (clearance_grid_built &&
-        !PassesClearance(config_.geometry(), clearance_grid_, clusters.label, c, shape.centroid)) {
+    shape.centroid = RobustCentroid(voxels, clusters.cluster(c));
+    candidate.position_global = pose.ToGlobal(shape.centroid);
+    const Eigen::Vector3d& global = candidate.position_global;
+    // The clustering's own grid answers the clearance query.
+    if (!PassesClearance(config_.geometry(), clusterer_.grid(), clusters.label, c, shape.centroid)) {
       candidate.verdict = Verdict::kClearance;
       ++stats.rejected_geometry;
       continue;

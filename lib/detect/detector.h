@@ -19,7 +19,6 @@
 #include "lib/detect/candidate_history.h"
 #include "lib/detect/cluster_shape.h"
 #include "lib/detect/dbscan.h"
-#include "lib/detect/point_grid.h"
 #include "lib/detect/detector_config.h"
 #include "lib/detect/roi_filter.h"
 
@@ -49,6 +48,7 @@ enum class Verdict { kAccepted, kGeometry, kClearance, kJump, kConsistency };
 // One cluster of the scan and its fate: for diagnostics ("why was my target
 // not detected?") and for evaluating the layers one by one.
 struct Candidate {
+  // The robust centroid in G; for clusters Layer 1 rejected, the mean.
   Eigen::Vector3d position_global = Eigen::Vector3d::Zero();
   ClusterShape shape;  // in the sensor frame
   Verdict verdict = Verdict::kAccepted;
@@ -89,7 +89,6 @@ class Detector {
   std::optional<int64_t> last_t_ns_;
   // Working memory kept across scans.
   DbscanClusterer clusterer_;
-  PointGrid clearance_grid_;
 };
 
 }  // namespace uavtrack::detect

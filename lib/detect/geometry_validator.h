@@ -20,8 +20,8 @@ bool PassesGeometry(const v1::GeometryConfig& config, const ClusterShape& shape)
 // True when the layer or the clearance check is disabled, or at most
 // max_foreign points of `grid` that are not in cluster `cluster` (per
 // `label`, indexed like the grid's input) lie within `clearance` of
-// `centroid`. Stops counting at max_foreign + 1. The grid's cell side is
-// best near `clearance`.
+// `centroid`. Stops counting at max_foreign + 1. Any grid over the points
+// answers (the detector reuses the clustering's).
 bool PassesClearance(const v1::GeometryConfig& config, const PointGrid& grid,
                      absl::Span<const int> label, int cluster, const Eigen::Vector3d& centroid);
 

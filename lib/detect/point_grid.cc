@@ -54,6 +54,7 @@ void PointGrid::Assign(absl::Span<const Eigen::Vector3f> points, double cell_sid
     if (cells.prod() < 4e18) break;
     side_ *= 2.0;
   }
+  inverse_side_ = 1.0 / side_;
   nx_ = static_cast<int>(cells[0]);
   ny_ = static_cast<int>(cells[1]);
   nz_ = static_cast<int>(cells[2]);
@@ -91,42 +92,38 @@ void PointGrid::Assign(absl::Span<const Eigen::Vector3f> points, double cell_sid
   cell_begin_.push_back(n);
 }
 
-Eigen::Array3i PointGrid::CellCoords(const Eigen::Vector3f& p) const {
-  const Eigen::Array3d c = ((p.cast<double>() - origin_).array() / side_).floor();
-  // Clamp far outside values before the cast; the caller clamps to the grid.
-  return c.max(-1.0).min(static_cast<double>(std::max({nx_, ny_, nz_}))).cast<int>();
-}
-
 int PointGrid::LowerBound(uint64_t key) const {
   return static_cast<int>(std::lower_bound(cell_key_.begin(), cell_key_.end(), key) - cell_key_.begin());
 }
 
-void PointGrid::BuildNeighbourLists(int reach) {
+void PointGrid::BuildNeighbourRanges(int reach) {
   const int cells = num_cells();
-  neighbour_offset_.clear();
-  neighbours_.clear();
-  neighbour_offset_.reserve(cells + 1);
-  // One cursor per (dx, dy) column. Visiting cells in key order, the first
-  // key of each column's range only grows, so its cursor only moves forward.
-  const int columns = (2 * reach + 1) * (2 * reach + 1);
-  std::vector<int> cursor(columns, 0);
+  const int side = 2 * reach + 1;
+  columns_ = side * side;
+  ranges_.assign(static_cast<size_t>(cells) * columns_, CellRange{});
+  // Two cursors per (dx, dy) column, at the first cell of its range and
+  // just past the last. Visiting cells in key order, both bounds only grow,
+  // so the cursors only move forward: linear in cells x columns.
+  std::vector<int> first_cursor(columns_, 0), end_cursor(columns_, 0);
   for (int c = 0; c < cells; ++c) {
-    neighbour_offset_.push_back(static_cast<int>(neighbours_.size()));
     const int cx = cell_coords_[c].x(), cy = cell_coords_[c].y(), cz = cell_coords_[c].z();
     const int z_lo = std::max(cz - reach, 0), z_hi = std::min(cz + reach, nz_ - 1);
+    CellRange* out = &ranges_[static_cast<size_t>(c) * columns_];
     int k = 0;
     for (int dx = -reach; dx <= reach; ++dx) {
       for (int dy = -reach; dy <= reach; ++dy, ++k) {
         const int x = cx + dx, y = cy + dy;
         if (x < 0 || x >= nx_ || y < 0 || y >= ny_) continue;
         const uint64_t first = Key(x, y, z_lo), last = Key(x, y, z_hi);
-        int& at = cursor[k];
-        while (at < cells && cell_key_[at] < first) ++at;
-        for (int m = at; m < cells && cell_key_[m] <= last; ++m) neighbours_.push_back(m);
+        int& b = first_cursor[k];
+        while (b < cells && cell_key_[b] < first) ++b;
+        int& e = end_cursor[k];
+        e = std::max(e, b);
+        while (e < cells && cell_key_[e] <= last) ++e;
+        out[k] = {b, e};
       }
     }
   }
-  neighbour_offset_.push_back(static_cast<int>(neighbours_.size()));
 }
 
 }  // namespace uavtrack::detect

@@ -8,6 +8,8 @@
 #ifndef UAVTRACK_DETECT_POINT_GRID_H_
 #define UAVTRACK_DETECT_POINT_GRID_H_
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -41,12 +43,18 @@ class PointGrid {
   float y(int s) const { return y_[s]; }
   float z(int s) const { return z_[s]; }
 
+  // Consecutive cells [begin, end): one (x, y) column of a neighbourhood.
+  struct CellRange {
+    int begin = 0;
+    int end = 0;
+  };
+
   // For every cell, the occupied cells at most `reach` cells away along each
-  // axis (itself included), ascending. Replaces any earlier lists.
-  void BuildNeighbourLists(int reach);
-  absl::Span<const int> neighbour_cells(int c) const {
-    return absl::MakeConstSpan(neighbours_).subspan(
-        neighbour_offset_[c], neighbour_offset_[c + 1] - neighbour_offset_[c]);
+  // axis (itself included), as (2 reach + 1)^2 column ranges in ascending
+  // order, empty ones included. Replaces any earlier ranges.
+  void BuildNeighbourRanges(int reach);
+  absl::Span<const CellRange> neighbour_ranges(int c) const {
+    return absl::MakeConstSpan(ranges_).subspan(static_cast<size_t>(c) * columns_, columns_);
   }
 
   // Calls visit(s) for every point in the cells that the cube of half-side
@@ -56,8 +64,17 @@ class PointGrid {
   void VisitNear(const Eigen::Vector3f& p, double radius, Visit visit) const;
 
  private:
-  // Cell coordinates of a point (may lie outside the grid).
-  Eigen::Array3i CellCoords(const Eigen::Vector3f& p) const;
+  // Cell coordinates of a point (may lie outside the grid; clamped to
+  // [-1, max(nx, ny, nz)] before the conversion to int).
+  Eigen::Array3i CellCoords(const Eigen::Vector3f& p) const {
+    const double limit = static_cast<double>(std::max({nx_, ny_, nz_}));
+    Eigen::Array3i c;
+    for (int a = 0; a < 3; ++a) {
+      const double v = std::floor((static_cast<double>(p[a]) - origin_[a]) * inverse_side_);
+      c[a] = static_cast<int>(std::min(std::max(v, -1.0), limit));
+    }
+    return c;
+  }
   uint64_t Key(int cx, int cy, int cz) const {
     return (static_cast<uint64_t>(cx) * ny_ + static_cast<uint64_t>(cy)) * nz_ + static_cast<uint64_t>(cz);
   }
@@ -66,6 +83,7 @@ class PointGrid {
 
   Eigen::Vector3d origin_;
   double side_ = 0;
+  double inverse_side_ = 0;
   int nx_ = 0, ny_ = 0, nz_ = 0;
   std::vector<float> x_, y_, z_;  // coordinates in cell order
   std::vector<int> original_;
@@ -73,8 +91,8 @@ class PointGrid {
   std::vector<uint64_t> cell_key_;
   std::vector<Eigen::Array3i> cell_coords_;  // (x, y, z) of each cell
   std::vector<int> cell_begin_;  // num_cells() + 1 entries
-  std::vector<int> neighbour_offset_;
-  std::vector<int> neighbours_;
+  int columns_ = 0;
+  std::vector<CellRange> ranges_;  // columns_ per cell
   // Scratch of Assign, kept for its capacity.
   std::vector<uint64_t> keys_, key_tmp_;
   std::vector<int> index_tmp_;

@@ -44,7 +44,7 @@ std::vector<Shape> Courtyard() {
 
 }  // namespace
 
-absl::StatusOr<SimFrame> MakeBenchmarkFrame(uint64_t seed) {
+absl::StatusOr<SimFrame> MakeBenchmarkFrame(uint64_t seed, double observer_height_m) {
   UAVTRACK_ASSIGN_OR_RETURN(const QuadrotorModel f450, MakeQuadrotor(1.0));
   std::vector<Target> targets;
   for (const Eigen::Vector3d& position :
@@ -61,7 +61,7 @@ absl::StatusOr<SimFrame> MakeBenchmarkFrame(uint64_t seed) {
   options.seed = seed;
   UAVTRACK_ASSIGN_OR_RETURN(LidarModel lidar, LidarModel::Create(options));
   Pose body;
-  body.position = Eigen::Vector3d(0.0, 0.0, 10.0);
+  body.position = Eigen::Vector3d(0.0, 0.0, observer_height_m);
   body.orientation = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ());
   const SensorMount inverted{Eigen::Vector3d::Zero(), /*inverted=*/true};
   return RenderFrame(scene, SensorPose(body, inverted), kFrameTimeNs, lidar);

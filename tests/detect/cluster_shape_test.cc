@@ -18,20 +18,25 @@ TEST(ClusterShapeTest, OneOrTwoPointsUseTheMean) {
   EXPECT_EQ(two.extent, Eigen::Vector3d(2, 0, 2));
 }
 
-TEST(ClusterShapeTest, ThreeOrMorePointsUseTheComponentWiseMedian) {
+TEST(ClusterShapeTest, RobustCentroidIsTheComponentWiseMedianFromThreePoints) {
   // An outlier (a rotor-blade hit) pulls the mean but not the median.
   const std::vector<Eigen::Vector3f> p = {{0, 0, 0}, {0.1f, 0.2f, 0}, {0.2f, 0.1f, 0}, {3, 3, 3}};
-  const ClusterShape three = MeasureCluster(p, std::vector<int>{0, 1, 3});
-  EXPECT_NEAR(three.centroid.x(), 0.1, 1e-7);
-  EXPECT_NEAR(three.centroid.y(), 0.2, 1e-7);
-  EXPECT_NEAR(three.centroid.z(), 0.0, 1e-7);
+  const Eigen::Vector3d three = RobustCentroid(p, std::vector<int>{0, 1, 3});
+  EXPECT_NEAR(three.x(), 0.1, 1e-7);
+  EXPECT_NEAR(three.y(), 0.2, 1e-7);
+  EXPECT_NEAR(three.z(), 0.0, 1e-7);
   // Even count: mean of the two middle values per axis.
-  const ClusterShape four = MeasureCluster(p, std::vector<int>{0, 1, 2, 3});
-  EXPECT_NEAR(four.centroid.x(), 0.15, 1e-7);
-  EXPECT_NEAR(four.centroid.y(), 0.15, 1e-7);
-  EXPECT_NEAR(four.centroid.z(), 0.0, 1e-7);
-  EXPECT_EQ(four.count, 4);
-  EXPECT_NEAR(four.extent.x(), 3.0, 1e-7);
+  const Eigen::Vector3d four = RobustCentroid(p, std::vector<int>{0, 1, 2, 3});
+  EXPECT_NEAR(four.x(), 0.15, 1e-7);
+  EXPECT_NEAR(four.y(), 0.15, 1e-7);
+  EXPECT_NEAR(four.z(), 0.0, 1e-7);
+  // Two points: the mean.
+  EXPECT_EQ(RobustCentroid(p, std::vector<int>{0, 3}), Eigen::Vector3d(1.5, 1.5, 1.5));
+  // MeasureCluster reports the mean, the count and the extent.
+  const ClusterShape shape = MeasureCluster(p, std::vector<int>{0, 1, 2, 3});
+  EXPECT_EQ(shape.count, 4);
+  EXPECT_NEAR(shape.extent.x(), 3.0, 1e-7);
+  EXPECT_NEAR(shape.centroid.x(), 3.3 / 4, 1e-7);
 }
 
 TEST(ClusterShapeTest, OnlyTheListedPointsCount) {

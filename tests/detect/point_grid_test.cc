@@ -61,11 +61,11 @@ TEST(PointGridTest, VisitNearStopsWhenTold) {
   EXPECT_EQ(calls, 7);
 }
 
-TEST(PointGridTest, NeighbourListsHoldEveryCellWithinReach) {
+TEST(PointGridTest, NeighbourRangesHoldEveryCellWithinReach) {
   const auto p = Cloud(4, 600, 4.0f);
   for (int reach : {1, 2, 3}) {
     PointGrid grid(p, 0.4);
-    grid.BuildNeighbourLists(reach);
+    grid.BuildNeighbourRanges(reach);
     for (size_t i = 0; i < p.size(); i += 7) {
       for (size_t j = 0; j < p.size(); ++j) {
         // Points closer than reach cells along every axis are in
@@ -76,8 +76,11 @@ TEST(PointGridTest, NeighbourListsHoldEveryCellWithinReach) {
           if (grid.original(s) == static_cast<int>(i)) si = s;
           if (grid.original(s) == static_cast<int>(j)) sj = s;
         }
-        const auto cells = grid.neighbour_cells(grid.cell_of(si));
-        EXPECT_NE(std::find(cells.begin(), cells.end(), grid.cell_of(sj)), cells.end()) << reach;
+        bool found = false;
+        for (const PointGrid::CellRange& r : grid.neighbour_ranges(grid.cell_of(si))) {
+          found |= grid.cell_of(sj) >= r.begin && grid.cell_of(sj) < r.end;
+        }
+        EXPECT_TRUE(found) << reach;
       }
     }
   }
