@@ -40,8 +40,17 @@ uavtrack_test(assign_test
   DEPS uavtrack_assign)
 
 uavtrack_test(eval_test
-  SOURCES eval/detection_metrics_test.cc
-  DEPS uavtrack_eval)
+  SOURCES eval/detection_metrics_test.cc eval/detector_replay_test.cc
+  DEPS uavtrack_eval uavtrack_sim)
+target_compile_definitions(eval_test PRIVATE UAVTRACK_MOCAP_DIR="${PROJECT_SOURCE_DIR}/data/mocap")
+
+uavtrack_test(tools_test
+  SOURCES tools/tools_test.cc
+  DEPS uavtrack_io)
+add_dependencies(tools_test tool_uavtrack_detect tool_uavtrack_simulate)
+target_compile_definitions(tools_test PRIVATE
+  UAVTRACK_DETECT_BIN="$<TARGET_FILE:tool_uavtrack_detect>"
+  UAVTRACK_SIMULATE_BIN="$<TARGET_FILE:tool_uavtrack_simulate>")
 
 # --- tests/sim ---
 uavtrack_test(sim_test

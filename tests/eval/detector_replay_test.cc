@@ -1,0 +1,116 @@
+#include "lib/eval/detector_replay.h"
+
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "lib/sim/flight_scenario.h"
+#include "tests/testing/status_matchers.h"
+#include "tests/testing/temp_dir.h"
+
+namespace uavtrack::eval {
+namespace {
+
+using testing_util::IsOk;
+
+// A short simulated flight, kept in memory and written as a recorded log.
+struct ShortFlight {
+  std::vector<sim::SimFrame> frames;
+  std::string log_dir;
+};
+
+const ShortFlight& Flight() {
+  static const ShortFlight* flight = [] {
+    auto* f = new ShortFlight;
+    sim::FlightOptions options;
+    options.num_scans = 60;
+    options.mocap_path = std::string(UAVTRACK_MOCAP_DIR) + "/holybro_track_1.csv";
+    auto scenario = sim::FlightScenario::Create(options);
+    EXPECT_THAT(scenario, IsOk());
+    f->log_dir = testing_util::MakeTempDir() + "/flight";
+    auto writer = io::RecordedLogWriter::Create(f->log_dir, {});
+    EXPECT_THAT(writer, IsOk());
+    for (int k = 0; k < options.num_scans; ++k) {
+      f->frames.push_back(scenario->Next().value());
+      const sim::SimFrame& frame = f->frames.back();
+      EXPECT_THAT(writer->Add(frame.scan, frame.sensor_pose, frame.truth), IsOk());
+    }
+    EXPECT_THAT(writer->Finish(), IsOk());
+    return f;
+  }();
+  return *flight;
+}
+
+TEST(DetectorReplayTest, EqualsADirectDetectorRunOnTheSameScans) {
+  // The replay reads the scans back from disk; running the detector on the
+  // in-memory frames must give the same detections (the log keeps points
+  // bit for bit and poses to 1e-9).
+  const ShortFlight& flight = Flight();
+  auto log = io::RecordedLog::Open(flight.log_dir);
+  ASSERT_THAT(log, IsOk());
+  ReplayOptions options;
+  options.sensor_id = "mid360-sim";
+  std::vector<detect::DetectorConfig> configs = {detect::DetectorPreset("S1").value(),
+                                                 detect::DetectorPreset("O").value()};
+  auto replay = ReplayDetectors(*log, configs, options);
+  ASSERT_THAT(replay, IsOk());
+  ASSERT_EQ(replay->size(), 2u);
+
+  for (size_t c = 0; c < configs.size(); ++c) {
+    auto detector = detect::Detector::Create(configs[c]);
+    ASSERT_THAT(detector, IsOk());
+    std::vector<Detection> direct;
+    for (const sim::SimFrame& frame : flight.frames) {
+      auto out = detector->Process(frame.scan, frame.sensor_pose);
+      ASSERT_THAT(out, IsOk());
+      direct.insert(direct.end(), out->detections.begin(), out->detections.end());
+    }
+    const auto& replayed = (*replay)[c].detections;
+    ASSERT_EQ(replayed.size(), direct.size()) << configs[c].preset();
+    for (size_t i = 0; i < direct.size(); ++i) {
+      EXPECT_EQ(replayed[i].t_ns, direct[i].t_ns);
+      EXPECT_EQ(replayed[i].position_sensor, direct[i].position_sensor);
+      EXPECT_NEAR((replayed[i].position_global - direct[i].position_global).norm(), 0.0, 1e-6);
+    }
+  }
+  EXPECT_GT((*replay)[0].detections.size(), 0u) << "S1 should find the target in 60 scans";
+}
+
+TEST(DetectorReplayTest, MetricsAccountForEveryVisibleTargetAndDetection) {
+  const ShortFlight& flight = Flight();
+  auto log = io::RecordedLog::Open(flight.log_dir);
+  ASSERT_THAT(log, IsOk());
+  std::vector<size_t> progress;
+  ReplayOptions options;
+  options.progress = [&](size_t done, size_t all) {
+    EXPECT_EQ(all, 60u);
+    progress.push_back(done);
+  };
+  auto replay = ReplayDetectors(*log, {detect::DetectorPreset("S1").value()}, options);
+  ASSERT_THAT(replay, IsOk());
+  const DetectorReplay& r = (*replay)[0];
+  int64_t visible = 0;
+  for (const sim::SimFrame& frame : flight.frames)
+    for (const TargetTruth& t : frame.truth) visible += t.visible;
+  EXPECT_EQ(r.metrics.tp + r.metrics.fn, visible);
+  EXPECT_EQ(r.metrics.tp + r.metrics.fp, static_cast<int64_t>(r.detections.size()));
+  EXPECT_EQ(r.metrics.frames, 60);
+  EXPECT_EQ(r.matched_target.size(), r.detections.size());
+  EXPECT_EQ(r.totals.detections, static_cast<int>(r.detections.size()));
+  EXPECT_EQ(progress.size(), 60u);
+  // The histogram counts one entry per visible target-scan.
+  int64_t histogram_total = 0;
+  for (const auto& [returns, count] : r.metrics.returns_histogram) histogram_total += count;
+  EXPECT_EQ(histogram_total, visible);
+}
+
+TEST(DetectorReplayTest, AnInvalidConfigFailsBeforeAnyScanIsRead) {
+  const ShortFlight& flight = Flight();
+  auto log = io::RecordedLog::Open(flight.log_dir);
+  ASSERT_THAT(log, IsOk());
+  detect::DetectorConfig bad;
+  bad.mutable_clustering()->set_eps0(-1);
+  EXPECT_THAT(ReplayDetectors(*log, {bad}, {}),
+              testing_util::StatusIs(absl::StatusCode::kInvalidArgument, "clustering.eps0"));
+}
+
+}  // namespace
+}  // namespace uavtrack::eval
