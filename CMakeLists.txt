@@ -36,6 +36,11 @@ add_subdirectory(proto)
 add_subdirectory(lib)
 add_subdirectory(tools)
 
+# Reference implementations shared by the tests and the benchmarks.
+if(UAVTRACK_BUILD_TESTS OR UAVTRACK_BUILD_BENCHMARKS)
+  add_subdirectory(tests/testing)
+endif()
+
 if(UAVTRACK_BUILD_TESTS)
   find_package(GTest REQUIRED CONFIG)
   enable_testing()

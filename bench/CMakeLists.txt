@@ -3,6 +3,4 @@
 add_executable(detector_benchmark detector_benchmark.cc)
 target_include_directories(detector_benchmark PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(detector_benchmark PRIVATE
-  uavtrack_detect uavtrack_sim benchmark::benchmark
-  ${PCL_SEARCH_LIBRARIES} ${PCL_KDTREE_LIBRARIES} ${PCL_SEGMENTATION_LIBRARIES}
-  uavtrack_warnings)
+  uavtrack_detect uavtrack_sim uavtrack_testing_pcl benchmark::benchmark uavtrack_warnings)

@@ -7,14 +7,9 @@
 #include <algorithm>
 #include <map>
 #include <memory>
-#include <set>
 #include <vector>
 
 #include <benchmark/benchmark.h>
-#include <pcl/point_cloud.h>
-#include <pcl/point_types.h>
-#include <pcl/search/kdtree.h>
-#include <pcl/segmentation/extract_clusters.h>
 
 #include "lib/detect/cluster_shape.h"
 #include "lib/detect/dbscan.h"
@@ -23,6 +18,7 @@
 #include "lib/detect/roi_filter.h"
 #include "lib/detect/voxel_downsample.h"
 #include "lib/sim/benchmark_frame.h"
+#include "tests/testing/pcl_reference.h"
 
 namespace uavtrack {
 namespace {
@@ -54,34 +50,6 @@ const Inputs& GetInputs(int observer_height_m) {
     in->eps = static_cast<float>(detect::AdaptiveEps(in->config.clustering(), roi.mean_range));
   }
   return *in;
-}
-
-std::vector<pcl::PointIndices> PclClusters(const Points& points, float tolerance) {
-  auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
-  cloud->reserve(points.size());
-  for (const auto& p : points) cloud->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
-  auto tree = std::make_shared<pcl::search::KdTree<pcl::PointXYZ>>();
-  tree->setInputCloud(cloud);
-  pcl::EuclideanClusterExtraction<pcl::PointXYZ> ece;
-  ece.setClusterTolerance(tolerance);
-  ece.setMinClusterSize(1);
-  ece.setMaxClusterSize(std::numeric_limits<int>::max());
-  ece.setSearchMethod(tree);
-  ece.setInputCloud(cloud);
-  std::vector<pcl::PointIndices> clusters;
-  ece.extract(clusters);
-  return clusters;
-}
-
-bool SamePartition(const detect::Clustering& ours, const std::vector<pcl::PointIndices>& pcl) {
-  std::set<std::vector<int>> a, b;
-  for (int c = 0; c < ours.num_clusters(); ++c) a.emplace(ours.cluster(c).begin(), ours.cluster(c).end());
-  for (const auto& c : pcl) {
-    std::vector<int> idx(c.indices.begin(), c.indices.end());
-    std::sort(idx.begin(), idx.end());
-    b.insert(idx);
-  }
-  return a == b;
 }
 
 // Benchmarks take the observer height as their first argument.
@@ -158,16 +126,18 @@ BENCHMARK(BM_PointGrid)
 void BM_PclEuclideanClusterExtraction(benchmark::State& state) {
   const Inputs& in = InputsFor(state);
   const Points& cloud = CloudFor(state);
-  if (!SamePartition(detect::Dbscan(cloud, in.eps, 1), PclClusters(cloud, in.eps))) {
+  if (testing_util::PartitionOf(detect::Dbscan(cloud, in.eps, 1)) !=
+      testing_util::PclEuclideanClusters(cloud, in.eps)) {
     state.SkipWithError("DBSCAN(min_pts = 1) and PCL disagree: no comparison");
     return;
   }
   for (auto _ : state) {
-    auto c = PclClusters(cloud, in.eps);
+    auto c = testing_util::RunPclEuclideanClusterExtraction(cloud, in.eps);
     benchmark::DoNotOptimize(c);
   }
   state.counters["points"] = static_cast<double>(cloud.size());
-  state.counters["clusters"] = static_cast<double>(PclClusters(cloud, in.eps).size());
+  state.counters["clusters"] =
+      static_cast<double>(testing_util::RunPclEuclideanClusterExtraction(cloud, in.eps).size());
 }
 BENCHMARK(BM_PclEuclideanClusterExtraction)
     ->ArgsProduct({{14, 10}, {0, 1}})

@@ -32,8 +32,7 @@ uavtrack_test(detect_test
     detect/jump_validator_test.cc
     detect/consistency_validator_test.cc
     detect/detector_test.cc
-  DEPS uavtrack_detect
-       ${PCL_SEARCH_LIBRARIES} ${PCL_KDTREE_LIBRARIES} ${PCL_SEGMENTATION_LIBRARIES})
+  DEPS uavtrack_detect uavtrack_testing_pcl)
 
 uavtrack_test(assign_test
   SOURCES assign/linear_assignment_test.cc

@@ -34,16 +34,12 @@ absl::Status WriteDetectionFile(const std::string& path, const std::vector<Detec
 absl::StatusOr<std::vector<Detection>> ReadDetectionFile(const std::string& path) {
   absl::StatusOr<std::string> text = ReadTextFile(path);
   if (!text.ok()) return text.status();
-  const std::vector<TextLine> lines = DataLines(*text);
-  if (lines.empty() || absl::StripAsciiWhitespace(lines[0].text) != kDetectionHeader) {
-    return LineError(path, lines.empty() ? 1 : lines[0].number,
-                     absl::StrCat("expected the header '", kDetectionHeader, "'"));
-  }
+  absl::StatusOr<std::vector<TextLine>> lines = CsvRows(path, *text, kDetectionHeader);
+  if (!lines.ok()) return lines.status();
   static constexpr const char* kNames[] = {"t_ns", "sensor_id", "x", "y", "z", "x_sensor", "y_sensor",
                                            "z_sensor", "points", "extent_x", "extent_y", "extent_z", "range"};
   std::vector<Detection> out;
-  for (size_t k = 1; k < lines.size(); ++k) {
-    const TextLine& line = lines[k];
+  for (const TextLine& line : *lines) {
     const std::vector<absl::string_view> f = absl::StrSplit(line.text, ',');
     if (f.size() != 13) return LineError(path, line.number, absl::StrCat("expected 13 fields, got ", f.size()));
     Detection d;

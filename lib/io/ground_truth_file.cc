@@ -15,15 +15,11 @@ namespace uavtrack::io {
 absl::StatusOr<std::vector<TargetTruth>> ReadGroundTruthFile(const std::string& path) {
   absl::StatusOr<std::string> text = ReadTextFile(path);
   if (!text.ok()) return text.status();
-  const std::vector<TextLine> lines = DataLines(*text);
-  if (lines.empty() || absl::StripAsciiWhitespace(lines[0].text) != kGroundTruthHeader) {
-    return LineError(path, lines.empty() ? 1 : lines[0].number,
-                     absl::StrCat("expected the header '", kGroundTruthHeader, "'"));
-  }
+  absl::StatusOr<std::vector<TextLine>> lines = CsvRows(path, *text, kGroundTruthHeader);
+  if (!lines.ok()) return lines.status();
   std::vector<TargetTruth> rows;
   std::set<int64_t> ids_at_time;
-  for (size_t k = 1; k < lines.size(); ++k) {
-    const TextLine& line = lines[k];
+  for (const TextLine& line : *lines) {
     const std::vector<absl::string_view> f = absl::StrSplit(line.text, ',');
     if (f.size() != 6) {
       return LineError(path, line.number, absl::StrCat("expected 6 fields, got ", f.size()));

@@ -25,14 +25,9 @@ std::string Join(const std::string& dir, const std::string& file) {
 absl::StatusOr<std::vector<ScanEntry>> ReadScanIndex(const std::string& dir) {
   const std::string path = Join(dir, kScansFile);
   UAVTRACK_ASSIGN_OR_RETURN(const std::string text, ReadTextFile(path));
-  const std::vector<TextLine> lines = DataLines(text);
-  if (lines.empty() || absl::StripAsciiWhitespace(lines[0].text) != kScansHeader) {
-    return LineError(path, lines.empty() ? 1 : lines[0].number,
-                     absl::StrCat("expected the header '", kScansHeader, "'"));
-  }
+  UAVTRACK_ASSIGN_OR_RETURN(const std::vector<TextLine> lines, CsvRows(path, text, kScansHeader));
   std::vector<ScanEntry> scans;
-  for (size_t k = 1; k < lines.size(); ++k) {
-    const TextLine& line = lines[k];
+  for (const TextLine& line : lines) {
     const std::vector<absl::string_view> f = absl::StrSplit(line.text, ',');
     if (f.size() != 3) return LineError(path, line.number, absl::StrCat("expected 3 fields, got ", f.size()));
     ScanEntry e;

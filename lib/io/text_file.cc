@@ -52,6 +52,17 @@ std::vector<TextLine> DataLines(absl::string_view text) {
   return lines;
 }
 
+absl::StatusOr<std::vector<TextLine>> CsvRows(absl::string_view path, absl::string_view text,
+                                              absl::string_view header) {
+  std::vector<TextLine> lines = DataLines(text);
+  if (lines.empty() || absl::StripAsciiWhitespace(lines[0].text) != header) {
+    return LineError(path, lines.empty() ? 1 : lines[0].number,
+                     absl::StrCat("expected the header '", header, "'"));
+  }
+  lines.erase(lines.begin());
+  return lines;
+}
+
 absl::Status LineError(absl::string_view path, int line, absl::string_view message) {
   return absl::InvalidArgumentError(absl::StrCat(path, ":", line, ": ", message));
 }

@@ -30,6 +30,12 @@ struct TextLine {
 // whose first non-blank character is '#'.
 std::vector<TextLine> DataLines(absl::string_view text);
 
+// The data lines of CSV `text`, read from `path`, after its first data line,
+// which must be exactly `header`; InvalidArgument naming the file and line
+// otherwise.
+absl::StatusOr<std::vector<TextLine>> CsvRows(absl::string_view path, absl::string_view text,
+                                              absl::string_view header);
+
 // InvalidArgument "path:line: message".
 absl::Status LineError(absl::string_view path, int line, absl::string_view message);
 

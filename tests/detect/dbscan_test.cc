@@ -7,30 +7,17 @@
 #include <set>
 #include <vector>
 
-#include <pcl/point_cloud.h>
-#include <pcl/point_types.h>
-#include <pcl/search/kdtree.h>
-#include <pcl/segmentation/extract_clusters.h>
-
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "tests/testing/pcl_reference.h"
 
 namespace uavtrack::detect {
 namespace {
 
 using ::testing::ElementsAre;
 using Points = std::vector<Eigen::Vector3f>;
-
-// A partition as a set of index sets, to compare clusterings whatever their
-// numbering.
-std::set<std::vector<int>> Partition(const Clustering& c) {
-  std::set<std::vector<int>> out;
-  for (int k = 0; k < c.num_clusters(); ++k) {
-    auto span = c.cluster(k);
-    out.insert(std::vector<int>(span.begin(), span.end()));
-  }
-  return out;
-}
+using testing_util::PartitionOf;
+using testing_util::PclEuclideanClusters;
 
 float SquaredDistance(const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
   const float dx = a.x() - b.x(), dy = a.y() - b.y(), dz = a.z() - b.z();
@@ -92,7 +79,7 @@ std::vector<int> BruteForceLabels(const Points& p, const std::vector<float>& eps
 }
 
 // Same partition (labels equal up to renaming, noise equal).
-void ExpectSamePartition(const std::vector<int>& expected, const Clustering& actual) {
+void ExpectSamePartitionOf(const std::vector<int>& expected, const Clustering& actual) {
   ASSERT_EQ(expected.size(), actual.label.size());
   std::vector<int> map_forward(expected.size() + 1, -2), map_back(expected.size() + 1, -2);
   for (size_t i = 0; i < expected.size(); ++i) {
@@ -183,7 +170,7 @@ TEST(DbscanTest, BorderPointJoinsItsNearestCore) {
   EXPECT_EQ(c.label[8], c.label[4]);
   EXPECT_NE(c.label[8], c.label[0]);
   // Brute force agrees, so the point is indeed border and not core.
-  ExpectSamePartition(BruteForceLabels(p, std::vector<float>(p.size(), 0.97f), 4), c);
+  ExpectSamePartitionOf(BruteForceLabels(p, std::vector<float>(p.size(), 0.97f), 4), c);
 }
 
 TEST(DbscanTest, ClustersAreNumberedByTheirLowestIndex) {
@@ -198,7 +185,7 @@ TEST(DbscanTest, MatchesBruteForceOnRandomClouds) {
     const float eps = 0.2f + 0.05f * static_cast<float>(seed % 10);
     const int min_pts = 1 + static_cast<int>(seed % 5);
     SCOPED_TRACE(testing::Message() << "seed " << seed << " eps " << eps << " min_pts " << min_pts);
-    ExpectSamePartition(BruteForceLabels(p, std::vector<float>(p.size(), eps), min_pts),
+    ExpectSamePartitionOf(BruteForceLabels(p, std::vector<float>(p.size(), eps), min_pts),
                         Dbscan(p, eps, min_pts));
   }
 }
@@ -210,14 +197,14 @@ TEST(DbscanTest, PerPointEpsMatchesBruteForce) {
     for (size_t i = 0; i < p.size(); ++i) eps[i] = 0.2f + 0.05f * p[i].norm();
     const int min_pts = 1 + static_cast<int>(seed % 4);
     SCOPED_TRACE(testing::Message() << "seed " << seed);
-    ExpectSamePartition(BruteForceLabels(p, eps, min_pts), DbscanPerPointEps(p, eps, min_pts));
+    ExpectSamePartitionOf(BruteForceLabels(p, eps, min_pts), DbscanPerPointEps(p, eps, min_pts));
   }
 }
 
 TEST(DbscanTest, PerPointEpsWithEqualRadiiIsPlainDbscan) {
   const Points p = RandomCloud(7, 500, 5.0f);
   const std::vector<float> eps(p.size(), 0.45f);
-  EXPECT_EQ(Partition(DbscanPerPointEps(p, eps, 3)), Partition(Dbscan(p, 0.45f, 3)));
+  EXPECT_EQ(PartitionOf(DbscanPerPointEps(p, eps, 3)), PartitionOf(Dbscan(p, 0.45f, 3)));
 }
 
 TEST(DbscanTest, ResultDoesNotDependOnInputOrder) {
@@ -234,7 +221,7 @@ TEST(DbscanTest, ResultDoesNotDependOnInputOrder) {
   for (size_t i = 0; i < p.size(); ++i) b_in_original_order[perm[i]] = b.label[i];
   Clustering b_relabelled = b;
   b_relabelled.label = b_in_original_order;
-  ExpectSamePartition(a.label, b_relabelled);
+  ExpectSamePartitionOf(a.label, b_relabelled);
 }
 
 TEST(DbscanTest, HandlesAHugeExtentWithATinyRadius) {
@@ -244,34 +231,12 @@ TEST(DbscanTest, HandlesAHugeExtentWithATinyRadius) {
   EXPECT_THAT(c.label, ElementsAre(0, 0, 1, 2));
 }
 
-std::set<std::vector<int>> PclEuclideanClusters(const Points& p, float tolerance) {
-  auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
-  for (const auto& q : p) cloud->push_back(pcl::PointXYZ(q.x(), q.y(), q.z()));
-  auto tree = std::make_shared<pcl::search::KdTree<pcl::PointXYZ>>();
-  tree->setInputCloud(cloud);
-  pcl::EuclideanClusterExtraction<pcl::PointXYZ> ece;
-  ece.setClusterTolerance(tolerance);
-  ece.setMinClusterSize(1);
-  ece.setMaxClusterSize(std::numeric_limits<int>::max());
-  ece.setSearchMethod(tree);
-  ece.setInputCloud(cloud);
-  std::vector<pcl::PointIndices> clusters;
-  ece.extract(clusters);
-  std::set<std::vector<int>> out;
-  for (auto& c : clusters) {
-    std::vector<int> idx(c.indices.begin(), c.indices.end());
-    std::sort(idx.begin(), idx.end());
-    out.insert(idx);
-  }
-  return out;
-}
-
 TEST(DbscanTest, MinPtsOneEqualsPclEuclideanClusterExtraction) {
   for (uint32_t seed = 1; seed <= 25; ++seed) {
     const Points p = RandomCloud(seed, 2000, 10.0f);
     const float eps = 0.1f + 0.04f * static_cast<float>(seed % 15);
     SCOPED_TRACE(testing::Message() << "seed " << seed << " eps " << eps);
-    EXPECT_EQ(Partition(Dbscan(p, eps, 1)), PclEuclideanClusters(p, eps));
+    EXPECT_EQ(PartitionOf(Dbscan(p, eps, 1)), PclEuclideanClusters(p, eps));
   }
 }
 
@@ -281,9 +246,9 @@ TEST(DbscanTest, MinPtsOneEqualsPclOnAGridWithExactTies) {
   Points p;
   for (int i = 0; i < 6; ++i)
     for (int j = 0; j < 6; ++j) p.emplace_back(0.25f * i, 0.25f * j, 0.0f);
-  EXPECT_EQ(Partition(Dbscan(p, 0.25f, 1)), PclEuclideanClusters(p, 0.25f));
+  EXPECT_EQ(PartitionOf(Dbscan(p, 0.25f, 1)), PclEuclideanClusters(p, 0.25f));
   EXPECT_EQ(Dbscan(p, 0.25f, 1).num_clusters(), 36);
-  EXPECT_EQ(Partition(Dbscan(p, 0.2501f, 1)), PclEuclideanClusters(p, 0.2501f));
+  EXPECT_EQ(PartitionOf(Dbscan(p, 0.2501f, 1)), PclEuclideanClusters(p, 0.2501f));
   EXPECT_EQ(Dbscan(p, 0.2501f, 1).num_clusters(), 1);
 }
 
