@@ -63,6 +63,7 @@ uavtrack_library(uavtrack_cli
 uavtrack_library(uavtrack_sim
   SOURCES
     sim/shapes.cc
+    sim/shape_validation.cc
     sim/quadrotor.cc
     sim/scene.cc
     sim/mid360_pattern.cc
@@ -74,5 +75,5 @@ uavtrack_library(uavtrack_sim
     sim/scenery.cc
     sim/flight_scenario.cc
     sim/benchmark_frame.cc
-  DEPS uavtrack_core Eigen3::Eigen absl::status absl::statusor absl::strings
-       absl::flat_hash_set)
+  DEPS uavtrack_core uavtrack_io uavtrack_config Eigen3::Eigen absl::status
+       absl::statusor absl::strings absl::flat_hash_set)

@@ -55,12 +55,14 @@ target_compile_definitions(tools_test PRIVATE
 uavtrack_test(sim_test
   SOURCES
     sim/shapes_test.cc
+    sim/shape_validation_test.cc
     sim/quadrotor_test.cc
     sim/scene_test.cc
     sim/mid360_pattern_test.cc
     sim/sensor_mount_test.cc
     sim/lidar_model_test.cc
     sim/visibility_test.cc
+    sim/sim_frame_test.cc
     sim/mocap_track_test.cc
     sim/scenery_test.cc
     sim/flight_scenario_test.cc

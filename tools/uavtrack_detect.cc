@@ -1,6 +1,7 @@
 // uavtrack_detect: runs the sparse-LiDAR UAV detector over a recorded log,
 // prints the detections and, when the log has ground truth, the detection
 // metrics. Several presets in one run print the paper's Table I layout.
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -99,10 +100,11 @@ void PrintDetections(const eval::DetectorReplay& r, bool with_truth, int limit) 
 
 void PrintStages(const detect::DetectorStats& s) {
   std::printf(
-      "stages: %lld points in; ROI dropped %lld non-finite, %lld beyond r_max, %lld self returns, %lld below "
+      "stages: %lld points in; ROI dropped %lld non-finite, %lld no-return, %lld beyond r_max, %lld self returns, %lld below "
       "h_min, kept %lld; %lld voxels; %d clusters; rejected %d by Layer 1, %d by Layer 2, %d by Layer 3; %d "
       "detections\n",
       static_cast<long long>(s.input_points), static_cast<long long>(s.roi.non_finite),
+      static_cast<long long>(s.roi.no_return),
       static_cast<long long>(s.roi.beyond_range), static_cast<long long>(s.roi.self_return),
       static_cast<long long>(s.roi.below_floor), static_cast<long long>(s.roi.kept),
       static_cast<long long>(s.voxels), s.clusters, s.rejected_geometry, s.rejected_jump,
@@ -134,6 +136,16 @@ int Run() {
     std::fprintf(stderr, "error: %s\n", std::string(configs.status().message()).c_str());
     return 1;
   }
+  eval::ReplayOptions options;
+  options.match.max_distance = absl::GetFlag(FLAGS_match_distance);
+  options.match.target_radius = absl::GetFlag(FLAGS_target_radius);
+  for (const auto& [name, value] : {std::pair{"--match_distance", options.match.max_distance},
+                                    std::pair{"--target_radius", options.match.target_radius}}) {
+    if (!(value > 0.0) || !std::isfinite(value)) {
+      std::fprintf(stderr, "error: %s = %g: must be a finite number > 0\n", name, value);
+      return 1;
+    }
+  }
   absl::StatusOr<io::RecordedLog> log = io::RecordedLog::Open(log_dir);
   if (!log.ok()) {
     std::fprintf(stderr, "error: %s\n", std::string(log.status().message()).c_str());
@@ -142,9 +154,6 @@ int Run() {
   std::printf("log %s: %zu scans, ground truth: %s\n", log_dir.c_str(), log->size(),
               log->has_ground_truth() ? "yes" : "no");
 
-  eval::ReplayOptions options;
-  options.match.max_distance = absl::GetFlag(FLAGS_match_distance);
-  options.match.target_radius = absl::GetFlag(FLAGS_target_radius);
   options.sensor_id = absl::GetFlag(FLAGS_sensor_id);
   const bool tty = isatty(fileno(stderr));
   if (tty) {
@@ -182,6 +191,10 @@ int Run() {
     PrintDetections(r, log->has_ground_truth(), absl::GetFlag(FLAGS_print));
     PrintStages(r.totals);
     if (log->has_ground_truth()) std::printf("%s", eval::FormatDetectionReport(r.metrics).c_str());
+    if (r.unscored_scans > 0) {
+      std::printf("%lld scans have no ground-truth rows and were not scored\n",
+                  static_cast<long long>(r.unscored_scans));
+    }
     if (!absl::GetFlag(FLAGS_out).empty()) {
       const std::string path = OutPath(absl::GetFlag(FLAGS_out), r.config.preset(), several);
       if (absl::Status s = io::WriteDetectionFile(path, r.detections); !s.ok()) {

@@ -70,10 +70,11 @@ Assignment SolveAssignment(const Eigen::MatrixXd& cost) {
   result.row_of_col.assign(cost.cols(), kUnassigned);
   if (cost.size() == 0) return result;
 
-  // Forbidden pairs become one large cost. With finite costs shifted to
-  // [0, span], any k+1 allowed pairs cost less than k allowed pairs plus one
-  // forbidden one when big > min(rows, cols) * span, so the optimum first
-  // maximises the number of allowed pairs, then minimises their cost.
+  // Finite costs are mapped onto [0, 1] (halved first, so that even costs
+  // near +-DBL_MAX have a finite span) and forbidden pairs become one cost
+  // `big` > min(rows, cols): then any k+1 allowed pairs cost less than k
+  // allowed pairs plus one forbidden one, and the optimum first maximises
+  // the number of allowed pairs, then minimises their cost.
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   for (Eigen::Index k = 0; k < cost.size(); ++k) {
     const double c = cost.data()[k];
@@ -82,13 +83,14 @@ Assignment SolveAssignment(const Eigen::MatrixXd& cost) {
     hi = std::max(hi, c);
   }
   if (!(lo <= hi)) return result;  // everything forbidden
-  const double span = hi - lo;
-  const double big = (static_cast<double>(std::min(cost.rows(), cost.cols())) + 1.0) * (span + 1.0);
+  const double half_span = hi / 2 - lo / 2;
+  const double scale = half_span > 0 ? 1.0 / half_span : 1.0;
+  const double big = static_cast<double>(std::min(cost.rows(), cost.cols())) + 1.0;
   const bool transpose = cost.rows() > cost.cols();
   Eigen::MatrixXd shifted = transpose ? Eigen::MatrixXd(cost.transpose()) : cost;
   for (Eigen::Index k = 0; k < shifted.size(); ++k) {
     double& c = shifted.data()[k];
-    c = Allowed(c) ? c - lo : big;
+    c = Allowed(c) ? (c / 2 - lo / 2) * scale : big;
   }
   const std::vector<int> match = SolveDense(shifted);
   for (int r = 0; r < static_cast<int>(match.size()); ++r) {

@@ -26,6 +26,14 @@ absl::StatusOr<Trajectory> Trajectory::Create(std::vector<StampedPose> poses,
   return Trajectory(std::move(poses), max_gap_ns);
 }
 
+namespace {
+
+// b - a for b >= a, exact for any two int64 values (unsigned arithmetic
+// wraps where signed would overflow).
+uint64_t Gap(int64_t a, int64_t b) { return static_cast<uint64_t>(b) - static_cast<uint64_t>(a); }
+
+}  // namespace
+
 absl::StatusOr<Pose> Trajectory::At(int64_t t_ns) const {
   if (poses_.empty()) {
     return absl::OutOfRangeError("no ego poses");
@@ -35,26 +43,26 @@ absl::StatusOr<Pose> Trajectory::At(int64_t t_ns) const {
       [](const StampedPose& p, int64_t t) { return p.t_ns < t; });
   if (after != poses_.end() && after->t_ns == t_ns) return after->pose;
 
-  auto too_far = [&](int64_t gap) {
+  const uint64_t max_gap = static_cast<uint64_t>(std::max<int64_t>(max_gap_ns_, 0));
+  auto too_far = [&](uint64_t gap) {
     return absl::OutOfRangeError(absl::StrCat(
         "no ego pose near t = ", t_ns, " ns: the nearest poses are ", gap,
         " ns apart, more than the allowed ", max_gap_ns_, " ns"));
   };
   if (after == poses_.begin()) {
-    const int64_t gap = after->t_ns - t_ns;
-    if (gap > max_gap_ns_) return too_far(gap);
+    const uint64_t gap = Gap(t_ns, after->t_ns);
+    if (gap > max_gap) return too_far(gap);
     return after->pose;
   }
   const auto before = std::prev(after);
   if (after == poses_.end()) {
-    const int64_t gap = t_ns - before->t_ns;
-    if (gap > max_gap_ns_) return too_far(gap);
+    const uint64_t gap = Gap(before->t_ns, t_ns);
+    if (gap > max_gap) return too_far(gap);
     return before->pose;
   }
-  const int64_t gap = after->t_ns - before->t_ns;
-  if (gap > max_gap_ns_) return too_far(gap);
-  const double w = static_cast<double>(t_ns - before->t_ns) /
-                   static_cast<double>(gap);
+  const uint64_t gap = Gap(before->t_ns, after->t_ns);
+  if (gap > max_gap) return too_far(gap);
+  const double w = static_cast<double>(Gap(before->t_ns, t_ns)) / static_cast<double>(gap);
   return InterpolatePose(before->pose, after->pose, w);
 }
 

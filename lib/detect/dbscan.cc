@@ -71,7 +71,11 @@ void DbscanClusterer::Cluster(absl::Span<const Eigen::Vector3f> points, double m
   result.label.assign(n, kNoise);
   result.member.clear();
   result.offset.assign(1, 0);
-  if (n == 0) return;
+  // No points, or no radius: no neighbours, all noise (and no grid).
+  if (n == 0 || !(max_eps > 0.0) || !std::isfinite(max_eps)) {
+    grid_.Clear();
+    return;
+  }
 
   // Cells a little wider than the largest eps: the margin covers float
   // rounding in the distance test, which can call a pair neighbours when
@@ -93,6 +97,7 @@ void DbscanClusterer::Cluster(absl::Span<const Eigen::Vector3f> points, double m
   // Core points: at least min_pts neighbours, the point itself included;
   // counting stops at min_pts. The point's own cell goes first: on a
   // surface it usually holds enough neighbours to end the count at once.
+  // (A point with a non-positive radius is not its own neighbour.)
   std::vector<char>& core = core_;
   core.assign(n, min_pts <= 1 ? 1 : 0);
   if (min_pts > 1) {
@@ -132,7 +137,8 @@ void DbscanClusterer::Cluster(absl::Span<const Eigen::Vector3f> points, double m
   // positions). First within each cell, then between neighbouring cells: a
   // pair of cells whose core points already form one cluster each, the same
   // one, is skipped without a distance test, and the search between two
-  // such cells stops at the first neighbour pair.
+  // such cells stops at the first neighbour pair. On the dense walls of a
+  // scan this visits a small fraction of the neighbour pairs.
   std::vector<int>& parent = parent_;
   parent.resize(n);
   std::iota(parent.begin(), parent.end(), 0);
@@ -242,10 +248,14 @@ const Clustering& DbscanClusterer::Run(absl::Span<const Eigen::Vector3f> points,
 
 const Clustering& DbscanClusterer::RunPerPointEps(absl::Span<const Eigen::Vector3f> points,
                                                   absl::Span<const float> eps, int min_pts) {
+  if (eps.size() != points.size()) {  // documented: all noise
+    Cluster(points, 0.0, min_pts, PerPointRadius{nullptr});
+    return result_;
+  }
   r2_.resize(eps.size());
   float max_eps = 0.0f;
   for (size_t i = 0; i < eps.size(); ++i) {
-    r2_[i] = SquaredRadius(eps[i]);
+    r2_[i] = eps[i] > 0.0f ? SquaredRadius(eps[i]) : 0.0f;  // NaN or <= 0: no neighbours
     max_eps = std::max(max_eps, eps[i]);
   }
   Cluster(points, max_eps, min_pts, PerPointRadius{nullptr});

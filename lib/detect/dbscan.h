@@ -10,19 +10,16 @@
 //   included.
 // - Core points that are neighbours belong to the same cluster (transitively).
 // - A border point (not core, but a neighbour of a core point) joins the
-//   cluster of its nearest core neighbour, the lower index on a tie, so the
-//   result does not depend on the order of the input.
+//   cluster of its nearest core neighbour, the lower input index on a tie:
+//   the result is deterministic, and but for such exact ties the partition
+//   does not depend on the order of the input.
 // - Every other point is noise and belongs to no cluster.
+// - eps <= 0 or NaN has no neighbours at all: every point is noise.
 // With min_pts = 1 every point is core and the clusters are the connected
 // components of the neighbour graph: exactly PCL's EuclideanClusterExtraction
 // with the same tolerance (tests/detect/dbscan_test.cc shows it).
-//
-// The neighbour search is a PointGrid of cells of side eps: a point's
-// neighbours lie in its 3x3x3 block of cells. Core points are joined first
-// within each cell, then cell to cell; once the core points of two cells are
-// each one cluster, the same one, the pair is skipped, and two such cells are
-// joined by the first neighbour pair found. On dense walls this visits a
-// small fraction of the neighbour pairs.
+// The neighbour search is a PointGrid with cells of side eps, so a run costs
+// about linear time in the points on the dense surfaces of a LiDAR scan.
 #ifndef UAVTRACK_DETECT_DBSCAN_H_
 #define UAVTRACK_DETECT_DBSCAN_H_
 
@@ -59,17 +56,18 @@ double AdaptiveEps(const v1::ClusteringConfig& config, double range);
 // more in page faults than the clustering itself). Not thread-safe.
 class DbscanClusterer {
  public:
-  // One radius for all points. eps > 0, min_pts >= 1; points finite. The
-  // result stays valid until the next call.
+  // One radius for all points; min_pts >= 1; points finite. The result
+  // stays valid until the next call.
   const Clustering& Run(absl::Span<const Eigen::Vector3f> points, float eps, int min_pts);
 
-  // A radius per point (eps.size() == points.size(), all > 0).
+  // A radius per point. eps.size() must equal points.size(); when it does
+  // not, every point is noise.
   const Clustering& RunPerPointEps(absl::Span<const Eigen::Vector3f> points,
                                    absl::Span<const float> eps, int min_pts);
 
   // The index the last run built over its points (cells of side ~eps), for
-  // further neighbourhood queries on the same points; empty before a run or
-  // after a run on no points.
+  // further neighbourhood queries on the same points; empty before a run and
+  // after a run that had no points or no positive eps.
   const PointGrid& grid() const { return grid_; }
 
  private:

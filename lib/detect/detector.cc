@@ -16,6 +16,7 @@ namespace uavtrack::detect {
 DetectorStats& DetectorStats::operator+=(const DetectorStats& o) {
   input_points += o.input_points;
   roi.non_finite += o.roi.non_finite;
+  roi.no_return += o.roi.no_return;
   roi.beyond_range += o.roi.beyond_range;
   roi.self_return += o.roi.self_return;
   roi.below_floor += o.roi.below_floor;

@@ -48,10 +48,12 @@ void PointGrid::Assign(absl::Span<const Eigen::Vector3f> points, double cell_sid
   }
   origin_ = lo;
   side_ = cell_side;
+  // Cells are numbered with one 62-bit key, and their coordinates must fit
+  // an int.
   Eigen::Array3d cells;
   for (;;) {
     cells = ((hi - lo).array() / side_).floor() + 1.0;
-    if (cells.prod() < 4e18) break;
+    if (cells.prod() < 4e18 && cells.maxCoeff() < 1e9) break;
     side_ *= 2.0;
   }
   inverse_side_ = 1.0 / side_;
@@ -76,7 +78,6 @@ void PointGrid::Assign(absl::Span<const Eigen::Vector3f> points, double cell_sid
   x_.resize(n);
   y_.resize(n);
   z_.resize(n);
-  cell_of_.resize(n);
   for (int s = 0; s < n; ++s) {
     const Eigen::Vector3f& p = points[original_[s]];
     x_[s] = p.x();
@@ -87,9 +88,21 @@ void PointGrid::Assign(absl::Span<const Eigen::Vector3f> points, double cell_sid
       cell_coords_.push_back(CellCoords(p).min(Eigen::Array3i(nx_ - 1, ny_ - 1, nz_ - 1)));
       cell_begin_.push_back(s);
     }
-    cell_of_[s] = static_cast<int>(cell_key_.size()) - 1;
   }
   cell_begin_.push_back(n);
+}
+
+void PointGrid::Clear() {
+  nx_ = ny_ = nz_ = 0;
+  x_.clear();
+  y_.clear();
+  z_.clear();
+  original_.clear();
+  cell_key_.clear();
+  cell_coords_.clear();
+  cell_begin_.assign(1, 0);
+  ranges_.clear();
+  columns_ = 0;
 }
 
 int PointGrid::LowerBound(uint64_t key) const {

@@ -1,10 +1,8 @@
 // A uniform grid over a point cloud for fixed-radius neighbour queries, the
-// spatial index behind DBSCAN and the clearance check.
-//
-// Points are sorted by cell (one 62-bit key per cell, x-major), so the cells
-// of one (x, y) column are consecutive keys: a neighbourhood is a few key
-// ranges, found by binary search or, when cells are visited in order, by
-// cursors that only move forward. No hashing, no per-cell allocation.
+// spatial index behind DBSCAN and the clearance check. Points are grouped by
+// cell; a neighbourhood is a handful of ranges of consecutive cells, so
+// queries touch contiguous memory and a grid kept across scans allocates
+// nothing once warm.
 #ifndef UAVTRACK_DETECT_POINT_GRID_H_
 #define UAVTRACK_DETECT_POINT_GRID_H_
 
@@ -24,11 +22,14 @@ class PointGrid {
   PointGrid() = default;
   PointGrid(absl::Span<const Eigen::Vector3f> points, double cell_side) { Assign(points, cell_side); }
 
-  // Indexes `points` (finite, not empty) with cells of side `cell_side` > 0,
-  // reusing this grid's memory: a grid kept across scans allocates nothing
-  // once warm. A cloud too large for the key at this cell size gets larger
-  // cells (queries stay exact, only slower).
+  // Indexes `points` (finite, not empty) with cells of side `cell_side`
+  // (finite, > 0), reusing this grid's memory. A cloud too large for the
+  // cell numbering at this size gets larger cells (queries stay exact, only
+  // slower).
   void Assign(absl::Span<const Eigen::Vector3f> points, double cell_side);
+
+  // Back to the empty grid (keeps the memory).
+  void Clear();
 
   int num_points() const { return static_cast<int>(original_.size()); }
   int num_cells() const { return static_cast<int>(cell_key_.size()); }
@@ -36,7 +37,6 @@ class PointGrid {
 
   // Points are addressed by their position s in cell order.
   int original(int s) const { return original_[s]; }  // index in the input
-  int cell_of(int s) const { return cell_of_[s]; }
   int cell_begin(int c) const { return cell_begin_[c]; }
   int cell_end(int c) const { return cell_begin_[c + 1]; }
   float x(int s) const { return x_[s]; }
@@ -87,7 +87,6 @@ class PointGrid {
   int nx_ = 0, ny_ = 0, nz_ = 0;
   std::vector<float> x_, y_, z_;  // coordinates in cell order
   std::vector<int> original_;
-  std::vector<int> cell_of_;
   std::vector<uint64_t> cell_key_;
   std::vector<Eigen::Array3i> cell_coords_;  // (x, y, z) of each cell
   std::vector<int> cell_begin_;  // num_cells() + 1 entries

@@ -27,10 +27,12 @@ RoiResult ApplyRoiFilter(const v1::RoiConfig& config,
     }
     const Eigen::Vector3d q(p.x, p.y, p.z);
     const double range_sq = q.squaredNorm();
-    if (range_sq > 0.0) {
-      range_sum += std::sqrt(range_sq);
-      ++valid_returns;
+    if (range_sq == 0.0) {
+      ++counts.no_return;
+      continue;
     }
+    range_sum += std::sqrt(range_sq);
+    ++valid_returns;
     if (range_sq > r_max_sq) {
       ++counts.beyond_range;
       continue;

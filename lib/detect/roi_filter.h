@@ -1,7 +1,8 @@
 // Stage 1 of the detector (Sec. III-B1): keep the returns that could belong to
 // a target. Drops ground (below h_min relative to the sensor), far field
 // (beyond r_max) and the observer's own airframe (a cylinder around the
-// sensor); non-finite points are dropped and counted, never passed on.
+// sensor); non-finite points and Livox's (0, 0, 0) "no return" points are
+// dropped and counted, never passed on.
 #ifndef UAVTRACK_DETECT_ROI_FILTER_H_
 #define UAVTRACK_DETECT_ROI_FILTER_H_
 
@@ -21,6 +22,7 @@ namespace uavtrack::detect {
 // breaks, in the order listed.
 struct RoiCounts {
   int64_t non_finite = 0;    // a NaN or Inf coordinate
+  int64_t no_return = 0;     // exactly (0, 0, 0): how Livox reports a miss
   int64_t beyond_range = 0;  // farther than r_max
   int64_t self_return = 0;   // inside the exclusion cylinder
   int64_t below_floor = 0;   // lower than h_min relative to the sensor

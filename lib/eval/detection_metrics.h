@@ -48,7 +48,10 @@ struct DetectionMetrics {
   double precision() const;
   double recall() const;
   double f1() const;
-  double detection_rate() const;  // Det% / 100: detected_frames / visible_frames
+  // Det% / 100: detected_frames / visible_frames. "Frames with a
+  // detection" counts only detections of a visible target: a scan whose only
+  // detection is clutter has not detected the target.
+  double detection_rate() const;
   double rmse() const;            // sqrt(sum_squared_error / tp)
 };
 

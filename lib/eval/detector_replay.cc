@@ -38,7 +38,11 @@ absl::StatusOr<std::vector<DetectorReplay>> ReplayDetectors(
       DetectorReplay& r = results[c];
       r.totals += out->stats;
       std::vector<int64_t> matched(out->detections.size(), kNoTarget);
-      if (log.has_ground_truth()) matched = evaluators[c].AddFrame(truth, out->detections);
+      if (log.has_ground_truth() && !truth.empty()) {
+        matched = evaluators[c].AddFrame(truth, out->detections);
+      } else if (log.has_ground_truth()) {
+        ++r.unscored_scans;
+      }
       r.matched_target.insert(r.matched_target.end(), matched.begin(), matched.end());
       r.detections.insert(r.detections.end(), out->detections.begin(), out->detections.end());
     }

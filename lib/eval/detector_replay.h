@@ -24,6 +24,9 @@ struct DetectorReplay {
   // kNoTarget when the log has no ground truth.
   std::vector<int64_t> matched_target;
   DetectionMetrics metrics;        // empty when the log has no ground truth
+  // Scans of a log with ground truth that have no truth rows: not scored
+  // (their detections are neither true nor false positives).
+  int64_t unscored_scans = 0;
   detect::DetectorStats totals;    // stage counts summed over the scans
 };
 

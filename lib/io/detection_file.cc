@@ -1,5 +1,7 @@
 #include "lib/io/detection_file.h"
 
+#include <cmath>
+
 #include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
@@ -49,16 +51,19 @@ absl::StatusOr<std::vector<Detection>> ReadDetectionFile(const std::string& path
     d.sensor_id = std::string(f[1]);
     double v[11];
     for (int i = 0; i < 11; ++i) {
+      if (i == 6) continue;  // points: an integer, below
       absl::StatusOr<double> x = ParseDouble(kNames[i + 2], f[i + 2]);
       if (!x.ok()) return LineError(path, line.number, x.status().message());
+      if (!std::isfinite(*x)) return LineError(path, line.number, absl::StrCat(kNames[i + 2], ": not finite"));
       v[i] = *x;
+    }
+    absl::StatusOr<int64_t> points = ParseInt64("points", f[8]);
+    if (!points.ok() || *points < 1 || *points > (1 << 30)) {
+      return LineError(path, line.number, absl::StrCat("points: not a positive integer: '", f[8], "'"));
     }
     d.position_global = Eigen::Vector3d(v[0], v[1], v[2]);
     d.position_sensor = Eigen::Vector3d(v[3], v[4], v[5]);
-    d.point_count = static_cast<int>(v[6]);
-    if (d.point_count != v[6] || d.point_count < 1) {
-      return LineError(path, line.number, absl::StrCat("points: not a positive integer: '", f[8], "'"));
-    }
+    d.point_count = static_cast<int>(*points);
     d.extent = Eigen::Vector3d(v[7], v[8], v[9]);
     d.range = v[10];
     if (!out.empty() && d.t_ns < out.back().t_ns) {

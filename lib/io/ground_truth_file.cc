@@ -12,7 +12,21 @@
 
 namespace uavtrack::io {
 
-absl::StatusOr<std::vector<TargetTruth>> ReadGroundTruthFile(const std::string& path) {
+absl::Status CheckScanTruth(absl::Span<const TargetTruth> rows) {
+  std::set<int64_t> ids;
+  for (const TargetTruth& row : rows) {
+    if (!row.position.allFinite()) {
+      return absl::InvalidArgumentError(absl::StrCat("target ", row.target_id, ": position is not finite"));
+    }
+    if (!ids.insert(row.target_id).second) {
+      return absl::InvalidArgumentError(absl::StrCat("target ", row.target_id, " appears twice in one scan"));
+    }
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<std::vector<TargetTruth>> ReadGroundTruthFile(const std::string& path,
+                                                             std::vector<int>* line_numbers) {
   absl::StatusOr<std::string> text = ReadTextFile(path);
   if (!text.ok()) return text.status();
   absl::StatusOr<std::vector<TextLine>> lines = CsvRows(path, *text, kGroundTruthHeader);
@@ -53,6 +67,7 @@ absl::StatusOr<std::vector<TargetTruth>> ReadGroundTruthFile(const std::string& 
                        absl::StrCat("target ", row.target_id, " appears twice at t_ns ", row.t_ns));
     }
     rows.push_back(row);
+    if (line_numbers != nullptr) line_numbers->push_back(line.number);
   }
   return rows;
 }

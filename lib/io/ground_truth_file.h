@@ -10,6 +10,7 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "absl/types/span.h"
 #include "lib/core/ground_truth.h"
 
 namespace uavtrack::io {
@@ -19,7 +20,14 @@ inline constexpr char kGroundTruthHeader[] = "t_ns,target_id,x,y,z,visible";
 // Rows in file order. Errors name the file and line: a missing or wrong
 // header, a wrong field count, a bad number, visible not 0/1, a time earlier
 // than the previous row's, a target listed twice for the same time.
-absl::StatusOr<std::vector<TargetTruth>> ReadGroundTruthFile(const std::string& path);
+// `lines`, when given, receives each row's line number in the file.
+absl::StatusOr<std::vector<TargetTruth>> ReadGroundTruthFile(const std::string& path,
+                                                             std::vector<int>* lines = nullptr);
+
+// The checks ReadGroundTruthFile applies to the rows of one scan, for
+// writers: finite positions, each target at most once. InvalidArgument
+// naming the target otherwise.
+absl::Status CheckScanTruth(absl::Span<const TargetTruth> rows);
 
 absl::Status WriteGroundTruthFile(const std::string& path, const std::vector<TargetTruth>& rows);
 

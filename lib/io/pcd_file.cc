@@ -5,107 +5,71 @@
 #include <fstream>
 
 #include <pcl/PCLPointCloud2.h>
+#include <pcl/io/lzf.h>
 #include <pcl/io/pcd_io.h>
 
 #include "absl/strings/ascii.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
+#include "lib/io/text_file.h"
 
 namespace uavtrack::io {
 namespace {
 
+using pcl::PCLPointField;
+
 // Written rows copy a LidarPoint as the four float32 fields x y z intensity.
 static_assert(sizeof(LidarPoint) == 4 * sizeof(float));
 
-using pcl::PCLPointField;
+// More than 2^28 points is no LiDAR scan; refusing it bounds the memory.
+constexpr int64_t kMaxPoints = int64_t{1} << 28;
+constexpr size_t kMaxHeaderBytes = 1 << 16;
 
-const PCLPointField* FindField(const pcl::PCLPointCloud2& cloud, const std::string& name) {
-  for (const PCLPointField& f : cloud.fields) {
-    if (f.name == name) return &f;
-  }
-  return nullptr;
-}
+struct PcdField {
+  std::string name;
+  int size = 0;    // bytes of one element: 1, 2, 4 or 8
+  char type = 0;   // 'I', 'U' or 'F'
+  int count = 1;   // elements
+  int offset = 0;  // bytes from the start of a point
+};
 
-// Bytes of one element of a PCD datatype; 0 for an unknown type.
-size_t ElementSize(uint8_t datatype) {
-  switch (datatype) {
-    case PCLPointField::INT8:
-    case PCLPointField::UINT8:
-      return 1;
-    case PCLPointField::INT16:
-    case PCLPointField::UINT16:
-      return 2;
-    case PCLPointField::INT32:
-    case PCLPointField::UINT32:
-    case PCLPointField::FLOAT32:
-      return 4;
-    case PCLPointField::FLOAT64:
-      return 8;
-    default:
-      return 0;
-  }
-}
+enum class Encoding { kAscii, kBinary, kBinaryCompressed };
 
-template <typename T>
-double Load(const uint8_t* p) {
-  T v;
-  std::memcpy(&v, p, sizeof(T));
-  return static_cast<double>(v);
-}
+struct PcdHeader {
+  std::vector<PcdField> fields;
+  int64_t point_step = 0;
+  int64_t points = 0;
+  Encoding encoding = Encoding::kAscii;
+  size_t body_offset = 0;  // first byte after the DATA line
+};
 
-double ReadAs(uint8_t datatype, const uint8_t* p) {
-  switch (datatype) {
-    case PCLPointField::INT8: return Load<int8_t>(p);
-    case PCLPointField::UINT8: return Load<uint8_t>(p);
-    case PCLPointField::INT16: return Load<int16_t>(p);
-    case PCLPointField::UINT16: return Load<uint16_t>(p);
-    case PCLPointField::INT32: return Load<int32_t>(p);
-    case PCLPointField::UINT32: return Load<uint32_t>(p);
-    case PCLPointField::FLOAT32: return Load<float>(p);
-    default: return Load<double>(p);
-  }
-}
-
-absl::Status CheckField(const std::string& path, const PCLPointField& f,
-                        const pcl::PCLPointCloud2& cloud) {
-  const size_t size = ElementSize(f.datatype);
-  if (size == 0 || f.count < 1 || f.offset + size > cloud.point_step) {
-    return absl::InvalidArgumentError(
-        absl::StrCat(path, ": field '", f.name, "' has an unsupported type or layout"));
-  }
-  return absl::OkStatus();
-}
-
-
-// PCL 1.13's PCDReader dereferences fields that a malformed header never
-// declared (a plain text file crashes it), so a header is checked here, in
-// full, before PCL sees the file.
-absl::Status ValidateHeader(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return absl::NotFoundError(absl::StrCat(path, ": cannot open"));
-  constexpr size_t kMaxHeaderBytes = 1 << 16;
-  auto bad = [&](absl::string_view why) {
-    return absl::InvalidArgumentError(absl::StrCat(path, ": not a readable PCD file: ", why));
-  };
-  std::vector<std::string> fields, sizes, types, counts;
+// The header, checked in full: every field's SIZE/TYPE/COUNT, WIDTH x
+// HEIGHT = POINTS, a known DATA encoding. The reader below is our own
+// because PCL 1.13's PCDReader crashes on malformed headers and silently
+// reads malformed ascii bodies as zeros.
+absl::StatusOr<PcdHeader> ParseHeader(absl::string_view bytes) {
+  auto bad = [](absl::string_view why) { return absl::InvalidArgumentError(why); };
+  std::vector<std::string> names, sizes, types, counts;
   int64_t width = -1, height = 1, points = -1;
   std::string data;
-  std::string line;
-  size_t header_bytes = 0;
+  size_t at = 0;
   auto parse_count = [](absl::string_view text, int64_t* out) {
     return absl::SimpleAtoi(text, out) && *out >= 0;
   };
-  while (data.empty() && std::getline(in, line)) {
-    header_bytes += line.size() + 1;
-    if (header_bytes > kMaxHeaderBytes) return bad("header too long");
+  while (data.empty()) {
+    if (at >= bytes.size()) return bad("no DATA ascii, binary or binary_compressed line");
+    const size_t end = bytes.find('\n', at);
+    const absl::string_view line = bytes.substr(at, end == absl::string_view::npos ? absl::string_view::npos : end - at);
+    at = end == absl::string_view::npos ? bytes.size() : end + 1;
+    if (at > kMaxHeaderBytes) return bad("header too long");
     const std::vector<std::string> words =
         absl::StrSplit(absl::StripAsciiWhitespace(line), absl::ByAnyChar(" \t"), absl::SkipEmpty());
     if (words.empty() || words[0][0] == '#') continue;
     const std::string& key = words[0];
     const std::vector<std::string> rest(words.begin() + 1, words.end());
     if (key == "VERSION" || key == "VIEWPOINT") continue;
-    if (key == "FIELDS") fields = rest;
+    if (key == "FIELDS") names = rest;
     else if (key == "SIZE") sizes = rest;
     else if (key == "TYPE") types = rest;
     else if (key == "COUNT") counts = rest;
@@ -115,44 +79,175 @@ absl::Status ValidateHeader(const std::string& path) {
     else if (key == "DATA") { if (rest.size() != 1) return bad("bad DATA"); data = rest[0]; }
     else return bad(absl::StrCat("unknown header line '", key, "'"));
   }
-  if (data != "ascii" && data != "binary" && data != "binary_compressed") {
-    return bad("no DATA ascii, binary or binary_compressed line");
-  }
-  if (fields.empty() || sizes.size() != fields.size() || types.size() != fields.size() ||
-      (!counts.empty() && counts.size() != fields.size())) {
+  PcdHeader h;
+  h.body_offset = at;
+  if (data == "ascii") h.encoding = Encoding::kAscii;
+  else if (data == "binary") h.encoding = Encoding::kBinary;
+  else if (data == "binary_compressed") h.encoding = Encoding::kBinaryCompressed;
+  else return bad(absl::StrCat("DATA '", data, "' is not ascii, binary or binary_compressed"));
+  if (names.empty() || sizes.size() != names.size() || types.size() != names.size() ||
+      (!counts.empty() && counts.size() != names.size())) {
     return bad("FIELDS, SIZE, TYPE and COUNT must list the same number of entries");
   }
-  int64_t point_step = 0;
-  for (size_t i = 0; i < fields.size(); ++i) {
+  for (size_t i = 0; i < names.size(); ++i) {
+    PcdField f;
+    f.name = names[i];
     int64_t size = 0, count = 1;
     if (!absl::SimpleAtoi(sizes[i], &size) || (size != 1 && size != 2 && size != 4 && size != 8)) {
-      return bad(absl::StrCat("field '", fields[i], "': SIZE must be 1, 2, 4 or 8"));
+      return bad(absl::StrCat("field '", f.name, "': SIZE must be 1, 2, 4 or 8"));
     }
-    const std::string& type = types[i];
-    if (type != "I" && type != "U" && type != "F") {
-      return bad(absl::StrCat("field '", fields[i], "': TYPE must be I, U or F"));
+    if (types[i] != "I" && types[i] != "U" && types[i] != "F") {
+      return bad(absl::StrCat("field '", f.name, "': TYPE must be I, U or F"));
     }
-    if (type == "F" && size < 4) return bad(absl::StrCat("field '", fields[i], "': F needs SIZE 4 or 8"));
+    f.type = types[i][0];
+    if (f.type == 'F' && size < 4) return bad(absl::StrCat("field '", f.name, "': F needs SIZE 4 or 8"));
     if (!counts.empty() && (!absl::SimpleAtoi(counts[i], &count) || count < 1 || count > 1 << 16)) {
-      return bad(absl::StrCat("field '", fields[i], "': bad COUNT"));
+      return bad(absl::StrCat("field '", f.name, "': bad COUNT"));
     }
-    point_step += size * count;
+    f.size = static_cast<int>(size);
+    f.count = static_cast<int>(count);
+    f.offset = static_cast<int>(h.point_step);
+    h.point_step += size * count;
+    h.fields.push_back(f);
   }
-  // More than 2^28 points is no LiDAR scan; refusing it bounds the memory.
-  constexpr int64_t kMaxPoints = int64_t{1} << 28;
   if (width < 0) return bad("no WIDTH");
   if (height < 1 && width > 0) return bad("HEIGHT must be >= 1");
   if (width > kMaxPoints || height > kMaxPoints || width * height > kMaxPoints) return bad("too many points");
   if (points < 0) points = width * height;
   if (points != width * height) return bad("POINTS is not WIDTH x HEIGHT");
-  if (data == "ascii") return absl::OkStatus();
-  std::error_code ec;
-  const int64_t file_size = static_cast<int64_t>(std::filesystem::file_size(path, ec));
-  if (ec) return bad("cannot stat");
-  const int64_t body = file_size - static_cast<int64_t>(header_bytes);
-  const int64_t needed = data == "binary" ? points * point_step : (points > 0 ? 8 : 0);
-  if (body < needed) return bad("truncated point data");
-  return absl::OkStatus();
+  h.points = points;
+  return h;
+}
+
+// Parses one ascii value of `field` into its binary form at `out`, checking
+// that it fits the declared type.
+bool ParseAsciiValue(absl::string_view text, const PcdField& field, uint8_t* out) {
+  if (field.type == 'F') {
+    if (field.size == 4) {
+      float v;
+      if (!absl::SimpleAtof(text, &v)) return false;
+      std::memcpy(out, &v, 4);
+    } else {
+      double v;
+      if (!absl::SimpleAtod(text, &v)) return false;
+      std::memcpy(out, &v, 8);
+    }
+    return true;
+  }
+  int64_t v = 0;
+  uint64_t u = 0;
+  const bool is_signed = field.type == 'I';
+  if (is_signed ? !absl::SimpleAtoi(text, &v) : !absl::SimpleAtoi(text, &u)) return false;
+  const int bits = 8 * field.size;
+  if (is_signed && bits < 64 && (v < -(int64_t{1} << (bits - 1)) || v >= (int64_t{1} << (bits - 1)))) return false;
+  if (!is_signed && bits < 64 && u >= (uint64_t{1} << bits)) return false;
+  // Little-endian: the low bytes of the 64-bit value are the narrower type.
+  std::memcpy(out, is_signed ? static_cast<const void*>(&v) : static_cast<const void*>(&u), field.size);
+  return true;
+}
+
+// The points as rows of point_step bytes, whatever the file's encoding.
+absl::StatusOr<std::vector<uint8_t>> DecodeBody(absl::string_view body, const PcdHeader& h) {
+  const size_t step = static_cast<size_t>(h.point_step);
+  const size_t rows_bytes = static_cast<size_t>(h.points) * step;
+  std::vector<uint8_t> rows;
+  switch (h.encoding) {
+    case Encoding::kBinary:
+      if (body.size() < rows_bytes) return absl::InvalidArgumentError("truncated point data");
+      rows.assign(body.begin(), body.begin() + rows_bytes);
+      return rows;
+    case Encoding::kBinaryCompressed: {
+      // uint32 compressed size, uint32 uncompressed size, then LZF data
+      // holding each field's values for all points, field after field.
+      if (h.points == 0) return rows;
+      if (body.size() < 8) return absl::InvalidArgumentError("truncated compressed data");
+      uint32_t compressed = 0, uncompressed = 0;
+      std::memcpy(&compressed, body.data(), 4);
+      std::memcpy(&uncompressed, body.data() + 4, 4);
+      if (uncompressed != rows_bytes) {
+        return absl::InvalidArgumentError("compressed data size does not match POINTS x point size");
+      }
+      if (compressed > body.size() - 8) return absl::InvalidArgumentError("truncated compressed data");
+      std::vector<uint8_t> fields_major(rows_bytes);
+      const unsigned int got = pcl::lzfDecompress(body.data() + 8, compressed, fields_major.data(),
+                                                  static_cast<unsigned int>(rows_bytes));
+      if (got != rows_bytes) return absl::InvalidArgumentError("corrupt compressed data");
+      rows.resize(rows_bytes);
+      size_t block = 0;
+      for (const PcdField& f : h.fields) {
+        const size_t bytes = static_cast<size_t>(f.size) * f.count;
+        for (size_t i = 0; i < static_cast<size_t>(h.points); ++i) {
+          std::memcpy(&rows[i * step + f.offset], &fields_major[block + i * bytes], bytes);
+        }
+        block += bytes * static_cast<size_t>(h.points);
+      }
+      return rows;
+    }
+    case Encoding::kAscii: {
+      // Every value takes at least two bytes (a digit and a separator).
+      int64_t values_per_point = 0;
+      for (const PcdField& f : h.fields) values_per_point += f.count;
+      if (static_cast<double>(h.points) * values_per_point * 2 > static_cast<double>(body.size()) + 1) {
+        return absl::InvalidArgumentError("truncated point data");
+      }
+      rows.assign(rows_bytes, 0);
+      int64_t point = 0;
+      for (const absl::string_view line : absl::StrSplit(body, '\n')) {
+        const std::vector<absl::string_view> values =
+            absl::StrSplit(line, absl::ByAnyChar(" \t\r"), absl::SkipEmpty());
+        if (values.empty()) continue;
+        if (point == h.points) return absl::InvalidArgumentError("more points than POINTS");
+        if (static_cast<int64_t>(values.size()) != values_per_point) {
+          return absl::InvalidArgumentError(absl::StrCat("point ", point, ": ", values.size(),
+                                                         " values, expected ", values_per_point));
+        }
+        size_t v = 0;
+        for (const PcdField& f : h.fields) {
+          for (int e = 0; e < f.count; ++e, ++v) {
+            if (!ParseAsciiValue(values[v], f, &rows[point * step + f.offset + e * f.size])) {
+              return absl::InvalidArgumentError(absl::StrCat("point ", point, ": field '", f.name,
+                                                             "': bad value '", values[v], "'"));
+            }
+          }
+        }
+        ++point;
+      }
+      if (point != h.points) return absl::InvalidArgumentError("truncated point data");
+      return rows;
+    }
+  }
+  return absl::InternalError("unknown encoding");
+}
+
+const PcdField* FindField(const PcdHeader& h, absl::string_view name) {
+  for (const PcdField& f : h.fields) {
+    if (f.name == name) return &f;
+  }
+  return nullptr;
+}
+
+double ReadAs(const PcdField& f, const uint8_t* p) {
+  auto load = [p](auto v) {
+    std::memcpy(&v, p, sizeof(v));
+    return static_cast<double>(v);
+  };
+  switch (f.type) {
+    case 'F': return f.size == 4 ? load(float{}) : load(double{});
+    case 'I':
+      switch (f.size) {
+        case 1: return load(int8_t{});
+        case 2: return load(int16_t{});
+        case 4: return load(int32_t{});
+        default: return load(int64_t{});
+      }
+    default:
+      switch (f.size) {
+        case 1: return load(uint8_t{});
+        case 2: return load(uint16_t{});
+        case 4: return load(uint32_t{});
+        default: return load(uint64_t{});
+      }
+  }
 }
 
 }  // namespace
@@ -162,47 +257,41 @@ absl::Status ReadPcdFile(const std::string& path, Scan* scan) {
   if (!std::filesystem::is_regular_file(path, ec)) {
     return absl::NotFoundError(absl::StrCat(path, ": no such file"));
   }
-  if (absl::Status header = ValidateHeader(path); !header.ok()) return header;
-  pcl::PCLPointCloud2 cloud;
-  pcl::PCDReader reader;
-  int result = -1;
-  try {
-    result = reader.read(path, cloud);
-  } catch (const std::exception& e) {
-    return absl::InvalidArgumentError(absl::StrCat(path, ": not a readable PCD file: ", e.what()));
+  absl::StatusOr<std::string> bytes = ReadTextFile(path);
+  if (!bytes.ok()) return bytes.status();
+  auto bad = [&](const absl::Status& s) {
+    return absl::InvalidArgumentError(absl::StrCat(path, ": not a readable PCD file: ", s.message()));
+  };
+  absl::StatusOr<PcdHeader> header = ParseHeader(*bytes);
+  if (!header.ok()) return bad(header.status());
+  const PcdField* axis[3] = {FindField(*header, "x"), FindField(*header, "y"), FindField(*header, "z")};
+  for (const PcdField* f : axis) {
+    if (f == nullptr) return absl::InvalidArgumentError(absl::StrCat(path, ": needs fields x, y and z"));
   }
-  if (result < 0) {
-    return absl::InvalidArgumentError(absl::StrCat(path, ": not a readable PCD file"));
-  }
-  const PCLPointField* axis[3] = {FindField(cloud, "x"), FindField(cloud, "y"), FindField(cloud, "z")};
-  for (const PCLPointField* f : axis) {
-    if (f == nullptr) {
-      return absl::InvalidArgumentError(absl::StrCat(path, ": needs fields x, y and z"));
+  const PcdField* intensity = FindField(*header, "intensity");
+  const PcdField* offset = FindField(*header, "offset_time");
+  for (const PcdField* f : {axis[0], axis[1], axis[2], intensity, offset}) {
+    if (f != nullptr && f->count != 1) {
+      return absl::InvalidArgumentError(absl::StrCat(path, ": field '", f->name, "' must have COUNT 1"));
     }
   }
-  const PCLPointField* intensity = FindField(cloud, "intensity");
-  const PCLPointField* offset = FindField(cloud, "offset_time");
-  for (const PCLPointField* f : {axis[0], axis[1], axis[2], intensity, offset}) {
-    if (f != nullptr) {
-      if (absl::Status s = CheckField(path, *f, cloud); !s.ok()) return s;
-    }
-  }
-  const size_t n = static_cast<size_t>(cloud.width) * cloud.height;
-  if (cloud.data.size() < n * cloud.point_step) {
-    return absl::InvalidArgumentError(absl::StrCat(path, ": truncated point data"));
-  }
+  absl::StatusOr<std::vector<uint8_t>> rows =
+      DecodeBody(absl::string_view(*bytes).substr(header->body_offset), *header);
+  if (!rows.ok()) return bad(rows.status());
+
+  const size_t n = static_cast<size_t>(header->points);
   scan->points.resize(n);
   scan->time_offset_ns.clear();
   if (offset != nullptr) scan->time_offset_ns.resize(n);
   for (size_t i = 0; i < n; ++i) {
-    const uint8_t* row = cloud.data.data() + i * cloud.point_step;
+    const uint8_t* row = rows->data() + i * header->point_step;
     LidarPoint& p = scan->points[i];
-    p.x = static_cast<float>(ReadAs(axis[0]->datatype, row + axis[0]->offset));
-    p.y = static_cast<float>(ReadAs(axis[1]->datatype, row + axis[1]->offset));
-    p.z = static_cast<float>(ReadAs(axis[2]->datatype, row + axis[2]->offset));
-    p.intensity = intensity ? static_cast<float>(ReadAs(intensity->datatype, row + intensity->offset)) : 0.0f;
+    p.x = static_cast<float>(ReadAs(*axis[0], row + axis[0]->offset));
+    p.y = static_cast<float>(ReadAs(*axis[1], row + axis[1]->offset));
+    p.z = static_cast<float>(ReadAs(*axis[2], row + axis[2]->offset));
+    p.intensity = intensity ? static_cast<float>(ReadAs(*intensity, row + intensity->offset)) : 0.0f;
     if (offset != nullptr) {
-      const double t = ReadAs(offset->datatype, row + offset->offset);
+      const double t = ReadAs(*offset, row + offset->offset);
       if (!(t >= 0.0 && t <= 4294967295.0)) {
         return absl::InvalidArgumentError(absl::StrCat(
             path, ": point ", i, ": offset_time ", t, " is not a uint32 nanosecond offset"));

@@ -3,9 +3,12 @@
 //
 // Fields: x, y, z (required); intensity (optional, 0 when absent);
 // offset_time (optional, the point's time after the scan's t_ns in ns, the
-// name Livox's driver uses). Each may be stored as any PCD scalar type; the
-// value is converted. Written files are binary with x y z intensity as
-// float32 and, when the scan has time offsets, offset_time as uint32.
+// name Livox's driver uses); each with COUNT 1 and any PCD scalar type (the
+// value is converted); other fields are skipped. Written files are binary
+// with x y z intensity as float32 and, when the scan has time offsets,
+// offset_time as uint32, by PCL. Reading is our own, header and body checked
+// value by value: PCL 1.13's reader crashes on malformed headers and reads
+// malformed ascii bodies as zeros.
 #ifndef UAVTRACK_IO_PCD_FILE_H_
 #define UAVTRACK_IO_PCD_FILE_H_
 

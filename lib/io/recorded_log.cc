@@ -37,6 +37,7 @@ absl::StatusOr<std::vector<ScanEntry>> ReadScanIndex(const std::string& dir) {
     if (!t.ok()) return LineError(path, line.number, t.status().message());
     e.index = *index;
     e.t_ns = *t;
+    e.line = line.number;
     e.file = std::string(absl::StripAsciiWhitespace(f[2]));
     if (e.file.empty()) return LineError(path, line.number, "file: empty");
     if (!scans.empty() && e.index <= scans.back().index) {
@@ -71,8 +72,8 @@ absl::StatusOr<RecordedLog> RecordedLog::Open(const std::string& dir) {
   for (const ScanEntry& e : log.scans_) {
     absl::StatusOr<Pose> pose = trajectory.At(e.t_ns);
     if (!pose.ok()) {
-      return absl::InvalidArgumentError(
-          absl::StrCat(poses_path, ": scan ", e.index, ": ", pose.status().message()));
+      return LineError(Join(dir, kScansFile), e.line,
+                       absl::StrCat("scan ", e.index, ": ", pose.status().message(), " in ", poses_path));
     }
     log.poses_.push_back(*pose);
   }
@@ -81,7 +82,8 @@ absl::StatusOr<RecordedLog> RecordedLog::Open(const std::string& dir) {
   log.truth_range_.assign(log.scans_.size(), {0, 0});
   if (fs::exists(truth_path, ec)) {
     log.has_ground_truth_ = true;
-    UAVTRACK_ASSIGN_OR_RETURN(log.truth_, ReadGroundTruthFile(truth_path));
+    std::vector<int> truth_lines;
+    UAVTRACK_ASSIGN_OR_RETURN(log.truth_, ReadGroundTruthFile(truth_path, &truth_lines));
     // Rows are sorted by time; each run of equal times belongs to one scan.
     size_t scan = 0;
     for (size_t begin = 0; begin < log.truth_.size();) {
@@ -90,8 +92,7 @@ absl::StatusOr<RecordedLog> RecordedLog::Open(const std::string& dir) {
       while (end < log.truth_.size() && log.truth_[end].t_ns == t) ++end;
       while (scan < log.scans_.size() && log.scans_[scan].t_ns < t) ++scan;
       if (scan == log.scans_.size() || log.scans_[scan].t_ns != t) {
-        return absl::InvalidArgumentError(
-            absl::StrCat(truth_path, ": t_ns ", t, " is not the time of any scan"));
+        return LineError(truth_path, truth_lines[begin], absl::StrCat("t_ns ", t, " is not the time of any scan"));
       }
       log.truth_range_[scan] = {begin, end};
       begin = end;
@@ -155,6 +156,8 @@ absl::Status RecordedLogWriter::Add(const Scan& scan, const Pose& pose,
           absl::StrCat("truth row t_ns ", row.t_ns, " is not the scan's ", scan.t_ns));
     }
   }
+  // What the reader would refuse, the writer refuses first.
+  UAVTRACK_RETURN_IF_ERROR(CheckScanTruth(truth));
   const std::string file = absl::StrFormat("scans/%06d.pcd", next_index_);
   UAVTRACK_RETURN_IF_ERROR(WritePcdFile(Join(dir_, file), scan));
   scans_ << next_index_ << "," << scan.t_ns << "," << file << "\n" << std::flush;

@@ -36,6 +36,7 @@ struct ScanEntry {
   int64_t index = 0;
   int64_t t_ns = 0;
   std::string file;  // as written in scans.csv
+  int line = 0;      // its line in scans.csv, for error messages
 };
 
 class RecordedLog {
@@ -56,7 +57,9 @@ class RecordedLog {
   const Pose& PoseAt(size_t i) const { return poses_[i]; }
 
   bool has_ground_truth() const { return has_ground_truth_; }
-  // The ground-truth rows of scan i (empty without ground truth).
+  // The ground-truth rows of scan i: empty without ground truth, and for a
+  // scan the file has no rows for (scorers skip such scans, see
+  // eval::DetectorReplay::unscored_scans).
   absl::Span<const TargetTruth> TruthAt(size_t i) const;
 
  private:
@@ -85,7 +88,8 @@ class RecordedLogWriter {
   static absl::StatusOr<RecordedLogWriter> Create(const std::string& dir, const Options& options);
 
   // InvalidArgument for a scan not later than the previous one, an invalid
-  // pose, or truth rows whose t_ns is not the scan's.
+  // pose, or truth rows whose t_ns is not the scan's, with a non-finite
+  // position or a target listed twice.
   absl::Status Add(const Scan& scan, const Pose& pose, absl::Span<const TargetTruth> truth);
 
   // Closes the files; the status tells whether everything reached the disk.

@@ -105,11 +105,13 @@ absl::StatusOr<int64_t> ParseSecondsAsNs(absl::string_view field_name, absl::str
   absl::string_view fraction =
       dot == absl::string_view::npos ? absl::string_view() : digits.substr(dot + 1);
   if (whole.empty() && fraction.empty()) return bad();
-  if (fraction.size() > 9) return bad();
+  if (fraction.size() > 9 || whole.size() > 10) return bad();
   int64_t seconds = 0, nanos = 0;
-  if (!whole.empty() && (!absl::SimpleAtoi(whole, &seconds) || seconds < 0 || seconds > 9'000'000'000)) {
-    return bad();
+  for (const char c : whole) {  // digits only: SimpleAtoi would take "+5" and " 5"
+    if (c < '0' || c > '9') return bad();
+    seconds = seconds * 10 + (c - '0');
   }
+  if (seconds > 9'000'000'000) return bad();
   for (size_t i = 0; i < 9; ++i) {
     const char c = i < fraction.size() ? fraction[i] : '0';
     if (c < '0' || c > '9') return bad();

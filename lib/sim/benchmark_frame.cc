@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 
+#include "lib/config/field_checks.h"
 #include "lib/core/status_macros.h"
 #include "lib/sim/lidar_model.h"
 #include "lib/sim/quadrotor.h"
@@ -17,7 +18,8 @@ namespace {
 
 // Inner half-width of the courtyard and height of its buildings: every beam
 // of the inverted sensor, up to 7 degrees above the horizon, meets a wall
-// within 32 m, well inside the walls' 58 m reach.
+// within 32 m, well inside the walls' 60 m reach (MaxRangeForReflectivity at
+// the buildings' 0.45).
 constexpr double kCourtyardHalfWidth = 22.0;
 constexpr double kBuildingHeight = 20.0;
 constexpr double kWallThickness = 2.0;
@@ -44,7 +46,10 @@ std::vector<Shape> Courtyard() {
 
 }  // namespace
 
-absl::StatusOr<SimFrame> MakeBenchmarkFrame(uint64_t seed, double observer_height_m) {
+absl::StatusOr<SimFrame> MakeBenchmarkFrame(uint64_t seed,
+                                            double observer_height_m) {
+  UAVTRACK_RETURN_IF_ERROR(config::CheckAbove(
+      "observer_height_m", observer_height_m, 0.0, /*inclusive=*/false));
   UAVTRACK_ASSIGN_OR_RETURN(const QuadrotorModel f450, MakeQuadrotor(1.0));
   std::vector<Target> targets;
   for (const Eigen::Vector3d& position :

@@ -1,7 +1,9 @@
 // One realistic Mid-360 frame for benchmarking what consumes scans: an
 // inverted sensor hovering in a courtyard closed by 20 m buildings, so
 // nearly every one of the 20,000 beams returns (dense walls and ground),
-// with five F450 targets 10-24 m away giving a few points each.
+// with five F450 targets 12.4-24.9 m away giving 0-3 points each: 3, 2, 2, 0
+// and 1 at the default height, whatever the seed (the pattern's frame misses
+// target 4, 22.5 m away, although it is visible).
 #ifndef UAVTRACK_SIM_BENCHMARK_FRAME_H_
 #define UAVTRACK_SIM_BENCHMARK_FRAME_H_
 
@@ -19,8 +21,9 @@ inline constexpr double kBenchmarkObserverHeightM = 14.0;
 // `seed` drives the range noise; the scene is fixed. No input files. At
 // 10 m the ground sits exactly at the default h_min and half of it passes
 // the ROI filter on range noise alone: the worst case for what follows.
-absl::StatusOr<SimFrame> MakeBenchmarkFrame(uint64_t seed,
-                                            double observer_height_m = kBenchmarkObserverHeightM);
+// InvalidArgument naming observer_height_m unless it is finite and > 0.
+absl::StatusOr<SimFrame> MakeBenchmarkFrame(
+    uint64_t seed, double observer_height_m = kBenchmarkObserverHeightM);
 
 }  // namespace uavtrack::sim
 

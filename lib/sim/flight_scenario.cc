@@ -18,8 +18,6 @@
 namespace uavtrack::sim {
 namespace {
 
-constexpr double kDegToRad = M_PI / 180.0;
-
 // The observer holds station 14 m up with the drift and sway of a real
 // hover: a few decimetres, a degree or two of tilt, and a slow turn.
 constexpr double kHoverHeightM = 14.0;
@@ -113,10 +111,10 @@ absl::StatusOr<FlightScenario> FlightScenario::Create(
   UAVTRACK_ASSIGN_OR_RETURN(LidarModel lidar,
                             LidarModel::Create(lidar_options));
   UAVTRACK_ASSIGN_OR_RETURN(QuadrotorModel f450, MakeQuadrotor(1.0));
-  return FlightScenario(
-      options.num_scans,
-      recorded.Shifted(kFlightEpochNs - recorded.start_ns(), TargetOffset()),
-      std::move(f450), std::move(lidar));
+  UAVTRACK_ASSIGN_OR_RETURN(
+      MocapTrack track, recorded.StartingAt(kFlightEpochNs, TargetOffset()));
+  return FlightScenario(options.num_scans, std::move(track), std::move(f450),
+                        std::move(lidar));
 }
 
 absl::StatusOr<SimFrame> FlightScenario::Next() {

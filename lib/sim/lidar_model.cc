@@ -45,11 +45,17 @@ absl::StatusOr<LidarModel> LidarModel::Create(LidarOptions options) {
   return LidarModel(std::move(options), *std::move(airframe));
 }
 
-RenderedScan LidarModel::Render(const Scene& scene, const Pose& sensor_pose,
-                                int64_t t_ns) {
+absl::StatusOr<RenderedScan> LidarModel::Render(const Scene& scene,
+                                                const Pose& sensor_pose,
+                                                int64_t t_ns) {
   // Nothing, however bright, returns from beyond this.
   static const double kFarthestReturn = MaxRangeForReflectivity(1.0);
 
+  const absl::StatusOr<Pose> pose = ValidatePose(sensor_pose);
+  if (!pose.ok()) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("sensor ", pose.status().message()));
+  }
   RenderedScan out;
   out.scan.t_ns = t_ns;
   out.scan.sensor_id = options_.sensor_id;
@@ -64,18 +70,22 @@ RenderedScan LidarModel::Render(const Scene& scene, const Pose& sensor_pose,
         airframe_.RayCast(Ray{Eigen::Vector3d::Zero(), shot.direction},
                           options_.min_range_m, kFarthestReturn);
     const std::optional<RayHit> world_hit = scene.RayCast(
-        Ray{sensor_pose.position, sensor_pose.orientation * shot.direction},
+        Ray{pose->position, pose->orientation * shot.direction},
         options_.min_range_m,
         airframe_hit ? airframe_hit->range : kFarthestReturn);
     const std::optional<RayHit>& hit = world_hit ? world_hit : airframe_hit;
     if (!hit || hit->range > MaxRangeForReflectivity(hit->reflectivity)) {
       continue;
     }
+    // Noise can carry a return just past the blind zone into it, or with no
+    // blind zone behind the sensor; the sensor reports neither, so the point
+    // is dropped (after its draw, which keeps the stream as documented).
+    const double range =
+        hit->range + options_.range_noise_stddev_m * unit_normal_(rng_);
+    if (range <= options_.min_range_m) continue;
     if (world_hit && world_hit->kind == HitKind::kTarget) {
       ++out.returns_per_target[world_hit->index];
     }
-    const double range =
-        hit->range + options_.range_noise_stddev_m * unit_normal_(rng_);
     const Eigen::Vector3d p = range * shot.direction;
     out.scan.points.push_back({static_cast<float>(p.x()),
                                static_cast<float>(p.y()),

@@ -28,10 +28,18 @@ namespace uavtrack::sim {
 double MaxRangeForReflectivity(double reflectivity);
 
 struct LidarOptions {
-  uint64_t seed = 1;  // of the range noise
+  // Of the range noise. The noise is one draw of the standard library's
+  // std::normal_distribution per beam that reaches a surface within range, in
+  // firing order, so a point's noise depends on which beams before it
+  // returned (a change to the scene shifts the noise of every later point),
+  // and the standard leaves normal_distribution's algorithm to the library:
+  // the same seed gives the same scans with the same build, not across
+  // standard libraries.
+  uint64_t seed = 1;
   // Gaussian range noise along the beam, 1 sigma (the data sheet's 2 cm).
   double range_noise_stddev_m = 0.02;
-  // The blind zone: surfaces nearer than this give no return.
+  // The blind zone: surfaces nearer than this give no return, and neither
+  // does a return whose noisy range falls to this or below.
   double min_range_m = 0.1;
   std::string sensor_id = "mid360-sim";
   // The observer's own airframe (landing gear, arms) in frame L: it moves
@@ -53,12 +61,20 @@ class LidarModel {
   // noise or minimum range, or an airframe shape that fails ValidateShape.
   static absl::StatusOr<LidarModel> Create(LidarOptions options);
 
-  // The next frame of the pattern seen from `sensor_pose` (L in G), stamped
-  // t_ns, with the per-point firing times. The scene is taken as frozen over
-  // the frame's 100 ms: nothing is smeared by motion within the frame, so
-  // the points need no de-skewing.
-  RenderedScan Render(const Scene& scene, const Pose& sensor_pose,
-                      int64_t t_ns);
+  // The next frame of the pattern seen from `sensor_pose` (L in G: a point
+  // p_L lies at orientation * p_L + position, a beam fired along d_L travels
+  // along orientation * d_L), stamped t_ns. Every beam is cast from that one
+  // pose into that one scene, both frozen at t_ns, while each point's
+  // time_offset_ns is its nominal firing time within the 100 ms frame, as the
+  // real sensor reports it: the points carry no motion within the frame, and
+  // de-skewing them by their offsets would move them away from where they
+  // were rendered. InvalidArgument, without using up a frame of the pattern,
+  // when ValidatePose (core/pose.h) rejects the pose; its quaternion is
+  // normalised otherwise.
+  absl::StatusOr<RenderedScan> Render(const Scene& scene,
+                                      const Pose& sensor_pose, int64_t t_ns);
+
+  double min_range_m() const { return options_.min_range_m; }
 
  private:
   LidarModel(LidarOptions options, Scene airframe)

@@ -14,8 +14,6 @@ constexpr double kRevolutionsPerSecond = 10.0;
 // four emitters advances by 180 whole periods plus the golden fraction 0.618.
 constexpr double kElevationSwingHz = (180.0 + 0.618034) / 0.4;
 
-constexpr double kDegToRad = M_PI / 180.0;
-
 }  // namespace
 
 bool InMid360FieldOfView(const Eigen::Vector3d& p_sensor) {

@@ -20,12 +20,17 @@
 #ifndef UAVTRACK_SIM_MID360_PATTERN_H_
 #define UAVTRACK_SIM_MID360_PATTERN_H_
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
 #include <Eigen/Core>
 
 namespace uavtrack::sim {
+
+// The data sheet gives angles in degrees; the simulator turns them into
+// radians with this one factor.
+inline constexpr double kDegToRad = M_PI / 180.0;
 
 inline constexpr double kMid360MinElevationDeg = -7.0;
 inline constexpr double kMid360MaxElevationDeg = 52.0;

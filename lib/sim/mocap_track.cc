@@ -2,18 +2,18 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <iterator>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "absl/status/status.h"
-#include "absl/strings/ascii.h"
-#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/string_view.h"
+#include "lib/core/status_macros.h"
+#include "lib/io/text_file.h"
 
 namespace uavtrack::sim {
 namespace {
@@ -26,55 +26,67 @@ struct Sample {
   Eigen::Vector3d position;
 };
 
+// The row's fields; the error is the message for io::LineError.
 absl::StatusOr<Sample> ParseRow(absl::string_view row) {
   const std::vector<absl::string_view> fields = absl::StrSplit(row, ',');
   if (fields.size() != 4) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("expected 4 comma-separated fields (", kHeader, "), got ",
-                     fields.size()));
+    return absl::InvalidArgumentError(absl::StrCat(
+        "expected 4 fields (", kHeader, "), got ", fields.size()));
   }
   Sample sample;
-  if (!absl::SimpleAtoi(fields[0], &sample.t_ns)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("t_ns '", fields[0], "' is not an integer"));
-  }
+  UAVTRACK_ASSIGN_OR_RETURN(sample.t_ns, io::ParseInt64("t_ns", fields[0]));
   for (int i = 0; i < 3; ++i) {
     const absl::string_view field = fields[i + 1];
-    if (!absl::SimpleAtod(field, &sample.position[i]) ||
-        !std::isfinite(sample.position[i])) {
+    UAVTRACK_ASSIGN_OR_RETURN(sample.position[i],
+                              io::ParseDouble(kAxisNames[i], field));
+    if (!std::isfinite(sample.position[i])) {
       return absl::InvalidArgumentError(
-          absl::StrCat(kAxisNames[i], " '", field, "' is not a finite number"));
+          absl::StrCat(kAxisNames[i], ": not finite: '", field, "'"));
     }
   }
   return sample;
 }
 
+// later - earlier for later >= earlier, exact even where the signed
+// difference would overflow.
+uint64_t SpanNs(int64_t earlier, int64_t later) {
+  return static_cast<uint64_t>(later) - static_cast<uint64_t>(earlier);
+}
+
 }  // namespace
 
 absl::StatusOr<MocapTrack> MocapTrack::Load(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return absl::NotFoundError(absl::StrCat(path, ": cannot open"));
-  std::string line;
-  if (!std::getline(in, line) || absl::StripAsciiWhitespace(line) != kHeader) {
-    return absl::InvalidArgumentError(
-        absl::StrCat(path, ":1: expected the header ", kHeader));
-  }
+  UAVTRACK_ASSIGN_OR_RETURN(const std::string text, io::ReadTextFile(path));
+  UAVTRACK_ASSIGN_OR_RETURN(const std::vector<io::TextLine> rows,
+                            io::CsvRows(path, text, kHeader));
   std::vector<int64_t> times;
   std::vector<Eigen::Vector3d> positions;
-  for (int line_number = 2; std::getline(in, line); ++line_number) {
-    const absl::string_view row = absl::StripAsciiWhitespace(line);
-    if (row.empty()) continue;
-    absl::StatusOr<Sample> sample = ParseRow(row);
+  for (const io::TextLine& row : rows) {
+    const absl::StatusOr<Sample> sample = ParseRow(row.text);
     if (!sample.ok()) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          path, ":", line_number, ": ", sample.status().message()));
+      return io::LineError(path, row.number, sample.status().message());
     }
-    if (!times.empty() && sample->t_ns <= times.back()) continue;
+    if (!times.empty()) {
+      if (sample->t_ns < times.back()) {
+        return io::LineError(
+            path, row.number,
+            absl::StrCat("t_ns ", sample->t_ns,
+                         " is before the previous row's ", times.back(),
+                         ": times must not decrease"));
+      }
+      // A repeated time: recorders sometimes write a sample twice. The first
+      // is kept, as replay needs strictly increasing times.
+      if (sample->t_ns == times.back()) continue;
+      if (SpanNs(times.front(), sample->t_ns) > kMaxMocapSpanNs) {
+        return io::LineError(
+            path, row.number,
+            absl::StrCat("t_ns ", sample->t_ns, " is more than 2^61 ns (",
+                         kMaxMocapSpanNs, ", 73 years) after the first row's ",
+                         times.front()));
+      }
+    }
     times.push_back(sample->t_ns);
     positions.push_back(sample->position);
-  }
-  if (in.bad()) {
-    return absl::DataLossError(absl::StrCat(path, ": read error"));
   }
   if (times.size() < 2) {
     return absl::InvalidArgumentError(absl::StrCat(
@@ -94,22 +106,33 @@ absl::StatusOr<Eigen::Vector3d> MocapTrack::PositionAt(int64_t t_ns) const {
 }
 
 Eigen::Vector3d MocapTrack::PositionAtMirrored(int64_t t_ns) const {
-  // Forwards then backwards is periodic with twice the track's duration.
+  // Forwards then backwards is periodic with twice the track's duration,
+  // which fits int64 because the duration is at most kMaxMocapSpanNs.
   const int64_t duration = end_ns() - start_ns();
   const int64_t period = 2 * duration;
-  int64_t into_period = (t_ns - start_ns()) % period;
+  // (t_ns - start) mod period, reducing each term first: t_ns - start itself
+  // overflows for a t_ns far enough from the track.
+  int64_t into_period = (t_ns % period - start_ns() % period) % period;
   if (into_period < 0) into_period += period;
   const int64_t into_track =
       into_period <= duration ? into_period : period - into_period;
   return Interpolate(start_ns() + into_track);
 }
 
-MocapTrack MocapTrack::Shifted(int64_t dt_ns,
-                               const Eigen::Vector3d& offset) const {
-  MocapTrack shifted = *this;
-  for (int64_t& t : shifted.t_ns_) t += dt_ns;
-  for (Eigen::Vector3d& p : shifted.positions_) p += offset;
-  return shifted;
+absl::StatusOr<MocapTrack> MocapTrack::StartingAt(
+    int64_t new_start_ns, const Eigen::Vector3d& offset) const {
+  // Each time's distance from the start is at most kMaxMocapSpanNs; only
+  // adding it to new_start_ns can overflow, and the end would overflow first.
+  const int64_t duration = end_ns() - start_ns();
+  if (new_start_ns > std::numeric_limits<int64_t>::max() - duration) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "start_ns = ", new_start_ns, ": the track's ", duration,
+        " ns would end past the largest int64 time"));
+  }
+  MocapTrack moved = *this;
+  for (int64_t& t : moved.t_ns_) t = new_start_ns + (t - start_ns());
+  for (Eigen::Vector3d& p : moved.positions_) p += offset;
+  return moved;
 }
 
 Eigen::Vector3d MocapTrack::Interpolate(int64_t t_ns) const {

@@ -15,14 +15,22 @@
 
 namespace uavtrack::sim {
 
+// The longest time a track may span, 2^61 ns (73 years): twice it, the
+// period of PositionAtMirrored, still fits int64.
+inline constexpr int64_t kMaxMocapSpanNs = int64_t{1} << 61;
+
 class MocapTrack {
  public:
-  // Reads a CSV whose first line is the header `t_ns,x,y,z` and whose rows
-  // are the time in ns and the position in metres. Blank lines are skipped. A
-  // row not later than the previous kept row is dropped: recorders sometimes
-  // repeat a timestamp, and replay needs strictly increasing times. NotFound
-  // when the file cannot be opened; InvalidArgument "<path>:<line>: ..." for
-  // a bad header or row, and when fewer than two rows remain.
+  // Reads a CSV (io/text_file.h: blank and '#' comment lines skipped) whose
+  // first line is the header `t_ns,x,y,z` and whose rows are the time in ns
+  // and the position in metres. A row with the same time as the previous one
+  // is dropped, the first kept: recorders sometimes repeat a timestamp, and
+  // replay needs strictly increasing times. NotFound when the file cannot be
+  // opened; InvalidArgument "<path>:<line>: ..." for a bad header or row, a
+  // time earlier than the previous row's (a clock reset: dropping the rows
+  // after it would silently lose the rest of the flight) or more than
+  // kMaxMocapSpanNs after the first row's, and InvalidArgument "<path>: ..."
+  // when fewer than two rows remain.
   static absl::StatusOr<MocapTrack> Load(const std::string& path);
 
   int64_t start_ns() const { return t_ns_.front(); }
@@ -39,9 +47,11 @@ class MocapTrack {
   // jump from the landing spot back to the take-off spot.
   Eigen::Vector3d PositionAtMirrored(int64_t t_ns) const;
 
-  // The same flight dt_ns later and displaced by `offset`: flights recorded
-  // at different times and places, brought into one scenario.
-  MocapTrack Shifted(int64_t dt_ns, const Eigen::Vector3d& offset) const;
+  // The same flight starting at `new_start_ns` and displaced by `offset`:
+  // flights recorded at different times and places, brought into one
+  // scenario. InvalidArgument when its end would pass the largest int64 time.
+  absl::StatusOr<MocapTrack> StartingAt(int64_t new_start_ns,
+                                        const Eigen::Vector3d& offset) const;
 
  private:
   MocapTrack(std::vector<int64_t> t_ns, std::vector<Eigen::Vector3d> positions)
@@ -50,7 +60,8 @@ class MocapTrack {
   // t_ns within [start_ns, end_ns].
   Eigen::Vector3d Interpolate(int64_t t_ns) const;
 
-  std::vector<int64_t> t_ns_;  // strictly increasing, at least two
+  // Strictly increasing, at least two, spanning at most kMaxMocapSpanNs.
+  std::vector<int64_t> t_ns_;
   std::vector<Eigen::Vector3d> positions_;
 };
 

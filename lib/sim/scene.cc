@@ -10,6 +10,7 @@
 #include "absl/container/flat_hash_set.h"
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
+#include "lib/sim/shape_validation.h"
 
 namespace uavtrack::sim {
 
@@ -18,11 +19,12 @@ absl::StatusOr<Scene> Scene::Create(std::vector<Shape> static_shapes,
   std::vector<std::optional<BoundingSphere>> static_bounds;
   static_bounds.reserve(static_shapes.size());
   for (size_t i = 0; i < static_shapes.size(); ++i) {
-    const absl::Status valid = ValidateShape(static_shapes[i]);
+    absl::StatusOr<Shape> valid = ValidateShape(static_shapes[i]);
     if (!valid.ok()) {
       return absl::InvalidArgumentError(
-          absl::StrCat("static shape ", i, ": ", valid.message()));
+          absl::StrCat("static shape ", i, ": ", valid.status().message()));
     }
+    static_shapes[i] = *std::move(valid);
     static_bounds.push_back(BoundsOf(static_shapes[i]));
   }
 
@@ -30,7 +32,7 @@ absl::StatusOr<Scene> Scene::Create(std::vector<Shape> static_shapes,
   placed.reserve(targets.size());
   absl::flat_hash_set<int64_t> ids;
   for (size_t i = 0; i < targets.size(); ++i) {
-    const Target& target = targets[i];
+    Target& target = targets[i];
     const std::string name =
         absl::StrCat("target ", i, " (id ", target.id, ")");
     if (!ids.insert(target.id).second) {
@@ -44,12 +46,13 @@ absl::StatusOr<Scene> Scene::Create(std::vector<Shape> static_shapes,
     // farthest part.
     double radius = 0.0;
     for (size_t p = 0; p < target.model.parts.size(); ++p) {
-      const Shape& part = target.model.parts[p];
-      const absl::Status valid = ValidateShape(part);
+      Shape& part = target.model.parts[p];
+      absl::StatusOr<Shape> valid = ValidateShape(part);
       if (!valid.ok()) {
         return absl::InvalidArgumentError(
-            absl::StrCat(name, " part ", p, ": ", valid.message()));
+            absl::StrCat(name, " part ", p, ": ", valid.status().message()));
       }
+      part = *std::move(valid);
       const std::optional<BoundingSphere> bounds = BoundsOf(part);
       if (!bounds) {
         return absl::InvalidArgumentError(

@@ -38,15 +38,17 @@ struct RayHit {
 // few dozen objects and keeps every query free of time.
 class Scene {
  public:
-  // InvalidArgument naming the static shape or target (by index) whose shape
-  // fails ValidateShape, a target part that is an unbounded plane, a
-  // non-finite target position or yaw, or a repeated target id.
+  // The scene keeps the shapes and target parts as ValidateShape returns them
+  // (rotations and axes normalised). InvalidArgument naming the static shape
+  // or target (by index) whose shape fails ValidateShape, a target part that
+  // is an unbounded plane, a non-finite target position or yaw, or a repeated
+  // target id.
   static absl::StatusOr<Scene> Create(std::vector<Shape> static_shapes,
                                       std::vector<Target> targets);
 
-  // The nearest surface the ray crosses at a distance in (min_range,
-  // max_range), or nothing. `ignored_target`, if set, is a target id the ray
-  // passes through.
+  // The nearest surface the ray (unit direction) crosses at a distance in
+  // (min_range, max_range), or nothing. `ignored_target`, if set, is a target
+  // id the ray passes through.
   std::optional<RayHit> RayCast(
       const Ray& ray, double min_range, double max_range,
       std::optional<int64_t> ignored_target = std::nullopt) const;

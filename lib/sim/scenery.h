@@ -23,8 +23,8 @@ HorizontalPlane Ground();
 Box Building(const Eigen::Vector2d& center, const Eigen::Vector2d& half_size,
              double height);
 
-// A 0.2 m trunk of `trunk_height` metres under a spherical crown of
-// `crown_radius` metres; foliage is dark to a near-infrared LiDAR.
+// A trunk of 0.2 m radius and `trunk_height` metres under a spherical crown
+// of `crown_radius` metres; foliage is dark to a near-infrared LiDAR.
 std::vector<Shape> Tree(const Eigen::Vector2d& base, double trunk_height,
                         double crown_radius);
 

@@ -4,92 +4,12 @@
 #include <cmath>
 #include <initializer_list>
 #include <limits>
-#include <string>
 #include <utility>
-
-#include "absl/strings/str_cat.h"
-#include "absl/strings/string_view.h"
-#include "lib/core/pose.h"
-#include "lib/core/status_macros.h"
 
 namespace uavtrack::sim {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-std::string Format(const Eigen::Vector3d& v) {
-  return absl::StrCat("(", v.x(), ", ", v.y(), ", ", v.z(), ")");
-}
-
-absl::Status CheckReflectivity(absl::string_view shape, double reflectivity) {
-  if (!(reflectivity >= 0.0 && reflectivity <= 1.0)) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        shape, " reflectivity = ", reflectivity, ": must be in [0, 1]"));
-  }
-  return absl::OkStatus();
-}
-
-absl::Status CheckFinite(absl::string_view shape, absl::string_view field,
-                         const Eigen::Vector3d& v) {
-  if (!v.allFinite()) {
-    return absl::InvalidArgumentError(
-        absl::StrCat(shape, " ", field, " = ", Format(v), ": must be finite"));
-  }
-  return absl::OkStatus();
-}
-
-absl::Status CheckPositive(absl::string_view shape, absl::string_view field,
-                           double value) {
-  if (!(value > 0.0 && std::isfinite(value))) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        shape, " ", field, " = ", value, ": must be positive and finite"));
-  }
-  return absl::OkStatus();
-}
-
-absl::Status CheckUnit(absl::string_view shape, absl::string_view field,
-                       double norm) {
-  if (!(std::abs(norm - 1.0) <= kQuaternionNormTolerance)) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        shape, " ", field, " has norm ", norm, ": must have unit length"));
-  }
-  return absl::OkStatus();
-}
-
-absl::Status Validate(const HorizontalPlane& plane) {
-  if (!std::isfinite(plane.height)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("plane height = ", plane.height, ": must be finite"));
-  }
-  return CheckReflectivity("plane", plane.reflectivity);
-}
-
-absl::Status Validate(const Box& box) {
-  UAVTRACK_RETURN_IF_ERROR(CheckFinite("box", "center", box.center));
-  for (int i = 0; i < 3; ++i) {
-    UAVTRACK_RETURN_IF_ERROR(CheckPositive(
-        "box", absl::StrCat("half_extents[", i, "]"), box.half_extents[i]));
-  }
-  UAVTRACK_RETURN_IF_ERROR(
-      CheckUnit("box", "rotation", box.rotation.coeffs().norm()));
-  return CheckReflectivity("box", box.reflectivity);
-}
-
-absl::Status Validate(const Cylinder& cylinder) {
-  UAVTRACK_RETURN_IF_ERROR(CheckFinite("cylinder", "center", cylinder.center));
-  UAVTRACK_RETURN_IF_ERROR(CheckUnit("cylinder", "axis", cylinder.axis.norm()));
-  UAVTRACK_RETURN_IF_ERROR(
-      CheckPositive("cylinder", "radius", cylinder.radius));
-  UAVTRACK_RETURN_IF_ERROR(
-      CheckPositive("cylinder", "half_length", cylinder.half_length));
-  return CheckReflectivity("cylinder", cylinder.reflectivity);
-}
-
-absl::Status Validate(const Sphere& sphere) {
-  UAVTRACK_RETURN_IF_ERROR(CheckFinite("sphere", "center", sphere.center));
-  UAVTRACK_RETURN_IF_ERROR(CheckPositive("sphere", "radius", sphere.radius));
-  return CheckReflectivity("sphere", sphere.reflectivity);
-}
 
 // The smallest candidate strictly inside (t_min, t_max). NaN candidates (from
 // degenerate geometry) fail both comparisons and are ignored.
@@ -104,10 +24,6 @@ std::optional<double> NearestInRange(std::initializer_list<double> candidates,
 }
 
 }  // namespace
-
-absl::Status ValidateShape(const Shape& shape) {
-  return std::visit([](const auto& s) { return Validate(s); }, shape);
-}
 
 std::optional<double> Intersect(const Ray& ray, const HorizontalPlane& plane,
                                 double t_min, double t_max) {

@@ -13,12 +13,11 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "absl/status/status.h"
-
 namespace uavtrack::sim {
 
-// The half-line origin + t * direction, t >= 0; direction has unit length so
-// that t is a distance in metres.
+// The half-line origin + t * direction, t >= 0. The direction must have unit
+// length: every intersection below returns t as a distance in metres, and the
+// sphere and bounding-sphere tests are only right for a unit direction.
 struct Ray {
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();
   Eigen::Vector3d direction = Eigen::Vector3d::UnitX();
@@ -33,8 +32,9 @@ struct HorizontalPlane {
   double reflectivity = 0.2;
 };
 
-// A box with half-extents along its own axes; `rotation` turns the box's axes
-// into the axes of the frame it is placed in.
+// A box with half-extents along its own axes; `rotation` (unit) turns the
+// box's axes into the axes of the frame it is placed in: a point p_box of the
+// box lies at center + rotation * p_box.
 struct Box {
   Eigen::Vector3d center = Eigen::Vector3d::Zero();
   Eigen::Vector3d half_extents = Eigen::Vector3d::Constant(0.5);
@@ -60,10 +60,9 @@ struct Sphere {
 
 using Shape = std::variant<HorizontalPlane, Box, Cylinder, Sphere>;
 
-// OK when every number is finite, sizes are positive, reflectivity is in
-// [0, 1] and rotations and axes have unit length (within the tolerance of
-// core/pose.h); otherwise InvalidArgument naming the field.
-absl::Status ValidateShape(const Shape& shape);
+// The intersections below take a shape as valid (shape_validation.h: finite,
+// positive sizes, unit rotation and axis); Scene::Create checks and
+// normalises every shape.
 
 // The smallest t in (t_min, t_max) at which the ray crosses the shape's
 // surface, or nothing. A ray that only touches the surface (tangent to a

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "absl/status/statusor.h"
 #include "lib/core/ground_truth.h"
 #include "lib/core/pose.h"
 #include "lib/core/scan.h"
@@ -26,13 +27,16 @@ struct SimFrame {
 };
 
 // Truth calls a target visible only within the Mid-360's nominal range, 40 m
-// at 10 % reflectivity, which is also the detector's default r_max.
+// at 10 % reflectivity.
 inline constexpr double kTruthMaxRangeM = 40.0;
 
 // Renders the lidar's next frame of `scene` and the truth of every target
-// (IsTargetVisible within kTruthMaxRangeM).
-SimFrame RenderFrame(const Scene& scene, const Pose& sensor_pose, int64_t t_ns,
-                     LidarModel& lidar);
+// (IsTargetVisible beyond the lidar's blind zone and within kTruthMaxRangeM).
+// The frame's sensor_pose is `sensor_pose` with its quaternion normalised;
+// InvalidArgument when ValidatePose (core/pose.h) rejects it.
+absl::StatusOr<SimFrame> RenderFrame(const Scene& scene,
+                                     const Pose& sensor_pose, int64_t t_ns,
+                                     LidarModel& lidar);
 
 }  // namespace uavtrack::sim
 

@@ -102,6 +102,21 @@ TEST(LinearAssignmentTest, NanIsForbiddenAndEmptyIsFine) {
   EXPECT_EQ(SolveAssignment(Eigen::MatrixXd(4, 0)).row_of_col.size(), 0u);
 }
 
+TEST(LinearAssignmentTest, HugeCostsDoNotOverflow) {
+  // A span near 2 * DBL_MAX once made the forbidden-pair cost infinite and
+  // the solver loop for ever.
+  const double m = std::numeric_limits<double>::max();
+  Eigen::MatrixXd c(2, 2);
+  c << -m, m, m, kInf;
+  const Assignment a = SolveAssignment(c);
+  EXPECT_EQ(a.pairs, 2);
+  EXPECT_EQ(a.col_of_row[0], 1);
+  EXPECT_EQ(a.col_of_row[1], 0);
+  Eigen::MatrixXd d(1, 2);
+  d << m, -m;
+  EXPECT_EQ(SolveAssignment(d).col_of_row[0], 1);
+}
+
 TEST(LinearAssignmentTest, TallMatricesAreSolvedToo) {
   Eigen::MatrixXd c(4, 2);
   c << 5, 9, 1, 8, 7, 2, 6, 6;

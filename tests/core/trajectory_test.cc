@@ -1,5 +1,7 @@
 #include "lib/core/trajectory.h"
 
+#include <limits>
+
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 
@@ -54,6 +56,13 @@ TEST(TrajectoryTest, RejectsNonIncreasingTimesAndBadPoses) {
   bad.pose.orientation = Eigen::Quaterniond(3, 0, 0, 0);
   auto non_unit = Trajectory::Create({At(0, 0), bad});
   EXPECT_THAT(non_unit.status().message(), HasSubstr("pose 1: pose quaternion is not unit"));
+}
+
+TEST(TrajectoryTest, ExtremeTimesDoNotOverflowTheGapTest) {
+  auto t = Trajectory::Create({At(-9'000'000'000'000'000'000, 0), At(9'000'000'000'000'000'000, 1)});
+  ASSERT_TRUE(t.ok());
+  EXPECT_EQ(t->At(0).status().code(), absl::StatusCode::kOutOfRange);
+  EXPECT_EQ(t->At(std::numeric_limits<int64_t>::min()).status().code(), absl::StatusCode::kOutOfRange);
 }
 
 TEST(TrajectoryTest, EmptyTrajectoryHasNoPose) {

@@ -224,6 +224,30 @@ TEST(DbscanTest, ResultDoesNotDependOnInputOrder) {
   ExpectSamePartitionOf(a.label, b_relabelled);
 }
 
+TEST(DbscanTest, NoPositiveRadiusMeansAllNoiseWithoutHanging) {
+  const Points p = {{0, 0, 0}, {0, 0, 0}, {1, 0, 0}};
+  for (float eps : {0.0f, -1.0f, std::numeric_limits<float>::quiet_NaN()}) {
+    const Clustering c = Dbscan(p, eps, 1);
+    EXPECT_EQ(c.num_clusters(), 0) << eps;
+    EXPECT_THAT(c.label, ElementsAre(kNoise, kNoise, kNoise));
+  }
+  // Per point: mismatched sizes, and radii that are not positive.
+  EXPECT_EQ(DbscanPerPointEps(p, std::vector<float>{0.5f}, 1).num_clusters(), 0);
+  const Clustering mixed = DbscanPerPointEps(p, std::vector<float>{0.5f, 0.0f, 0.5f}, 2);
+  // Points 0 and 1 coincide; pair radius max(0.5, 0) = 0.5 makes them
+  // neighbours, point 1 has no radius of its own but is reached by point 0.
+  EXPECT_EQ(mixed.label[0], mixed.label[1]);
+  EXPECT_NE(mixed.label[0], kNoise);
+}
+
+TEST(DbscanTest, AClustererReusedOnAnEmptyCloudForgetsItsGrid) {
+  DbscanClusterer clusterer;
+  clusterer.Run(RandomCloud(3, 100, 2.0f), 0.5f, 2);
+  EXPECT_GT(clusterer.grid().num_points(), 0);
+  EXPECT_EQ(clusterer.Run({}, 0.5f, 2).num_clusters(), 0);
+  EXPECT_EQ(clusterer.grid().num_points(), 0);
+}
+
 TEST(DbscanTest, HandlesAHugeExtentWithATinyRadius) {
   // Cells of 1 mm over 20 km would not fit one 62-bit key; the grid coarsens.
   const Points p = {{-10000, 0, 0}, {-10000, 0, 0.0005f}, {10000, 0, 0}, {0, 10000, -10000}};

@@ -202,15 +202,29 @@ TEST(DetectorTest, RejectsTimeOffsetsThatDoNotMatchThePoints) {
 }
 
 TEST(DetectorTest, ARejectedScanLeavesTheStateUntouched) {
-  // Two detectors see the same good scans; one also gets bad ones in
-  // between. Their outputs must stay identical (Layers 2 and 3 remember).
-  Detector clean = MakeDetector("MR");
-  Detector bothered = MakeDetector("MR");
+  // Two detectors see the same good scans; one also gets a rejected scan of
+  // every kind in between. Their outputs must stay identical (Layers 2 and 3
+  // remember, and so does the last accepted time).
+  Detector clean = MakeDetector("MR", [](DetectorConfig* c) { c->set_max_points(5000); });
+  Detector bothered = MakeDetector("MR", [](DetectorConfig* c) { c->set_max_points(5000); });
   Pose bad = At(0, 0, 0);
   bad.orientation = Eigen::Quaterniond(0, 0, 0, 0);
   for (int k = 0; k < 6; ++k) {
-    const Scan s = MakeScan((k + 1) * kScanNs, {15.0f + 0.3f * k, 3, 2});
-    ASSERT_FALSE(bothered.Process(MakeScan((k + 1) * kScanNs, {-8, 0, 0}), bad).ok());
+    const int64_t t = (k + 1) * kScanNs;
+    const Scan s = MakeScan(t, {15.0f + 0.3f * k, 3, 2});
+    // A bad pose, too many points, mismatched offsets, and (after the first
+    // scan) a time that goes back: each between two good scans.
+    ASSERT_FALSE(bothered.Process(MakeScan(t, {-8, 0, 0}), bad).ok());
+    Scan huge = MakeScan(t, {-8, 0, 0});
+    huge.points.resize(5001, huge.points.back());
+    EXPECT_EQ(bothered.Process(huge, At(0, 0, 30)).status().code(), absl::StatusCode::kResourceExhausted);
+    Scan offsets = MakeScan(t, {-8, 0, 0});
+    offsets.time_offset_ns.assign(2, 0);
+    EXPECT_EQ(bothered.Process(offsets, At(0, 0, 30)).status().code(), absl::StatusCode::kInvalidArgument);
+    if (k > 0) {
+      EXPECT_EQ(bothered.Process(MakeScan(t - 2 * kScanNs, {-8, 0, 0}), At(0, 0, 30)).status().code(),
+                absl::StatusCode::kInvalidArgument);
+    }
     auto a = clean.Process(s, At(0, 0, 30));
     auto b = bothered.Process(s, At(0, 0, 30));
     ASSERT_TRUE(a.ok() && b.ok());

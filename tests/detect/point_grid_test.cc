@@ -16,13 +16,20 @@ std::vector<Eigen::Vector3f> Cloud(uint32_t seed, int n, float extent) {
   return p;
 }
 
+// The cell holding input point i.
+int CellOf(const PointGrid& grid, int i) {
+  for (int c = 0; c < grid.num_cells(); ++c)
+    for (int s = grid.cell_begin(c); s < grid.cell_end(c); ++s)
+      if (grid.original(s) == i) return c;
+  return -1;
+}
+
 TEST(PointGridTest, EveryPointIsInExactlyOneCell) {
   const auto p = Cloud(1, 500, 5.0f);
   const PointGrid grid(p, 0.7);
   std::set<int> seen;
   for (int c = 0; c < grid.num_cells(); ++c) {
     for (int s = grid.cell_begin(c); s < grid.cell_end(c); ++s) {
-      EXPECT_EQ(grid.cell_of(s), c);
       EXPECT_EQ(grid.x(s), p[grid.original(s)].x());
       seen.insert(grid.original(s));
     }
@@ -71,19 +78,41 @@ TEST(PointGridTest, NeighbourRangesHoldEveryCellWithinReach) {
         // Points closer than reach cells along every axis are in
         // neighbouring cells.
         if ((p[i] - p[j]).cwiseAbs().maxCoeff() >= reach * 0.4f) continue;
-        int si = -1, sj = -1;
-        for (int s = 0; s < grid.num_points(); ++s) {
-          if (grid.original(s) == static_cast<int>(i)) si = s;
-          if (grid.original(s) == static_cast<int>(j)) sj = s;
-        }
+        const int ci = CellOf(grid, static_cast<int>(i)), cj = CellOf(grid, static_cast<int>(j));
         bool found = false;
-        for (const PointGrid::CellRange& r : grid.neighbour_ranges(grid.cell_of(si))) {
-          found |= grid.cell_of(sj) >= r.begin && grid.cell_of(sj) < r.end;
-        }
+        for (const PointGrid::CellRange& r : grid.neighbour_ranges(ci)) found |= cj >= r.begin && cj < r.end;
         EXPECT_TRUE(found) << reach;
       }
     }
   }
+}
+
+TEST(PointGridTest, NeighbourRangesHoldOnlyCellsWithinReach) {
+  const auto p = Cloud(5, 400, 4.0f);
+  PointGrid grid(p, 0.5);
+  grid.BuildNeighbourRanges(1);
+  for (int c = 0; c < grid.num_cells(); ++c) {
+    const Eigen::Vector3f a(grid.x(grid.cell_begin(c)), grid.y(grid.cell_begin(c)), grid.z(grid.cell_begin(c)));
+    for (const PointGrid::CellRange& r : grid.neighbour_ranges(c)) {
+      for (int other = r.begin; other < r.end; ++other) {
+        // Any point of a neighbouring cell is less than 2 cells away per axis.
+        const int s = grid.cell_begin(other);
+        const Eigen::Vector3f b(grid.x(s), grid.y(s), grid.z(s));
+        EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 2 * 0.5f + 1e-4f) << c << " " << other;
+      }
+    }
+  }
+}
+
+TEST(PointGridTest, ClearEmptiesTheGrid) {
+  PointGrid grid(Cloud(6, 50, 1.0f), 0.5);
+  ASSERT_GT(grid.num_points(), 0);
+  grid.Clear();
+  EXPECT_EQ(grid.num_points(), 0);
+  EXPECT_EQ(grid.num_cells(), 0);
+  int visits = 0;
+  grid.VisitNear({0, 0, 0}, 10.0, [&](int) { return ++visits > 0; });
+  EXPECT_EQ(visits, 0);
 }
 
 }  // namespace

@@ -32,8 +32,10 @@ TEST(RoiFilterTest, EachRuleDropsItsPointsAndCountsThem) {
       {5, 0, -6, 1},      // below the floor
       {0.2f, 0, 2.0f, 1}, // on the axis but above the cylinder: kept
       {0, 0, -4.9f, 1},   // just above the floor: kept
+      {0, 0, 0, 0},       // no return
   };
   const RoiResult r = ApplyRoiFilter(Config(), points, kUpright);
+  EXPECT_EQ(r.counts.no_return, 1);
   EXPECT_EQ(r.counts.non_finite, 3);
   EXPECT_EQ(r.counts.beyond_range, 1);
   EXPECT_EQ(r.counts.self_return, 1);
@@ -53,7 +55,7 @@ TEST(RoiFilterTest, CountsAddUpToTheInput) {
   }
   const RoiResult r = ApplyRoiFilter(Config(), points, kUpright);
   const RoiCounts& c = r.counts;
-  EXPECT_EQ(c.non_finite + c.beyond_range + c.self_return + c.below_floor + c.kept, 1000);
+  EXPECT_EQ(c.non_finite + c.no_return + c.beyond_range + c.self_return + c.below_floor + c.kept, 1000);
   EXPECT_EQ(static_cast<int64_t>(r.points.size()), c.kept);
 }
 
@@ -77,6 +79,18 @@ TEST(RoiFilterTest, MeanRangeCoversValidReturnsBeforeTheRules) {
   // ("no return") and a NaN that do not count.
   const std::vector<LidarPoint> points = {{10, 0, 0, 0}, {0, 50, 0, 0}, {0, 0, 0, 0}, {nan, 0, 0, 0}};
   EXPECT_DOUBLE_EQ(ApplyRoiFilter(Config(), points, kUpright).mean_range, 30.0);
+}
+
+TEST(RoiFilterTest, NoReturnPointsAreDroppedEvenWithoutASelfCylinder) {
+  // With r_excl = 0 the cylinder catches nothing; Livox's zero points must
+  // still not reach the clustering (they would form a cluster at the sensor).
+  v1::RoiConfig c = Config();
+  c.set_r_excl(0.0);
+  c.set_excl_half_height(0.0);
+  const std::vector<LidarPoint> points(50, {0, 0, 0, 0});
+  const RoiResult r = ApplyRoiFilter(c, points, kUpright);
+  EXPECT_EQ(r.counts.no_return, 50);
+  EXPECT_TRUE(r.points.empty());
 }
 
 TEST(RoiFilterTest, AllNonFiniteOrEmptyInputKeepsNothing) {

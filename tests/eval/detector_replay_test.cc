@@ -102,6 +102,40 @@ TEST(DetectorReplayTest, MetricsAccountForEveryVisibleTargetAndDetection) {
   EXPECT_EQ(histogram_total, visible);
 }
 
+TEST(DetectorReplayTest, ScansWithoutTruthRowsAreNotScored) {
+  // Ground truth for every other scan only (e.g. a 5 Hz reference): the
+  // scans without rows must not turn their detections into false positives.
+  const ShortFlight& flight = Flight();
+  const std::string dir = testing_util::MakeTempDir() + "/half";
+  auto writer = io::RecordedLogWriter::Create(dir, {});
+  ASSERT_THAT(writer, IsOk());
+  for (size_t k = 0; k < flight.frames.size(); ++k) {
+    const sim::SimFrame& f = flight.frames[k];
+    ASSERT_THAT(writer->Add(f.scan, f.sensor_pose, k % 2 == 0 ? f.truth : std::vector<TargetTruth>{}), IsOk());
+  }
+  ASSERT_THAT(writer->Finish(), IsOk());
+  auto half = io::RecordedLog::Open(dir);
+  auto full = io::RecordedLog::Open(flight.log_dir);
+  ASSERT_THAT(half, IsOk());
+  ASSERT_THAT(full, IsOk());
+  const auto s1 = std::vector<detect::DetectorConfig>{detect::DetectorPreset("S1").value()};
+  const DetectorReplay h = ReplayDetectors(*half, s1, {}).value()[0];
+  const DetectorReplay f = ReplayDetectors(*full, s1, {}).value()[0];
+  EXPECT_EQ(h.unscored_scans, 30);
+  EXPECT_EQ(f.unscored_scans, 0);
+  EXPECT_EQ(h.metrics.frames, 30);
+  // Same detections; the scored half's counts are at most the full log's.
+  EXPECT_EQ(h.detections.size(), f.detections.size());
+  EXPECT_LE(h.metrics.fp, f.metrics.fp);
+  EXPECT_LE(h.metrics.tp + h.metrics.fp, static_cast<int64_t>(h.detections.size()));
+  int64_t scored_detections = 0;
+  for (size_t i = 0; i < h.detections.size(); ++i) {
+    const int64_t k = (h.detections[i].t_ns - flight.frames[0].scan.t_ns) / 100'000'000;
+    scored_detections += k % 2 == 0;
+  }
+  EXPECT_EQ(h.metrics.tp + h.metrics.fp, scored_detections);
+}
+
 TEST(DetectorReplayTest, AnInvalidConfigFailsBeforeAnyScanIsRead) {
   const ShortFlight& flight = Flight();
   auto log = io::RecordedLog::Open(flight.log_dir);

@@ -46,6 +46,13 @@ TEST(DetectionFileTest, BadRowsNameTheLine) {
   std::ofstream(path) << kDetectionHeader << "\n1,s,0,0,0,0,0,0,1.5,0,0,0,0\n";
   auto d = ReadDetectionFile(path);
   EXPECT_THAT(d.status().message(), HasSubstr(path + ":2: points: not a positive integer"));
+  for (const char* points : {"1e20", "nan", "inf", "0", "-3"}) {
+    std::ofstream(path) << kDetectionHeader << "\n1,s,0,0,0,0,0,0," << points << ",0,0,0,0\n";
+    EXPECT_THAT(ReadDetectionFile(path).status().message(), HasSubstr(":2: points: not a positive integer"))
+        << points;
+  }
+  std::ofstream(path) << kDetectionHeader << "\n1,s,nan,0,0,0,0,0,2,0,0,0,0\n";
+  EXPECT_THAT(ReadDetectionFile(path).status().message(), HasSubstr(":2: x: not finite"));
 }
 
 }  // namespace

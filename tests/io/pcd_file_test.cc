@@ -2,11 +2,13 @@
 
 #include <cmath>
 #include <fstream>
+#include <cstring>
 #include <limits>
 #include <random>
 
 #include <pcl/io/pcd_io.h>
 
+#include "absl/strings/str_cat.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "lib/io/text_file.h"
@@ -135,36 +137,117 @@ TEST(PcdFileTest, ReadsAllThreeEncodings) {
 }
 
 TEST(PcdFileTest, DamagedFilesGiveErrorsNotCrashes) {
-  // PCL's own reader segfaults on some malformed headers; every truncation
-  // and byte flip here must come back as a status. A crash fails the test.
+  // PCL's own reader segfaults on some malformed headers. Every truncation
+  // that removes data must be an error; every byte flip must come back as a
+  // status (a crash fails the test), and a flip that still reads must keep
+  // the point count.
   const std::string dir = testing_util::MakeTempDir();
   std::mt19937 rng(17);
-  int errors = 0, reads = 0;
+  const size_t expected_points = SampleScan(true).points.size();
+  int truncations = 0, flips_read = 0, flips_refused = 0;
   for (const std::string& valid : ValidEncodings(dir)) {
     const std::string original = *ReadTextFile(valid);
+    // Where the point data ends: PCL pads binary files with a trailing
+    // page, and a cut there loses nothing.
+    const size_t header_end = original.find('\n', original.find("DATA ")) + 1;
+    size_t data_end = original.find_last_not_of(" \n\r\t") + 1;  // ascii
+    if (valid.find("/binary.pcd") != std::string::npos) {
+      data_end = header_end + expected_points * 5 * 4;  // x y z intensity offset_time
+    } else if (valid.find("/compressed.pcd") != std::string::npos) {
+      uint32_t compressed = 0;
+      std::memcpy(&compressed, original.data() + header_end, 4);
+      data_end = header_end + 8 + compressed;
+    }
+    ASSERT_LE(data_end, original.size()) << valid;
     for (int trial = 0; trial < 150; ++trial) {
       std::string damaged = original;
-      switch (trial % 3) {
-        case 0:
-          damaged.resize(rng() % damaged.size());
-          break;
-        case 1:
-          for (int k = 0; k < 3; ++k) damaged[rng() % damaged.size()] = static_cast<char>(rng());
-          break;
-        default: {
-          // Damage inside the header, where PCL is fragile.
-          const size_t header_end = std::min<size_t>(damaged.find("DATA"), damaged.size());
-          damaged[rng() % std::max<size_t>(header_end, 1)] = static_cast<char>(rng() % 128);
-        }
+      const bool truncate = trial % 3 == 0;
+      if (truncate) {
+        damaged.resize(rng() % data_end);
+      } else if (trial % 3 == 1) {
+        for (int k = 0; k < 3; ++k) damaged[rng() % damaged.size()] = static_cast<char>(rng());
+      } else {
+        // Damage inside the header, where PCL is fragile.
+        const size_t header_end = std::min<size_t>(damaged.find("DATA"), damaged.size());
+        damaged[rng() % std::max<size_t>(header_end, 1)] = static_cast<char>(rng() % 128);
       }
       const std::string path = dir + "/damaged.pcd";
       ASSERT_TRUE(WriteTextFileAtomically(path, damaged).ok());
       Scan read;
-      ReadPcdFile(path, &read).ok() ? ++reads : ++errors;
+      const absl::Status s = ReadPcdFile(path, &read);
+      if (truncate) {
+        EXPECT_FALSE(s.ok()) << valid << " cut to " << damaged.size() << " bytes";
+        ++truncations;
+      } else if (s.ok()) {
+        EXPECT_EQ(read.points.size(), expected_points) << valid;
+        ++flips_read;
+      } else {
+        ++flips_refused;
+      }
     }
   }
-  EXPECT_GT(errors, 0);
-  EXPECT_EQ(errors + reads, 450);
+  EXPECT_EQ(truncations, 150);
+  EXPECT_GT(flips_refused, 0);
+  EXPECT_GT(flips_read, 0);
+}
+
+std::string Header(const std::string& fields, const std::string& size, const std::string& type,
+                   const std::string& count, int points, const std::string& data) {
+  return absl::StrCat("VERSION 0.7\nFIELDS ", fields, "\nSIZE ", size, "\nTYPE ", type, "\nCOUNT ", count,
+                      "\nWIDTH ", points, "\nHEIGHT 1\nPOINTS ", points, "\nDATA ", data, "\n");
+}
+
+absl::Status ReadBytes(const std::string& bytes) {
+  const std::string path = testing_util::MakeTempDir() + "/f.pcd";
+  EXPECT_TRUE(WriteTextFileAtomically(path, bytes).ok());
+  Scan read;
+  return ReadPcdFile(path, &read);
+}
+
+TEST(PcdFileTest, MalformedAsciiBodiesAreErrorsNotZeros) {
+  using testing_util::StatusIs;
+  const auto bad = absl::StatusCode::kInvalidArgument;
+  const std::string xyz = Header("x y z", "4 4 4", "F F F", "1 1 1", 2, "ascii");
+  EXPECT_THAT(ReadBytes(xyz + "1 2 3\n4 5 6\n"), testing_util::IsOk());
+  EXPECT_THAT(ReadBytes(xyz + "1 2 3\n4 5 abc\n"), StatusIs(bad, "point 1: field 'z': bad value 'abc'"));
+  EXPECT_THAT(ReadBytes(xyz + "1 2 3\n4.25 5.25\n"), StatusIs(bad, "point 1: 2 values, expected 3"));
+  EXPECT_THAT(ReadBytes(xyz + "1 2 3\n4 5 6 7 8 9\n"), StatusIs(bad, "6 values, expected 3"));
+  EXPECT_THAT(ReadBytes(xyz + "1 2 3\n"), StatusIs(bad, "truncated"));
+  EXPECT_THAT(ReadBytes(xyz + "1 2 3\n4 5 6\n7 8 9\n"), StatusIs(bad, "more points than POINTS"));
+  const std::string with_u8 = Header("x y z intensity", "4 4 4 1", "F F F U", "1 1 1 1", 1, "ascii");
+  EXPECT_THAT(ReadBytes(with_u8 + "1 2 3 255\n"), testing_util::IsOk());
+  EXPECT_THAT(ReadBytes(with_u8 + "1 2 3 300\n"), StatusIs(bad, "field 'intensity': bad value '300'"));
+  EXPECT_THAT(ReadBytes(with_u8 + "1 2 3 -1\n"), StatusIs(bad, "bad value '-1'"));
+  // A huge POINTS in a tiny file fails before allocating for it.
+  EXPECT_THAT(ReadBytes(Header("x y z", "4 4 4", "F F F", "1 1 1", 134217728, "ascii") + "1 2 3\n"),
+              StatusIs(bad, "truncated"));
+}
+
+TEST(PcdFileTest, CompressedSizesAreCheckedBeforeDecompressing) {
+  using testing_util::StatusIs;
+  const auto bad = absl::StatusCode::kInvalidArgument;
+  const std::string header = Header("x y z", "4 4 4", "F F F", "1 1 1", 1000, "binary_compressed");
+  auto body = [](uint32_t compressed, uint32_t uncompressed, const std::string& data) {
+    std::string b(8, '\0');
+    std::memcpy(&b[0], &compressed, 4);
+    std::memcpy(&b[4], &uncompressed, 4);
+    return b + data;
+  };
+  // A valid 12-byte LZF block while the header promises 1000 points: PCL
+  // trusts the header and overflows its buffer.
+  EXPECT_THAT(ReadBytes(header + body(13, 12, std::string("\x0b") + std::string(12, 'a'))),
+              StatusIs(bad, "does not match POINTS"));
+  EXPECT_THAT(ReadBytes(header + body(10, 0xF0000000u, "0123456789")), StatusIs(bad, "does not match POINTS"));
+  EXPECT_THAT(ReadBytes(header + body(5000, 12000, "short")), StatusIs(bad, "truncated compressed data"));
+  EXPECT_THAT(ReadBytes(header + body(5, 12000, "\x7f\x7f\x7f\x7f\x7f")), StatusIs(bad, "corrupt compressed data"));
+}
+
+TEST(PcdFileTest, UsedFieldsMustHaveCountOne) {
+  EXPECT_THAT(ReadBytes(Header("x y z", "4 4 4", "F F F", "2 1 1", 1, "ascii") + "1 1 2 3\n"),
+              testing_util::StatusIs(absl::StatusCode::kInvalidArgument, "field 'x' must have COUNT 1"));
+  // Other fields may be arrays; they are skipped.
+  EXPECT_THAT(ReadBytes(Header("x y z rgb", "4 4 4 1", "F F F U", "1 1 1 3", 1, "ascii") + "1 2 3 9 9 9\n"),
+              testing_util::IsOk());
 }
 
 TEST(PcdFileTest, GarbageThatCrashesPclIsRefused) {

@@ -152,14 +152,17 @@ TEST(RecordedLogTest, BrokenLogsFailAtOpenNamingFileAndLine) {
                                         absl::StrCat(FormatNsAsSeconds(kT0), " 0 0 0 0 0 0 1\n"))
                     .ok());
     auto log = RecordedLog::Open(dir);
-    EXPECT_THAT(log.status().message(), HasSubstr("ego_poses.txt: scan 6: no ego pose near"));
+    EXPECT_THAT(log.status().message(), HasSubstr("scans.csv:8: scan 6: no ego pose near"));
+    EXPECT_THAT(log.status().message(), HasSubstr("ego_poses.txt"));
   }
   {
     const std::string dir = WriteLog(Frames(3));
     // Both rows of the second scan move 5 ns away from its time.
     Rewrite(dir + "/" + kGroundTruthFile, absl::StrCat(kT0 + kDt, ",7"), absl::StrCat(kT0 + kDt + 5, ",7"));
     Rewrite(dir + "/" + kGroundTruthFile, absl::StrCat(kT0 + kDt, ",9"), absl::StrCat(kT0 + kDt + 5, ",9"));
-    EXPECT_THAT(RecordedLog::Open(dir), testing_util::StatusIs(absl::StatusCode::kInvalidArgument, "is not the time of any scan"));
+    EXPECT_THAT(RecordedLog::Open(dir),
+                testing_util::StatusIs(absl::StatusCode::kInvalidArgument,
+                                       "ground_truth.csv:4: t_ns 1700000000100000005 is not the time of any scan"));
   }
   EXPECT_EQ(RecordedLog::Open("/nonexistent/log").status().code(), absl::StatusCode::kNotFound);
 }
@@ -189,6 +192,13 @@ TEST(RecordedLogWriterTest, RejectsBadScans) {
   bad.orientation.coeffs() *= 2.0;
   EXPECT_THAT(writer->Add(f[1].scan, bad, {}).message(), HasSubstr("not unit"));
   EXPECT_THAT(writer->Add(f[1].scan, f[1].pose, f[0].truth).message(), HasSubstr("truth row t_ns"));
+  std::vector<TargetTruth> twice = f[1].truth;
+  for (TargetTruth& t : twice) t.t_ns = f[1].scan.t_ns;
+  twice.push_back(twice[0]);
+  EXPECT_THAT(writer->Add(f[1].scan, f[1].pose, twice).message(), HasSubstr("target 7 appears twice"));
+  std::vector<TargetTruth> nan = {twice[0]};
+  nan[0].position.x() = std::nan("");
+  EXPECT_THAT(writer->Add(f[1].scan, f[1].pose, nan).message(), HasSubstr("position is not finite"));
 }
 
 }  // namespace

@@ -30,7 +30,7 @@ TEST(ParseSecondsAsNsTest, IsExactForUnixTimes) {
 }
 
 TEST(ParseSecondsAsNsTest, RejectsWhatIsNotATime) {
-  for (const char* bad : {"", ".", "abc", "1.2.3", "1.0000000001", "1,5", "--1"}) {
+  for (const char* bad : {"", ".", "abc", "1.2.3", "1.0000000001", "1,5", "--1", "-+5", "- 5", "1 .5", "+-1"}) {
     auto t = ParseSecondsAsNs("t_s", bad);
     EXPECT_FALSE(t.ok()) << bad;
     EXPECT_THAT(t.status().message(), HasSubstr("t_s")) << bad;

@@ -91,9 +91,12 @@ TEST(FlightScenarioTest, VisibleInAboutFourFifthsOfTheScansAt5To25m) {
     EXPECT_LT(TargetRange(frame), kTruthMaxRangeM);
     EXPECT_LE(frame.returns_per_target[0], 2);
   }
+  // Measured 629 of 776 (0.81). Visibility is geometry, not noise; a band
+  // rather than the count because another compiler or libm can tip a
+  // borderline scan.
   const double fraction = visible / static_cast<double>(flight.size());
-  EXPECT_GT(fraction, 0.75);
-  EXPECT_LT(fraction, 0.87);
+  EXPECT_GT(fraction, 0.79);
+  EXPECT_LT(fraction, 0.83);
 }
 
 TEST(FlightScenarioTest, AVisibleTargetGivesOnlyOneOrTwoReturnsPerScan) {
@@ -110,9 +113,11 @@ TEST(FlightScenarioTest, AVisibleTargetGivesOnlyOneOrTwoReturnsPerScan) {
     none += n == 0;
   }
   ASSERT_GT(visible, 0);
+  // Measured 1.08 (0, 1, 2, 3 returns in 152, 297, 157, 23 scans), in a band
+  // for the same reason.
   const double mean = returns / static_cast<double>(visible);
-  EXPECT_GT(mean, 0.5);
-  EXPECT_LT(mean, 3.0);
+  EXPECT_GT(mean, 0.9);
+  EXPECT_LT(mean, 1.3);
   EXPECT_GT(at_most_two, 0.8 * visible);
   // The pattern sometimes misses the target altogether.
   EXPECT_GT(none, 0.05 * visible);
@@ -155,7 +160,8 @@ TEST(FlightScenarioTest, SameSeedSameScansOtherSeedOtherNoise) {
       ASSERT_EQ(fa.scan.points[i].z, fb.scan.points[i].z);
       differ += fa.scan.points[i].x != fc.scan.points[i].x;
     }
-    EXPECT_GT(differ, 0);
+    // Every return has its own noise draw.
+    EXPECT_GT(differ, static_cast<int>(fa.scan.points.size()) * 9 / 10);
     EXPECT_EQ(fa.truth[0].position, fc.truth[0].position);
   }
 }

@@ -78,27 +78,37 @@ TEST(Mid360PatternTest, DirectionsFillTheFieldOfView) {
 }
 
 TEST(Mid360PatternTest, OneFrameHitsMostSquareDegreesAndAFewFramesAllOfThem) {
+  // 20,000 directions for 21,240 cells: measured 72 % in one frame, 96 % in
+  // two, and every cell in five, where coverage at this size stops growing.
   const double one = Coverage(1, 1.0);
-  const double five = Coverage(5, 1.0);
-  const double ten = Coverage(10, 1.0);
-  // 20,000 directions for 21,240 cells.
-  EXPECT_GT(one, 0.6);
-  EXPECT_LT(one, 0.85);
-  EXPECT_GT(five, 0.99);
-  EXPECT_GE(ten, five);
+  const double two = Coverage(2, 1.0);
+  EXPECT_GT(one, 0.68);
+  EXPECT_LT(one, 0.76);
+  EXPECT_GT(two, 0.94);
+  EXPECT_LT(two, 0.98);
+  EXPECT_EQ(Coverage(5, 1.0), 1.0);
 }
 
 TEST(Mid360PatternTest, CoverageKeepsGrowingWithIntegrationTime) {
-  // At a quarter degree a frame hits about 6 % of the cells; a repeating
-  // pattern would stay there, a non-repetitive one keeps filling in.
+  // At a quarter degree (339,840 cells) a frame's 20,000 directions hit
+  // 5.8 % of the cells, nearly one cell each (at most 5.9 %). A repeating
+  // pattern would stay there; this one keeps filling in: measured 27 % in 5
+  // frames, 50 % in 10, 70 % in 20 and 82 % in 40.
   const double one = Coverage(1, 0.25);
   const double five = Coverage(5, 0.25);
   const double ten = Coverage(10, 0.25);
   const double twenty = Coverage(20, 0.25);
-  EXPECT_GT(one, 0.05);
-  EXPECT_GT(five, 4 * one);
-  EXPECT_GT(ten, 1.7 * five);
-  EXPECT_GT(twenty, ten + 0.1);
+  const double forty = Coverage(40, 0.25);
+  EXPECT_GT(one, 0.055);
+  EXPECT_LE(one, 20000.0 / 339840.0);
+  EXPECT_GT(five, 0.25);
+  EXPECT_LT(five, 0.30);
+  EXPECT_GT(ten, 0.47);
+  EXPECT_LT(ten, 0.53);
+  EXPECT_GT(twenty, 0.67);
+  EXPECT_LT(twenty, 0.73);
+  EXPECT_GT(forty, 0.80);
+  EXPECT_LT(forty, 0.85);
 }
 
 TEST(Mid360PatternTest, ThePatternContinuesAcrossFramesAndDoesNotRepeat) {

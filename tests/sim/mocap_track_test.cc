@@ -1,19 +1,30 @@
 #include "lib/sim/mocap_track.h"
 
+#include <cstdint>
 #include <fstream>
+#include <limits>
 #include <string>
 
+#include "absl/strings/str_cat.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/sim/mocap_data.h"
+#include "tests/testing/status_matchers.h"
+#include "tests/testing/temp_dir.h"
 
 namespace uavtrack::sim {
 namespace {
 
 using ::testing::HasSubstr;
+using testing_util::IsOk;
+using testing_util::StatusIs;
 
+constexpr int64_t kMaxInt64 = std::numeric_limits<int64_t>::max();
+constexpr int64_t kMinInt64 = std::numeric_limits<int64_t>::min();
+
+// `content` as `name` in a directory of this call's own.
 std::string WriteFile(const std::string& name, const std::string& content) {
-  const std::string path = ::testing::TempDir() + "/" + name;
+  const std::string path = testing_util::MakeTempDir() + "/" + name;
   std::ofstream(path) << content;
   return path;
 }
@@ -22,23 +33,27 @@ void ExpectNear(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   EXPECT_LT((a - b).norm(), 1e-9) << a.transpose() << " vs " << b.transpose();
 }
 
-// Times 0, 100, 300 ns; the repeated and the earlier row are dropped.
+// Times 0, 100, 300 ns; the repeated row and the comment are skipped.
 MocapTrack Small() {
   const std::string path = WriteFile("small.csv",
+                                     "# recorded by hand\n"
                                      "t_ns,x,y,z\n"
                                      "0,0,0,0\n"
                                      "100,1,2,3\n"
                                      "100,9,9,9\n"
-                                     "50,9,9,9\n"
+                                     "# a comment between rows\n"
                                      "300,3,0,0\n");
-  return *MocapTrack::Load(path);
+  const auto track = MocapTrack::Load(path);
+  EXPECT_THAT(track, IsOk());
+  return *track;
 }
 
-TEST(MocapTrackTest, DropsRowsThatAreNotLater) {
+TEST(MocapTrackTest, DropsARepeatedTimeKeepingTheFirstRow) {
   const MocapTrack track = Small();
   EXPECT_EQ(track.num_samples(), 3);
   EXPECT_EQ(track.start_ns(), 0);
   EXPECT_EQ(track.end_ns(), 300);
+  ExpectNear(*track.PositionAt(100), {1, 2, 3});
 }
 
 TEST(MocapTrackTest, InterpolatesLinearly) {
@@ -62,19 +77,42 @@ TEST(MocapTrackTest, MirroredPlaysBackAndForth) {
   ExpectNear(track.PositionAtMirrored(-400), *track.PositionAt(200));
 }
 
-TEST(MocapTrackTest, ShiftedMovesInTimeAndSpace) {
-  const MocapTrack shifted = Small().Shifted(1000, {10, 0, -1});
-  EXPECT_EQ(shifted.start_ns(), 1000);
-  EXPECT_EQ(shifted.end_ns(), 1300);
-  ExpectNear(*shifted.PositionAt(1050), {10.5, 1, 0.5});
+TEST(MocapTrackTest, MirroredIsExactAtTheEndsOfTheInt64Range) {
+  // The period is 600 ns. From a track starting at 0: int64 max is 7 ns into
+  // a period, int64 min 592 ns (8 ns before the end of one).
+  const MocapTrack track = Small();
+  ExpectNear(track.PositionAtMirrored(kMaxInt64), *track.PositionAt(7));
+  ExpectNear(track.PositionAtMirrored(kMinInt64), *track.PositionAt(8));
+  // From a track starting at the recording's 1.69e18 ns, t - start would
+  // overflow for int64 min; the answer is 144 ns into a period (and 159 ns
+  // for int64 max), by exact arithmetic.
+  const int64_t start = 1690467244314818248;
+  const auto late = track.StartingAt(start, Eigen::Vector3d::Zero());
+  ASSERT_THAT(late, IsOk());
+  ExpectNear(late->PositionAtMirrored(kMinInt64), *track.PositionAt(144));
+  ExpectNear(late->PositionAtMirrored(kMaxInt64), *track.PositionAt(159));
+}
+
+TEST(MocapTrackTest, StartingAtMovesInTimeAndSpace) {
+  const auto moved = Small().StartingAt(1000, {10, 0, -1});
+  ASSERT_THAT(moved, IsOk());
+  EXPECT_EQ(moved->start_ns(), 1000);
+  EXPECT_EQ(moved->end_ns(), 1300);
+  ExpectNear(*moved->PositionAt(1050), {10.5, 1, 0.5});
+  const auto earlier = Small().StartingAt(kMinInt64, Eigen::Vector3d::Zero());
+  ASSERT_THAT(earlier, IsOk());
+  EXPECT_EQ(earlier->end_ns(), kMinInt64 + 300);
+  // The end would pass int64 max.
+  EXPECT_THAT(Small().StartingAt(kMaxInt64 - 299, Eigen::Vector3d::Zero()),
+              StatusIs(absl::StatusCode::kInvalidArgument, "past the largest int64 time"));
+  EXPECT_THAT(Small().StartingAt(kMaxInt64 - 300, Eigen::Vector3d::Zero()), IsOk());
 }
 
 TEST(MocapTrackTest, LoadsTheRecordedFlight) {
   const auto track = MocapTrack::Load(MocapPath("holybro_track_1.csv"));
   ASSERT_TRUE(track.ok()) << track.status();
-  // data/mocap/README.md: about 6.4k rows over about 69 s.
-  EXPECT_GT(track->num_samples(), 6000);
-  EXPECT_LE(track->num_samples(), 6427);
+  // data/mocap/README.md: 6,427 rows over about 69 s, times increasing.
+  EXPECT_EQ(track->num_samples(), 6427);
   EXPECT_EQ(track->start_ns(), 1690467244314818248);
   EXPECT_NEAR((track->end_ns() - track->start_ns()) * 1e-9, 68.92, 0.01);
   ExpectNear(*track->PositionAt(track->start_ns()),
@@ -89,40 +127,54 @@ TEST(MocapTrackTest, AcceptsCrlfAndBlankLines) {
 }
 
 TEST(MocapTrackTest, MissingFileIsNotFound) {
-  const std::string path = ::testing::TempDir() + "/no_such_track.csv";
+  const std::string path = testing_util::MakeTempDir() + "/no_such_track.csv";
   const auto track = MocapTrack::Load(path);
   EXPECT_EQ(track.status().code(), absl::StatusCode::kNotFound);
   EXPECT_THAT(track.status().message(), HasSubstr(path));
 }
 
+// The error of loading `content`, which must name the file and then say
+// `message`.
+void ExpectLoadError(const std::string& content, const std::string& message) {
+  const std::string path = WriteFile("track.csv", content);
+  EXPECT_THAT(MocapTrack::Load(path),
+              StatusIs(absl::StatusCode::kInvalidArgument, absl::StrCat(path, message)));
+}
+
 TEST(MocapTrackTest, ErrorsNameTheFileAndLine) {
-  const std::string header = WriteFile("header.csv", "time,x,y,z\n0,0,0,0\n");
-  EXPECT_THAT(MocapTrack::Load(header).status().message(),
-              HasSubstr(header + ":1: expected the header t_ns,x,y,z"));
+  ExpectLoadError("time,x,y,z\n0,0,0,0\n", ":1: expected the header 't_ns,x,y,z'");
+  ExpectLoadError("", ":1: expected the header 't_ns,x,y,z'");
+  ExpectLoadError("t_ns,x,y,z\n0,0,0,0\n10,1,1\n", ":3: expected 4 fields (t_ns,x,y,z), got 3");
+  // Blank and comment lines still count: the bad row is line 5.
+  ExpectLoadError("t_ns,x,y,z\n0,0,0,0\n\n# note\n1.5e3,1,1,1\n",
+                  ":5: t_ns: not an integer: '1.5e3'");
+  ExpectLoadError("t_ns,x,y,z\n0,0,0,0\n10,1,abc,1\n", ":3: y: not a number: 'abc'");
+  ExpectLoadError("t_ns,x,y,z\n0,0,0,0\n10,1,1,nan\n", ":3: z: not finite: 'nan'");
+  ExpectLoadError("t_ns,x,y,z\n0,0,0,0\n0,1,1,1\n", ": needs at least two rows");
+}
 
-  const std::string fields = WriteFile("fields.csv", "t_ns,x,y,z\n0,0,0,0\n10,1,1\n");
-  EXPECT_THAT(MocapTrack::Load(fields).status().message(),
-              HasSubstr(fields + ":3: expected 4 comma-separated fields"));
+TEST(MocapTrackTest, ATimeGoingBackIsAnError) {
+  // A clock reset: dropping what follows would lose the rest of the flight.
+  ExpectLoadError("t_ns,x,y,z\n0,0,0,0\n100,1,2,3\n50,9,9,9\n300,3,0,0\n",
+                  ":4: t_ns 50 is before the previous row's 100");
+}
 
-  // The blank line still counts: the bad row is line 4.
-  const std::string time = WriteFile("time.csv", "t_ns,x,y,z\n0,0,0,0\n\n1.5e3,1,1,1\n");
-  EXPECT_THAT(MocapTrack::Load(time).status().message(),
-              HasSubstr(time + ":4: t_ns '1.5e3' is not an integer"));
+TEST(MocapTrackTest, ASpanBeyond2To61NanosecondsIsAnError) {
+  const int64_t max_span = int64_t{1} << 61;
+  const std::string fits =
+      WriteFile("fits.csv", absl::StrCat("t_ns,x,y,z\n", -max_span / 2, ",0,0,0\n",
+                                         max_span / 2, ",1,1,1\n"));
+  const auto track = MocapTrack::Load(fits);
+  ASSERT_THAT(track, IsOk());
+  // The 2^62 ns period still fits int64.
+  ExpectNear(track->PositionAtMirrored(track->end_ns() + max_span / 4), {0.75, 0.75, 0.75});
 
-  const std::string number = WriteFile("number.csv", "t_ns,x,y,z\n0,0,0,0\n10,1,abc,1\n");
-  EXPECT_THAT(MocapTrack::Load(number).status().message(),
-              HasSubstr(number + ":3: y 'abc' is not a finite number"));
-
-  const std::string nan = WriteFile("nan.csv", "t_ns,x,y,z\n0,0,0,0\n10,1,1,nan\n");
-  EXPECT_THAT(MocapTrack::Load(nan).status().message(),
-              HasSubstr(nan + ":3: z 'nan' is not a finite number"));
-
-  const std::string one_row = WriteFile("one_row.csv", "t_ns,x,y,z\n0,0,0,0\n0,1,1,1\n");
-  EXPECT_THAT(MocapTrack::Load(one_row).status().message(),
-              HasSubstr(one_row + ": needs at least two rows"));
-
-  const std::string empty = WriteFile("empty.csv", "");
-  EXPECT_THAT(MocapTrack::Load(empty).status().message(), HasSubstr(empty + ":1:"));
+  ExpectLoadError(absl::StrCat("t_ns,x,y,z\n", -max_span / 2, ",0,0,0\n", max_span / 2 + 1,
+                               ",1,1,1\n"),
+                  ":3: t_ns 1152921504606846977 is more than 2^61 ns");
+  // Where t - start itself would overflow.
+  ExpectLoadError(absl::StrCat("t_ns,x,y,z\n", kMinInt64, ",0,0,0\n", kMaxInt64, ",1,1,1\n"),
+                  ":3: t_ns 9223372036854775807 is more than 2^61 ns");
 }
 
 }  // namespace

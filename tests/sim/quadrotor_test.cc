@@ -6,6 +6,7 @@
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "lib/sim/shape_validation.h"
 
 namespace uavtrack::sim {
 namespace {

@@ -12,7 +12,6 @@ namespace uavtrack::sim {
 namespace {
 
 using ::testing::DoubleNear;
-using ::testing::HasSubstr;
 using ::testing::Optional;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -104,6 +103,31 @@ TEST(ShapesTest, RotatedBoxIsADiamondFromAbove) {
               Optional(DoubleNear(10.0 - (corner - 0.5), kTol)));
 }
 
+TEST(ShapesTest, RotationTurnsTheBoxsAxesIntoTheFrame) {
+  // A 10 m by 0.2 m plank turned 30 degrees about z: its long axis runs
+  // along (cos 30, sin 30, 0) (center + rotation * p_box), not along the
+  // (cos 30, -sin 30, 0) that the inverse rotation would give.
+  const double angle = M_PI / 6;
+  const Box plank{{0, 0, 0},
+                  {5, 0.1, 0.1},
+                  Eigen::Quaterniond(Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitZ())),
+                  0.5};
+  const Eigen::Vector3d along(std::cos(angle), std::sin(angle), 0);
+  const Eigen::Vector3d mirrored(std::cos(angle), -std::sin(angle), 0);
+  for (const double s : {4.0, -4.0, 2.0}) {
+    const Eigen::Vector3d above = s * along + Eigen::Vector3d(0, 0, 10);
+    EXPECT_THAT(Intersect(MakeRay(above, {0, 0, -1}), plank, 0, kInf),
+                Optional(DoubleNear(9.9, kTol)))
+        << s;
+    EXPECT_EQ(Intersect(MakeRay(s * mirrored + Eigen::Vector3d(0, 0, 10), {0, 0, -1}), plank, 0,
+                        kInf),
+              std::nullopt)
+        << s;
+  }
+  // Along its length from beyond the end: the end face, 5 m from the centre.
+  EXPECT_THAT(Intersect(Ray{-20 * along, along}, plank, 0, kInf), Optional(DoubleNear(15.0, kTol)));
+}
+
 TEST(ShapesTest, CylinderSideAndCaps) {
   const Cylinder pole{{0, 0, 0}, Eigen::Vector3d::UnitZ(), 1.0, 2.0, 0.5};
   EXPECT_THAT(Intersect(MakeRay({-10, 0, 0}, {1, 0, 0}), pole, 0, kInf),
@@ -180,20 +204,6 @@ TEST(ShapesTest, ShapeVariantDispatchesAndCarriesReflectivity) {
               Optional(DoubleNear(4.0, kTol)));
   EXPECT_EQ(Reflectivity(sphere), 0.7);
   EXPECT_EQ(Reflectivity(Shape{HorizontalPlane{0.0, 0.25}}), 0.25);
-}
-
-TEST(ShapesTest, ValidationNamesTheField) {
-  EXPECT_TRUE(ValidateShape(Box{}).ok());
-  EXPECT_THAT(ValidateShape(Sphere{{0, 0, 0}, -1.0, 0.5}).message(), HasSubstr("sphere radius"));
-  EXPECT_THAT(ValidateShape(Cylinder{{0, 0, 0}, {0, 0, 2}, 1, 1, 0.5}).message(),
-              HasSubstr("cylinder axis"));
-  EXPECT_THAT(
-      ValidateShape(Box{{0, 0, 0}, {1, 0, 1}, Eigen::Quaterniond::Identity(), 0.5}).message(),
-      HasSubstr("box half_extents[1]"));
-  EXPECT_THAT(ValidateShape(HorizontalPlane{0.0, 1.5}).message(),
-              HasSubstr("plane reflectivity = 1.5"));
-  EXPECT_EQ(ValidateShape(Sphere{{NAN, 0, 0}, 1.0, 0.5}).code(),
-            absl::StatusCode::kInvalidArgument);
 }
 
 TEST(ShapesTest, BoundsEncloseTheShape) {

@@ -58,6 +58,8 @@ TEST(ToolsTest, UsageErrorsExitOneWithAMessage) {
   EXPECT_EQ(RunCommand(kDetect + " --bogus").exit_code, 1);
   EXPECT_EQ(RunCommand(kDetect + " stray").exit_code, 1);
   EXPECT_THAT(RunCommand(kDetect + " --log /tmp --preset XL").output, HasSubstr("known presets"));
+  EXPECT_THAT(RunCommand(kDetect + " --log /tmp --match_distance nan").output, HasSubstr("--match_distance"));
+  EXPECT_THAT(RunCommand(kDetect + " --log /tmp --target_radius -1").output, HasSubstr("must be a finite number > 0"));
   EXPECT_THAT(RunCommand(kSimulate).output, HasSubstr("--out is required"));
   EXPECT_THAT(RunCommand(kSimulate + " --out /tmp/x --scenario moon").output, HasSubstr("known scenarios"));
 }
