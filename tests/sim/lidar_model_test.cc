@@ -6,6 +6,7 @@
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "tests/sim/test_poses.h"
 #include "lib/sim/sensor_mount.h"
 #include "tests/testing/status_matchers.h"
 
@@ -47,17 +48,6 @@ RenderedScan Render(LidarModel& lidar, const Scene& scene, const Pose& sensor) {
   absl::StatusOr<RenderedScan> out = lidar.Render(scene, sensor, kT);
   EXPECT_THAT(out, IsOk());
   return out.ok() ? *std::move(out) : RenderedScan{};
-}
-
-// Yawed 90 degrees and pitched 30 degrees nose down, away from the origin:
-// neither rotation is its own inverse, so a frame transform taken the wrong
-// way round (the conjugate orientation) shows.
-Pose YawedAndPitched() {
-  Pose sensor;
-  sensor.position = {2, -3, 10};
-  sensor.orientation = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()) *
-                       Eigen::AngleAxisd(M_PI / 6, Eigen::Vector3d::UnitY());
-  return sensor;
 }
 
 // A unit direction of L at the given elevation and azimuth, degrees.

@@ -6,6 +6,7 @@
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "tests/sim/test_poses.h"
 #include "lib/sim/mid360_pattern.h"
 #include "lib/sim/sensor_mount.h"
 #include "tests/testing/status_matchers.h"
@@ -36,15 +37,6 @@ bool FirstVisible(std::vector<Shape> shapes, std::vector<Target> targets,
       IsTargetVisible(*scene, sensor, scene->targets().front(), kMinRange, max_range);
   EXPECT_THAT(visible, IsOk());
   return visible.value_or(false);
-}
-
-// Yawed 90 degrees and pitched 30 degrees nose down, away from the origin.
-Pose YawedAndPitched() {
-  Pose sensor;
-  sensor.position = {2, -3, 10};
-  sensor.orientation = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()) *
-                       Eigen::AngleAxisd(M_PI / 6, Eigen::Vector3d::UnitY());
-  return sensor;
 }
 
 // The point `distance` metres from the sensor along L's direction at the
