@@ -17,15 +17,12 @@ namespace {
 
 using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 
-// Appends VoxelGrid(points[order[begin..end)]) to `out`.
-void FilterWithPcl(absl::Span<const Eigen::Vector3f> points,
-                   absl::Span<const uint32_t> order, float leaf,
+// Appends VoxelGrid(points) to `out`.
+void FilterWithPcl(absl::Span<const Eigen::Vector3f> points, float leaf,
                    std::vector<Eigen::Vector3f>* out) {
   auto cloud = std::make_shared<Cloud>();
-  cloud->points.reserve(order.size());
-  for (uint32_t i : order) {
-    cloud->points.emplace_back(points[i].x(), points[i].y(), points[i].z());
-  }
+  cloud->points.reserve(points.size());
+  for (const Eigen::Vector3f& p : points) cloud->points.emplace_back(p.x(), p.y(), p.z());
   cloud->width = static_cast<uint32_t>(cloud->points.size());
   cloud->height = 1;
   cloud->is_dense = true;
@@ -80,6 +77,9 @@ absl::StatusOr<std::vector<Eigen::Vector3f>> Blocked(
                                         block[r].data(), block[r].data() + 3);
   };
   std::sort(order.begin(), order.end(), block_less);
+  // The points in block order, so that each block is one span.
+  std::vector<Eigen::Vector3f> sorted(points.size());
+  for (size_t k = 0; k < order.size(); ++k) sorted[k] = points[order[k]];
 
   std::vector<Eigen::Vector3f> out;
   out.reserve(points.size());
@@ -87,7 +87,7 @@ absl::StatusOr<std::vector<Eigen::Vector3f>> Blocked(
   while (begin < order.size()) {
     size_t end = begin + 1;
     while (end < order.size() && block[order[end]] == block[order[begin]]) ++end;
-    FilterWithPcl(points, absl::MakeConstSpan(order).subspan(begin, end - begin), leaf, &out);
+    FilterWithPcl(absl::MakeConstSpan(sorted).subspan(begin, end - begin), leaf, &out);
     begin = end;
   }
   return out;
@@ -121,11 +121,9 @@ absl::StatusOr<std::vector<Eigen::Vector3f>> VoxelDownsample(
   }
   // Half of int32's range: a margin for the float rounding of the extent.
   if (voxels <= std::numeric_limits<int32_t>::max() / 2) {
-    std::vector<uint32_t> all(points.size());
-    std::iota(all.begin(), all.end(), 0u);
     std::vector<Eigen::Vector3f> out;
     out.reserve(points.size());
-    FilterWithPcl(points, all, leaf_f, &out);
+    FilterWithPcl(points, leaf_f, &out);
     return out;
   }
   return Blocked(points, leaf_f, kVoxelBlockEdge);
