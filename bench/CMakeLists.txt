@@ -4,3 +4,12 @@ add_executable(detector_benchmark detector_benchmark.cc)
 target_include_directories(detector_benchmark PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(detector_benchmark PRIVATE
   uavtrack_detect uavtrack_sim uavtrack_testing_pcl benchmark::benchmark uavtrack_warnings)
+
+add_executable(jpda_benchmark jpda_benchmark.cc)
+target_include_directories(jpda_benchmark PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(jpda_benchmark PRIVATE uavtrack_jpda benchmark::benchmark uavtrack_warnings)
+
+add_executable(tracker_benchmark tracker_benchmark.cc)
+target_include_directories(tracker_benchmark PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(tracker_benchmark PRIVATE
+  uavtrack_track uavtrack_point_sim benchmark::benchmark uavtrack_warnings)

@@ -14,7 +14,7 @@ function(uavtrack_library name)
 endfunction()
 
 uavtrack_library(uavtrack_core
-  SOURCES core/pose.cc core/trajectory.cc
+  SOURCES core/pose.cc core/trajectory.cc core/track_estimate.cc
   DEPS Eigen3::Eigen absl::status absl::statusor absl::strings absl::span)
 
 uavtrack_library(uavtrack_config
@@ -77,3 +77,41 @@ uavtrack_library(uavtrack_sim
     sim/benchmark_frame.cc
   DEPS uavtrack_core uavtrack_io uavtrack_config Eigen3::Eigen absl::status
        absl::statusor absl::strings absl::flat_hash_set)
+
+# --- lib/filter: the IMM filter of one track (paper Sec. III-C1-2) ---
+uavtrack_library(uavtrack_filter
+  SOURCES
+    filter/covariance.cc
+    filter/constant_velocity.cc
+    filter/kalman.cc
+    filter/imm_filter.cc
+  DEPS Eigen3::Eigen absl::status absl::statusor absl::strings absl::span)
+
+# JPDA marginals (lib/assign); its own target while it is written.
+uavtrack_library(uavtrack_jpda
+  SOURCES assign/jpda_marginals.cc
+  DEPS Eigen3::Eigen absl::status absl::statusor absl::strings)
+
+# Track files and MOT metrics; their own target while they are written.
+uavtrack_library(uavtrack_mot
+  SOURCES io/track_file.cc eval/mot_metrics.cc
+  DEPS uavtrack_core uavtrack_io uavtrack_assign absl::strings absl::str_format
+       absl::flat_hash_map absl::flat_hash_set)
+
+# Measurement-level point-target simulation; its own target while it is written.
+uavtrack_library(uavtrack_point_sim
+  SOURCES sim/point_targets.cc
+  DEPS uavtrack_core Eigen3::Eigen absl::status absl::statusor absl::strings
+       absl::flat_hash_set)
+
+# --- lib/track: multi-target tracking (paper Sec. III-C3-4) ---
+uavtrack_library(uavtrack_track
+  SOURCES
+    track/tracker_config.cc
+    track/hypothesiser.cc
+    track/hungarian_associator.cc
+    track/jpda_associator.cc
+    track/track_manager.cc
+    track/tracker.cc
+  DEPS uavtrack_core uavtrack_config uavtrack_proto uavtrack_filter uavtrack_assign
+       uavtrack_jpda absl::status absl::statusor absl::strings absl::span)

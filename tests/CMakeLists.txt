@@ -81,3 +81,39 @@ uavtrack_test(io_test
     io/detection_file_test.cc
     io/recorded_log_test.cc
   DEPS uavtrack_io)
+
+uavtrack_test(filter_test
+  SOURCES
+    filter/covariance_test.cc
+    filter/constant_velocity_test.cc
+    filter/kalman_test.cc
+    filter/imm_filter_test.cc
+  DEPS uavtrack_filter)
+
+uavtrack_test(jpda_test
+  SOURCES assign/jpda_marginals_test.cc
+  DEPS uavtrack_jpda)
+
+uavtrack_test(mot_test
+  SOURCES io/track_file_test.cc eval/mot_metrics_test.cc
+  DEPS uavtrack_mot)
+
+uavtrack_test(mot_tool_test
+  SOURCES tools/mot_tool_test.cc
+  DEPS uavtrack_mot)
+add_dependencies(mot_tool_test tool_uavtrack_mot)
+target_compile_definitions(mot_tool_test PRIVATE UAVTRACK_MOT_BIN="$<TARGET_FILE:tool_uavtrack_mot>")
+
+uavtrack_test(point_targets_test
+  SOURCES sim/point_targets_test.cc
+  DEPS uavtrack_point_sim)
+
+uavtrack_test(track_test
+  SOURCES
+    track/tracker_config_test.cc
+    track/hypothesiser_test.cc
+    track/hungarian_associator_test.cc
+    track/jpda_associator_test.cc
+    track/track_manager_test.cc
+    track/tracker_test.cc
+  DEPS uavtrack_track uavtrack_point_sim uavtrack_mot)

@@ -16,3 +16,11 @@ uavtrack_tool(uavtrack_simulate
   SOURCES uavtrack_simulate.cc
   DEPS uavtrack_sim uavtrack_io)
 target_compile_definitions(tool_uavtrack_simulate PRIVATE UAVTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+uavtrack_tool(uavtrack_mot
+  SOURCES uavtrack_mot.cc
+  DEPS uavtrack_mot uavtrack_io)
+
+uavtrack_tool(uavtrack_track
+  SOURCES uavtrack_track.cc
+  DEPS uavtrack_track uavtrack_mot uavtrack_eval uavtrack_io uavtrack_detect uavtrack_config)

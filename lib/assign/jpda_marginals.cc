@@ -1,0 +1,1 @@
+#include "lib/assign/jpda_marginals.h"

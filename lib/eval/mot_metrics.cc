@@ -1,0 +1,1 @@
+#include "lib/eval/mot_metrics.h"

@@ -1,0 +1,1 @@
+#include "lib/io/track_file.h"

@@ -1,0 +1,36 @@
+// Tracks as a CSV file a person can check by hand: a header line
+// "t_ns,track_id,x,y,z,vx,vy,vz,status", then one row per reported track per
+// step, position (m) and velocity (m/s) in G, status one of tentative,
+// confirmed, dormant (TrackStatusName). Rows are in time order; within one
+// time a track id appears at most once. Only these columns are stored: a
+// track read back has its covariance, model probabilities and counters at
+// their defaults.
+#ifndef UAVTRACK_IO_TRACK_FILE_H_
+#define UAVTRACK_IO_TRACK_FILE_H_
+
+#include <string>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "lib/core/track_estimate.h"
+
+namespace uavtrack::io {
+
+inline constexpr char kTrackHeader[] = "t_ns,track_id,x,y,z,vx,vy,vz,status";
+
+// Errors name the file and line: a missing or wrong header, a wrong field
+// count, a bad number or status, a non-finite value, a time earlier than the
+// previous row's, a track id twice at one time.
+absl::StatusOr<std::vector<TrackEstimate>> ReadTrackFile(const std::string& path);
+
+// Written atomically (a reader never sees half a file).
+absl::Status WriteTrackFile(const std::string& path, const std::vector<TrackEstimate>& rows);
+
+// One row as written, without the newline; positions and velocities with
+// enough digits to read back within 1e-9 m.
+std::string FormatTrackRow(const TrackEstimate& row);
+
+}  // namespace uavtrack::io
+
+#endif  // UAVTRACK_IO_TRACK_FILE_H_

@@ -1,0 +1,1 @@
+#include "lib/sim/point_targets.h"
