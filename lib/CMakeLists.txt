@@ -108,10 +108,13 @@ uavtrack_library(uavtrack_point_sim
 uavtrack_library(uavtrack_track
   SOURCES
     track/tracker_config.cc
+    track/hypothesis_check.cc
     track/hypothesiser.cc
+    track/data_associator.cc
     track/hungarian_associator.cc
     track/jpda_associator.cc
-    track/track_manager.cc
+    track/track_lifecycle.cc
+    track/track_initiator.cc
     track/tracker.cc
   DEPS uavtrack_core uavtrack_config uavtrack_proto uavtrack_filter uavtrack_assign
        uavtrack_jpda absl::status absl::statusor absl::strings absl::span)

@@ -3,6 +3,7 @@
 # that code writes #include "uavtrack/v1/detector_config.pb.h".
 add_library(uavtrack_proto
   uavtrack/v1/detector_config.proto
+  uavtrack/v1/tracker_config.proto
 )
 target_link_libraries(uavtrack_proto PUBLIC protobuf::libprotobuf)
 target_include_directories(uavtrack_proto PUBLIC ${CMAKE_CURRENT_BINARY_DIR})

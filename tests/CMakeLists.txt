@@ -114,6 +114,7 @@ uavtrack_test(track_test
     track/hypothesiser_test.cc
     track/hungarian_associator_test.cc
     track/jpda_associator_test.cc
-    track/track_manager_test.cc
+    track/track_lifecycle_test.cc
+    track/track_initiator_test.cc
     track/tracker_test.cc
   DEPS uavtrack_track uavtrack_point_sim uavtrack_mot)

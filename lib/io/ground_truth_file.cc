@@ -29,14 +29,24 @@ absl::StatusOr<std::vector<TargetTruth>> ReadGroundTruthFile(const std::string& 
                                                              std::vector<int>* line_numbers) {
   absl::StatusOr<std::string> text = ReadTextFile(path);
   if (!text.ok()) return text.status();
-  absl::StatusOr<std::vector<TextLine>> lines = CsvRows(path, *text, kGroundTruthHeader);
-  if (!lines.ok()) return lines.status();
+  // The header decides the format: with `visible` (a recorded log's) or
+  // without (plain MOT truth, every row visible).
+  std::vector<TextLine> lines = DataLines(*text);
+  const absl::string_view header = lines.empty() ? absl::string_view() : absl::StripAsciiWhitespace(lines[0].text);
+  const bool plain = header == kPlainGroundTruthHeader;
+  if (!plain && header != kGroundTruthHeader) {
+    return LineError(path, lines.empty() ? 1 : lines[0].number,
+                     absl::StrCat("expected the header '", kGroundTruthHeader, "' or '", kPlainGroundTruthHeader,
+                                  "'"));
+  }
+  lines.erase(lines.begin());
+  const size_t fields = plain ? 5 : 6;
   std::vector<TargetTruth> rows;
   std::set<int64_t> ids_at_time;
-  for (const TextLine& line : *lines) {
+  for (const TextLine& line : lines) {
     const std::vector<absl::string_view> f = absl::StrSplit(line.text, ',');
-    if (f.size() != 6) {
-      return LineError(path, line.number, absl::StrCat("expected 6 fields, got ", f.size()));
+    if (f.size() != fields) {
+      return LineError(path, line.number, absl::StrCat("expected ", fields, " fields, got ", f.size()));
     }
     TargetTruth row;
     auto fail = [&](const absl::Status& s) { return LineError(path, line.number, s.message()); };
@@ -52,11 +62,15 @@ absl::StatusOr<std::vector<TargetTruth>> ReadGroundTruthFile(const std::string& 
       if (!std::isfinite(*v)) return LineError(path, line.number, "position is not finite");
       row.position[a] = *v;
     }
-    const absl::string_view visible = absl::StripAsciiWhitespace(f[5]);
-    if (visible != "0" && visible != "1") {
-      return LineError(path, line.number, absl::StrCat("visible: expected 0 or 1, got '", f[5], "'"));
+    if (plain) {
+      row.visible = true;
+    } else {
+      const absl::string_view visible = absl::StripAsciiWhitespace(f[5]);
+      if (visible != "0" && visible != "1") {
+        return LineError(path, line.number, absl::StrCat("visible: expected 0 or 1, got '", f[5], "'"));
+      }
+      row.visible = visible == "1";
     }
-    row.visible = visible == "1";
     if (!rows.empty() && row.t_ns < rows.back().t_ns) {
       return LineError(path, line.number, absl::StrCat("t_ns ", row.t_ns, " is before the previous row's ",
                                                        rows.back().t_ns));

@@ -1,1 +1,116 @@
-// stub
+#include "lib/track/hypothesiser.h"
+
+#include <cmath>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+
+namespace uavtrack::track {
+namespace {
+
+constexpr double kNsPerS = 1e9;
+// Below this the anchor and the detection are from (nearly) the same time
+// and no velocity can be read from them.
+constexpr double kMinAnchorAgeS = 1e-3;
+
+// ln N(y; 0, S) from S^-1 and ln|S|.
+double GaussianLogDensity(const Eigen::Vector3d& y, const Eigen::Matrix3d& s_inverse,
+                          double log_det) {
+  return -0.5 * (y.dot(s_inverse * y) + log_det + 3.0 * std::log(2.0 * M_PI));
+}
+
+}  // namespace
+
+Hypothesiser::Hypothesiser(const TrackerConfig& config)
+    : config_(config),
+      gate_(ChiSquare3Quantile(config.gating().gate_probability())),
+      dormant_gate_(ChiSquare3Quantile(config.gating().dormant_gate_probability())),
+      measurement_noise_(ImmParametersFromConfig(config).measurement_noise) {}
+
+Eigen::Matrix3d Hypothesiser::FloorCovariance(const Eigen::Matrix3d& s, double floor_sigma) {
+  const double floor = floor_sigma * floor_sigma;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(s);
+  Eigen::Vector3d values = eigen.eigenvalues();
+  if (values.minCoeff() >= floor) return s;
+  values = values.cwiseMax(floor);
+  return eigen.eigenvectors() * values.asDiagonal() * eigen.eigenvectors().transpose();
+}
+
+HypothesisTable Hypothesiser::Gate(int64_t t_ns, absl::Span<const Track* const> tracks,
+                                   absl::Span<const filter::ImmPrediction> predictions,
+                                   absl::Span<const Eigen::Vector3d> detections) const {
+  HypothesisTable table;
+  table.tracks = static_cast<int>(tracks.size());
+  table.detections = static_cast<int>(detections.size());
+  table.gate_probability.assign(tracks.size(), config_.gating().gate_probability());
+  for (int i = 0; i < table.tracks; ++i) {
+    const Track& track = *tracks[i];
+    const filter::ImmPrediction& prediction = predictions[i];
+    const Eigen::Vector3d& z_hat = prediction.fused_measurement.z_hat;
+    const Eigen::Matrix3d s = FloorCovariance(prediction.fused_measurement.innovation_covariance,
+                                              config_.gating().min_innovation_sigma());
+    const Eigen::Matrix3d s_inverse = s.inverse();
+    // d^2 >= |y|^2 / lambda_max(S) >= |y|^2 / trace(S): a cheap rejection
+    // of the far-away detections before the quadratic form.
+    const double reject_beyond = gate_ * s.trace();
+    const Eigen::Vector3d velocity = prediction.fused.mean.tail<3>();
+    const double anchor_age_s = static_cast<double>(t_ns - track.anchor_t_ns) / kNsPerS;
+    for (int j = 0; j < table.detections; ++j) {
+      const Eigen::Vector3d y = detections[j] - z_hat;
+      if (y.squaredNorm() > reject_beyond) continue;
+      const double d2 = y.dot(s_inverse * y);
+      if (!(d2 <= gate_)) continue;
+      Hypothesis h;
+      h.track = i;
+      h.detection = j;
+      h.mahalanobis_squared = d2;
+      h.log_likelihood = filter::ImmLogLikelihood(prediction, detections[j]);
+      const Eigen::Vector3d from_anchor = detections[j] - track.anchor_position;
+      h.anchor_distance = from_anchor.norm();
+      h.velocity_mismatch =
+          anchor_age_s > kMinAnchorAgeS ? (from_anchor / anchor_age_s - velocity).norm() : 0.0;
+      table.gated.push_back(h);
+    }
+  }
+  return table;
+}
+
+HypothesisTable Hypothesiser::GateDormant(int64_t t_ns, absl::Span<const Track* const> tracks,
+                                          absl::Span<const Eigen::Vector3d> detections,
+                                          absl::Span<const int> candidates) const {
+  HypothesisTable table;
+  table.tracks = static_cast<int>(tracks.size());
+  table.detections = static_cast<int>(candidates.size());
+  table.gate_probability.assign(tracks.size(), config_.gating().dormant_gate_probability());
+  const double max_distance = config_.gating().max_dormant_distance();
+  for (int i = 0; i < table.tracks; ++i) {
+    const Track& track = *tracks[i];
+    const filter::GaussianState last =
+        filter::FuseImm(track.state.models, track.state.probabilities);
+    const Eigen::Vector3d last_position = last.mean.head<3>();
+    const double since_s = static_cast<double>(t_ns - track.last_hit_ns) / kNsPerS;
+    const double spread = config_.gating().dormant_spread_speed() * since_s;
+    Eigen::Matrix3d s = last.covariance.topLeftCorner<3, 3>() + measurement_noise_ +
+                        Eigen::Matrix3d::Identity() * (spread * spread);
+    s = FloorCovariance(s, config_.gating().min_innovation_sigma());
+    const Eigen::Matrix3d s_inverse = s.inverse();
+    const double log_det = std::log(s.determinant());
+    for (int k = 0; k < table.detections; ++k) {
+      const Eigen::Vector3d y = detections[candidates[k]] - last_position;
+      if (y.norm() > max_distance) continue;
+      const double d2 = y.dot(s_inverse * y);
+      if (!(d2 <= dormant_gate_)) continue;
+      Hypothesis h;
+      h.track = i;
+      h.detection = k;
+      h.mahalanobis_squared = d2;
+      h.log_likelihood = GaussianLogDensity(y, s_inverse, log_det);
+      h.anchor_distance = y.norm();
+      h.velocity_mismatch = 0.0;  // a dormant track's velocity is stale
+      table.gated.push_back(h);
+    }
+  }
+  return table;
+}
+
+}  // namespace uavtrack::track

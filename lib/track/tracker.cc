@@ -1,1 +1,237 @@
-// stub
+#include "lib/track/tracker.h"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+#include "absl/strings/str_cat.h"
+#include "lib/core/status_macros.h"
+#include "lib/track/track_lifecycle.h"
+
+namespace uavtrack::track {
+namespace {
+
+constexpr double kNsPerS = 1e9;
+
+bool IsFinite(const Eigen::Vector3d& v) { return v.allFinite(); }
+
+// The index of `detection` among the gated pairs of `track`, or null.
+const Hypothesis* FindPair(const HypothesisTable& table, int track, int detection) {
+  for (const Hypothesis& h : table.gated) {
+    if (h.track == track && h.detection == detection) return &h;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+absl::StatusOr<std::unique_ptr<Tracker>> Tracker::Create(const TrackerConfig& config) {
+  UAVTRACK_RETURN_IF_ERROR(ValidateTrackerConfig(config));
+  UAVTRACK_RETURN_IF_ERROR(filter::ValidateImmParameters(ImmParametersFromConfig(config)));
+  return std::unique_ptr<Tracker>(new Tracker(config));
+}
+
+Tracker::Tracker(const TrackerConfig& config)
+    : config_(config),
+      imm_(ImmParametersFromConfig(config)),
+      hypothesiser_(config),
+      associator_(MakeDataAssociator(config)),
+      resurrector_(config.hungarian()),
+      initiator_(config),
+      confident_gate_(ChiSquare3Quantile(config.management().confident_gate_probability())) {}
+
+TrackEstimate Tracker::Estimate(const Track& track, int64_t t_ns) const {
+  const filter::GaussianState fused = filter::FuseImm(track.state.models, track.state.probabilities);
+  TrackEstimate e;
+  e.track_id = track.id;
+  e.status = track.status;
+  e.t_ns = t_ns;
+  e.position = fused.mean.head<3>();
+  e.velocity = fused.mean.tail<3>();
+  e.covariance = fused.covariance;
+  for (int m = 0; m < filter::kImmModels; ++m) e.model_probabilities[m] = track.state.probabilities(m);
+  e.hits = track.hits;
+  e.misses = track.misses;
+  e.time_since_update_s = static_cast<double>(t_ns - track.last_hit_ns) / kNsPerS;
+  return e;
+}
+
+absl::StatusOr<std::vector<TrackEstimate>> Tracker::Step(int64_t t_ns,
+                                                         absl::Span<const Detection> detections) {
+  if (started_ && t_ns < last_t_ns_) {
+    return absl::InvalidArgumentError(absl::StrCat("step time ", t_ns,
+                                                   " ns is before the previous step's ",
+                                                   last_t_ns_, " ns"));
+  }
+  if (static_cast<int64_t>(detections.size()) > config_.max_detections_per_step()) {
+    return absl::ResourceExhaustedError(
+        absl::StrCat(detections.size(), " detections in one step exceed max_detections_per_step = ",
+                     config_.max_detections_per_step()));
+  }
+  const auto& management = config_.management();
+  // Work on copies and commit at the end, so that an error leaves the
+  // tracker as it was.
+  std::vector<Track> next = tracks_;
+  TrackerStats stats = stats_;
+  int64_t next_id = next_id_;
+  ++stats.steps;
+  stats.detections += static_cast<int64_t>(detections.size());
+
+  // Detections with a finite position; `source[j]` is z[j]'s index in
+  // `detections`.
+  std::vector<Eigen::Vector3d> z;
+  std::vector<int> source;
+  z.reserve(detections.size());
+  source.reserve(detections.size());
+  for (size_t k = 0; k < detections.size(); ++k) {
+    if (!IsFinite(detections[k].position_global)) {
+      ++stats.dropped_non_finite;
+      continue;
+    }
+    z.push_back(detections[k].position_global);
+    source.push_back(static_cast<int>(k));
+  }
+  const double dt_s = started_ ? static_cast<double>(t_ns - last_t_ns_) / kNsPerS : 0.0;
+
+  // Predict every live track.
+  std::vector<bool> failed(next.size(), false), hit(next.size(), false);
+  std::vector<int> live, dormant;
+  std::vector<filter::ImmPrediction> predictions;
+  for (size_t k = 0; k < next.size(); ++k) {
+    if (next[k].status == TrackStatus::kDormant) {
+      dormant.push_back(static_cast<int>(k));
+      continue;
+    }
+    absl::StatusOr<filter::ImmPrediction> prediction = filter::ImmPredict(next[k].state, dt_s, imm_);
+    if (!prediction.ok()) {
+      failed[k] = true;
+      continue;
+    }
+    live.push_back(static_cast<int>(k));
+    predictions.push_back(*std::move(prediction));
+  }
+
+  // Gate, associate, update.
+  std::vector<const Track*> live_tracks;
+  for (int k : live) live_tracks.push_back(&next[k]);
+  const HypothesisTable table = hypothesiser_.Gate(t_ns, live_tracks, predictions, z);
+  UAVTRACK_ASSIGN_OR_RETURN(const Association association, associator_->Associate(table));
+  stats.jpda_approximated_clusters += association.approximated_clusters;
+  stats.jpda_max_error_bound = std::max(stats.jpda_max_error_bound, association.error_bound);
+  for (size_t i = 0; i < live.size(); ++i) {
+    Track& track = next[live[i]];
+    std::vector<filter::WeightedMeasurement> measurements;
+    double total = 0.0, best = 0.0;
+    int best_detection = -1;
+    for (const DetectionWeight& w : association.track_weights[i]) {
+      measurements.push_back({z[w.detection], w.probability});
+      total += w.probability;
+      if (w.probability > best) {
+        best = w.probability;
+        best_detection = w.detection;
+      }
+    }
+    absl::StatusOr<filter::ImmState> updated = filter::ImmUpdate(predictions[i], measurements, imm_);
+    if (!updated.ok()) {
+      failed[live[i]] = true;
+      continue;
+    }
+    track.state = *std::move(updated);
+    hit[live[i]] = total >= management.hit_probability();
+    if (best_detection >= 0 && best >= management.confident_probability()) {
+      const Hypothesis* pair = FindPair(table, static_cast<int>(i), best_detection);
+      if (pair != nullptr && pair->mahalanobis_squared <= confident_gate_) {
+        track.anchor_position = z[best_detection];
+        track.anchor_t_ns = t_ns;
+      }
+    }
+  }
+
+  // Resurrect dormant tracks with the detections no live track claimed.
+  std::vector<bool> used(z.size(), false);
+  std::vector<int> unclaimed;
+  for (size_t j = 0; j < z.size(); ++j) {
+    if (association.claimed[j] < management.hit_probability()) unclaimed.push_back(static_cast<int>(j));
+    else used[j] = true;
+  }
+  if (!dormant.empty() && !unclaimed.empty()) {
+    std::vector<const Track*> dormant_tracks;
+    for (int k : dormant) dormant_tracks.push_back(&next[k]);
+    const HypothesisTable dormant_table =
+        hypothesiser_.GateDormant(t_ns, dormant_tracks, z, unclaimed);
+    UAVTRACK_ASSIGN_OR_RETURN(const Association revived, resurrector_.Associate(dormant_table));
+    for (size_t i = 0; i < dormant.size(); ++i) {
+      if (revived.track_weights[i].empty()) continue;
+      const int j = unclaimed[revived.track_weights[i].front().detection];
+      Track& track = next[dormant[i]];
+      track.state = initiator_.StartState(z[j]);
+      track.status = TrackStatus::kConfirmed;
+      track.anchor_position = z[j];
+      track.anchor_t_ns = t_ns;
+      hit[dormant[i]] = true;
+      used[j] = true;
+      ++stats.resurrections;
+    }
+  }
+
+  // Life cycle; drop the deleted and the failed.
+  std::vector<Track> kept;
+  kept.reserve(next.size());
+  for (size_t k = 0; k < next.size(); ++k) {
+    if (failed[k]) {
+      ++stats.filter_failures;
+      ++stats.tracks_deleted;
+      continue;
+    }
+    Track& track = next[k];
+    const TrackStatus before = track.status;
+    RecordStep(track, hit[k], t_ns);
+    if (AdvanceLifecycle(track, t_ns, management) == LifecycleDecision::kDelete) {
+      ++stats.tracks_deleted;
+      continue;
+    }
+    if (before == TrackStatus::kTentative && track.status == TrackStatus::kConfirmed) {
+      ++stats.tracks_confirmed;
+    }
+    kept.push_back(std::move(track));
+  }
+
+  // Start tracks from what is left.
+  std::vector<int> candidates;
+  for (size_t j = 0; j < z.size(); ++j) {
+    if (!used[j]) candidates.push_back(source[j]);
+  }
+  std::vector<Eigen::Vector3d> existing;
+  existing.reserve(kept.size());
+  for (const Track& track : kept) {
+    existing.push_back(filter::FuseImm(track.state.models, track.state.probabilities).mean.head<3>());
+  }
+  const int capacity = std::max(0, management.max_tracks() - static_cast<int>(kept.size()));
+  InitiationResult started =
+      initiator_.Initiate(t_ns, detections, candidates, existing, capacity, &next_id);
+  stats.dropped_by_track_limit += started.dropped_by_limit;
+  for (Track& track : started.tracks) {
+    ++stats.tracks_started;
+    // A one-hit confirmation rule confirms at once.
+    if (AdvanceLifecycle(track, t_ns, management) == LifecycleDecision::kKeep) {
+      if (track.status == TrackStatus::kConfirmed) ++stats.tracks_confirmed;
+      kept.push_back(std::move(track));
+    } else {
+      ++stats.tracks_deleted;
+    }
+  }
+
+  // Commit.
+  tracks_ = std::move(kept);
+  stats_ = stats;
+  next_id_ = next_id;
+  started_ = true;
+  last_t_ns_ = t_ns;
+
+  std::vector<TrackEstimate> out;
+  out.reserve(tracks_.size());
+  for (const Track& track : tracks_) out.push_back(Estimate(track, t_ns));
+  return out;
+}
+
+}  // namespace uavtrack::track

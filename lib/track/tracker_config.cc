@@ -1,1 +1,184 @@
-// stub
+#include "lib/track/tracker_config.h"
+
+#include <cmath>
+
+#include "absl/strings/str_cat.h"
+#include "lib/config/field_checks.h"
+#include "lib/config/proto_file.h"
+#include "lib/core/status_macros.h"
+
+namespace uavtrack::track {
+namespace {
+
+using config::CheckAbove;
+using config::CheckInRange;
+using config::CheckIntInRange;
+
+// Row sums of a stochastic matrix may differ from 1 by rounding in a file
+// written by hand with a few decimals, but not by more.
+constexpr double kStochasticTolerance = 1e-9;
+
+absl::Status CheckProbabilityVector(absl::string_view field, const double* values, int n) {
+  double sum = 0.0;
+  for (int i = 0; i < n; ++i) {
+    UAVTRACK_RETURN_IF_ERROR(
+        CheckInRange(absl::StrCat(field, "[", i, "]"), values[i], 0.0, 1.0));
+    sum += values[i];
+  }
+  if (std::abs(sum - 1.0) > kStochasticTolerance) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(field, " sums to ", sum, ": must sum to 1"));
+  }
+  return absl::OkStatus();
+}
+
+absl::Status ValidateMotion(const v1::MotionConfig& m) {
+  UAVTRACK_RETURN_IF_ERROR(CheckInRange("motion.q_low", m.q_low(), 1e-6, 1e3));
+  UAVTRACK_RETURN_IF_ERROR(CheckInRange("motion.q_med", m.q_med(), 1e-6, 1e3));
+  UAVTRACK_RETURN_IF_ERROR(CheckInRange("motion.q_high", m.q_high(), 1e-6, 1e3));
+  UAVTRACK_RETURN_IF_ERROR(
+      CheckInRange("motion.model_stay_probability", m.model_stay_probability(), 0.0, 1.0));
+  if (m.transition_size() != 0) {
+    if (m.transition_size() != 9) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "motion.transition has ", m.transition_size(), " values: must have 9 (3x3, row-major)"));
+    }
+    for (int row = 0; row < 3; ++row) {
+      UAVTRACK_RETURN_IF_ERROR(CheckProbabilityVector(
+          absl::StrCat("motion.transition row ", row), m.transition().data() + 3 * row, 3));
+    }
+  }
+  if (m.initial_model_probabilities_size() != 0) {
+    if (m.initial_model_probabilities_size() != 3) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("motion.initial_model_probabilities has ",
+                       m.initial_model_probabilities_size(), " values: must have 3"));
+    }
+    UAVTRACK_RETURN_IF_ERROR(CheckProbabilityVector("motion.initial_model_probabilities",
+                                                    m.initial_model_probabilities().data(), 3));
+  }
+  // Below 1 mm the measurement noise is below the sensor's 2 cm range noise
+  // and R becomes numerically singular next to a metre-scale covariance.
+  UAVTRACK_RETURN_IF_ERROR(CheckInRange("motion.measurement_sigma", m.measurement_sigma(), 1e-3, 100.0));
+  UAVTRACK_RETURN_IF_ERROR(
+      CheckInRange("motion.initial_velocity_sigma", m.initial_velocity_sigma(), 1e-3, 1e3));
+  return absl::OkStatus();
+}
+
+absl::Status ValidateGating(const v1::GatingConfig& g) {
+  // The quantile is computed by bisection to 1e-12; probabilities within
+  // 1e-12 of 0 or 1 have no meaningful gate.
+  UAVTRACK_RETURN_IF_ERROR(
+      CheckInRange("gating.gate_probability", g.gate_probability(), 1e-6, 1.0 - 1e-9));
+  UAVTRACK_RETURN_IF_ERROR(CheckInRange("gating.dormant_gate_probability",
+                                        g.dormant_gate_probability(), 1e-6, 1.0 - 1e-9));
+  UAVTRACK_RETURN_IF_ERROR(
+      CheckInRange("gating.min_innovation_sigma", g.min_innovation_sigma(), 0.0, 100.0));
+  UAVTRACK_RETURN_IF_ERROR(
+      CheckInRange("gating.dormant_spread_speed", g.dormant_spread_speed(), 0.0, 100.0));
+  UAVTRACK_RETURN_IF_ERROR(
+      CheckInRange("gating.max_dormant_distance", g.max_dormant_distance(), 0.0, 1e4));
+  return absl::OkStatus();
+}
+
+absl::Status ValidateAssociation(const TrackerConfig& c) {
+  if (!v1::AssociationMethod_IsValid(c.association())) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("association = ", static_cast<int>(c.association()), ": unknown method"));
+  }
+  const auto& h = c.hungarian();
+  UAVTRACK_RETURN_IF_ERROR(CheckInRange("hungarian.mahalanobis_weight", h.mahalanobis_weight(), 0.0, 1e6));
+  UAVTRACK_RETURN_IF_ERROR(CheckInRange("hungarian.anchor_weight", h.anchor_weight(), 0.0, 1e6));
+  UAVTRACK_RETURN_IF_ERROR(CheckInRange("hungarian.velocity_weight", h.velocity_weight(), 0.0, 1e6));
+  const auto& j = c.jpda();
+  // P_D = 1 would make a miss impossible (beta_0 = 0 for every gated track),
+  // which no sparse-LiDAR detector achieves.
+  UAVTRACK_RETURN_IF_ERROR(
+      CheckInRange("jpda.detection_probability", j.detection_probability(), 1e-6, 1.0 - 1e-6));
+  UAVTRACK_RETURN_IF_ERROR(CheckInRange("jpda.clutter_density", j.clutter_density(), 1e-12, 1e6));
+  UAVTRACK_RETURN_IF_ERROR(CheckIntInRange("jpda.max_exact_side", j.max_exact_side(), 1, 20));
+  return absl::OkStatus();
+}
+
+absl::Status ValidateManagement(const v1::ManagementConfig& m) {
+  UAVTRACK_RETURN_IF_ERROR(CheckIntInRange("management.confirm_window", m.confirm_window(), 1, 1000));
+  UAVTRACK_RETURN_IF_ERROR(
+      CheckIntInRange("management.confirm_hits", m.confirm_hits(), 1, m.confirm_window()));
+  UAVTRACK_RETURN_IF_ERROR(CheckInRange("management.hit_probability", m.hit_probability(), 1e-6, 1.0));
+  UAVTRACK_RETURN_IF_ERROR(CheckInRange("management.dormant_after", m.dormant_after(), 0.0, 1e5));
+  UAVTRACK_RETURN_IF_ERROR(
+      CheckInRange("management.delete_after", m.delete_after(), m.dormant_after(), 1e6));
+  UAVTRACK_RETURN_IF_ERROR(CheckInRange("management.min_initiation_separation",
+                                        m.min_initiation_separation(), 0.0, 1e4));
+  UAVTRACK_RETURN_IF_ERROR(
+      CheckIntInRange("management.min_initiation_points", m.min_initiation_points(), 1, 1 << 30));
+  UAVTRACK_RETURN_IF_ERROR(
+      CheckInRange("management.confident_probability", m.confident_probability(), 0.0, 1.0));
+  UAVTRACK_RETURN_IF_ERROR(CheckInRange("management.confident_gate_probability",
+                                        m.confident_gate_probability(), 1e-6, 1.0 - 1e-9));
+  UAVTRACK_RETURN_IF_ERROR(CheckIntInRange("management.max_tracks", m.max_tracks(), 1, 1000000));
+  return absl::OkStatus();
+}
+
+// P(chi^2_3 <= x) = erf(sqrt(x/2)) - sqrt(2x/pi) exp(-x/2).
+double ChiSquare3Cdf(double x) {
+  if (x <= 0.0) return 0.0;
+  return std::erf(std::sqrt(x / 2.0)) - std::sqrt(2.0 * x / M_PI) * std::exp(-x / 2.0);
+}
+
+}  // namespace
+
+absl::Status ValidateTrackerConfig(const TrackerConfig& c) {
+  UAVTRACK_RETURN_IF_ERROR(ValidateMotion(c.motion()));
+  UAVTRACK_RETURN_IF_ERROR(ValidateGating(c.gating()));
+  UAVTRACK_RETURN_IF_ERROR(ValidateAssociation(c));
+  UAVTRACK_RETURN_IF_ERROR(ValidateManagement(c.management()));
+  UAVTRACK_RETURN_IF_ERROR(
+      CheckIntInRange("max_detections_per_step", c.max_detections_per_step(), 1, 10000000));
+  return absl::OkStatus();
+}
+
+absl::StatusOr<TrackerConfig> LoadTrackerConfig(const std::string& path) {
+  TrackerConfig config;
+  UAVTRACK_RETURN_IF_ERROR(config::ReadProtoFile(path, &config));
+  absl::Status valid = ValidateTrackerConfig(config);
+  if (!valid.ok()) {
+    return absl::Status(valid.code(), absl::StrCat(path, ": ", valid.message()));
+  }
+  return config;
+}
+
+double ChiSquare3Quantile(double probability) {
+  // The CDF is monotone; bisection on [0, 200] (P(chi^2_3 > 200) < 1e-40).
+  double lo = 0.0, hi = 200.0;
+  for (int i = 0; i < 200 && hi - lo > 1e-12; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (ChiSquare3Cdf(mid) < probability ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+filter::ImmParameters ImmParametersFromConfig(const TrackerConfig& config) {
+  const v1::MotionConfig& m = config.motion();
+  filter::ImmParameters p;
+  p.q = {m.q_low(), m.q_med(), m.q_high()};
+  if (m.transition_size() == 9) {
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) p.transition(i, j) = m.transition(3 * i + j);
+    }
+  } else {
+    const double stay = m.model_stay_probability();
+    p.transition.setConstant((1.0 - stay) / 2.0);
+    p.transition.diagonal().setConstant(stay);
+  }
+  p.measurement_noise = Eigen::Matrix3d::Identity() * (m.measurement_sigma() * m.measurement_sigma());
+  return p;
+}
+
+Eigen::Vector3d InitialModelProbabilities(const TrackerConfig& config) {
+  const auto& values = config.motion().initial_model_probabilities();
+  if (values.size() == 3) return Eigen::Vector3d(values[0], values[1], values[2]);
+  return Eigen::Vector3d::Constant(1.0 / 3.0);
+}
+
+}  // namespace uavtrack::track

@@ -1,6 +1,7 @@
 #include "lib/io/ground_truth_file.h"
 
 #include <fstream>
+#include <utility>
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -54,6 +55,39 @@ TEST(GroundTruthFileTest, ErrorsNameFileAndLine) {
     auto rows = ReadGroundTruthFile(path);
     EXPECT_EQ(rows.status().code(), absl::StatusCode::kInvalidArgument) << c.text;
     EXPECT_THAT(rows.status().message(), HasSubstr(path + c.message)) << c.text;
+  }
+}
+
+TEST(GroundTruthFileTest, ReadsThePlainMotFormatAsAllVisible) {
+  // The five-column MOT truth has no visible column: each row is a target the
+  // metrics count, so each reads as visible.
+  const std::string path =
+      Write("# from a simulation\nt_ns,target_id,x,y,z\n100,1,1.5,-2,3\n100,2,0,0,0\n200,1,1.6,-2,3\n");
+  auto rows = ReadGroundTruthFile(path);
+  ASSERT_TRUE(rows.ok()) << rows.status();
+  ASSERT_EQ(rows->size(), 3u);
+  EXPECT_EQ((*rows)[0].t_ns, 100);
+  EXPECT_EQ((*rows)[0].target_id, 1);
+  EXPECT_EQ((*rows)[0].position, Eigen::Vector3d(1.5, -2, 3));
+  EXPECT_EQ((*rows)[1].target_id, 2);
+  EXPECT_EQ((*rows)[2].t_ns, 200);
+  for (const TargetTruth& row : *rows) EXPECT_TRUE(row.visible);
+
+  // The same checks as the six-column form, with five fields a row.
+  const std::string h = "t_ns,target_id,x,y,z\n";
+  const std::pair<std::string, const char*> errors[] = {
+      {h + "1,1,0,0,0,1\n", ":2: expected 5 fields, got 6"},
+      {h + "1,1,0,zz,0\n", ":2: y: not a number"},
+      {h + "2,1,0,0,0\n1,2,0,0,0\n", ":3: t_ns 1 is before"},
+      {h + "1,1,0,0,0\n1,1,5,0,0\n", ":3: target 1 appears twice"},
+      {h + "1,1,nan,0,0\n", ":2: position is not finite"},
+      {"t_ns,target_id,x,y\n", ":1: expected the header 't_ns,target_id,x,y,z,visible' or 't_ns,target_id,x,y,z'"},
+  };
+  for (const auto& [text, message] : errors) {
+    const std::string bad = Write(text);
+    auto result = ReadGroundTruthFile(bad);
+    EXPECT_EQ(result.status().code(), absl::StatusCode::kInvalidArgument) << text;
+    EXPECT_THAT(result.status().message(), HasSubstr(bad + message)) << text;
   }
 }
 

@@ -1,0 +1,141 @@
+#include "lib/track/hypothesiser.h"
+
+#include <cmath>
+#include <vector>
+
+#include <Eigen/Eigenvalues>
+
+#include "gtest/gtest.h"
+#include "lib/track/track_initiator.h"
+
+namespace uavtrack::track {
+namespace {
+
+constexpr int64_t kStepNs = 100'000'000;
+
+// A track at `position` with velocity `velocity`, its covariance `sigma`^2
+// per position axis and 0.01 per velocity axis, predicted over `dt`.
+struct Fixture {
+  Track track;
+  filter::ImmPrediction prediction;
+};
+
+Fixture MakeTrack(const TrackerConfig& config, const Eigen::Vector3d& position,
+                  const Eigen::Vector3d& velocity, double sigma, double dt_s) {
+  Fixture f;
+  filter::GaussianState s;
+  s.mean << position, velocity;
+  s.covariance.setZero();
+  s.covariance.diagonal() << sigma * sigma, sigma * sigma, sigma * sigma, 0.01, 0.01, 0.01;
+  f.track.state = filter::StartImm(s, Eigen::Vector3d::Constant(1.0 / 3.0));
+  f.track.anchor_position = position;
+  f.track.anchor_t_ns = 0;
+  f.prediction = *filter::ImmPredict(f.track.state, dt_s, ImmParametersFromConfig(config));
+  return f;
+}
+
+TEST(HypothesiserTest, FloorRaisesOnlySmallEigenvalues) {
+  Eigen::Matrix3d s = Eigen::Vector3d(0.01, 1.0, 4.0).asDiagonal();
+  const Eigen::Matrix3d floored = Hypothesiser::FloorCovariance(s, 0.5);
+  EXPECT_NEAR(floored(0, 0), 0.25, 1e-12);
+  EXPECT_NEAR(floored(1, 1), 1.0, 1e-12);
+  EXPECT_NEAR(floored(2, 2), 4.0, 1e-12);
+  // A rotated S: eigenvalues floored, eigenvectors kept.
+  const Eigen::Matrix3d r = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  const Eigen::Matrix3d rotated = Hypothesiser::FloorCovariance(r * s * r.transpose(), 0.5);
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(rotated);
+  EXPECT_NEAR(eigen.eigenvalues()(0), 0.25, 1e-12);
+  EXPECT_NEAR(eigen.eigenvalues()(2), 4.0, 1e-12);
+  EXPECT_EQ(Hypothesiser::FloorCovariance(s, 0.0), s);
+}
+
+TEST(HypothesiserTest, GatesOnMahalanobisDistance) {
+  TrackerConfig config;
+  config.mutable_gating()->set_min_innovation_sigma(0.0);
+  const Hypothesiser hypothesiser(config);
+  const Fixture f = MakeTrack(config, Eigen::Vector3d(10, 0, 10), Eigen::Vector3d::Zero(), 0.2, 0.0);
+  const double s = f.prediction.fused_measurement.innovation_covariance(0, 0);
+  const double r = std::sqrt(hypothesiser.gate() * s);  // gate radius along x
+  const std::vector<Eigen::Vector3d> z = {Eigen::Vector3d(10 + 0.99 * r, 0, 10),
+                                          Eigen::Vector3d(10 + 1.01 * r, 0, 10),
+                                          Eigen::Vector3d(10, 0, 10)};
+  const Track* tracks[] = {&f.track};
+  const HypothesisTable table = hypothesiser.Gate(0, tracks, {&f.prediction, 1}, z);
+  ASSERT_EQ(table.gated.size(), 2u);
+  EXPECT_EQ(table.gated[0].detection, 0);
+  EXPECT_NEAR(table.gated[0].mahalanobis_squared, 0.99 * 0.99 * hypothesiser.gate(), 1e-9);
+  EXPECT_EQ(table.gated[1].detection, 2);
+  EXPECT_NEAR(table.gated[1].mahalanobis_squared, 0.0, 1e-12);
+  EXPECT_NEAR(table.gated[1].log_likelihood,
+              filter::ImmLogLikelihood(f.prediction, z[2]), 1e-12);
+  EXPECT_DOUBLE_EQ(table.gate_probability[0], 0.99);
+}
+
+TEST(HypothesiserTest, TheFloorKeepsAWellTrackedTargetsGateOpen) {
+  // A track updated many times: position sigma 1 cm, so S ~ R = 0.15^2. A
+  // detection 0.6 m off (a manoeuvre) lies at d = 4 sigma: outside the
+  // 0.99 gate (3.37 sigma) without the floor, inside with a 0.25 m floor.
+  TrackerConfig config;
+  config.mutable_motion()->set_measurement_sigma(0.15);
+  const Fixture f = MakeTrack(config, Eigen::Vector3d(10, 0, 10), Eigen::Vector3d::Zero(), 0.01, 0.0);
+  const std::vector<Eigen::Vector3d> z = {Eigen::Vector3d(10.6, 0, 10)};
+  const Track* tracks[] = {&f.track};
+  config.mutable_gating()->set_min_innovation_sigma(0.0);
+  EXPECT_TRUE(Hypothesiser(config).Gate(0, tracks, {&f.prediction, 1}, z).gated.empty());
+  config.mutable_gating()->set_min_innovation_sigma(0.25);
+  EXPECT_EQ(Hypothesiser(config).Gate(0, tracks, {&f.prediction, 1}, z).gated.size(), 1u);
+}
+
+TEST(HypothesiserTest, AnchorDistanceAndVelocityMismatch) {
+  TrackerConfig config;
+  const Hypothesiser hypothesiser(config);
+  Fixture f = MakeTrack(config, Eigen::Vector3d(10, 0, 10), Eigen::Vector3d(1, 0, 0), 0.2, 0.5);
+  f.track.anchor_position = Eigen::Vector3d(9.5, 0, 10);
+  f.track.anchor_t_ns = 0;
+  // At t = 0.5 s, a detection at 10.5: 1.0 m from the anchor, implying
+  // 2 m/s where the track says 1 m/s.
+  const std::vector<Eigen::Vector3d> z = {Eigen::Vector3d(10.5, 0, 10)};
+  const Track* tracks[] = {&f.track};
+  const HypothesisTable table = hypothesiser.Gate(5 * kStepNs, tracks, {&f.prediction, 1}, z);
+  ASSERT_EQ(table.gated.size(), 1u);
+  EXPECT_NEAR(table.gated[0].anchor_distance, 1.0, 1e-12);
+  EXPECT_NEAR(table.gated[0].velocity_mismatch, 1.0, 1e-9);
+  // An anchor from this very step gives no velocity.
+  f.track.anchor_t_ns = 5 * kStepNs;
+  EXPECT_EQ(hypothesiser.Gate(5 * kStepNs, tracks, {&f.prediction, 1}, z).gated[0].velocity_mismatch, 0.0);
+}
+
+TEST(HypothesiserTest, DormantGateGrowsWithTimeAndIsCapped) {
+  TrackerConfig config;
+  config.mutable_gating()->set_dormant_spread_speed(0.5);
+  config.mutable_gating()->set_max_dormant_distance(8.0);
+  const Hypothesiser hypothesiser(config);
+  Track track;
+  track.state = TrackInitiator(config).StartState(Eigen::Vector3d(0, 0, 10));
+  track.last_hit_ns = 0;
+  const Track* tracks[] = {&track};
+  const std::vector<Eigen::Vector3d> z = {Eigen::Vector3d(3, 0, 10), Eigen::Vector3d(0, 9, 10),
+                                          Eigen::Vector3d(0, 0, 10.1)};
+  const std::vector<int> candidates = {0, 1, 2};
+  // After 1 s the spread is 0.5 m: 3 m away is ~5.8 sigma, outside the
+  // 0.9999 gate (4.6 sigma); 0.1 m away is inside.
+  HypothesisTable early = hypothesiser.GateDormant(10 * kStepNs, tracks, z, candidates);
+  ASSERT_EQ(early.gated.size(), 1u);
+  EXPECT_EQ(early.gated[0].detection, 2);
+  EXPECT_DOUBLE_EQ(early.gate_probability[0], 0.9999);
+  // After 4 s the spread is 2 m: 3 m is inside; 9 m is beyond the cap
+  // whatever the gate says.
+  HypothesisTable late = hypothesiser.GateDormant(40 * kStepNs, tracks, z, candidates);
+  ASSERT_EQ(late.gated.size(), 2u);
+  EXPECT_EQ(late.gated[0].detection, 0);
+  EXPECT_NEAR(late.gated[0].anchor_distance, 3.0, 1e-12);
+  EXPECT_EQ(late.gated[1].detection, 2);
+  // Candidate indices map table columns to detections.
+  HypothesisTable subset = hypothesiser.GateDormant(40 * kStepNs, tracks, z, std::vector<int>{2});
+  ASSERT_EQ(subset.gated.size(), 1u);
+  EXPECT_EQ(subset.gated[0].detection, 0);
+  EXPECT_EQ(subset.detections, 1);
+}
+
+}  // namespace
+}  // namespace uavtrack::track

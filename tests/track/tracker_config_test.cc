@@ -1,0 +1,132 @@
+#include "lib/track/tracker_config.h"
+
+#include <fstream>
+#include <string>
+
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "tests/testing/status_matchers.h"
+#include "tests/testing/temp_dir.h"
+
+namespace uavtrack::track {
+namespace {
+
+using ::absl::StatusCode;
+using testing_util::IsOk;
+using testing_util::StatusIs;
+
+TEST(TrackerConfigTest, DefaultsAreValid) {
+  EXPECT_THAT(ValidateTrackerConfig(TrackerConfig()), IsOk());
+}
+
+TEST(TrackerConfigTest, ChiSquareQuantileMatchesTables) {
+  // Chi-square with 3 dof: published quantiles (e.g. NIST/SEMATECH tables).
+  EXPECT_NEAR(ChiSquare3Quantile(0.5), 2.365974, 1e-5);
+  EXPECT_NEAR(ChiSquare3Quantile(0.9), 6.251389, 1e-5);
+  EXPECT_NEAR(ChiSquare3Quantile(0.95), 7.814728, 1e-5);
+  EXPECT_NEAR(ChiSquare3Quantile(0.99), 11.344867, 1e-5);
+  EXPECT_NEAR(ChiSquare3Quantile(0.9999), 21.107513, 1e-4);
+}
+
+TEST(TrackerConfigTest, DefaultTransitionIsStochasticWithTheStayProbability) {
+  const filter::ImmParameters p = ImmParametersFromConfig(TrackerConfig());
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(p.transition.row(i).sum(), 1.0, 1e-15);
+    EXPECT_DOUBLE_EQ(p.transition(i, i), 0.95);
+  }
+  EXPECT_NEAR(p.transition(0, 2), 0.025, 1e-15);
+  EXPECT_DOUBLE_EQ(p.q[0], 0.3);
+  EXPECT_DOUBLE_EQ(p.q[2], 5.0);
+  EXPECT_DOUBLE_EQ(p.measurement_noise(1, 1), 0.15 * 0.15);
+  EXPECT_DOUBLE_EQ(p.measurement_noise(0, 1), 0.0);
+}
+
+TEST(TrackerConfigTest, ExplicitTransitionAndInitialProbabilitiesAreUsed) {
+  TrackerConfig c;
+  for (double v : {0.8, 0.1, 0.1, 0.2, 0.7, 0.1, 0.0, 0.5, 0.5}) c.mutable_motion()->add_transition(v);
+  for (double v : {0.5, 0.3, 0.2}) c.mutable_motion()->add_initial_model_probabilities(v);
+  ASSERT_THAT(ValidateTrackerConfig(c), IsOk());
+  const filter::ImmParameters p = ImmParametersFromConfig(c);
+  EXPECT_DOUBLE_EQ(p.transition(1, 0), 0.2);
+  EXPECT_DOUBLE_EQ(p.transition(2, 2), 0.5);
+  EXPECT_EQ(InitialModelProbabilities(c), Eigen::Vector3d(0.5, 0.3, 0.2));
+  EXPECT_EQ(InitialModelProbabilities(TrackerConfig()), Eigen::Vector3d::Constant(1.0 / 3.0));
+}
+
+TEST(TrackerConfigTest, RejectsNonPositiveNoise) {
+  TrackerConfig c;
+  c.mutable_motion()->set_q_low(0.0);
+  EXPECT_THAT(ValidateTrackerConfig(c), StatusIs(StatusCode::kInvalidArgument, "motion.q_low"));
+  c = TrackerConfig();
+  c.mutable_motion()->set_q_high(-1.0);
+  EXPECT_THAT(ValidateTrackerConfig(c), StatusIs(StatusCode::kInvalidArgument, "motion.q_high"));
+  c = TrackerConfig();
+  c.mutable_motion()->set_measurement_sigma(0.0);
+  EXPECT_THAT(ValidateTrackerConfig(c),
+              StatusIs(StatusCode::kInvalidArgument, "motion.measurement_sigma"));
+  c = TrackerConfig();
+  c.mutable_motion()->set_q_med(std::nan(""));
+  EXPECT_THAT(ValidateTrackerConfig(c), StatusIs(StatusCode::kInvalidArgument, "motion.q_med"));
+}
+
+TEST(TrackerConfigTest, RejectsANonStochasticTransition) {
+  TrackerConfig c;
+  for (double v : {0.8, 0.1, 0.1, 0.2, 0.6, 0.1, 0.0, 0.5, 0.5}) c.mutable_motion()->add_transition(v);
+  EXPECT_THAT(ValidateTrackerConfig(c),
+              StatusIs(StatusCode::kInvalidArgument, "motion.transition row 1 sums to 0.9"));
+  c = TrackerConfig();
+  for (double v : {1.2, -0.1, -0.1, 0.2, 0.7, 0.1, 0.0, 0.5, 0.5}) c.mutable_motion()->add_transition(v);
+  EXPECT_THAT(ValidateTrackerConfig(c),
+              StatusIs(StatusCode::kInvalidArgument, "motion.transition row 0[0]"));
+  c = TrackerConfig();
+  for (double v : {1.0, 0.0, 0.0}) c.mutable_motion()->add_transition(v);
+  EXPECT_THAT(ValidateTrackerConfig(c),
+              StatusIs(StatusCode::kInvalidArgument, "must have 9"));
+  c = TrackerConfig();
+  for (double v : {0.5, 0.5, 0.5}) c.mutable_motion()->add_initial_model_probabilities(v);
+  EXPECT_THAT(ValidateTrackerConfig(c),
+              StatusIs(StatusCode::kInvalidArgument, "initial_model_probabilities sums to 1.5"));
+}
+
+TEST(TrackerConfigTest, RejectsInconsistentLifeCycle) {
+  TrackerConfig c;
+  c.mutable_management()->set_confirm_hits(6);
+  EXPECT_THAT(ValidateTrackerConfig(c),
+              StatusIs(StatusCode::kInvalidArgument, "management.confirm_hits"));
+  c = TrackerConfig();
+  c.mutable_management()->set_delete_after(0.5);
+  EXPECT_THAT(ValidateTrackerConfig(c),
+              StatusIs(StatusCode::kInvalidArgument, "management.delete_after"));
+  c = TrackerConfig();
+  c.mutable_gating()->set_gate_probability(1.0);
+  EXPECT_THAT(ValidateTrackerConfig(c),
+              StatusIs(StatusCode::kInvalidArgument, "gating.gate_probability"));
+  c = TrackerConfig();
+  c.mutable_jpda()->set_detection_probability(1.0);
+  EXPECT_THAT(ValidateTrackerConfig(c),
+              StatusIs(StatusCode::kInvalidArgument, "jpda.detection_probability"));
+  c = TrackerConfig();
+  c.set_association(static_cast<v1::AssociationMethod>(7));
+  EXPECT_THAT(ValidateTrackerConfig(c), StatusIs(StatusCode::kInvalidArgument, "association"));
+}
+
+TEST(TrackerConfigTest, LoadsTextAndNamesTheFileOnError) {
+  const std::string dir = testing_util::MakeTempDir();
+  const std::string good = dir + "/tracker.txtpb";
+  std::ofstream(good) << "association: ASSOCIATION_HUNGARIAN\nmotion { q_high: 4.0 }\n";
+  absl::StatusOr<TrackerConfig> loaded = LoadTrackerConfig(good);
+  ASSERT_THAT(loaded, IsOk());
+  EXPECT_EQ(loaded->association(), v1::ASSOCIATION_HUNGARIAN);
+  EXPECT_DOUBLE_EQ(loaded->motion().q_high(), 4.0);
+  EXPECT_DOUBLE_EQ(loaded->motion().q_low(), 0.3);
+
+  const std::string bad = dir + "/bad.txtpb";
+  std::ofstream(bad) << "motion { q_low: -1 }\n";
+  EXPECT_THAT(LoadTrackerConfig(bad), StatusIs(StatusCode::kInvalidArgument, bad + ": motion.q_low"));
+  const std::string unknown = dir + "/unknown.json";
+  std::ofstream(unknown) << "{\"motion\": {\"q_lo\": 1}}";
+  EXPECT_THAT(LoadTrackerConfig(unknown), StatusIs(StatusCode::kInvalidArgument, "q_lo"));
+}
+
+}  // namespace
+}  // namespace uavtrack::track

@@ -1,0 +1,293 @@
+#include "lib/track/tracker.h"
+
+#include <cmath>
+#include <iostream>
+#include <random>
+#include <thread>
+#include <vector>
+
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "lib/eval/mot_metrics.h"
+#include "lib/sim/point_targets.h"
+#include "tests/testing/status_matchers.h"
+
+namespace uavtrack::track {
+namespace {
+
+using ::absl::StatusCode;
+using testing_util::IsOk;
+using testing_util::StatusIs;
+
+constexpr int64_t kStepNs = 100'000'000;  // 10 Hz
+
+Detection At(const Eigen::Vector3d& p) {
+  Detection d;
+  d.position_global = p;
+  d.point_count = 1;
+  return d;
+}
+
+std::unique_ptr<Tracker> MakeTracker(const TrackerConfig& config = TrackerConfig()) {
+  absl::StatusOr<std::unique_ptr<Tracker>> tracker = Tracker::Create(config);
+  EXPECT_THAT(tracker, IsOk());
+  return std::move(tracker).value();
+}
+
+std::vector<TrackEstimate> MustStep(Tracker& tracker, int64_t t_ns,
+                                    const std::vector<Detection>& detections) {
+  absl::StatusOr<std::vector<TrackEstimate>> out = tracker.Step(t_ns, detections);
+  EXPECT_THAT(out, IsOk());
+  return out.ok() ? *out : std::vector<TrackEstimate>{};
+}
+
+// Runs a tracker over simulated frames; returns every step's estimates.
+std::vector<std::vector<TrackEstimate>> RunTracker(Tracker& tracker,
+                                            const std::vector<sim::PointFrame>& frames) {
+  std::vector<std::vector<TrackEstimate>> out;
+  for (const sim::PointFrame& f : frames) out.push_back(MustStep(tracker, f.t_ns, f.detections));
+  return out;
+}
+
+std::vector<sim::PointFrame> Simulate(const std::vector<sim::PointTarget>& targets,
+                                      const sim::PointSensorModel& sensor, int frames,
+                                      uint64_t seed) {
+  absl::StatusOr<std::vector<sim::PointFrame>> f =
+      sim::SimulatePointTargets(targets, sensor, frames, 0.1, seed);
+  EXPECT_THAT(f, IsOk());
+  return f.ok() ? *f : std::vector<sim::PointFrame>{};
+}
+
+TEST(TrackerTest, RejectsAnInvalidConfig) {
+  TrackerConfig config;
+  config.mutable_motion()->set_q_low(-1.0);
+  EXPECT_THAT(Tracker::Create(config), StatusIs(StatusCode::kInvalidArgument, "motion.q_low"));
+}
+
+TEST(TrackerTest, ConfirmsAndFollowsOneTarget) {
+  sim::PointTarget target;
+  target.segments.position = Eigen::Vector3d(10, 5, 12);
+  target.segments.velocity = Eigen::Vector3d(2, 0, 0);
+  sim::PointSensorModel sensor;
+  sensor.detection_probability = 1.0;
+  sensor.noise_sigma_m = 0.1;
+  const auto frames = Simulate({target}, sensor, 50, 1);
+  auto tracker = MakeTracker();
+  const auto steps = RunTracker(*tracker, frames);
+  // 3 of 5 with a hit every step: tentative for two steps, then confirmed.
+  ASSERT_EQ(steps[0].size(), 1u);
+  EXPECT_EQ(steps[0][0].status, TrackStatus::kTentative);
+  EXPECT_EQ(steps[1][0].status, TrackStatus::kTentative);
+  EXPECT_EQ(steps[2][0].status, TrackStatus::kConfirmed);
+  const TrackEstimate& last = steps.back().at(0);
+  EXPECT_EQ(last.track_id, 1);
+  EXPECT_EQ(last.t_ns, frames.back().t_ns);
+  EXPECT_EQ(last.hits, 50);
+  EXPECT_EQ(last.misses, 0);
+  EXPECT_EQ(last.time_since_update_s, 0.0);
+  EXPECT_LT((last.position - frames.back().truth[0].position).norm(), 0.3);
+  EXPECT_LT((last.velocity - Eigen::Vector3d(2, 0, 0)).norm(), 0.5);
+  double mu = 0.0;
+  for (double p : last.model_probabilities) mu += p;
+  EXPECT_NEAR(mu, 1.0, 1e-9);
+  EXPECT_GT(last.covariance(0, 0), 0.0);
+  EXPECT_EQ(tracker->stats().tracks_started, 1);
+  EXPECT_EQ(tracker->stats().tracks_confirmed, 1);
+}
+
+TEST(TrackerTest, TimeGoingBackIsRejectedAndChangesNothing) {
+  auto a = MakeTracker();
+  auto b = MakeTracker();
+  const std::vector<Detection> d = {At(Eigen::Vector3d(10, 0, 10))};
+  MustStep(*a, 10 * kStepNs, d);
+  MustStep(*b, 10 * kStepNs, d);
+  EXPECT_THAT(a->Step(9 * kStepNs, d), StatusIs(StatusCode::kInvalidArgument, "before the previous"));
+  // The same instant again is allowed (two sensors' scans of one time).
+  const auto same_a = MustStep(*a, 10 * kStepNs, d);
+  const auto same_b = MustStep(*b, 10 * kStepNs, d);
+  ASSERT_EQ(same_a.size(), same_b.size());
+  EXPECT_EQ(same_a[0].position, same_b[0].position);
+  EXPECT_EQ(same_a[0].hits, same_b[0].hits);
+  EXPECT_EQ(a->stats().steps, b->stats().steps);
+}
+
+TEST(TrackerTest, TooManyDetectionsAreRefusedAndChangeNothing) {
+  TrackerConfig config;
+  config.set_max_detections_per_step(3);
+  auto tracker = MakeTracker(config);
+  MustStep(*tracker, 0, {At(Eigen::Vector3d(10, 0, 10))});
+  std::vector<Detection> many(4, At(Eigen::Vector3d(0, 0, 10)));
+  EXPECT_THAT(tracker->Step(kStepNs, many),
+              StatusIs(StatusCode::kResourceExhausted, "max_detections_per_step = 3"));
+  EXPECT_EQ(tracker->stats().steps, 1);
+  const auto out = MustStep(*tracker, kStepNs, {At(Eigen::Vector3d(10, 0, 10))});
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].hits, 2);
+}
+
+TEST(TrackerTest, NonFiniteDetectionsAreDroppedAndCounted) {
+  auto tracker = MakeTracker();
+  const double nan = std::nan(""), inf = std::numeric_limits<double>::infinity();
+  const auto out = MustStep(*tracker, 0,
+                            {At(Eigen::Vector3d(nan, 0, 10)), At(Eigen::Vector3d(10, 0, 10)),
+                             At(Eigen::Vector3d(0, inf, 10))});
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].position, Eigen::Vector3d(10, 0, 10));
+  EXPECT_EQ(tracker->stats().dropped_non_finite, 2);
+  EXPECT_EQ(tracker->stats().detections, 3);
+}
+
+TEST(TrackerTest, EmptyFramesTakeATrackThroughDormancyToDeletion) {
+  auto tracker = MakeTracker();  // dormant after 1 s, deleted after 10 s
+  const Eigen::Vector3d p(10, 0, 10);
+  for (int k = 0; k < 5; ++k) MustStep(*tracker, k * kStepNs, {At(p)});
+  std::vector<TrackEstimate> out;
+  for (int k = 5; k <= 14; ++k) out = MustStep(*tracker, k * kStepNs, {});
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].status, TrackStatus::kDormant);  // 1.0 s since the hit at 0.4 s
+  EXPECT_NEAR(out[0].time_since_update_s, 1.0, 1e-12);
+  EXPECT_EQ(out[0].misses, 10);
+  // Frozen at its last known position.
+  EXPECT_LT((out[0].position - p).norm(), 0.05);
+  for (int k = 15; k < 104; ++k) out = MustStep(*tracker, k * kStepNs, {});
+  ASSERT_EQ(out.size(), 1u);
+  out = MustStep(*tracker, 104 * kStepNs, {});
+  EXPECT_TRUE(out.empty());
+  EXPECT_EQ(tracker->stats().tracks_deleted, 1);
+  // A new target there later gets a new id: ids are never reused.
+  out = MustStep(*tracker, 105 * kStepNs, {At(p)});
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].track_id, 2);
+}
+
+TEST(TrackerTest, ADormantTrackIsResurrectedWithItsId) {
+  auto tracker = MakeTracker();
+  const Eigen::Vector3d p(10, 0, 10);
+  for (int k = 0; k < 5; ++k) MustStep(*tracker, k * kStepNs, {At(p)});
+  // A 4 s occlusion (as in the paper's Sc-I), then the target reappears
+  // 1 m from where it was lost.
+  std::vector<TrackEstimate> out;
+  for (int k = 5; k < 45; ++k) out = MustStep(*tracker, k * kStepNs, {});
+  ASSERT_EQ(out.size(), 1u);
+  ASSERT_EQ(out[0].status, TrackStatus::kDormant);
+  out = MustStep(*tracker, 45 * kStepNs, {At(p + Eigen::Vector3d(1, 0, 0))});
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].track_id, 1);
+  EXPECT_EQ(out[0].status, TrackStatus::kConfirmed);
+  EXPECT_EQ(out[0].time_since_update_s, 0.0);
+  EXPECT_EQ(out[0].misses, 0);
+  EXPECT_EQ(out[0].position, p + Eigen::Vector3d(1, 0, 0));
+  EXPECT_EQ(tracker->stats().resurrections, 1);
+  EXPECT_EQ(tracker->stats().tracks_started, 1);
+}
+
+TEST(TrackerTest, ADetectionFarFromADormantTrackStartsANewOne) {
+  auto tracker = MakeTracker();
+  const Eigen::Vector3d p(10, 0, 10);
+  for (int k = 0; k < 5; ++k) MustStep(*tracker, k * kStepNs, {At(p)});
+  for (int k = 5; k < 20; ++k) MustStep(*tracker, k * kStepNs, {});
+  // 1.5 s dormant: spread 0.75 m; 6 m away is far outside the dormant gate.
+  const auto out = MustStep(*tracker, 20 * kStepNs, {At(p + Eigen::Vector3d(0, 6, 0))});
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_EQ(out[0].status, TrackStatus::kDormant);
+  EXPECT_EQ(out[1].track_id, 2);
+  EXPECT_EQ(out[1].status, TrackStatus::kTentative);
+}
+
+TEST(TrackerTest, TwoReturnsOfOneTargetStartOneTrack) {
+  auto tracker = MakeTracker();
+  const auto out = MustStep(*tracker, 0, {At(Eigen::Vector3d(10, 0, 10)), At(Eigen::Vector3d(10.3, 0, 10))});
+  EXPECT_EQ(out.size(), 1u);
+}
+
+TEST(TrackerTest, ThousandsOfDetectionsInOneFrameAreHandled) {
+  TrackerConfig config;
+  config.mutable_management()->set_max_tracks(500);
+  auto tracker = MakeTracker(config);
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-30.0, 30.0);
+  std::vector<Detection> d;
+  for (int k = 0; k < 5000; ++k) d.push_back(At(Eigen::Vector3d(u(rng), u(rng), 0.2 * u(rng))));
+  auto out = MustStep(*tracker, 0, d);
+  EXPECT_EQ(out.size(), 500u);
+  EXPECT_GT(tracker->stats().dropped_by_track_limit, 0);
+  out = MustStep(*tracker, kStepNs, d);
+  EXPECT_LE(out.size(), 500u);
+}
+
+TEST(TrackerTest, DeterministicAndIndependentAcrossThreads) {
+  sim::PointSensorModel sensor;
+  sensor.clutter_per_frame = 2.0;
+  const auto frames = Simulate(sim::SeparatedTargets(6, 8.0, 1.5, 4), sensor, 120, 9);
+  for (v1::AssociationMethod method : {v1::ASSOCIATION_HUNGARIAN, v1::ASSOCIATION_JPDA}) {
+    TrackerConfig config;
+    config.set_association(method);
+    auto reference_tracker = MakeTracker(config);
+    const auto reference = RunTracker(*reference_tracker, frames);
+    std::vector<std::vector<std::vector<TrackEstimate>>> results(4);
+    std::vector<std::thread> threads;
+    for (auto& result : results) {
+      threads.emplace_back([&config, &frames, &result] {
+        auto t = Tracker::Create(config);
+        if (t.ok()) result = RunTracker(**t, frames);
+      });
+    }
+    for (auto& t : threads) t.join();
+    for (const auto& result : results) {
+      ASSERT_EQ(result.size(), reference.size());
+      for (size_t k = 0; k < reference.size(); ++k) {
+        ASSERT_EQ(result[k].size(), reference[k].size());
+        for (size_t i = 0; i < reference[k].size(); ++i) {
+          EXPECT_EQ(result[k][i].track_id, reference[k][i].track_id);
+          EXPECT_EQ(result[k][i].position, reference[k][i].position);  // bit for bit
+          EXPECT_EQ(result[k][i].covariance, reference[k][i].covariance);
+        }
+      }
+    }
+  }
+}
+
+// Runs `method` on a seeded two-target crossing; returns the MOT metrics of
+// its confirmed tracks.
+eval::MotMetrics CrossingRun(v1::AssociationMethod method, uint64_t seed) {
+  sim::PointSensorModel sensor;
+  sensor.detection_probability = 0.7;  // 1.4 detections per scan on average
+  sensor.noise_sigma_m = 0.15;
+  const auto frames = Simulate(sim::CrossingPair(6.0, 8.0, 1.0), sensor, 320, seed);
+  TrackerConfig config;
+  config.set_association(method);
+  config.mutable_jpda()->set_detection_probability(0.7);
+  auto tracker = MakeTracker(config);
+  std::vector<TargetTruth> truth;
+  std::vector<TrackEstimate> tracks;
+  for (const sim::PointFrame& f : frames) {
+    for (const TrackEstimate& e : MustStep(*tracker, f.t_ns, f.detections)) tracks.push_back(e);
+    truth.insert(truth.end(), f.truth.begin(), f.truth.end());
+  }
+  absl::StatusOr<eval::MotMetrics> m = eval::EvaluateMot(truth, tracks);
+  EXPECT_THAT(m, IsOk());
+  return m.ok() ? *m : eval::MotMetrics{};
+}
+
+TEST(TrackerTest, JpdaSwitchesIdentitiesLessThanHungarianAtCrossings) {
+  int64_t hungarian = 0, jpda = 0;
+  double hungarian_mota = 0.0, jpda_mota = 0.0;
+  constexpr int kRuns = 50;
+  for (uint64_t seed = 1; seed <= kRuns; ++seed) {
+    const eval::MotMetrics h = CrossingRun(v1::ASSOCIATION_HUNGARIAN, seed);
+    const eval::MotMetrics j = CrossingRun(v1::ASSOCIATION_JPDA, seed);
+    hungarian += h.id_switches;
+    jpda += j.id_switches;
+    hungarian_mota += h.mota / kRuns;
+    jpda_mota += j.mota / kRuns;
+  }
+  std::cout << "crossing, 50 runs x 32 s (8 crossings each): identity switches Hungarian "
+            << hungarian << ", JPDA " << jpda << "; mean MOTA Hungarian " << hungarian_mota
+            << ", JPDA " << jpda_mota << "\n";
+  ::testing::Test::RecordProperty("idsw_hungarian", static_cast<int>(hungarian));
+  ::testing::Test::RecordProperty("idsw_jpda", static_cast<int>(jpda));
+  EXPECT_LT(jpda, hungarian);
+}
+
+}  // namespace
+}  // namespace uavtrack::track

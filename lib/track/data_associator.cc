@@ -1,0 +1,18 @@
+#include "lib/track/data_associator.h"
+
+#include "lib/track/hungarian_associator.h"
+#include "lib/track/jpda_associator.h"
+
+namespace uavtrack::track {
+
+std::unique_ptr<DataAssociator> MakeDataAssociator(const v1::TrackerConfig& config) {
+  switch (config.association()) {
+    case v1::ASSOCIATION_HUNGARIAN:
+      return std::make_unique<HungarianAssociator>(config.hungarian());
+    case v1::ASSOCIATION_JPDA:
+      return std::make_unique<JpdaAssociator>(config.jpda());
+  }
+  return nullptr;  // unreachable for a validated config
+}
+
+}  // namespace uavtrack::track

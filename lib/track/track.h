@@ -1,0 +1,33 @@
+// One track as the tracker keeps it between steps: its identity, life-cycle
+// state, IMM filter state and the anchor the Hungarian cost refers to.
+#ifndef UAVTRACK_TRACK_TRACK_H_
+#define UAVTRACK_TRACK_TRACK_H_
+
+#include <cstdint>
+
+#include <Eigen/Core>
+
+#include "lib/core/track_estimate.h"
+#include "lib/filter/imm_filter.h"
+
+namespace uavtrack::track {
+
+struct Track {
+  int64_t id = 0;
+  TrackStatus status = TrackStatus::kTentative;
+  // For live tracks the state at the last step; a dormant track's state is
+  // frozen at its last hit (its last known position).
+  filter::ImmState state;
+  int64_t created_ns = 0;
+  int64_t last_hit_ns = 0;
+  int steps = 0;   // steps since creation, the creating one included
+  int hits = 0;    // steps with a hit, the creating one included
+  int misses = 0;  // consecutive steps without a hit
+  // The last confident detection (hypothesis.h, anchor_distance).
+  Eigen::Vector3d anchor_position = Eigen::Vector3d::Zero();
+  int64_t anchor_t_ns = 0;
+};
+
+}  // namespace uavtrack::track
+
+#endif  // UAVTRACK_TRACK_TRACK_H_

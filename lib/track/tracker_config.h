@@ -1,0 +1,42 @@
+// The tracker's configuration: validation, loading from files, and the
+// quantities derived from it (gate thresholds, the IMM's parameters). The
+// message is defined in proto/uavtrack/v1/tracker_config.proto, where each
+// default is explained.
+#ifndef UAVTRACK_TRACK_TRACKER_CONFIG_H_
+#define UAVTRACK_TRACK_TRACKER_CONFIG_H_
+
+#include <string>
+
+#include <Eigen/Core>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "lib/filter/imm_filter.h"
+#include "uavtrack/v1/tracker_config.pb.h"
+
+namespace uavtrack::track {
+
+using ::uavtrack::v1::TrackerConfig;
+
+// OK when every field is in range; otherwise InvalidArgument naming the
+// first offending field, e.g. "motion.q_low = 0: must be > 0" or
+// "motion.transition row 1 sums to 0.9: must sum to 1".
+absl::Status ValidateTrackerConfig(const TrackerConfig& config);
+
+// The defaults with the fields of a protobuf text or JSON file on top,
+// validated; errors name the file.
+absl::StatusOr<TrackerConfig> LoadTrackerConfig(const std::string& path);
+
+// The quantile of the chi-square distribution with 3 degrees of freedom:
+// the gate gamma with P(d^2 <= gamma) = probability for a correct
+// hypothesis. `probability` in (0, 1).
+double ChiSquare3Quantile(double probability);
+
+// Pi, q and R of a valid config.
+filter::ImmParameters ImmParametersFromConfig(const TrackerConfig& config);
+// mu of a new track.
+Eigen::Vector3d InitialModelProbabilities(const TrackerConfig& config);
+
+}  // namespace uavtrack::track
+
+#endif  // UAVTRACK_TRACK_TRACKER_CONFIG_H_

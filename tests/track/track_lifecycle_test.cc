@@ -1,0 +1,108 @@
+#include "lib/track/track_lifecycle.h"
+
+#include <cstdint>
+
+#include "gtest/gtest.h"
+
+namespace uavtrack::track {
+namespace {
+
+constexpr int64_t kStepNs = 100'000'000;  // 10 Hz
+
+Track NewTrack() {
+  Track t;
+  t.steps = 1;
+  t.hits = 1;
+  t.last_hit_ns = 0;
+  return t;
+}
+
+// Steps `track` through hits/misses from step 1 on; returns the step index
+// at which it was deleted, or -1.
+int RunSteps(Track& track, const std::vector<bool>& hits, const v1::ManagementConfig& config) {
+  for (size_t k = 0; k < hits.size(); ++k) {
+    const int64_t t = static_cast<int64_t>(k + 1) * kStepNs;
+    RecordStep(track, hits[k], t);
+    if (AdvanceLifecycle(track, t, config) == LifecycleDecision::kDelete) return static_cast<int>(k + 1);
+  }
+  return -1;
+}
+
+TEST(TrackLifecycleTest, ConfirmedByThreeHitsOfFive) {
+  v1::ManagementConfig config;  // 3 of 5
+  Track track = NewTrack();
+  EXPECT_EQ(RunSteps(track, {false, true}, config), -1);
+  EXPECT_EQ(track.status, TrackStatus::kTentative);
+  EXPECT_EQ(track.hits, 2);  // creation and step 2: not yet 3
+  EXPECT_EQ(track.steps, 3);
+  EXPECT_EQ(RunSteps(track, {true}, config), -1);
+  EXPECT_EQ(track.status, TrackStatus::kConfirmed);
+}
+
+TEST(TrackLifecycleTest, TentativeDeletedAsSoonAsConfirmationIsImpossible) {
+  v1::ManagementConfig config;  // 3 of 5
+  Track track = NewTrack();
+  // After creation (1 hit) and misses at steps 2, 3, 4 there is one step
+  // left and two hits missing.
+  EXPECT_EQ(RunSteps(track, {false, false, false, true}, config), 3);
+  Track late = NewTrack();
+  // 1 hit, miss, miss, hit, hit: confirmed on the fifth step.
+  EXPECT_EQ(RunSteps(late, {false, false, true, true}, config), -1);
+  EXPECT_EQ(late.status, TrackStatus::kConfirmed);
+}
+
+TEST(TrackLifecycleTest, OneHitRuleConfirmsAtOnce) {
+  v1::ManagementConfig config;
+  config.set_confirm_hits(1);
+  config.set_confirm_window(1);
+  Track track = NewTrack();
+  EXPECT_EQ(AdvanceLifecycle(track, 0, config), LifecycleDecision::kKeep);
+  EXPECT_EQ(track.status, TrackStatus::kConfirmed);
+}
+
+TEST(TrackLifecycleTest, ConfirmedGoesDormantThenIsDeleted) {
+  v1::ManagementConfig config;
+  config.set_dormant_after(1.0);
+  config.set_delete_after(3.0);
+  Track track = NewTrack();
+  track.status = TrackStatus::kConfirmed;
+  // Nine misses: 0.9 s without a hit, still confirmed.
+  EXPECT_EQ(RunSteps(track, std::vector<bool>(9, false), config), -1);
+  EXPECT_EQ(track.status, TrackStatus::kConfirmed);
+  EXPECT_EQ(track.misses, 9);
+  // The tenth: 1.0 s, dormant.
+  RecordStep(track, false, 10 * kStepNs);
+  EXPECT_EQ(AdvanceLifecycle(track, 10 * kStepNs, config), LifecycleDecision::kKeep);
+  EXPECT_EQ(track.status, TrackStatus::kDormant);
+  // Deleted at 3.0 s.
+  RecordStep(track, false, 29 * kStepNs);
+  EXPECT_EQ(AdvanceLifecycle(track, 29 * kStepNs, config), LifecycleDecision::kKeep);
+  RecordStep(track, false, 30 * kStepNs);
+  EXPECT_EQ(AdvanceLifecycle(track, 30 * kStepNs, config), LifecycleDecision::kDelete);
+}
+
+TEST(TrackLifecycleTest, AHitResetsTheMissesAndTheClock) {
+  v1::ManagementConfig config;
+  Track track = NewTrack();
+  track.status = TrackStatus::kConfirmed;
+  EXPECT_EQ(RunSteps(track, std::vector<bool>(8, false), config), -1);
+  RecordStep(track, true, 9 * kStepNs);
+  EXPECT_EQ(track.misses, 0);
+  EXPECT_EQ(track.last_hit_ns, 9 * kStepNs);
+  RecordStep(track, false, 18 * kStepNs);
+  EXPECT_EQ(AdvanceLifecycle(track, 18 * kStepNs, config), LifecycleDecision::kKeep);
+  EXPECT_EQ(track.status, TrackStatus::kConfirmed);  // 0.9 s since the hit
+}
+
+TEST(TrackLifecycleTest, EqualDormantAndDeleteTimesDelete) {
+  v1::ManagementConfig config;
+  config.set_dormant_after(2.0);
+  config.set_delete_after(2.0);
+  Track track = NewTrack();
+  track.status = TrackStatus::kConfirmed;
+  RecordStep(track, false, 20 * kStepNs);
+  EXPECT_EQ(AdvanceLifecycle(track, 20 * kStepNs, config), LifecycleDecision::kDelete);
+}
+
+}  // namespace
+}  // namespace uavtrack::track
