@@ -51,8 +51,8 @@ uavtrack_library(uavtrack_assign
   DEPS Eigen3::Eigen)
 
 uavtrack_library(uavtrack_eval
-  SOURCES eval/detection_metrics.cc eval/detector_replay.cc
-  DEPS uavtrack_core uavtrack_assign uavtrack_detect uavtrack_io
+  SOURCES eval/detection_metrics.cc eval/detector_replay.cc eval/tracker_replay.cc
+  DEPS uavtrack_core uavtrack_assign uavtrack_detect uavtrack_io uavtrack_track
        absl::strings absl::str_format absl::span)
 
 uavtrack_library(uavtrack_cli

@@ -44,12 +44,15 @@ uavtrack_test(eval_test
 target_compile_definitions(eval_test PRIVATE UAVTRACK_MOCAP_DIR="${PROJECT_SOURCE_DIR}/data/mocap")
 
 uavtrack_test(tools_test
-  SOURCES tools/tools_test.cc
-  DEPS uavtrack_io)
-add_dependencies(tools_test tool_uavtrack_detect tool_uavtrack_simulate)
+  SOURCES tools/tools_test.cc tools/mot_tool_test.cc tools/track_tool_test.cc
+  DEPS uavtrack_io uavtrack_mot)
+add_dependencies(tools_test tool_uavtrack_detect tool_uavtrack_simulate tool_uavtrack_mot
+                 tool_uavtrack_track)
 target_compile_definitions(tools_test PRIVATE
   UAVTRACK_DETECT_BIN="$<TARGET_FILE:tool_uavtrack_detect>"
-  UAVTRACK_SIMULATE_BIN="$<TARGET_FILE:tool_uavtrack_simulate>")
+  UAVTRACK_SIMULATE_BIN="$<TARGET_FILE:tool_uavtrack_simulate>"
+  UAVTRACK_MOT_BIN="$<TARGET_FILE:tool_uavtrack_mot>"
+  UAVTRACK_TRACK_BIN="$<TARGET_FILE:tool_uavtrack_track>")
 
 # --- tests/sim ---
 uavtrack_test(sim_test
@@ -97,12 +100,6 @@ uavtrack_test(jpda_test
 uavtrack_test(mot_test
   SOURCES io/track_file_test.cc eval/mot_metrics_test.cc
   DEPS uavtrack_mot)
-
-uavtrack_test(mot_tool_test
-  SOURCES tools/mot_tool_test.cc
-  DEPS uavtrack_mot)
-add_dependencies(mot_tool_test tool_uavtrack_mot)
-target_compile_definitions(mot_tool_test PRIVATE UAVTRACK_MOT_BIN="$<TARGET_FILE:tool_uavtrack_mot>")
 
 uavtrack_test(point_targets_test
   SOURCES sim/point_targets_test.cc

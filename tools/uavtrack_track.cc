@@ -1,1 +1,141 @@
-int main() { return 0; }
+// uavtrack_track: runs the detector and the multi-UAV tracker over a
+// recorded log (or the tracker over a detections CSV of that log), writes
+// the tracks CSV and, when the log has ground truth, prints the MOT metrics.
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <unistd.h>
+#include <vector>
+
+#include "absl/flags/flag.h"
+#include "lib/cli/command_line.h"
+#include "lib/config/proto_file.h"
+#include "lib/core/status_macros.h"
+#include "lib/detect/detector_config.h"
+#include "lib/eval/detector_replay.h"
+#include "lib/eval/mot_metrics.h"
+#include "lib/eval/tracker_replay.h"
+#include "lib/io/detection_file.h"
+#include "lib/io/track_file.h"
+#include "lib/track/tracker_config.h"
+
+ABSL_FLAG(std::string, log, "", "Recorded log directory (scans.csv, ego_poses.txt, ...). Required.");
+ABSL_FLAG(std::string, preset, "MR", "Detector preset (see uavtrack_detect --help). Ignored with --detector_config or --detections.");
+ABSL_FLAG(std::string, detector_config, "", "Detector config file (protobuf text or JSON DetectorConfig).");
+ABSL_FLAG(std::string, detections, "",
+          "Track these detections (a CSV written by uavtrack_detect --out for this log) instead of running "
+          "the detector.");
+ABSL_FLAG(std::string, tracker_config, "", "Tracker config file (protobuf text or JSON TrackerConfig). Empty: defaults.");
+ABSL_FLAG(std::string, association, "",
+          "hungarian or jpda: overrides the tracker config's association method. Empty: keep it.");
+ABSL_FLAG(std::string, out, "", "Write every step's tracks (all statuses) to this CSV. Empty: do not write.");
+ABSL_FLAG(double, threshold_m, 2.0, "MOT metrics: a track within this distance (m) of a target matches it.");
+ABSL_FLAG(bool, show_config, false, "Print the resolved tracker configuration in protobuf text format.");
+
+namespace uavtrack {
+namespace {
+
+constexpr char kUsage[] =
+    "uavtrack_track --log DIR [--preset MR | --detector_config FILE | --detections FILE]\n"
+    "               [--tracker_config FILE] [--association jpda|hungarian] [--out tracks.csv]\n\n"
+    "Tracks small UAVs through a recorded Mid-360 log: the paper's detector, then the IMM tracker\n"
+    "with Hungarian or JPDA association and tentative/confirmed/dormant track management. Prints\n"
+    "the tracker's counters and, when the log has ground_truth.csv, the CLEAR MOT metrics of the\n"
+    "confirmed tracks (MOTA, MOTP, IDSW, ...; see uavtrack_mot --help). Exit status 0 on success,\n"
+    "1 on any error.";
+
+absl::StatusOr<track::TrackerConfig> TrackerConfigFromFlags() {
+  track::TrackerConfig config;
+  if (!absl::GetFlag(FLAGS_tracker_config).empty()) {
+    UAVTRACK_ASSIGN_OR_RETURN(config, track::LoadTrackerConfig(absl::GetFlag(FLAGS_tracker_config)));
+  }
+  const std::string method = absl::GetFlag(FLAGS_association);
+  if (method == "hungarian") {
+    config.set_association(v1::ASSOCIATION_HUNGARIAN);
+  } else if (method == "jpda") {
+    config.set_association(v1::ASSOCIATION_JPDA);
+  } else if (!method.empty()) {
+    return absl::InvalidArgumentError("--association = \"" + method + "\": must be hungarian or jpda");
+  }
+  return config;
+}
+
+absl::StatusOr<std::vector<Detection>> DetectionsFromFlags(const io::RecordedLog& log) {
+  if (!absl::GetFlag(FLAGS_detections).empty()) {
+    return io::ReadDetectionFile(absl::GetFlag(FLAGS_detections));
+  }
+  detect::DetectorConfig config;
+  if (!absl::GetFlag(FLAGS_detector_config).empty()) {
+    UAVTRACK_ASSIGN_OR_RETURN(config, detect::LoadDetectorConfig(absl::GetFlag(FLAGS_detector_config)));
+  } else {
+    UAVTRACK_ASSIGN_OR_RETURN(config, detect::DetectorPreset(absl::GetFlag(FLAGS_preset)));
+  }
+  eval::ReplayOptions options;
+  if (isatty(fileno(stderr))) {
+    options.progress = [](size_t done, size_t all) {
+      if (done % 50 == 0 || done == all) std::fprintf(stderr, "\r  detecting: scan %zu/%zu", done, all);
+      if (done == all) std::fprintf(stderr, "\n");
+    };
+  }
+  UAVTRACK_ASSIGN_OR_RETURN(std::vector<eval::DetectorReplay> replays,
+                            eval::ReplayDetectors(log, {config}, options));
+  return std::move(replays[0].detections);
+}
+
+absl::Status Run() {
+  if (absl::GetFlag(FLAGS_log).empty()) return absl::InvalidArgumentError("--log is required (see --help)");
+  const double threshold = absl::GetFlag(FLAGS_threshold_m);
+  if (!(threshold > 0.0) || !std::isfinite(threshold)) {
+    return absl::InvalidArgumentError("--threshold_m: must be a finite number > 0");
+  }
+  UAVTRACK_ASSIGN_OR_RETURN(const track::TrackerConfig config, TrackerConfigFromFlags());
+  UAVTRACK_RETURN_IF_ERROR(track::ValidateTrackerConfig(config));
+  if (absl::GetFlag(FLAGS_show_config)) std::printf("%s", config::ToText(config).c_str());
+  UAVTRACK_ASSIGN_OR_RETURN(const io::RecordedLog log, io::RecordedLog::Open(absl::GetFlag(FLAGS_log)));
+  UAVTRACK_ASSIGN_OR_RETURN(const std::vector<Detection> detections, DetectionsFromFlags(log));
+
+  std::vector<int64_t> scan_times;
+  std::vector<TargetTruth> truth;
+  for (size_t i = 0; i < log.size(); ++i) {
+    scan_times.push_back(log.entry(i).t_ns);
+    for (const TargetTruth& t : log.TruthAt(i)) truth.push_back(t);
+  }
+  UAVTRACK_ASSIGN_OR_RETURN(const eval::TrackerReplay replay,
+                            eval::ReplayTracker(scan_times, detections, config));
+  const track::TrackerStats& s = replay.stats;
+  std::printf("log %s: %zu scans, %zu detections, association %s\n", log.dir().c_str(), log.size(),
+              detections.size(),
+              config.association() == v1::ASSOCIATION_JPDA ? "jpda" : "hungarian");
+  std::printf(
+      "tracker: %lld tracks started, %lld confirmed, %lld resurrected, %lld deleted; dropped %lld non-finite "
+      "detections, %lld past max_tracks; %lld filter failures; JPDA approximated clusters %lld (max error bound %g)\n",
+      static_cast<long long>(s.tracks_started), static_cast<long long>(s.tracks_confirmed),
+      static_cast<long long>(s.resurrections), static_cast<long long>(s.tracks_deleted),
+      static_cast<long long>(s.dropped_non_finite), static_cast<long long>(s.dropped_by_track_limit),
+      static_cast<long long>(s.filter_failures), static_cast<long long>(s.jpda_approximated_clusters),
+      s.jpda_max_error_bound);
+  if (!absl::GetFlag(FLAGS_out).empty()) {
+    UAVTRACK_RETURN_IF_ERROR(io::WriteTrackFile(absl::GetFlag(FLAGS_out), replay.tracks));
+    std::printf("tracks written to %s\n", absl::GetFlag(FLAGS_out).c_str());
+  }
+  if (log.has_ground_truth()) {
+    eval::MotOptions options;
+    options.threshold_m = threshold;
+    UAVTRACK_ASSIGN_OR_RETURN(const eval::MotMetrics metrics, eval::EvaluateMot(truth, replay.tracks, options));
+    std::printf("MOT metrics (confirmed tracks, threshold %g m):\n%s", threshold,
+                eval::FormatMotMetrics(metrics).c_str());
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
+}  // namespace uavtrack
+
+int main(int argc, char** argv) {
+  uavtrack::cli::ParseCommandLine(argc, argv, uavtrack::kUsage);
+  if (absl::Status s = uavtrack::Run(); !s.ok()) {
+    std::fprintf(stderr, "error: %s\n", std::string(s.message()).c_str());
+    return 1;
+  }
+  return 0;
+}

@@ -1,9 +1,5 @@
 // The command-line tools as a user runs them: --help, errors and exit codes,
 // and a small simulate -> detect run end to end.
-#include <sys/wait.h>
-
-#include <array>
-#include <cstdio>
 #include <string>
 
 #include "gmock/gmock.h"
@@ -11,6 +7,7 @@
 #include "lib/io/detection_file.h"
 #include "lib/io/recorded_log.h"
 #include "lib/io/text_file.h"
+#include "tests/testing/run_command.h"
 #include "tests/testing/temp_dir.h"
 
 namespace uavtrack {
@@ -19,22 +16,8 @@ namespace {
 using ::testing::HasSubstr;
 using ::testing::Not;
 
-struct Result {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr
-};
-
-Result RunCommand(const std::string& command) {
-  Result r;
-  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
-  EXPECT_NE(pipe, nullptr);
-  std::array<char, 4096> buffer;
-  size_t n;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) r.output.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using testing_util::RunCommand;
+using Result = testing_util::CommandResult;
 
 const std::string kDetect = UAVTRACK_DETECT_BIN;
 const std::string kSimulate = UAVTRACK_SIMULATE_BIN;
