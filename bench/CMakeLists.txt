@@ -7,9 +7,9 @@ target_link_libraries(detector_benchmark PRIVATE
 
 add_executable(jpda_benchmark jpda_benchmark.cc)
 target_include_directories(jpda_benchmark PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(jpda_benchmark PRIVATE uavtrack_jpda benchmark::benchmark uavtrack_warnings)
+target_link_libraries(jpda_benchmark PRIVATE uavtrack_assign benchmark::benchmark uavtrack_warnings)
 
 add_executable(tracker_benchmark tracker_benchmark.cc)
 target_include_directories(tracker_benchmark PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(tracker_benchmark PRIVATE
-  uavtrack_track uavtrack_point_sim benchmark::benchmark uavtrack_warnings)
+  uavtrack_track uavtrack_sim benchmark::benchmark uavtrack_warnings)

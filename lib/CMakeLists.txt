@@ -44,16 +44,21 @@ uavtrack_library(uavtrack_io
     io/ground_truth_file.cc
     io/detection_file.cc
     io/recorded_log.cc
+    io/track_file.cc
   DEPS uavtrack_core uavtrack_pcl ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES})
 
 uavtrack_library(uavtrack_assign
-  SOURCES assign/linear_assignment.cc
-  DEPS Eigen3::Eigen)
+  SOURCES assign/linear_assignment.cc assign/jpda_marginals.cc
+  DEPS Eigen3::Eigen absl::status absl::statusor absl::strings)
 
 uavtrack_library(uavtrack_eval
-  SOURCES eval/detection_metrics.cc eval/detector_replay.cc eval/tracker_replay.cc
+  SOURCES
+    eval/detection_metrics.cc
+    eval/detector_replay.cc
+    eval/mot_metrics.cc
+    eval/tracker_replay.cc
   DEPS uavtrack_core uavtrack_assign uavtrack_detect uavtrack_io uavtrack_track
-       absl::strings absl::str_format absl::span)
+       absl::strings absl::str_format absl::span absl::flat_hash_map absl::flat_hash_set)
 
 uavtrack_library(uavtrack_cli
   SOURCES cli/command_line.cc
@@ -75,6 +80,7 @@ uavtrack_library(uavtrack_sim
     sim/scenery.cc
     sim/flight_scenario.cc
     sim/benchmark_frame.cc
+    sim/point_targets.cc
   DEPS uavtrack_core uavtrack_io uavtrack_config Eigen3::Eigen absl::status
        absl::statusor absl::strings absl::flat_hash_set)
 
@@ -86,23 +92,6 @@ uavtrack_library(uavtrack_filter
     filter/kalman.cc
     filter/imm_filter.cc
   DEPS Eigen3::Eigen absl::status absl::statusor absl::strings absl::span)
-
-# JPDA marginals (lib/assign); its own target while it is written.
-uavtrack_library(uavtrack_jpda
-  SOURCES assign/jpda_marginals.cc
-  DEPS Eigen3::Eigen absl::status absl::statusor absl::strings)
-
-# Track files and MOT metrics; their own target while they are written.
-uavtrack_library(uavtrack_mot
-  SOURCES io/track_file.cc eval/mot_metrics.cc
-  DEPS uavtrack_core uavtrack_io uavtrack_assign absl::strings absl::str_format
-       absl::flat_hash_map absl::flat_hash_set)
-
-# Measurement-level point-target simulation; its own target while it is written.
-uavtrack_library(uavtrack_point_sim
-  SOURCES sim/point_targets.cc
-  DEPS uavtrack_core Eigen3::Eigen absl::status absl::statusor absl::strings
-       absl::flat_hash_set)
 
 # --- lib/track: multi-target tracking (paper Sec. III-C3-4) ---
 uavtrack_library(uavtrack_track
@@ -117,4 +106,4 @@ uavtrack_library(uavtrack_track
     track/track_initiator.cc
     track/tracker.cc
   DEPS uavtrack_core uavtrack_config uavtrack_proto uavtrack_filter uavtrack_assign
-       uavtrack_jpda absl::status absl::statusor absl::strings absl::span)
+       absl::status absl::statusor absl::strings absl::span)

@@ -35,17 +35,21 @@ uavtrack_test(detect_test
   DEPS uavtrack_detect uavtrack_testing_pcl)
 
 uavtrack_test(assign_test
-  SOURCES assign/linear_assignment_test.cc
+  SOURCES assign/linear_assignment_test.cc assign/jpda_marginals_test.cc
   DEPS uavtrack_assign)
 
 uavtrack_test(eval_test
-  SOURCES eval/detection_metrics_test.cc eval/detector_replay_test.cc
+  SOURCES
+    eval/detection_metrics_test.cc
+    eval/detector_replay_test.cc
+    eval/mot_metrics_test.cc
+    eval/tracker_replay_test.cc
   DEPS uavtrack_eval uavtrack_sim)
 target_compile_definitions(eval_test PRIVATE UAVTRACK_MOCAP_DIR="${PROJECT_SOURCE_DIR}/data/mocap")
 
 uavtrack_test(tools_test
   SOURCES tools/tools_test.cc tools/mot_tool_test.cc tools/track_tool_test.cc
-  DEPS uavtrack_io uavtrack_mot)
+  DEPS uavtrack_io)
 add_dependencies(tools_test tool_uavtrack_detect tool_uavtrack_simulate tool_uavtrack_mot
                  tool_uavtrack_track)
 target_compile_definitions(tools_test PRIVATE
@@ -70,6 +74,7 @@ uavtrack_test(sim_test
     sim/scenery_test.cc
     sim/flight_scenario_test.cc
     sim/benchmark_frame_test.cc
+    sim/point_targets_test.cc
   DEPS uavtrack_sim)
 # The recorded flights the scenarios replay (data/mocap/README.md).
 target_compile_definitions(sim_test PRIVATE
@@ -83,6 +88,7 @@ uavtrack_test(io_test
     io/ground_truth_file_test.cc
     io/detection_file_test.cc
     io/recorded_log_test.cc
+    io/track_file_test.cc
   DEPS uavtrack_io)
 
 uavtrack_test(filter_test
@@ -93,18 +99,6 @@ uavtrack_test(filter_test
     filter/imm_filter_test.cc
   DEPS uavtrack_filter)
 
-uavtrack_test(jpda_test
-  SOURCES assign/jpda_marginals_test.cc
-  DEPS uavtrack_jpda)
-
-uavtrack_test(mot_test
-  SOURCES io/track_file_test.cc eval/mot_metrics_test.cc
-  DEPS uavtrack_mot)
-
-uavtrack_test(point_targets_test
-  SOURCES sim/point_targets_test.cc
-  DEPS uavtrack_point_sim)
-
 uavtrack_test(track_test
   SOURCES
     track/tracker_config_test.cc
@@ -114,4 +108,4 @@ uavtrack_test(track_test
     track/track_lifecycle_test.cc
     track/track_initiator_test.cc
     track/tracker_test.cc
-  DEPS uavtrack_track uavtrack_point_sim uavtrack_mot)
+  DEPS uavtrack_track uavtrack_sim uavtrack_eval)

@@ -19,8 +19,8 @@ target_compile_definitions(tool_uavtrack_simulate PRIVATE UAVTRACK_SOURCE_DIR="$
 
 uavtrack_tool(uavtrack_mot
   SOURCES uavtrack_mot.cc
-  DEPS uavtrack_mot uavtrack_io)
+  DEPS uavtrack_eval uavtrack_io)
 
 uavtrack_tool(uavtrack_track
   SOURCES uavtrack_track.cc
-  DEPS uavtrack_track uavtrack_mot uavtrack_eval uavtrack_io uavtrack_detect uavtrack_config)
+  DEPS uavtrack_track uavtrack_eval uavtrack_io uavtrack_detect uavtrack_config)
