@@ -1,1 +1,59 @@
 #include "lib/filter/covariance.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+
+#include "absl/strings/str_cat.h"
+
+namespace uavtrack::filter {
+namespace {
+
+// Conditions a square matrix of type M (fixed-size for the filter's 3x3 and
+// 6x6, so that the hot path allocates nothing; dynamic otherwise).
+template <typename M>
+void Condition(Eigen::Ref<Eigen::MatrixXd> matrix, bool* repaired) {
+  // For an already symmetric matrix this is bit-exact: (a + a) / 2 == a.
+  const M symmetric = 0.5 * (matrix + matrix.transpose());
+  matrix = symmetric;
+  // Every eigenvalue exceeds the floor exactly when M - floor I is positive
+  // definite, and a Cholesky factorisation decides that far more cheaply
+  // than an eigen-decomposition, which the common (healthy) case never needs.
+  const M shifted = symmetric - kMinCovarianceEigenvalue * M::Identity(symmetric.rows(), symmetric.cols());
+  if (Eigen::LLT<M>(shifted).info() == Eigen::Success) return;
+
+  // Indefinite or nearly singular: keep the eigenvectors and every eigenvalue
+  // that is large enough, and lift the others to the floor. This is the
+  // nearest (in Frobenius norm) matrix whose spectrum respects the floor.
+  const Eigen::SelfAdjointEigenSolver<M> eigen(symmetric);
+  if (eigen.eigenvalues().minCoeff() >= kMinCovarianceEigenvalue) return;  // marginal LLT
+  const auto clamped = eigen.eigenvalues().cwiseMax(kMinCovarianceEigenvalue).eval();
+  const M rebuilt = eigen.eigenvectors() * clamped.asDiagonal() * eigen.eigenvectors().transpose();
+  matrix = 0.5 * (rebuilt + rebuilt.transpose());
+  if (repaired != nullptr) *repaired = true;
+}
+
+}  // namespace
+
+absl::Status ConditionCovariance(Eigen::Ref<Eigen::MatrixXd> matrix, bool* repaired) {
+  if (repaired != nullptr) *repaired = false;
+  if (matrix.rows() != matrix.cols() || matrix.rows() == 0) {
+    return absl::InvalidArgumentError(absl::StrCat("covariance is ", matrix.rows(), "x",
+                                                   matrix.cols(), ": must be square, non-empty"));
+  }
+  if (!matrix.allFinite()) {
+    return absl::InvalidArgumentError("covariance has a non-finite entry: cannot be repaired");
+  }
+  switch (matrix.rows()) {
+    case 3:
+      Condition<Eigen::Matrix3d>(matrix, repaired);
+      break;
+    case 6:
+      Condition<Eigen::Matrix<double, 6, 6>>(matrix, repaired);
+      break;
+    default:
+      Condition<Eigen::MatrixXd>(matrix, repaired);
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace uavtrack::filter

@@ -1,18 +1,21 @@
 // The interacting multiple model filter of every track (Blom & Bar-Shalom
-// 1988; paper Sec. III-C2, eqs. 5-9): three constant-velocity sub-models that
+// 1988; paper Sec. III-C2, eqs. 6-9): three constant-velocity sub-models that
 // differ only in acceleration noise q (hover, cruise, evasive), switching
 // under a Markov chain Pi.
 //
 // The update takes weighted measurements so that one filter serves both
 // associators: a Hungarian assignment passes one measurement of weight 1
-// (the paper's eqs. 7-9 exactly); JPDA passes every gated measurement with its
+// (the paper's eqs. 8-9 exactly); JPDA passes every gated measurement with its
 // marginal beta_j. With weights, the update is the exact IMM-PDA posterior
 // for the Gaussian-mixture prediction: with N_j^m = N(z_j; z_hat^m, S^m) and
 // the mixture N_j = sum_m mu_pred^m N_j^m that the association used,
 //   mu^m    ~ mu_pred^m (beta_0 + sum_j beta_j N_j^m / N_j),
 //   beta_j^m = beta_j (N_j^m / N_j) / (beta_0 + sum_l beta_l N_l^m / N_l),
 // and sub-model m takes the PDA update with the weights beta_j^m (kalman.h).
-// For one measurement of weight 1 this reduces to eq. 7.
+// For one measurement of weight 1 this reduces to eq. 8. The ratios
+// N_j^m / N_j are formed in the log domain (log-sum-exp), so a measurement
+// far from every model, whose densities all underflow to 0, still gives
+// finite weights rather than 0/0.
 #ifndef UAVTRACK_FILTER_IMM_FILTER_H_
 #define UAVTRACK_FILTER_IMM_FILTER_H_
 
@@ -64,8 +67,12 @@ struct ImmPrediction {
   MeasurementPrediction fused_measurement;                  // from `fused`
 };
 
-// Mixing (eqs. 5-6), then each sub-model's prediction over dt_s (>= 0).
-// InvalidArgument for dt < 0 or a covariance that cannot be conditioned.
+// Mixing (eqs. 6-7), then each sub-model's prediction over dt_s (>= 0).
+// A model that no model can switch into (mu_pred^j = 0, e.g. a zero column of
+// Pi) has no mixing weights; it keeps its own state unmixed, with
+// probability 0. InvalidArgument for dt < 0, invalid `parameters`
+// (ValidateImmParameters), probabilities that are negative, non-finite or all
+// 0, or a covariance that cannot be conditioned.
 absl::StatusOr<ImmPrediction> ImmPredict(const ImmState& state, double dt_s,
                                          const ImmParameters& parameters);
 
@@ -74,8 +81,8 @@ absl::StatusOr<ImmPrediction> ImmPredict(const ImmState& state, double dt_s,
 double ImmLogLikelihood(const ImmPrediction& prediction, const Eigen::Vector3d& z);
 
 // The update described above; no measurements (or all weights 0) leaves the
-// prediction (mu = mu_pred). InvalidArgument as PdaUpdate, or when the model
-// probabilities cannot be normalised.
+// prediction (mu = mu_pred). InvalidArgument as PdaUpdate, for invalid
+// `parameters`, or when the model probabilities cannot be normalised.
 absl::StatusOr<ImmState> ImmUpdate(const ImmPrediction& prediction,
                                    absl::Span<const WeightedMeasurement> measurements,
                                    const ImmParameters& parameters);

@@ -15,8 +15,9 @@
 
 namespace uavtrack::filter {
 
-// x_{k|k-1} = F x, P_{k|k-1} = F P F^T + Q (eq. 3), conditioned.
-// InvalidArgument for dt < 0 or a non-finite result.
+// x_{k|k-1} = F x, P_{k|k-1} = F P F^T + Q (eq. 4), conditioned.
+// InvalidArgument for dt < 0, q < 0, a non-finite dt or q, or a non-finite
+// result (or one ConditionCovariance rejects).
 absl::StatusOr<GaussianState> PredictConstantVelocity(const GaussianState& state, double dt_s,
                                                       double q);
 
@@ -53,7 +54,8 @@ struct WeightedMeasurement {
 // this is the standard Kalman update in Joseph form; with no measurements it
 // returns `predicted`. The result is conditioned (ConditionCovariance).
 // InvalidArgument when a weight is negative or non-finite, the weights sum
-// to more than 1 + 1e-9, or a result is not finite.
+// to more than 1 + 1e-9, a measurement of non-zero weight is not finite, or a
+// result is not finite. Measurements of weight 0 are ignored.
 absl::StatusOr<GaussianState> PdaUpdate(const GaussianState& predicted,
                                         const MeasurementPrediction& prediction,
                                         const Eigen::Matrix3d& R,

@@ -97,6 +97,7 @@ absl::StatusOr<std::vector<TrackEstimate>> Tracker::Step(int64_t t_ns,
   std::vector<bool> failed(next.size(), false), hit(next.size(), false);
   std::vector<int> live, dormant;
   std::vector<filter::ImmPrediction> predictions;
+  predictions.reserve(next.size());
   for (size_t k = 0; k < next.size(); ++k) {
     if (next[k].status == TrackStatus::kDormant) {
       dormant.push_back(static_cast<int>(k));
