@@ -48,7 +48,7 @@ uavtrack_library(uavtrack_io
   DEPS uavtrack_core uavtrack_pcl ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES})
 
 uavtrack_library(uavtrack_assign
-  SOURCES assign/linear_assignment.cc assign/jpda_marginals.cc
+  SOURCES assign/hungarian.cc assign/linear_assignment.cc assign/jpda_marginals.cc
   DEPS Eigen3::Eigen absl::status absl::statusor absl::strings)
 
 uavtrack_library(uavtrack_eval
@@ -98,6 +98,7 @@ uavtrack_library(uavtrack_track
   SOURCES
     track/tracker_config.cc
     track/hypothesis_check.cc
+    track/hypothesis_clusters.cc
     track/hypothesiser.cc
     track/data_associator.cc
     track/hungarian_associator.cc

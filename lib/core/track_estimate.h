@@ -29,14 +29,15 @@ struct TrackEstimate {
   int64_t track_id = 0;  // unique within a tracker's life, never reused
   TrackStatus status = TrackStatus::kTentative;
   int64_t t_ns = 0;      // the step this estimate belongs to
-  // Fused IMM state in the global frame G (eq. 9), predicted to t_ns.
+  // Fused IMM state in the global frame G (eq. 9) at t_ns; for a dormant
+  // track, its state at its last hit (its last known position).
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
   // Covariance of [position; velocity].
   Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
   // IMM model probabilities mu: hover (q_low), cruise (q_med), evasive (q_high).
   std::array<double, 3> model_probabilities = {0.0, 0.0, 0.0};
-  int hits = 0;              // steps in which a detection updated the track
+  int hits = 0;              // steps in which a detection updated the track (a hit)
   int misses = 0;            // consecutive steps without one, up to t_ns
   double time_since_update_s = 0.0;  // t_ns minus the last update's time
 };

@@ -36,9 +36,10 @@ absl::StatusOr<TrackerReplay> ReplayTracker(const std::vector<int64_t>& scan_tim
     replay.tracks.insert(replay.tracks.end(), step->begin(), step->end());
   }
   if (next < detections.size()) {
-    return absl::InvalidArgumentError(absl::StrCat("detection ", next, ": time ",
-                                                   detections[next].t_ns,
-                                                   " ns is after the last scan's"));
+    const bool after_last = scan_times.empty() || detections[next].t_ns > scan_times.back();
+    return absl::InvalidArgumentError(absl::StrCat(
+        "detection ", next, ": time ", detections[next].t_ns,
+        after_last ? " ns is after the last scan's" : " ns is out of time order"));
   }
   replay.stats = tracker->stats();
   return replay;

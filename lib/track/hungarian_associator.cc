@@ -5,10 +5,10 @@
 
 #include <Eigen/Core>
 
-#include "lib/assign/jpda_marginals.h"
 #include "lib/assign/linear_assignment.h"
 #include "lib/core/status_macros.h"
 #include "lib/track/hypothesis_check.h"
+#include "lib/track/hypothesis_clusters.h"
 
 namespace uavtrack::track {
 
@@ -21,31 +21,33 @@ double HungarianAssociator::PairCost(const Hypothesis& h, const v1::HungarianCon
 absl::StatusOr<Association> HungarianAssociator::Associate(const HypothesisTable& table) const {
   UAVTRACK_RETURN_IF_ERROR(CheckHypothesisTable(table));
   constexpr double kForbidden = std::numeric_limits<double>::infinity();
-  Eigen::MatrixXd cost = Eigen::MatrixXd::Constant(table.tracks, table.detections, kForbidden);
-  Eigen::MatrixXd gated = Eigen::MatrixXd::Zero(table.tracks, table.detections);
-  for (const Hypothesis& h : table.gated) {
-    cost(h.track, h.detection) = PairCost(h, config_);
-    gated(h.track, h.detection) = 1.0;
-  }
   Association out;
   out.track_weights.resize(table.tracks);
   out.claimed.assign(table.detections, 0.0);
-  // The optimum (most pairs, then least cost) of independent clusters is the
-  // union of their optima, and solving them one by one turns one
-  // O(n^2 m) problem over a whole swarm into many small ones.
-  for (const assign::AssociationCluster& cluster : assign::SplitIntoClusters(gated)) {
-    if (cluster.measurements.empty()) continue;
-    Eigen::MatrixXd sub(cluster.tracks.size(), cluster.measurements.size());
-    for (size_t a = 0; a < cluster.tracks.size(); ++a) {
-      for (size_t b = 0; b < cluster.measurements.size(); ++b) {
-        sub(a, b) = cost(cluster.tracks[a], cluster.measurements[b]);
-      }
+  // Cluster by cluster: the optimum of independent clusters is the union of
+  // their optima, and many small problems replace one O(n^2 m) problem over
+  // a whole swarm.
+  for (const HypothesisCluster& cluster : ClusterHypotheses(table)) {
+    const int n = static_cast<int>(cluster.tracks.size());
+    const int m = static_cast<int>(cluster.detections.size());
+    std::vector<int> row(table.tracks, -1), col(table.detections, -1);
+    for (int a = 0; a < n; ++a) row[cluster.tracks[a]] = a;
+    for (int b = 0; b < m; ++b) col[cluster.detections[b]] = b;
+    // Columns m..m+n-1: track a's "missed" column, allowed for track a
+    // only. Every track can then be assigned, so maximising the number of
+    // pairs costs nothing and the solver minimises the total cost alone: a
+    // track takes a detection only when that is cheaper than missing it.
+    Eigen::MatrixXd cost = Eigen::MatrixXd::Constant(n, m + n, kForbidden);
+    for (int a = 0; a < n; ++a) cost(a, m + a) = config_.miss_cost();
+    for (int k : cluster.pairs) {
+      const Hypothesis& h = table.gated[k];
+      cost(row[h.track], col[h.detection]) = PairCost(h, config_);
     }
-    const assign::Assignment assignment = assign::SolveAssignment(sub);
-    for (size_t a = 0; a < cluster.tracks.size(); ++a) {
+    const assign::Assignment assignment = assign::SolveAssignment(cost);
+    for (int a = 0; a < n; ++a) {
       const int b = assignment.col_of_row[a];
-      if (b == assign::kUnassigned) continue;
-      const int j = cluster.measurements[b];
+      if (b == assign::kUnassigned || b >= m) continue;
+      const int j = cluster.detections[b];
       out.track_weights[cluster.tracks[a]].push_back({j, 1.0});
       out.claimed[j] = 1.0;
     }

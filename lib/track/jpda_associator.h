@@ -14,6 +14,7 @@
 
 #include "lib/assign/jpda_marginals.h"
 #include "lib/track/data_associator.h"
+#include "lib/track/hypothesis_clusters.h"
 #include "uavtrack/v1/tracker_config.pb.h"
 
 namespace uavtrack::track {
@@ -23,8 +24,10 @@ class JpdaAssociator : public DataAssociator {
   explicit JpdaAssociator(const v1::JpdaConfig& config) : config_(config) {}
   absl::StatusOr<Association> Associate(const HypothesisTable& table) const override;
 
-  // The weight problem of `table` (exposed for tests).
+  // The weight problem of one cluster of `table`: rows are the cluster's
+  // tracks, columns its detections, in their order (exposed for tests).
   static assign::JpdaProblem MakeProblem(const HypothesisTable& table,
+                                         const HypothesisCluster& cluster,
                                          const v1::JpdaConfig& config);
 
  private:

@@ -43,8 +43,11 @@ InitiationResult TrackInitiator::Initiate(int64_t t_ns, absl::Span<const Detecti
     track.state = StartState(z);
     track.created_ns = t_ns;
     track.last_hit_ns = t_ns;
+    track.last_hit_state = track.state;
     track.steps = 1;
     track.hits = 1;
+    track.window_steps = 1;
+    track.window_hits = 1;
     track.anchor_position = z;
     track.anchor_t_ns = t_ns;
     result.tracks.push_back(std::move(track));

@@ -5,44 +5,71 @@ namespace {
 
 constexpr double kNsPerS = 1e9;
 
+// A resurrected track that was not confirmed again: dormant as before.
+void ReturnToDormancy(Track& track) {
+  track.status = TrackStatus::kDormant;
+  track.state = track.dormant_state;
+  track.last_hit_state = track.dormant_state;
+  track.last_hit_ns = track.dormant_last_hit_ns;
+  track.on_probation = false;
+}
+
 }  // namespace
 
 void RecordStep(Track& track, bool hit, int64_t t_ns) {
   ++track.steps;
+  ++track.window_steps;
   if (hit) {
     ++track.hits;
+    ++track.window_hits;
     track.misses = 0;
     track.last_hit_ns = t_ns;
+    track.last_hit_state = track.state;
   } else {
     ++track.misses;
   }
 }
 
-LifecycleDecision AdvanceLifecycle(Track& track, int64_t t_ns,
-                                   const v1::ManagementConfig& config) {
+LifecycleDecision ApplyTimeouts(Track& track, int64_t t_ns, const v1::ManagementConfig& config) {
   const double since_hit_s = static_cast<double>(t_ns - track.last_hit_ns) / kNsPerS;
-  switch (track.status) {
-    case TrackStatus::kTentative: {
-      if (track.hits >= config.confirm_hits()) {
-        track.status = TrackStatus::kConfirmed;
-        return LifecycleDecision::kKeep;
-      }
-      const int steps_left = config.confirm_window() - track.steps;
-      if (steps_left <= 0 || track.hits + steps_left < config.confirm_hits()) {
-        return LifecycleDecision::kDelete;
-      }
-      return LifecycleDecision::kKeep;
-    }
-    case TrackStatus::kConfirmed:
-      if (since_hit_s >= config.dormant_after()) track.status = TrackStatus::kDormant;
-      // A dormant_after as long as delete_after must still delete.
-      if (since_hit_s >= config.delete_after()) return LifecycleDecision::kDelete;
-      return LifecycleDecision::kKeep;
-    case TrackStatus::kDormant:
-      return since_hit_s >= config.delete_after() ? LifecycleDecision::kDelete
-                                                  : LifecycleDecision::kKeep;
+  if (track.status == TrackStatus::kTentative && since_hit_s >= config.dormant_after()) {
+    if (!track.on_probation) return LifecycleDecision::kDelete;
+    ReturnToDormancy(track);
+  }
+  if (track.status == TrackStatus::kConfirmed && since_hit_s >= config.dormant_after()) {
+    track.status = TrackStatus::kDormant;
+    track.state = track.last_hit_state;
+  }
+  if (track.status == TrackStatus::kDormant) {
+    const double since_s = static_cast<double>(t_ns - track.last_hit_ns) / kNsPerS;
+    if (since_s >= config.delete_after()) return LifecycleDecision::kDelete;
   }
   return LifecycleDecision::kKeep;
+}
+
+LifecycleDecision AdvanceLifecycle(Track& track, int64_t t_ns,
+                                   const v1::ManagementConfig& config) {
+  if (track.status == TrackStatus::kTentative) {
+    const int steps_left = config.confirm_window() - track.window_steps;
+    if (track.window_hits >= config.confirm_hits()) {
+      track.status = TrackStatus::kConfirmed;
+      track.on_probation = false;
+    } else if (steps_left <= 0 || track.window_hits + steps_left < config.confirm_hits()) {
+      if (!track.on_probation) return LifecycleDecision::kDelete;
+      ReturnToDormancy(track);
+    }
+  }
+  return ApplyTimeouts(track, t_ns, config);
+}
+
+void Resurrect(Track& track, const filter::ImmState& restarted) {
+  track.dormant_state = track.state;
+  track.dormant_last_hit_ns = track.last_hit_ns;
+  track.on_probation = true;
+  track.status = TrackStatus::kTentative;
+  track.state = restarted;
+  track.window_steps = 0;
+  track.window_hits = 0;
 }
 
 }  // namespace uavtrack::track

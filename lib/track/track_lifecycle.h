@@ -1,7 +1,9 @@
 // The track life cycle (paper Sec. III-C4): tentative -> confirmed by M of
 // N hits -> dormant after a time without hits -> deleted after a longer
-// time. Resurrection of a dormant track is the tracker's (it needs a
-// detection); these functions only count and decide.
+// time; a dormant track found again is resurrected (keeping its id) on
+// probation: tentative until M of N hits confirm it again, back to dormancy
+// as it was otherwise. These functions only count and decide; gating and
+// association are the tracker's.
 #ifndef UAVTRACK_TRACK_TRACK_LIFECYCLE_H_
 #define UAVTRACK_TRACK_TRACK_LIFECYCLE_H_
 
@@ -13,18 +15,32 @@
 namespace uavtrack::track {
 
 // Counts one step of `track` at t_ns: a hit (a detection updated it with
-// association probability >= hit_probability) or a miss.
+// association probability >= hit_probability) or a miss. On a hit the
+// current state becomes last_hit_state.
 void RecordStep(Track& track, bool hit, int64_t t_ns);
 
 enum class LifecycleDecision { kKeep, kDelete };
 
-// Moves `track` along its life cycle after RecordStep at t_ns:
-//  - tentative: confirmed once hits >= confirm_hits within its first
-//    confirm_window steps; deleted as soon as that can no longer happen;
-//  - confirmed: dormant when t_ns - last hit >= dormant_after;
-//  - dormant: deleted when t_ns - last hit >= delete_after.
+// The time-based transitions at t_ns, from the time since the last hit:
+//  - tentative, unseen for dormant_after: deleted, or back to dormancy when
+//    on probation;
+//  - confirmed, unseen for dormant_after: dormant, its state frozen at the
+//    last hit;
+//  - dormant, unseen for delete_after: deleted.
+// The tracker applies them before predicting, so that a gap between scans
+// cannot carry a stale track into association.
+LifecycleDecision ApplyTimeouts(Track& track, int64_t t_ns, const v1::ManagementConfig& config);
+
+// After RecordStep at t_ns: a tentative track is confirmed once it has
+// confirm_hits hits within its first confirm_window steps, and deleted (or,
+// on probation, returned to dormancy) as soon as that can no longer happen;
+// then ApplyTimeouts.
 LifecycleDecision AdvanceLifecycle(Track& track, int64_t t_ns,
                                    const v1::ManagementConfig& config);
+
+// Puts a dormant `track` on probation with `restarted` as its state (the
+// filter restarted at the detection that found it again).
+void Resurrect(Track& track, const filter::ImmState& restarted);
 
 }  // namespace uavtrack::track
 

@@ -15,12 +15,45 @@ constexpr double kNsPerS = 1e9;
 
 bool IsFinite(const Eigen::Vector3d& v) { return v.allFinite(); }
 
-// The index of `detection` among the gated pairs of `track`, or null.
+// The gated pair (track, detection), or null; table.gated is ordered by
+// track, then detection.
 const Hypothesis* FindPair(const HypothesisTable& table, int track, int detection) {
-  for (const Hypothesis& h : table.gated) {
-    if (h.track == track && h.detection == detection) return &h;
+  const auto it = std::lower_bound(
+      table.gated.begin(), table.gated.end(), std::make_pair(track, detection),
+      [](const Hypothesis& h, const std::pair<int, int>& key) {
+        return std::make_pair(h.track, h.detection) < key;
+      });
+  if (it == table.gated.end() || it->track != track || it->detection != detection) return nullptr;
+  return &*it;
+}
+
+// An associator's result must fit its table: one weight list per track,
+// one claim per detection, indices in range, probabilities that can be
+// probabilities. Anything else is a bug in the associator (Internal).
+absl::Status CheckAssociation(const Association& a, const HypothesisTable& table) {
+  if (static_cast<int>(a.track_weights.size()) != table.tracks ||
+      static_cast<int>(a.claimed.size()) != table.detections) {
+    return absl::InternalError("association does not match its hypothesis table");
   }
-  return nullptr;
+  constexpr double kSlack = 1e-9;  // rounding in sums of marginals
+  for (const auto& weights : a.track_weights) {
+    double total = 0.0;
+    for (const DetectionWeight& w : weights) {
+      if (w.detection < 0 || w.detection >= table.detections || !(w.probability >= 0.0) ||
+          !(w.probability <= 1.0 + kSlack)) {
+        return absl::InternalError("association has a weight out of range");
+      }
+      total += w.probability;
+    }
+    if (!(total <= 1.0 + kSlack)) return absl::InternalError("association weights sum past 1");
+  }
+  return absl::OkStatus();
+}
+
+// An error of an associator on a table the tracker built is the tracker's
+// own fault, not the caller's: Internal.
+absl::Status AsInternal(const absl::Status& status) {
+  return absl::InternalError(absl::StrCat("data association failed: ", status.message()));
 }
 
 }  // namespace
@@ -63,6 +96,12 @@ absl::StatusOr<std::vector<TrackEstimate>> Tracker::Step(int64_t t_ns,
                                                    " ns is before the previous step's ",
                                                    last_t_ns_, " ns"));
   }
+  int64_t span_ns = 0;
+  if (started_ && __builtin_sub_overflow(t_ns, first_t_ns_, &span_ns)) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "step time ", t_ns, " ns is too far from the first step's ", first_t_ns_,
+        " ns: time differences would overflow 64-bit nanoseconds"));
+  }
   if (static_cast<int64_t>(detections.size()) > config_.max_detections_per_step()) {
     return absl::ResourceExhaustedError(
         absl::StrCat(detections.size(), " detections in one step exceed max_detections_per_step = ",
@@ -71,8 +110,20 @@ absl::StatusOr<std::vector<TrackEstimate>> Tracker::Step(int64_t t_ns,
   const auto& management = config_.management();
   // Work on copies and commit at the end, so that an error leaves the
   // tracker as it was.
-  std::vector<Track> next = tracks_;
   TrackerStats stats = stats_;
+  // Time-based transitions first: after a gap between scans, a track unseen
+  // for dormant_after is dormant (frozen at its last hit) before it is
+  // gated, and one unseen for delete_after is gone.
+  std::vector<Track> next;
+  next.reserve(tracks_.size());
+  for (const Track& track : tracks_) {
+    Track copy = track;
+    if (ApplyTimeouts(copy, t_ns, management) == LifecycleDecision::kDelete) {
+      ++stats.tracks_deleted;
+      continue;
+    }
+    next.push_back(std::move(copy));
+  }
   int64_t next_id = next_id_;
   ++stats.steps;
   stats.detections += static_cast<int64_t>(detections.size());
@@ -116,7 +167,10 @@ absl::StatusOr<std::vector<TrackEstimate>> Tracker::Step(int64_t t_ns,
   std::vector<const Track*> live_tracks;
   for (int k : live) live_tracks.push_back(&next[k]);
   const HypothesisTable table = hypothesiser_.Gate(t_ns, live_tracks, predictions, z);
-  UAVTRACK_ASSIGN_OR_RETURN(const Association association, associator_->Associate(table));
+  absl::StatusOr<Association> associated = associator_->Associate(table);
+  if (!associated.ok()) return AsInternal(associated.status());
+  UAVTRACK_RETURN_IF_ERROR(CheckAssociation(*associated, table));
+  const Association& association = *associated;
   stats.jpda_approximated_clusters += association.approximated_clusters;
   stats.jpda_max_error_bound = std::max(stats.jpda_max_error_bound, association.error_bound);
   for (size_t i = 0; i < live.size(); ++i) {
@@ -160,13 +214,15 @@ absl::StatusOr<std::vector<TrackEstimate>> Tracker::Step(int64_t t_ns,
     for (int k : dormant) dormant_tracks.push_back(&next[k]);
     const HypothesisTable dormant_table =
         hypothesiser_.GateDormant(t_ns, dormant_tracks, z, unclaimed);
-    UAVTRACK_ASSIGN_OR_RETURN(const Association revived, resurrector_.Associate(dormant_table));
+    absl::StatusOr<Association> revived_or = resurrector_.Associate(dormant_table);
+    if (!revived_or.ok()) return AsInternal(revived_or.status());
+    UAVTRACK_RETURN_IF_ERROR(CheckAssociation(*revived_or, dormant_table));
+    const Association& revived = *revived_or;
     for (size_t i = 0; i < dormant.size(); ++i) {
       if (revived.track_weights[i].empty()) continue;
       const int j = unclaimed[revived.track_weights[i].front().detection];
       Track& track = next[dormant[i]];
-      track.state = initiator_.StartState(z[j]);
-      track.status = TrackStatus::kConfirmed;
+      Resurrect(track, initiator_.StartState(z[j]));
       track.anchor_position = z[j];
       track.anchor_t_ns = t_ns;
       hit[dormant[i]] = true;
@@ -226,6 +282,7 @@ absl::StatusOr<std::vector<TrackEstimate>> Tracker::Step(int64_t t_ns,
   tracks_ = std::move(kept);
   stats_ = stats;
   next_id_ = next_id;
+  if (!started_) first_t_ns_ = t_ns;
   started_ = true;
   last_t_ns_ = t_ns;
 

@@ -1,11 +1,13 @@
 // The multi-UAV tracker (paper Sec. III-C): detections of one step in, the
 // tracks out. It composes the components of lib/track, each with one job:
+//   expire    tracks by time since their last hit (track_lifecycle.h);
 //   predict   every live track's IMM filter to the step's time (lib/filter);
 //   gate      detections against the predictions (Hypothesiser);
 //   associate gated pairs, Hungarian or JPDA (DataAssociator);
 //   update    each live track with its weighted detections (ImmUpdate);
 //   resurrect dormant tracks with unclaimed detections near their last
-//             known position, inside the wider dormant gate (Hungarian);
+//             known position, inside the wider dormant gate (Hungarian),
+//             on probation until M of N hits confirm them again;
 //   advance   every track's life cycle (track_lifecycle.h);
 //   initiate  tracks from the detections still unclaimed (TrackInitiator).
 //
@@ -42,8 +44,8 @@ struct TrackerStats {
   // expected; counted rather than propagated).
   int64_t filter_failures = 0;
   int64_t tracks_started = 0;
-  int64_t tracks_confirmed = 0;
-  int64_t resurrections = 0;
+  int64_t tracks_confirmed = 0;   // confirmations, re-confirmations after resurrection included
+  int64_t resurrections = 0;      // dormant tracks put on probation by a detection
   int64_t tracks_deleted = 0;
   int64_t jpda_approximated_clusters = 0;
   double jpda_max_error_bound = 0.0;
@@ -59,8 +61,10 @@ class Tracker {
   // confirmed and dormant) ordered by id. Detections with a non-finite
   // position are dropped and counted. Errors leave the tracker as it was:
   // InvalidArgument when t_ns is earlier than the previous step's (equal
-  // times are allowed: two sensors' scans of one instant), ResourceExhausted
-  // for more than max_detections_per_step detections.
+  // times are allowed: two sensors' scans of one instant) or so far from the
+  // first step's that nanosecond differences overflow; ResourceExhausted
+  // for more than max_detections_per_step detections; Internal if a data
+  // associator fails or returns a malformed result (a bug).
   absl::StatusOr<std::vector<TrackEstimate>> Step(int64_t t_ns,
                                                   absl::Span<const Detection> detections);
 
@@ -83,6 +87,7 @@ class Tracker {
   std::vector<Track> tracks_;  // ordered by id
   int64_t next_id_ = 1;
   bool started_ = false;
+  int64_t first_t_ns_ = 0;
   int64_t last_t_ns_ = 0;
   TrackerStats stats_;
 };

@@ -66,12 +66,13 @@ absl::Status ValidateMotion(const v1::MotionConfig& m) {
 }
 
 absl::Status ValidateGating(const v1::GatingConfig& g) {
-  // The quantile is computed by bisection to 1e-12; probabilities within
-  // 1e-12 of 0 or 1 have no meaningful gate.
+  // A gate of probability 1 is infinitely wide; below 1e-6 it admits nothing.
   UAVTRACK_RETURN_IF_ERROR(
       CheckInRange("gating.gate_probability", g.gate_probability(), 1e-6, 1.0 - 1e-9));
+  // The dormant gate is the wider one.
   UAVTRACK_RETURN_IF_ERROR(CheckInRange("gating.dormant_gate_probability",
-                                        g.dormant_gate_probability(), 1e-6, 1.0 - 1e-9));
+                                        g.dormant_gate_probability(), g.gate_probability(),
+                                        1.0 - 1e-9));
   UAVTRACK_RETURN_IF_ERROR(
       CheckInRange("gating.min_innovation_sigma", g.min_innovation_sigma(), 0.0, 100.0));
   UAVTRACK_RETURN_IF_ERROR(
@@ -87,9 +88,12 @@ absl::Status ValidateAssociation(const TrackerConfig& c) {
         absl::StrCat("association = ", static_cast<int>(c.association()), ": unknown method"));
   }
   const auto& h = c.hungarian();
-  UAVTRACK_RETURN_IF_ERROR(CheckInRange("hungarian.mahalanobis_weight", h.mahalanobis_weight(), 0.0, 1e6));
+  // The Mahalanobis term is what makes the cost prefer likely pairs; without
+  // it every assignment of gated pairs could cost the same.
+  UAVTRACK_RETURN_IF_ERROR(CheckInRange("hungarian.mahalanobis_weight", h.mahalanobis_weight(), 1e-6, 1e6));
   UAVTRACK_RETURN_IF_ERROR(CheckInRange("hungarian.anchor_weight", h.anchor_weight(), 0.0, 1e6));
   UAVTRACK_RETURN_IF_ERROR(CheckInRange("hungarian.velocity_weight", h.velocity_weight(), 0.0, 1e6));
+  UAVTRACK_RETURN_IF_ERROR(CheckInRange("hungarian.miss_cost", h.miss_cost(), 1e-6, 1e6));
   const auto& j = c.jpda();
   // P_D = 1 would make a miss impossible (beta_0 = 0 for every gated track),
   // which no sparse-LiDAR detector achieves.
@@ -104,8 +108,10 @@ absl::Status ValidateManagement(const v1::ManagementConfig& m) {
   UAVTRACK_RETURN_IF_ERROR(CheckIntInRange("management.confirm_window", m.confirm_window(), 1, 1000));
   UAVTRACK_RETURN_IF_ERROR(
       CheckIntInRange("management.confirm_hits", m.confirm_hits(), 1, m.confirm_window()));
-  UAVTRACK_RETURN_IF_ERROR(CheckInRange("management.hit_probability", m.hit_probability(), 1e-6, 1.0));
-  UAVTRACK_RETURN_IF_ERROR(CheckInRange("management.dormant_after", m.dormant_after(), 0.0, 1e5));
+  // Below 0.01 almost any detection in the gate would count as a hit.
+  UAVTRACK_RETURN_IF_ERROR(CheckInRange("management.hit_probability", m.hit_probability(), 0.01, 1.0));
+  // 0 would make a confirmed track dormant at every step, hit or not.
+  UAVTRACK_RETURN_IF_ERROR(CheckInRange("management.dormant_after", m.dormant_after(), 1e-3, 1e5));
   UAVTRACK_RETURN_IF_ERROR(
       CheckInRange("management.delete_after", m.delete_after(), m.dormant_after(), 1e6));
   UAVTRACK_RETURN_IF_ERROR(CheckInRange("management.min_initiation_separation",
@@ -117,6 +123,19 @@ absl::Status ValidateManagement(const v1::ManagementConfig& m) {
   UAVTRACK_RETURN_IF_ERROR(CheckInRange("management.confident_gate_probability",
                                         m.confident_gate_probability(), 1e-6, 1.0 - 1e-9));
   UAVTRACK_RETURN_IF_ERROR(CheckIntInRange("management.max_tracks", m.max_tracks(), 1, 1000000));
+  return absl::OkStatus();
+}
+
+// Between a dormant track's resurrection radius and the initiation
+// separation there must be no ring where a detection can neither resurrect
+// the track nor start a new one.
+absl::Status ValidateDormantReach(const TrackerConfig& c) {
+  if (c.gating().max_dormant_distance() < c.management().min_initiation_separation()) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "gating.max_dormant_distance = ", c.gating().max_dormant_distance(),
+        ": must be >= management.min_initiation_separation = ",
+        c.management().min_initiation_separation()));
+  }
   return absl::OkStatus();
 }
 
@@ -133,6 +152,7 @@ absl::Status ValidateTrackerConfig(const TrackerConfig& c) {
   UAVTRACK_RETURN_IF_ERROR(ValidateGating(c.gating()));
   UAVTRACK_RETURN_IF_ERROR(ValidateAssociation(c));
   UAVTRACK_RETURN_IF_ERROR(ValidateManagement(c.management()));
+  UAVTRACK_RETURN_IF_ERROR(ValidateDormantReach(c));
   UAVTRACK_RETURN_IF_ERROR(
       CheckIntInRange("max_detections_per_step", c.max_detections_per_step(), 1, 10000000));
   return absl::OkStatus();

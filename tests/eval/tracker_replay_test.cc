@@ -59,7 +59,7 @@ TEST(TrackerReplayTest, RejectsMisalignedInput) {
   EXPECT_THAT(ReplayTracker({0, 100}, {At(50, 1)}, config),
               StatusIs(StatusCode::kInvalidArgument, "detection 0: time 50 ns is no scan's time"));
   EXPECT_THAT(ReplayTracker({0, 100}, {At(100, 1), At(0, 1)}, config),
-              StatusIs(StatusCode::kInvalidArgument, "detection 1"));
+              StatusIs(StatusCode::kInvalidArgument, "detection 1: time 0 ns is out of time order"));
   EXPECT_THAT(ReplayTracker({0, 100}, {At(200, 1)}, config),
               StatusIs(StatusCode::kInvalidArgument, "after the last scan"));
   track::TrackerConfig bad;

@@ -1,5 +1,6 @@
 #include "lib/track/hungarian_associator.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -40,26 +41,19 @@ HypothesisTable RandomTable(int tracks, int detections, double density, std::mt1
   return table;
 }
 
-struct Best {
-  int pairs = -1;
-  double cost = std::numeric_limits<double>::infinity();
-};
-
-// Every partial matching of the gated pairs: track i takes nothing or a free
-// gated detection. Keeps the most pairs, then the least cost.
-void BruteForce(const std::vector<std::vector<std::pair<int, double>>>& options, size_t i,
-                std::vector<bool>& taken, int pairs, double cost, Best& best) {
-  if (i == options.size()) {
-    if (pairs > best.pairs || (pairs == best.pairs && cost < best.cost)) best = {pairs, cost};
-    return;
-  }
-  BruteForce(options, i + 1, taken, pairs, cost, best);
+// Every partial matching of the gated pairs: track i takes nothing (at
+// `miss`) or a free gated detection. Returns the least total cost.
+double BruteForce(const std::vector<std::vector<std::pair<int, double>>>& options, size_t i,
+                  std::vector<bool>& taken, double miss) {
+  if (i == options.size()) return 0.0;
+  double best = miss + BruteForce(options, i + 1, taken, miss);
   for (const auto& [j, c] : options[i]) {
     if (taken[j]) continue;
     taken[j] = true;
-    BruteForce(options, i + 1, taken, pairs + 1, cost + c, best);
+    best = std::min(best, c + BruteForce(options, i + 1, taken, miss));
     taken[j] = false;
   }
+  return best;
 }
 
 TEST(HungarianAssociatorTest, OptimalOnEveryShapeUpToSixBySix) {
@@ -73,17 +67,17 @@ TEST(HungarianAssociatorTest, OptimalOnEveryShapeUpToSixBySix) {
         const double density = (trial % 5 + 1) / 5.0;
         const HypothesisTable table = RandomTable(n, m, density, rng);
         std::vector<std::vector<std::pair<int, double>>> options(n);
+        // Costs here span 0-11; a miss at 4 makes both choices happen.
         for (const Hypothesis& h : table.gated) {
           options[h.track].push_back({h.detection, HungarianAssociator::PairCost(h, config)});
         }
-        Best best;
         std::vector<bool> taken(m, false);
-        BruteForce(options, 0, taken, 0, 0.0, best);
+        const double best = BruteForce(options, 0, taken, config.miss_cost());
 
         absl::StatusOr<Association> a = associator.Associate(table);
         ASSERT_THAT(a, IsOk());
         int pairs = 0;
-        double cost = 0.0;
+        double cost = config.miss_cost() * n;
         std::vector<int> uses(m, 0);
         for (int i = 0; i < n; ++i) {
           ASSERT_LE(a->track_weights[i].size(), 1u);
@@ -95,7 +89,7 @@ TEST(HungarianAssociatorTest, OptimalOnEveryShapeUpToSixBySix) {
             for (const auto& [j, c] : options[i]) {
               if (j == w.detection) {
                 gated = true;
-                cost += c;
+                cost += c - config.miss_cost();
               }
             }
             EXPECT_TRUE(gated) << "assigned a pair outside the gate";
@@ -105,8 +99,8 @@ TEST(HungarianAssociatorTest, OptimalOnEveryShapeUpToSixBySix) {
           EXPECT_LE(uses[j], 1);
           EXPECT_EQ(a->claimed[j], uses[j]);
         }
-        EXPECT_EQ(pairs, best.pairs) << n << "x" << m << " trial " << trial;
-        EXPECT_NEAR(cost, best.cost, 1e-9) << n << "x" << m << " trial " << trial;
+        EXPECT_LE(pairs, std::min(n, m));
+        EXPECT_NEAR(cost, best, 1e-9) << n << "x" << m << " trial " << trial;
         ++checked;
       }
     }
@@ -147,6 +141,32 @@ TEST(HungarianAssociatorTest, AnchorDecidesBetweenEquallyLikelyDetections) {
   ASSERT_THAT(a, IsOk());
   EXPECT_EQ(a->track_weights[0][0].detection, 1);
   EXPECT_EQ(a->track_weights[1][0].detection, 0);
+}
+
+TEST(HungarianAssociatorTest, ATrackDoesNotTakeClutterToHandItsDetectionToANeighbour) {
+  // Track 0 gates detection 0 closely (d^2 0.01) and clutter detection 1 at
+  // its gate edge (d^2 11); track 1, which missed this scan, gates only
+  // detection 0, at its gate edge. Two pairs (0-1, 1-0) would cost
+  // 3.3 + 3.3 = 6.6; one pair and a miss (0-0, 1 missed) 0.1 + 4 = 4.1.
+  v1::HungarianConfig config;
+  HypothesisTable table;
+  table.tracks = 2;
+  table.detections = 2;
+  table.gate_probability = {0.99, 0.99};
+  auto pair = [](int i, int j, double d2) {
+    Hypothesis h;
+    h.track = i;
+    h.detection = j;
+    h.mahalanobis_squared = d2;
+    return h;
+  };
+  table.gated = {pair(0, 0, 0.01), pair(0, 1, 11.0), pair(1, 0, 11.0)};
+  absl::StatusOr<Association> a = HungarianAssociator(config).Associate(table);
+  ASSERT_THAT(a, IsOk());
+  ASSERT_EQ(a->track_weights[0].size(), 1u);
+  EXPECT_EQ(a->track_weights[0][0].detection, 0);
+  EXPECT_TRUE(a->track_weights[1].empty());
+  EXPECT_EQ(a->claimed[1], 0.0);
 }
 
 TEST(HungarianAssociatorTest, RejectsAMalformedTable) {

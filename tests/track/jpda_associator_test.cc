@@ -1,6 +1,8 @@
 #include "lib/track/jpda_associator.h"
 
 #include <cmath>
+#include <random>
+#include <vector>
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -29,14 +31,61 @@ TEST(JpdaAssociatorTest, WeightsAreDetectionLikelihoodRatiosAndMissesArePdPg) {
   table.detections = 2;
   table.gate_probability = {0.99, 0.9999};
   table.gated = {Pair(0, 1, std::log(2.0)), Pair(1, 0, std::log(0.5))};
-  const assign::JpdaProblem p = JpdaAssociator::MakeProblem(table, config);
-  EXPECT_NEAR(p.weight(0, 1), 0.7 * 2.0 / 1e-3, 1e-9);
-  EXPECT_NEAR(p.weight(1, 0), 0.7 * 0.5 / 1e-3, 1e-9);
-  EXPECT_EQ(p.weight(0, 0), 0.0);
-  EXPECT_EQ(p.weight(1, 1), 0.0);
-  EXPECT_NEAR(p.miss(0), 1.0 - 0.7 * 0.99, 1e-15);
-  EXPECT_NEAR(p.miss(1), 1.0 - 0.7 * 0.9999, 1e-15);
+  const std::vector<HypothesisCluster> clusters = ClusterHypotheses(table);
+  // Track 0 - detection 1 and track 1 - detection 0 are separate clusters.
+  ASSERT_EQ(clusters.size(), 2u);
+  EXPECT_EQ(clusters[0].tracks, std::vector<int>{0});
+  EXPECT_EQ(clusters[0].detections, std::vector<int>{1});
+  const assign::JpdaProblem p0 = JpdaAssociator::MakeProblem(table, clusters[0], config);
+  const assign::JpdaProblem p1 = JpdaAssociator::MakeProblem(table, clusters[1], config);
+  ASSERT_EQ(p0.weight.rows(), 1);
+  ASSERT_EQ(p0.weight.cols(), 1);
+  EXPECT_NEAR(p0.weight(0, 0), 0.7 * 2.0 / 1e-3, 1e-9);
+  EXPECT_NEAR(p1.weight(0, 0), 0.7 * 0.5 / 1e-3, 1e-9);
+  EXPECT_NEAR(p0.miss(0), 1.0 - 0.7 * 0.99, 1e-15);
+  EXPECT_NEAR(p1.miss(0), 1.0 - 0.7 * 0.9999, 1e-15);
 }
+
+TEST(JpdaAssociatorTest, MarginalsEqualEnumerationOnRandomTables) {
+  // Whole random tables through the associator against enumeration of the
+  // whole (dense) problem: clustering must not change anything.
+  v1::JpdaConfig config;
+  config.set_clutter_density(0.05);
+  std::mt19937_64 rng(42);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int trial = 0; trial < 200; ++trial) {
+    const int n = 1 + trial % 5, m = trial % 6;
+    HypothesisTable table;
+    table.tracks = n;
+    table.detections = m;
+    table.gate_probability.assign(n, 0.99);
+    assign::JpdaProblem dense;
+    dense.weight = Eigen::MatrixXd::Zero(n, m);
+    dense.miss = Eigen::VectorXd::Constant(n, 1.0 - config.detection_probability() * 0.99);
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j < m; ++j) {
+        if (u(rng) > 0.4) continue;
+        const double ll = -6.0 * u(rng);
+        table.gated.push_back(Pair(i, j, ll));
+        dense.weight(i, j) = config.detection_probability() * std::exp(ll) / config.clutter_density();
+      }
+    }
+    const assign::JpdaMarginals reference = assign::EnumerateJpdaMarginals(dense);
+    absl::StatusOr<Association> a = JpdaAssociator(config).Associate(table);
+    ASSERT_THAT(a, IsOk());
+    Eigen::MatrixXd beta = Eigen::MatrixXd::Zero(n, m);
+    for (int i = 0; i < n; ++i) {
+      for (const DetectionWeight& w : a->track_weights[i]) beta(i, w.detection) = w.probability;
+    }
+    ASSERT_EQ(reference.beta.rows(), n);
+    ASSERT_EQ(reference.beta.cols(), m);
+    if (m > 0) EXPECT_LT((beta - reference.beta).cwiseAbs().maxCoeff(), 1e-9) << "trial " << trial;
+    for (int j = 0; j < m; ++j) {
+      EXPECT_NEAR(a->claimed[j], reference.beta.col(j).sum(), 1e-9);
+    }
+  }
+}
+
 
 TEST(JpdaAssociatorTest, OneTrackOneDetectionMatchesTheClosedForm) {
   // One track, one detection: beta_1 = w / (w + miss), w = P_D N / lambda.

@@ -13,6 +13,8 @@ Track NewTrack() {
   Track t;
   t.steps = 1;
   t.hits = 1;
+  t.window_steps = 1;
+  t.window_hits = 1;
   t.last_hit_ns = 0;
   return t;
 }
@@ -102,6 +104,57 @@ TEST(TrackLifecycleTest, EqualDormantAndDeleteTimesDelete) {
   track.status = TrackStatus::kConfirmed;
   RecordStep(track, false, 20 * kStepNs);
   EXPECT_EQ(AdvanceLifecycle(track, 20 * kStepNs, config), LifecycleDecision::kDelete);
+}
+
+TEST(TrackLifecycleTest, TimeoutsAfterAGapBetweenScans) {
+  v1::ManagementConfig config;  // dormant after 1 s, deleted after 10 s
+  Track confirmed = NewTrack();
+  confirmed.status = TrackStatus::kConfirmed;
+  confirmed.state.models[0].mean(0) = 99.0;  // drifted since the last hit
+  confirmed.last_hit_state.models[0].mean(0) = 5.0;
+  EXPECT_EQ(ApplyTimeouts(confirmed, 3 * 1'000'000'000LL, config), LifecycleDecision::kKeep);
+  EXPECT_EQ(confirmed.status, TrackStatus::kDormant);
+  EXPECT_EQ(confirmed.state.models[0].mean(0), 5.0);  // frozen at the last hit
+  EXPECT_EQ(ApplyTimeouts(confirmed, 10 * 1'000'000'000LL, config), LifecycleDecision::kDelete);
+  Track stale = NewTrack();
+  EXPECT_EQ(ApplyTimeouts(stale, 1'000'000'000LL, config), LifecycleDecision::kDelete);
+  Track fresh = NewTrack();
+  EXPECT_EQ(ApplyTimeouts(fresh, 9 * kStepNs, config), LifecycleDecision::kKeep);
+  EXPECT_EQ(fresh.status, TrackStatus::kTentative);
+}
+
+TEST(TrackLifecycleTest, AResurrectedTrackIsOnProbation) {
+  v1::ManagementConfig config;  // 3 of 5
+  Track track = NewTrack();
+  track.status = TrackStatus::kDormant;
+  track.last_hit_ns = 0;
+  track.state.models[0].mean(0) = 5.0;
+  filter::ImmState restarted;
+  restarted.models[0].mean(0) = 7.0;
+  const int64_t t0 = 30 * kStepNs;
+  Resurrect(track, restarted);
+  EXPECT_EQ(track.status, TrackStatus::kTentative);
+  EXPECT_TRUE(track.on_probation);
+  RecordStep(track, true, t0);
+  EXPECT_EQ(track.last_hit_ns, t0);
+  EXPECT_EQ(AdvanceLifecycle(track, t0, config), LifecycleDecision::kKeep);
+  // Three misses: confirmation is out of reach, so it is dormant again, as
+  // it was before (state and last hit), and not deleted.
+  for (int k = 1; k <= 3; ++k) {
+    RecordStep(track, false, t0 + k * kStepNs);
+    EXPECT_EQ(AdvanceLifecycle(track, t0 + k * kStepNs, config), LifecycleDecision::kKeep);
+  }
+  EXPECT_EQ(track.status, TrackStatus::kDormant);
+  EXPECT_FALSE(track.on_probation);
+  EXPECT_EQ(track.last_hit_ns, 0);
+  EXPECT_EQ(track.state.models[0].mean(0), 5.0);
+
+  // Found again and hit twice more: confirmed, probation over.
+  Resurrect(track, restarted);
+  for (int k = 0; k < 3; ++k) RecordStep(track, true, t0 + (10 + k) * kStepNs);
+  EXPECT_EQ(AdvanceLifecycle(track, t0 + 12 * kStepNs, config), LifecycleDecision::kKeep);
+  EXPECT_EQ(track.status, TrackStatus::kConfirmed);
+  EXPECT_FALSE(track.on_probation);
 }
 
 }  // namespace

@@ -106,6 +106,26 @@ TEST(TrackerConfigTest, RejectsInconsistentLifeCycle) {
   EXPECT_THAT(ValidateTrackerConfig(c),
               StatusIs(StatusCode::kInvalidArgument, "jpda.detection_probability"));
   c = TrackerConfig();
+  c.mutable_management()->set_dormant_after(0.0);
+  EXPECT_THAT(ValidateTrackerConfig(c),
+              StatusIs(StatusCode::kInvalidArgument, "management.dormant_after"));
+  c = TrackerConfig();
+  c.mutable_gating()->set_dormant_gate_probability(0.9);  // narrower than the 0.99 gate
+  EXPECT_THAT(ValidateTrackerConfig(c),
+              StatusIs(StatusCode::kInvalidArgument, "gating.dormant_gate_probability"));
+  c = TrackerConfig();
+  c.mutable_gating()->set_max_dormant_distance(1.0);  // inside the 1.5 m separation
+  EXPECT_THAT(ValidateTrackerConfig(c),
+              StatusIs(StatusCode::kInvalidArgument,
+                       "must be >= management.min_initiation_separation"));
+  c = TrackerConfig();
+  c.mutable_hungarian()->set_mahalanobis_weight(0.0);
+  EXPECT_THAT(ValidateTrackerConfig(c),
+              StatusIs(StatusCode::kInvalidArgument, "hungarian.mahalanobis_weight"));
+  c = TrackerConfig();
+  c.mutable_hungarian()->set_miss_cost(-1.0);
+  EXPECT_THAT(ValidateTrackerConfig(c), StatusIs(StatusCode::kInvalidArgument, "hungarian.miss_cost"));
+  c = TrackerConfig();
   c.set_association(static_cast<v1::AssociationMethod>(7));
   EXPECT_THAT(ValidateTrackerConfig(c), StatusIs(StatusCode::kInvalidArgument, "association"));
 }

@@ -170,15 +170,93 @@ TEST(TrackerTest, ADormantTrackIsResurrectedWithItsId) {
   for (int k = 5; k < 45; ++k) out = MustStep(*tracker, k * kStepNs, {});
   ASSERT_EQ(out.size(), 1u);
   ASSERT_EQ(out[0].status, TrackStatus::kDormant);
-  out = MustStep(*tracker, 45 * kStepNs, {At(p + Eigen::Vector3d(1, 0, 0))});
+  const Eigen::Vector3d q = p + Eigen::Vector3d(1, 0, 0);
+  out = MustStep(*tracker, 45 * kStepNs, {At(q)});
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].track_id, 1);
+  // On probation: tentative until 3 of 5 hits confirm it again.
+  EXPECT_EQ(out[0].status, TrackStatus::kTentative);
+  EXPECT_EQ(out[0].time_since_update_s, 0.0);
+  EXPECT_EQ(out[0].misses, 0);
+  EXPECT_EQ(out[0].position, q);
+  MustStep(*tracker, 46 * kStepNs, {At(q)});
+  out = MustStep(*tracker, 47 * kStepNs, {At(q)});
   ASSERT_EQ(out.size(), 1u);
   EXPECT_EQ(out[0].track_id, 1);
   EXPECT_EQ(out[0].status, TrackStatus::kConfirmed);
-  EXPECT_EQ(out[0].time_since_update_s, 0.0);
-  EXPECT_EQ(out[0].misses, 0);
-  EXPECT_EQ(out[0].position, p + Eigen::Vector3d(1, 0, 0));
   EXPECT_EQ(tracker->stats().resurrections, 1);
   EXPECT_EQ(tracker->stats().tracks_started, 1);
+}
+
+TEST(TrackerTest, OneClutterDetectionDoesNotKeepALostTrackAlive) {
+  auto tracker = MakeTracker();  // dormant after 1 s, deleted after 10 s
+  const Eigen::Vector3d p(10, 0, 10);
+  for (int k = 0; k < 5; ++k) MustStep(*tracker, k * kStepNs, {At(p)});  // last hit 0.4 s
+  std::vector<TrackEstimate> out;
+  // Every 2 s a single clutter return 1 m from where the target was lost.
+  for (int k = 5; k <= 104; ++k) {
+    const bool clutter = k % 20 == 0;
+    out = MustStep(*tracker, k * kStepNs, clutter ? std::vector<Detection>{At(p + Eigen::Vector3d(0, 1, 0))}
+                                                  : std::vector<Detection>{});
+    // Dormant from 1.4 s (1 s after the last hit); after that, clutter must
+    // never make it a confirmed track again.
+    for (const TrackEstimate& e : out) {
+      if (e.track_id == 1 && k >= 14) EXPECT_NE(e.status, TrackStatus::kConfirmed) << "step " << k;
+    }
+  }
+  EXPECT_GT(tracker->stats().resurrections, 0);
+  // Deleted 10 s after its last real hit, as if no clutter had come.
+  for (const TrackEstimate& e : out) EXPECT_NE(e.track_id, 1);
+}
+
+TEST(TrackerTest, AGapBetweenScansExpiresTracksBeforeAssociation) {
+  auto tracker = MakeTracker();
+  const Eigen::Vector3d p(10, 0, 10);
+  for (int k = 0; k < 5; ++k) MustStep(*tracker, k * kStepNs, {At(p)});
+  // 12 s later (past delete_after), a detection 5 m away: the old track is
+  // gone rather than dragged there.
+  auto out = MustStep(*tracker, 124 * kStepNs, {At(p + Eigen::Vector3d(5, 0, 0))});
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].track_id, 2);
+  EXPECT_EQ(out[0].status, TrackStatus::kTentative);
+  // 3 s later (dormant, not deleted): a detection 20 m away, beyond the 8 m
+  // dormant cap, starts a new track and leaves the dormant one in place.
+  auto t2 = MakeTracker();
+  for (int k = 0; k < 5; ++k) MustStep(*t2, k * kStepNs, {At(p)});
+  out = MustStep(*t2, 34 * kStepNs, {At(p + Eigen::Vector3d(20, 0, 0))});
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_EQ(out[0].track_id, 1);
+  EXPECT_EQ(out[0].status, TrackStatus::kDormant);
+  EXPECT_LT((out[0].position - p).norm(), 0.1);
+  EXPECT_EQ(out[1].track_id, 2);
+}
+
+TEST(TrackerTest, ADormantTrackIsFrozenAtItsLastHit) {
+  // A target at 3 m/s observed for 2 s, then lost: the dormant track stays
+  // where it was last seen, not where the velocity would carry it.
+  sim::PointTarget target;
+  target.segments.position = Eigen::Vector3d(0, 5, 12);
+  target.segments.velocity = Eigen::Vector3d(3, 0, 0);
+  sim::PointSensorModel sensor;
+  sensor.detection_probability = 1.0;
+  sensor.noise_sigma_m = 0.05;
+  const auto frames = Simulate({target}, sensor, 40, 5);
+  auto tracker = MakeTracker();
+  for (int k = 0; k < 20; ++k) MustStep(*tracker, frames[k].t_ns, frames[k].detections);
+  const Eigen::Vector3d last_seen = frames[19].truth[0].position;
+  std::vector<TrackEstimate> out;
+  for (int k = 20; k < 40; ++k) out = MustStep(*tracker, frames[k].t_ns, {});
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].status, TrackStatus::kDormant);
+  EXPECT_LT((out[0].position - last_seen).norm(), 0.2);
+}
+
+TEST(TrackerTest, TimesWhoseDifferencesWouldOverflowAreRejected) {
+  auto tracker = MakeTracker();
+  MustStep(*tracker, std::numeric_limits<int64_t>::min() + 10, {At(Eigen::Vector3d(10, 0, 10))});
+  EXPECT_THAT(tracker->Step(std::numeric_limits<int64_t>::max() - 10, {}),
+              StatusIs(StatusCode::kInvalidArgument, "overflow"));
+  EXPECT_EQ(tracker->stats().steps, 1);
 }
 
 TEST(TrackerTest, ADetectionFarFromADormantTrackStartsANewOne) {
