@@ -13,6 +13,7 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
+#include "lib/assign/hungarian.h"
 
 namespace uavtrack::assign {
 namespace {
@@ -137,76 +138,35 @@ struct Layers {
   std::vector<double> idle;        // per inner label: reduced weight of staying unused
 };
 
-constexpr std::int64_t kNoPair = std::numeric_limits<std::int64_t>::max() / 4;
+// Value of a pair outside the gate: never worth matching (its cost below,
+// -value, is the solver's forbidden +infinity).
+constexpr double kNoPair = -std::numeric_limits<double>::infinity();
 
 // Optimal dual potentials of the maximum-weight (not necessarily perfect)
 // bipartite matching with integer pair values `value` (outer x inner,
 // kNoPair where not gated): outer_pot, inner_pot >= 0, their sum >= value on
-// every pair, equal on the matching, 0 on unmatched items. The Hungarian
-// method with potentials (Kuhn 1955) on rows = inner items, columns = outer
-// items plus one "left over" column per inner item (cost 0 for its own row
-// only), costs = -value; O(s^2 (k + s)). Its column potentials v are <= 0 and
-// 0 on unmatched columns, so -v is a valid outer potential; its row
-// potentials u give -u >= 0 for inner items matched to an outer item (their
-// left-over column is unmatched) and 0 does for the others.
-void MatchingPotentials(int outer, int inner, const std::vector<std::int64_t>& value,
-                        std::vector<int>* outer_pot, std::vector<int>* inner_pot) {
-  const int cols = outer + inner;
-  auto cost = [&](int row, int col) -> std::int64_t {  // 1-based, as below
-    if (col <= outer) {
-      const std::int64_t v = value[static_cast<std::size_t>(col - 1) * inner + (row - 1)];
-      return v == kNoPair ? kNoPair : -v;
-    }
-    return col - outer == row ? 0 : kNoPair;
-  };
-  // 1-based; column 0 is the virtual start of each search.
-  std::vector<std::int64_t> u(inner + 1, 0), v(cols + 1, 0), min_slack(cols + 1);
-  std::vector<int> row_at(cols + 1, 0), way(cols + 1, 0);
-  std::vector<char> used(cols + 1);
-  for (int row = 1; row <= inner; ++row) {
-    row_at[0] = row;
-    int j0 = 0;
-    std::fill(min_slack.begin(), min_slack.end(), kNoPair);
-    std::fill(used.begin(), used.end(), 0);
-    do {
-      used[j0] = 1;
-      const int i0 = row_at[j0];
-      std::int64_t delta = kNoPair;
-      int j1 = 0;
-      for (int j = 1; j <= cols; ++j) {
-        if (used[j]) continue;
-        const std::int64_t c = cost(i0, j);
-        if (c != kNoPair && c - u[i0] - v[j] < min_slack[j]) {
-          min_slack[j] = c - u[i0] - v[j];
-          way[j] = j0;
-        }
-        if (min_slack[j] < delta) {
-          delta = min_slack[j];
-          j1 = j;
-        }
-      }
-      // The root's own left-over column stays a finite candidate until the
-      // search reaches it, and it is free: delta is always finite.
-      for (int j = 0; j <= cols; ++j) {
-        if (used[j]) {
-          u[row_at[j]] += delta;
-          v[j] -= delta;
-        } else if (min_slack[j] != kNoPair) {
-          min_slack[j] -= delta;
-        }
-      }
-      j0 = j1;
-    } while (row_at[j0] != 0);
-    do {  // augment along the alternating path back to the start
-      const int j1 = way[j0];
-      row_at[j0] = row_at[j1];
-      j0 = j1;
-    } while (j0 != 0);
+// every pair, equal on the matching, 0 on unmatched items. SolveHungarian on
+// rows = inner items, columns = outer items plus one "left over" column per
+// inner item (cost 0 for its own row only), costs = -value; O(s^2 (k + s)).
+// Every row can be assigned (to its own left-over column at least). The
+// values are exponents of doubles (|value| < 2200) and s <= kMaxExactSide,
+// so the solver computes these integer potentials exactly (hungarian.h). Its
+// column potentials v are <= 0 and 0 on unmatched columns, so -v is a valid
+// outer potential; its row potentials u give -u >= 0 for inner items matched
+// to an outer item (their left-over column is unmatched) and 0 does for the
+// others.
+void MatchingPotentials(int outer, int inner, const std::vector<double>& value, std::vector<int>* outer_pot,
+                        std::vector<int>* inner_pot) {
+  HungarianCosts cost = HungarianCosts::Constant(inner, outer + inner, std::numeric_limits<double>::infinity());
+  for (int j = 0; j < inner; ++j) {
+    for (int k = 0; k < outer; ++k) cost(j, k) = -value[static_cast<std::size_t>(k) * inner + j];
+    cost(j, outer + j) = 0.0;
   }
+  const HungarianSolution solution = SolveHungarian(cost);
   outer_pot->resize(outer);
   inner_pot->resize(inner);
-  for (int k = 0; k < outer; ++k) (*outer_pot)[k] = static_cast<int>(-v[k + 1]);
-  for (int j = 0; j < inner; ++j) (*inner_pot)[j] = static_cast<int>(std::max<std::int64_t>(0, -u[j + 1]));
+  for (int k = 0; k < outer; ++k) (*outer_pot)[k] = static_cast<int>(-solution.col_potential[k]);
+  for (int j = 0; j < inner; ++j) (*inner_pot)[j] = static_cast<int>(std::max(0.0, -solution.row_potential[j]));
 }
 
 // The layered, reduced form of `problem` with tracks as the outer side when
@@ -238,7 +198,7 @@ Layers MakeLayers(const JpdaProblem& problem, bool outer_is_tracks) {
   // w' = ratio * 2^exponent, ratio in (0.5, 2), so log2 w' < exponent + 1.
   std::vector<double> ratio(static_cast<std::size_t>(K) * s, 0.0);
   std::vector<int> exponent(static_cast<std::size_t>(K) * s, 0);
-  std::vector<std::int64_t> value(static_cast<std::size_t>(K) * s, kNoPair);
+  std::vector<double> value(static_cast<std::size_t>(K) * s, kNoPair);
   layers.adj.assign(K, 0);
   layers.reach.assign(K + 1, 0);
   for (int k = 0; k < K; ++k) {

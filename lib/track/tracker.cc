@@ -267,6 +267,9 @@ absl::StatusOr<std::vector<TrackEstimate>> Tracker::Step(int64_t t_ns,
   InitiationResult started =
       initiator_.Initiate(t_ns, detections, candidates, existing, capacity, &next_id);
   stats.dropped_by_track_limit += started.dropped_by_limit;
+  // Tracks are a few kB of fixed-size matrices: moving them is copying, so
+  // grow once.
+  kept.reserve(kept.size() + started.tracks.size());
   for (Track& track : started.tracks) {
     ++stats.tracks_started;
     // A one-hit confirmation rule confirms at once.
