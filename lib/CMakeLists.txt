@@ -62,7 +62,7 @@ uavtrack_library(uavtrack_eval
 
 uavtrack_library(uavtrack_cli
   SOURCES cli/command_line.cc
-  DEPS absl::flags absl::flags_parse absl::flags_usage absl::flags_reflection absl::strings)
+  DEPS absl::flags absl::flags_parse absl::flags_usage absl::flags_reflection absl::status absl::strings)
 
 # --- lib/sim: simulated Mid-360 scans of a scene with target UAVs ---
 uavtrack_library(uavtrack_sim

@@ -35,16 +35,11 @@ constexpr char kUsage[] =
     "mostly lost, IDTP/IDFP/IDFN and IDF1, printed one \"key value\" line each.\n"
     "Exit status 0 on success, 1 on any error.";
 
-int Fail(const absl::Status& s) {
-  std::fprintf(stderr, "error: %s\n", std::string(s.message()).c_str());
-  return 1;
-}
-
 int Run() {
   const std::string truth_path = absl::GetFlag(FLAGS_truth);
   const std::string tracks_path = absl::GetFlag(FLAGS_tracks);
-  if (truth_path.empty()) return Fail(absl::InvalidArgumentError("--truth is required (see --help)"));
-  if (tracks_path.empty()) return Fail(absl::InvalidArgumentError("--tracks is required (see --help)"));
+  if (truth_path.empty()) return cli::ReportError(absl::InvalidArgumentError("--truth is required (see --help)"));
+  if (tracks_path.empty()) return cli::ReportError(absl::InvalidArgumentError("--tracks is required (see --help)"));
   eval::MotOptions options;
   options.threshold_m = absl::GetFlag(FLAGS_threshold_m);
   options.count_tentative = absl::GetFlag(FLAGS_count_tentative);
@@ -57,11 +52,11 @@ int Run() {
   }
   // The readers' errors already name the file (and line).
   absl::StatusOr<std::vector<TargetTruth>> truth = io::ReadGroundTruthFile(truth_path);
-  if (!truth.ok()) return Fail(truth.status());
+  if (!truth.ok()) return cli::ReportError(truth.status());
   absl::StatusOr<std::vector<TrackEstimate>> tracks = io::ReadTrackFile(tracks_path);
-  if (!tracks.ok()) return Fail(tracks.status());
+  if (!tracks.ok()) return cli::ReportError(tracks.status());
   absl::StatusOr<eval::MotMetrics> metrics = eval::EvaluateMot(*truth, *tracks, options);
-  if (!metrics.ok()) return Fail(metrics.status());
+  if (!metrics.ok()) return cli::ReportError(metrics.status());
   std::fputs(eval::FormatMotMetrics(*metrics).c_str(), stdout);
   return 0;
 }

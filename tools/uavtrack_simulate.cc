@@ -31,35 +31,30 @@ constexpr char kUsage[] =
     "recorded log: scans.csv, scans/*.pcd, ego_poses.txt, ground_truth.csv. Prints the target's\n"
     "visibility and its returns per scan. Exit status 0 on success, 1 on any error.";
 
-int Fail(const absl::Status& s) {
-  std::fprintf(stderr, "error: %s\n", std::string(s.message()).c_str());
-  return 1;
-}
-
 int Run() {
-  if (absl::GetFlag(FLAGS_out).empty()) return Fail(absl::InvalidArgumentError("--out is required (see --help)"));
+  if (absl::GetFlag(FLAGS_out).empty()) return cli::ReportError(absl::InvalidArgumentError("--out is required (see --help)"));
   if (absl::GetFlag(FLAGS_scenario) != "flight") {
-    return Fail(absl::InvalidArgumentError("--scenario: unknown; known scenarios: flight"));
+    return cli::ReportError(absl::InvalidArgumentError("--scenario: unknown; known scenarios: flight"));
   }
   sim::FlightOptions options;
   options.seed = absl::GetFlag(FLAGS_seed);
   options.num_scans = absl::GetFlag(FLAGS_scans);
   options.mocap_path = absl::GetFlag(FLAGS_mocap);
   absl::StatusOr<sim::FlightScenario> scenario = sim::FlightScenario::Create(options);
-  if (!scenario.ok()) return Fail(scenario.status());
+  if (!scenario.ok()) return cli::ReportError(scenario.status());
 
   io::RecordedLogWriter::Options write;
   write.overwrite = absl::GetFlag(FLAGS_overwrite);
   absl::StatusOr<io::RecordedLogWriter> writer = io::RecordedLogWriter::Create(absl::GetFlag(FLAGS_out), write);
-  if (!writer.ok()) return Fail(writer.status());
+  if (!writer.ok()) return cli::ReportError(writer.status());
 
   const bool tty = isatty(fileno(stderr));
   int64_t visible = 0, target_scans = 0;
   std::map<int, int64_t> returns;  // returns on a visible target -> scans
   for (int k = 0; k < scenario->num_scans(); ++k) {
     absl::StatusOr<sim::SimFrame> frame = scenario->Next();
-    if (!frame.ok()) return Fail(frame.status());
-    if (absl::Status s = writer->Add(frame->scan, frame->sensor_pose, frame->truth); !s.ok()) return Fail(s);
+    if (!frame.ok()) return cli::ReportError(frame.status());
+    if (absl::Status s = writer->Add(frame->scan, frame->sensor_pose, frame->truth); !s.ok()) return cli::ReportError(s);
     for (size_t t = 0; t < frame->truth.size(); ++t) {
       ++target_scans;
       if (!frame->truth[t].visible) continue;
@@ -71,7 +66,7 @@ int Run() {
     }
   }
   if (tty) std::fprintf(stderr, "\n");
-  if (absl::Status s = writer->Finish(); !s.ok()) return Fail(s);
+  if (absl::Status s = writer->Finish(); !s.ok()) return cli::ReportError(s);
 
   std::printf("wrote %s: %d scans, target visible in %lld of %lld target-scans (%.1f%%)\n",
               absl::GetFlag(FLAGS_out).c_str(), scenario->num_scans(), static_cast<long long>(visible),

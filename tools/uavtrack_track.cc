@@ -133,9 +133,6 @@ absl::Status Run() {
 
 int main(int argc, char** argv) {
   uavtrack::cli::ParseCommandLine(argc, argv, uavtrack::kUsage);
-  if (absl::Status s = uavtrack::Run(); !s.ok()) {
-    std::fprintf(stderr, "error: %s\n", std::string(s.message()).c_str());
-    return 1;
-  }
+  if (absl::Status s = uavtrack::Run(); !s.ok()) return uavtrack::cli::ReportError(s);
   return 0;
 }

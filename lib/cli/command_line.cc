@@ -46,4 +46,9 @@ void ParseCommandLine(int argc, char** argv, absl::string_view usage) {
   }
 }
 
+int ReportError(const absl::Status& status) {
+  std::fprintf(stderr, "error: %s\n", std::string(status.message()).c_str());
+  return 1;
+}
+
 }  // namespace uavtrack::cli

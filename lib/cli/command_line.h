@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "absl/status/status.h"
 #include "absl/strings/string_view.h"
 
 namespace uavtrack::cli {
@@ -20,6 +21,10 @@ std::string HelpText(absl::string_view usage);
 // and exits 1. Stray positional arguments: an error, exit 1. Returns normally
 // only when every flag parsed.
 void ParseCommandLine(int argc, char** argv, absl::string_view usage);
+
+// Prints "error: <message>" to stderr and returns 1, the exit status of
+// every tool on a usage or input error.
+int ReportError(const absl::Status& status);
 
 }  // namespace uavtrack::cli
 
