@@ -28,12 +28,12 @@ JpdaProblem DenseProblem(int n, int m) {
   return p;
 }
 
-// A frame of many targets in small groups: 20 tracks and 24 measurements,
+// A frame of many targets in small groups: 20 tracks and 25 measurements,
 // each track gating the measurements of its group of 2-4.
 JpdaProblem GroupedProblem() {
   std::mt19937 rng(77);
   std::uniform_real_distribution<double> log10_ratio(1.0, 4.0), coin(0.0, 1.0);
-  const int n = 20, m = 24;
+  const int n = 20, m = 25;
   JpdaProblem p;
   p.weight = Eigen::MatrixXd::Zero(n, m);
   p.miss = Eigen::VectorXd::Constant(n, 0.3);
