@@ -1,5 +1,7 @@
 #include "lib/filter/covariance.h"
 
+#include <algorithm>
+
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
@@ -11,7 +13,7 @@ namespace {
 // Conditions a square matrix of type M (fixed-size for the filter's 3x3 and
 // 6x6, so that the hot path allocates nothing; dynamic otherwise).
 template <typename M>
-void Condition(Eigen::Ref<Eigen::MatrixXd> matrix, bool* repaired) {
+absl::Status Condition(Eigen::Ref<Eigen::MatrixXd> matrix, bool* repaired) {
   // For an already symmetric matrix this is bit-exact: (a + a) / 2 == a.
   const M symmetric = 0.5 * (matrix + matrix.transpose());
   matrix = symmetric;
@@ -19,17 +21,26 @@ void Condition(Eigen::Ref<Eigen::MatrixXd> matrix, bool* repaired) {
   // definite, and a Cholesky factorisation decides that far more cheaply
   // than an eigen-decomposition, which the common (healthy) case never needs.
   const M shifted = symmetric - kMinCovarianceEigenvalue * M::Identity(symmetric.rows(), symmetric.cols());
-  if (Eigen::LLT<M>(shifted).info() == Eigen::Success) return;
+  if (Eigen::LLT<M>(shifted).info() == Eigen::Success) return absl::OkStatus();
 
   // Indefinite or nearly singular: keep the eigenvectors and every eigenvalue
   // that is large enough, and lift the others to the floor. This is the
   // nearest (in Frobenius norm) matrix whose spectrum respects the floor.
+  // The floor is relative as well as absolute: next to an eigenvalue of 1e8,
+  // rounding in V diag V^T alone is larger than 1e-9.
   const Eigen::SelfAdjointEigenSolver<M> eigen(symmetric);
-  if (eigen.eigenvalues().minCoeff() >= kMinCovarianceEigenvalue) return;  // marginal LLT
-  const auto clamped = eigen.eigenvalues().cwiseMax(kMinCovarianceEigenvalue).eval();
+  const double floor = std::max(
+      kMinCovarianceEigenvalue,
+      16.0 * Eigen::NumTraits<double>::epsilon() * eigen.eigenvalues().cwiseAbs().maxCoeff());
+  if (eigen.eigenvalues().minCoeff() >= floor) return absl::OkStatus();  // marginal LLT
+  const auto clamped = eigen.eigenvalues().cwiseMax(floor).eval();
   const M rebuilt = eigen.eigenvectors() * clamped.asDiagonal() * eigen.eigenvectors().transpose();
   matrix = 0.5 * (rebuilt + rebuilt.transpose());
   if (repaired != nullptr) *repaired = true;
+  if (Eigen::LLT<M>(M(matrix)).info() != Eigen::Success) {
+    return absl::InvalidArgumentError("covariance could not be repaired to positive definite");
+  }
+  return absl::OkStatus();
 }
 
 }  // namespace
@@ -45,15 +56,12 @@ absl::Status ConditionCovariance(Eigen::Ref<Eigen::MatrixXd> matrix, bool* repai
   }
   switch (matrix.rows()) {
     case 3:
-      Condition<Eigen::Matrix3d>(matrix, repaired);
-      break;
+      return Condition<Eigen::Matrix3d>(matrix, repaired);
     case 6:
-      Condition<Eigen::Matrix<double, 6, 6>>(matrix, repaired);
-      break;
+      return Condition<Eigen::Matrix<double, 6, 6>>(matrix, repaired);
     default:
-      Condition<Eigen::MatrixXd>(matrix, repaired);
+      return Condition<Eigen::MatrixXd>(matrix, repaired);
   }
-  return absl::OkStatus();
 }
 
 }  // namespace uavtrack::filter

@@ -20,9 +20,12 @@ inline constexpr double kMinCovarianceEigenvalue = 1e-9;
 
 // Replaces `matrix` by (M + M^T) / 2; if that is not positive definite
 // (Cholesky fails or an eigenvalue is below kMinCovarianceEigenvalue), clamps
-// its eigenvalues up to kMinCovarianceEigenvalue. `repaired`, when given, is
-// set to whether the clamp was needed. InvalidArgument when an entry is not
-// finite: such a matrix cannot be repaired and is left as it was.
+// its eigenvalues up to the larger of kMinCovarianceEigenvalue and 16 eps
+// times the largest one (at large scales rounding alone exceeds 1e-9).
+// `repaired`, when given, is set to whether the clamp was needed.
+// InvalidArgument when an entry is not finite (such a matrix cannot be
+// repaired and is left as it was) or when even the repaired matrix fails
+// Cholesky: the failure is reported, never passed on.
 absl::Status ConditionCovariance(Eigen::Ref<Eigen::MatrixXd> matrix, bool* repaired = nullptr);
 
 }  // namespace uavtrack::filter

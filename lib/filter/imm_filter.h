@@ -37,7 +37,12 @@ struct ImmParameters {
   // Acceleration noise of each sub-model (m/s^2): q_low, q_med, q_high.
   std::array<double, kImmModels> q = {0.3, 1.5, 5.0};
   // Pi: transition(i, j) = P(model j now | model i at the previous step).
-  Eigen::Matrix3d transition = Eigen::Matrix3d::Identity();
+  // Default: 0.95 on the diagonal, the rest split equally (the tracker's
+  // default). Not the identity: with no switching, one outlier can drive a
+  // model's probability to exactly 0 and it never recovers.
+  Eigen::Matrix3d transition = (Eigen::Matrix3d() << 0.95, 0.025, 0.025,  //
+                                0.025, 0.95, 0.025,                       //
+                                0.025, 0.025, 0.95).finished();
   // Measurement noise covariance R (m^2).
   Eigen::Matrix3d measurement_noise = Eigen::Matrix3d::Identity() * 0.0225;
 };

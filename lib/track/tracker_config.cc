@@ -37,7 +37,9 @@ absl::Status ValidateMotion(const v1::MotionConfig& m) {
   UAVTRACK_RETURN_IF_ERROR(CheckInRange("motion.q_med", m.q_med(), 1e-6, 1e3));
   UAVTRACK_RETURN_IF_ERROR(CheckInRange("motion.q_high", m.q_high(), 1e-6, 1e3));
   UAVTRACK_RETURN_IF_ERROR(
-      CheckInRange("motion.model_stay_probability", m.model_stay_probability(), 0.0, 1.0));
+      // 1 is the identity Pi: a model whose probability underflows to 0
+      // after one outlier would never come back.
+      CheckInRange("motion.model_stay_probability", m.model_stay_probability(), 0.0, 0.9999));
   if (m.transition_size() != 0) {
     if (m.transition_size() != 9) {
       return absl::InvalidArgumentError(absl::StrCat(

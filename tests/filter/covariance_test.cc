@@ -1,11 +1,13 @@
 #include "lib/filter/covariance.h"
 
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
+#include <Eigen/QR>
 #include <gtest/gtest.h>
 
 #include "lib/filter/gaussian_state.h"
@@ -123,6 +125,33 @@ TEST(ConditionCovarianceTest, WorksOnABlockOfALargerMatrix) {
   EXPECT_TRUE(repaired);
   EXPECT_NEAR(p(0, 0), kMinCovarianceEigenvalue, 1e-15);
   EXPECT_EQ(p(5, 5), 1.0);
+}
+
+}  // namespace
+}  // namespace uavtrack::filter
+
+namespace uavtrack::filter {
+namespace {
+
+TEST(ConditionCovarianceTest, ARepairAtLargeScaleIsPositiveDefiniteOrReported) {
+  // Eigenvalues {1e8, 1e8, 1, 1, 1e-3, -1e-3} in random bases: next to 1e8,
+  // an absolute floor of 1e-9 is below rounding, and an OK result must still
+  // pass Cholesky.
+  std::srand(7);
+  int ok = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const Eigen::HouseholderQR<Matrix6d> qr(Matrix6d::Random());
+    const Matrix6d q = qr.householderQ();
+    Vector6d values;
+    values << 1e8, 1e8, 1.0, 1.0, 1e-3, -1e-3;
+    Matrix6d m = q * values.asDiagonal() * q.transpose();
+    bool repaired = false;
+    if (!ConditionCovariance(m, &repaired).ok()) continue;  // reported: acceptable
+    ++ok;
+    EXPECT_TRUE(repaired);
+    EXPECT_EQ(Eigen::LLT<Matrix6d>(m).info(), Eigen::Success) << "trial " << trial;
+  }
+  EXPECT_GT(ok, 250);
 }
 
 }  // namespace

@@ -201,7 +201,9 @@ TEST(TrackerTest, OneClutterDetectionDoesNotKeepALostTrackAlive) {
     // Dormant from 1.4 s (1 s after the last hit); after that, clutter must
     // never make it a confirmed track again.
     for (const TrackEstimate& e : out) {
-      if (e.track_id == 1 && k >= 14) EXPECT_NE(e.status, TrackStatus::kConfirmed) << "step " << k;
+      if (e.track_id == 1 && k >= 14) {
+        EXPECT_NE(e.status, TrackStatus::kConfirmed) << "step " << k;
+      }
     }
   }
   EXPECT_GT(tracker->stats().resurrections, 0);
