@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "absl/flags/flag.h"
+#include "absl/strings/str_cat.h"
 #include "absl/status/status.h"
 #include "lib/cli/command_line.h"
 #include "lib/eval/mot_metrics.h"
@@ -47,8 +48,8 @@ int Run() {
   options.count_invisible_truth = !absl::GetFlag(FLAGS_visible_only);
   // Checked here too, so that the message names the flag, not the option.
   if (!std::isfinite(options.threshold_m) || !(options.threshold_m > 0.0)) {
-    std::fprintf(stderr, "error: --threshold_m = %g: must be a finite number > 0\n", options.threshold_m);
-    return 1;
+    return cli::ReportError(absl::InvalidArgumentError(
+        absl::StrCat("--threshold_m = ", options.threshold_m, ": must be a finite number > 0")));
   }
   // The readers' errors already name the file (and line).
   absl::StatusOr<std::vector<TargetTruth>> truth = io::ReadGroundTruthFile(truth_path);

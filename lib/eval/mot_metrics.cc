@@ -94,7 +94,6 @@ absl::StatusOr<MotMetrics> EvaluateMot(const std::vector<TargetTruth>& truth,
   m.frames = static_cast<int64_t>(frames.size());
   double distance_sum = 0.0, squared_sum = 0.0;
   int64_t track_rows = 0;
-  std::map<int64_t, int64_t> previous;    // target -> track, matched in the previous frame
   std::map<int64_t, int64_t> last_track;  // target -> the track it was last matched to, ever
   std::map<int64_t, TargetTally> tallies;
   // (target, track) -> frames in which both are present and within the
@@ -119,16 +118,19 @@ absl::StatusOr<MotMetrics> EvaluateMot(const std::vector<TargetTruth>& truth,
     }
 
     std::vector<int> track_of(n, assign::kUnassigned), target_of(k, assign::kUnassigned);
-    // 1. Keep the previous frame's correspondences that still hold.
+    // 1. Keep each target's last correspondence (from whichever earlier
+    // frame it was made in) while it holds: its track is present, not yet
+    // taken and within the threshold. As py-motmetrics does, a miss, an
+    // occlusion or a frame without the target in between does not break it.
     for (int i = 0; i < n; ++i) {
-      const auto kept = previous.find(frame.truth[i]->target_id);
-      if (kept == previous.end()) continue;
+      const auto kept = last_track.find(frame.truth[i]->target_id);
+      if (kept == last_track.end()) continue;
       const auto it = std::lower_bound(
           frame.tracks.begin(), frame.tracks.end(), kept->second,
           [](const TrackEstimate* t, int64_t id) { return t->track_id < id; });
       if (it == frame.tracks.end() || (*it)->track_id != kept->second) continue;
       const int j = static_cast<int>(it - frame.tracks.begin());
-      if (distance(i, j) > threshold) continue;
+      if (distance(i, j) > threshold || target_of[j] != assign::kUnassigned) continue;
       track_of[i] = j;
       target_of[j] = i;
     }
@@ -157,7 +159,6 @@ absl::StatusOr<MotMetrics> EvaluateMot(const std::vector<TargetTruth>& truth,
     }
 
     // 3. Score the frame.
-    std::map<int64_t, int64_t> current;
     int64_t matched_here = 0;
     for (int i = 0; i < n; ++i) {
       const int64_t target = frame.truth[i]->target_id;
@@ -180,13 +181,11 @@ absl::StatusOr<MotMetrics> EvaluateMot(const std::vector<TargetTruth>& truth,
       const auto last = last_track.find(target);
       if (last != last_track.end() && last->second != track) ++m.id_switches;
       last_track[target] = track;
-      current[target] = track;
     }
     m.gt += n;
     m.matches += matched_here;
     m.false_positives += k - matched_here;
     track_rows += k;
-    previous = std::move(current);
   }
 
   if (m.gt > 0) {
@@ -200,10 +199,10 @@ absl::StatusOr<MotMetrics> EvaluateMot(const std::vector<TargetTruth>& truth,
   m.targets = static_cast<int64_t>(tallies.size());
   for (const auto& [target, tally] : tallies) {
     // Integer comparisons, so that exactly 80 % and 20 % fall on the side the
-    // definitions put them.
+    // definitions put them (py-motmetrics: MT >= 80 %, ML < 20 %).
     if (5 * tally.matched >= 4 * tally.present) {
       ++m.mostly_tracked;
-    } else if (5 * tally.matched <= tally.present) {
+    } else if (5 * tally.matched < tally.present) {
       ++m.mostly_lost;
     } else {
       ++m.partly_tracked;

@@ -5,9 +5,11 @@
 //
 // Frames are the distinct times of the ground truth and the tracks. In each
 // frame a target and a track may correspond when their distance is at most
-// threshold_m. Correspondences of the previous frame are kept while they stay
-// within the threshold, even when another track has come closer: CLEAR MOT
-// rewards a tracker for holding on to a target, not for the nearest guess.
+// threshold_m. Each target's last correspondence (made in whichever earlier
+// frame) is kept while its track is present and within the threshold, even
+// when another track has come closer, and across frames where the target
+// was missed or absent (as py-motmetrics does): CLEAR MOT rewards a tracker
+// for holding on to a target, not for the nearest guess.
 // The remaining targets and tracks are matched by an assignment that has the
 // most pairs and, among those, the least total distance (lib/assign). A
 // target matched to a track other than the one it was last matched to (in
@@ -60,7 +62,7 @@ struct MotMetrics {
   int64_t targets = 0;       // distinct target ids with a counted row
   int64_t mostly_tracked = 0;   // matched in >= 80 % of the target's frames
   int64_t partly_tracked = 0;
-  int64_t mostly_lost = 0;      // matched in <= 20 %
+  int64_t mostly_lost = 0;      // matched in < 20 % (py-motmetrics, Li et al.)
   // Identity metrics: one global one-to-one mapping of target ids to track
   // ids maximising IDTP, the target-frames where the target's mapped track is
   // present and within the threshold (whatever the frame's CLEAR MOT

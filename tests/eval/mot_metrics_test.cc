@@ -283,8 +283,8 @@ TEST(MotMetricsTest, MostlyTrackedPartlyTrackedMostlyLost) {
   // Five targets over 10 frames, target i matched by its own track in the
   // first k_i frames and then lost: k = 8, 7, 3, 2, 0.
   //   8/10 = 80 %  -> mostly tracked (>= 80 %)
-  //   7/10, 3/10  -> partly tracked
-  //   2/10 = 20 %  -> mostly lost (<= 20 %), 0/10 -> mostly lost
+  //   7/10, 3/10, 2/10 = 20 % -> partly tracked (py-motmetrics: ML < 20 %)
+  //   0/10 -> mostly lost
   // GT 50, matches 20, FN 30, FP 0, no fragmentation (no match after a
   // loss): MOTA = 1 - 30/50 = 0.4. IDTP 20, IDFN 30, IDFP 0,
   // IDF1 = 40 / (40 + 30) = 4/7.
@@ -302,9 +302,26 @@ TEST(MotMetricsTest, MostlyTrackedPartlyTrackedMostlyLost) {
   EXPECT_NEAR(m.mota, 0.4, kEps);
   EXPECT_EQ(m.targets, 5);
   EXPECT_EQ(m.mostly_tracked, 1);
-  EXPECT_EQ(m.partly_tracked, 2);
-  EXPECT_EQ(m.mostly_lost, 2);
+  EXPECT_EQ(m.partly_tracked, 3);
+  EXPECT_EQ(m.mostly_lost, 1);
   ExpectIdentity(m, 20, 0, 30, 4.0 / 7.0);
+}
+
+TEST(MotMetricsTest, ACorrespondenceSurvivesAMissedFrame) {
+  // Target 1 at x = 0 in frames 1-3. Track 1 sits 1.5 m from it in frames 1
+  // and 3 (absent in frame 2: a miss); in frame 3 track 2 appears 0.1 m
+  // from it. The last correspondence (1 -> track 1) still holds in frame 3,
+  // so it is kept although track 2 is nearer: no identity switch, track 2 a
+  // false positive. GT 3, matches 2, FN 1, FP 1, IDSW 0: MOTA = 1 - 2/3;
+  // the miss between two matches is one fragmentation.
+  const std::vector<TargetTruth> truth = {T(1, 1, 0), T(2, 1, 0), T(3, 1, 0)};
+  std::vector<TrackEstimate> tracks = {H(1, 1, 1.5), H(3, 1, 1.5), H(3, 2, 0.1)};
+  MotMetrics m = Evaluate(truth, tracks);
+  EXPECT_EQ(m.id_switches, 0);
+  EXPECT_EQ(m.matches, 2);
+  EXPECT_EQ(m.false_positives, 1);
+  EXPECT_NEAR(m.mota, 1.0 - 2.0 / 3.0, kEps);
+  EXPECT_EQ(m.fragmentations, 1);
 }
 
 TEST(MotMetricsTest, TrackStatusFiltering) {
