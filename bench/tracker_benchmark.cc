@@ -4,6 +4,8 @@
 // follows a 3 s warm-up, so the tracks are confirmed and the step is the
 // steady state: predict, gate, associate, update, life cycle, initiation.
 // Figures: bench/README.md.
+#include <algorithm>
+#include <chrono>
 #include <memory>
 #include <vector>
 
@@ -53,6 +55,7 @@ void BM_TrackerStep(benchmark::State& state, v1::AssociationMethod method) {
   std::unique_ptr<track::Tracker> tracker = WarmTracker(frames, method);
   int k = kWarmupFrames;
   size_t tracks = 0;
+  double slowest_us = 0.0;  // the worst single step, not only the mean
   for (auto _ : state) {
     if (k == kFrames) {
       state.PauseTiming();
@@ -60,12 +63,16 @@ void BM_TrackerStep(benchmark::State& state, v1::AssociationMethod method) {
       k = kWarmupFrames;
       state.ResumeTiming();
     }
+    const auto start = std::chrono::steady_clock::now();
     auto out = tracker->Step(frames[k].t_ns, frames[k].detections);
     benchmark::DoNotOptimize(out);
+    const std::chrono::duration<double, std::micro> took = std::chrono::steady_clock::now() - start;
+    slowest_us = std::max(slowest_us, took.count());
     tracks = out.ok() ? out->size() : 0;
     ++k;
   }
   state.counters["tracks"] = static_cast<double>(tracks);
+  state.counters["slowest_step_us"] = slowest_us;
 }
 
 BENCHMARK_CAPTURE(BM_TrackerStep, hungarian, v1::ASSOCIATION_HUNGARIAN)
