@@ -63,6 +63,10 @@ ImmState StartImm(const GaussianState& initial, const Eigen::Vector3d& mu);
 // The moment-matched fusion of eq. 9 (also used for the fused prediction).
 GaussianState FuseImm(const std::array<GaussianState, kImmModels>& models,
                       const Eigen::Vector3d& mu);
+// The fused estimate of a filter state: FuseImm(state.models, state.probabilities).
+inline GaussianState FuseImm(const ImmState& state) {
+  return FuseImm(state.models, state.probabilities);
+}
 
 struct ImmPrediction {
   std::array<GaussianState, kImmModels> models;             // x^(m)_{k|k-1}

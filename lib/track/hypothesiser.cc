@@ -86,7 +86,7 @@ HypothesisTable Hypothesiser::GateDormant(int64_t t_ns, absl::Span<const Track* 
   for (int i = 0; i < table.tracks; ++i) {
     const Track& track = *tracks[i];
     const filter::GaussianState last =
-        filter::FuseImm(track.state.models, track.state.probabilities);
+        filter::FuseImm(track.state);
     const Eigen::Vector3d last_position = last.mean.head<3>();
     const double since_s = static_cast<double>(t_ns - track.last_hit_ns) / kNsPerS;
     const double spread = config_.gating().dormant_spread_speed() * since_s;

@@ -74,7 +74,7 @@ Tracker::Tracker(const TrackerConfig& config)
       confident_gate_(ChiSquare3Quantile(config.management().confident_gate_probability())) {}
 
 TrackEstimate Tracker::Estimate(const Track& track, int64_t t_ns) const {
-  const filter::GaussianState fused = filter::FuseImm(track.state.models, track.state.probabilities);
+  const filter::GaussianState fused = filter::FuseImm(track.state);
   TrackEstimate e;
   e.track_id = track.id;
   e.status = track.status;
@@ -261,7 +261,7 @@ absl::StatusOr<std::vector<TrackEstimate>> Tracker::Step(int64_t t_ns,
   std::vector<Eigen::Vector3d> existing;
   existing.reserve(kept.size());
   for (const Track& track : kept) {
-    existing.push_back(filter::FuseImm(track.state.models, track.state.probabilities).mean.head<3>());
+    existing.push_back(filter::FuseImm(track.state).mean.head<3>());
   }
   const int capacity = std::max(0, management.max_tracks() - static_cast<int>(kept.size()));
   InitiationResult started =
