@@ -715,6 +715,81 @@ TEST(ImmConsistencyTest, DISABLED_TimeAveragedNeesInsideChiSquareInterval) {
       << nees.average << " not in [" << chi2.low << ", " << chi2.high << "]";
 }
 
+// The weighted IMM-PDA update against the exact posterior mixture, built
+// term by term without the header's per-model weights: given the
+// association probabilities beta_j (from the mixture likelihoods), Bayes
+// gives P(model m, z_j is the track's) = beta_j mu_pred^m N_j^m / N_j and
+// P(m, no detection) = beta_0 mu_pred^m, with component states "model m's
+// prediction updated with z_j" (textbook Kalman) and "model m's
+// prediction". The fused result of ImmUpdate must be that mixture's mean
+// and covariance, and its model probabilities the mixture's marginals.
+TEST(ImmUpdateTest, WeightedUpdateIsTheMomentMatchOfTheExactMixture) {
+  const ImmParameters p = AsymmetricParameters();
+  for (uint64_t seed = 1; seed <= 20; ++seed) {
+    std::mt19937_64 rng(seed);
+    absl::StatusOr<ImmPrediction> prediction = ImmPredict(DistinctState(seed), 0.1, p);
+    ASSERT_THAT(prediction, IsOk());
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    const int m = 1 + static_cast<int>(seed % 3);
+    std::vector<WeightedMeasurement> measurements;
+    double total = 0.0;
+    for (int j = 0; j < m; ++j) {
+      WeightedMeasurement w;
+      w.z = prediction->fused_measurement.z_hat + 0.3 * StandardNormal<3>(rng);
+      w.weight = u(rng) * (1.0 - total) * 0.9;
+      total += w.weight;
+      measurements.push_back(w);
+    }
+    const double beta0 = 1.0 - total;
+
+    // The mixture, term by term.
+    std::vector<double> weight;
+    std::vector<GaussianState> component;
+    Eigen::Vector3d mu = Eigen::Vector3d::Zero();
+    for (int model = 0; model < kImmModels; ++model) {
+      const double mu_pred = prediction->probabilities(model);
+      const GaussianState& pred = prediction->models[model];
+      weight.push_back(beta0 * mu_pred);
+      component.push_back(pred);
+      mu(model) += beta0 * mu_pred;
+      for (const WeightedMeasurement& w : measurements) {
+        double mixture = 0.0;
+        for (int l = 0; l < kImmModels; ++l) {
+          mixture += prediction->probabilities(l) *
+                     GaussianDensity(w.z, prediction->models[l].mean.head<3>(),
+                                     prediction->models[l].covariance.topLeftCorner<3, 3>() +
+                                         p.measurement_noise);
+        }
+        const double own = GaussianDensity(
+            w.z, pred.mean.head<3>(), pred.covariance.topLeftCorner<3, 3>() + p.measurement_noise);
+        const double joint = w.weight * mu_pred * own / mixture;
+        weight.push_back(joint);
+        component.push_back(TextbookKalmanUpdate(pred, w.z, p.measurement_noise));
+        mu(model) += joint;
+      }
+    }
+    Vector6d mean = Vector6d::Zero();
+    double sum = 0.0;
+    for (size_t c = 0; c < weight.size(); ++c) {
+      mean += weight[c] * component[c].mean;
+      sum += weight[c];
+    }
+    ASSERT_NEAR(sum, 1.0, 1e-12);
+    Matrix6d covariance = Matrix6d::Zero();
+    for (size_t c = 0; c < weight.size(); ++c) {
+      const Vector6d d = component[c].mean - mean;
+      covariance += weight[c] * (component[c].covariance + d * d.transpose());
+    }
+
+    absl::StatusOr<ImmState> updated = ImmUpdate(*prediction, measurements, p);
+    ASSERT_THAT(updated, IsOk());
+    const GaussianState fused = FuseImm(*updated);
+    EXPECT_LT((updated->probabilities - mu).cwiseAbs().maxCoeff(), 1e-12) << "seed " << seed;
+    EXPECT_LT((fused.mean - mean).cwiseAbs().maxCoeff(), 1e-10) << "seed " << seed;
+    EXPECT_LT((fused.covariance - covariance).cwiseAbs().maxCoeff(), 1e-10) << "seed " << seed;
+  }
+}
+
 // --- manoeuvre response ---
 
 struct ManoeuvreResponse {
