@@ -114,15 +114,18 @@ absl::StatusOr<std::vector<TrackEstimate>> Tracker::Step(int64_t t_ns,
   // Time-based transitions first: after a gap between scans, a track unseen
   // for dormant_after is dormant (frozen at its last hit) before it is
   // gated, and one unseen for delete_after is gone.
+  // A Track is a few kB of fixed-size matrices, so moving one is copying
+  // it: the list is copied once, compacted in place and grown into space
+  // reserved here for the tracks this step can start.
   std::vector<Track> next;
-  next.reserve(tracks_.size());
+  next.reserve(tracks_.size() +
+               std::min<size_t>(detections.size(), static_cast<size_t>(management.max_tracks())));
   for (const Track& track : tracks_) {
-    Track copy = track;
-    if (ApplyTimeouts(copy, t_ns, management) == LifecycleDecision::kDelete) {
+    next.push_back(track);
+    if (ApplyTimeouts(next.back(), t_ns, management) == LifecycleDecision::kDelete) {
       ++stats.tracks_deleted;
-      continue;
+      next.pop_back();
     }
-    next.push_back(std::move(copy));
   }
   int64_t next_id = next_id_;
   ++stats.steps;
@@ -232,8 +235,7 @@ absl::StatusOr<std::vector<TrackEstimate>> Tracker::Step(int64_t t_ns,
   }
 
   // Life cycle; drop the deleted and the failed.
-  std::vector<Track> kept;
-  kept.reserve(next.size());
+  size_t kept = 0;  // next[0, kept) are the survivors so far
   for (size_t k = 0; k < next.size(); ++k) {
     if (failed[k]) {
       ++stats.filter_failures;
@@ -250,8 +252,10 @@ absl::StatusOr<std::vector<TrackEstimate>> Tracker::Step(int64_t t_ns,
     if (before == TrackStatus::kTentative && track.status == TrackStatus::kConfirmed) {
       ++stats.tracks_confirmed;
     }
-    kept.push_back(std::move(track));
+    if (kept != k) next[kept] = std::move(track);
+    ++kept;
   }
+  next.resize(kept);
 
   // Start tracks from what is left.
   std::vector<int> candidates;
@@ -259,30 +263,27 @@ absl::StatusOr<std::vector<TrackEstimate>> Tracker::Step(int64_t t_ns,
     if (!used[j]) candidates.push_back(source[j]);
   }
   std::vector<Eigen::Vector3d> existing;
-  existing.reserve(kept.size());
-  for (const Track& track : kept) {
+  existing.reserve(next.size());
+  for (const Track& track : next) {
     existing.push_back(filter::FuseImm(track.state).mean.head<3>());
   }
-  const int capacity = std::max(0, management.max_tracks() - static_cast<int>(kept.size()));
+  const int capacity = std::max(0, management.max_tracks() - static_cast<int>(next.size()));
   InitiationResult started =
       initiator_.Initiate(t_ns, detections, candidates, existing, capacity, &next_id);
   stats.dropped_by_track_limit += started.dropped_by_limit;
-  // Tracks are a few kB of fixed-size matrices: moving them is copying, so
-  // grow once.
-  kept.reserve(kept.size() + started.tracks.size());
   for (Track& track : started.tracks) {
     ++stats.tracks_started;
     // A one-hit confirmation rule confirms at once.
     if (AdvanceLifecycle(track, t_ns, management) == LifecycleDecision::kKeep) {
       if (track.status == TrackStatus::kConfirmed) ++stats.tracks_confirmed;
-      kept.push_back(std::move(track));
+      next.push_back(std::move(track));
     } else {
       ++stats.tracks_deleted;
     }
   }
 
   // Commit.
-  tracks_ = std::move(kept);
+  tracks_ = std::move(next);
   stats_ = stats;
   next_id_ = next_id;
   if (!started_) first_t_ns_ = t_ns;
