@@ -60,21 +60,28 @@ void BM_EnumerateFullyAmbiguous(benchmark::State& state) {
 }
 BENCHMARK(BM_EnumerateFullyAmbiguous)->DenseRange(2, 8)->Unit(benchmark::kMicrosecond);
 
-// Above max_exact_side = 14 (the default): the weakest pairs are dropped
-// until the pieces fit; the counters report the resulting error bound.
-void BM_ComputeApproximated(benchmark::State& state) {
-  const int n = static_cast<int>(state.range(0));
-  const JpdaProblem p = DenseProblem(n, n);
+// Times ComputeJpdaMarginals on `p`; returns the last result for the
+// counters (empty after an error, which is reported as a skip).
+JpdaMarginals TimeCompute(benchmark::State& state, const JpdaProblem& p) {
   JpdaMarginals last;
   for (auto _ : state) {
     absl::StatusOr<JpdaMarginals> r = ComputeJpdaMarginals(p);
     benchmark::DoNotOptimize(r);
     if (!r.ok()) {
       state.SkipWithError("ComputeJpdaMarginals failed");
-      return;
+      return JpdaMarginals();
     }
     last = *std::move(r);
   }
+  return last;
+}
+
+// Above max_exact_side = 14 (the default): the weakest pairs are dropped
+// until the pieces fit; the counters report the resulting error bound.
+void BM_ComputeApproximated(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const JpdaProblem p = DenseProblem(n, n);
+  const JpdaMarginals last = TimeCompute(state, p);
   state.counters["approximated"] = last.approximated_clusters;
   state.counters["error_bound"] = last.error_bound;
 }
@@ -82,16 +89,7 @@ BENCHMARK(BM_ComputeApproximated)->Arg(16)->Arg(20)->Unit(benchmark::kMicrosecon
 
 void BM_ComputeGroupedFrame(benchmark::State& state) {
   const JpdaProblem p = GroupedProblem();
-  JpdaMarginals last;
-  for (auto _ : state) {
-    absl::StatusOr<JpdaMarginals> r = ComputeJpdaMarginals(p);
-    benchmark::DoNotOptimize(r);
-    if (!r.ok()) {
-      state.SkipWithError("ComputeJpdaMarginals failed");
-      return;
-    }
-    last = *std::move(r);
-  }
+  const JpdaMarginals last = TimeCompute(state, p);
   state.counters["clusters"] = last.clusters;
   state.counters["largest_tracks"] = last.largest_cluster_tracks;
 }

@@ -58,6 +58,21 @@ std::vector<sim::PointFrame> Simulate(const std::vector<sim::PointTarget>& targe
   return f.ok() ? *f : std::vector<sim::PointFrame>{};
 }
 
+// One target flying straight at `velocity` from `start`, seen in every
+// frame with `noise_sigma_m` of noise, no clutter.
+std::vector<sim::PointFrame> SimulateStraightTarget(const Eigen::Vector3d& start,
+                                                    const Eigen::Vector3d& velocity,
+                                                    double noise_sigma_m, int frames,
+                                                    uint64_t seed) {
+  sim::PointTarget target;
+  target.segments.position = start;
+  target.segments.velocity = velocity;
+  sim::PointSensorModel sensor;
+  sensor.detection_probability = 1.0;
+  sensor.noise_sigma_m = noise_sigma_m;
+  return Simulate({target}, sensor, frames, seed);
+}
+
 TEST(TrackerTest, RejectsAnInvalidConfig) {
   TrackerConfig config;
   config.mutable_motion()->set_q_low(-1.0);
@@ -65,13 +80,8 @@ TEST(TrackerTest, RejectsAnInvalidConfig) {
 }
 
 TEST(TrackerTest, ConfirmsAndFollowsOneTarget) {
-  sim::PointTarget target;
-  target.segments.position = Eigen::Vector3d(10, 5, 12);
-  target.segments.velocity = Eigen::Vector3d(2, 0, 0);
-  sim::PointSensorModel sensor;
-  sensor.detection_probability = 1.0;
-  sensor.noise_sigma_m = 0.1;
-  const auto frames = Simulate({target}, sensor, 50, 1);
+  const auto frames = SimulateStraightTarget(Eigen::Vector3d(10, 5, 12), Eigen::Vector3d(2, 0, 0),
+                                             0.1, 50, 1);
   auto tracker = MakeTracker();
   const auto steps = RunTracker(*tracker, frames);
   // 3 of 5 with a hit every step: tentative for two steps, then confirmed.
@@ -236,13 +246,8 @@ TEST(TrackerTest, AGapBetweenScansExpiresTracksBeforeAssociation) {
 TEST(TrackerTest, ADormantTrackIsFrozenAtItsLastHit) {
   // A target at 3 m/s observed for 2 s, then lost: the dormant track stays
   // where it was last seen, not where the velocity would carry it.
-  sim::PointTarget target;
-  target.segments.position = Eigen::Vector3d(0, 5, 12);
-  target.segments.velocity = Eigen::Vector3d(3, 0, 0);
-  sim::PointSensorModel sensor;
-  sensor.detection_probability = 1.0;
-  sensor.noise_sigma_m = 0.05;
-  const auto frames = Simulate({target}, sensor, 40, 5);
+  const auto frames = SimulateStraightTarget(Eigen::Vector3d(0, 5, 12), Eigen::Vector3d(3, 0, 0),
+                                             0.05, 40, 5);
   auto tracker = MakeTracker();
   for (int k = 0; k < 20; ++k) MustStep(*tracker, frames[k].t_ns, frames[k].detections);
   const Eigen::Vector3d last_seen = frames[19].truth[0].position;
