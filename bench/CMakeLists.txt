@@ -13,3 +13,7 @@ add_executable(tracker_benchmark tracker_benchmark.cc)
 target_include_directories(tracker_benchmark PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(tracker_benchmark PRIVATE
   uavtrack_track uavtrack_sim benchmark::benchmark uavtrack_warnings)
+
+add_executable(sim_benchmark sim_benchmark.cc)
+target_include_directories(sim_benchmark PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(sim_benchmark PRIVATE uavtrack_sim benchmark::benchmark uavtrack_warnings)

@@ -81,6 +81,11 @@ uavtrack_library(uavtrack_sim
     sim/flight_scenario.cc
     sim/benchmark_frame.cc
     sim/point_targets.cc
+    sim/target_path.cc
+    sim/observer_motion.cc
+    sim/scenario.cc
+    sim/scenario_presets.cc
+    sim/scenario_stats.cc
   DEPS uavtrack_core uavtrack_io uavtrack_config Eigen3::Eigen absl::status
        absl::statusor absl::strings absl::flat_hash_set)
 
@@ -108,3 +113,14 @@ uavtrack_library(uavtrack_track
     track/tracker.cc
   DEPS uavtrack_core uavtrack_config uavtrack_proto uavtrack_filter uavtrack_assign
        absl::status absl::statusor absl::strings absl::span)
+
+# --- lib/report: figures and reports of the experiments ---
+uavtrack_library(uavtrack_report
+  SOURCES report/xy_plot_svg.cc report/markdown_table.cc
+  DEPS uavtrack_core Eigen3::Eigen absl::status absl::statusor absl::strings absl::str_format absl::span)
+
+# --- lib/experiment: the paper's experiments, end to end (simulate, detect, track, score, report) ---
+uavtrack_library(uavtrack_experiment
+  SOURCES experiment/scenario_run.cc experiment/paper_reference.cc experiment/paper_report.cc
+  DEPS uavtrack_sim uavtrack_eval uavtrack_detect uavtrack_track uavtrack_io uavtrack_report
+       absl::status absl::statusor absl::strings absl::str_format)

@@ -75,6 +75,9 @@ uavtrack_test(sim_test
     sim/flight_scenario_test.cc
     sim/benchmark_frame_test.cc
     sim/point_targets_test.cc
+    sim/target_path_test.cc
+    sim/scenario_test.cc
+    sim/scenario_presets_test.cc
   DEPS uavtrack_sim)
 # The recorded flights the scenarios replay (data/mocap/README.md).
 target_compile_definitions(sim_test PRIVATE
@@ -109,3 +112,8 @@ uavtrack_test(track_test
     track/track_initiator_test.cc
     track/tracker_test.cc
   DEPS uavtrack_track uavtrack_sim uavtrack_eval)
+
+# --- tests/report ---
+uavtrack_test(report_test
+  SOURCES report/xy_plot_svg_test.cc report/markdown_table_test.cc
+  DEPS uavtrack_report)

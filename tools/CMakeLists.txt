@@ -24,3 +24,8 @@ uavtrack_tool(uavtrack_mot
 uavtrack_tool(uavtrack_track
   SOURCES uavtrack_track.cc
   DEPS uavtrack_track uavtrack_eval uavtrack_io uavtrack_detect uavtrack_config)
+
+uavtrack_tool(uavtrack_experiment
+  SOURCES uavtrack_experiment.cc
+  DEPS uavtrack_experiment uavtrack_report uavtrack_io uavtrack_track)
+target_compile_definitions(tool_uavtrack_experiment PRIVATE UAVTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -94,14 +94,8 @@ absl::Status Run() {
   UAVTRACK_ASSIGN_OR_RETURN(const io::RecordedLog log, io::RecordedLog::Open(absl::GetFlag(FLAGS_log)));
   UAVTRACK_ASSIGN_OR_RETURN(const std::vector<Detection> detections, DetectionsFromFlags(log));
 
-  std::vector<int64_t> scan_times;
-  std::vector<TargetTruth> truth;
-  for (size_t i = 0; i < log.size(); ++i) {
-    scan_times.push_back(log.entry(i).t_ns);
-    for (const TargetTruth& t : log.TruthAt(i)) truth.push_back(t);
-  }
   UAVTRACK_ASSIGN_OR_RETURN(const eval::TrackerReplay replay,
-                            eval::ReplayTracker(scan_times, detections, config));
+                            eval::ReplayTracker(log.ScanTimes(), detections, config));
   const track::TrackerStats& s = replay.stats;
   std::printf("log %s: %zu scans, %zu detections, association %s\n", log.dir().c_str(), log.size(),
               detections.size(),
@@ -121,7 +115,7 @@ absl::Status Run() {
   if (log.has_ground_truth()) {
     eval::MotOptions options;
     options.threshold_m = threshold;
-    UAVTRACK_ASSIGN_OR_RETURN(const eval::MotMetrics metrics, eval::EvaluateMot(truth, replay.tracks, options));
+    UAVTRACK_ASSIGN_OR_RETURN(const eval::MotMetrics metrics, eval::EvaluateMot(log.AllTruth(), replay.tracks, options));
     std::printf("MOT metrics (confirmed tracks, threshold %g m):\n%s", threshold,
                 eval::FormatMotMetrics(metrics).c_str());
   }

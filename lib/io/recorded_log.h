@@ -62,6 +62,11 @@ class RecordedLog {
   // eval::DetectorReplay::unscored_scans).
   absl::Span<const TargetTruth> TruthAt(size_t i) const;
 
+  // Every scan's t_ns, in order: the steps of a tracker replay.
+  std::vector<int64_t> ScanTimes() const;
+  // Every ground-truth row, in scan order: what tracks are scored against.
+  const std::vector<TargetTruth>& AllTruth() const { return truth_; }
+
  private:
   RecordedLog() = default;
 

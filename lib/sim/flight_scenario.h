@@ -13,18 +13,12 @@
 
 #include <cstdint>
 #include <string>
-#include <utility>
 
 #include "absl/status/statusor.h"
-#include "lib/sim/lidar_model.h"
-#include "lib/sim/mocap_track.h"
-#include "lib/sim/quadrotor.h"
-#include "lib/sim/sim_frame.h"
+#include "lib/sim/scenario.h"
 
 namespace uavtrack::sim {
 
-// Scan k is stamped kFlightEpochNs + k * 100 ms.
-inline constexpr int64_t kFlightEpochNs = 1'700'000'000'000'000'000;
 inline constexpr int64_t kFlightTargetId = 1;
 
 struct FlightOptions {
@@ -36,31 +30,12 @@ struct FlightOptions {
   std::string mocap_path;
 };
 
-class FlightScenario {
- public:
-  // InvalidArgument for num_scans < 1 or an empty mocap_path; the errors of
-  // MocapTrack::Load.
-  static absl::StatusOr<FlightScenario> Create(const FlightOptions& options);
+// The flight as a scenario spec ("flight"). InvalidArgument for an empty
+// mocap_path; the errors of MocapTrack::Load.
+absl::StatusOr<ScenarioSpec> FlightSpec(const std::string& mocap_path, int num_scans = 776);
 
-  int num_scans() const { return num_scans_; }
-
-  // The next scan with its truth; OutOfRange once num_scans have been made.
-  absl::StatusOr<SimFrame> Next();
-
- private:
-  FlightScenario(int num_scans, MocapTrack target_track,
-                 QuadrotorModel target_model, LidarModel lidar)
-      : num_scans_(num_scans),
-        target_track_(std::move(target_track)),
-        target_model_(std::move(target_model)),
-        lidar_(std::move(lidar)) {}
-
-  int num_scans_;
-  MocapTrack target_track_;  // in G, starting at kFlightEpochNs
-  QuadrotorModel target_model_;
-  LidarModel lidar_;
-  int next_scan_ = 0;
-};
+// Scenario::Create(FlightSpec(...), options.seed), with its errors.
+absl::StatusOr<Scenario> CreateFlightScenario(const FlightOptions& options);
 
 }  // namespace uavtrack::sim
 

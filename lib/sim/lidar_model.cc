@@ -1,6 +1,8 @@
 #include "lib/sim/lidar_model.h"
 
+#include <array>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <utility>
 #include <vector>
@@ -16,6 +18,31 @@ constexpr double kDimReflectivity = 0.1;
 constexpr double kDimRange = 40.0;
 constexpr double kBrightReflectivity = 0.8;
 constexpr double kBrightRange = 70.0;
+
+// MaxRangeForReflectivity of the last few reflectivities met: its pow was a
+// tenth of a frame, and a scene has only a handful of surfaces' values. The
+// four emitters take turns, so successive beams hit different surfaces.
+class ReachCache {
+ public:
+  double Of(double reflectivity) {
+    for (const Entry& entry : entries_) {
+      if (entry.reflectivity == reflectivity) return entry.reach;
+    }
+    entries_[next_] = {reflectivity, MaxRangeForReflectivity(reflectivity)};
+    const double reach = entries_[next_].reach;
+    next_ = (next_ + 1) % entries_.size();
+    return reach;
+  }
+
+ private:
+  // NaN equals no reflectivity: an empty entry is never found.
+  struct Entry {
+    double reflectivity = std::numeric_limits<double>::quiet_NaN();
+    double reach = 0.0;
+  };
+  std::array<Entry, 8> entries_;
+  size_t next_ = 0;  // the entry to replace next
+};
 
 }  // namespace
 
@@ -63,20 +90,22 @@ absl::StatusOr<RenderedScan> LidarModel::Render(const Scene& scene,
   const std::vector<PatternDirection> shots = pattern_.NextFrame();
   out.scan.points.reserve(shots.size());
   out.scan.time_offset_ns.reserve(shots.size());
+  // Every beam leaves the sensor: fans from its origin in L and in G test
+  // each beam only against what lies in its direction, with the same results
+  // as Scene::RayCast.
+  const Scene::RayFan airframe_fan = airframe_.FanFrom(Eigen::Vector3d::Zero());
+  const Scene::RayFan world_fan = scene.FanFrom(pose->position);
+  ReachCache reach;
   for (const PatternDirection& shot : shots) {
     // The airframe is cast in L, the world in G; the nearer hit stops the
     // beam.
-    const std::optional<RayHit> airframe_hit =
-        airframe_.RayCast(Ray{Eigen::Vector3d::Zero(), shot.direction},
-                          options_.min_range_m, kFarthestReturn);
-    const std::optional<RayHit> world_hit = scene.RayCast(
-        Ray{pose->position, pose->orientation * shot.direction},
-        options_.min_range_m,
+    const std::optional<RayHit> airframe_hit = airframe_fan.RayCast(
+        shot.direction, options_.min_range_m, kFarthestReturn);
+    const std::optional<RayHit> world_hit = world_fan.RayCast(
+        pose->orientation * shot.direction, options_.min_range_m,
         airframe_hit ? airframe_hit->range : kFarthestReturn);
     const std::optional<RayHit>& hit = world_hit ? world_hit : airframe_hit;
-    if (!hit || hit->range > MaxRangeForReflectivity(hit->reflectivity)) {
-      continue;
-    }
+    if (!hit || hit->range > reach.Of(hit->reflectivity)) continue;
     // Noise can carry a return just past the blind zone into it, or with no
     // blind zone behind the sensor; the sensor reports neither, so the point
     // is dropped (after its draw, which keeps the stream as documented).

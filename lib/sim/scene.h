@@ -56,7 +56,19 @@ class Scene {
   const std::vector<Shape>& static_shapes() const { return static_shapes_; }
   const std::vector<Target>& targets() const { return targets_; }
 
+  // Many rays from one origin, as every beam of a LiDAR frame leaves the
+  // sensor: RayFan::RayCast gives exactly RayCast's answer, only faster.
+  class RayFan;
+  RayFan FanFrom(const Eigen::Vector3d& origin) const;
+
  private:
+  // RayCast's test of one static shape and of one target: a hit nearer than
+  // `nearest` replaces `hit` and shrinks `nearest`.
+  void CastAtStatic(size_t i, const Ray& ray, double min_range,
+                    double& nearest, std::optional<RayHit>& hit) const;
+  void CastAtTarget(size_t i, const Ray& ray, double min_range,
+                    double& nearest, std::optional<RayHit>& hit) const;
+
   // What RayCast needs per target, computed once.
   struct PlacedTarget {
     BoundingSphere bounds;
@@ -75,6 +87,40 @@ class Scene {
   std::vector<std::optional<BoundingSphere>> static_bounds_;  // per shape
   std::vector<Target> targets_;
   std::vector<PlacedTarget> placed_;  // per target
+};
+
+// The objects a ray from the fan's origin can reach, sorted by azimuth: the
+// full circle of azimuth around the origin is cut into kBins sectors, and
+// each sector lists the objects whose bounding sphere, seen from the origin,
+// reaches into it (an unbounded plane, a sphere around the origin or one
+// over or under it reaches into all). A ray then tests only its own sector's
+// objects, in the order RayCast tests them (static shapes, then targets, by
+// index), with RayCast's own tests: what it leaves out is only objects the
+// ray certainly misses, so the answer is the same bit for bit. Building the
+// fan costs a few trigonometric functions per object.
+//
+// Keeps a pointer to the scene: it must not outlive it.
+class Scene::RayFan {
+ public:
+  // Scene::RayCast(Ray{origin, direction}, min_range, max_range).
+  std::optional<RayHit> RayCast(const Eigen::Vector3d& direction,
+                                double min_range, double max_range) const;
+
+ private:
+  friend class Scene;
+  // Sectors equal in PseudoAzimuth (scene.cc), not in angle: 1.8-3.6
+  // degrees each.
+  static constexpr int kBins = 128;
+
+  explicit RayFan(const Scene& scene, const Eigen::Vector3d& origin)
+      : scene_(&scene), origin_(origin) {}
+
+  const Scene* scene_;
+  Eigen::Vector3d origin_;
+  // Sector b lists objects_[bin_start_[b], bin_start_[b + 1]): static shape
+  // i as i, target i as static_shapes().size() + i, ascending.
+  std::vector<int> bin_start_;
+  std::vector<int> objects_;
 };
 
 }  // namespace uavtrack::sim

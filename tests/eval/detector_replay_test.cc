@@ -23,7 +23,7 @@ const ShortFlight& Flight() {
     sim::FlightOptions options;
     options.num_scans = 60;
     options.mocap_path = std::string(UAVTRACK_MOCAP_DIR) + "/holybro_track_1.csv";
-    auto scenario = sim::FlightScenario::Create(options);
+    auto scenario = sim::CreateFlightScenario(options);
     EXPECT_THAT(scenario, IsOk());
     f->log_dir = testing_util::MakeTempDir() + "/flight";
     auto writer = io::RecordedLogWriter::Create(f->log_dir, {});

@@ -23,7 +23,7 @@ FlightOptions Options(uint64_t seed = 1) {
 const std::vector<SimFrame>& Flight() {
   static const std::vector<SimFrame>* const frames = [] {
     auto* out = new std::vector<SimFrame>;
-    auto scenario = FlightScenario::Create(Options());
+    auto scenario = CreateFlightScenario(Options());
     EXPECT_TRUE(scenario.ok()) << scenario.status();
     if (!scenario.ok()) return out;
     for (int k = 0; k < scenario->num_scans(); ++k) {
@@ -46,7 +46,7 @@ TEST(FlightScenarioTest, Has776ScansOfAHoveringInvertedSensor) {
   ASSERT_EQ(flight.size(), 776u);
   for (size_t k = 0; k < flight.size(); ++k) {
     const SimFrame& frame = flight[k];
-    ASSERT_EQ(frame.scan.t_ns, kFlightEpochNs + static_cast<int64_t>(k) * 100'000'000);
+    ASSERT_EQ(frame.scan.t_ns, kScenarioEpochNs + static_cast<int64_t>(k) * 100'000'000);
     ASSERT_EQ(frame.scan.sensor_id, "mid360-sim");
     ASSERT_EQ(frame.truth.size(), 1u);
     ASSERT_EQ(frame.returns_per_target.size(), 1u);
@@ -144,9 +144,9 @@ TEST(FlightScenarioTest, TheTargetFliesTheRecordedMotion) {
 }
 
 TEST(FlightScenarioTest, SameSeedSameScansOtherSeedOtherNoise) {
-  auto a = FlightScenario::Create(Options(1));
-  auto b = FlightScenario::Create(Options(1));
-  auto c = FlightScenario::Create(Options(2));
+  auto a = CreateFlightScenario(Options(1));
+  auto b = CreateFlightScenario(Options(1));
+  auto c = CreateFlightScenario(Options(2));
   ASSERT_TRUE(a.ok() && b.ok() && c.ok());
   for (int k = 0; k < 3; ++k) {
     const SimFrame fa = *a->Next();
@@ -169,7 +169,7 @@ TEST(FlightScenarioTest, SameSeedSameScansOtherSeedOtherNoise) {
 TEST(FlightScenarioTest, StopsAfterItsScans) {
   FlightOptions options = Options();
   options.num_scans = 2;
-  auto scenario = FlightScenario::Create(options);
+  auto scenario = CreateFlightScenario(options);
   ASSERT_TRUE(scenario.ok());
   EXPECT_TRUE(scenario->Next().ok());
   EXPECT_TRUE(scenario->Next().ok());
@@ -179,13 +179,13 @@ TEST(FlightScenarioTest, StopsAfterItsScans) {
 TEST(FlightScenarioTest, RejectsBadOptions) {
   FlightOptions none = Options();
   none.num_scans = 0;
-  EXPECT_THAT(FlightScenario::Create(none).status().message(), HasSubstr("num_scans = 0"));
+  EXPECT_THAT(CreateFlightScenario(none).status().message(), HasSubstr("num_scans = 0"));
   FlightOptions no_path = Options();
   no_path.mocap_path.clear();
-  EXPECT_THAT(FlightScenario::Create(no_path).status().message(), HasSubstr("mocap_path"));
+  EXPECT_THAT(CreateFlightScenario(no_path).status().message(), HasSubstr("mocap_path"));
   FlightOptions missing = Options();
   missing.mocap_path = "/nonexistent/track.csv";
-  EXPECT_EQ(FlightScenario::Create(missing).status().code(), absl::StatusCode::kNotFound);
+  EXPECT_EQ(CreateFlightScenario(missing).status().code(), absl::StatusCode::kNotFound);
 }
 
 }  // namespace

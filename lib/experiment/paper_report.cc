@@ -1,0 +1,386 @@
+#include "lib/experiment/paper_report.h"
+
+#include <cmath>
+#include <algorithm>
+#include <map>
+#include <optional>
+
+#include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
+#include "lib/experiment/paper_reference.h"
+#include "lib/report/markdown_table.h"
+
+namespace uavtrack::experiment {
+namespace {
+
+using report::MarkdownTable;
+
+constexpr const char* kAssociations[] = {"hungarian", "jpda"};
+
+std::string Fixed(double value, int decimals) {
+  if (std::isnan(value)) return "-";
+  return absl::StrFormat("%.*f", decimals, value);
+}
+
+// The paper's name of a scenario, as in its Table III.
+std::string PaperName(const std::string& scenario) {
+  static const std::map<std::string, std::string> kNames = {{"sc1-occlusion", "Sc-I (occlusion)"},
+                                                           {"sc2-crossings", "Sc-II (crossings)"},
+                                                           {"sc3-separated", "Sc-III (separated)"},
+                                                           {"sc4-moderate", "Sc-IV (moderate)"}};
+  const auto it = kNames.find(scenario);
+  return it == kNames.end() ? scenario : it->second;
+}
+
+const eval::DetectorReplay* FindDetection(const ScenarioRun& run, const std::string& name) {
+  for (size_t i = 0; i < run.detector_names.size(); ++i) {
+    if (run.detector_names[i] == name) return &run.detection[i];
+  }
+  return nullptr;
+}
+
+const TrackingRun* FindTracking(const ScenarioRun& run, const std::string& detector, const std::string& association) {
+  for (const TrackingRun& t : run.tracking) {
+    if (t.detector == detector && association == AssociationName(t.association)) return &t;
+  }
+  return nullptr;
+}
+
+// The detector names of the tracking runs, in their order.
+std::vector<std::string> TrackingDetectors(const std::vector<ScenarioRun>& runs) {
+  std::vector<std::string> names;
+  if (runs.empty()) return names;
+  for (const TrackingRun& t : runs.front().tracking) {
+    if (names.empty() || names.back() != t.detector) names.push_back(t.detector);
+  }
+  return names;
+}
+
+std::string Histogram(const std::map<int, int64_t>& histogram) {
+  int64_t total = 0;
+  for (const auto& [n, count] : histogram) total += count;
+  std::vector<std::string> parts;
+  for (const auto& [n, count] : histogram) {
+    parts.push_back(absl::StrFormat("%d: %d (%.1f%%)", n, count, total ? 100.0 * count / total : 0.0));
+  }
+  return absl::StrJoin(parts, ", ");
+}
+
+struct Means {
+  double mota = 0.0, rmse = 0.0, idsw = 0.0;
+  int cells = 0;
+  void Add(double m, double r, double i) {
+    mota += m;
+    rmse += r;
+    idsw += i;
+    ++cells;
+  }
+  std::vector<std::string> Cells() const {
+    if (cells == 0) return {"-", "-", "-"};
+    return {Fixed(mota / cells, 3), Fixed(rmse / cells, 3), Fixed(idsw / cells, 1)};
+  }
+};
+
+// Ours: mean over the tracking runs of `association` in the given scenarios.
+Means OurMeans(const std::vector<ScenarioRun>& runs, const std::string& association,
+               const std::vector<std::string>& scenarios) {
+  Means means;
+  for (const ScenarioRun& run : runs) {
+    if (std::find(scenarios.begin(), scenarios.end(), run.name) == scenarios.end()) continue;
+    for (const TrackingRun& t : run.tracking) {
+      if (association != AssociationName(t.association)) continue;
+      means.Add(t.mot.mota, t.mot.rmse_m, static_cast<double>(t.mot.id_switches));
+    }
+  }
+  return means;
+}
+
+Means PaperMeans(const std::string& association, const std::vector<std::string>& scenarios) {
+  Means means;
+  for (const PaperTrackingCell& cell : PaperTableIII()) {
+    if (cell.association != association) continue;
+    if (std::find(scenarios.begin(), scenarios.end(), cell.scenario) == scenarios.end()) continue;
+    means.Add(cell.mota, cell.rmse_m, cell.id_switches);
+  }
+  return means;
+}
+
+const std::vector<std::string>& AllFour() {
+  static const auto* names =
+      new std::vector<std::string>{"sc1-occlusion", "sc2-crossings", "sc3-separated", "sc4-moderate"};
+  return *names;
+}
+
+const std::vector<std::string>& WithoutSeparated() {
+  static const auto* names = new std::vector<std::string>{"sc1-occlusion", "sc2-crossings", "sc4-moderate"};
+  return *names;
+}
+
+std::string Verdict(bool holds) { return holds ? "**holds**" : "**does not hold**"; }
+
+}  // namespace
+
+std::string FormatScenarioFacts(const ExperimentResults& results) {
+  std::vector<std::vector<std::string>> rows;
+  std::vector<const ScenarioRun*> runs = {&results.flight};
+  for (const ScenarioRun& run : results.tracking) runs.push_back(&run);
+  for (const ScenarioRun* run : runs) {
+    const sim::SeparationStats& s = run->stats.separation();
+    for (const sim::TargetStats& t : run->stats.targets()) {
+      std::string gaps = "-";
+      if (!t.gap_lengths_scans.empty()) {
+        const auto [lo, hi] = std::minmax_element(t.gap_lengths_scans.begin(), t.gap_lengths_scans.end());
+        gaps = absl::StrFormat("%d, %.1f-%.1f s", t.gap_lengths_scans.size(), *lo * 0.1, *hi * 0.1);
+      }
+      std::string separation = "-";
+      if (s.scans > 0) {
+        separation = absl::StrFormat("%.1f-%.1f m, <3 m %.0f%%, >5 m %.0f%%", s.min_m, s.max_m,
+                                     100.0 * s.scans_below_3m / s.scans, 100.0 * s.scans_above_5m / s.scans);
+      }
+      rows.push_back({run->name, absl::StrCat(run->num_scans), absl::StrCat(t.target_id),
+                      absl::StrFormat("%.1f%%", t.scans ? 100.0 * t.visible_scans / t.scans : 0.0),
+                      t.visible_scans ? absl::StrFormat("%.1f-%.1f", t.min_range_m, t.max_range_m) : "-",
+                      Fixed(t.mean_returns(), 2), gaps, separation});
+    }
+  }
+  return MarkdownTable({"scenario", "scans", "target", "visible", "range m", "returns/scan", "visibility gaps",
+                        "separation"},
+                       rows);
+}
+
+std::string FormatTableI(const ScenarioRun& flight) {
+  std::vector<std::vector<std::string>> rows;
+  for (const PaperDetectionRow& paper : PaperTableI()) {
+    const eval::DetectorReplay* ours = FindDetection(flight, paper.config);
+    if (ours == nullptr) continue;
+    const eval::DetectionMetrics& m = ours->metrics;
+    rows.push_back({paper.config, absl::StrCat(m.tp), absl::StrCat(m.fp), absl::StrCat(m.fn),
+                    Fixed(m.precision(), 3), Fixed(m.recall(), 3), Fixed(m.f1(), 3),
+                    Fixed(100.0 * m.detection_rate(), 1), Fixed(m.rmse(), 3),
+                    absl::StrFormat("%d / %d / %d", paper.tp, paper.fp, paper.fn), Fixed(paper.precision, 3),
+                    Fixed(paper.recall, 3), Fixed(paper.detection_percent, 1), Fixed(paper.rmse_m, 2)});
+  }
+  std::string out = MarkdownTable({"cfg", "TP", "FP", "FN", "Prec", "Rec", "F1", "Det%", "RMSE m",
+                                   "paper TP/FP/FN", "paper Prec", "paper Rec", "paper Det%", "paper RMSE m"},
+                                  rows);
+  if (const eval::DetectorReplay* any = flight.detection.empty() ? nullptr : &flight.detection.front()) {
+    absl::StrAppend(&out, "\nReturns per scan on the visible target (exact, from the ray caster; ",
+                    any->metrics.visible_targets, " visible target-scans): ",
+                    Histogram(any->metrics.returns_histogram), ".\n");
+  }
+  return out;
+}
+
+std::string FormatMinPtsSweep(const ScenarioRun& flight) {
+  std::vector<std::vector<std::string>> rows;
+  for (size_t i = 0; i < flight.detector_names.size(); ++i) {
+    if (!absl::StartsWith(flight.detector_names[i], "MR min_pts")) continue;
+    const eval::DetectionMetrics& m = flight.detection[i].metrics;
+    rows.push_back({flight.detector_names[i], absl::StrCat(m.tp), absl::StrCat(m.fp), Fixed(m.precision(), 3),
+                    Fixed(m.recall(), 3), Fixed(m.f1(), 3), Fixed(100.0 * m.detection_rate(), 1),
+                    Fixed(m.rmse(), 3)});
+  }
+  return MarkdownTable({"config", "TP", "FP", "Prec", "Rec", "F1", "Det%", "RMSE m"}, rows);
+}
+
+std::string FormatTableIII(const std::vector<ScenarioRun>& runs) {
+  std::vector<std::string> header = {"det", "assoc"};
+  for (const ScenarioRun& run : runs) {
+    for (const char* metric : {"MOTA", "RMSE", "ID", "MOTP", "IDF1"}) {
+      header.push_back(absl::StrCat(PaperName(run.name).substr(0, PaperName(run.name).find(' ')), " ", metric));
+    }
+  }
+  std::vector<std::vector<std::string>> rows;
+  for (const std::string& detector : TrackingDetectors(runs)) {
+    for (const char* association : kAssociations) {
+      std::vector<std::string> row = {detector, association};
+      for (const ScenarioRun& run : runs) {
+        const TrackingRun* t = FindTracking(run, detector, association);
+        if (t == nullptr) {
+          row.insert(row.end(), {"-", "-", "-", "-", "-"});
+          continue;
+        }
+        row.insert(row.end(), {Fixed(t->mot.mota, 3), Fixed(t->mot.rmse_m, 3), absl::StrCat(t->mot.id_switches),
+                               Fixed(t->mot.motp_m, 3), Fixed(t->mot.idf1, 3)});
+      }
+      rows.push_back(std::move(row));
+    }
+  }
+  return MarkdownTable(header, rows);
+}
+
+std::string FormatPaperTableIII() {
+  std::vector<std::string> header = {"det", "assoc"};
+  for (const std::string& scenario : AllFour()) {
+    const std::string short_name = PaperName(scenario).substr(0, PaperName(scenario).find(' '));
+    for (const char* metric : {"MOTA", "RMSE", "ID"}) header.push_back(absl::StrCat(short_name, " ", metric));
+  }
+  std::vector<std::vector<std::string>> rows;
+  for (const char* detector : {"A_s", "B_s", "C_s"}) {
+    for (const char* association : kAssociations) {
+      std::vector<std::string> row = {detector, association};
+      for (const std::string& scenario : AllFour()) {
+        const std::optional<PaperTrackingCell> cell = FindPaperTrackingCell(detector, association, scenario);
+        row.insert(row.end(), {Fixed(cell->mota, 3), Fixed(cell->rmse_m, 3), absl::StrCat(cell->id_switches)});
+      }
+      rows.push_back(std::move(row));
+    }
+  }
+  return MarkdownTable(header, rows);
+}
+
+std::string FormatAggregates(const std::vector<ScenarioRun>& runs) {
+  std::vector<std::vector<std::string>> rows;
+  for (const ScenarioRun& run : runs) {
+    for (const char* association : kAssociations) {
+      std::vector<std::string> row = {PaperName(run.name), association};
+      for (const std::string& cell : OurMeans(runs, association, {run.name}).Cells()) row.push_back(cell);
+      for (const std::string& cell : PaperMeans(association, {run.name}).Cells()) row.push_back(cell);
+      rows.push_back(std::move(row));
+    }
+  }
+  for (const auto& [label, scenarios] :
+       {std::pair<std::string, const std::vector<std::string>*>{"all four scenarios", &AllFour()},
+        std::pair<std::string, const std::vector<std::string>*>{"Sc-I, Sc-II, Sc-IV", &WithoutSeparated()}}) {
+    for (const char* association : kAssociations) {
+      std::vector<std::string> row = {absl::StrCat("**mean over ", label, "**"), association};
+      for (const std::string& cell : OurMeans(runs, association, *scenarios).Cells()) row.push_back(cell);
+      for (const std::string& cell : PaperMeans(association, *scenarios).Cells()) row.push_back(cell);
+      rows.push_back(std::move(row));
+    }
+  }
+  return MarkdownTable({"scope (means over the detection configs)", "assoc", "MOTA", "RMSE m", "ID", "paper MOTA",
+                        "paper RMSE m", "paper ID"},
+                       rows) +
+         "\nThe paper's note \"JPDA reduces switches by 64% (mean 4.4 to 1.6 across Sc-I, Sc-II, Sc-IV)\" matches "
+         "its table only as the mean over all four scenarios (12 cells per method, Sc-III's zeros included): "
+         "over Sc-I, Sc-II, Sc-IV alone its table gives 5.9 and 2.1, as the last rows show.\n";
+}
+
+std::string FormatFindings(const ScenarioRun& flight, const std::vector<ScenarioRun>& runs) {
+  std::string out;
+  // 1. Layer 3 at min_pts 1-2, from the sweep (same eps0 and voxel, Layer 3
+  //    the only change) and from Table I's configs.
+  const eval::DetectorReplay* s1 = FindDetection(flight, "S1");
+  const eval::DetectorReplay* mr = FindDetection(flight, "MR");
+  double best_plain_recall = 0.0;
+  std::string best_plain;
+  for (const char* name : {"O", "A", "C", "D"}) {
+    const eval::DetectorReplay* r = FindDetection(flight, name);
+    if (r != nullptr && r->metrics.recall() >= best_plain_recall) {
+      best_plain_recall = r->metrics.recall();
+      best_plain = name;
+    }
+  }
+  if (s1 != nullptr && mr != nullptr && !best_plain.empty()) {
+    const eval::DetectorReplay* l3 = s1->metrics.recall() >= mr->metrics.recall() ? s1 : mr;
+    const std::string l3_name = l3 == s1 ? "S1" : "MR";
+    const bool holds = l3->metrics.recall() > best_plain_recall && l3->metrics.precision() >= 0.5;
+    absl::StrAppendFormat(&out,
+                          "- *Layer 3 raises recall at minPts 1-2 without wrecking precision* (rule: the better "
+                          "of S1 and MR has a higher recall than the best of O, A, C, D, at precision >= 0.5): "
+                          "%s. %s recall %.3f, precision %.3f; best without Layer 3: %s recall %.3f.",
+                          Verdict(holds), l3_name, l3->metrics.recall(), l3->metrics.precision(), best_plain,
+                          best_plain_recall);
+    for (const int min_pts : {1, 2}) {
+      const eval::DetectorReplay* on = FindDetection(flight, absl::StrCat("MR min_pts ", min_pts, " L3 on"));
+      const eval::DetectorReplay* off = FindDetection(flight, absl::StrCat("MR min_pts ", min_pts, " L3 off"));
+      if (on == nullptr || off == nullptr) continue;
+      absl::StrAppendFormat(&out, " At min_pts %d, Layer 3 takes precision %.3f -> %.3f and recall %.3f -> %.3f.",
+                            min_pts, off->metrics.precision(), on->metrics.precision(), off->metrics.recall(),
+                            on->metrics.recall());
+    }
+    out += "\n";
+  }
+  // 2. B's RMSE.
+  if (const eval::DetectorReplay* b = FindDetection(flight, "B")) {
+    double worst_other = 0.0;
+    for (const PaperDetectionRow& row : PaperTableI()) {
+      const eval::DetectorReplay* r = FindDetection(flight, row.config);
+      if (r != nullptr && row.config != "B") worst_other = std::max(worst_other, r->metrics.rmse());
+    }
+    absl::StrAppendFormat(&out,
+                          "- *The permissive config B has by far the worst RMSE* (rule: B's RMSE > 1.5 x every "
+                          "other config's): %s. B %.3f m, worst other %.3f m (paper: 2.30 m vs <= 0.77 m). Our "
+                          "RMSE is over true positives within the 2 m match distance, so it cannot reach the "
+                          "paper's 2.30 m; B's failure shows here as %d false positives instead.\n",
+                          Verdict(b->metrics.rmse() > 1.5 * worst_other), b->metrics.rmse(), worst_other,
+                          b->metrics.fp);
+  }
+  // 3. Identity switches per scenario, summed over the detection configs.
+  if (!runs.empty()) {
+    std::vector<std::string> parts;
+    bool holds = true;
+    for (const ScenarioRun& run : runs) {
+      int64_t hungarian = 0, jpda = 0;
+      for (const TrackingRun& t : run.tracking) {
+        (t.association == v1::ASSOCIATION_HUNGARIAN ? hungarian : jpda) += t.mot.id_switches;
+      }
+      const bool separated = run.name == "sc3-separated";
+      holds = holds && (separated ? jpda == hungarian : jpda < hungarian);
+      parts.push_back(absl::StrFormat("%s Hungarian %d, JPDA %d", PaperName(run.name), hungarian, jpda));
+    }
+    absl::StrAppendFormat(&out,
+                          "- *JPDA has fewer identity switches than Hungarian in Sc-I/II/IV and equal in Sc-III* "
+                          "(rule: sums over the detection configs, strictly fewer in each of Sc-I, II, IV, equal "
+                          "in Sc-III): %s. %s.\n",
+                          Verdict(holds), absl::StrJoin(parts, "; "));
+  }
+  return out;
+}
+
+std::string FormatReport(const ExperimentResults& results) {
+  std::string out = "# The paper's experiments, regenerated\n\n";
+  absl::StrAppendFormat(&out,
+                        "Command: `%s`%s. Seed %d. Wall time %.0f s. Every figure below comes from the logs in "
+                        "`logs/` (the project's recorded-log format) and can be reproduced with "
+                        "`uavtrack_detect` and `uavtrack_track` on them.\n\n",
+                        results.command, results.quick ? " (**quick mode**: short prefixes of every scenario; "
+                                                         "the numbers are not comparable with the paper's)"
+                                                       : "",
+                        results.seed, results.seconds);
+  out += "## The scenarios as simulated\n\n";
+  out += FormatScenarioFacts(results);
+  out += "\n## Table I: detection on the flight (ours beside the paper's)\n\n";
+  out += "Match distance 2 m; the paper's flight is real data with 628 visible scans, ours is the simulated "
+         "stand-in.\n\n";
+  out += FormatTableI(results.flight);
+  out += "\n### minPts sweep: MR with min_pts 1-4, Layer 3 on and off\n\n";
+  out += FormatMinPtsSweep(results.flight);
+  out += "\n## Table III: tracking (ours)\n\n";
+  out += "Confirmed tracks scored with CLEAR MOT at 2 m against every target-scan, occluded ones included; RMSE "
+         "and MOTP over the matches; ID = identity switches.\n\n";
+  out += FormatTableIII(results.tracking);
+  out += "\n### The paper's Table III\n\n";
+  out += FormatPaperTableIII();
+  out += "\n### Aggregates, ours beside the paper's\n\n";
+  out += FormatAggregates(results.tracking);
+  out += "\n## The paper's findings, checked\n\n";
+  out += FormatFindings(results.flight, results.tracking);
+  out += "\n## XY trajectories (the paper's Fig. 3)\n\n";
+  out += "The paper shows one figure, Sc-IV with JPDA: \"Ground-truth paths (dashed) and JPDA track estimates "
+         "(solid) are overlaid for both UAVs. JPDA successfully maintains correct track identities throughout "
+         "intermittent proximity events\". Ours, for every scenario and both methods (detector A_s; confirmed "
+         "tracks; one colour per track id, a new colour is a new identity):\n\n";
+  for (size_t i = 0; i < results.tracking.size() && i < results.figures.size(); ++i) {
+    absl::StrAppend(&out, "### ", PaperName(results.tracking[i].name), "\n\n");
+    for (const std::string& figure : results.figures[i]) absl::StrAppend(&out, "![", figure, "](", figure, ")\n");
+    out += "\n";
+  }
+  out += "## Why our numbers differ from the paper's\n\n";
+  out += "- The paper's flight and its Gazebo scenarios are not public: our scenes, paths and sensor model are "
+         "our own (README.md, \"Scenarios\"), built to each scenario's stated purpose, not fitted to its "
+         "numbers.\n"
+         "- RMSE here is over matched pairs within the 2 m match distance (detections) or the 2 m MOT threshold "
+         "(tracks), so it cannot exceed 2 m; the paper's RMSE definition is not stated and its B row (2.30 m) "
+         "exceeds any match distance.\n"
+         "- Our simulated centroids are exact up to the 2 cm range noise and the target's extent, so RMSE and "
+         "MOTP come out well below the paper's 0.5-0.8 m.\n"
+         "- Identity switches here include every re-acquisition under a new track id after a track was lost, "
+         "which the sparse detection (recall 0.2-0.6 per target-scan) makes common.\n";
+  return out;
+}
+
+}  // namespace uavtrack::experiment

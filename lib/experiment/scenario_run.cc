@@ -1,0 +1,85 @@
+#include "lib/experiment/scenario_run.h"
+
+#include <utility>
+
+#include "absl/status/status.h"
+#include "absl/strings/str_cat.h"
+#include "lib/core/status_macros.h"
+#include "lib/io/recorded_log.h"
+
+namespace uavtrack::experiment {
+namespace {
+
+absl::Status Prefixed(const std::string& name, const absl::Status& status) {
+  return absl::Status(status.code(), absl::StrCat(name, ": ", status.message()));
+}
+
+void Report(const ScenarioRunOptions& options, const std::string& phase, size_t done, size_t total) {
+  if (options.progress) options.progress(phase, done, total);
+}
+
+absl::Status Simulate(sim::ScenarioSpec spec, const ScenarioRunOptions& options, ScenarioRun& run) {
+  UAVTRACK_ASSIGN_OR_RETURN(sim::Scenario scenario, sim::Scenario::Create(std::move(spec), options.seed));
+  io::RecordedLogWriter::Options write;
+  write.overwrite = true;
+  UAVTRACK_ASSIGN_OR_RETURN(io::RecordedLogWriter writer, io::RecordedLogWriter::Create(options.log_dir, write));
+  const size_t total = static_cast<size_t>(scenario.num_scans());
+  for (size_t k = 0; k < total; ++k) {
+    UAVTRACK_ASSIGN_OR_RETURN(const sim::SimFrame frame, scenario.Next());
+    UAVTRACK_RETURN_IF_ERROR(writer.Add(frame.scan, frame.sensor_pose, frame.truth));
+    run.stats.Add(frame);
+    Report(options, "simulate", k + 1, total);
+  }
+  return writer.Finish();
+}
+
+absl::Status DetectAndTrack(const ScenarioRunOptions& options, ScenarioRun& run) {
+  UAVTRACK_ASSIGN_OR_RETURN(const io::RecordedLog log, io::RecordedLog::Open(options.log_dir));
+  run.truth = log.AllTruth();
+  eval::ReplayOptions replay;
+  replay.match = options.match;
+  replay.sensor_id = "mid360-sim";
+  replay.progress = [&](size_t done, size_t total) { Report(options, "detect", done, total); };
+  std::vector<detect::DetectorConfig> configs;
+  for (const NamedDetector& detector : options.detectors) {
+    run.detector_names.push_back(detector.name);
+    configs.push_back(detector.config);
+  }
+  UAVTRACK_ASSIGN_OR_RETURN(run.detection, eval::ReplayDetectors(log, configs, replay));
+
+  const std::vector<int64_t> scan_times = log.ScanTimes();
+  const size_t total = run.detection.size() * options.associations.size();
+  for (size_t d = 0; d < run.detection.size(); ++d) {
+    const eval::DetectorReplay& detector = run.detection[d];
+    for (const v1::AssociationMethod method : options.associations) {
+      TrackingRun tracking;
+      tracking.detector = run.detector_names[d];
+      tracking.association = method;
+      track::TrackerConfig config = options.tracker;
+      config.set_association(method);
+      UAVTRACK_ASSIGN_OR_RETURN(tracking.replay, eval::ReplayTracker(scan_times, detector.detections, config));
+      UAVTRACK_ASSIGN_OR_RETURN(tracking.mot, eval::EvaluateMot(run.truth, tracking.replay.tracks, options.mot));
+      run.tracking.push_back(std::move(tracking));
+      Report(options, "track", run.tracking.size(), total);
+    }
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+const char* AssociationName(v1::AssociationMethod method) {
+  return method == v1::ASSOCIATION_HUNGARIAN ? "hungarian" : "jpda";
+}
+
+absl::StatusOr<ScenarioRun> RunScenario(sim::ScenarioSpec spec, const ScenarioRunOptions& options) {
+  ScenarioRun run;
+  run.name = spec.name;
+  run.num_scans = spec.num_scans;
+  if (options.log_dir.empty()) return Prefixed(run.name, absl::InvalidArgumentError("log_dir is empty"));
+  if (absl::Status s = Simulate(std::move(spec), options, run); !s.ok()) return Prefixed(run.name, s);
+  if (absl::Status s = DetectAndTrack(options, run); !s.ok()) return Prefixed(run.name, s);
+  return run;
+}
+
+}  // namespace uavtrack::experiment

@@ -1,0 +1,76 @@
+// A simulated recording: an observer with an inverted (or upright) Mid-360
+// flying among static scenery, walking pedestrians and target UAVs, rendered
+// scan by scan with exact ground truth. Every scenario preset
+// (scenario_presets.h) is one ScenarioSpec; this class plays any of them.
+#ifndef UAVTRACK_SIM_SCENARIO_H_
+#define UAVTRACK_SIM_SCENARIO_H_
+
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "lib/sim/lidar_model.h"
+#include "lib/sim/observer_motion.h"
+#include "lib/sim/quadrotor.h"
+#include "lib/sim/scenery.h"
+#include "lib/sim/sensor_mount.h"
+#include "lib/sim/shapes.h"
+#include "lib/sim/sim_frame.h"
+#include "lib/sim/target_path.h"
+
+namespace uavtrack::sim {
+
+// Scan k of every scenario is stamped kScenarioEpochNs + k * 100 ms: a
+// plausible wall-clock time (November 2023), far from zero so that code
+// which mistakes nanoseconds for seconds fails visibly.
+inline constexpr int64_t kScenarioEpochNs = 1'700'000'000'000'000'000;
+
+struct ScenarioTarget {
+  int64_t id = 1;            // stable identity, as in the ground truth
+  double scale = 1.0;        // of the F450 airframe (MakeQuadrotor)
+  double yaw_rad = 0.0;      // constant heading: a quadrotor need not face its motion
+  TargetPath path;           // its centre in G
+};
+
+struct ScenarioSpec {
+  std::string name;
+  std::string description;   // one line, for listings and reports
+  int num_scans = 0;
+  ObserverMotion observer;   // body pose in G
+  SensorMount mount;
+  // The observer's own airframe in the sensor frame L (LidarOptions::airframe).
+  std::vector<Shape> airframe;
+  std::vector<Shape> scenery;  // static, in G
+  std::vector<Walk> pedestrians;
+  std::vector<ScenarioTarget> targets;
+};
+
+class Scenario {
+ public:
+  // `seed` drives the range noise; the motion is part of the spec.
+  // InvalidArgument for num_scans < 1, a missing observer motion or target
+  // path, and the errors of MakeQuadrotor and LidarModel::Create. Shapes and
+  // target positions are checked by Scene::Create at each scan.
+  static absl::StatusOr<Scenario> Create(ScenarioSpec spec, uint64_t seed);
+
+  const ScenarioSpec& spec() const { return spec_; }
+  int num_scans() const { return spec_.num_scans; }
+
+  // The next scan with its truth; OutOfRange once num_scans have been made.
+  absl::StatusOr<SimFrame> Next();
+
+ private:
+  Scenario(ScenarioSpec spec, std::vector<QuadrotorModel> models, LidarModel lidar)
+      : spec_(std::move(spec)), models_(std::move(models)), lidar_(std::move(lidar)) {}
+
+  ScenarioSpec spec_;
+  std::vector<QuadrotorModel> models_;  // per target
+  LidarModel lidar_;
+  int next_scan_ = 0;
+};
+
+}  // namespace uavtrack::sim
+
+#endif  // UAVTRACK_SIM_SCENARIO_H_

@@ -1,0 +1,64 @@
+// Where a simulated UAV is at any instant: scripted paths (patrol lines,
+// circles, figure-eights) and real recorded flights, composable by adding
+// displacements. A scenario samples a path once per scan; the ground truth is
+// the path itself, so it is exact at every scan time.
+//
+// The builders do not check their numbers: a zero period or speed gives
+// non-finite positions, which Scene::Create rejects, naming the target, at
+// the first scan that uses them.
+#ifndef UAVTRACK_SIM_TARGET_PATH_H_
+#define UAVTRACK_SIM_TARGET_PATH_H_
+
+#include <functional>
+
+#include <Eigen/Core>
+
+#include "lib/sim/mocap_track.h"
+
+namespace uavtrack::sim {
+
+// A position in G (metres) as a function of the time since the scenario's
+// first scan, t_s >= 0. A plain function: paths are values that scenarios
+// copy, and a sum of two paths is again a path.
+using TargetPath = std::function<Eigen::Vector3d(double t_s)>;
+
+// Standing still at `position`.
+TargetPath FixedPath(const Eigen::Vector3d& position);
+
+// Back and forth between `from` and `to` at constant speed, turning around
+// on the spot; at t = 0 it is `start_fraction` (in [0, 1]) of the way from
+// `from` to `to`, heading towards `to`. A patrol line, or a straight pass
+// when the scenario ends before the first turn.
+TargetPath PatrolPath(const Eigen::Vector3d& from, const Eigen::Vector3d& to, double speed_mps,
+                      double start_fraction = 0.0);
+
+// A horizontal circle about `centre`, counter-clockwise seen from above for a
+// positive period (clockwise for a negative one), at angle `phase_rad` from
+// the x axis at t = 0.
+TargetPath CirclePath(const Eigen::Vector3d& centre, double radius_m, double period_s,
+                      double phase_rad = 0.0);
+
+// A horizontal figure-eight (lemniscate of Gerono) about `centre`:
+// x = a sin(w t + phase), y = b sin(w t + phase) cos(w t + phase), w = 2 pi /
+// period; half-widths a along x and b / 2 along y. It passes through the
+// centre twice per period, crossing its own track there.
+TargetPath FigureEightPath(const Eigen::Vector3d& centre, double half_length_m,
+                           double width_m, double period_s, double phase_rad = 0.0);
+
+// amplitude * cos(2 pi t / period + phase): a displacement that, added to a
+// shared path with opposite signs for two targets, makes them swap sides
+// every half period (repeated crossings).
+TargetPath Oscillation(const Eigen::Vector3d& amplitude, double period_s, double phase_rad = 0.0);
+
+// The sum of two paths.
+TargetPath Sum(TargetPath a, TargetPath b);
+
+// A recorded flight displaced by `offset` and started `time_shift_s` into the
+// recording at t = 0, mirrored past its ends (MocapTrack::PositionAtMirrored)
+// so that it is defined however long the scenario runs. Resampled at any
+// time by the track's linear interpolation.
+TargetPath RecordedPath(MocapTrack track, const Eigen::Vector3d& offset, double time_shift_s = 0.0);
+
+}  // namespace uavtrack::sim
+
+#endif  // UAVTRACK_SIM_TARGET_PATH_H_

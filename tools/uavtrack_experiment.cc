@@ -1,0 +1,268 @@
+// uavtrack_experiment: the paper's experiments in one command. Simulates the
+// flight and the four tracking scenarios into recorded logs, runs Table I's
+// detectors and the minPts sweep on the flight, runs A_s, B_s, C_s x
+// {Hungarian, JPDA} on each tracking scenario, and writes the tables, the XY
+// plots and a markdown report beside the paper's figures.
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <unistd.h>
+#include <vector>
+
+#include "absl/flags/flag.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
+#include "absl/strings/str_split.h"
+#include "lib/cli/command_line.h"
+#include "lib/core/status_macros.h"
+#include "lib/experiment/paper_reference.h"
+#include "lib/experiment/paper_report.h"
+#include "lib/experiment/scenario_run.h"
+#include "lib/io/detection_file.h"
+#include "lib/io/text_file.h"
+#include "lib/io/track_file.h"
+#include "lib/report/xy_plot_svg.h"
+#include "lib/sim/scenario_presets.h"
+#include "lib/track/tracker_config.h"
+
+ABSL_FLAG(std::string, out, "results/paper",
+          "Results directory: report.md, table1.csv, table3.csv, figures/, logs/, detections/, tracks/. Logs "
+          "already there are replaced.");
+ABSL_FLAG(bool, quick, false,
+          "Quick mode for tests and smoke runs: the first 150 scans of every scenario (numbers not comparable "
+          "with the paper's).");
+ABSL_FLAG(int, scans, 0, "Scans per scenario (a prefix of each); 0: the presets' own lengths (or 150 with --quick).");
+ABSL_FLAG(uint64_t, seed, 1, "Seed of the sensor noise of every scenario.");
+ABSL_FLAG(int, jobs, 0, "Scenarios run in parallel; 0: one per hardware thread.");
+ABSL_FLAG(std::string, mocap_dir, UAVTRACK_SOURCE_DIR "/data/mocap",
+          "Directory of the recorded flights the scenarios replay.");
+ABSL_FLAG(std::string, tracker_config, "",
+          "Tracker config file (protobuf text or JSON TrackerConfig) for every tracking run; its association "
+          "method is overridden per run. Empty: defaults.");
+
+namespace uavtrack {
+namespace {
+
+constexpr char kUsage[] =
+    "uavtrack_experiment [--out results/paper] [--quick] [--seed N] [--jobs N]\n\n"
+    "Regenerates the paper's Table I (eight detector configurations on the simulated flight, plus a\n"
+    "minPts sweep) and Table III (A_s, B_s, C_s x Hungarian, JPDA x four two-UAV scenarios: MOTA,\n"
+    "RMSE, IDSW, MOTP, IDF1, aggregates), an XY plot per scenario and association (SVG), and\n"
+    "report.md setting every figure beside the paper's. Prints a progress line and the tables.\n"
+    "Exit status 0 on success, 1 on any error.";
+
+constexpr int kQuickScans = 150;
+
+// One progress slot per scenario, printed together on one line.
+class Progress {
+ public:
+  explicit Progress(std::vector<std::string> names)
+      : names_(std::move(names)), state_(names_.size(), "waiting"), tty_(isatty(fileno(stderr))) {}
+
+  void Update(size_t slot, const std::string& phase, size_t done, size_t total) {
+    const int percent = total ? static_cast<int>(100 * done / total) : 100;
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::string state = absl::StrFormat("%s %d%%", phase, percent);
+    // Without a terminal, one line per phase completed; with one, a line
+    // redrawn every 10 %.
+    const bool finished = done == total;
+    if (state == state_[slot] || (!finished && percent % 10 != 0)) return;
+    state_[slot] = state;
+    if (!tty_ && !finished) return;
+    std::vector<std::string> parts;
+    for (size_t i = 0; i < names_.size(); ++i) parts.push_back(absl::StrCat(names_[i], " ", state_[i]));
+    std::fprintf(stderr, "%s[%4.0f s] %s%s", tty_ ? "\r" : "", Seconds(), absl::StrJoin(parts, " | ").c_str(),
+                 tty_ ? "   " : "\n");
+  }
+
+  void Done() {
+    if (tty_) std::fprintf(stderr, "\n");
+  }
+
+  double Seconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+
+ private:
+  std::vector<std::string> names_;
+  std::vector<std::string> state_;
+  bool tty_;
+  std::mutex mutex_;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+absl::StatusOr<track::TrackerConfig> TrackerConfigFromFlags() {
+  if (absl::GetFlag(FLAGS_tracker_config).empty()) return track::TrackerConfig();
+  return track::LoadTrackerConfig(absl::GetFlag(FLAGS_tracker_config));
+}
+
+std::string SafeName(const std::string& name) {
+  std::string out = name;
+  std::replace(out.begin(), out.end(), ' ', '_');
+  return out;
+}
+
+// The detections and tracks of a run, for uavtrack_mot and uavtrack_track.
+absl::Status WriteRunFiles(const std::string& out, const experiment::ScenarioRun& run) {
+  for (size_t d = 0; d < run.detection.size(); ++d) {
+    const std::string dir = absl::StrCat(out, "/detections/", run.name);
+    std::filesystem::create_directories(dir);
+    UAVTRACK_RETURN_IF_ERROR(io::WriteDetectionFile(absl::StrCat(dir, "/", SafeName(run.detector_names[d]), ".csv"),
+                                                    run.detection[d].detections));
+  }
+  for (const experiment::TrackingRun& t : run.tracking) {
+    const std::string dir = absl::StrCat(out, "/tracks/", run.name);
+    std::filesystem::create_directories(dir);
+    UAVTRACK_RETURN_IF_ERROR(io::WriteTrackFile(
+        absl::StrCat(dir, "/", SafeName(t.detector), "_", experiment::AssociationName(t.association), ".csv"),
+        t.replay.tracks));
+  }
+  return absl::OkStatus();
+}
+
+// The XY plots of a tracking scenario for the first detector, one per
+// association; paths relative to `out`.
+absl::StatusOr<std::vector<std::string>> WriteFigures(const std::string& out, const experiment::ScenarioRun& run) {
+  std::vector<std::string> files;
+  if (run.tracking.empty()) return files;
+  const std::string& detector = run.tracking.front().detector;
+  std::filesystem::create_directories(out + "/figures");
+  for (const experiment::TrackingRun& t : run.tracking) {
+    if (t.detector != detector) continue;
+    const std::string association = experiment::AssociationName(t.association);
+    const report::XyPlot plot = report::MakeTrackPlot(
+        absl::StrCat(run.name, ": ", detector, " + ", association, " (truth dashed, tracks solid)"), run.truth,
+        t.replay.tracks);
+    UAVTRACK_ASSIGN_OR_RETURN(const std::string svg, report::RenderXyPlotSvg(plot));
+    const std::string file = absl::StrCat("figures/", run.name, "_", association, ".svg");
+    UAVTRACK_RETURN_IF_ERROR(io::WriteTextFileAtomically(absl::StrCat(out, "/", file), svg));
+    files.push_back(file);
+  }
+  return files;
+}
+
+std::string TableICsv(const experiment::ScenarioRun& flight) {
+  std::string csv = "config,tp,fp,fn,precision,recall,f1,detection_percent,rmse_m\n";
+  for (size_t i = 0; i < flight.detection.size(); ++i) {
+    const eval::DetectionMetrics& m = flight.detection[i].metrics;
+    absl::StrAppendFormat(&csv, "%s,%d,%d,%d,%.6f,%.6f,%.6f,%.4f,%.6f\n", flight.detector_names[i], m.tp, m.fp, m.fn,
+                          m.precision(), m.recall(), m.f1(), 100.0 * m.detection_rate(), m.rmse());
+  }
+  return csv;
+}
+
+std::string TableIIICsv(const std::vector<experiment::ScenarioRun>& runs) {
+  std::string csv = "scenario,detector,association,mota,rmse_m,id_switches,motp_m,idf1,matches,gt,false_positives,"
+                    "misses,fragmentations\n";
+  for (const experiment::ScenarioRun& run : runs) {
+    for (const experiment::TrackingRun& t : run.tracking) {
+      const eval::MotMetrics& m = t.mot;
+      absl::StrAppendFormat(&csv, "%s,%s,%s,%.6f,%.6f,%d,%.6f,%.6f,%d,%d,%d,%d,%d\n", run.name, t.detector,
+                            experiment::AssociationName(t.association), m.mota, m.rmse_m, m.id_switches, m.motp_m,
+                            m.idf1, m.matches, m.gt, m.false_positives, m.misses, m.fragmentations);
+    }
+  }
+  return csv;
+}
+
+absl::Status Run(const std::string& command) {
+  const std::string out = absl::GetFlag(FLAGS_out);
+  if (out.empty()) return absl::InvalidArgumentError("--out is empty");
+  const bool quick = absl::GetFlag(FLAGS_quick);
+  int scans = absl::GetFlag(FLAGS_scans);
+  if (scans < 0) return absl::InvalidArgumentError(absl::StrCat("--scans = ", scans, ": must be >= 0"));
+  if (scans == 0 && quick) scans = kQuickScans;
+  int jobs = absl::GetFlag(FLAGS_jobs);
+  if (jobs < 0) return absl::InvalidArgumentError(absl::StrCat("--jobs = ", jobs, ": must be >= 0"));
+  if (jobs == 0) jobs = std::max(1u, std::thread::hardware_concurrency());
+
+  UAVTRACK_ASSIGN_OR_RETURN(const track::TrackerConfig tracker, TrackerConfigFromFlags());
+  UAVTRACK_RETURN_IF_ERROR(track::ValidateTrackerConfig(tracker));
+  UAVTRACK_ASSIGN_OR_RETURN(std::vector<experiment::NamedDetector> flight_detectors, experiment::TableIDetectors());
+  UAVTRACK_ASSIGN_OR_RETURN(const std::vector<experiment::NamedDetector> sweep, experiment::MinPtsSweepDetectors());
+  flight_detectors.insert(flight_detectors.end(), sweep.begin(), sweep.end());
+  UAVTRACK_ASSIGN_OR_RETURN(const std::vector<experiment::NamedDetector> tracking_detectors,
+                            experiment::TableIIIDetectors());
+
+  // Job 0 is the flight; jobs 1-4 the tracking scenarios. The longest first
+  // would balance two workers better, but the order is the report's.
+  std::vector<std::string> names = {"flight"};
+  for (const std::string& name : sim::TrackingScenarioNames()) names.push_back(name);
+  std::vector<sim::ScenarioSpec> specs;
+  std::vector<experiment::ScenarioRunOptions> options(names.size());
+  sim::PresetOptions preset;
+  preset.mocap_dir = absl::GetFlag(FLAGS_mocap_dir);
+  preset.num_scans = scans;
+  Progress progress(names);
+  for (size_t i = 0; i < names.size(); ++i) {
+    UAVTRACK_ASSIGN_OR_RETURN(sim::ScenarioSpec spec, sim::MakeScenarioPreset(names[i], preset));
+    specs.push_back(std::move(spec));
+    experiment::ScenarioRunOptions& o = options[i];
+    o.log_dir = absl::StrCat(out, "/logs/", names[i]);
+    o.seed = absl::GetFlag(FLAGS_seed);
+    o.detectors = i == 0 ? flight_detectors : tracking_detectors;
+    if (i > 0) o.associations = {v1::ASSOCIATION_HUNGARIAN, v1::ASSOCIATION_JPDA};
+    o.tracker = tracker;
+    o.progress = [&progress, i](const std::string& phase, size_t done, size_t total) {
+      progress.Update(i, phase, done, total);
+    };
+  }
+  std::filesystem::create_directories(out + "/logs");
+
+  std::vector<absl::StatusOr<experiment::ScenarioRun>> runs(names.size(), absl::UnknownError("not run"));
+  std::atomic<size_t> next{0};
+  auto worker = [&] {
+    for (size_t i = next++; i < names.size(); i = next++) runs[i] = experiment::RunScenario(specs[i], options[i]);
+  };
+  std::vector<std::thread> threads;
+  for (int j = 0; j < std::min<int>(jobs, static_cast<int>(names.size())); ++j) threads.emplace_back(worker);
+  for (std::thread& t : threads) t.join();
+  progress.Done();
+
+  experiment::ExperimentResults results;
+  results.command = command;
+  results.quick = quick || absl::GetFlag(FLAGS_scans) > 0;
+  results.seed = absl::GetFlag(FLAGS_seed);
+  for (size_t i = 0; i < runs.size(); ++i) {
+    if (!runs[i].ok()) return runs[i].status();
+    UAVTRACK_RETURN_IF_ERROR(WriteRunFiles(out, *runs[i]));
+    if (i == 0) {
+      results.flight = *std::move(runs[i]);
+      continue;
+    }
+    UAVTRACK_ASSIGN_OR_RETURN(std::vector<std::string> figures, WriteFigures(out, *runs[i]));
+    results.figures.push_back(std::move(figures));
+    results.tracking.push_back(*std::move(runs[i]));
+  }
+  results.seconds = progress.Seconds();
+  UAVTRACK_RETURN_IF_ERROR(io::WriteTextFileAtomically(out + "/table1.csv", TableICsv(results.flight)));
+  UAVTRACK_RETURN_IF_ERROR(io::WriteTextFileAtomically(out + "/table3.csv", TableIIICsv(results.tracking)));
+  UAVTRACK_RETURN_IF_ERROR(io::WriteTextFileAtomically(out + "/report.md", experiment::FormatReport(results)));
+
+  std::printf("== scenarios\n%s\n", experiment::FormatScenarioFacts(results).c_str());
+  std::printf("== Table I (flight)\n%s\n", experiment::FormatTableI(results.flight).c_str());
+  std::printf("== minPts sweep (flight)\n%s\n", experiment::FormatMinPtsSweep(results.flight).c_str());
+  std::printf("== Table III (ours)\n%s\n", experiment::FormatTableIII(results.tracking).c_str());
+  std::printf("== aggregates\n%s\n", experiment::FormatAggregates(results.tracking).c_str());
+  std::printf("== findings\n%s\n", experiment::FormatFindings(results.flight, results.tracking).c_str());
+  std::printf("report: %s/report.md (%.0f s)\n", out.c_str(), results.seconds);
+  return absl::OkStatus();
+}
+
+}  // namespace
+}  // namespace uavtrack
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv, argv + argc);
+  args[0] = "uavtrack_experiment";
+  const std::string command = absl::StrJoin(args, " ");
+  uavtrack::cli::ParseCommandLine(argc, argv, uavtrack::kUsage);
+  if (absl::Status s = uavtrack::Run(command); !s.ok()) return uavtrack::cli::ReportError(s);
+  return 0;
+}
