@@ -1,5 +1,6 @@
 // Speed of the LiDAR simulator: one 20,000-beam Mid-360 frame rendered by
-// LidarModel::Render, and single Scene::RayCast calls, on two scenes:
+// LidarModel::Render, and single rays (Scene::RayCast, Scene::RayFan), on two
+// scenes:
 //  - "town": a few dozen objects (ground, 8 buildings, 8 trees, 6 poles,
 //    4 pedestrians, 5 F450 targets 10-22 m away), the bar of the simulator
 //    issue: "a 20k-ray frame with a few dozen objects in a few milliseconds";
@@ -248,17 +249,27 @@ void BM_PatternNextFrame(benchmark::State& state) {
 }
 BENCHMARK(BM_PatternNextFrame)->Unit(benchmark::kMicrosecond);
 
-// One Scene::RayCast per iteration, cycling through the first frame's
-// 20,000 beams in firing order (turned into G), with Render's range limits:
-// nanoseconds per ray, averaged over a frame's mix of hits and misses.
+// The first frame's 20,000 beams in firing order, turned into G.
+std::vector<Eigen::Vector3d> FirstFrameDirections(const Setup& setup) {
+  std::vector<Eigen::Vector3d> directions;
+  sim::Mid360Pattern pattern;
+  for (const sim::PatternDirection& shot : pattern.NextFrame()) {
+    directions.push_back(setup.sensor_pose.orientation * shot.direction);
+  }
+  return directions;
+}
+
+// One Scene::RayCast per iteration (the general query: any origin, every
+// object tested against its bounding sphere), cycling through the first
+// frame's beams with Render's range limits: nanoseconds per ray, averaged
+// over a frame's mix of hits and misses.
 void BM_RayCast(benchmark::State& state, const Setup& (*scene)()) {
   const Setup& setup = scene();
   const double max_range = sim::MaxRangeForReflectivity(1.0);
   const double min_range = sim::LidarOptions{}.min_range_m;
   std::vector<sim::Ray> rays;
-  sim::Mid360Pattern pattern;
-  for (const sim::PatternDirection& shot : pattern.NextFrame()) {
-    rays.push_back(sim::Ray{setup.sensor_pose.position, setup.sensor_pose.orientation * shot.direction});
+  for (const Eigen::Vector3d& direction : FirstFrameDirections(setup)) {
+    rays.push_back(sim::Ray{setup.sensor_pose.position, direction});
   }
   size_t hits = 0;
   for (const sim::Ray& ray : rays) hits += setup.scene->RayCast(ray, min_range, max_range).has_value();
@@ -273,6 +284,37 @@ void BM_RayCast(benchmark::State& state, const Setup& (*scene)()) {
 }
 BENCHMARK_CAPTURE(BM_RayCast, town, &Town);
 BENCHMARK_CAPTURE(BM_RayCast, courtyard, &Courtyard);
+
+// The same beams through Scene::RayFan, as Render casts them: only the
+// objects in each beam's sector of azimuth are tested. The fan is built
+// once, outside the timing (BM_FanFrom times that).
+void BM_FanRayCast(benchmark::State& state, const Setup& (*scene)()) {
+  const Setup& setup = scene();
+  const double max_range = sim::MaxRangeForReflectivity(1.0);
+  const double min_range = sim::LidarOptions{}.min_range_m;
+  const std::vector<Eigen::Vector3d> directions = FirstFrameDirections(setup);
+  const sim::Scene::RayFan fan = setup.scene->FanFrom(setup.sensor_pose.position);
+  size_t i = 0;
+  for (auto _ : state) {
+    std::optional<sim::RayHit> hit = fan.RayCast(directions[i], min_range, max_range);
+    benchmark::DoNotOptimize(hit);
+    if (++i == directions.size()) i = 0;
+  }
+  SceneCounters(state, setup);
+}
+BENCHMARK_CAPTURE(BM_FanRayCast, town, &Town);
+BENCHMARK_CAPTURE(BM_FanRayCast, courtyard, &Courtyard);
+
+// Sorting the objects into sectors, once per frame in Render.
+void BM_FanFrom(benchmark::State& state, const Setup& (*scene)()) {
+  const Setup& setup = scene();
+  for (auto _ : state) {
+    sim::Scene::RayFan fan = setup.scene->FanFrom(setup.sensor_pose.position);
+    benchmark::DoNotOptimize(fan);
+  }
+  SceneCounters(state, setup);
+}
+BENCHMARK_CAPTURE(BM_FanFrom, town, &Town)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace uavtrack

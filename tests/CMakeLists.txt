@@ -48,15 +48,16 @@ uavtrack_test(eval_test
 target_compile_definitions(eval_test PRIVATE UAVTRACK_MOCAP_DIR="${PROJECT_SOURCE_DIR}/data/mocap")
 
 uavtrack_test(tools_test
-  SOURCES tools/tools_test.cc tools/mot_tool_test.cc tools/track_tool_test.cc
+  SOURCES tools/tools_test.cc tools/mot_tool_test.cc tools/track_tool_test.cc tools/experiment_tool_test.cc
   DEPS uavtrack_io)
 add_dependencies(tools_test tool_uavtrack_detect tool_uavtrack_simulate tool_uavtrack_mot
-                 tool_uavtrack_track)
+                 tool_uavtrack_track tool_uavtrack_experiment)
 target_compile_definitions(tools_test PRIVATE
   UAVTRACK_DETECT_BIN="$<TARGET_FILE:tool_uavtrack_detect>"
   UAVTRACK_SIMULATE_BIN="$<TARGET_FILE:tool_uavtrack_simulate>"
   UAVTRACK_MOT_BIN="$<TARGET_FILE:tool_uavtrack_mot>"
-  UAVTRACK_TRACK_BIN="$<TARGET_FILE:tool_uavtrack_track>")
+  UAVTRACK_TRACK_BIN="$<TARGET_FILE:tool_uavtrack_track>"
+  UAVTRACK_EXPERIMENT_BIN="$<TARGET_FILE:tool_uavtrack_experiment>")
 
 # --- tests/sim ---
 uavtrack_test(sim_test
@@ -78,6 +79,7 @@ uavtrack_test(sim_test
     sim/target_path_test.cc
     sim/scenario_test.cc
     sim/scenario_presets_test.cc
+    sim/scenario_stats_test.cc
   DEPS uavtrack_sim)
 # The recorded flights the scenarios replay (data/mocap/README.md).
 target_compile_definitions(sim_test PRIVATE
@@ -117,3 +119,9 @@ uavtrack_test(track_test
 uavtrack_test(report_test
   SOURCES report/xy_plot_svg_test.cc report/markdown_table_test.cc
   DEPS uavtrack_report)
+
+# --- tests/experiment ---
+uavtrack_test(experiment_test
+  SOURCES experiment/paper_reference_test.cc experiment/paper_report_test.cc experiment/scenario_run_test.cc
+  DEPS uavtrack_experiment)
+target_compile_definitions(experiment_test PRIVATE UAVTRACK_MOCAP_DIR="${PROJECT_SOURCE_DIR}/data/mocap")

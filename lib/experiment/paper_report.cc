@@ -11,6 +11,7 @@
 #include "absl/strings/str_join.h"
 #include "lib/experiment/paper_reference.h"
 #include "lib/report/markdown_table.h"
+#include "lib/sim/mid360_pattern.h"
 
 namespace uavtrack::experiment {
 namespace {
@@ -18,6 +19,7 @@ namespace {
 using report::MarkdownTable;
 
 constexpr const char* kAssociations[] = {"hungarian", "jpda"};
+constexpr double kScanPeriodS = sim::kMid360FramePeriodNs * 1e-9;
 
 std::string Fixed(double value, int decimals) {
   if (std::isnan(value)) return "-";
@@ -132,7 +134,7 @@ std::string FormatScenarioFacts(const ExperimentResults& results) {
       std::string gaps = "-";
       if (!t.gap_lengths_scans.empty()) {
         const auto [lo, hi] = std::minmax_element(t.gap_lengths_scans.begin(), t.gap_lengths_scans.end());
-        gaps = absl::StrFormat("%d, %.1f-%.1f s", t.gap_lengths_scans.size(), *lo * 0.1, *hi * 0.1);
+        gaps = absl::StrFormat("%d, %.1f-%.1f s", t.gap_lengths_scans.size(), *lo * kScanPeriodS, *hi * kScanPeriodS);
       }
       std::string separation = "-";
       if (s.scans > 0) {
@@ -256,7 +258,9 @@ std::string FormatAggregates(const std::vector<ScenarioRun>& runs) {
                        rows) +
          "\nThe paper's note \"JPDA reduces switches by 64% (mean 4.4 to 1.6 across Sc-I, Sc-II, Sc-IV)\" matches "
          "its table only as the mean over all four scenarios (12 cells per method, Sc-III's zeros included): "
-         "over Sc-I, Sc-II, Sc-IV alone its table gives 5.9 and 2.1, as the last rows show.\n";
+         "over Sc-I, Sc-II, Sc-IV alone its table gives 5.9 and 2.1, as the last rows show. Its \"MOTA cost of "
+         "0.003 (0.573 to 0.570)\" and RMSE \"0.676 m to 0.686 m\" are likewise the means over all four (over "
+         "Sc-I, Sc-II, Sc-IV: MOTA 0.588 to 0.585, RMSE 0.651 to 0.663).\n";
 }
 
 std::string FormatFindings(const ScenarioRun& flight, const std::vector<ScenarioRun>& runs) {
@@ -267,7 +271,7 @@ std::string FormatFindings(const ScenarioRun& flight, const std::vector<Scenario
   const eval::DetectorReplay* mr = FindDetection(flight, "MR");
   double best_plain_recall = 0.0;
   std::string best_plain;
-  for (const char* name : {"O", "A", "C", "D"}) {
+  for (const char* name : {"O", "A", "B", "C", "D"}) {
     const eval::DetectorReplay* r = FindDetection(flight, name);
     if (r != nullptr && r->metrics.recall() >= best_plain_recall) {
       best_plain_recall = r->metrics.recall();
@@ -280,7 +284,7 @@ std::string FormatFindings(const ScenarioRun& flight, const std::vector<Scenario
     const bool holds = l3->metrics.recall() > best_plain_recall && l3->metrics.precision() >= 0.5;
     absl::StrAppendFormat(&out,
                           "- *Layer 3 raises recall at minPts 1-2 without wrecking precision* (rule: the better "
-                          "of S1 and MR has a higher recall than the best of O, A, C, D, at precision >= 0.5): "
+                          "of S1 and MR has a higher recall than the best of O, A, B, C, D, at precision >= 0.5): "
                           "%s. %s recall %.3f, precision %.3f; best without Layer 3: %s recall %.3f.",
                           Verdict(holds), l3_name, l3->metrics.recall(), l3->metrics.precision(), best_plain,
                           best_plain_recall);

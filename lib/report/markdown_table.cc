@@ -25,10 +25,15 @@ std::string MarkdownTable(const std::vector<std::string>& header,
     for (const std::string& cell : cells) out.push_back(absl::StrReplaceAll(cell, {{"|", "\\|"}}));
     return out;
   };
-  const std::vector<std::string> head = escape(header);
+  std::vector<std::string> head = escape(header);
   std::vector<std::vector<std::string>> body;
   for (const auto& row : rows) body.push_back(escape(row));
-  std::vector<size_t> widths(head.size(), 3);
+  // A row longer than the header widens the table (extra header cells
+  // empty) rather than losing its last cells.
+  size_t columns = head.size();
+  for (const auto& row : body) columns = std::max(columns, row.size());
+  head.resize(columns);
+  std::vector<size_t> widths(columns, 3);
   for (size_t c = 0; c < head.size(); ++c) {
     widths[c] = std::max(widths[c], head[c].size());
     for (const auto& row : body) {

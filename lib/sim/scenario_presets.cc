@@ -58,22 +58,22 @@ ScenarioSpec TrackingBase(std::string name, std::string description, int num_sca
 }
 
 // Sc-I: both targets patrol lines across the observer's view behind a tower
-// 3.5 m away that rises above the observer: each pass behind it is a
-// detection gap of 3.6 s (target 1, 2 m/s) or 3.7 s (target 2, 2.5 m/s),
-// every 10 s and 8 s. Their patrols, 2.5 m apart in y and 1 m in height, also
+// 3.5 m away that rises above the observer: each pass behind it, at the
+// middle of the patrol where they fly fastest (2.0 and 2.4 m/s), is a
+// detection gap of 3-4 s, every 15 s and 13 s. Their patrols, 2.5 m apart in y and 1 m in height, also
 // take them past each other.
 ScenarioSpec Occlusion(int num_scans) {
   ScenarioSpec spec = TrackingBase(
       "sc1-occlusion", "two F450s patrolling behind a tower: detection gaps of 3-5 s", num_scans);
   spec.scenery.push_back(Building({0.0, 3.5}, {1.5, 0.6}, 16.0));
   spec.targets = {
-      ScenarioTarget{1, 1.0, 0.3, PatrolPath({-10.0, 7.0, 9.0}, {10.0, 7.0, 9.0}, 2.0, 0.1)},
-      ScenarioTarget{2, 1.0, -0.4, PatrolPath({10.0, 9.5, 10.0}, {-10.0, 9.5, 10.0}, 2.5, 0.3)},
+      ScenarioTarget{1, 1.0, 0.3, PatrolPath({-10.0, 7.0, 9.0}, {10.0, 7.0, 9.0}, 1.3, 0.1)},
+      ScenarioTarget{2, 1.0, -0.4, PatrolPath({10.0, 9.5, 10.0}, {-10.0, 9.5, 10.0}, 1.5, 0.3)},
   };
   return spec;
 }
 
-// Sc-II: both targets ride one patrol line 7 m away at 1.5 m/s while weaving
+// Sc-II: both targets ride one patrol line 7 m away (1.5 m/s on average) while weaving
 // around it in opposite phase, swapping sides every 6 s, 0.5 m apart in
 // height: always within 2.7 m of each other, 28 crossings.
 ScenarioSpec Crossings(int num_scans) {

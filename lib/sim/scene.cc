@@ -69,8 +69,10 @@ absl::StatusOr<Scene> Scene::Create(std::vector<Shape> static_shapes,
                std::move(targets), std::move(placed));
 }
 
-void Scene::CastAtStatic(size_t i, const Ray& ray, double min_range,
-                         double& nearest, std::optional<RayHit>& hit) const {
+// Inline: the two loops below call these once per object and ray.
+inline void Scene::CastAtStatic(size_t i, const Ray& ray, double min_range,
+                                double& nearest,
+                                std::optional<RayHit>& hit) const {
   const std::optional<BoundingSphere>& bounds = static_bounds_[i];
   if (bounds && !MayIntersect(ray, *bounds, min_range, nearest)) return;
   const std::optional<double> t =
@@ -81,8 +83,9 @@ void Scene::CastAtStatic(size_t i, const Ray& ray, double min_range,
                static_cast<int>(i)};
 }
 
-void Scene::CastAtTarget(size_t i, const Ray& ray, double min_range,
-                         double& nearest, std::optional<RayHit>& hit) const {
+inline void Scene::CastAtTarget(size_t i, const Ray& ray, double min_range,
+                                double& nearest,
+                                std::optional<RayHit>& hit) const {
   const Target& target = targets_[i];
   const PlacedTarget& placed = placed_[i];
   if (!MayIntersect(ray, placed.bounds, min_range, nearest)) return;
@@ -126,7 +129,7 @@ double PseudoAzimuth(double x, double y) {
   return x < 0.0 ? 2.0 - y / (-x - y) : 3.0 + x / (x - y);
 }
 
-// A sector's index from a PseudoAzimuth.
+// A sector's index from a PseudoAzimuth (which rounding can carry to 4).
 int SectorOf(double pseudo_azimuth, int sectors) {
   const int b = static_cast<int>(pseudo_azimuth * (sectors / 4.0));
   return std::clamp(b, 0, sectors - 1);
@@ -224,8 +227,7 @@ std::optional<RayHit> Scene::RayFan::RayCast(const Eigen::Vector3d& direction,
   if (direction.x() == 0.0 && direction.y() == 0.0) {
     return scene_->RayCast(ray, min_range, max_range);
   }
-  const int b =
-      SectorOf(PseudoAzimuth(direction.x(), direction.y()), kBins);
+  const int b = SectorOf(PseudoAzimuth(direction.x(), direction.y()), kBins);
   const int num_static = static_cast<int>(scene_->static_shapes_.size());
   std::optional<RayHit> hit;
   double nearest = max_range;

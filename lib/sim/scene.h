@@ -92,17 +92,19 @@ class Scene {
 // The objects a ray from the fan's origin can reach, sorted by azimuth: the
 // full circle of azimuth around the origin is cut into kBins sectors, and
 // each sector lists the objects whose bounding sphere, seen from the origin,
-// reaches into it (an unbounded plane, a sphere around the origin or one
-// over or under it reaches into all). A ray then tests only its own sector's
-// objects, in the order RayCast tests them (static shapes, then targets, by
-// index), with RayCast's own tests: what it leaves out is only objects the
-// ray certainly misses, so the answer is the same bit for bit. Building the
-// fan costs a few trigonometric functions per object.
+// reaches into it (into all: the unbounded plane, a sphere around the
+// origin, one whose cone of directions takes in the vertical; a vertical ray
+// tests every object). A ray then tests only its own sector's objects, in
+// the order RayCast tests them (static shapes, then targets, by index), with
+// RayCast's own tests: what it leaves out is only objects the ray certainly
+// misses, so the answer is the same bit for bit. Building the fan costs a
+// few trigonometric functions per object.
 //
 // Keeps a pointer to the scene: it must not outlive it.
 class Scene::RayFan {
  public:
-  // Scene::RayCast(Ray{origin, direction}, min_range, max_range).
+  // Scene::RayCast(Ray{origin, direction}, min_range, max_range); the
+  // direction has unit length, as a Ray's.
   std::optional<RayHit> RayCast(const Eigen::Vector3d& direction,
                                 double min_range, double max_range) const;
 

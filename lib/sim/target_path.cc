@@ -1,10 +1,10 @@
 #include "lib/sim/target_path.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <utility>
 
-#include "lib/sim/triangle_wave.h"
 
 namespace uavtrack::sim {
 
@@ -12,14 +12,14 @@ TargetPath FixedPath(const Eigen::Vector3d& position) {
   return [position](double) { return position; };
 }
 
-TargetPath PatrolPath(const Eigen::Vector3d& from, const Eigen::Vector3d& to, double speed_mps,
+TargetPath PatrolPath(const Eigen::Vector3d& from, const Eigen::Vector3d& to, double mean_speed_mps,
                       double start_fraction) {
-  // One round trip is two lengths; the triangle wave's rising half is the
-  // way out.
-  const double round_trip_s = 2.0 * (to - from).norm() / speed_mps;
-  const double start_phase = 0.5 * start_fraction;
+  const double round_trip_s = 2.0 * (to - from).norm() / mean_speed_mps;
+  // The phase in [0, pi] at which (1 - cos) / 2 equals start_fraction.
+  const double start_phase = std::acos(1.0 - 2.0 * std::clamp(start_fraction, 0.0, 1.0));
   return [=](double t_s) {
-    return Eigen::Vector3d(from + TriangleWave(start_phase + t_s / round_trip_s) * (to - from));
+    const double along = 0.5 * (1.0 - std::cos(2.0 * M_PI * t_s / round_trip_s + start_phase));
+    return Eigen::Vector3d(from + along * (to - from));
   };
 }
 

@@ -25,11 +25,15 @@ using TargetPath = std::function<Eigen::Vector3d(double t_s)>;
 // Standing still at `position`.
 TargetPath FixedPath(const Eigen::Vector3d& position);
 
-// Back and forth between `from` and `to` at constant speed, turning around
-// on the spot; at t = 0 it is `start_fraction` (in [0, 1]) of the way from
-// `from` to `to`, heading towards `to`. A patrol line, or a straight pass
-// when the scenario ends before the first turn.
-TargetPath PatrolPath(const Eigen::Vector3d& from, const Eigen::Vector3d& to, double speed_mps,
+// Back and forth between `from` and `to`, slowing down to turn around at
+// each end as a multirotor must: the position along the segment follows
+// (1 - cos(2 pi t / T)) / 2, T the round-trip period, so the mean speed is
+// `mean_speed_mps`, the peak (mid-segment) pi / 2 times that, and the largest
+// acceleration, at the ends, (pi^2 / 2) mean_speed^2 / length. At t = 0 it
+// is `start_fraction` (in [0, 1]) of the way from `from` to `to`, heading
+// towards `to`. (An instant reversal would be an infinite acceleration that
+// no UAV flies and no constant-velocity tracker is meant to follow.)
+TargetPath PatrolPath(const Eigen::Vector3d& from, const Eigen::Vector3d& to, double mean_speed_mps,
                       double start_fraction = 0.0);
 
 // A horizontal circle about `centre`, counter-clockwise seen from above for a

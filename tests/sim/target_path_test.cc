@@ -1,1 +1,112 @@
-#include <gtest/gtest.h>
+#include "lib/sim/target_path.h"
+
+#include <cmath>
+
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "tests/sim/mocap_data.h"
+
+namespace uavtrack::sim {
+namespace {
+
+void ExpectNear(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double tol = 1e-12) {
+  EXPECT_LT((a - b).norm(), tol) << a.transpose() << " vs " << b.transpose();
+}
+
+TEST(TargetPathTest, FixedPathStaysPut) {
+  const TargetPath path = FixedPath({1, 2, 3});
+  ExpectNear(path(0.0), {1, 2, 3});
+  ExpectNear(path(1e4), {1, 2, 3});
+}
+
+TEST(TargetPathTest, PatrolGoesOutAndBackSlowingToTurn) {
+  // 10 m at a mean 2 m/s: a 10 s round trip.
+  const TargetPath path = PatrolPath({0, 0, 5}, {10, 0, 5}, 2.0);
+  ExpectNear(path(0.0), {0, 0, 5});
+  ExpectNear(path(2.5), {5, 0, 5});
+  ExpectNear(path(5.0), {10, 0, 5});
+  ExpectNear(path(7.5), {5, 0, 5});
+  ExpectNear(path(10.0), {0, 0, 5}, 1e-12);
+  ExpectNear(path(12.5), {5, 0, 5}, 1e-12);
+  auto speed = [&](double t) { return (path(t + 1e-4) - path(t - 1e-4)).norm() / 2e-4; };
+  // Peak speed mid-segment, pi / 2 times the mean; at rest at the ends.
+  EXPECT_NEAR(speed(2.5), M_PI, 1e-6);
+  EXPECT_NEAR(speed(7.5), M_PI, 1e-6);
+  EXPECT_LT(speed(5.0), 1e-3);
+  // The largest acceleration, at the ends: (pi^2 / 2) v^2 / L = 1.97 m/s^2.
+  const double h = 1e-3;
+  const double end_accel = (path(5.0 + h) - 2.0 * path(5.0) + path(5.0 - h)).norm() / (h * h);
+  EXPECT_NEAR(end_accel, M_PI * M_PI / 2.0 * 4.0 / 10.0, 1e-3);
+  // Mean speed over a round trip.
+  double length = 0.0;
+  for (double t = 0.0; t < 10.0; t += 0.001) length += (path(t + 0.001) - path(t)).norm();
+  EXPECT_NEAR(length / 10.0, 2.0, 1e-6);
+}
+
+TEST(TargetPathTest, PatrolStartsPartWayHeadingToTheFarEnd) {
+  const TargetPath path = PatrolPath({0, 0, 0}, {0, 10, 0}, 1.0, 0.3);
+  ExpectNear(path(0.0), {0, 3, 0}, 1e-12);
+  EXPECT_GT(path(0.5).y(), 3.0);  // heading towards `to`
+  const TargetPath at_far_end = PatrolPath({0, 0, 0}, {0, 10, 0}, 1.0, 1.0);
+  ExpectNear(at_far_end(0.0), {0, 10, 0}, 1e-12);
+}
+
+TEST(TargetPathTest, CircleHasItsRadiusPeriodAndDirection) {
+  const Eigen::Vector3d centre(1, -2, 8);
+  const TargetPath ccw = CirclePath(centre, 4.0, 20.0);
+  const TargetPath cw = CirclePath(centre, 4.0, -20.0, M_PI / 2);
+  ExpectNear(ccw(0.0), centre + Eigen::Vector3d(4, 0, 0));
+  ExpectNear(ccw(5.0), centre + Eigen::Vector3d(0, 4, 0));  // a quarter turn counter-clockwise
+  ExpectNear(ccw(20.0), ccw(0.0), 1e-9);
+  ExpectNear(cw(0.0), centre + Eigen::Vector3d(0, 4, 0));
+  ExpectNear(cw(5.0), centre + Eigen::Vector3d(4, 0, 0), 1e-9);  // clockwise
+  for (double t = 0.0; t < 40.0; t += 1.3) {
+    EXPECT_NEAR((ccw(t) - centre).norm(), 4.0, 1e-12);
+    EXPECT_EQ(ccw(t).z(), 8.0);
+  }
+}
+
+TEST(TargetPathTest, FigureEightCrossesItsCentreTwicePerPeriod) {
+  const Eigen::Vector3d centre(0, 9, 8);
+  const TargetPath path = FigureEightPath(centre, 9.0, 6.0, 40.0);
+  ExpectNear(path(0.0), centre);
+  ExpectNear(path(20.0), centre, 1e-9);
+  ExpectNear(path(10.0), centre + Eigen::Vector3d(9, 0, 0), 1e-9);   // far end of one lobe
+  ExpectNear(path(30.0), centre + Eigen::Vector3d(-9, 0, 0), 1e-9);  // of the other
+  // Gerono: y = (b / 2) sin(2 w t), widest at an eighth of the period.
+  EXPECT_NEAR(path(5.0).y() - centre.y(), 3.0, 1e-9);
+  double widest = 0.0;
+  for (double t = 0.0; t < 40.0; t += 0.01) widest = std::max(widest, std::abs(path(t).y() - centre.y()));
+  EXPECT_NEAR(widest, 3.0, 1e-6);
+}
+
+TEST(TargetPathTest, OppositeOscillationsAroundOnePathCrossEveryHalfPeriod) {
+  const TargetPath line = PatrolPath({-9, 7, 8}, {9, 7, 8}, 1.5);
+  const Eigen::Vector3d weave(0, 1.3, 0);
+  const TargetPath a = Sum(line, Oscillation(weave, 12.0));
+  const TargetPath b = Sum(line, Oscillation(-weave, 12.0));
+  EXPECT_NEAR((a(0.0) - b(0.0)).norm(), 2.6, 1e-12);  // widest apart at t = 0
+  EXPECT_NEAR((a(3.0) - b(3.0)).norm(), 0.0, 1e-12);  // meet at a quarter period
+  EXPECT_NEAR((a(6.0) - b(6.0)).norm(), 2.6, 1e-12);
+  EXPECT_LT(a(6.0).y(), b(6.0).y());                  // ... on swapped sides
+  EXPECT_NEAR((a(9.0) - b(9.0)).norm(), 0.0, 1e-12);
+  ExpectNear(a(4.0) + b(4.0), 2.0 * line(4.0));       // symmetric about the line
+}
+
+TEST(TargetPathTest, RecordedPathReplaysTheFlightDisplacedAndShifted) {
+  auto track = MocapTrack::Load(MocapPath("holybro_track_1.csv"));
+  ASSERT_TRUE(track.ok()) << track.status();
+  const Eigen::Vector3d offset(5.6, -8.5, 6.5);
+  const TargetPath path = RecordedPath(*track, offset, 12.0);
+  for (const double t : {0.0, 0.1, 7.35, 40.0}) {
+    const int64_t at = track->start_ns() + static_cast<int64_t>(std::llround((t + 12.0) * 1e9));
+    ExpectNear(path(t), *track->PositionAt(at) + offset, 1e-9);
+  }
+  // Past the recording's end it plays backwards, continuously.
+  const double end_s = (track->end_ns() - track->start_ns()) * 1e-9 - 12.0;
+  EXPECT_LT((path(end_s + 0.01) - path(end_s - 0.01)).norm(), 0.05);
+  ExpectNear(path(end_s + 3.0), path(end_s - 3.0), 1e-6);
+}
+
+}  // namespace
+}  // namespace uavtrack::sim

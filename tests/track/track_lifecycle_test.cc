@@ -107,7 +107,8 @@ TEST(TrackLifecycleTest, EqualDormantAndDeleteTimesDelete) {
 }
 
 TEST(TrackLifecycleTest, TimeoutsAfterAGapBetweenScans) {
-  v1::ManagementConfig config;  // dormant after 1 s, deleted after 10 s
+  v1::ManagementConfig config;  // deleted after 10 s
+  config.set_dormant_after(1.0);
   Track confirmed = NewTrack();
   confirmed.status = TrackStatus::kConfirmed;
   confirmed.state.models[0].mean(0) = 99.0;  // drifted since the last hit

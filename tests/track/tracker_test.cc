@@ -34,6 +34,14 @@ std::unique_ptr<Tracker> MakeTracker(const TrackerConfig& config = TrackerConfig
   return std::move(tracker).value();
 }
 
+// The life-cycle tests below are timed for dormancy after 1 s (the default
+// is 3 s): quicker to step through, and the rules are the same.
+TrackerConfig DormantAfterOneSecond() {
+  TrackerConfig config;
+  config.mutable_management()->set_dormant_after(1.0);
+  return config;
+}
+
 std::vector<TrackEstimate> MustStep(Tracker& tracker, int64_t t_ns,
                                     const std::vector<Detection>& detections) {
   absl::StatusOr<std::vector<TrackEstimate>> out = tracker.Step(t_ns, detections);
@@ -148,7 +156,7 @@ TEST(TrackerTest, NonFiniteDetectionsAreDroppedAndCounted) {
 }
 
 TEST(TrackerTest, EmptyFramesTakeATrackThroughDormancyToDeletion) {
-  auto tracker = MakeTracker();  // dormant after 1 s, deleted after 10 s
+  auto tracker = MakeTracker(DormantAfterOneSecond());  // dormant after 1 s, deleted after 10 s
   const Eigen::Vector3d p(10, 0, 10);
   for (int k = 0; k < 5; ++k) MustStep(*tracker, k * kStepNs, {At(p)});
   std::vector<TrackEstimate> out;
@@ -199,7 +207,7 @@ TEST(TrackerTest, ADormantTrackIsResurrectedWithItsId) {
 }
 
 TEST(TrackerTest, OneClutterDetectionDoesNotKeepALostTrackAlive) {
-  auto tracker = MakeTracker();  // dormant after 1 s, deleted after 10 s
+  auto tracker = MakeTracker(DormantAfterOneSecond());  // dormant after 1 s, deleted after 10 s
   const Eigen::Vector3d p(10, 0, 10);
   for (int k = 0; k < 5; ++k) MustStep(*tracker, k * kStepNs, {At(p)});  // last hit 0.4 s
   std::vector<TrackEstimate> out;
@@ -248,7 +256,7 @@ TEST(TrackerTest, ADormantTrackIsFrozenAtItsLastHit) {
   // where it was last seen, not where the velocity would carry it.
   const auto frames = SimulateStraightTarget(Eigen::Vector3d(0, 5, 12), Eigen::Vector3d(3, 0, 0),
                                              0.05, 40, 5);
-  auto tracker = MakeTracker();
+  auto tracker = MakeTracker(DormantAfterOneSecond());
   for (int k = 0; k < 20; ++k) MustStep(*tracker, frames[k].t_ns, frames[k].detections);
   const Eigen::Vector3d last_seen = frames[19].truth[0].position;
   std::vector<TrackEstimate> out;
@@ -267,7 +275,7 @@ TEST(TrackerTest, TimesWhoseDifferencesWouldOverflowAreRejected) {
 }
 
 TEST(TrackerTest, ADetectionFarFromADormantTrackStartsANewOne) {
-  auto tracker = MakeTracker();
+  auto tracker = MakeTracker(DormantAfterOneSecond());
   const Eigen::Vector3d p(10, 0, 10);
   for (int k = 0; k < 5; ++k) MustStep(*tracker, k * kStepNs, {At(p)});
   for (int k = 5; k < 20; ++k) MustStep(*tracker, k * kStepNs, {});
