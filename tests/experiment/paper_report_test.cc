@@ -17,6 +17,7 @@
 #include "absl/strings/strip.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "tests/testing/markdown_cells.h"
 #include "lib/eval/detection_metrics.h"
 #include "lib/eval/detector_replay.h"
 #include "lib/eval/mot_metrics.h"
@@ -36,19 +37,7 @@ using Row = std::vector<std::string>;
 // --- Reading tables back -----------------------------------------------------
 
 // The trimmed cells of a markdown table line (escaped "\|" kept in a cell).
-Row Cells(absl::string_view line) {
-  Row cells;
-  std::string cell;
-  for (size_t i = 1; i < line.size(); ++i) {
-    if (line[i] == '|' && line[i - 1] != '\\') {
-      cells.push_back(std::string(absl::StripAsciiWhitespace(cell)));
-      cell.clear();
-    } else {
-      cell += line[i];
-    }
-  }
-  return cells;
-}
+Row Cells(absl::string_view line) { return testing_util::MarkdownCells(line); }
 
 // Every table line of `text` (starting with '|'), separators left out.
 std::vector<Row> TableLines(const std::string& text) {

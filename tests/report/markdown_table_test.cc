@@ -11,6 +11,7 @@
 #include "absl/strings/strip.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "tests/testing/markdown_cells.h"
 
 namespace uavtrack::report {
 namespace {
@@ -33,17 +34,7 @@ std::vector<std::string> Cells(const std::string& line) {
   EXPECT_GE(line.size(), 2u);
   EXPECT_EQ(line.front(), '|') << line;
   EXPECT_EQ(line.back(), '|') << line;
-  std::vector<std::string> cells;
-  std::string cell;
-  for (size_t i = 1; i < line.size(); ++i) {
-    if (line[i] == '|' && line[i - 1] != '\\') {
-      cells.push_back(std::string(absl::StripAsciiWhitespace(cell)));
-      cell.clear();
-    } else {
-      cell += line[i];
-    }
-  }
-  return cells;
+  return testing_util::MarkdownCells(line);
 }
 
 std::vector<size_t> Lengths(const std::vector<std::string>& lines) {
