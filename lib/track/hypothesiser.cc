@@ -1,5 +1,6 @@
 #include "lib/track/hypothesiser.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Cholesky>
@@ -85,10 +86,13 @@ HypothesisTable Hypothesiser::GateDormant(int64_t t_ns, absl::Span<const Track* 
   const double max_distance = config_.gating().max_dormant_distance();
   for (int i = 0; i < table.tracks; ++i) {
     const Track& track = *tracks[i];
-    const filter::GaussianState last =
-        filter::FuseImm(track.state);
-    const Eigen::Vector3d last_position = last.mean.head<3>();
+    const filter::GaussianState last = filter::FuseImm(track.state);
     const double since_s = static_cast<double>(t_ns - track.last_hit_ns) / kNsPerS;
+    // Where the target would be had it stopped, and had it flown on.
+    const Eigen::Vector3d stopped = last.mean.head<3>();
+    const Eigen::Vector3d flown_on =
+        stopped + last.mean.tail<3>() *
+                      std::min(since_s, config_.gating().dormant_extrapolation_horizon());
     const double spread = config_.gating().dormant_spread_speed() * since_s;
     Eigen::Matrix3d s = last.covariance.topLeftCorner<3, 3>() + measurement_noise_ +
                         Eigen::Matrix3d::Identity() * (spread * spread);
@@ -96,7 +100,11 @@ HypothesisTable Hypothesiser::GateDormant(int64_t t_ns, absl::Span<const Track* 
     const Eigen::Matrix3d s_inverse = s.inverse();
     const double log_det = std::log(s.determinant());
     for (int k = 0; k < table.detections; ++k) {
-      const Eigen::Vector3d y = detections[candidates[k]] - last_position;
+      const Eigen::Vector3d& z = detections[candidates[k]];
+      const Eigen::Vector3d y_stopped = z - stopped;
+      const Eigen::Vector3d y_flown = z - flown_on;
+      const Eigen::Vector3d y =
+          y_flown.dot(s_inverse * y_flown) < y_stopped.dot(s_inverse * y_stopped) ? y_flown : y_stopped;
       if (y.norm() > max_distance) continue;
       const double d2 = y.dot(s_inverse * y);
       if (!(d2 <= dormant_gate_)) continue;

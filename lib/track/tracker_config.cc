@@ -81,6 +81,8 @@ absl::Status ValidateGating(const v1::GatingConfig& g) {
       CheckInRange("gating.dormant_spread_speed", g.dormant_spread_speed(), 0.0, 100.0));
   UAVTRACK_RETURN_IF_ERROR(
       CheckInRange("gating.max_dormant_distance", g.max_dormant_distance(), 0.0, 1e4));
+  UAVTRACK_RETURN_IF_ERROR(CheckInRange("gating.dormant_extrapolation_horizon",
+                                        g.dormant_extrapolation_horizon(), 0.0, 1e4));
   return absl::OkStatus();
 }
 

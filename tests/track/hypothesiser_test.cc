@@ -137,5 +137,38 @@ TEST(HypothesiserTest, DormantGateGrowsWithTimeAndIsCapped) {
   EXPECT_EQ(subset.detections, 1);
 }
 
+TEST(HypothesiserTest, DormantGateAlsoLooksWhereTheTargetWouldHaveFlownOn) {
+  TrackerConfig config;
+  // A slow spread (0.4 m after 4 s, 0.8 m after 8 s) keeps the two centres'
+  // gates apart.
+  config.mutable_gating()->set_dormant_spread_speed(0.1);
+  config.mutable_gating()->set_dormant_extrapolation_horizon(5.0);
+  const Hypothesiser hypothesiser(config);
+  Track track;
+  track.state = TrackInitiator(config).StartState(Eigen::Vector3d(0, 0, 10));
+  // Last seen at the origin flying +x at 2 m/s.
+  for (filter::GaussianState& model : track.state.models) model.mean.tail<3>() = Eigen::Vector3d(2, 0, 0);
+  track.last_hit_ns = 0;
+  const Track* tracks[] = {&track};
+  // After 4 s behind an obstacle: 8 m on, where it would have flown; 8 m
+  // back, where it would not; and where it was lost.
+  const std::vector<Eigen::Vector3d> z = {Eigen::Vector3d(8.3, 0, 10), Eigen::Vector3d(-8.3, 0, 10),
+                                          Eigen::Vector3d(0.2, 0, 10)};
+  HypothesisTable table = hypothesiser.GateDormant(40 * kStepNs, tracks, z, std::vector<int>{0, 1, 2});
+  ASSERT_EQ(table.gated.size(), 2u);
+  EXPECT_EQ(table.gated[0].detection, 0);
+  EXPECT_NEAR(table.gated[0].anchor_distance, 0.3, 1e-9);  // from the flown-on centre
+  EXPECT_EQ(table.gated[1].detection, 2);
+  EXPECT_NEAR(table.gated[1].anchor_distance, 0.2, 1e-9);  // from the last position
+  // The flown-on centre stops at the horizon: after 8 s it is 10 m on, not 16.
+  const std::vector<Eigen::Vector3d> late = {Eigen::Vector3d(10, 0, 10), Eigen::Vector3d(16, 0, 10)};
+  table = hypothesiser.GateDormant(80 * kStepNs, tracks, late, std::vector<int>{0, 1});
+  ASSERT_EQ(table.gated.size(), 1u);
+  EXPECT_EQ(table.gated[0].detection, 0);
+  // A horizon of 0: the last position only.
+  config.mutable_gating()->set_dormant_extrapolation_horizon(0.0);
+  EXPECT_TRUE(Hypothesiser(config).GateDormant(40 * kStepNs, tracks, z, std::vector<int>{0}).gated.empty());
+}
+
 }  // namespace
 }  // namespace uavtrack::track

@@ -119,6 +119,10 @@ TEST(TrackerConfigTest, RejectsInconsistentLifeCycle) {
               StatusIs(StatusCode::kInvalidArgument,
                        "must be >= management.min_initiation_separation"));
   c = TrackerConfig();
+  c.mutable_gating()->set_dormant_extrapolation_horizon(-1.0);
+  EXPECT_THAT(ValidateTrackerConfig(c),
+              StatusIs(StatusCode::kInvalidArgument, "gating.dormant_extrapolation_horizon"));
+  c = TrackerConfig();
   c.mutable_hungarian()->set_mahalanobis_weight(0.0);
   EXPECT_THAT(ValidateTrackerConfig(c),
               StatusIs(StatusCode::kInvalidArgument, "hungarian.mahalanobis_weight"));

@@ -266,6 +266,37 @@ TEST(TrackerTest, ADormantTrackIsFrozenAtItsLastHit) {
   EXPECT_LT((out[0].position - last_seen).norm(), 0.2);
 }
 
+TEST(TrackerTest, ATargetThatFliesOnBehindAnObstacleKeepsItsIdentity) {
+  // 2 m/s along x, seen for 2 s, hidden for 5 s (dormant after 3 s),
+  // reappearing 10 m on from where it was lost: beyond max_dormant_distance
+  // (8 m) from its last position, at the centre its velocity carried on.
+  // Without that centre (horizon 0) it is a new track.
+  const auto frames = SimulateStraightTarget(Eigen::Vector3d(-8, 5, 12), Eigen::Vector3d(2, 0, 0), 0.05, 90, 7);
+  for (const double horizon : {5.0, 0.0}) {
+    TrackerConfig config;
+    config.mutable_gating()->set_dormant_extrapolation_horizon(horizon);
+    auto tracker = MakeTracker(config);
+    for (int k = 0; k < 20; ++k) MustStep(*tracker, frames[k].t_ns, frames[k].detections);
+    std::vector<TrackEstimate> out;
+    for (int k = 20; k < 70; ++k) out = MustStep(*tracker, frames[k].t_ns, {});
+    ASSERT_EQ(out.size(), 1u);
+    EXPECT_EQ(out[0].status, TrackStatus::kDormant);
+    for (int k = 70; k < 90; ++k) out = MustStep(*tracker, frames[k].t_ns, frames[k].detections);
+    if (horizon > 0.0) {
+      ASSERT_EQ(out.size(), 1u);
+      EXPECT_EQ(out[0].track_id, 1);
+      EXPECT_EQ(out[0].status, TrackStatus::kConfirmed);
+      EXPECT_EQ(tracker->stats().resurrections, 1);
+      EXPECT_EQ(tracker->stats().tracks_started, 1);
+    } else {
+      ASSERT_EQ(out.size(), 2u);
+      EXPECT_EQ(out[0].status, TrackStatus::kDormant);
+      EXPECT_EQ(out[1].track_id, 2);
+      EXPECT_EQ(tracker->stats().resurrections, 0);
+    }
+  }
+}
+
 TEST(TrackerTest, TimesWhoseDifferencesWouldOverflowAreRejected) {
   auto tracker = MakeTracker();
   MustStep(*tracker, std::numeric_limits<int64_t>::min() + 10, {At(Eigen::Vector3d(10, 0, 10))});
