@@ -73,8 +73,9 @@ class Progress {
     // redrawn every 10 %.
     const bool finished = done == total;
     if (state == state_[slot] || (!finished && percent % 10 != 0)) return;
-    state_[slot] = state;
+    // Without a terminal, only completed phases are shown, of every slot.
     if (!tty_ && !finished) return;
+    state_[slot] = state;
     std::vector<std::string> parts;
     for (size_t i = 0; i < names_.size(); ++i) parts.push_back(absl::StrCat(names_[i], " ", state_[i]));
     std::fprintf(stderr, "%s[%4.0f s] %s%s", tty_ ? "\r" : "", Seconds(), absl::StrJoin(parts, " | ").c_str(),
@@ -112,15 +113,15 @@ std::string SafeName(const std::string& name) {
 absl::Status WriteRunFiles(const std::string& out, const experiment::ScenarioRun& run) {
   for (size_t d = 0; d < run.detection.size(); ++d) {
     const std::string dir = absl::StrCat(out, "/detections/", run.name);
-    std::filesystem::create_directories(dir);
+    UAVTRACK_RETURN_IF_ERROR(io::CreateDirectories(dir));
     UAVTRACK_RETURN_IF_ERROR(io::WriteDetectionFile(absl::StrCat(dir, "/", SafeName(run.detector_names[d]), ".csv"),
                                                     run.detection[d].detections));
   }
   for (const experiment::TrackingRun& t : run.tracking) {
     const std::string dir = absl::StrCat(out, "/tracks/", run.name);
-    std::filesystem::create_directories(dir);
+    UAVTRACK_RETURN_IF_ERROR(io::CreateDirectories(dir));
     UAVTRACK_RETURN_IF_ERROR(io::WriteTrackFile(
-        absl::StrCat(dir, "/", SafeName(t.detector), "_", experiment::AssociationName(t.association), ".csv"),
+        absl::StrCat(dir, "/", SafeName(t.detector), "_", track::AssociationMethodName(t.association), ".csv"),
         t.replay.tracks));
   }
   return absl::OkStatus();
@@ -132,10 +133,10 @@ absl::StatusOr<std::vector<std::string>> WriteFigures(const std::string& out, co
   std::vector<std::string> files;
   if (run.tracking.empty()) return files;
   const std::string& detector = run.tracking.front().detector;
-  std::filesystem::create_directories(out + "/figures");
+  UAVTRACK_RETURN_IF_ERROR(io::CreateDirectories(out + "/figures"));
   for (const experiment::TrackingRun& t : run.tracking) {
     if (t.detector != detector) continue;
-    const std::string association = experiment::AssociationName(t.association);
+    const std::string association(track::AssociationMethodName(t.association));
     const report::XyPlot plot = report::MakeTrackPlot(
         absl::StrCat(run.name, ": ", detector, " + ", association, " (truth dashed, tracks solid)"), run.truth,
         t.replay.tracks);
@@ -164,7 +165,7 @@ std::string TableIIICsv(const std::vector<experiment::ScenarioRun>& runs) {
     for (const experiment::TrackingRun& t : run.tracking) {
       const eval::MotMetrics& m = t.mot;
       absl::StrAppendFormat(&csv, "%s,%s,%s,%.6f,%.6f,%d,%.6f,%.6f,%d,%d,%d,%d,%d\n", run.name, t.detector,
-                            experiment::AssociationName(t.association), m.mota, m.rmse_m, m.id_switches, m.motp_m,
+                            track::AssociationMethodName(t.association), m.mota, m.rmse_m, m.id_switches, m.motp_m,
                             m.idf1, m.matches, m.gt, m.false_positives, m.misses, m.fragmentations);
     }
   }
@@ -213,7 +214,14 @@ absl::Status Run(const std::string& command) {
       progress.Update(i, phase, done, total);
     };
   }
-  std::filesystem::create_directories(out + "/logs");
+  // Before the long part: a results directory that cannot be made fails
+  // now, and the previous run's tables and report go, so that they can
+  // never be read as describing the logs this run replaces.
+  UAVTRACK_RETURN_IF_ERROR(io::CreateDirectories(out + "/logs"));
+  for (const char* stale : {"report.md", "table1.csv", "table3.csv"}) {
+    std::error_code ignored;
+    std::filesystem::remove(absl::StrCat(out, "/", stale), ignored);
+  }
 
   std::vector<absl::StatusOr<experiment::ScenarioRun>> runs(names.size(), absl::UnknownError("not run"));
   std::atomic<size_t> next{0};
@@ -229,8 +237,10 @@ absl::Status Run(const std::string& command) {
   results.command = command;
   results.quick = quick || absl::GetFlag(FLAGS_scans) > 0;
   results.seed = absl::GetFlag(FLAGS_seed);
+  for (const auto& run : runs) {
+    if (!run.ok()) return run.status();
+  }
   for (size_t i = 0; i < runs.size(); ++i) {
-    if (!runs[i].ok()) return runs[i].status();
     UAVTRACK_RETURN_IF_ERROR(WriteRunFiles(out, *runs[i]));
     if (i == 0) {
       results.flight = *std::move(runs[i]);
@@ -248,6 +258,8 @@ absl::Status Run(const std::string& command) {
   std::printf("== scenarios\n%s\n", experiment::FormatScenarioFacts(results).c_str());
   std::printf("== Table I (flight)\n%s\n", experiment::FormatTableI(results.flight).c_str());
   std::printf("== minPts sweep (flight)\n%s\n", experiment::FormatMinPtsSweep(results.flight).c_str());
+  std::printf("== detection on the tracking scenarios\n%s\n",
+              experiment::FormatTrackingDetection(results.tracking).c_str());
   std::printf("== Table III (ours)\n%s\n", experiment::FormatTableIII(results.tracking).c_str());
   std::printf("== aggregates\n%s\n", experiment::FormatAggregates(results.tracking).c_str());
   std::printf("== findings\n%s\n", experiment::FormatFindings(results.flight, results.tracking).c_str());

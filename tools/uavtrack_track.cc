@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "absl/flags/flag.h"
+#include "absl/strings/str_cat.h"
 #include "lib/cli/command_line.h"
 #include "lib/config/proto_file.h"
 #include "lib/core/status_macros.h"
@@ -50,13 +51,10 @@ absl::StatusOr<track::TrackerConfig> TrackerConfigFromFlags() {
     UAVTRACK_ASSIGN_OR_RETURN(config, track::LoadTrackerConfig(absl::GetFlag(FLAGS_tracker_config)));
   }
   const std::string method = absl::GetFlag(FLAGS_association);
-  if (method == "hungarian") {
-    config.set_association(v1::ASSOCIATION_HUNGARIAN);
-  } else if (method == "jpda") {
-    config.set_association(v1::ASSOCIATION_JPDA);
-  } else if (!method.empty()) {
-    return absl::InvalidArgumentError("--association = \"" + method + "\": must be hungarian or jpda");
-  }
+  if (method.empty()) return config;
+  absl::StatusOr<v1::AssociationMethod> parsed = track::ParseAssociationMethod(method);
+  if (!parsed.ok()) return absl::InvalidArgumentError(absl::StrCat("--", parsed.status().message()));
+  config.set_association(*parsed);
   return config;
 }
 
@@ -99,7 +97,7 @@ absl::Status Run() {
   const track::TrackerStats& s = replay.stats;
   std::printf("log %s: %zu scans, %zu detections, association %s\n", log.dir().c_str(), log.size(),
               detections.size(),
-              config.association() == v1::ASSOCIATION_JPDA ? "jpda" : "hungarian");
+              std::string(track::AssociationMethodName(config.association())).c_str());
   std::printf(
       "tracker: %lld tracks started, %lld confirmed, %lld resurrected, %lld deleted; dropped %lld non-finite "
       "detections, %lld past max_tracks; %lld filter failures; JPDA approximated clusters %lld (max error bound %g)\n",

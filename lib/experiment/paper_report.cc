@@ -45,7 +45,7 @@ const eval::DetectorReplay* FindDetection(const ScenarioRun& run, const std::str
 
 const TrackingRun* FindTracking(const ScenarioRun& run, const std::string& detector, const std::string& association) {
   for (const TrackingRun& t : run.tracking) {
-    if (t.detector == detector && association == AssociationName(t.association)) return &t;
+    if (t.detector == detector && association == track::AssociationMethodName(t.association)) return &t;
   }
   return nullptr;
 }
@@ -92,7 +92,7 @@ Means OurMeans(const std::vector<ScenarioRun>& runs, const std::string& associat
   for (const ScenarioRun& run : runs) {
     if (std::find(scenarios.begin(), scenarios.end(), run.name) == scenarios.end()) continue;
     for (const TrackingRun& t : run.tracking) {
-      if (association != AssociationName(t.association)) continue;
+      if (association != track::AssociationMethodName(t.association)) continue;
       means.Add(t.mot.mota, t.mot.rmse_m, static_cast<double>(t.mot.id_switches));
     }
   }
@@ -187,6 +187,19 @@ std::string FormatMinPtsSweep(const ScenarioRun& flight) {
   return MarkdownTable({"config", "TP", "FP", "Prec", "Rec", "F1", "Det%", "RMSE m"}, rows);
 }
 
+std::string FormatTrackingDetection(const std::vector<ScenarioRun>& runs) {
+  std::vector<std::vector<std::string>> rows;
+  for (const ScenarioRun& run : runs) {
+    for (size_t i = 0; i < run.detection.size(); ++i) {
+      const eval::DetectionMetrics& m = run.detection[i].metrics;
+      rows.push_back({PaperName(run.name), run.detector_names[i], absl::StrCat(m.tp), absl::StrCat(m.fp),
+                      absl::StrCat(m.fn), Fixed(m.precision(), 3), Fixed(m.recall(), 3),
+                      Fixed(100.0 * m.detection_rate(), 1), Fixed(m.rmse(), 3)});
+    }
+  }
+  return MarkdownTable({"scenario", "det", "TP", "FP", "FN", "Prec", "Rec", "Det%", "RMSE m"}, rows);
+}
+
 std::string FormatTableIII(const std::vector<ScenarioRun>& runs) {
   std::vector<std::string> header = {"det", "assoc"};
   for (const ScenarioRun& run : runs) {
@@ -265,36 +278,44 @@ std::string FormatAggregates(const std::vector<ScenarioRun>& runs) {
 
 std::string FormatFindings(const ScenarioRun& flight, const std::vector<ScenarioRun>& runs) {
   std::string out;
-  // 1. Layer 3 at min_pts 1-2, from the sweep (same eps0 and voxel, Layer 3
-  //    the only change) and from Table I's configs.
-  const eval::DetectorReplay* s1 = FindDetection(flight, "S1");
-  const eval::DetectorReplay* mr = FindDetection(flight, "MR");
-  double best_plain_recall = 0.0;
-  std::string best_plain;
-  for (const char* name : {"O", "A", "B", "C", "D"}) {
-    const eval::DetectorReplay* r = FindDetection(flight, name);
-    if (r != nullptr && r->metrics.recall() >= best_plain_recall) {
-      best_plain_recall = r->metrics.recall();
-      best_plain = name;
-    }
+  // 1. Layer 3 at min_pts 1-2, from the sweep, where it is the only change
+  //    (Table I's configs differ in eps0, voxel and min_pts as well).
+  std::vector<std::string> pairs;
+  bool layer3_holds = true;
+  for (const int min_pts : {1, 2}) {
+    const eval::DetectorReplay* on = FindDetection(flight, absl::StrCat("MR min_pts ", min_pts, " L3 on"));
+    const eval::DetectorReplay* off = FindDetection(flight, absl::StrCat("MR min_pts ", min_pts, " L3 off"));
+    if (on == nullptr || off == nullptr) continue;
+    layer3_holds = layer3_holds && on->metrics.recall() > off->metrics.recall() &&
+                   on->metrics.precision() >= off->metrics.precision() - 0.05;
+    pairs.push_back(absl::StrFormat("%s min_pts %d, Layer 3 takes recall %.3f -> %.3f and precision %.3f -> %.3f",
+                                    pairs.empty() ? "At" : "at", min_pts, off->metrics.recall(), on->metrics.recall(),
+                                    off->metrics.precision(), on->metrics.precision()));
   }
-  if (s1 != nullptr && mr != nullptr && !best_plain.empty()) {
-    const eval::DetectorReplay* l3 = s1->metrics.recall() >= mr->metrics.recall() ? s1 : mr;
-    const std::string l3_name = l3 == s1 ? "S1" : "MR";
-    const bool holds = l3->metrics.recall() > best_plain_recall && l3->metrics.precision() >= 0.5;
+  if (pairs.size() == 2) {
     absl::StrAppendFormat(&out,
-                          "- *Layer 3 raises recall at minPts 1-2 without wrecking precision* (rule: the better "
-                          "of S1 and MR has a higher recall than the best of O, A, B, C, D, at precision >= 0.5): "
-                          "%s. %s recall %.3f, precision %.3f; best without Layer 3: %s recall %.3f.",
-                          Verdict(holds), l3_name, l3->metrics.recall(), l3->metrics.precision(), best_plain,
-                          best_plain_recall);
-    for (const int min_pts : {1, 2}) {
-      const eval::DetectorReplay* on = FindDetection(flight, absl::StrCat("MR min_pts ", min_pts, " L3 on"));
-      const eval::DetectorReplay* off = FindDetection(flight, absl::StrCat("MR min_pts ", min_pts, " L3 off"));
-      if (on == nullptr || off == nullptr) continue;
-      absl::StrAppendFormat(&out, " At min_pts %d, Layer 3 takes precision %.3f -> %.3f and recall %.3f -> %.3f.",
-                            min_pts, off->metrics.precision(), on->metrics.precision(), off->metrics.recall(),
-                            on->metrics.recall());
+                          "- *Layer 3 raises recall at minPts 1-2 without wrecking precision* (rule, from the "
+                          "sweep, where Layer 3 is the only change: at min_pts 1 and at min_pts 2, a higher "
+                          "recall with Layer 3 than without, at a precision lower by at most 0.05): %s. %s.",
+                          Verdict(layer3_holds), absl::StrJoin(pairs, "; "));
+    // The paper's own comparison, across configurations.
+    const eval::DetectorReplay* s1 = FindDetection(flight, "S1");
+    double best_plain_recall = -1.0;
+    std::string best_plain;
+    for (const char* name : {"O", "A", "B", "C", "D"}) {
+      const eval::DetectorReplay* r = FindDetection(flight, name);
+      if (r != nullptr && r->metrics.recall() > best_plain_recall) {
+        best_plain_recall = r->metrics.recall();
+        best_plain = name;
+      }
+    }
+    if (s1 != nullptr && !best_plain.empty()) {
+      absl::StrAppendFormat(&out,
+                            " Across Table I's configurations, as the paper compares them (min_pts and eps0 "
+                            "differ too): S1 (min_pts 1, Layer 3) recall %.3f at precision %.3f; the best "
+                            "without Layer 3, %s, recall %.3f at precision %.3f.",
+                            s1->metrics.recall(), s1->metrics.precision(), best_plain, best_plain_recall,
+                            FindDetection(flight, best_plain)->metrics.precision());
     }
     out += "\n";
   }
@@ -353,6 +374,9 @@ std::string FormatReport(const ExperimentResults& results) {
   out += FormatTableI(results.flight);
   out += "\n### minPts sweep: MR with min_pts 1-4, Layer 3 on and off\n\n";
   out += FormatMinPtsSweep(results.flight);
+  out += "\n## Detection on the tracking scenarios (what the tracker is given)\n\n";
+  out += "Per target-scan, 2 m match distance; occluded target-scans are not counted here.\n\n";
+  out += FormatTrackingDetection(results.tracking);
   out += "\n## Table III: tracking (ours)\n\n";
   out += "Confirmed tracks scored with CLEAR MOT at 2 m against every target-scan, occluded ones included; RMSE "
          "and MOTP over the matches; ID = identity switches.\n\n";
@@ -375,7 +399,7 @@ std::string FormatReport(const ExperimentResults& results) {
   }
   out += "## Why our numbers differ from the paper's\n\n";
   out += "- The paper's flight and its Gazebo scenarios are not public: our scenes, paths and sensor model are "
-         "our own (README.md, \"Scenarios\"), built to each scenario's stated purpose, not fitted to its "
+         "our own (README.md, \"Scenario presets\"), built to each scenario's stated purpose, not fitted to its "
          "numbers.\n"
          "- RMSE here is over matched pairs within the 2 m match distance (detections) or the 2 m MOT threshold "
          "(tracks), so it cannot exceed 2 m; the paper's RMSE definition is not stated and its B row (2.30 m) "
@@ -383,7 +407,19 @@ std::string FormatReport(const ExperimentResults& results) {
          "- Our simulated centroids are exact up to the 2 cm range noise and the target's extent, so RMSE and "
          "MOTP come out well below the paper's 0.5-0.8 m.\n"
          "- Identity switches here include every re-acquisition under a new track id after a track was lost, "
-         "which the sparse detection (recall 0.2-0.6 per target-scan) makes common.\n";
+         "which sparse detection makes common";
+  double min_recall = 1.0, max_recall = 0.0;
+  for (const ScenarioRun& run : results.tracking) {
+    for (const eval::DetectorReplay& d : run.detection) {
+      min_recall = std::min(min_recall, d.metrics.recall());
+      max_recall = std::max(max_recall, d.metrics.recall());
+    }
+  }
+  if (max_recall >= min_recall) {
+    absl::StrAppendFormat(&out, " (recall %.2f-%.2f per target-scan in the tracking scenarios, above)", min_recall,
+                          max_recall);
+  }
+  out += ".\n";
   return out;
 }
 

@@ -34,6 +34,10 @@ std::string FormatTableI(const ScenarioRun& flight);
 // The sweep rows of the flight ("MR min_pts N L3 on/off").
 std::string FormatMinPtsSweep(const ScenarioRun& flight);
 
+// The detectors' own metrics on each tracking scenario: what the tracker
+// is given.
+std::string FormatTrackingDetection(const std::vector<ScenarioRun>& runs);
+
 // Table III in the paper's layout (rows detector x association, columns
 // scenario), with MOTP and IDF1 added; then the paper's Table III.
 std::string FormatTableIII(const std::vector<ScenarioRun>& runs);

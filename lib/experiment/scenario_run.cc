@@ -68,10 +68,6 @@ absl::Status DetectAndTrack(const ScenarioRunOptions& options, ScenarioRun& run)
 
 }  // namespace
 
-const char* AssociationName(v1::AssociationMethod method) {
-  return method == v1::ASSOCIATION_HUNGARIAN ? "hungarian" : "jpda";
-}
-
 absl::StatusOr<ScenarioRun> RunScenario(sim::ScenarioSpec spec, const ScenarioRunOptions& options) {
   ScenarioRun run;
   run.name = spec.name;

@@ -68,9 +68,6 @@ struct ScenarioRun {
 // tracker and the metrics, prefixed with the scenario's name.
 absl::StatusOr<ScenarioRun> RunScenario(sim::ScenarioSpec spec, const ScenarioRunOptions& options);
 
-// "hungarian" / "jpda".
-const char* AssociationName(v1::AssociationMethod method);
-
 }  // namespace uavtrack::experiment
 
 #endif  // UAVTRACK_EXPERIMENT_SCENARIO_RUN_H_

@@ -1,5 +1,7 @@
 #include "lib/io/text_file.h"
 
+#include <filesystem>
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -19,6 +21,16 @@ absl::StatusOr<std::string> ReadTextFile(const std::string& path) {
   buffer << in.rdbuf();
   if (in.bad()) return absl::DataLossError(absl::StrCat(path, ": read error"));
   return buffer.str();
+}
+
+absl::Status CreateDirectories(const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir, ec)) {
+    return absl::PermissionDeniedError(
+        absl::StrCat(dir, ": cannot create the directory", ec ? ": " + ec.message() : std::string()));
+  }
+  return absl::OkStatus();
 }
 
 absl::Status WriteTextFileAtomically(const std::string& path, absl::string_view text) {

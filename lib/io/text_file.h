@@ -20,6 +20,11 @@ absl::StatusOr<std::string> ReadTextFile(const std::string& path);
 // never sees half a file.
 absl::Status WriteTextFileAtomically(const std::string& path, absl::string_view text);
 
+// Creates `dir` and its missing parents; an existing directory is fine.
+// PermissionDenied naming the directory when it cannot be made (e.g. a
+// file is in the way).
+absl::Status CreateDirectories(const std::string& dir);
+
 // One non-blank line of a file and its 1-based number.
 struct TextLine {
   int number = 0;

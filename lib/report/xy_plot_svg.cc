@@ -16,10 +16,15 @@ namespace {
 
 // Tableau 10 (matplotlib's "tab10"): ten colours chosen to stay apart from
 // each other on white and for most colour-vision deficiencies.
-constexpr std::array<const char*, 10> kPalette = {
-    "#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
-    "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf",
+// Tableau 20, its ten strong colours first and their light partners after:
+// a plot's first ten tracks get the strong ones.
+constexpr std::array<const char*, 20> kPalette = {
+    "#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2",
+    "#7f7f7f", "#bcbd22", "#17becf", "#aec7e8", "#ffbb78", "#98df8a", "#ff9896",
+    "#c5b0d5", "#c49c94", "#f7b6d2", "#c7c7c7", "#dbdb8d", "#9edae5",
 };
+// Ground truth in black and greys, dashed: never a track's colour.
+constexpr std::array<const char*, 3> kTruthPalette = {"#000000", "#555555", "#999999"};
 constexpr int64_t kPaletteSize = static_cast<int64_t>(kPalette.size());
 
 // Layout, in px. Text sizes are estimates (no font metrics in a plain text
@@ -445,14 +450,14 @@ XyPlot MakeTrackPlot(std::string title, absl::Span<const TargetTruth> truth,
   // equal times, so the result depends on nothing but the rows.
   std::map<int64_t, std::vector<const TargetTruth*>> truth_by_id;
   for (const TargetTruth& row : truth) truth_by_id[row.target_id].push_back(&row);
+  size_t truth_rank = 0;
   for (auto& [id, rows] : truth_by_id) {
     std::stable_sort(rows.begin(), rows.end(),
                      [](const TargetTruth* a, const TargetTruth* b) { return a->t_ns < b->t_ns; });
     XySeries series;
     series.label = absl::StrCat("truth ", id);
     series.style = LineStyle::kDashed;
-    // (id + 7) mod size, written so that it cannot overflow.
-    series.colour = PaletteColour(id % kPaletteSize + 7);
+    series.colour = kTruthPalette[truth_rank++ % kTruthPalette.size()];
     for (const TargetTruth* row : rows) series.points.emplace_back(row->position.x(), row->position.y());
     plot.series.push_back(std::move(series));
   }
@@ -464,13 +469,16 @@ XyPlot MakeTrackPlot(std::string title, absl::Span<const TargetTruth> truth,
                        (row.status == TrackStatus::kDormant && options.include_dormant);
     if (drawn) tracks_by_id[row.track_id].push_back(&row);
   }
+  // The k-th drawn track (by id, i.e. by creation) gets colour k: distinct
+  // for the first 20 tracks of a plot whatever their ids.
+  int64_t track_rank = 0;
   for (auto& [id, rows] : tracks_by_id) {
     std::stable_sort(rows.begin(), rows.end(),
                      [](const TrackEstimate* a, const TrackEstimate* b) { return a->t_ns < b->t_ns; });
     XySeries series;
     series.label = absl::StrCat("track ", id);
     series.style = LineStyle::kSolid;
-    series.colour = PaletteColour(id);
+    series.colour = PaletteColour(track_rank++);
     for (size_t i = 0; i < rows.size(); ++i) {
       // In double: the difference of two int64 times may not fit an int64.
       const double gap_s =

@@ -7,10 +7,11 @@
 //
 // Common to sc1-sc4: an observer hovering 12 m up with the paper's inverted
 // Mid-360 and landing gear (sc4: cruising slowly back and forth), two F450
-// targets 6-16 m away and 2-5 m below it, so that they give the 2-6 returns
-// per scan that the simulation configurations A_s-C_s (min_pts 2-3) need, a
-// ground well below the detector's h_min, and around them buildings, trees,
-// poles and walking pedestrians: the clutter the paper names.
+// targets 5-16 m away and 2-5 m below it, so that they give the 1-5 returns
+// per scan (means per target) that the simulation configurations A_s-C_s
+// (min_pts 2-3) need, a ground well below the detector's h_min, and around
+// them buildings, trees, poles and walking pedestrians: the clutter the
+// paper names.
 #ifndef UAVTRACK_SIM_SCENARIO_PRESETS_H_
 #define UAVTRACK_SIM_SCENARIO_PRESETS_H_
 

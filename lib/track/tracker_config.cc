@@ -205,4 +205,18 @@ Eigen::Vector3d InitialModelProbabilities(const TrackerConfig& config) {
   return Eigen::Vector3d::Constant(1.0 / 3.0);
 }
 
+absl::string_view AssociationMethodName(v1::AssociationMethod method) {
+  switch (method) {
+    case v1::ASSOCIATION_HUNGARIAN: return "hungarian";
+    case v1::ASSOCIATION_JPDA: return "jpda";
+  }
+  return "unknown";
+}
+
+absl::StatusOr<v1::AssociationMethod> ParseAssociationMethod(absl::string_view name) {
+  if (name == "hungarian") return v1::ASSOCIATION_HUNGARIAN;
+  if (name == "jpda") return v1::ASSOCIATION_JPDA;
+  return absl::InvalidArgumentError(absl::StrCat("association \"", name, "\": must be hungarian or jpda"));
+}
+
 }  // namespace uavtrack::track

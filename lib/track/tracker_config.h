@@ -11,6 +11,7 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
 #include "lib/filter/imm_filter.h"
 #include "uavtrack/v1/tracker_config.pb.h"
 
@@ -26,6 +27,12 @@ absl::Status ValidateTrackerConfig(const TrackerConfig& config);
 // The defaults with the fields of a protobuf text or JSON file on top,
 // validated; errors name the file.
 absl::StatusOr<TrackerConfig> LoadTrackerConfig(const std::string& path);
+
+// "hungarian" or "jpda": the names tools, files and reports use ("unknown"
+// for a value outside the enum).
+absl::string_view AssociationMethodName(v1::AssociationMethod method);
+// The inverse; InvalidArgument naming the accepted names.
+absl::StatusOr<v1::AssociationMethod> ParseAssociationMethod(absl::string_view name);
 
 // The quantile of the chi-square distribution with 3 degrees of freedom:
 // the gate gamma with P(d^2 <= gamma) = probability for a correct

@@ -304,8 +304,11 @@ std::vector<std::pair<std::string, eval::DetectorReplay>> FlightDetectors() {
   return {{"O", Detection(5, 0, 95, 0.3)},     {"A", Detection(3, 0, 97, 0.2)},
           {"B", Detection(20, 50, 80, 1.8)},   {"C", Detection(4, 0, 96, 0.4)},
           {"D", Detection(10, 1, 90, 0.5)},    {"S1", Detection(30, 10, 70, 0.45)},
-          {"MR", Detection(80, 10, 20, 0.35)}, {"MR min_pts 1 L3 on", Detection(40, 10, 60)},
-          {"MR min_pts 1 L3 off", Detection(50, 50, 50)}};
+          {"MR", Detection(80, 10, 20, 0.35)},
+          // The sweep: recall 0.5 -> 0.6 and precision 0.5 -> 0.8 at min_pts 1;
+          // recall 0.3 -> 0.4, precision 0.6 -> 0.889 at min_pts 2.
+          {"MR min_pts 1 L3 on", Detection(60, 15, 40)}, {"MR min_pts 1 L3 off", Detection(50, 50, 50)},
+          {"MR min_pts 2 L3 on", Detection(40, 5, 60)},  {"MR min_pts 2 L3 off", Detection(30, 20, 70)}};
 }
 
 ScenarioRun FlightWith(const std::string& name, const eval::DetectorReplay& replay) {
@@ -327,35 +330,60 @@ std::vector<ScenarioRun> SwitchRuns(std::vector<std::pair<int64_t, int64_t>> hun
   return runs;
 }
 
+TEST(FormatTrackingDetectionTest, OneRowPerScenarioAndDetector) {
+  ScenarioRun run;
+  run.name = "sc2-crossings";
+  run.detector_names = {"A_s", "B_s"};
+  run.detection.resize(2);
+  run.detection[0].metrics.tp = 30;
+  run.detection[0].metrics.fp = 10;
+  run.detection[0].metrics.fn = 70;
+  run.detection[1].metrics.tp = 60;
+  run.detection[1].metrics.fn = 40;
+  const std::string table = FormatTrackingDetection({run});
+  std::vector<Row> rows;
+  for (absl::string_view line : absl::StrSplit(table, '\n', absl::SkipEmpty())) rows.push_back(Cells(line));
+  ASSERT_EQ(rows.size(), 4u);  // header, separator, two rows
+  EXPECT_EQ(rows[2][0], "Sc-II (crossings)");
+  EXPECT_EQ(rows[2][1], "A_s");
+  EXPECT_EQ(rows[2][5], "0.750");  // precision 30 / 40
+  EXPECT_EQ(rows[2][6], "0.300");  // recall 30 / 100
+  EXPECT_EQ(rows[3][1], "B_s");
+  EXPECT_EQ(rows[3][6], "0.600");
+}
+
 TEST(FormatFindingsTest, Layer3FindingHoldsAndFlips) {
   const std::vector<ScenarioRun> none;
   const std::string holds = LineWith(FormatFindings(Flight(FlightDetectors()), none), kLayer3);
   EXPECT_THAT(holds, HasSubstr(kHolds));
-  EXPECT_THAT(holds, HasSubstr("MR recall 0.800, precision 0.889; best without Layer 3: B recall 0.200."));
-  // The sweep's min_pts 1 pair: off 0.500 / 0.500, on 0.800 / 0.400.
-  EXPECT_THAT(holds, HasSubstr("At min_pts 1, Layer 3 takes precision 0.500 -> 0.800 and recall 0.500 -> 0.400."));
-  EXPECT_THAT(holds, Not(HasSubstr("At min_pts 2")));
+  EXPECT_THAT(holds, HasSubstr("At min_pts 1, Layer 3 takes recall 0.500 -> 0.600 and precision 0.500 -> 0.800"));
+  EXPECT_THAT(holds, HasSubstr("at min_pts 2, Layer 3 takes recall 0.300 -> 0.400 and precision 0.600 -> 0.889"));
+  // The paper's cross-configuration comparison, as context.
+  EXPECT_THAT(holds, HasSubstr("S1 (min_pts 1, Layer 3) recall 0.300 at precision 0.750; the best without "
+                               "Layer 3, B, recall 0.200 at precision 0.286."));
 
-  // MR's precision below 0.5 (80 / 200), S1's recall below MR's.
-  const std::string imprecise =
-      LineWith(FormatFindings(FlightWith("MR", Detection(80, 120, 20, 0.35)), none), kLayer3);
-  EXPECT_THAT(imprecise, HasSubstr(kDoesNotHold));
-  EXPECT_THAT(imprecise, Not(HasSubstr(kHolds)));
-
-  // A config without Layer 3 (C) recalls more than S1 and MR.
-  const std::string beaten = LineWith(FormatFindings(FlightWith("C", Detection(90, 0, 10, 0.4)), none), kLayer3);
-  EXPECT_THAT(beaten, HasSubstr(kDoesNotHold));
-  EXPECT_THAT(beaten, HasSubstr("best without Layer 3: C recall 0.900"));
-
-  // S1 recalls more than MR: S1 is the one judged.
-  const std::string s1 = LineWith(FormatFindings(FlightWith("S1", Detection(85, 15, 15, 0.4)), none), kLayer3);
-  EXPECT_THAT(s1, HasSubstr(kHolds));
-  EXPECT_THAT(s1, HasSubstr("S1 recall 0.850, precision 0.850"));
+  // Layer 3 costing recall at min_pts 2 (0.3 -> 0.25): does not hold.
+  const std::string costs =
+      LineWith(FormatFindings(FlightWith("MR min_pts 2 L3 on", Detection(25, 1, 75)), none), kLayer3);
+  EXPECT_THAT(costs, HasSubstr(kDoesNotHold));
+  // Equal recall is not a rise either.
+  const std::string equal =
+      LineWith(FormatFindings(FlightWith("MR min_pts 1 L3 on", Detection(50, 10, 50)), none), kLayer3);
+  EXPECT_THAT(equal, HasSubstr(kDoesNotHold));
+  // Recall up but precision down by more than 0.05 (0.5 -> 0.4): wrecked.
+  const std::string wrecked =
+      LineWith(FormatFindings(FlightWith("MR min_pts 1 L3 on", Detection(60, 90, 40)), none), kLayer3);
+  EXPECT_THAT(wrecked, HasSubstr(kDoesNotHold));
+  // Precision down by exactly the 0.05 allowed (0.5 -> 0.45 is within it).
+  const std::string within =
+      LineWith(FormatFindings(FlightWith("MR min_pts 1 L3 on", Detection(54, 66, 46)), none), kLayer3);
+  EXPECT_THAT(within, HasSubstr(kHolds));
 }
 
-TEST(FormatFindingsTest, Layer3FindingNeedsS1MrAndAPlainConfig) {
-  const std::string text = FormatFindings(Flight({{"MR", Detection(8, 1, 2)}, {"O", Detection(1, 0, 9)}}), {});
-  EXPECT_THAT(text, Not(HasSubstr(kLayer3)));
+TEST(FormatFindingsTest, Layer3FindingNeedsBothSweepPairs) {
+  auto detectors = FlightDetectors();
+  detectors.pop_back();  // no "MR min_pts 2 L3 off"
+  EXPECT_THAT(FormatFindings(Flight(detectors), {}), Not(HasSubstr(kLayer3)));
 }
 
 TEST(FormatFindingsTest, PermissiveBFindingHoldsAndFlips) {

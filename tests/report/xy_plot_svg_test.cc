@@ -472,20 +472,21 @@ TEST(XyPlotSvgTest, ThousandsOfPointsStaySmall) {
 
 TEST(XyPlotSvgTest, PaletteCyclesAndIsStable) {
   std::set<std::string> distinct;
-  for (int64_t i = 0; i < 10; ++i) {
+  for (int64_t i = 0; i < 20; ++i) {
     const std::string c = PaletteColour(i);
     ASSERT_EQ(c.size(), 7u);
     EXPECT_EQ(c[0], '#');
     distinct.insert(c);
-    EXPECT_EQ(PaletteColour(i + 10), c);
+    EXPECT_EQ(PaletteColour(i + 20), c);
     EXPECT_EQ(PaletteColour(i + 1000), c);
-    EXPECT_EQ(PaletteColour(i - 10), c);
+    EXPECT_EQ(PaletteColour(i - 20), c);
   }
-  EXPECT_EQ(distinct.size(), 10u);
-  EXPECT_EQ(PaletteColour(0), "#1f77b4");  // Tableau 10, so plots match matplotlib's
-  EXPECT_EQ(PaletteColour(-1), PaletteColour(9));
-  EXPECT_EQ(PaletteColour(std::numeric_limits<int64_t>::min()), PaletteColour(2));  // ...808 = 2 mod 10
-  EXPECT_EQ(PaletteColour(std::numeric_limits<int64_t>::max()), PaletteColour(7));  // ...807 = 7 mod 10
+  EXPECT_EQ(distinct.size(), 20u);
+  EXPECT_EQ(PaletteColour(0), "#1f77b4");  // Tableau's, so plots match matplotlib's
+  EXPECT_EQ(PaletteColour(10), "#aec7e8");  // the light partners after the strong ten
+  EXPECT_EQ(PaletteColour(-1), PaletteColour(19));
+  EXPECT_EQ(PaletteColour(std::numeric_limits<int64_t>::min()), PaletteColour(12));  // ...808 = 12 mod 20
+  EXPECT_EQ(PaletteColour(std::numeric_limits<int64_t>::max()), PaletteColour(7));   // ...807 = 7 mod 20
 }
 
 TargetTruth Truth(double t_s, int64_t id, double x, double y, bool visible = true) {
@@ -523,21 +524,34 @@ TEST(TrackPlotTest, OneDashedTruthSeriesPerTargetWithAllItsRowsInTimeOrder) {
   ASSERT_EQ(plot.series.size(), 2u);
   EXPECT_EQ(plot.series[0].label, "truth 1");
   EXPECT_EQ(plot.series[0].style, LineStyle::kDashed);
-  EXPECT_EQ(plot.series[0].colour, PaletteColour(8));
+  EXPECT_EQ(plot.series[0].colour, "#000000");
   EXPECT_THAT(Xs(plot.series[0]), ElementsAre(0, 1, 2));  // not split at the 4.9 s gap
   EXPECT_EQ(plot.series[0].points[2], Eigen::Vector2d(2, 3));
   EXPECT_EQ(plot.series[1].label, "truth 2");
-  EXPECT_EQ(plot.series[1].colour, PaletteColour(9));
+  EXPECT_EQ(plot.series[1].colour, "#555555");
   EXPECT_THAT(Xs(plot.series[1]), ElementsAre(10, 11, 12));  // the invisible row too
 }
 
-TEST(TrackPlotTest, TruthColoursAreOffsetForAnyId) {
-  const std::vector<TargetTruth> truth = {Truth(0, -3, 0, 0), Truth(0, 0, 0, 0), Truth(0, 13, 0, 0)};
-  const XyPlot plot = MakeTrackPlot("", truth, {});
-  ASSERT_EQ(plot.series.size(), 3u);
-  EXPECT_EQ(plot.series[0].colour, PaletteColour(4));
-  EXPECT_EQ(plot.series[1].colour, PaletteColour(7));
-  EXPECT_EQ(plot.series[2].colour, PaletteColour(0));
+TEST(TrackPlotTest, EveryTrackOfAPlotHasItsOwnColourAndTruthNoneOfThem) {
+  // Ids as a long run gives them: 3, 13, 23, ... would share one colour if
+  // colours came from the id modulo the palette.
+  std::vector<TrackEstimate> tracks;
+  for (int64_t k = 0; k < 20; ++k) tracks.push_back(Track(0.1 * k, 3 + 10 * k, static_cast<double>(k), 0));
+  const std::vector<TargetTruth> truth = {Truth(0, 1, 0, 0), Truth(0, 2, 5, 0), Truth(0, 13, 9, 0)};
+  const XyPlot plot = MakeTrackPlot("", truth, tracks);
+  ASSERT_EQ(plot.series.size(), 23u);
+  std::set<std::string> truth_colours, track_colours;
+  for (const XySeries& s : plot.series) {
+    (s.style == LineStyle::kDashed ? truth_colours : track_colours).insert(s.colour);
+  }
+  EXPECT_EQ(track_colours.size(), 20u);
+  EXPECT_EQ(truth_colours.size(), 3u);
+  for (const std::string& c : truth_colours) EXPECT_EQ(track_colours.count(c), 0u) << c;
+  // The k-th track by id gets colour k, whatever its id.
+  EXPECT_EQ(plot.series[3].label, "track 3");
+  EXPECT_EQ(plot.series[3].colour, PaletteColour(0));
+  EXPECT_EQ(plot.series[4].label, "track 13");
+  EXPECT_EQ(plot.series[4].colour, PaletteColour(1));
 }
 
 TEST(TrackPlotTest, KeepsConfirmedRowsAndOthersOnlyWhenAsked) {
@@ -577,7 +591,7 @@ TEST(TrackPlotTest, SplitsATrackWhereItsRowsAreFurtherApartThanMaxGap) {
   EXPECT_THAT(Xs(plot.series[2]), ElementsAre(5));
   for (const XySeries& s : plot.series) {
     EXPECT_EQ(s.label, "track 7");
-    EXPECT_EQ(s.colour, PaletteColour(7));
+    EXPECT_EQ(s.colour, PaletteColour(0));  // the plot's first track
     EXPECT_EQ(s.style, LineStyle::kSolid);
   }
   plot = MakeTrackPlot("", {}, tracks, {.max_gap_s = 10});
@@ -606,8 +620,9 @@ TEST(TrackPlotTest, GroupsIdsAndOrdersTruthThenTracksByIdThenTime) {
   EXPECT_THAT(Xs(plot.series[2]), ElementsAre(30, 31));
   EXPECT_THAT(Xs(plot.series[3]), ElementsAre(50, 51));
   EXPECT_THAT(Xs(plot.series[4]), ElementsAre(52, 53));
-  EXPECT_EQ(plot.series[2].colour, PaletteColour(3));
-  EXPECT_EQ(plot.series[3].colour, PaletteColour(5));
+  EXPECT_EQ(plot.series[2].colour, PaletteColour(0));
+  EXPECT_EQ(plot.series[3].colour, PaletteColour(1));
+  EXPECT_EQ(plot.series[4].colour, PaletteColour(1));  // track 5 after its gap
   EXPECT_TRUE(plot.markers.empty());
 }
 

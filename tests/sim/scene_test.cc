@@ -147,6 +147,64 @@ TEST(SceneTest, PruningNeverChangesTheAnswer) {
   EXPECT_GT(target_hits, 100);
 }
 
+// A fan's answer equals RayCast's bit for bit: its sectors may only leave
+// out objects a ray certainly misses. Rays from several origins, one of them
+// inside bounding spheres (among the targets) and one inside a building,
+// in random directions and the ones where sector arithmetic breaks: along
+// -x (azimuth +-pi, where the sectors wrap), along +x, straight up and down,
+// and within a hair of vertical.
+TEST(SceneTest, AFanAnswersExactlyAsRayCast) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  auto random_vector = [&](double scale) {
+    return Eigen::Vector3d(scale * u(rng), scale * u(rng), scale * u(rng));
+  };
+  std::vector<Shape> shapes = {HorizontalPlane{0.0, 0.2}, Box{Eigen::Vector3d(-6, 0, 5),
+                                                              Eigen::Vector3d(1, 8, 5),
+                                                              Eigen::Quaterniond::Identity(), 0.4}};
+  for (int i = 0; i < 12; ++i) {
+    shapes.push_back(Box{Eigen::Vector3d(0, 0, 4) + random_vector(15), Eigen::Vector3d(1, 2, 3) + random_vector(0.5),
+                         Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized(), 0.4});
+    shapes.push_back(Cylinder{Eigen::Vector3d(0, 0, 4) + random_vector(15), random_vector(1).normalized(),
+                              0.2 + 0.1 * u(rng), 2 + u(rng), 0.4});
+    shapes.push_back(Sphere{Eigen::Vector3d(0, 0, 4) + random_vector(15), 1.5 + u(rng), 0.15});
+  }
+  std::vector<Target> targets;
+  for (int i = 0; i < 8; ++i) targets.push_back(MakeTarget(i, Eigen::Vector3d(3, 0, 8) + random_vector(1.5), u(rng)));
+  const auto scene = Scene::Create(shapes, targets);
+  ASSERT_TRUE(scene.ok()) << scene.status();
+
+  const std::vector<Eigen::Vector3d> origins = {Eigen::Vector3d(0, 0, 10), Eigen::Vector3d(3, 0, 8),
+                                                Eigen::Vector3d(-6, 0, 5), Eigen::Vector3d(12, -7, 2)};
+  std::vector<Eigen::Vector3d> directions = {-Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitX(),
+                                             Eigen::Vector3d::UnitZ(), -Eigen::Vector3d::UnitZ(),
+                                             Eigen::Vector3d(1e-9, 0, 1).normalized(),
+                                             Eigen::Vector3d(-1, 1e-12, 0).normalized(),
+                                             Eigen::Vector3d(-1, -1e-12, 0).normalized()};
+  for (int i = 0; i < 20000; ++i) directions.push_back(random_vector(1).normalized());
+  int hits = 0, target_hits = 0;
+  for (const Eigen::Vector3d& origin : origins) {
+    const Scene::RayFan fan = scene->FanFrom(origin);
+    for (size_t k = 0; k < directions.size(); ++k) {
+      // Every 7th ray aimed at a target, so that the small ones are hit.
+      Eigen::Vector3d d = directions[k];
+      if (k % 7 == 6) d = (targets[k % targets.size()].position + random_vector(0.3) - origin).normalized();
+      const std::optional<RayHit> expected = scene->RayCast(Ray{origin, d}, 0.1, 60.0);
+      const std::optional<RayHit> got = fan.RayCast(d, 0.1, 60.0);
+      ASSERT_EQ(got.has_value(), expected.has_value()) << "origin " << origin.transpose() << " ray " << k;
+      if (!got) continue;
+      ++hits;
+      target_hits += got->kind == HitKind::kTarget;
+      ASSERT_EQ(got->range, expected->range) << k;  // bit for bit
+      ASSERT_EQ(got->kind, expected->kind) << k;
+      ASSERT_EQ(got->index, expected->index) << k;
+      ASSERT_EQ(got->reflectivity, expected->reflectivity) << k;
+    }
+  }
+  EXPECT_GT(hits, 40000);
+  EXPECT_GT(target_hits, 500);
+}
+
 TEST(SceneTest, RejectsBadContentNamingIt) {
   EXPECT_THAT(Scene::Create({Sphere{}, Sphere{{0, 0, 0}, 0.0, 0.5}}, {}).status().message(),
               HasSubstr("static shape 1: sphere radius"));
