@@ -5,6 +5,7 @@
 #include "absl/strings/str_cat.h"
 #include "lib/core/status_macros.h"
 #include "lib/detect/detector_config.h"
+#include "lib/sim/scenario_presets.h"
 
 namespace uavtrack::experiment {
 
@@ -34,12 +35,11 @@ const std::vector<PaperTrackingCell>& PaperTableIII() {
       {"C_s", "hungarian", {{0.626, 0.657, 5}, {0.640, 0.778, 12}, {0.536, 0.838, 0}, {0.507, 0.520, 1}}},
       {"C_s", "jpda", {{0.612, 0.716, 0}, {0.606, 0.740, 7}, {0.544, 0.841, 0}, {0.544, 0.600, 0}}},
   };
-  static const char* const kScenarios[] = {"sc1-occlusion", "sc2-crossings", "sc3-separated", "sc4-moderate"};
   static const auto* cells = [] {
     auto* out = new std::vector<PaperTrackingCell>;
     for (const Row& row : kRows) {
       for (int s = 0; s < 4; ++s) {
-        out->push_back({row.detector, row.association, kScenarios[s], row.cells[s][0], row.cells[s][1],
+        out->push_back({row.detector, row.association, sim::TrackingScenarioNames()[s], row.cells[s][0], row.cells[s][1],
                         static_cast<int>(row.cells[s][2])});
       }
     }

@@ -12,6 +12,7 @@
 #include "lib/experiment/paper_reference.h"
 #include "lib/report/markdown_table.h"
 #include "lib/sim/mid360_pattern.h"
+#include "lib/sim/scenario_presets.h"
 
 namespace uavtrack::experiment {
 namespace {
@@ -109,11 +110,8 @@ Means PaperMeans(const std::string& association, const std::vector<std::string>&
   return means;
 }
 
-const std::vector<std::string>& AllFour() {
-  static const auto* names =
-      new std::vector<std::string>{"sc1-occlusion", "sc2-crossings", "sc3-separated", "sc4-moderate"};
-  return *names;
-}
+// The paper's four scenarios, in its order.
+const std::vector<std::string>& AllFour() { return sim::TrackingScenarioNames(); }
 
 const std::vector<std::string>& WithoutSeparated() {
   static const auto* names = new std::vector<std::string>{"sc1-occlusion", "sc2-crossings", "sc4-moderate"};
