@@ -124,3 +124,8 @@ uavtrack_library(uavtrack_experiment
   SOURCES experiment/scenario_run.cc experiment/paper_reference.cc experiment/paper_report.cc
   DEPS uavtrack_sim uavtrack_eval uavtrack_detect uavtrack_track uavtrack_io uavtrack_report
        absl::status absl::statusor absl::strings absl::str_format)
+
+# --- lib/session: a perception session (detectors per sensor, one tracker), what the service hosts ---
+uavtrack_library(uavtrack_session
+  SOURCES session/reorder_buffer.cc session/perception_session.cc
+  DEPS uavtrack_core uavtrack_detect uavtrack_track absl::status absl::statusor absl::strings)

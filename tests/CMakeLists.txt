@@ -125,3 +125,8 @@ uavtrack_test(experiment_test
   SOURCES experiment/paper_reference_test.cc experiment/paper_report_test.cc experiment/scenario_run_test.cc
   DEPS uavtrack_experiment)
 target_compile_definitions(experiment_test PRIVATE UAVTRACK_MOCAP_DIR="${PROJECT_SOURCE_DIR}/data/mocap")
+
+# --- tests/session ---
+uavtrack_test(session_test
+  SOURCES session/reorder_buffer_test.cc session/perception_session_test.cc
+  DEPS uavtrack_session uavtrack_sim)

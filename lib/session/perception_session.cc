@@ -1,0 +1,116 @@
+#include "lib/session/perception_session.h"
+
+#include <optional>
+#include <utility>
+
+#include "absl/status/status.h"
+#include "absl/strings/str_cat.h"
+#include "lib/core/status_macros.h"
+
+namespace uavtrack::session {
+
+absl::StatusOr<std::unique_ptr<PerceptionSession>> PerceptionSession::Create(const detect::DetectorConfig& detector,
+                                                                             const track::TrackerConfig& tracker,
+                                                                             const SessionOptions& options) {
+  if (options.reorder_window_ns < 0) {
+    return absl::InvalidArgumentError(absl::StrCat("reorder_window_ns = ", options.reorder_window_ns, ": must be >= 0"));
+  }
+  if (static_cast<int>(options.expected_sensors.size()) > options.max_sensors) {
+    return absl::InvalidArgumentError(absl::StrCat(options.expected_sensors.size(),
+                                                   " expected_sensors: more than max_sensors = ", options.max_sensors));
+  }
+  if (options.max_sensors < 1) {
+    return absl::InvalidArgumentError(absl::StrCat("max_sensors = ", options.max_sensors, ": must be >= 1"));
+  }
+  if (options.max_points_per_scan < 1) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("max_points_per_scan = ", options.max_points_per_scan, ": must be >= 1"));
+  }
+  UAVTRACK_ASSIGN_OR_RETURN(detect::DetectorConfig resolved, detect::ResolveDetectorConfig(detector));
+  // A first detector proves the config usable before any scan arrives.
+  UAVTRACK_RETURN_IF_ERROR(detect::Detector::Create(resolved).status());
+  UAVTRACK_ASSIGN_OR_RETURN(std::unique_ptr<track::Tracker> made, track::Tracker::Create(tracker));
+  return std::unique_ptr<PerceptionSession>(
+      new PerceptionSession(std::move(resolved), std::move(made), tracker, options));
+}
+
+absl::StatusOr<std::vector<Frame>> PerceptionSession::Submit(Scan scan, const Pose& pose) {
+  auto reject = [this](absl::Status status) {
+    ++stats_.rejected_scans;
+    if (absl::IsOutOfRange(status)) ++stats_.late_scans;
+    return status;
+  };
+  absl::StatusOr<Pose> valid_pose = ValidatePose(pose);
+  if (!valid_pose.ok()) return reject(valid_pose.status());
+  if (!scan.time_offset_ns.empty() && scan.time_offset_ns.size() != scan.points.size()) {
+    return reject(absl::InvalidArgumentError(absl::StrCat("time_offset_ns has ", scan.time_offset_ns.size(),
+                                                          " entries for ", scan.points.size(), " points")));
+  }
+  if (static_cast<int64_t>(scan.points.size()) > options_.max_points_per_scan) {
+    return reject(absl::ResourceExhaustedError(absl::StrCat("scan has ", scan.points.size(),
+                                                            " points, more than max_points_per_scan = ",
+                                                            options_.max_points_per_scan)));
+  }
+  const bool new_sensor = detectors_.find(scan.sensor_id) == detectors_.end();
+  if (new_sensor && static_cast<int>(detectors_.size()) >= options_.max_sensors) {
+    return reject(absl::ResourceExhaustedError(absl::StrCat("sensor \"", scan.sensor_id, "\": the session already has ",
+                                                            options_.max_sensors, " sensors (max_sensors)")));
+  }
+  // The new sensor's detector is made first and kept only if the scan is
+  // accepted: a rejected scan changes nothing.
+  std::optional<detect::Detector> detector;
+  if (new_sensor) {
+    absl::StatusOr<detect::Detector> made = detect::Detector::Create(detector_config_);
+    if (!made.ok()) return reject(absl::InternalError(made.status().message()));
+    detector = *std::move(made);
+  }
+  const std::string sensor = scan.sensor_id;
+  const int64_t points = static_cast<int64_t>(scan.points.size());
+  if (absl::Status s = buffer_.Add(TimedScan{std::move(scan), *valid_pose}); !s.ok()) return reject(s);
+  if (detector) {
+    detectors_.emplace(sensor, *std::move(detector));
+    stats_.sensors = static_cast<int>(detectors_.size());
+  }
+  ++stats_.scans;
+  stats_.points += points;
+  return Process(buffer_.TakeReady());
+}
+
+absl::StatusOr<std::vector<Frame>> PerceptionSession::Flush() { return Process(buffer_.TakeAll()); }
+
+absl::StatusOr<std::vector<Frame>> PerceptionSession::Process(std::vector<TimedScan> scans) {
+  std::vector<Frame> frames;
+  for (size_t begin = 0; begin < scans.size();) {
+    // The scans of one instant (several sensors) make one tracker step.
+    size_t end = begin;
+    std::vector<Detection> step_detections;
+    while (end < scans.size() && scans[end].scan.t_ns == scans[begin].scan.t_ns) {
+      const TimedScan& timed = scans[end];
+      absl::StatusOr<detect::DetectorOutput> out = detectors_.at(timed.scan.sensor_id).Process(timed.scan, timed.pose);
+      if (!out.ok()) {
+        return absl::InternalError(absl::StrCat("detector of sensor \"", timed.scan.sensor_id, "\" at t_ns ",
+                                                timed.scan.t_ns, ": ", out.status().message()));
+      }
+      Frame frame;
+      frame.t_ns = timed.scan.t_ns;
+      frame.sensor_id = timed.scan.sensor_id;
+      frame.detections = std::move(out->detections);
+      step_detections.insert(step_detections.end(), frame.detections.begin(), frame.detections.end());
+      stats_.detections += static_cast<int64_t>(frame.detections.size());
+      frames.push_back(std::move(frame));
+      ++end;
+    }
+    absl::StatusOr<std::vector<TrackEstimate>> tracks = tracker_->Step(scans[begin].scan.t_ns, step_detections);
+    if (!tracks.ok()) {
+      return absl::InternalError(
+          absl::StrCat("tracker at t_ns ", scans[begin].scan.t_ns, ": ", tracks.status().message()));
+    }
+    ++stats_.tracker_steps;
+    for (size_t k = frames.size() - (end - begin); k < frames.size(); ++k) frames[k].tracks = *tracks;
+    stats_.frames += static_cast<int64_t>(end - begin);
+    begin = end;
+  }
+  return frames;
+}
+
+}  // namespace uavtrack::session

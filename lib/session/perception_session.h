@@ -1,0 +1,115 @@
+// One perception session: what the service hosts per client group. It takes
+// scans with their ego poses from one or more sensors (observer UAVs
+// tracking in one global frame), runs one detector per sensor and one
+// tracker for the session, and returns, per scan, that scan's detections and
+// the tracks after it. No network here: the gRPC service only translates
+// between protobuf and these types, so the service's tracks equal a direct
+// library run on the same log by construction.
+#ifndef UAVTRACK_SESSION_PERCEPTION_SESSION_H_
+#define UAVTRACK_SESSION_PERCEPTION_SESSION_H_
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "lib/core/detection.h"
+#include "lib/core/pose.h"
+#include "lib/core/scan.h"
+#include "lib/core/track_estimate.h"
+#include "lib/detect/detector.h"
+#include "lib/detect/detector_config.h"
+#include "lib/session/reorder_buffer.h"
+#include "lib/track/tracker.h"
+#include "lib/track/tracker_config.h"
+
+namespace uavtrack::session {
+
+struct SessionOptions {
+  // How long (ns of scan time) a scan waits for a slower sensor's earlier
+  // scans before it is processed without them: two Mid-360 frames. With
+  // one sensor, scans are processed as they come.
+  int64_t reorder_window_ns = 200'000'000;
+  // The sensors the session waits for from its first scan (several
+  // observers starting together); others join with their first scan, which
+  // is late if scans after it were already processed.
+  std::vector<std::string> expected_sensors;
+  // Detectors are made per sensor id; a session accepts at most this many.
+  int max_sensors = 16;
+  // Scans with more points are rejected (ResourceExhausted): one Mid-360
+  // frame has 20,000; ten times that is not a Mid-360.
+  int64_t max_points_per_scan = 200'000;
+};
+
+// The result of one scan.
+struct Frame {
+  int64_t t_ns = 0;
+  std::string sensor_id;
+  std::vector<Detection> detections;  // this scan's
+  // The tracker's estimates after the step at t_ns (all statuses); scans of
+  // several sensors at the same t_ns share one step and these.
+  std::vector<TrackEstimate> tracks;
+};
+
+struct SessionStats {
+  int64_t scans = 0;            // accepted
+  int64_t points = 0;           // in accepted scans
+  int64_t detections = 0;
+  int64_t frames = 0;           // processed scans
+  int64_t tracker_steps = 0;
+  int64_t rejected_scans = 0;   // any error
+  int64_t late_scans = 0;       // of those, late for the re-order window
+  int sensors = 0;
+};
+
+class PerceptionSession {
+ public:
+  // The configs are resolved and validated (their errors, InvalidArgument
+  // naming the field); InvalidArgument for negative or zero options.
+  static absl::StatusOr<std::unique_ptr<PerceptionSession>> Create(const detect::DetectorConfig& detector,
+                                                                   const track::TrackerConfig& tracker,
+                                                                   const SessionOptions& options = {});
+
+  // Accepts one scan (scan.sensor_id names the sensor, empty is a name too)
+  // and returns the frames that became ready, in timestamp order: with one
+  // sensor, this scan's. Errors leave the session as it was:
+  // InvalidArgument for a pose ValidatePose rejects, time offsets not
+  // matching the points, or a scan not later than its sensor's previous;
+  // OutOfRange for a scan later than the re-order window allows;
+  // ResourceExhausted past max_sensors or max_points_per_scan; Internal
+  // when the detector or tracker fails (the session should then be closed).
+  absl::StatusOr<std::vector<Frame>> Submit(Scan scan, const Pose& pose);
+
+  // Processes every held scan (end of a stream, closing the session).
+  absl::StatusOr<std::vector<Frame>> Flush();
+
+  const SessionStats& stats() const { return stats_; }
+  const detect::DetectorConfig& detector_config() const { return detector_config_; }
+  const track::TrackerConfig& tracker_config() const { return tracker_config_; }
+
+ private:
+  PerceptionSession(detect::DetectorConfig detector, std::unique_ptr<track::Tracker> tracker,
+                    track::TrackerConfig tracker_config, const SessionOptions& options)
+      : detector_config_(std::move(detector)),
+        tracker_config_(std::move(tracker_config)),
+        options_(options),
+        tracker_(std::move(tracker)),
+        buffer_(options.reorder_window_ns, options.expected_sensors) {}
+
+  // Detects and tracks released scans, one tracker step per distinct time.
+  absl::StatusOr<std::vector<Frame>> Process(std::vector<TimedScan> scans);
+
+  detect::DetectorConfig detector_config_;
+  track::TrackerConfig tracker_config_;
+  SessionOptions options_;
+  std::unique_ptr<track::Tracker> tracker_;
+  std::map<std::string, detect::Detector> detectors_;
+  ReorderBuffer buffer_;
+  SessionStats stats_;
+};
+
+}  // namespace uavtrack::session
+
+#endif  // UAVTRACK_SESSION_PERCEPTION_SESSION_H_

@@ -1,0 +1,210 @@
+#include "lib/session/perception_session.h"
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "lib/sim/scenario_presets.h"
+#include "tests/testing/status_matchers.h"
+
+namespace uavtrack::session {
+namespace {
+
+using testing_util::StatusIs;
+
+// The first scans of sc2-crossings: two targets always in view.
+const std::vector<sim::SimFrame>& Frames() {
+  static const auto* frames = [] {
+    auto* out = new std::vector<sim::SimFrame>;
+    sim::PresetOptions preset;
+    preset.num_scans = 40;
+    auto spec = sim::MakeScenarioPreset("sc2-crossings", preset);
+    EXPECT_TRUE(spec.ok()) << spec.status();
+    auto scenario = sim::Scenario::Create(*spec, 3);
+    EXPECT_TRUE(scenario.ok());
+    for (int k = 0; k < scenario->num_scans(); ++k) out->push_back(*scenario->Next());
+    return out;
+  }();
+  return *frames;
+}
+
+detect::DetectorConfig Preset(const std::string& name) { return *detect::DetectorPreset(name); }
+
+void ExpectSameTracks(const std::vector<TrackEstimate>& a, const std::vector<TrackEstimate>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].track_id, b[i].track_id);
+    EXPECT_EQ(a[i].status, b[i].status);
+    EXPECT_EQ(a[i].t_ns, b[i].t_ns);
+    EXPECT_EQ(a[i].position, b[i].position);  // bit for bit
+    EXPECT_EQ(a[i].covariance, b[i].covariance);
+  }
+}
+
+// No logic lives only in the session: its frames are the detector's and the
+// tracker's own outputs, bit for bit.
+TEST(PerceptionSessionTest, OneSensorGivesExactlyTheLibrariesOutputScanByScan) {
+  auto session = PerceptionSession::Create(Preset("A_s"), track::TrackerConfig());
+  ASSERT_TRUE(session.ok()) << session.status();
+  auto detector = detect::Detector::Create(*detect::ResolveDetectorConfig(Preset("A_s")));
+  auto tracker = track::Tracker::Create(track::TrackerConfig());
+  ASSERT_TRUE(detector.ok() && tracker.ok());
+  int64_t detections = 0, confirmed = 0;
+  for (const sim::SimFrame& f : Frames()) {
+    auto frames = (*session)->Submit(f.scan, f.sensor_pose);
+    ASSERT_TRUE(frames.ok()) << frames.status();
+    ASSERT_EQ(frames->size(), 1u);  // one sensor: no waiting
+    const Frame& frame = frames->front();
+    EXPECT_EQ(frame.t_ns, f.scan.t_ns);
+    EXPECT_EQ(frame.sensor_id, f.scan.sensor_id);
+    auto direct = detector->Process(f.scan, f.sensor_pose);
+    ASSERT_TRUE(direct.ok());
+    ASSERT_EQ(frame.detections.size(), direct->detections.size());
+    for (size_t i = 0; i < frame.detections.size(); ++i) {
+      EXPECT_EQ(frame.detections[i].position_global, direct->detections[i].position_global);
+    }
+    auto tracks = (*tracker)->Step(f.scan.t_ns, direct->detections);
+    ASSERT_TRUE(tracks.ok());
+    ExpectSameTracks(frame.tracks, *tracks);
+    detections += static_cast<int64_t>(frame.detections.size());
+    for (const TrackEstimate& t : frame.tracks) confirmed += t.status == TrackStatus::kConfirmed;
+  }
+  EXPECT_GT(detections, 20);  // the comparison compared something
+  EXPECT_GT(confirmed, 10);
+  const SessionStats& stats = (*session)->stats();
+  EXPECT_EQ(stats.scans, 40);
+  EXPECT_EQ(stats.frames, 40);
+  EXPECT_EQ(stats.tracker_steps, 40);
+  EXPECT_EQ(stats.detections, detections);
+  EXPECT_EQ(stats.sensors, 1);
+}
+
+// Two observers scanning at the same instants: one detector each, one
+// tracker step per instant with both scans' detections.
+TEST(PerceptionSessionTest, TwoSensorsAtOneInstantShareATrackerStep) {
+  SessionOptions options;
+  options.expected_sensors = {"uav-a", "uav-b"};
+  auto session = PerceptionSession::Create(Preset("B_s"), track::TrackerConfig(), options);
+  ASSERT_TRUE(session.ok());
+  for (size_t k = 0; k < 10; ++k) {
+    Scan a = Frames()[k].scan;
+    Scan b = Frames()[k].scan;
+    a.sensor_id = "uav-a";
+    b.sensor_id = "uav-b";
+    auto first = (*session)->Submit(a, Frames()[k].sensor_pose);
+    ASSERT_TRUE(first.ok()) << first.status();
+    EXPECT_TRUE(first->empty()) << k;  // waits for uav-b's scan of the instant
+    auto second = (*session)->Submit(b, Frames()[k].sensor_pose);
+    ASSERT_TRUE(second.ok()) << second.status();
+    ASSERT_EQ(second->size(), 2u);
+    EXPECT_EQ((*second)[0].sensor_id, "uav-a");
+    EXPECT_EQ((*second)[1].sensor_id, "uav-b");
+    ExpectSameTracks((*second)[0].tracks, (*second)[1].tracks);
+    EXPECT_EQ((*second)[0].detections.size(), (*second)[1].detections.size());  // the same scan twice
+  }
+  EXPECT_EQ((*session)->stats().sensors, 2);
+  EXPECT_EQ((*session)->stats().frames, 20);
+  EXPECT_EQ((*session)->stats().tracker_steps, 10);
+}
+
+TEST(PerceptionSessionTest, RejectedScansChangeNothing) {
+  auto clean = PerceptionSession::Create(Preset("A_s"), track::TrackerConfig());
+  auto noisy = PerceptionSession::Create(Preset("A_s"), track::TrackerConfig());
+  ASSERT_TRUE(clean.ok() && noisy.ok());
+  for (size_t k = 0; k < 20; ++k) {
+    const sim::SimFrame& f = Frames()[k];
+    if (k == 5) {
+      Pose nan_pose = f.sensor_pose;
+      nan_pose.position.x() = std::nan("");
+      EXPECT_THAT((*noisy)->Submit(f.scan, nan_pose), StatusIs(absl::StatusCode::kInvalidArgument, "position"));
+      Pose unnormalised = f.sensor_pose;
+      unnormalised.orientation.coeffs() *= 1.5;
+      EXPECT_EQ((*noisy)->Submit(f.scan, unnormalised).status().code(), absl::StatusCode::kInvalidArgument);
+      Scan bad_offsets = f.scan;
+      bad_offsets.time_offset_ns.pop_back();
+      EXPECT_THAT((*noisy)->Submit(bad_offsets, f.sensor_pose),
+                  StatusIs(absl::StatusCode::kInvalidArgument, "time_offset_ns"));
+    }
+    if (k == 8) {
+      Scan back = Frames()[3].scan;  // timestamps going back
+      EXPECT_THAT((*noisy)->Submit(back, Frames()[3].sensor_pose),
+                  StatusIs(absl::StatusCode::kInvalidArgument, "not later"));
+    }
+    auto a = (*clean)->Submit(f.scan, f.sensor_pose);
+    auto b = (*noisy)->Submit(f.scan, f.sensor_pose);
+    ASSERT_TRUE(a.ok() && b.ok());
+    ASSERT_EQ(a->size(), b->size());
+    for (size_t i = 0; i < a->size(); ++i) ExpectSameTracks((*a)[i].tracks, (*b)[i].tracks);
+  }
+  EXPECT_EQ((*noisy)->stats().rejected_scans, 4);
+  EXPECT_EQ((*noisy)->stats().scans, 20);
+}
+
+TEST(PerceptionSessionTest, LimitsAreResourceExhausted) {
+  SessionOptions options;
+  options.max_sensors = 1;
+  options.max_points_per_scan = 100;
+  auto session = PerceptionSession::Create(Preset("A_s"), track::TrackerConfig(), options);
+  ASSERT_TRUE(session.ok());
+  Scan small;
+  small.t_ns = 1;
+  small.sensor_id = "a";
+  small.points.resize(100);
+  EXPECT_TRUE((*session)->Submit(small, Pose()).ok());
+  Scan big = small;
+  big.t_ns = 2;
+  big.points.resize(101);
+  EXPECT_THAT((*session)->Submit(big, Pose()), StatusIs(absl::StatusCode::kResourceExhausted, "max_points_per_scan"));
+  Scan other = small;
+  other.t_ns = 3;
+  other.sensor_id = "b";
+  EXPECT_THAT((*session)->Submit(other, Pose()), StatusIs(absl::StatusCode::kResourceExhausted, "max_sensors"));
+  EXPECT_EQ((*session)->stats().sensors, 1);
+}
+
+TEST(PerceptionSessionTest, LateScansAreOutOfRangeAndFlushEmptiesTheWindow) {
+  SessionOptions options;
+  options.reorder_window_ns = 200'000'000;
+  options.expected_sensors = {"a", "b"};
+  auto session = PerceptionSession::Create(Preset("A_s"), track::TrackerConfig(), options);
+  ASSERT_TRUE(session.ok());
+  auto scan = [](const std::string& sensor, int64_t t_ns) {
+    Scan s;
+    s.sensor_id = sensor;
+    s.t_ns = t_ns;
+    return s;
+  };
+  EXPECT_TRUE((*session)->Submit(scan("a", 0), Pose())->empty());
+  EXPECT_EQ((*session)->Submit(scan("b", 0), Pose())->size(), 2u);
+  // b goes silent; a's scans wait out the window, then go ahead alone.
+  EXPECT_TRUE((*session)->Submit(scan("a", 100'000'000), Pose())->empty());
+  EXPECT_TRUE((*session)->Submit(scan("a", 200'000'000), Pose())->empty());
+  EXPECT_EQ((*session)->Submit(scan("a", 300'000'000), Pose())->size(), 1u);
+  EXPECT_THAT((*session)->Submit(scan("b", 50'000'000), Pose()), StatusIs(absl::StatusCode::kOutOfRange, "late"));
+  EXPECT_EQ((*session)->stats().late_scans, 1);
+  auto rest = (*session)->Flush();
+  ASSERT_TRUE(rest.ok());
+  ASSERT_EQ(rest->size(), 2u);
+  EXPECT_EQ((*rest)[0].t_ns, 200'000'000);
+  EXPECT_EQ((*rest)[1].t_ns, 300'000'000);
+}
+
+TEST(PerceptionSessionTest, BadConfigsAndOptionsAreRejectedAtCreation) {
+  detect::DetectorConfig bad_detector = Preset("A_s");
+  bad_detector.mutable_clustering()->set_voxel_size(-1.0);
+  EXPECT_THAT(PerceptionSession::Create(bad_detector, track::TrackerConfig()),
+              StatusIs(absl::StatusCode::kInvalidArgument, "clustering.voxel_size"));
+  track::TrackerConfig bad_tracker;
+  bad_tracker.mutable_management()->set_dormant_after(0.0);
+  EXPECT_THAT(PerceptionSession::Create(Preset("A_s"), bad_tracker),
+              StatusIs(absl::StatusCode::kInvalidArgument, "management.dormant_after"));
+  SessionOptions options;
+  options.reorder_window_ns = -1;
+  EXPECT_THAT(PerceptionSession::Create(Preset("A_s"), track::TrackerConfig(), options),
+              StatusIs(absl::StatusCode::kInvalidArgument, "reorder_window_ns"));
+}
+
+}  // namespace
+}  // namespace uavtrack::session
