@@ -129,3 +129,8 @@ uavtrack_library(uavtrack_experiment
 uavtrack_library(uavtrack_session
   SOURCES session/reorder_buffer.cc session/perception_session.cc
   DEPS uavtrack_core uavtrack_detect uavtrack_track absl::status absl::statusor absl::strings)
+
+# --- lib/wire: library types on the service's wire (protobuf) and back, for server and clients ---
+uavtrack_library(uavtrack_wire
+  SOURCES wire/scan_codec.cc
+  DEPS uavtrack_core uavtrack_service_proto absl::status absl::statusor absl::strings)

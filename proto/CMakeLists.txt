@@ -13,3 +13,22 @@ protobuf_generate(
   IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
   PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR}
 )
+
+# The service contract (issue 5): messages and the gRPC stubs.
+add_library(uavtrack_service_proto uavtrack/v1/perception_service.proto)
+target_link_libraries(uavtrack_service_proto PUBLIC uavtrack_proto gRPC::grpc++ protobuf::libprotobuf)
+target_include_directories(uavtrack_service_proto PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
+protobuf_generate(
+  TARGET uavtrack_service_proto
+  LANGUAGE cpp
+  IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
+  PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR}
+)
+protobuf_generate(
+  TARGET uavtrack_service_proto
+  LANGUAGE grpc
+  GENERATE_EXTENSIONS .grpc.pb.h .grpc.pb.cc
+  PLUGIN "protoc-gen-grpc=$<TARGET_FILE:gRPC::grpc_cpp_plugin>"
+  IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
+  PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR}
+)

@@ -130,3 +130,8 @@ target_compile_definitions(experiment_test PRIVATE UAVTRACK_MOCAP_DIR="${PROJECT
 uavtrack_test(session_test
   SOURCES session/reorder_buffer_test.cc session/perception_session_test.cc
   DEPS uavtrack_session uavtrack_sim)
+
+# --- tests/wire ---
+uavtrack_test(wire_test
+  SOURCES wire/scan_codec_test.cc
+  DEPS uavtrack_wire)
