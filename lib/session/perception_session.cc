@@ -1,5 +1,6 @@
 #include "lib/session/perception_session.h"
 
+#include <algorithm>
 #include <optional>
 #include <utility>
 
@@ -35,24 +36,39 @@ absl::StatusOr<std::unique_ptr<PerceptionSession>> PerceptionSession::Create(con
 }
 
 absl::StatusOr<std::vector<Frame>> PerceptionSession::Submit(Scan scan, const Pose& pose) {
+  if (!failure_.ok()) return failure_;
   auto reject = [this](absl::Status status) {
     ++stats_.rejected_scans;
     if (absl::IsOutOfRange(status)) ++stats_.late_scans;
     return status;
   };
-  absl::StatusOr<Pose> valid_pose = ValidatePose(pose);
-  if (!valid_pose.ok()) return reject(valid_pose.status());
+  // Checked only: the detector normalises the quaternion itself, and doing
+  // it twice would change the bits of what a direct detector run gives.
+  if (absl::StatusOr<Pose> valid = ValidatePose(pose); !valid.ok()) return reject(valid.status());
   if (!scan.time_offset_ns.empty() && scan.time_offset_ns.size() != scan.points.size()) {
     return reject(absl::InvalidArgumentError(absl::StrCat("time_offset_ns has ", scan.time_offset_ns.size(),
                                                           " entries for ", scan.points.size(), " points")));
   }
-  if (static_cast<int64_t>(scan.points.size()) > options_.max_points_per_scan) {
+  // The detector's own limit too: past the buffer, a scan must not fail.
+  const int64_t max_points = std::min<int64_t>(options_.max_points_per_scan, detector_config_.max_points());
+  if (static_cast<int64_t>(scan.points.size()) > max_points) {
     return reject(absl::ResourceExhaustedError(absl::StrCat("scan has ", scan.points.size(),
                                                             " points, more than max_points_per_scan = ",
-                                                            options_.max_points_per_scan)));
+                                                            max_points)));
+  }
+  // The tracker refuses times whose differences overflow int64 ns.
+  int64_t span_ns = 0;
+  if (first_t_ns_ && __builtin_sub_overflow(scan.t_ns, *first_t_ns_, &span_ns)) {
+    return reject(absl::InvalidArgumentError(absl::StrCat("t_ns = ", scan.t_ns, ": too far from the session's first scan (",
+                                                          *first_t_ns_, ") for 64-bit nanosecond differences")));
   }
   const bool new_sensor = detectors_.find(scan.sensor_id) == detectors_.end();
-  if (new_sensor && static_cast<int>(detectors_.size()) >= options_.max_sensors) {
+  // Expected sensors keep their places: count those not seen yet.
+  int reserved = 0;
+  for (const std::string& expected : options_.expected_sensors) {
+    reserved += detectors_.find(expected) == detectors_.end() && expected != scan.sensor_id;
+  }
+  if (new_sensor && static_cast<int>(detectors_.size()) + reserved >= options_.max_sensors) {
     return reject(absl::ResourceExhaustedError(absl::StrCat("sensor \"", scan.sensor_id, "\": the session already has ",
                                                             options_.max_sensors, " sensors (max_sensors)")));
   }
@@ -66,7 +82,9 @@ absl::StatusOr<std::vector<Frame>> PerceptionSession::Submit(Scan scan, const Po
   }
   const std::string sensor = scan.sensor_id;
   const int64_t points = static_cast<int64_t>(scan.points.size());
-  if (absl::Status s = buffer_.Add(TimedScan{std::move(scan), *valid_pose}); !s.ok()) return reject(s);
+  const int64_t t_ns = scan.t_ns;
+  if (absl::Status s = buffer_.Add(TimedScan{std::move(scan), pose}); !s.ok()) return reject(s);
+  if (!first_t_ns_) first_t_ns_ = t_ns;
   if (detector) {
     detectors_.emplace(sensor, *std::move(detector));
     stats_.sensors = static_cast<int>(detectors_.size());
@@ -76,7 +94,15 @@ absl::StatusOr<std::vector<Frame>> PerceptionSession::Submit(Scan scan, const Po
   return Process(buffer_.TakeReady());
 }
 
-absl::StatusOr<std::vector<Frame>> PerceptionSession::Flush() { return Process(buffer_.TakeAll()); }
+absl::StatusOr<std::vector<Frame>> PerceptionSession::Flush() {
+  if (!failure_.ok()) return failure_;
+  return Process(buffer_.TakeAll());
+}
+
+absl::Status PerceptionSession::Fail(const std::string& what) {
+  failure_ = absl::InternalError(absl::StrCat("session failed: ", what, "; close it"));
+  return failure_;
+}
 
 absl::StatusOr<std::vector<Frame>> PerceptionSession::Process(std::vector<TimedScan> scans) {
   std::vector<Frame> frames;
@@ -88,8 +114,8 @@ absl::StatusOr<std::vector<Frame>> PerceptionSession::Process(std::vector<TimedS
       const TimedScan& timed = scans[end];
       absl::StatusOr<detect::DetectorOutput> out = detectors_.at(timed.scan.sensor_id).Process(timed.scan, timed.pose);
       if (!out.ok()) {
-        return absl::InternalError(absl::StrCat("detector of sensor \"", timed.scan.sensor_id, "\" at t_ns ",
-                                                timed.scan.t_ns, ": ", out.status().message()));
+        return Fail(absl::StrCat("detector of sensor \"", timed.scan.sensor_id, "\" at t_ns ", timed.scan.t_ns,
+                                 ": ", out.status().message()));
       }
       Frame frame;
       frame.t_ns = timed.scan.t_ns;
@@ -102,8 +128,7 @@ absl::StatusOr<std::vector<Frame>> PerceptionSession::Process(std::vector<TimedS
     }
     absl::StatusOr<std::vector<TrackEstimate>> tracks = tracker_->Step(scans[begin].scan.t_ns, step_detections);
     if (!tracks.ok()) {
-      return absl::InternalError(
-          absl::StrCat("tracker at t_ns ", scans[begin].scan.t_ns, ": ", tracks.status().message()));
+      return Fail(absl::StrCat("tracker at t_ns ", scans[begin].scan.t_ns, ": ", tracks.status().message()));
     }
     ++stats_.tracker_steps;
     for (size_t k = frames.size() - (end - begin); k < frames.size(); ++k) frames[k].tracks = *tracks;

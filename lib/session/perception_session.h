@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -30,7 +31,9 @@ namespace uavtrack::session {
 struct SessionOptions {
   // How long (ns of scan time) a scan waits for a slower sensor's earlier
   // scans before it is processed without them: two Mid-360 frames. With
-  // one sensor, scans are processed as they come.
+  // one sensor, scans are processed as they come. 0 waits for nothing, so
+  // scans of several sensors at one instant are then processed one by one
+  // and all but the first are late.
   int64_t reorder_window_ns = 200'000'000;
   // The sensors the session waits for from its first scan (several
   // observers starting together); others join with their first scan, which
@@ -74,12 +77,16 @@ class PerceptionSession {
 
   // Accepts one scan (scan.sensor_id names the sensor, empty is a name too)
   // and returns the frames that became ready, in timestamp order: with one
-  // sensor, this scan's. Errors leave the session as it was:
+  // sensor, this scan's. These errors leave the session as it was:
   // InvalidArgument for a pose ValidatePose rejects, time offsets not
-  // matching the points, or a scan not later than its sensor's previous;
-  // OutOfRange for a scan later than the re-order window allows;
-  // ResourceExhausted past max_sensors or max_points_per_scan; Internal
-  // when the detector or tracker fails (the session should then be closed).
+  // matching the points, a scan not later than its sensor's previous, or a
+  // time too far from the first scan for int64 differences; OutOfRange for a
+  // scan later than the re-order window allows; ResourceExhausted past
+  // max_sensors (expected sensors keep their places) or the points limit
+  // (max_points_per_scan, or the detector's max_points if lower). Internal
+  // when the detector or tracker fails on an accepted scan, which the checks
+  // above are there to prevent: the session is then failed, and every later
+  // call returns that error (close it).
   absl::StatusOr<std::vector<Frame>> Submit(Scan scan, const Pose& pose);
 
   // Processes every held scan (end of a stream, closing the session).
@@ -100,6 +107,8 @@ class PerceptionSession {
 
   // Detects and tracks released scans, one tracker step per distinct time.
   absl::StatusOr<std::vector<Frame>> Process(std::vector<TimedScan> scans);
+  // Marks the session failed with `what`, and returns the error.
+  absl::Status Fail(const std::string& what);
 
   detect::DetectorConfig detector_config_;
   track::TrackerConfig tracker_config_;
@@ -108,6 +117,8 @@ class PerceptionSession {
   std::map<std::string, detect::Detector> detectors_;
   ReorderBuffer buffer_;
   SessionStats stats_;
+  std::optional<int64_t> first_t_ns_;  // of the first accepted scan
+  absl::Status failure_;               // OK until the session failed
 };
 
 }  // namespace uavtrack::session

@@ -9,7 +9,7 @@
 namespace uavtrack::session {
 
 ReorderBuffer::ReorderBuffer(int64_t window_ns, const std::vector<std::string>& expected_sensors)
-    : window_ns_(window_ns) {
+    : window_ns_(std::max<int64_t>(window_ns, 0)) {
   for (const std::string& sensor : expected_sensors) latest_by_sensor_[sensor] = std::nullopt;
 }
 

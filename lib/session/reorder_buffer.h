@@ -28,8 +28,8 @@ struct TimedScan {
 
 class ReorderBuffer {
  public:
-  // window_ns >= 0; 0 releases every scan as soon as it is no longer ahead
-  // of another sensor's latest. `expected_sensors` are waited for from the
+  // window_ns: a negative one counts as 0, which releases every scan at once
+  // (a second sensor's scan of the same instant is then late). `expected_sensors` are waited for from the
   // first scan on; any other sensor becomes known with its first scan, which
   // is late if scans after it were already released.
   explicit ReorderBuffer(int64_t window_ns, const std::vector<std::string>& expected_sensors = {});

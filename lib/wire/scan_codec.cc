@@ -56,11 +56,12 @@ absl::StatusOr<DecodedScan> DecodeScan(const v1::ScanMessage& message) {
   pose.position = Eigen::Vector3d(message.pose().x(), message.pose().y(), message.pose().z());
   pose.orientation =
       Eigen::Quaterniond(message.pose().qw(), message.pose().qx(), message.pose().qy(), message.pose().qz());
-  absl::StatusOr<Pose> valid = ValidatePose(pose);
-  if (!valid.ok()) return absl::InvalidArgumentError(absl::StrCat("pose: ", valid.status().message()));
+  if (absl::StatusOr<Pose> valid = ValidatePose(pose); !valid.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat("pose: ", valid.status().message()));
+  }
 
   DecodedScan out;
-  out.pose = *valid;
+  out.pose = pose;
   out.scan.t_ns = message.t_ns();
   out.scan.sensor_id = message.sensor_id();
   out.scan.points.resize(n);
@@ -98,7 +99,10 @@ v1::ScanMessage EncodeScan(const Scan& scan, const Pose& pose) {
     AppendF32(*xyz, point.x);
     AppendF32(*xyz, point.y);
     AppendF32(*xyz, point.z);
-    any_intensity = any_intensity || point.intensity != 0.0f;
+    // By bits, so that -0.0 and NaN intensities are sent too.
+    uint32_t intensity_bits;
+    std::memcpy(&intensity_bits, &point.intensity, sizeof intensity_bits);
+    any_intensity = any_intensity || intensity_bits != 0;
   }
   if (any_intensity) {
     std::string* intensity = message.mutable_intensity();

@@ -14,7 +14,7 @@ namespace uavtrack::wire {
 
 struct DecodedScan {
   Scan scan;
-  Pose pose;  // validated, quaternion normalised
+  Pose pose;  // validated, as sent: the detector normalises the quaternion
 };
 
 // InvalidArgument naming the field: `xyz` not a multiple of 12 bytes,
@@ -24,7 +24,7 @@ struct DecodedScan {
 // detector drops them and counts them.
 absl::StatusOr<DecodedScan> DecodeScan(const v1::ScanMessage& message);
 
-// The inverse: intensity is sent only when some point has a non-zero one,
+// The inverse: intensity is sent only when some point's is not +0.0,
 // time offsets only when the scan has them.
 v1::ScanMessage EncodeScan(const Scan& scan, const Pose& pose);
 

@@ -1,6 +1,7 @@
 #include "lib/session/perception_session.h"
 
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -189,6 +190,102 @@ TEST(PerceptionSessionTest, LateScansAreOutOfRangeAndFlushEmptiesTheWindow) {
   ASSERT_EQ(rest->size(), 2u);
   EXPECT_EQ((*rest)[0].t_ns, 200'000'000);
   EXPECT_EQ((*rest)[1].t_ns, 300'000'000);
+}
+
+// The session hands the detector the pose it was given: normalising the
+// quaternion once more would change the bits of a direct run's output.
+TEST(PerceptionSessionTest, ASlightlyNonUnitPoseGivesTheDetectorsOwnOutput) {
+  auto session = PerceptionSession::Create(Preset("B_s"), track::TrackerConfig());
+  auto detector = detect::Detector::Create(*detect::ResolveDetectorConfig(Preset("B_s")));
+  ASSERT_TRUE(session.ok() && detector.ok());
+  int64_t compared = 0;
+  for (size_t k = 0; k < 20; ++k) {
+    Pose pose = Frames()[k].sensor_pose;
+    pose.orientation.coeffs() *= 1.0 + (k % 2 == 0 ? 3e-7 : -3e-7);
+    auto frames = (*session)->Submit(Frames()[k].scan, pose);
+    auto direct = detector->Process(Frames()[k].scan, pose);
+    ASSERT_TRUE(frames.ok() && direct.ok());
+    ASSERT_EQ(frames->front().detections.size(), direct->detections.size());
+    for (size_t i = 0; i < direct->detections.size(); ++i) {
+      EXPECT_EQ(frames->front().detections[i].position_global, direct->detections[i].position_global);
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 10);
+}
+
+// Two sensors' detections of one instant go to one tracker step together.
+TEST(PerceptionSessionTest, OneInstantsDetectionsOfAllSensorsAreTrackedTogether) {
+  SessionOptions options;
+  options.expected_sensors = {"a", "b"};
+  auto session = PerceptionSession::Create(Preset("B_s"), track::TrackerConfig(), options);
+  auto tracker = track::Tracker::Create(track::TrackerConfig());
+  ASSERT_TRUE(session.ok() && tracker.ok());
+  for (size_t k = 0; k < 15; ++k) {
+    // Sensor b sees scan k + 20 of the recording, from its pose: other
+    // detections than a's.
+    Scan a = Frames()[k].scan, b = Frames()[k + 20].scan;
+    a.sensor_id = "a";
+    b.sensor_id = "b";
+    b.t_ns = a.t_ns;
+    ASSERT_TRUE((*session)->Submit(a, Frames()[k].sensor_pose).ok());
+    auto frames = (*session)->Submit(b, Frames()[k + 20].sensor_pose);
+    ASSERT_TRUE(frames.ok()) << frames.status();
+    ASSERT_EQ(frames->size(), 2u);
+    std::vector<Detection> both = (*frames)[0].detections;
+    both.insert(both.end(), (*frames)[1].detections.begin(), (*frames)[1].detections.end());
+    auto direct = (*tracker)->Step(a.t_ns, both);
+    ASSERT_TRUE(direct.ok());
+    ExpectSameTracks((*frames)[0].tracks, *direct);
+  }
+}
+
+TEST(PerceptionSessionTest, ExpectedSensorsKeepTheirPlaces) {
+  SessionOptions options;
+  options.max_sensors = 2;
+  options.expected_sensors = {"a", "b"};
+  auto session = PerceptionSession::Create(Preset("A_s"), track::TrackerConfig(), options);
+  ASSERT_TRUE(session.ok());
+  Scan scan;
+  scan.sensor_id = "a";
+  ASSERT_TRUE((*session)->Submit(scan, Pose()).ok());
+  scan.sensor_id = "intruder";
+  EXPECT_THAT((*session)->Submit(scan, Pose()), StatusIs(absl::StatusCode::kResourceExhausted, "max_sensors"));
+  scan.sensor_id = "b";
+  EXPECT_TRUE((*session)->Submit(scan, Pose()).ok());
+}
+
+TEST(PerceptionSessionTest, WhatWouldFailPastTheBufferIsRefusedBeforeIt) {
+  detect::DetectorConfig small = Preset("A_s");
+  small.set_max_points(10);
+  auto session = PerceptionSession::Create(small, track::TrackerConfig());
+  ASSERT_TRUE(session.ok());
+  Scan scan;
+  scan.sensor_id = "a";
+  scan.t_ns = std::numeric_limits<int64_t>::min() + 10;
+  scan.points.resize(11);
+  EXPECT_THAT((*session)->Submit(scan, Pose()), StatusIs(absl::StatusCode::kResourceExhausted, "11 points"));
+  scan.points.resize(10);
+  ASSERT_TRUE((*session)->Submit(scan, Pose()).ok());
+  scan.t_ns = std::numeric_limits<int64_t>::max() - 10;
+  EXPECT_THAT((*session)->Submit(scan, Pose()), StatusIs(absl::StatusCode::kInvalidArgument, "too far"));
+  scan.t_ns = 0;
+  EXPECT_TRUE((*session)->Submit(scan, Pose()).ok());  // still usable
+}
+
+TEST(PerceptionSessionTest, ATrackerFailureFailsTheSessionForGood) {
+  track::TrackerConfig tracker;
+  tracker.set_max_detections_per_step(1);
+  auto session = PerceptionSession::Create(Preset("S1"), tracker);
+  ASSERT_TRUE(session.ok());
+  absl::Status failure;
+  for (size_t k = 0; k < Frames().size() && failure.ok(); ++k) {
+    failure = (*session)->Submit(Frames()[k].scan, Frames()[k].sensor_pose).status();
+  }
+  ASSERT_THAT(failure, StatusIs(absl::StatusCode::kInternal, "session failed: tracker"));
+  EXPECT_THAT((*session)->Submit(Frames().back().scan, Frames().back().sensor_pose),
+              StatusIs(absl::StatusCode::kInternal, "session failed"));
+  EXPECT_THAT((*session)->Flush(), StatusIs(absl::StatusCode::kInternal, "session failed"));
 }
 
 TEST(PerceptionSessionTest, BadConfigsAndOptionsAreRejectedAtCreation) {

@@ -56,8 +56,8 @@ TEST(ScanCodecTest, RoundTripIsBitForBit) {
     EXPECT_EQ(Bits(decoded->scan.points[i].intensity), Bits(scan.points[i].intensity)) << i;
   }
   EXPECT_EQ(decoded->scan.time_offset_ns, scan.time_offset_ns);
-  EXPECT_LT((decoded->pose.position - SomePose().position).norm(), 1e-15);
-  EXPECT_LT(decoded->pose.orientation.angularDistance(SomePose().orientation), 1e-12);
+  EXPECT_EQ(decoded->pose.position, SomePose().position);
+  EXPECT_EQ(decoded->pose.orientation.coeffs(), SomePose().orientation.coeffs());  // as sent, not renormalised
 }
 
 TEST(ScanCodecTest, BytesAreLittleEndianFloat32) {
@@ -69,6 +69,14 @@ TEST(ScanCodecTest, BytesAreLittleEndianFloat32) {
   EXPECT_EQ(message.xyz(), std::string("\x00\x00\x80\x3f\x00\x00\x00\xc0\x00\x00\x00\x3f", 12));
   EXPECT_EQ(message.time_offset_ns(), std::string("\x04\x03\x02\x01", 4));
   EXPECT_TRUE(message.intensity().empty());  // every intensity zero: not sent
+}
+
+TEST(ScanCodecTest, ANegativeZeroIntensityIsSent) {
+  Scan scan;
+  scan.points = {{1.0f, 2.0f, 3.0f, -0.0f}};
+  const v1::ScanMessage message = EncodeScan(scan, Pose());
+  ASSERT_EQ(message.intensity().size(), 4u);
+  EXPECT_EQ(Bits(DecodeScan(message)->scan.points[0].intensity), Bits(-0.0f));
 }
 
 TEST(ScanCodecTest, OptionalFieldsMayBeOmitted) {
