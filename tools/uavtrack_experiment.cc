@@ -215,12 +215,14 @@ absl::Status Run(const std::string& command) {
     };
   }
   // Before the long part: a results directory that cannot be made fails
-  // now, and the previous run's tables and report go, so that they can
-  // never be read as describing the logs this run replaces.
+  // now, and the previous run's tables, report, figures, detections and
+  // tracks go, so that they can never be read as describing the logs this
+  // run replaces.
   UAVTRACK_RETURN_IF_ERROR(io::CreateDirectories(out + "/logs"));
-  for (const char* stale : {"report.md", "table1.csv", "table3.csv"}) {
-    std::error_code ignored;
-    std::filesystem::remove(absl::StrCat(out, "/", stale), ignored);
+  for (const char* stale : {"report.md", "table1.csv", "table3.csv", "figures", "detections", "tracks"}) {
+    std::error_code ec;
+    std::filesystem::remove_all(absl::StrCat(out, "/", stale), ec);
+    if (ec) return absl::PermissionDeniedError(absl::StrCat(out, "/", stale, ": cannot remove the previous run's: ", ec.message()));
   }
 
   std::vector<absl::StatusOr<experiment::ScenarioRun>> runs(names.size(), absl::UnknownError("not run"));

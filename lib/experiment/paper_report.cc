@@ -316,14 +316,24 @@ std::string FormatFindings(const ScenarioRun& flight, const std::vector<Scenario
                             FindDetection(flight, best_plain)->metrics.precision());
     }
     out += "\n";
+  } else {
+    out += "- *Layer 3 raises recall at minPts 1-2 without wrecking precision*: not evaluated (the min_pts 1 and 2 "
+           "sweep pairs did not run).\n";
   }
   // 2. B's RMSE.
-  if (const eval::DetectorReplay* b = FindDetection(flight, "B")) {
-    double worst_other = 0.0;
-    for (const PaperDetectionRow& row : PaperTableI()) {
-      const eval::DetectorReplay* r = FindDetection(flight, row.config);
-      if (r != nullptr && row.config != "B") worst_other = std::max(worst_other, r->metrics.rmse());
-    }
+  const eval::DetectorReplay* b = FindDetection(flight, "B");
+  double worst_other = 0.0;
+  int others = 0;
+  for (const PaperDetectionRow& row : PaperTableI()) {
+    const eval::DetectorReplay* r = FindDetection(flight, row.config);
+    if (r == nullptr || row.config == "B") continue;
+    worst_other = std::max(worst_other, r->metrics.rmse());
+    ++others;
+  }
+  if (b == nullptr || others == 0) {
+    out += "- *The permissive config B has by far the worst RMSE*: not evaluated (B or the other Table I configs "
+           "did not run).\n";
+  } else {
     absl::StrAppendFormat(&out,
                           "- *The permissive config B has by far the worst RMSE* (rule: B's RMSE > 1.5 x every "
                           "other config's): %s. B %.3f m, worst other %.3f m (paper: 2.30 m vs <= 0.77 m). Our "

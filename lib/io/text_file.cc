@@ -27,8 +27,10 @@ absl::Status CreateDirectories(const std::string& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec || !std::filesystem::is_directory(dir, ec)) {
-    return absl::PermissionDeniedError(
-        absl::StrCat(dir, ": cannot create the directory", ec ? ": " + ec.message() : std::string()));
+    const std::string message =
+        absl::StrCat(dir, ": cannot create the directory", ec ? ": " + ec.message() : std::string());
+    return ec == std::errc::permission_denied ? absl::PermissionDeniedError(message)
+                                              : absl::FailedPreconditionError(message);
   }
   return absl::OkStatus();
 }

@@ -21,8 +21,9 @@ absl::StatusOr<std::string> ReadTextFile(const std::string& path);
 absl::Status WriteTextFileAtomically(const std::string& path, absl::string_view text);
 
 // Creates `dir` and its missing parents; an existing directory is fine.
-// PermissionDenied naming the directory when it cannot be made (e.g. a
-// file is in the way).
+// PermissionDenied naming the directory when access is denied,
+// FailedPrecondition when it cannot be made otherwise (e.g. a file is in
+// the way).
 absl::Status CreateDirectories(const std::string& dir);
 
 // One non-blank line of a file and its 1-based number.

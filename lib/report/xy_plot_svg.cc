@@ -16,12 +16,11 @@ namespace {
 
 // Tableau 10 (matplotlib's "tab10"): ten colours chosen to stay apart from
 // each other on white and for most colour-vision deficiencies.
-// Tableau 20, its ten strong colours first and their light partners after:
-// a plot's first ten tracks get the strong ones.
-constexpr std::array<const char*, 20> kPalette = {
-    "#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2",
-    "#7f7f7f", "#bcbd22", "#17becf", "#aec7e8", "#ffbb78", "#98df8a", "#ff9896",
-    "#c5b0d5", "#c49c94", "#f7b6d2", "#c7c7c7", "#dbdb8d", "#9edae5",
+// Tableau 20 without its two greys (they would read as truth): the nine
+// strong colours first, their light partners after.
+constexpr std::array<const char*, 18> kPalette = {
+    "#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#bcbd22", "#17becf",
+    "#aec7e8", "#ffbb78", "#98df8a", "#ff9896", "#c5b0d5", "#c49c94", "#f7b6d2", "#dbdb8d", "#9edae5",
 };
 // Ground truth in black and greys, dashed: never a track's colour.
 constexpr std::array<const char*, 3> kTruthPalette = {"#000000", "#555555", "#999999"};
@@ -470,7 +469,7 @@ XyPlot MakeTrackPlot(std::string title, absl::Span<const TargetTruth> truth,
     if (drawn) tracks_by_id[row.track_id].push_back(&row);
   }
   // The k-th drawn track (by id, i.e. by creation) gets colour k: distinct
-  // for the first 20 tracks of a plot whatever their ids.
+  // for the first 18 tracks of a plot whatever their ids.
   int64_t track_rank = 0;
   for (auto& [id, rows] : tracks_by_id) {
     std::stable_sort(rows.begin(), rows.end(),

@@ -45,9 +45,9 @@ struct SvgOptions {
   double padding_fraction = 0.05;
 };
 
-// The i-th colour of a fixed categorical palette of 20 (Tableau 20, its ten
-// strong colours first, "#1f77b4" first of all), cycling for any index,
-// negative ones too.
+// The i-th colour of a fixed categorical palette of 18 (Tableau 20 without
+// its greys, the strong colours first, "#1f77b4" first of all), cycling for
+// any index, negative ones too.
 std::string PaletteColour(int64_t index);
 
 // A standalone SVG 1.1 document: axes with tick labels in metres at 1, 2, 5 x
@@ -75,7 +75,7 @@ struct TrackPlotOptions {
 // The plot of one scenario: one dashed series per target id ("truth N", in
 // black and greys, never a track colour), one solid series per drawn track
 // id ("track N", split at gaps), the k-th track id in PaletteColour(k): a
-// plot's first 20 tracks have distinct colours, so a new colour is a new
+// plot's first 18 tracks have distinct colours, so a new colour is a new
 // identity. `truth` and `tracks` in any order (sorted by time internally).
 XyPlot MakeTrackPlot(std::string title, absl::Span<const TargetTruth> truth,
                      absl::Span<const TrackEstimate> tracks, const TrackPlotOptions& options = {});

@@ -383,7 +383,9 @@ TEST(FormatFindingsTest, Layer3FindingHoldsAndFlips) {
 TEST(FormatFindingsTest, Layer3FindingNeedsBothSweepPairs) {
   auto detectors = FlightDetectors();
   detectors.pop_back();  // no "MR min_pts 2 L3 off"
-  EXPECT_THAT(FormatFindings(Flight(detectors), {}), Not(HasSubstr(kLayer3)));
+  const std::string text = FormatFindings(Flight(detectors), {});
+  EXPECT_THAT(LineWith(text, kLayer3), HasSubstr("precision*: not evaluated"));
+  EXPECT_THAT(LineWith(text, kLayer3), Not(HasSubstr(kHolds)));
 }
 
 TEST(FormatFindingsTest, PermissiveBFindingHoldsAndFlips) {
@@ -399,7 +401,11 @@ TEST(FormatFindingsTest, PermissiveBFindingHoldsAndFlips) {
   const std::string above = LineWith(FormatFindings(FlightWith("B", Detection(20, 50, 80, 0.76)), {}), kPermissive);
   EXPECT_THAT(above, HasSubstr(kHolds));
   // Without B, no such finding.
-  EXPECT_THAT(FormatFindings(Flight({{"MR", Detection(1, 1, 1)}}), {}), Not(HasSubstr(kPermissive)));
+  EXPECT_THAT(FormatFindings(Flight({{"MR", Detection(1, 1, 1)}}), {}),
+              HasSubstr("worst RMSE*: not evaluated"));
+  // B alone, nothing to compare it with: not "holds" by default.
+  EXPECT_THAT(FormatFindings(Flight({{"B", Detection(20, 50, 80, 1.8)}}), {}),
+              HasSubstr("worst RMSE*: not evaluated"));
 }
 
 TEST(FormatFindingsTest, SwitchFindingHoldsWhenJpdaFewerInI_II_IVAndEqualInIII) {

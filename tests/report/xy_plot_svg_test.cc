@@ -472,21 +472,24 @@ TEST(XyPlotSvgTest, ThousandsOfPointsStaySmall) {
 
 TEST(XyPlotSvgTest, PaletteCyclesAndIsStable) {
   std::set<std::string> distinct;
-  for (int64_t i = 0; i < 20; ++i) {
+  for (int64_t i = 0; i < 18; ++i) {
     const std::string c = PaletteColour(i);
     ASSERT_EQ(c.size(), 7u);
     EXPECT_EQ(c[0], '#');
+    EXPECT_NE(c, "#7f7f7f");  // no greys: they would read as truth
+    EXPECT_NE(c, "#c7c7c7");
     distinct.insert(c);
-    EXPECT_EQ(PaletteColour(i + 20), c);
-    EXPECT_EQ(PaletteColour(i + 1000), c);
-    EXPECT_EQ(PaletteColour(i - 20), c);
+    EXPECT_EQ(PaletteColour(i + 18), c);
+    EXPECT_EQ(PaletteColour(i + 1800), c);
+    EXPECT_EQ(PaletteColour(i - 18), c);
   }
-  EXPECT_EQ(distinct.size(), 20u);
+  EXPECT_EQ(distinct.size(), 18u);
   EXPECT_EQ(PaletteColour(0), "#1f77b4");  // Tableau's, so plots match matplotlib's
-  EXPECT_EQ(PaletteColour(10), "#aec7e8");  // the light partners after the strong ten
-  EXPECT_EQ(PaletteColour(-1), PaletteColour(19));
-  EXPECT_EQ(PaletteColour(std::numeric_limits<int64_t>::min()), PaletteColour(12));  // ...808 = 12 mod 20
-  EXPECT_EQ(PaletteColour(std::numeric_limits<int64_t>::max()), PaletteColour(7));   // ...807 = 7 mod 20
+  EXPECT_EQ(PaletteColour(9), "#aec7e8");  // the light partners after the strong nine
+  EXPECT_EQ(PaletteColour(-1), PaletteColour(17));
+  // 2^63 = 8 mod 18, so -2^63 = 10 and 2^63 - 1 = 7 (mod 18).
+  EXPECT_EQ(PaletteColour(std::numeric_limits<int64_t>::min()), PaletteColour(10));
+  EXPECT_EQ(PaletteColour(std::numeric_limits<int64_t>::max()), PaletteColour(7));
 }
 
 TargetTruth Truth(double t_s, int64_t id, double x, double y, bool visible = true) {
@@ -536,15 +539,15 @@ TEST(TrackPlotTest, EveryTrackOfAPlotHasItsOwnColourAndTruthNoneOfThem) {
   // Ids as a long run gives them: 3, 13, 23, ... would share one colour if
   // colours came from the id modulo the palette.
   std::vector<TrackEstimate> tracks;
-  for (int64_t k = 0; k < 20; ++k) tracks.push_back(Track(0.1 * k, 3 + 10 * k, static_cast<double>(k), 0));
+  for (int64_t k = 0; k < 18; ++k) tracks.push_back(Track(0.1 * k, 3 + 10 * k, static_cast<double>(k), 0));
   const std::vector<TargetTruth> truth = {Truth(0, 1, 0, 0), Truth(0, 2, 5, 0), Truth(0, 13, 9, 0)};
   const XyPlot plot = MakeTrackPlot("", truth, tracks);
-  ASSERT_EQ(plot.series.size(), 23u);
+  ASSERT_EQ(plot.series.size(), 21u);
   std::set<std::string> truth_colours, track_colours;
   for (const XySeries& s : plot.series) {
     (s.style == LineStyle::kDashed ? truth_colours : track_colours).insert(s.colour);
   }
-  EXPECT_EQ(track_colours.size(), 20u);
+  EXPECT_EQ(track_colours.size(), 18u);
   EXPECT_EQ(truth_colours.size(), 3u);
   for (const std::string& c : truth_colours) EXPECT_EQ(track_colours.count(c), 0u) << c;
   // The k-th track by id gets colour k, whatever its id.
