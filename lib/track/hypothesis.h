@@ -18,7 +18,8 @@ struct Hypothesis {
   // ln of the track's predicted likelihood of the detection (the IMM mixture,
   // lib/filter/imm_filter.h ImmLogLikelihood).
   double log_likelihood = 0.0;
-  // |z - anchor|: distance to the track's last confident detection (m).
+  // |z - anchor|: distance to the track's last confident detection (m); for
+  // a dormant track, to the centre of the dormant gate that took z.
   double anchor_distance = 0.0;
   // |(z - anchor) / (t - t_anchor) - v|: how far the velocity this pair
   // implies is from the track's (m/s); 0 when the anchor is from this step.

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
+#include <utility>
+#include <optional>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
@@ -88,34 +91,56 @@ HypothesisTable Hypothesiser::GateDormant(int64_t t_ns, absl::Span<const Track* 
     const Track& track = *tracks[i];
     const filter::GaussianState last = filter::FuseImm(track.state);
     const double since_s = static_cast<double>(t_ns - track.last_hit_ns) / kNsPerS;
-    // Where the target would be had it stopped, and had it flown on.
-    const Eigen::Vector3d stopped = last.mean.head<3>();
-    const Eigen::Vector3d flown_on =
-        stopped + last.mean.tail<3>() *
-                      std::min(since_s, config_.gating().dormant_extrapolation_horizon());
     const double spread = config_.gating().dormant_spread_speed() * since_s;
-    Eigen::Matrix3d s = last.covariance.topLeftCorner<3, 3>() + measurement_noise_ +
-                        Eigen::Matrix3d::Identity() * (spread * spread);
-    s = FloorCovariance(s, config_.gating().min_innovation_sigma());
-    const Eigen::Matrix3d s_inverse = s.inverse();
-    const double log_det = std::log(s.determinant());
+    const Eigen::Matrix3d spread_noise = measurement_noise_ + Eigen::Matrix3d::Identity() * (spread * spread);
+    // Two centres: where the target would be had it stopped, and had it
+    // flown on at its last velocity for tau, with that velocity's
+    // uncertainty carried along (the CV prediction's position block) and the
+    // displacement capped at max_dormant_distance, so that a stale velocity
+    // cannot carry the gate arbitrarily far.
+    const Eigen::Vector3d stopped = last.mean.head<3>();
+    const double tau = std::min(since_s, config_.gating().dormant_extrapolation_horizon());
+    Eigen::Vector3d displacement = last.mean.tail<3>() * tau;
+    if (displacement.norm() > max_distance) displacement *= max_distance / displacement.norm();
+    const Eigen::Matrix3d p = last.covariance.topLeftCorner<3, 3>();
+    const Eigen::Matrix3d pv = last.covariance.topRightCorner<3, 3>();
+    const Eigen::Matrix3d vv = last.covariance.bottomRightCorner<3, 3>();
+    struct Centre {
+      Eigen::Vector3d position;
+      Eigen::Matrix3d s_inverse;
+      double log_det = 0.0;
+    };
+    std::vector<Centre> centres;
+    for (const auto& [position, covariance] :
+         {std::pair{stopped, Eigen::Matrix3d(p)},
+          std::pair{Eigen::Vector3d(stopped + displacement),
+                    Eigen::Matrix3d(p + tau * (pv + pv.transpose()) + tau * tau * vv)}}) {
+      const Eigen::Matrix3d s = FloorCovariance(covariance + spread_noise, config_.gating().min_innovation_sigma());
+      centres.push_back({position, s.inverse(), std::log(s.determinant())});
+      if (tau <= 0.0) break;  // one centre
+    }
     for (int k = 0; k < table.detections; ++k) {
       const Eigen::Vector3d& z = detections[candidates[k]];
-      const Eigen::Vector3d y_stopped = z - stopped;
-      const Eigen::Vector3d y_flown = z - flown_on;
-      const Eigen::Vector3d y =
-          y_flown.dot(s_inverse * y_flown) < y_stopped.dot(s_inverse * y_stopped) ? y_flown : y_stopped;
-      if (y.norm() > max_distance) continue;
-      const double d2 = y.dot(s_inverse * y);
-      if (!(d2 <= dormant_gate_)) continue;
-      Hypothesis h;
-      h.track = i;
-      h.detection = k;
-      h.mahalanobis_squared = d2;
-      h.log_likelihood = GaussianLogDensity(y, s_inverse, log_det);
-      h.anchor_distance = y.norm();
-      h.velocity_mismatch = 0.0;  // a dormant track's velocity is stale
-      table.gated.push_back(h);
+      // Of the centres whose gate and distance cap the detection passes, the
+      // one that explains it best.
+      std::optional<Hypothesis> best;
+      for (const Centre& centre : centres) {
+        const Eigen::Vector3d y = z - centre.position;
+        if (y.norm() > max_distance) continue;
+        const double d2 = y.dot(centre.s_inverse * y);
+        if (!(d2 <= dormant_gate_)) continue;
+        const double log_likelihood = GaussianLogDensity(y, centre.s_inverse, centre.log_det);
+        if (best && best->log_likelihood >= log_likelihood) continue;
+        Hypothesis h;
+        h.track = i;
+        h.detection = k;
+        h.mahalanobis_squared = d2;
+        h.log_likelihood = log_likelihood;
+        h.anchor_distance = y.norm();  // for a dormant track: from the gate's centre
+        h.velocity_mismatch = 0.0;     // a dormant track's velocity is stale
+        best = h;
+      }
+      if (best) table.gated.push_back(*best);
     }
   }
   return table;

@@ -105,6 +105,17 @@ TEST(HypothesiserTest, AnchorDistanceAndVelocityMismatch) {
   EXPECT_EQ(hypothesiser.Gate(5 * kStepNs, tracks, {&f.prediction, 1}, z).gated[0].velocity_mismatch, 0.0);
 }
 
+// A dormant track's state as a confirmed track leaves it: its velocity known
+// to 0.1 m/s (a fresh track's 3 m/s would open the flown-on gate wide).
+void KnowVelocity(Track& track, const Eigen::Vector3d& velocity) {
+  for (filter::GaussianState& model : track.state.models) {
+    model.mean.tail<3>() = velocity;
+    model.covariance.topRightCorner<3, 3>().setZero();
+    model.covariance.bottomLeftCorner<3, 3>().setZero();
+    model.covariance.bottomRightCorner<3, 3>() = Eigen::Matrix3d::Identity() * 0.01;
+  }
+}
+
 TEST(HypothesiserTest, DormantGateGrowsWithTimeAndIsCapped) {
   TrackerConfig config;
   config.mutable_gating()->set_dormant_spread_speed(0.5);
@@ -112,6 +123,7 @@ TEST(HypothesiserTest, DormantGateGrowsWithTimeAndIsCapped) {
   const Hypothesiser hypothesiser(config);
   Track track;
   track.state = TrackInitiator(config).StartState(Eigen::Vector3d(0, 0, 10));
+  KnowVelocity(track, Eigen::Vector3d::Zero());
   track.last_hit_ns = 0;
   const Track* tracks[] = {&track};
   const std::vector<Eigen::Vector3d> z = {Eigen::Vector3d(3, 0, 10), Eigen::Vector3d(0, 9, 10),
@@ -147,7 +159,7 @@ TEST(HypothesiserTest, DormantGateAlsoLooksWhereTheTargetWouldHaveFlownOn) {
   Track track;
   track.state = TrackInitiator(config).StartState(Eigen::Vector3d(0, 0, 10));
   // Last seen at the origin flying +x at 2 m/s.
-  for (filter::GaussianState& model : track.state.models) model.mean.tail<3>() = Eigen::Vector3d(2, 0, 0);
+  KnowVelocity(track, Eigen::Vector3d(2, 0, 0));
   track.last_hit_ns = 0;
   const Track* tracks[] = {&track};
   // After 4 s behind an obstacle: 8 m on, where it would have flown; 8 m
@@ -160,11 +172,22 @@ TEST(HypothesiserTest, DormantGateAlsoLooksWhereTheTargetWouldHaveFlownOn) {
   EXPECT_NEAR(table.gated[0].anchor_distance, 0.3, 1e-9);  // from the flown-on centre
   EXPECT_EQ(table.gated[1].detection, 2);
   EXPECT_NEAR(table.gated[1].anchor_distance, 0.2, 1e-9);  // from the last position
-  // The flown-on centre stops at the horizon: after 8 s it is 10 m on, not 16.
-  const std::vector<Eigen::Vector3d> late = {Eigen::Vector3d(10, 0, 10), Eigen::Vector3d(16, 0, 10)};
+  // The flown-on centre stops at the horizon: after 8 s it is 8 m on (the
+  // 10 m of 5 s at 2 m/s, capped at max_dormant_distance), not 16.
+  const std::vector<Eigen::Vector3d> late = {Eigen::Vector3d(8, 0, 10), Eigen::Vector3d(16, 0, 10)};
   table = hypothesiser.GateDormant(80 * kStepNs, tracks, late, std::vector<int>{0, 1});
   ASSERT_EQ(table.gated.size(), 1u);
   EXPECT_EQ(table.gated[0].detection, 0);
+  EXPECT_NEAR(table.gated[0].anchor_distance, 0.0, 1e-9);
+  // A velocity's uncertainty widens the flown-on gate: 1 m/s after 4 s
+  // (4 m) takes in a detection 4 m beside the flown-on centre that the
+  // 0.1 m/s gate (0.6 m with spread and noise, 2.8 m at 0.9999) does not.
+  const std::vector<Eigen::Vector3d> beside = {Eigen::Vector3d(8, 4, 10)};
+  EXPECT_TRUE(hypothesiser.GateDormant(40 * kStepNs, tracks, beside, std::vector<int>{0}).gated.empty());
+  for (filter::GaussianState& model : track.state.models) {
+    model.covariance.bottomRightCorner<3, 3>() = Eigen::Matrix3d::Identity();
+  }
+  EXPECT_EQ(hypothesiser.GateDormant(40 * kStepNs, tracks, beside, std::vector<int>{0}).gated.size(), 1u);
   // A horizon of 0: the last position only.
   config.mutable_gating()->set_dormant_extrapolation_horizon(0.0);
   EXPECT_TRUE(Hypothesiser(config).GateDormant(40 * kStepNs, tracks, z, std::vector<int>{0}).gated.empty());
