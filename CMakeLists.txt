@@ -35,6 +35,7 @@ find_package(PCL 1.12 REQUIRED COMPONENTS common filters io search kdtree segmen
 add_subdirectory(proto)
 add_subdirectory(lib)
 add_subdirectory(tools)
+add_subdirectory(server)
 
 # Reference implementations shared by the tests and the benchmarks.
 if(UAVTRACK_BUILD_TESTS OR UAVTRACK_BUILD_BENCHMARKS)

@@ -132,5 +132,5 @@ uavtrack_library(uavtrack_session
 
 # --- lib/wire: library types on the service's wire (protobuf) and back, for server and clients ---
 uavtrack_library(uavtrack_wire
-  SOURCES wire/scan_codec.cc
-  DEPS uavtrack_core uavtrack_service_proto absl::status absl::statusor absl::strings)
+  SOURCES wire/scan_codec.cc wire/frame_codec.cc
+  DEPS uavtrack_core uavtrack_session uavtrack_service_proto absl::status absl::statusor absl::strings)

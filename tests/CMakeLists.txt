@@ -135,3 +135,10 @@ uavtrack_test(session_test
 uavtrack_test(wire_test
   SOURCES wire/scan_codec_test.cc
   DEPS uavtrack_wire)
+
+# --- tests/server: the real server on an ephemeral loopback port ---
+uavtrack_test(server_test
+  SOURCES server/perception_service_test.cc
+  DEPS uavtrack_service uavtrack_sim)
+add_dependencies(server_test server_uavtrack_server)
+target_compile_definitions(server_test PRIVATE UAVTRACK_SERVER_BIN="$<TARGET_FILE:server_uavtrack_server>")

@@ -1,0 +1,11 @@
+# The gRPC service: a thin layer over lib/session (issue 5; a first slice).
+add_library(uavtrack_service
+  session_registry.cc
+  perception_service_impl.cc)
+target_include_directories(uavtrack_service PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(uavtrack_service PUBLIC uavtrack_session uavtrack_wire uavtrack_service_proto gRPC::grpc++
+                      PRIVATE uavtrack_warnings)
+
+add_executable(server_uavtrack_server main.cc)
+set_target_properties(server_uavtrack_server PROPERTIES OUTPUT_NAME uavtrack_server)
+target_link_libraries(server_uavtrack_server PRIVATE uavtrack_service uavtrack_cli uavtrack_warnings)

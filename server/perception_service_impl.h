@@ -1,0 +1,42 @@
+// The gRPC service over lib/session: it only translates between protobuf
+// and library types (lib/wire) and checks access tokens; every decision
+// about scans and tracks is the library's. A first slice of issue 5:
+// CreateSession, CloseSession and Process; the other RPCs answer
+// UNIMPLEMENTED.
+#ifndef UAVTRACK_SERVER_PERCEPTION_SERVICE_IMPL_H_
+#define UAVTRACK_SERVER_PERCEPTION_SERVICE_IMPL_H_
+
+#include <grpcpp/grpcpp.h>
+
+#include "server/session_registry.h"
+#include "uavtrack/v1/perception_service.grpc.pb.h"
+
+namespace uavtrack::server {
+
+// Call metadata carrying a session's token: "authorization: Bearer <token>".
+inline constexpr char kAuthorizationKey[] = "authorization";
+
+class PerceptionServiceImpl final : public v1::PerceptionService::Service {
+ public:
+  explicit PerceptionServiceImpl(int max_sessions) : registry_(max_sessions) {}
+
+  grpc::Status CreateSession(grpc::ServerContext* context, const v1::CreateSessionRequest* request,
+                             v1::CreateSessionResponse* response) override;
+  grpc::Status CloseSession(grpc::ServerContext* context, const v1::SessionRef* request,
+                            v1::CloseSessionResponse* response) override;
+  // The first message names the session; each later one is a scan, answered
+  // with the frames that became ready. A bad scan ends the stream with its
+  // status; the session keeps everything before it.
+  grpc::Status Process(grpc::ServerContext* context,
+                       grpc::ServerReaderWriter<v1::TrackFrame, v1::ProcessRequest>* stream) override;
+
+ private:
+  SessionRegistry registry_;
+};
+
+// absl::Status -> grpc::Status: the codes are the same canonical codes.
+grpc::Status ToGrpc(const absl::Status& status);
+
+}  // namespace uavtrack::server
+
+#endif  // UAVTRACK_SERVER_PERCEPTION_SERVICE_IMPL_H_

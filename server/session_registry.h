@@ -1,0 +1,50 @@
+// The sessions a server hosts, by id, each with the access token that every
+// call naming it must carry. Thread-safe: RPC handlers run concurrently.
+#ifndef UAVTRACK_SERVER_SESSION_REGISTRY_H_
+#define UAVTRACK_SERVER_SESSION_REGISTRY_H_
+
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include "absl/status/statusor.h"
+#include "lib/session/perception_session.h"
+#include "uavtrack/v1/perception_service.pb.h"
+
+namespace uavtrack::server {
+
+struct HostedSession {
+  std::string id;
+  std::string token;
+  v1::SessionConfig config;
+  // One session's scans are handled in order: whoever holds the mutex.
+  std::mutex mutex;
+  std::unique_ptr<session::PerceptionSession> session;
+};
+
+class SessionRegistry {
+ public:
+  explicit SessionRegistry(int max_sessions) : max_sessions_(max_sessions) {}
+
+  // The config's errors (InvalidArgument naming the field);
+  // ResourceExhausted past max_sessions.
+  absl::StatusOr<std::shared_ptr<HostedSession>> Create(const v1::SessionConfig& config);
+
+  // NotFound for an unknown id; PermissionDenied for a wrong or missing
+  // token (the same for every session, so that ids cannot be probed with
+  // tokens of other sessions).
+  absl::StatusOr<std::shared_ptr<HostedSession>> Find(const std::string& id, const std::string& token) const;
+
+  absl::Status Close(const std::string& id, const std::string& token);
+
+ private:
+  int max_sessions_;
+  mutable std::mutex mutex_;
+  std::map<std::string, std::shared_ptr<HostedSession>> sessions_;
+  int64_t created_ = 0;
+};
+
+}  // namespace uavtrack::server
+
+#endif  // UAVTRACK_SERVER_SESSION_REGISTRY_H_
