@@ -1,5 +1,6 @@
 #include "server/perception_service_impl.h"
 
+#include <chrono>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,23 @@ std::string TokenOf(const grpc::ServerContext& context) {
   const std::string value(it->second.data(), it->second.size());
   constexpr absl::string_view kBearer = "Bearer ";
   return absl::StartsWith(value, kBearer) ? value.substr(kBearer.size()) : "";
+}
+
+// Call with the session's mutex held.
+v1::SessionStatsMessage StatsOf(const HostedSession& hosted) {
+  const session::SessionStats& s = hosted.session->stats();
+  v1::SessionStatsMessage out;
+  out.set_scans(s.scans);
+  out.set_points(s.points);
+  out.set_detections(s.detections);
+  out.set_frames(s.frames);
+  out.set_rejected_scans(s.rejected_scans);
+  out.set_late_scans(s.late_scans);
+  out.set_sensors(s.sensors);
+  out.set_live_tracks(hosted.live_tracks);
+  out.set_processing_us_p50(hosted.processing_us.Quantile(0.5));
+  out.set_processing_us_p99(hosted.processing_us.Quantile(0.99));
+  return out;
 }
 
 }  // namespace
@@ -40,6 +58,36 @@ grpc::Status PerceptionServiceImpl::CloseSession(grpc::ServerContext* context, c
   return ToGrpc(registry_.Close(request->session_id(), TokenOf(*context)));
 }
 
+grpc::Status PerceptionServiceImpl::GetSession(grpc::ServerContext* context, const v1::SessionRef* request,
+                                               v1::SessionInfo* response) {
+  absl::StatusOr<std::shared_ptr<HostedSession>> hosted = registry_.Find(request->session_id(), TokenOf(*context));
+  if (!hosted.ok()) return ToGrpc(hosted.status());
+  response->set_session_id((*hosted)->id);
+  *response->mutable_config() = (*hosted)->config;
+  std::lock_guard<std::mutex> lock((*hosted)->mutex);
+  *response->mutable_stats() = StatsOf(**hosted);
+  return grpc::Status::OK;
+}
+
+grpc::Status PerceptionServiceImpl::ListSessions(grpc::ServerContext*, const v1::ListSessionsRequest*,
+                                                 v1::ListSessionsResponse* response) {
+  for (const std::shared_ptr<HostedSession>& hosted : registry_.List()) {
+    v1::SessionInfo* info = response->add_sessions();
+    info->set_session_id(hosted->id);
+    *info->mutable_config() = hosted->config;
+  }
+  return grpc::Status::OK;
+}
+
+grpc::Status PerceptionServiceImpl::GetStats(grpc::ServerContext* context, const v1::SessionRef* request,
+                                             v1::SessionStatsMessage* response) {
+  absl::StatusOr<std::shared_ptr<HostedSession>> hosted = registry_.Find(request->session_id(), TokenOf(*context));
+  if (!hosted.ok()) return ToGrpc(hosted.status());
+  std::lock_guard<std::mutex> lock((*hosted)->mutex);
+  *response = StatsOf(**hosted);
+  return grpc::Status::OK;
+}
+
 grpc::Status PerceptionServiceImpl::Process(grpc::ServerContext* context,
                                             grpc::ServerReaderWriter<v1::TrackFrame, v1::ProcessRequest>* stream) {
   v1::ProcessRequest request;
@@ -59,7 +107,11 @@ grpc::Status PerceptionServiceImpl::Process(grpc::ServerContext* context,
     absl::StatusOr<std::vector<session::Frame>> frames;
     {
       std::lock_guard<std::mutex> lock((*hosted)->mutex);
+      const auto start = std::chrono::steady_clock::now();
       frames = (*hosted)->session->Submit(std::move(decoded->scan), decoded->pose);
+      (*hosted)->processing_us.Add(
+          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count());
+      if (frames.ok() && !frames->empty()) (*hosted)->live_tracks = static_cast<int>(frames->back().tracks.size());
     }
     if (!frames.ok()) return ToGrpc(frames.status());
     for (const session::Frame& frame : *frames) {

@@ -1,8 +1,8 @@
 // The gRPC service over lib/session: it only translates between protobuf
 // and library types (lib/wire) and checks access tokens; every decision
 // about scans and tracks is the library's. A first slice of issue 5:
-// CreateSession, CloseSession and Process; the other RPCs answer
-// UNIMPLEMENTED.
+// CreateSession, GetSession, ListSessions, CloseSession, Process and
+// GetStats; PublishScans and SubscribeTracks answer UNIMPLEMENTED.
 #ifndef UAVTRACK_SERVER_PERCEPTION_SERVICE_IMPL_H_
 #define UAVTRACK_SERVER_PERCEPTION_SERVICE_IMPL_H_
 
@@ -24,6 +24,15 @@ class PerceptionServiceImpl final : public v1::PerceptionService::Service {
                              v1::CreateSessionResponse* response) override;
   grpc::Status CloseSession(grpc::ServerContext* context, const v1::SessionRef* request,
                             v1::CloseSessionResponse* response) override;
+  // The session's resolved config and stats; needs its token.
+  grpc::Status GetSession(grpc::ServerContext* context, const v1::SessionRef* request,
+                          v1::SessionInfo* response) override;
+  // Every session's id and config (no stats, no tracks): ids are not
+  // secrets, tokens are.
+  grpc::Status ListSessions(grpc::ServerContext* context, const v1::ListSessionsRequest* request,
+                            v1::ListSessionsResponse* response) override;
+  grpc::Status GetStats(grpc::ServerContext* context, const v1::SessionRef* request,
+                        v1::SessionStatsMessage* response) override;
   // The first message names the session; each later one is a scan, answered
   // with the frames that became ready. A bad scan ends the stream with its
   // status; the session keeps everything before it.

@@ -1,5 +1,7 @@
 #include "server/session_registry.h"
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 #include <utility>
 
@@ -27,6 +29,23 @@ bool SameToken(const std::string& a, const std::string& b) {
 }
 
 }  // namespace
+
+void LatencyWindow::Add(double microseconds) {
+  if (samples_.size() < kSize) {
+    samples_.push_back(microseconds);
+    return;
+  }
+  samples_[next_] = microseconds;
+  next_ = (next_ + 1) % kSize;
+}
+
+double LatencyWindow::Quantile(double q) const {
+  if (samples_.empty()) return 0.0;
+  std::vector<double> sorted = samples_;
+  std::sort(sorted.begin(), sorted.end());
+  const size_t rank = static_cast<size_t>(std::ceil(std::clamp(q, 0.0, 1.0) * sorted.size()));
+  return sorted[rank == 0 ? 0 : rank - 1];
+}
 
 absl::StatusOr<std::shared_ptr<HostedSession>> SessionRegistry::Create(const v1::SessionConfig& config) {
   session::SessionOptions options;
@@ -57,6 +76,13 @@ absl::StatusOr<std::shared_ptr<HostedSession>> SessionRegistry::Find(const std::
     return absl::PermissionDeniedError(absl::StrCat("session \"", id, "\": wrong or missing access token"));
   }
   return it->second;
+}
+
+std::vector<std::shared_ptr<HostedSession>> SessionRegistry::List() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<std::shared_ptr<HostedSession>> out;
+  for (const auto& [id, hosted] : sessions_) out.push_back(hosted);
+  return out;
 }
 
 absl::Status SessionRegistry::Close(const std::string& id, const std::string& token) {

@@ -7,6 +7,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <vector>
 
 #include "absl/status/statusor.h"
 #include "lib/session/perception_session.h"
@@ -14,13 +15,29 @@
 
 namespace uavtrack::server {
 
+// Processing times of a session's latest scans, for GetStats' percentiles.
+class LatencyWindow {
+ public:
+  void Add(double microseconds);
+  // The q-quantile (0 <= q <= 1, nearest rank) of the window; 0 when empty.
+  double Quantile(double q) const;
+
+ private:
+  static constexpr size_t kSize = 1024;
+  std::vector<double> samples_;  // a ring of the latest kSize
+  size_t next_ = 0;
+};
+
 struct HostedSession {
   std::string id;
   std::string token;
   v1::SessionConfig config;
-  // One session's scans are handled in order: whoever holds the mutex.
+  // Everything below belongs to whoever holds the mutex: one session's scans
+  // are handled in order.
   std::mutex mutex;
   std::unique_ptr<session::PerceptionSession> session;
+  LatencyWindow processing_us;
+  int live_tracks = 0;  // tracks in the latest frame
 };
 
 class SessionRegistry {
@@ -37,6 +54,9 @@ class SessionRegistry {
   absl::StatusOr<std::shared_ptr<HostedSession>> Find(const std::string& id, const std::string& token) const;
 
   absl::Status Close(const std::string& id, const std::string& token);
+
+  // Every hosted session, by id.
+  std::vector<std::shared_ptr<HostedSession>> List() const;
 
  private:
   int max_sessions_;

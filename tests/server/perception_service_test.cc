@@ -175,6 +175,78 @@ TEST_F(PerceptionServiceTest, ABadConfigIsInvalidArgumentNamingTheField) {
   EXPECT_THAT(status.error_message(), HasSubstr("clustering.voxel_size"));
 }
 
+TEST_F(PerceptionServiceTest, GetSessionListSessionsAndGetStatsReportTheSession) {
+  const v1::CreateSessionResponse a = Create("A_s");
+  const v1::CreateSessionResponse b = Create("B_s");
+  // Three scans through a.
+  {
+    grpc::ClientContext context;
+    Authorize(context, a.access_token());
+    auto stream = stub_->Process(&context);
+    v1::ProcessRequest first;
+    first.mutable_session()->set_session_id(a.session_id());
+    stream->Write(first);
+    for (const sim::SimFrame& f : Scans(3)) {
+      v1::ProcessRequest request;
+      *request.mutable_scan() = wire::EncodeScan(f.scan, f.sensor_pose);
+      stream->Write(request);
+    }
+    stream->WritesDone();
+    v1::TrackFrame frame;
+    int frames = 0;
+    while (stream->Read(&frame)) ++frames;
+    EXPECT_EQ(frames, 3);
+    EXPECT_TRUE(stream->Finish().ok());
+  }
+  v1::SessionRef ref;
+  ref.set_session_id(a.session_id());
+  v1::SessionStatsMessage stats;
+  grpc::ClientContext stats_context;
+  Authorize(stats_context, a.access_token());
+  ASSERT_TRUE(stub_->GetStats(&stats_context, ref, &stats).ok());
+  EXPECT_EQ(stats.scans(), 3);
+  EXPECT_EQ(stats.frames(), 3);
+  EXPECT_EQ(stats.sensors(), 1);
+  EXPECT_GT(stats.points(), 30000);
+  EXPECT_GT(stats.processing_us_p50(), 0.0);
+  EXPECT_GE(stats.processing_us_p99(), stats.processing_us_p50());
+
+  v1::SessionInfo info;
+  grpc::ClientContext info_context;
+  Authorize(info_context, a.access_token());
+  ASSERT_TRUE(stub_->GetSession(&info_context, ref, &info).ok());
+  EXPECT_EQ(info.session_id(), a.session_id());
+  EXPECT_EQ(info.config().detector().preset(), "A_s");
+  EXPECT_EQ(info.config().detector().clustering().min_pts(), 3);  // resolved from the preset
+  EXPECT_EQ(info.stats().scans(), 3);
+  // b's token does not open a.
+  grpc::ClientContext wrong;
+  Authorize(wrong, b.access_token());
+  EXPECT_EQ(stub_->GetStats(&wrong, ref, &stats).error_code(), grpc::StatusCode::PERMISSION_DENIED);
+
+  v1::ListSessionsResponse list;
+  grpc::ClientContext list_context;
+  ASSERT_TRUE(stub_->ListSessions(&list_context, v1::ListSessionsRequest(), &list).ok());
+  ASSERT_EQ(list.sessions_size(), 2);
+  for (const v1::SessionInfo& s : list.sessions()) {
+    EXPECT_TRUE(s.session_id() == a.session_id() || s.session_id() == b.session_id());
+    EXPECT_FALSE(s.has_stats());  // ids and configs only
+  }
+}
+
+TEST(LatencyWindowTest, NearestRankQuantilesOfTheLatestSamples) {
+  LatencyWindow window;
+  EXPECT_EQ(window.Quantile(0.5), 0.0);
+  for (int i = 1; i <= 100; ++i) window.Add(i);
+  EXPECT_EQ(window.Quantile(0.5), 50.0);
+  EXPECT_EQ(window.Quantile(0.99), 99.0);
+  EXPECT_EQ(window.Quantile(1.0), 100.0);
+  EXPECT_EQ(window.Quantile(0.0), 1.0);
+  // Past 1024 samples, the oldest go: 2000 large ones replace all of them.
+  for (int i = 0; i < 2000; ++i) window.Add(1000.0);
+  EXPECT_EQ(window.Quantile(0.0), 1000.0);
+}
+
 TEST(ServerBinaryTest, HelpAndBadFlags) {
   const auto help = testing_util::RunCommand(std::string(UAVTRACK_SERVER_BIN) + " --help 2>&1");
   EXPECT_EQ(help.exit_code, 0);
