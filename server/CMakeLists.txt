@@ -1,5 +1,6 @@
 # The gRPC service: a thin layer over lib/session (issue 5; a first slice).
 add_library(uavtrack_service
+  frame_broadcaster.cc
   session_registry.cc
   perception_service_impl.cc)
 target_include_directories(uavtrack_service PUBLIC ${PROJECT_SOURCE_DIR})

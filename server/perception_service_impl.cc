@@ -32,6 +32,8 @@ v1::SessionStatsMessage StatsOf(const HostedSession& hosted) {
   out.set_late_scans(s.late_scans);
   out.set_sensors(s.sensors);
   out.set_live_tracks(hosted.live_tracks);
+  out.set_subscribers(static_cast<int>(hosted.broadcaster.subscribers()));
+  out.set_frames_dropped_for_subscribers(hosted.broadcaster.frames_dropped());
   out.set_processing_us_p50(hosted.processing_us.Quantile(0.5));
   out.set_processing_us_p99(hosted.processing_us.Quantile(0.99));
   return out;
@@ -56,6 +58,66 @@ grpc::Status PerceptionServiceImpl::CreateSession(grpc::ServerContext*, const v1
 grpc::Status PerceptionServiceImpl::CloseSession(grpc::ServerContext* context, const v1::SessionRef* request,
                                                  v1::CloseSessionResponse*) {
   return ToGrpc(registry_.Close(request->session_id(), TokenOf(*context)));
+}
+
+absl::StatusOr<std::vector<v1::TrackFrame>> PerceptionServiceImpl::Submit(HostedSession& hosted,
+                                                                           const v1::ScanMessage& scan) {
+  absl::StatusOr<wire::DecodedScan> decoded = wire::DecodeScan(scan);
+  if (!decoded.ok()) return decoded.status();
+  std::lock_guard<std::mutex> lock(hosted.mutex);
+  const auto start = std::chrono::steady_clock::now();
+  absl::StatusOr<std::vector<session::Frame>> frames = hosted.session->Submit(std::move(decoded->scan), decoded->pose);
+  hosted.processing_us.Add(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count());
+  if (!frames.ok()) return frames.status();
+  std::vector<v1::TrackFrame> out;
+  for (const session::Frame& frame : *frames) {
+    out.push_back(wire::EncodeFrame(frame));
+    hosted.broadcaster.Publish(out.back());  // in order: under the session's mutex
+    hosted.live_tracks = static_cast<int>(frame.tracks.size());
+  }
+  return out;
+}
+
+grpc::Status PerceptionServiceImpl::PublishScans(grpc::ServerContext* context,
+                                                 grpc::ServerReader<v1::ProcessRequest>* reader,
+                                                 v1::PublishScansResponse* response) {
+  v1::ProcessRequest request;
+  if (!reader->Read(&request)) return grpc::Status::OK;
+  if (!request.has_session()) {
+    return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "the first message must name the session");
+  }
+  absl::StatusOr<std::shared_ptr<HostedSession>> hosted =
+      registry_.Find(request.session().session_id(), TokenOf(*context));
+  if (!hosted.ok()) return ToGrpc(hosted.status());
+  while (reader->Read(&request)) {
+    if (!request.has_scan()) {
+      return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "after the first message, every message is a scan");
+    }
+    absl::StatusOr<std::vector<v1::TrackFrame>> frames = Submit(**hosted, request.scan());
+    if (!frames.ok()) return ToGrpc(frames.status());
+    response->set_scans_accepted(response->scans_accepted() + 1);
+  }
+  return grpc::Status::OK;
+}
+
+grpc::Status PerceptionServiceImpl::SubscribeTracks(grpc::ServerContext* context, const v1::SessionRef* request,
+                                                    grpc::ServerWriter<v1::TrackFrame>* writer) {
+  absl::StatusOr<std::shared_ptr<HostedSession>> hosted = registry_.Find(request->session_id(), TokenOf(*context));
+  if (!hosted.ok()) return ToGrpc(hosted.status());
+  FrameBroadcaster& broadcaster = (*hosted)->broadcaster;
+  const std::shared_ptr<Subscription> subscription = broadcaster.Subscribe();
+  // Waits in short slices so that a client that left is noticed.
+  while (!context->IsCancelled()) {
+    std::optional<v1::TrackFrame> frame =
+        subscription->Next(std::chrono::steady_clock::now() + std::chrono::milliseconds(100));
+    if (frame) {
+      if (!writer->Write(*frame)) break;
+      continue;
+    }
+    if (subscription->closed()) return grpc::Status(grpc::StatusCode::CANCELLED, "session closed");
+  }
+  broadcaster.Unsubscribe(subscription);
+  return grpc::Status::OK;
 }
 
 grpc::Status PerceptionServiceImpl::GetSession(grpc::ServerContext* context, const v1::SessionRef* request,
@@ -102,20 +164,10 @@ grpc::Status PerceptionServiceImpl::Process(grpc::ServerContext* context,
     if (!request.has_scan()) {
       return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "after the first message, every message is a scan");
     }
-    absl::StatusOr<wire::DecodedScan> decoded = wire::DecodeScan(request.scan());
-    if (!decoded.ok()) return ToGrpc(decoded.status());
-    absl::StatusOr<std::vector<session::Frame>> frames;
-    {
-      std::lock_guard<std::mutex> lock((*hosted)->mutex);
-      const auto start = std::chrono::steady_clock::now();
-      frames = (*hosted)->session->Submit(std::move(decoded->scan), decoded->pose);
-      (*hosted)->processing_us.Add(
-          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count());
-      if (frames.ok() && !frames->empty()) (*hosted)->live_tracks = static_cast<int>(frames->back().tracks.size());
-    }
+    absl::StatusOr<std::vector<v1::TrackFrame>> frames = Submit(**hosted, request.scan());
     if (!frames.ok()) return ToGrpc(frames.status());
-    for (const session::Frame& frame : *frames) {
-      if (!stream->Write(wire::EncodeFrame(frame))) return grpc::Status(grpc::StatusCode::CANCELLED, "client gone");
+    for (const v1::TrackFrame& frame : *frames) {
+      if (!stream->Write(frame)) return grpc::Status(grpc::StatusCode::CANCELLED, "client gone");
     }
   }
   return grpc::Status::OK;

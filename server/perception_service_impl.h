@@ -1,10 +1,12 @@
 // The gRPC service over lib/session: it only translates between protobuf
 // and library types (lib/wire) and checks access tokens; every decision
 // about scans and tracks is the library's. A first slice of issue 5:
-// CreateSession, GetSession, ListSessions, CloseSession, Process and
-// GetStats; PublishScans and SubscribeTracks answer UNIMPLEMENTED.
+// every RPC of the contract, without TLS, health, reflection or graceful
+// shutdown yet.
 #ifndef UAVTRACK_SERVER_PERCEPTION_SERVICE_IMPL_H_
 #define UAVTRACK_SERVER_PERCEPTION_SERVICE_IMPL_H_
+
+#include <vector>
 
 #include <grpcpp/grpcpp.h>
 
@@ -33,6 +35,13 @@ class PerceptionServiceImpl final : public v1::PerceptionService::Service {
                             v1::ListSessionsResponse* response) override;
   grpc::Status GetStats(grpc::ServerContext* context, const v1::SessionRef* request,
                         v1::SessionStatsMessage* response) override;
+  // Like Process, without frames back: they go to the subscribers.
+  grpc::Status PublishScans(grpc::ServerContext* context, grpc::ServerReader<v1::ProcessRequest>* reader,
+                            v1::PublishScansResponse* response) override;
+  // The session's frames from now on (the latest one first), until the
+  // client leaves or the session closes (then CANCELLED "session closed").
+  grpc::Status SubscribeTracks(grpc::ServerContext* context, const v1::SessionRef* request,
+                               grpc::ServerWriter<v1::TrackFrame>* writer) override;
   // The first message names the session; each later one is a scan, answered
   // with the frames that became ready. A bad scan ends the stream with its
   // status; the session keeps everything before it.
@@ -40,6 +49,9 @@ class PerceptionServiceImpl final : public v1::PerceptionService::Service {
                        grpc::ServerReaderWriter<v1::TrackFrame, v1::ProcessRequest>* stream) override;
 
  private:
+  // Decodes a scan, submits it to the session and publishes its frames.
+  absl::StatusOr<std::vector<v1::TrackFrame>> Submit(HostedSession& hosted, const v1::ScanMessage& scan);
+
   SessionRegistry registry_;
 };
 

@@ -86,9 +86,12 @@ std::vector<std::shared_ptr<HostedSession>> SessionRegistry::List() const {
 }
 
 absl::Status SessionRegistry::Close(const std::string& id, const std::string& token) {
-  UAVTRACK_RETURN_IF_ERROR(Find(id, token).status());
-  std::lock_guard<std::mutex> lock(mutex_);
-  sessions_.erase(id);
+  UAVTRACK_ASSIGN_OR_RETURN(std::shared_ptr<HostedSession> hosted, Find(id, token));
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    sessions_.erase(id);
+  }
+  hosted->broadcaster.CloseAll();  // subscribers' streams end
   return absl::OkStatus();
 }
 

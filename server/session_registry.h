@@ -11,6 +11,7 @@
 
 #include "absl/status/statusor.h"
 #include "lib/session/perception_session.h"
+#include "server/frame_broadcaster.h"
 #include "uavtrack/v1/perception_service.pb.h"
 
 namespace uavtrack::server {
@@ -38,6 +39,12 @@ struct HostedSession {
   std::unique_ptr<session::PerceptionSession> session;
   LatencyWindow processing_us;
   int live_tracks = 0;  // tracks in the latest frame
+  // Thread-safe on its own; frames are published in order under `mutex`.
+  FrameBroadcaster broadcaster{kSubscriberQueueFrames};
+
+  // A subscriber may fall this many frames (6.4 s at 10 Hz) behind before
+  // it loses the oldest.
+  static constexpr size_t kSubscriberQueueFrames = 64;
 };
 
 class SessionRegistry {

@@ -234,6 +234,138 @@ TEST_F(PerceptionServiceTest, GetSessionListSessionsAndGetStatsReportTheSession)
   }
 }
 
+// Scans in through Process on one stream, the frames it returned.
+std::vector<v1::TrackFrame> ProcessScans(v1::PerceptionService::Stub& stub, const v1::CreateSessionResponse& session,
+                                         const std::vector<sim::SimFrame>& scans) {
+  grpc::ClientContext context;
+  context.AddMetadata(kAuthorizationKey, "Bearer " + session.access_token());
+  auto stream = stub.Process(&context);
+  v1::ProcessRequest first;
+  first.mutable_session()->set_session_id(session.session_id());
+  stream->Write(first);
+  std::vector<v1::TrackFrame> frames;
+  for (const sim::SimFrame& f : scans) {
+    v1::ProcessRequest request;
+    *request.mutable_scan() = wire::EncodeScan(f.scan, f.sensor_pose);
+    stream->Write(request);
+    v1::TrackFrame frame;
+    if (stream->Read(&frame)) frames.push_back(frame);
+  }
+  stream->WritesDone();
+  EXPECT_TRUE(stream->Finish().ok());
+  return frames;
+}
+
+TEST_F(PerceptionServiceTest, SubscribersGetIdenticalFramesAndALateJoinerTheLatestFirst) {
+  const v1::CreateSessionResponse created = Create("B_s");
+  const std::vector<sim::SimFrame> scans = Scans(7);
+  const std::vector<v1::TrackFrame> head = ProcessScans(*stub_, created, {scans[0]});
+  ASSERT_EQ(head.size(), 1u);
+  v1::SessionRef ref;
+  ref.set_session_id(created.session_id());
+  grpc::ClientContext c1, c2;
+  Authorize(c1, created.access_token());
+  Authorize(c2, created.access_token());
+  auto s1 = stub_->SubscribeTracks(&c1, ref);
+  auto s2 = stub_->SubscribeTracks(&c2, ref);
+  // Joining late, each first gets the latest frame: once read, both are
+  // surely subscribed.
+  v1::TrackFrame f1, f2;
+  ASSERT_TRUE(s1->Read(&f1));
+  ASSERT_TRUE(s2->Read(&f2));
+  EXPECT_EQ(f1.SerializeAsString(), head[0].SerializeAsString());
+  EXPECT_EQ(f2.SerializeAsString(), head[0].SerializeAsString());
+  const std::vector<v1::TrackFrame> sent =
+      ProcessScans(*stub_, created, std::vector<sim::SimFrame>(scans.begin() + 1, scans.end()));
+  ASSERT_EQ(sent.size(), 6u);
+  for (const v1::TrackFrame& expected : sent) {
+    ASSERT_TRUE(s1->Read(&f1));
+    ASSERT_TRUE(s2->Read(&f2));
+    EXPECT_EQ(f1.SerializeAsString(), expected.SerializeAsString());  // identical, nothing dropped
+    EXPECT_EQ(f2.SerializeAsString(), expected.SerializeAsString());
+  }
+  // One subscriber leaves; the session goes on serving the other.
+  c1.TryCancel();
+  while (s1->Read(&f1)) {
+  }
+  s1->Finish();
+  EXPECT_EQ(ProcessScans(*stub_, created, {Scans(8)[7]}).size(), 1u);
+  ASSERT_TRUE(s2->Read(&f2));
+  EXPECT_EQ(f2.t_ns(), Scans(8)[7].scan.t_ns);
+  // Closing the session ends the remaining stream with a status.
+  v1::CloseSessionResponse closed;
+  grpc::ClientContext close_context;
+  Authorize(close_context, created.access_token());
+  ASSERT_TRUE(stub_->CloseSession(&close_context, ref, &closed).ok());
+  while (s2->Read(&f2)) {
+  }
+  const grpc::Status end = s2->Finish();
+  EXPECT_EQ(end.error_code(), grpc::StatusCode::CANCELLED);
+  EXPECT_THAT(end.error_message(), HasSubstr("session closed"));
+}
+
+TEST_F(PerceptionServiceTest, PublishScansFeedsTheSubscribers) {
+  const v1::CreateSessionResponse created = Create("B_s");
+  const std::vector<sim::SimFrame> scans = Scans(4);
+  ProcessScans(*stub_, created, {scans[0]});
+  v1::SessionRef ref;
+  ref.set_session_id(created.session_id());
+  grpc::ClientContext sub_context;
+  Authorize(sub_context, created.access_token());
+  auto subscriber = stub_->SubscribeTracks(&sub_context, ref);
+  v1::TrackFrame frame;
+  ASSERT_TRUE(subscriber->Read(&frame));  // the latest: subscribed
+  grpc::ClientContext pub_context;
+  Authorize(pub_context, created.access_token());
+  v1::PublishScansResponse response;
+  auto publisher = stub_->PublishScans(&pub_context, &response);
+  v1::ProcessRequest first;
+  first.mutable_session()->set_session_id(created.session_id());
+  ASSERT_TRUE(publisher->Write(first));
+  for (size_t k = 1; k < scans.size(); ++k) {
+    v1::ProcessRequest request;
+    *request.mutable_scan() = wire::EncodeScan(scans[k].scan, scans[k].sensor_pose);
+    ASSERT_TRUE(publisher->Write(request));
+  }
+  publisher->WritesDone();
+  ASSERT_TRUE(publisher->Finish().ok());
+  EXPECT_EQ(response.scans_accepted(), 3);
+  for (size_t k = 1; k < scans.size(); ++k) {
+    ASSERT_TRUE(subscriber->Read(&frame));
+    EXPECT_EQ(frame.t_ns(), scans[k].scan.t_ns);
+    EXPECT_EQ(frame.dropped_before(), 0);
+  }
+  sub_context.TryCancel();
+  while (subscriber->Read(&frame)) {
+  }
+  subscriber->Finish();
+}
+
+TEST(FrameBroadcasterTest, ASlowSubscriberLosesItsOldestFramesAndIsToldHowMany) {
+  FrameBroadcaster broadcaster(3);
+  auto slow = broadcaster.Subscribe();
+  for (int t = 1; t <= 5; ++t) {
+    v1::TrackFrame frame;
+    frame.set_t_ns(t);
+    broadcaster.Publish(frame);
+  }
+  const auto deadline = std::chrono::steady_clock::now();  // no waiting: the frames are there
+  auto first = slow->Next(deadline);
+  ASSERT_TRUE(first.has_value());
+  EXPECT_EQ(first->t_ns(), 3);  // 1 and 2 were dropped
+  EXPECT_EQ(first->dropped_before(), 2);
+  EXPECT_EQ(slow->Next(deadline)->dropped_before(), 0);
+  EXPECT_EQ(broadcaster.frames_dropped(), 2);
+  // A late joiner starts with the latest frame.
+  auto late = broadcaster.Subscribe();
+  EXPECT_EQ(late->Next(deadline)->t_ns(), 5);
+  EXPECT_FALSE(late->Next(deadline).has_value());
+  EXPECT_EQ(broadcaster.subscribers(), 2u);
+  broadcaster.CloseAll();
+  EXPECT_TRUE(late->closed());
+  EXPECT_EQ(broadcaster.subscribers(), 0u);
+}
+
 TEST(LatencyWindowTest, NearestRankQuantilesOfTheLatestSamples) {
   LatencyWindow window;
   EXPECT_EQ(window.Quantile(0.5), 0.0);

@@ -1,0 +1,73 @@
+// Fan-out of one session's frames to any number of subscribers that join
+// and leave at any time. The producer never waits for a subscriber: each
+// has a bounded queue, and a subscriber that reads too slowly loses its
+// oldest frames and is told how many. A late joiner first gets the latest
+// frame.
+#ifndef UAVTRACK_SERVER_FRAME_BROADCASTER_H_
+#define UAVTRACK_SERVER_FRAME_BROADCASTER_H_
+
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <set>
+
+#include "uavtrack/v1/perception_service.pb.h"
+
+namespace uavtrack::server {
+
+class FrameBroadcaster;
+
+class Subscription {
+ public:
+  // The next frame, its dropped_before set to the frames lost before it;
+  // nothing if none came by `deadline` or the subscription was closed.
+  std::optional<v1::TrackFrame> Next(std::chrono::steady_clock::time_point deadline);
+  bool closed() const;
+
+ private:
+  friend class FrameBroadcaster;
+  explicit Subscription(size_t capacity) : capacity_(capacity) {}
+  // True when the queue was full and its oldest frame was dropped.
+  bool Push(const v1::TrackFrame& frame);
+  void Close();
+
+  const size_t capacity_;
+  mutable std::mutex mutex_;
+  std::condition_variable ready_;
+  std::deque<v1::TrackFrame> queue_;
+  int64_t dropped_ = 0;  // since the last frame handed out
+  bool closed_ = false;
+};
+
+class FrameBroadcaster {
+ public:
+  // Each subscriber holds at most `capacity` frames (>= 1).
+  explicit FrameBroadcaster(size_t capacity) : capacity_(capacity < 1 ? 1 : capacity) {}
+
+  // To every subscriber; kept as the latest frame for those joining later.
+  void Publish(const v1::TrackFrame& frame);
+
+  // A new subscriber, its queue starting with the latest frame if any.
+  std::shared_ptr<Subscription> Subscribe();
+  void Unsubscribe(const std::shared_ptr<Subscription>& subscription);
+  // Ends every subscription (the session closes).
+  void CloseAll();
+
+  size_t subscribers() const;
+  int64_t frames_dropped() const;  // over all subscribers, ever
+
+ private:
+  const size_t capacity_;
+  mutable std::mutex mutex_;
+  std::set<std::shared_ptr<Subscription>> subscribers_;
+  std::optional<v1::TrackFrame> latest_;
+  int64_t dropped_total_ = 0;
+};
+
+}  // namespace uavtrack::server
+
+#endif  // UAVTRACK_SERVER_FRAME_BROADCASTER_H_
