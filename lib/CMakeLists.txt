@@ -86,6 +86,7 @@ uavtrack_library(uavtrack_sim
     sim/scenario.cc
     sim/scenario_presets.cc
     sim/scenario_stats.cc
+    sim/scenario_log.cc
   DEPS uavtrack_core uavtrack_io uavtrack_config Eigen3::Eigen absl::status
        absl::statusor absl::strings absl::flat_hash_set)
 

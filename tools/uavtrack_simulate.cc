@@ -8,8 +8,8 @@
 #include "absl/flags/flag.h"
 #include "absl/strings/str_join.h"
 #include "lib/cli/command_line.h"
-#include "lib/io/recorded_log.h"
 #include "lib/sim/scenario.h"
+#include "lib/sim/scenario_log.h"
 #include "lib/sim/scenario_presets.h"
 #include "lib/sim/scenario_stats.h"
 
@@ -58,27 +58,16 @@ int Run() {
   absl::StatusOr<sim::Scenario> scenario = sim::Scenario::Create(*std::move(spec), absl::GetFlag(FLAGS_seed));
   if (!scenario.ok()) return cli::ReportError(scenario.status());
 
-  io::RecordedLogWriter::Options write;
-  write.overwrite = absl::GetFlag(FLAGS_overwrite);
-  absl::StatusOr<io::RecordedLogWriter> writer = io::RecordedLogWriter::Create(absl::GetFlag(FLAGS_out), write);
-  if (!writer.ok()) return cli::ReportError(writer.status());
-
   const bool tty = isatty(fileno(stderr));
-  sim::ScenarioStats stats;
-  for (int k = 0; k < scenario->num_scans(); ++k) {
-    absl::StatusOr<sim::SimFrame> frame = scenario->Next();
-    if (!frame.ok()) return cli::ReportError(frame.status());
-    if (absl::Status s = writer->Add(frame->scan, frame->sensor_pose, frame->truth); !s.ok()) return cli::ReportError(s);
-    stats.Add(*frame);
-    if (tty && ((k + 1) % 50 == 0 || k + 1 == scenario->num_scans())) {
-      std::fprintf(stderr, "\r  scan %d/%d", k + 1, scenario->num_scans());
-    }
-  }
+  absl::StatusOr<sim::ScenarioStats> stats = sim::RecordScenario(
+      *scenario, absl::GetFlag(FLAGS_out), absl::GetFlag(FLAGS_overwrite), [tty](size_t done, size_t total) {
+        if (tty && (done % 50 == 0 || done == total)) std::fprintf(stderr, "\r  scan %zu/%zu", done, total);
+      });
   if (tty) std::fprintf(stderr, "\n");
-  if (absl::Status s = writer->Finish(); !s.ok()) return cli::ReportError(s);
+  if (!stats.ok()) return cli::ReportError(stats.status());
 
   std::printf("wrote %s: %s, %d scans\n%s", absl::GetFlag(FLAGS_out).c_str(), scenario->spec().name.c_str(),
-              scenario->num_scans(), stats.Format().c_str());
+              scenario->num_scans(), stats->Format().c_str());
   return 0;
 }
 

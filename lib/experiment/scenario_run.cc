@@ -6,6 +6,7 @@
 #include "absl/strings/str_cat.h"
 #include "lib/core/status_macros.h"
 #include "lib/io/recorded_log.h"
+#include "lib/sim/scenario_log.h"
 
 namespace uavtrack::experiment {
 namespace {
@@ -20,17 +21,11 @@ void Report(const ScenarioRunOptions& options, const std::string& phase, size_t 
 
 absl::Status Simulate(sim::ScenarioSpec spec, const ScenarioRunOptions& options, ScenarioRun& run) {
   UAVTRACK_ASSIGN_OR_RETURN(sim::Scenario scenario, sim::Scenario::Create(std::move(spec), options.seed));
-  io::RecordedLogWriter::Options write;
-  write.overwrite = true;
-  UAVTRACK_ASSIGN_OR_RETURN(io::RecordedLogWriter writer, io::RecordedLogWriter::Create(options.log_dir, write));
-  const size_t total = static_cast<size_t>(scenario.num_scans());
-  for (size_t k = 0; k < total; ++k) {
-    UAVTRACK_ASSIGN_OR_RETURN(const sim::SimFrame frame, scenario.Next());
-    UAVTRACK_RETURN_IF_ERROR(writer.Add(frame.scan, frame.sensor_pose, frame.truth));
-    run.stats.Add(frame);
-    Report(options, "simulate", k + 1, total);
-  }
-  return writer.Finish();
+  UAVTRACK_ASSIGN_OR_RETURN(run.stats, sim::RecordScenario(scenario, options.log_dir, /*overwrite=*/true,
+                                                           [&](size_t done, size_t total) {
+                                                             Report(options, "simulate", done, total);
+                                                           }));
+  return absl::OkStatus();
 }
 
 absl::Status DetectAndTrack(const ScenarioRunOptions& options, ScenarioRun& run) {
