@@ -11,7 +11,6 @@
 #include "absl/strings/str_join.h"
 #include "lib/experiment/paper_reference.h"
 #include "lib/report/markdown_table.h"
-#include "lib/sim/mid360_pattern.h"
 #include "lib/sim/scenario_presets.h"
 
 namespace uavtrack::experiment {
@@ -20,7 +19,6 @@ namespace {
 using report::MarkdownTable;
 
 constexpr const char* kAssociations[] = {"hungarian", "jpda"};
-constexpr double kScanPeriodS = sim::kMid360FramePeriodNs * 1e-9;
 
 std::string Fixed(double value, int decimals) {
   if (std::isnan(value)) return "-";
@@ -131,8 +129,7 @@ std::string FormatScenarioFacts(const ExperimentResults& results) {
     for (const sim::TargetStats& t : run->stats.targets()) {
       std::string gaps = "-";
       if (!t.gap_lengths_scans.empty()) {
-        const auto [lo, hi] = std::minmax_element(t.gap_lengths_scans.begin(), t.gap_lengths_scans.end());
-        gaps = absl::StrFormat("%d, %.1f-%.1f s", t.gap_lengths_scans.size(), *lo * kScanPeriodS, *hi * kScanPeriodS);
+        gaps = absl::StrFormat("%d, %.1f-%.1f s", t.gap_lengths_scans.size(), t.shortest_gap_s(), t.longest_gap_s());
       }
       std::string separation = "-";
       if (s.scans > 0) {

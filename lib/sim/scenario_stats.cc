@@ -21,6 +21,16 @@ double TargetStats::mean_returns() const {
   return static_cast<double>(returns) / visible_scans;
 }
 
+double TargetStats::shortest_gap_s() const {
+  if (gap_lengths_scans.empty()) return 0.0;
+  return *std::min_element(gap_lengths_scans.begin(), gap_lengths_scans.end()) * kScanPeriodS;
+}
+
+double TargetStats::longest_gap_s() const {
+  if (gap_lengths_scans.empty()) return 0.0;
+  return *std::max_element(gap_lengths_scans.begin(), gap_lengths_scans.end()) * kScanPeriodS;
+}
+
 void ScenarioStats::Add(const SimFrame& frame) {
   if (targets_.empty()) {
     for (const TargetTruth& truth : frame.truth) {
@@ -77,9 +87,8 @@ std::string ScenarioStats::Format() const {
       }
     }
     if (!t.gap_lengths_scans.empty()) {
-      const auto [shortest, longest] = std::minmax_element(t.gap_lengths_scans.begin(), t.gap_lengths_scans.end());
       absl::StrAppendFormat(&out, "; %d visibility gaps of %.1f-%.1f s", t.gap_lengths_scans.size(),
-                            *shortest * kScanPeriodS, *longest * kScanPeriodS);
+                            t.shortest_gap_s(), t.longest_gap_s());
     }
     out += "\n";
   }

@@ -26,6 +26,9 @@ struct TargetStats {
   std::vector<int64_t> gap_lengths_scans;
 
   double mean_returns() const;  // per visible scan; 0 without one
+  // The shortest and longest gap in seconds; 0 without gaps.
+  double shortest_gap_s() const;
+  double longest_gap_s() const;
 };
 
 struct SeparationStats {
