@@ -1,5 +1,9 @@
 #include "server/frame_broadcaster.h"
 
+#include <utility>
+
+#include "absl/strings/str_cat.h"
+
 namespace uavtrack::server {
 
 std::optional<v1::TrackFrame> Subscription::Next(std::chrono::steady_clock::time_point deadline) {
@@ -18,6 +22,11 @@ bool Subscription::closed() const {
   return closed_;
 }
 
+absl::Status Subscription::status() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return why_closed_;
+}
+
 bool Subscription::Push(const v1::TrackFrame& frame) {
   bool dropped = false;
   {
@@ -34,10 +43,11 @@ bool Subscription::Push(const v1::TrackFrame& frame) {
   return dropped;
 }
 
-void Subscription::Close() {
+void Subscription::Close(absl::Status why) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     closed_ = true;
+    why_closed_ = std::move(why);
   }
   ready_.notify_all();
 }
@@ -48,9 +58,14 @@ void FrameBroadcaster::Publish(const v1::TrackFrame& frame) {
   for (const std::shared_ptr<Subscription>& s : subscribers_) dropped_total_ += s->Push(frame);
 }
 
-std::shared_ptr<Subscription> FrameBroadcaster::Subscribe() {
+absl::StatusOr<std::shared_ptr<Subscription>> FrameBroadcaster::Subscribe() {
   std::shared_ptr<Subscription> s(new Subscription(capacity_));
   std::lock_guard<std::mutex> lock(mutex_);
+  if (!closed_.ok()) return closed_;
+  if (subscribers_.size() >= max_subscribers_) {
+    return absl::ResourceExhaustedError(absl::StrCat("the session already has ", subscribers_.size(),
+                                                     " subscribers (max_subscribers_per_session)"));
+  }
   if (latest_) s->Push(*latest_);
   subscribers_.insert(s);
   return s;
@@ -59,12 +74,13 @@ std::shared_ptr<Subscription> FrameBroadcaster::Subscribe() {
 void FrameBroadcaster::Unsubscribe(const std::shared_ptr<Subscription>& subscription) {
   std::lock_guard<std::mutex> lock(mutex_);
   subscribers_.erase(subscription);
-  subscription->Close();
+  subscription->Close(absl::OkStatus());
 }
 
-void FrameBroadcaster::CloseAll() {
+void FrameBroadcaster::CloseAll(absl::Status why) {
   std::lock_guard<std::mutex> lock(mutex_);
-  for (const std::shared_ptr<Subscription>& s : subscribers_) s->Close();
+  closed_ = why.ok() ? absl::CancelledError("closed") : why;
+  for (const std::shared_ptr<Subscription>& s : subscribers_) s->Close(closed_);
   subscribers_.clear();
 }
 

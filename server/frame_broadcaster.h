@@ -15,6 +15,8 @@
 #include <optional>
 #include <set>
 
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
 #include "uavtrack/v1/perception_service.pb.h"
 
 namespace uavtrack::server {
@@ -27,13 +29,16 @@ class Subscription {
   // nothing if none came by `deadline` or the subscription was closed.
   std::optional<v1::TrackFrame> Next(std::chrono::steady_clock::time_point deadline);
   bool closed() const;
+  // Why the subscription was closed (OK while open, or when the subscriber
+  // left on its own).
+  absl::Status status() const;
 
  private:
   friend class FrameBroadcaster;
   explicit Subscription(size_t capacity) : capacity_(capacity) {}
   // True when the queue was full and its oldest frame was dropped.
   bool Push(const v1::TrackFrame& frame);
-  void Close();
+  void Close(absl::Status why);
 
   const size_t capacity_;
   mutable std::mutex mutex_;
@@ -41,28 +46,35 @@ class Subscription {
   std::deque<v1::TrackFrame> queue_;
   int64_t dropped_ = 0;  // since the last frame handed out
   bool closed_ = false;
+  absl::Status why_closed_;
 };
 
 class FrameBroadcaster {
  public:
-  // Each subscriber holds at most `capacity` frames (>= 1).
-  explicit FrameBroadcaster(size_t capacity) : capacity_(capacity < 1 ? 1 : capacity) {}
+  // Each subscriber holds at most `capacity` frames (>= 1); at most
+  // `max_subscribers` subscribe at once.
+  FrameBroadcaster(size_t capacity, size_t max_subscribers)
+      : capacity_(capacity < 1 ? 1 : capacity), max_subscribers_(max_subscribers) {}
 
   // To every subscriber; kept as the latest frame for those joining later.
   void Publish(const v1::TrackFrame& frame);
 
   // A new subscriber, its queue starting with the latest frame if any.
-  std::shared_ptr<Subscription> Subscribe();
+  // ResourceExhausted past max_subscribers; after CloseAll, its status.
+  absl::StatusOr<std::shared_ptr<Subscription>> Subscribe();
   void Unsubscribe(const std::shared_ptr<Subscription>& subscription);
-  // Ends every subscription (the session closes).
-  void CloseAll();
+  // Ends every subscription with `why` (the session closes, expires or the
+  // server shuts down) and refuses new ones with it.
+  void CloseAll(absl::Status why);
 
   size_t subscribers() const;
   int64_t frames_dropped() const;  // over all subscribers, ever
 
  private:
   const size_t capacity_;
+  const size_t max_subscribers_;
   mutable std::mutex mutex_;
+  absl::Status closed_;  // OK until CloseAll
   std::set<std::shared_ptr<Subscription>> subscribers_;
   std::optional<v1::TrackFrame> latest_;
   int64_t dropped_total_ = 0;

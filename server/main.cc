@@ -1,56 +1,84 @@
-// uavtrack_server: the perception service (a first slice: CreateSession,
-// CloseSession, Process). Binds --address, serves until SIGINT/SIGTERM.
+// uavtrack_server: the perception service (proto/uavtrack/v1/
+// perception_service.proto) with health and reflection, until SIGINT or
+// SIGTERM, then a graceful shutdown and exit 0.
+#include <pthread.h>
+
 #include <csignal>
 #include <cstdio>
 #include <memory>
 #include <string>
 
-#include <grpcpp/grpcpp.h>
-
 #include "absl/flags/flag.h"
+#include "absl/time/time.h"
 #include "lib/cli/command_line.h"
-#include "server/perception_service_impl.h"
+#include "server/perception_server.h"
 
-ABSL_FLAG(std::string, address, "127.0.0.1:50051",
-          "Address to listen on (host:port); port 0 picks a free one and prints it.");
-ABSL_FLAG(int, max_sessions, 64, "Sessions hosted at once; CreateSession past it is RESOURCE_EXHAUSTED.");
+namespace {
+const uavtrack::server::ServerOptions kDefaults;
+}  // namespace
+
+ABSL_FLAG(std::string, address, kDefaults.address,
+          "host:port to listen on; port 0 picks a free one (printed). Without TLS, keep it on loopback or a "
+          "trusted network.");
+ABSL_FLAG(int, max_sessions, kDefaults.max_sessions, "Sessions at once; more is RESOURCE_EXHAUSTED.");
+ABSL_FLAG(int, max_subscribers_per_session, kDefaults.max_subscribers_per_session,
+          "SubscribeTracks streams per session at once; more is RESOURCE_EXHAUSTED.");
+ABSL_FLAG(int, max_points_per_scan, kDefaults.max_points_per_scan,
+          "Points in one scan; more is RESOURCE_EXHAUSTED (the detector's max_points may be lower).");
+ABSL_FLAG(int, max_message_bytes, kDefaults.max_message_bytes,
+          "Largest request read, bytes; larger is RESOURCE_EXHAUSTED. A 20,000-point scan is 240 kB of xyz.");
+ABSL_FLAG(absl::Duration, idle_timeout, kDefaults.idle_timeout,
+          "A session without scans, calls or open streams this long is closed (e.g. 30s, 10m; inf: never).");
+ABSL_FLAG(absl::Duration, shutdown_grace, kDefaults.shutdown_grace,
+          "On SIGINT/SIGTERM, how long open producer streams may run before they are cancelled.");
+ABSL_FLAG(std::string, tls_cert, "", "PEM certificate chain of the server; with --tls_key turns TLS on.");
+ABSL_FLAG(std::string, tls_key, "", "PEM private key of the server.");
+ABSL_FLAG(std::string, tls_client_ca, "",
+          "PEM CA certificates; when set, clients must present a certificate signed by one (mutual TLS).");
 
 namespace {
 
 constexpr char kUsage[] =
-    "uavtrack_server [--address 127.0.0.1:50051] [--max_sessions 64]\n\n"
-    "Serves the uavtrack perception service (proto/uavtrack/v1/perception_service.proto) without TLS:\n"
-    "bind it to loopback or a trusted network. Prints the bound address; exits 0 on SIGINT/SIGTERM.";
-
-
-
-extern "C" void Stop(int) {
-  // Shutdown from a signal handler is not async-signal-safe; a real server
-  // does it from a watcher thread (issue 5). This slice exits directly.
-  std::_Exit(0);
-}
+    "uavtrack_server [--address 127.0.0.1:50051] [--max_sessions 64] [--idle_timeout 10m]\n"
+    "                [--tls_cert server.pem --tls_key server.key [--tls_client_ca ca.pem]] [--flagfile FILE]\n\n"
+    "Serves the uavtrack perception service (proto/uavtrack/v1/perception_service.proto), the standard\n"
+    "grpc.health.v1.Health service and server reflection. Prints \"listening on port N\" once it serves,\n"
+    "logs one line per session event on stderr, and on SIGINT/SIGTERM shuts down gracefully and exits 0.\n"
+    "Flags can be kept in a file, one --flag=value per line, read with --flagfile.";
 
 }  // namespace
 
 int main(int argc, char** argv) {
   uavtrack::cli::ParseCommandLine(argc, argv, kUsage);
-  if (absl::GetFlag(FLAGS_max_sessions) < 1) {
-    return uavtrack::cli::ReportError(absl::InvalidArgumentError("--max_sessions must be >= 1"));
-  }
-  uavtrack::server::PerceptionServiceImpl service(absl::GetFlag(FLAGS_max_sessions));
-  grpc::ServerBuilder builder;
-  int port = 0;
-  builder.AddListeningPort(absl::GetFlag(FLAGS_address), grpc::InsecureServerCredentials(), &port);
-  builder.RegisterService(&service);
-  std::unique_ptr<grpc::Server> server = builder.BuildAndStart();
-  if (!server || port == 0) {
-    return uavtrack::cli::ReportError(absl::UnavailableError("cannot listen on " + absl::GetFlag(FLAGS_address)));
-  }
+  uavtrack::server::ServerOptions options;
+  options.address = absl::GetFlag(FLAGS_address);
+  options.max_sessions = absl::GetFlag(FLAGS_max_sessions);
+  options.max_subscribers_per_session = absl::GetFlag(FLAGS_max_subscribers_per_session);
+  options.max_points_per_scan = absl::GetFlag(FLAGS_max_points_per_scan);
+  options.max_message_bytes = absl::GetFlag(FLAGS_max_message_bytes);
+  options.idle_timeout = absl::GetFlag(FLAGS_idle_timeout);
+  options.shutdown_grace = absl::GetFlag(FLAGS_shutdown_grace);
+  options.tls.certificate_chain = absl::GetFlag(FLAGS_tls_cert);
+  options.tls.private_key = absl::GetFlag(FLAGS_tls_key);
+  options.tls.client_ca = absl::GetFlag(FLAGS_tls_client_ca);
 
-  std::signal(SIGINT, Stop);
-  std::signal(SIGTERM, Stop);
-  std::printf("listening on port %d\n", port);
+  // The signals are taken by sigwait below, never by a handler: every
+  // thread the server starts inherits this mask.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
+  absl::StatusOr<std::unique_ptr<uavtrack::server::PerceptionServer>> server =
+      uavtrack::server::PerceptionServer::Start(options);
+  if (!server.ok()) return uavtrack::cli::ReportError(server.status());
+  std::printf("listening on port %d%s\n", (*server)->port(), options.tls.enabled() ? " (TLS)" : "");
   std::fflush(stdout);
-  server->Wait();
+
+  int signal = 0;
+  sigwait(&signals, &signal);
+  options.log(signal == SIGINT ? "SIGINT: shutting down" : "SIGTERM: shutting down");
+  (*server)->Shutdown();
   return 0;
 }

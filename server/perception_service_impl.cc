@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
 #include "lib/wire/frame_codec.h"
 #include "lib/wire/scan_codec.h"
 
@@ -39,11 +40,56 @@ v1::SessionStatsMessage StatsOf(const HostedSession& hosted) {
   return out;
 }
 
+std::string Describe(const grpc::Status& status) {
+  if (status.ok()) return "OK";
+  return absl::StrCat(absl::StatusCodeToString(static_cast<absl::StatusCode>(status.error_code())), ": ",
+                      status.error_message());
+}
+
+// An open stream of a session: counted (a session with one never expires),
+// logged when it opens and when it ends.
+class OpenStream {
+ public:
+  OpenStream(SessionRegistry& registry, HostedSession& hosted, std::string kind)
+      : registry_(registry), hosted_(hosted), kind_(std::move(kind)) {
+    const int open = ++hosted_.open_streams;
+    registry_.Log(hosted_, absl::StrCat(kind_, " stream opened (", open, " open)"));
+  }
+  OpenStream(const OpenStream&) = delete;
+  OpenStream& operator=(const OpenStream&) = delete;
+  ~OpenStream() {
+    hosted_.Touch();
+    --hosted_.open_streams;
+  }
+
+  // Logs how the stream ends, and returns that status.
+  grpc::Status End(const grpc::Status& status) {
+    registry_.Log(hosted_, absl::StrCat(kind_, " stream ended: ", Describe(status)));
+    return status;
+  }
+
+ private:
+  SessionRegistry& registry_;
+  HostedSession& hosted_;
+  const std::string kind_;
+};
+
+constexpr char kShuttingDown[] = "the server is shutting down; every scan before this message was processed";
+
 }  // namespace
 
 grpc::Status ToGrpc(const absl::Status& status) {
   if (status.ok()) return grpc::Status::OK;
   return grpc::Status(static_cast<grpc::StatusCode>(status.code()), std::string(status.message()));
+}
+
+PerceptionServiceImpl::PerceptionServiceImpl(const ServerOptions& options)
+    : registry_(RegistryLimits{options.max_sessions, options.max_subscribers_per_session, options.max_points_per_scan},
+                options.log) {}
+
+void PerceptionServiceImpl::BeginShutdown() {
+  shutting_down_ = true;
+  registry_.BeginShutdown();
 }
 
 grpc::Status PerceptionServiceImpl::CreateSession(grpc::ServerContext*, const v1::CreateSessionRequest* request,
@@ -63,12 +109,19 @@ grpc::Status PerceptionServiceImpl::CloseSession(grpc::ServerContext* context, c
 absl::StatusOr<std::vector<v1::TrackFrame>> PerceptionServiceImpl::Submit(HostedSession& hosted,
                                                                            const v1::ScanMessage& scan) {
   absl::StatusOr<wire::DecodedScan> decoded = wire::DecodeScan(scan);
-  if (!decoded.ok()) return decoded.status();
   std::lock_guard<std::mutex> lock(hosted.mutex);
+  if (!hosted.ended.ok()) return hosted.ended;
+  if (!decoded.ok()) {
+    registry_.Log(hosted, absl::StrCat("scan refused: ", decoded.status().ToString()));
+    return decoded.status();
+  }
   const auto start = std::chrono::steady_clock::now();
   absl::StatusOr<std::vector<session::Frame>> frames = hosted.session->Submit(std::move(decoded->scan), decoded->pose);
   hosted.processing_us.Add(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count());
-  if (!frames.ok()) return frames.status();
+  if (!frames.ok()) {
+    registry_.Log(hosted, absl::StrCat("scan refused: ", frames.status().ToString()));
+    return frames.status();
+  }
   std::vector<v1::TrackFrame> out;
   for (const session::Frame& frame : *frames) {
     out.push_back(wire::EncodeFrame(frame));
@@ -78,26 +131,32 @@ absl::StatusOr<std::vector<v1::TrackFrame>> PerceptionServiceImpl::Submit(Hosted
   return out;
 }
 
+absl::StatusOr<std::shared_ptr<HostedSession>> PerceptionServiceImpl::OpenProducer(grpc::ServerContext& context,
+                                                                                   const v1::ProcessRequest& first) {
+  if (!first.has_session()) return absl::InvalidArgumentError("the first message must name the session");
+  return registry_.Find(first.session().session_id(), TokenOf(context));
+}
+
 grpc::Status PerceptionServiceImpl::PublishScans(grpc::ServerContext* context,
                                                  grpc::ServerReader<v1::ProcessRequest>* reader,
                                                  v1::PublishScansResponse* response) {
   v1::ProcessRequest request;
-  if (!reader->Read(&request)) return grpc::Status::OK;
-  if (!request.has_session()) {
-    return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "the first message must name the session");
-  }
-  absl::StatusOr<std::shared_ptr<HostedSession>> hosted =
-      registry_.Find(request.session().session_id(), TokenOf(*context));
+  if (!reader->Read(&request)) return grpc::Status::OK;  // an empty stream
+  absl::StatusOr<std::shared_ptr<HostedSession>> hosted = OpenProducer(*context, request);
   if (!hosted.ok()) return ToGrpc(hosted.status());
-  while (reader->Read(&request)) {
+  OpenStream open(registry_, **hosted, "PublishScans");
+  while (true) {
+    if (shutting_down_) return open.End(grpc::Status(grpc::StatusCode::UNAVAILABLE, kShuttingDown));
+    if (!reader->Read(&request)) break;
     if (!request.has_scan()) {
-      return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "after the first message, every message is a scan");
+      return open.End(
+          grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "after the first message, every message is a scan"));
     }
     absl::StatusOr<std::vector<v1::TrackFrame>> frames = Submit(**hosted, request.scan());
-    if (!frames.ok()) return ToGrpc(frames.status());
+    if (!frames.ok()) return open.End(ToGrpc(frames.status()));
     response->set_scans_accepted(response->scans_accepted() + 1);
   }
-  return grpc::Status::OK;
+  return open.End(grpc::Status::OK);
 }
 
 grpc::Status PerceptionServiceImpl::SubscribeTracks(grpc::ServerContext* context, const v1::SessionRef* request,
@@ -105,19 +164,21 @@ grpc::Status PerceptionServiceImpl::SubscribeTracks(grpc::ServerContext* context
   absl::StatusOr<std::shared_ptr<HostedSession>> hosted = registry_.Find(request->session_id(), TokenOf(*context));
   if (!hosted.ok()) return ToGrpc(hosted.status());
   FrameBroadcaster& broadcaster = (*hosted)->broadcaster;
-  const std::shared_ptr<Subscription> subscription = broadcaster.Subscribe();
+  absl::StatusOr<std::shared_ptr<Subscription>> subscription = broadcaster.Subscribe();
+  if (!subscription.ok()) return ToGrpc(subscription.status());
+  OpenStream open(registry_, **hosted, "SubscribeTracks");
   // Waits in short slices so that a client that left is noticed.
   while (!context->IsCancelled()) {
     std::optional<v1::TrackFrame> frame =
-        subscription->Next(std::chrono::steady_clock::now() + std::chrono::milliseconds(100));
+        (*subscription)->Next(std::chrono::steady_clock::now() + std::chrono::milliseconds(100));
     if (frame) {
       if (!writer->Write(*frame)) break;
       continue;
     }
-    if (subscription->closed()) return grpc::Status(grpc::StatusCode::CANCELLED, "session closed");
+    if ((*subscription)->closed()) return open.End(ToGrpc((*subscription)->status()));
   }
-  broadcaster.Unsubscribe(subscription);
-  return grpc::Status::OK;
+  broadcaster.Unsubscribe(*subscription);
+  return open.End(grpc::Status(grpc::StatusCode::CANCELLED, "the subscriber left"));
 }
 
 grpc::Status PerceptionServiceImpl::GetSession(grpc::ServerContext* context, const v1::SessionRef* request,
@@ -154,23 +215,23 @@ grpc::Status PerceptionServiceImpl::Process(grpc::ServerContext* context,
                                             grpc::ServerReaderWriter<v1::TrackFrame, v1::ProcessRequest>* stream) {
   v1::ProcessRequest request;
   if (!stream->Read(&request)) return grpc::Status::OK;  // an empty stream
-  if (!request.has_session()) {
-    return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "the first message must name the session");
-  }
-  absl::StatusOr<std::shared_ptr<HostedSession>> hosted =
-      registry_.Find(request.session().session_id(), TokenOf(*context));
+  absl::StatusOr<std::shared_ptr<HostedSession>> hosted = OpenProducer(*context, request);
   if (!hosted.ok()) return ToGrpc(hosted.status());
-  while (stream->Read(&request)) {
+  OpenStream open(registry_, **hosted, "Process");
+  while (true) {
+    if (shutting_down_) return open.End(grpc::Status(grpc::StatusCode::UNAVAILABLE, kShuttingDown));
+    if (!stream->Read(&request)) break;
     if (!request.has_scan()) {
-      return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "after the first message, every message is a scan");
+      return open.End(
+          grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "after the first message, every message is a scan"));
     }
     absl::StatusOr<std::vector<v1::TrackFrame>> frames = Submit(**hosted, request.scan());
-    if (!frames.ok()) return ToGrpc(frames.status());
+    if (!frames.ok()) return open.End(ToGrpc(frames.status()));
     for (const v1::TrackFrame& frame : *frames) {
-      if (!stream->Write(frame)) return grpc::Status(grpc::StatusCode::CANCELLED, "client gone");
+      if (!stream->Write(frame)) return open.End(grpc::Status(grpc::StatusCode::CANCELLED, "the client left"));
     }
   }
-  return grpc::Status::OK;
+  return open.End(grpc::Status::OK);
 }
 
 }  // namespace uavtrack::server

@@ -1,15 +1,16 @@
 // The gRPC service over lib/session: it only translates between protobuf
 // and library types (lib/wire) and checks access tokens; every decision
-// about scans and tracks is the library's. A first slice of issue 5:
-// every RPC of the contract, without TLS, health, reflection or graceful
-// shutdown yet.
+// about scans and tracks is the library's. PerceptionServer hosts it with
+// health, reflection, TLS and graceful shutdown.
 #ifndef UAVTRACK_SERVER_PERCEPTION_SERVICE_IMPL_H_
 #define UAVTRACK_SERVER_PERCEPTION_SERVICE_IMPL_H_
 
+#include <atomic>
 #include <vector>
 
 #include <grpcpp/grpcpp.h>
 
+#include "server/server_options.h"
 #include "server/session_registry.h"
 #include "uavtrack/v1/perception_service.grpc.pb.h"
 
@@ -20,7 +21,13 @@ inline constexpr char kAuthorizationKey[] = "authorization";
 
 class PerceptionServiceImpl final : public v1::PerceptionService::Service {
  public:
-  explicit PerceptionServiceImpl(int max_sessions) : registry_(max_sessions) {}
+  explicit PerceptionServiceImpl(const ServerOptions& options);
+
+  // Refuses new sessions, ends subscriber streams with UNAVAILABLE and
+  // producer streams at their next message (the scan in hand is finished).
+  void BeginShutdown();
+
+  SessionRegistry& registry() { return registry_; }
 
   grpc::Status CreateSession(grpc::ServerContext* context, const v1::CreateSessionRequest* request,
                              v1::CreateSessionResponse* response) override;
@@ -51,8 +58,12 @@ class PerceptionServiceImpl final : public v1::PerceptionService::Service {
  private:
   // Decodes a scan, submits it to the session and publishes its frames.
   absl::StatusOr<std::vector<v1::TrackFrame>> Submit(HostedSession& hosted, const v1::ScanMessage& scan);
+  // The session named by a producer stream's first message, or why not.
+  absl::StatusOr<std::shared_ptr<HostedSession>> OpenProducer(grpc::ServerContext& context,
+                                                              const v1::ProcessRequest& first);
 
   SessionRegistry registry_;
+  std::atomic<bool> shutting_down_{false};
 };
 
 // absl::Status -> grpc::Status: the codes are the same canonical codes.

@@ -1,8 +1,11 @@
 // The sessions a server hosts, by id, each with the access token that every
-// call naming it must carry. Thread-safe: RPC handlers run concurrently.
+// call naming it must carry, and the registry's limits, idle expiry and
+// event log. Thread-safe: RPC handlers run concurrently.
 #ifndef UAVTRACK_SERVER_SESSION_REGISTRY_H_
 #define UAVTRACK_SERVER_SESSION_REGISTRY_H_
 
+#include <atomic>
+#include <chrono>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -12,6 +15,7 @@
 #include "absl/status/statusor.h"
 #include "lib/session/perception_session.h"
 #include "server/frame_broadcaster.h"
+#include "server/server_options.h"
 #include "uavtrack/v1/perception_service.pb.h"
 
 namespace uavtrack::server {
@@ -30,6 +34,15 @@ class LatencyWindow {
 };
 
 struct HostedSession {
+  // A subscriber may fall this many frames (6.4 s at 10 Hz) behind before
+  // it loses the oldest.
+  static constexpr size_t kSubscriberQueueFrames = 64;
+
+  explicit HostedSession(size_t max_subscribers) : broadcaster(kSubscriberQueueFrames, max_subscribers) {}
+
+  // Marks the session as used now: idle expiry counts from the latest use.
+  void Touch();
+
   std::string id;
   std::string token;
   v1::SessionConfig config;
@@ -39,37 +52,60 @@ struct HostedSession {
   std::unique_ptr<session::PerceptionSession> session;
   LatencyWindow processing_us;
   int live_tracks = 0;  // tracks in the latest frame
-  // Thread-safe on its own; frames are published in order under `mutex`.
-  FrameBroadcaster broadcaster{kSubscriberQueueFrames};
+  // Not OK once the session was closed or expired: producers still attached
+  // get it at their next scan.
+  absl::Status ended;
+  // Thread-safe on their own. Frames are published in order under `mutex`.
+  FrameBroadcaster broadcaster;
+  std::atomic<int64_t> last_used_ns{0};  // steady clock
+  std::atomic<int> open_streams{0};      // Process, PublishScans, SubscribeTracks
+};
 
-  // A subscriber may fall this many frames (6.4 s at 10 Hz) behind before
-  // it loses the oldest.
-  static constexpr size_t kSubscriberQueueFrames = 64;
+struct RegistryLimits {
+  int max_sessions = 64;
+  int max_subscribers_per_session = 16;
+  int max_points_per_scan = 200'000;
 };
 
 class SessionRegistry {
  public:
-  explicit SessionRegistry(int max_sessions) : max_sessions_(max_sessions) {}
+  SessionRegistry(const RegistryLimits& limits, EventLog log);
 
   // The config's errors (InvalidArgument naming the field);
-  // ResourceExhausted past max_sessions.
+  // ResourceExhausted past max_sessions; Unavailable once shutting down.
   absl::StatusOr<std::shared_ptr<HostedSession>> Create(const v1::SessionConfig& config);
 
   // NotFound for an unknown id; PermissionDenied for a wrong or missing
   // token (the same for every session, so that ids cannot be probed with
-  // tokens of other sessions).
-  absl::StatusOr<std::shared_ptr<HostedSession>> Find(const std::string& id, const std::string& token) const;
+  // tokens of other sessions). Touches the session.
+  absl::StatusOr<std::shared_ptr<HostedSession>> Find(const std::string& id, const std::string& token);
 
   absl::Status Close(const std::string& id, const std::string& token);
+
+  // Closes every session unused for `idle` before `now` that has no open
+  // stream; their ids.
+  std::vector<std::string> ExpireIdle(std::chrono::steady_clock::time_point now, std::chrono::nanoseconds idle);
+
+  // Refuses new sessions and ends every subscriber stream with Unavailable.
+  void BeginShutdown();
 
   // Every hosted session, by id.
   std::vector<std::shared_ptr<HostedSession>> List() const;
 
+  // A line about one session in the event log.
+  void Log(const HostedSession& hosted, absl::string_view what);
+
  private:
-  int max_sessions_;
+  // Removes a session and ends its streams with `why`; needs `mutex_`.
+  void EndLocked(std::map<std::string, std::shared_ptr<HostedSession>>::iterator it, const absl::Status& why);
+
+  const RegistryLimits limits_;
+  const EventLog log_;
+  std::mutex log_mutex_;
   mutable std::mutex mutex_;
   std::map<std::string, std::shared_ptr<HostedSession>> sessions_;
   int64_t created_ = 0;
+  bool shutting_down_ = false;
 };
 
 }  // namespace uavtrack::server

@@ -95,6 +95,7 @@ class PerceptionSession {
   const SessionStats& stats() const { return stats_; }
   const detect::DetectorConfig& detector_config() const { return detector_config_; }
   const track::TrackerConfig& tracker_config() const { return tracker_config_; }
+  const SessionOptions& options() const { return options_; }
 
  private:
   PerceptionSession(detect::DetectorConfig detector, std::unique_ptr<track::Tracker> tracker,

@@ -1,7 +1,9 @@
 // The service as a client sees it: the real server on an ephemeral loopback
 // port, the generated stubs, and the tracks compared with a direct library
 // run of the same scans.
-#include "server/perception_service_impl.h"
+#include "server/perception_server.h"
+
+#include <mutex>
 
 #include <memory>
 #include <string>
@@ -26,16 +28,27 @@ using ::testing::HasSubstr;
 class PerceptionServiceTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    grpc::ServerBuilder builder;
-    builder.AddListeningPort("127.0.0.1:0", grpc::InsecureServerCredentials(), &port_);
-    builder.RegisterService(&service_);
-    server_ = builder.BuildAndStart();
-    ASSERT_TRUE(server_ != nullptr);
+    ServerOptions options;
+    options.address = "127.0.0.1:0";
+    options.max_sessions = 4;
+    options.log = [this](absl::string_view line) {
+      std::lock_guard<std::mutex> lock(log_mutex_);
+      log_.emplace_back(line);
+    };
+    absl::StatusOr<std::unique_ptr<PerceptionServer>> server = PerceptionServer::Start(options);
+    ASSERT_TRUE(server.ok()) << server.status();
+    server_ = *std::move(server);
+    port_ = server_->port();
     ASSERT_GT(port_, 0);
     channel_ = grpc::CreateChannel("127.0.0.1:" + std::to_string(port_), grpc::InsecureChannelCredentials());
     stub_ = v1::PerceptionService::NewStub(channel_);
   }
   void TearDown() override { server_->Shutdown(); }
+
+  std::vector<std::string> Log() {
+    std::lock_guard<std::mutex> lock(log_mutex_);
+    return log_;
+  }
 
   v1::CreateSessionResponse Create(const std::string& preset = "A_s") {
     v1::CreateSessionRequest request;
@@ -51,9 +64,10 @@ class PerceptionServiceTest : public ::testing::Test {
     context.AddMetadata(kAuthorizationKey, "Bearer " + token);
   }
 
-  PerceptionServiceImpl service_{4};
+  std::mutex log_mutex_;
+  std::vector<std::string> log_;
   int port_ = 0;
-  std::unique_ptr<grpc::Server> server_;
+  std::unique_ptr<PerceptionServer> server_;
   std::shared_ptr<grpc::Channel> channel_;
   std::unique_ptr<v1::PerceptionService::Stub> stub_;
 };
@@ -342,8 +356,8 @@ TEST_F(PerceptionServiceTest, PublishScansFeedsTheSubscribers) {
 }
 
 TEST(FrameBroadcasterTest, ASlowSubscriberLosesItsOldestFramesAndIsToldHowMany) {
-  FrameBroadcaster broadcaster(3);
-  auto slow = broadcaster.Subscribe();
+  FrameBroadcaster broadcaster(3, 2);
+  auto slow = *broadcaster.Subscribe();
   for (int t = 1; t <= 5; ++t) {
     v1::TrackFrame frame;
     frame.set_t_ns(t);
@@ -357,13 +371,18 @@ TEST(FrameBroadcasterTest, ASlowSubscriberLosesItsOldestFramesAndIsToldHowMany) 
   EXPECT_EQ(slow->Next(deadline)->dropped_before(), 0);
   EXPECT_EQ(broadcaster.frames_dropped(), 2);
   // A late joiner starts with the latest frame.
-  auto late = broadcaster.Subscribe();
+  auto late = *broadcaster.Subscribe();
   EXPECT_EQ(late->Next(deadline)->t_ns(), 5);
   EXPECT_FALSE(late->Next(deadline).has_value());
   EXPECT_EQ(broadcaster.subscribers(), 2u);
-  broadcaster.CloseAll();
+  // A third is one too many.
+  EXPECT_EQ(broadcaster.Subscribe().status().code(), absl::StatusCode::kResourceExhausted);
+  broadcaster.CloseAll(absl::CancelledError("session closed"));
   EXPECT_TRUE(late->closed());
+  EXPECT_EQ(late->status(), absl::CancelledError("session closed"));
   EXPECT_EQ(broadcaster.subscribers(), 0u);
+  // Nobody subscribes to a closed session.
+  EXPECT_EQ(broadcaster.Subscribe().status(), absl::CancelledError("session closed"));
 }
 
 TEST(LatencyWindowTest, NearestRankQuantilesOfTheLatestSamples) {
@@ -386,7 +405,7 @@ TEST(ServerBinaryTest, HelpAndBadFlags) {
   EXPECT_THAT(help.output, HasSubstr("--max_sessions"));
   const auto bad = testing_util::RunCommand(std::string(UAVTRACK_SERVER_BIN) + " --max_sessions 0 2>&1");
   EXPECT_EQ(bad.exit_code, 1);
-  EXPECT_THAT(bad.output, HasSubstr("error: --max_sessions"));
+  EXPECT_THAT(bad.output, HasSubstr("error: max_sessions must be >= 1"));
 }
 
 }  // namespace

@@ -1,0 +1,110 @@
+#include "server/perception_server.h"
+
+#include <algorithm>
+#include <chrono>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <grpcpp/ext/proto_server_reflection_plugin.h>
+#include <grpcpp/health_check_service_interface.h>
+
+#include "absl/strings/str_cat.h"
+#include "absl/time/clock.h"
+
+namespace uavtrack::server {
+namespace {
+
+absl::StatusOr<std::string> ReadPem(const std::string& path, const char* flag) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return absl::NotFoundError(absl::StrCat(flag, ": cannot read \"", path, "\""));
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (text.str().find("-----BEGIN ") == std::string::npos) {
+    return absl::InvalidArgumentError(absl::StrCat(flag, ": \"", path, "\" is not a PEM file"));
+  }
+  return text.str();
+}
+
+absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> CredentialsFor(const TlsFiles& tls) {
+  if (!tls.enabled()) return grpc::InsecureServerCredentials();
+  grpc::SslServerCredentialsOptions ssl(tls.client_ca.empty()
+                                            ? GRPC_SSL_DONT_REQUEST_CLIENT_CERTIFICATE
+                                            : GRPC_SSL_REQUEST_AND_REQUIRE_CLIENT_CERTIFICATE_AND_VERIFY);
+  absl::StatusOr<std::string> chain = ReadPem(tls.certificate_chain, "tls_cert");
+  if (!chain.ok()) return chain.status();
+  absl::StatusOr<std::string> key = ReadPem(tls.private_key, "tls_key");
+  if (!key.ok()) return key.status();
+  ssl.pem_key_cert_pairs.push_back({*key, *chain});
+  if (!tls.client_ca.empty()) {
+    absl::StatusOr<std::string> ca = ReadPem(tls.client_ca, "tls_client_ca");
+    if (!ca.ok()) return ca.status();
+    ssl.pem_root_certs = *ca;
+  }
+  return grpc::SslServerCredentials(ssl);
+}
+
+}  // namespace
+
+PerceptionServer::PerceptionServer(const ServerOptions& options)
+    : options_(options), service_(std::make_unique<PerceptionServiceImpl>(options)) {}
+
+absl::StatusOr<std::unique_ptr<PerceptionServer>> PerceptionServer::Start(const ServerOptions& options) {
+  if (absl::Status valid = ValidateServerOptions(options); !valid.ok()) return valid;
+  absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> credentials = CredentialsFor(options.tls);
+  if (!credentials.ok()) return credentials.status();
+
+  std::unique_ptr<PerceptionServer> server(new PerceptionServer(options));
+  // Both are process-wide switches that the builder reads.
+  grpc::EnableDefaultHealthCheckService(true);
+  grpc::reflection::InitProtoReflectionServerBuilderPlugin();
+  grpc::ServerBuilder builder;
+  builder.AddListeningPort(options.address, *credentials, &server->port_);
+  builder.SetMaxReceiveMessageSize(options.max_message_bytes);
+  builder.RegisterService(server->service_.get());
+  server->server_ = builder.BuildAndStart();
+  if (server->server_ == nullptr || server->port_ == 0) {
+    return absl::UnavailableError(absl::StrCat("cannot listen on ", options.address));
+  }
+  server->server_->GetHealthCheckService()->SetServingStatus(true);
+  if (options.idle_timeout != absl::InfiniteDuration()) {
+    server->expirer_ = std::thread([s = server.get()] { s->ExpireIdleSessions(); });
+  }
+  return server;
+}
+
+void PerceptionServer::ExpireIdleSessions() {
+  const auto idle = absl::ToChronoNanoseconds(options_.idle_timeout);
+  // A tenth of the timeout, within [10 ms, 1 s]: a session lives at most
+  // that much past its timeout.
+  const auto period = std::clamp<std::chrono::nanoseconds>(idle / 10, std::chrono::milliseconds(10),
+                                                           std::chrono::seconds(1));
+  std::unique_lock<std::mutex> lock(mutex_);
+  while (!stop_.wait_for(lock, period, [this] { return stopping_; })) {
+    lock.unlock();
+    service_->registry().ExpireIdle(std::chrono::steady_clock::now(), idle);
+    lock.lock();
+  }
+}
+
+void PerceptionServer::Shutdown() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (stopping_) return;
+    stopping_ = true;
+  }
+  stop_.notify_all();
+  if (expirer_.joinable()) expirer_.join();
+  options_.log(absl::StrCat("shutting down: ", service_->registry().List().size(), " sessions open"));
+  server_->GetHealthCheckService()->SetServingStatus(false);
+  service_->BeginShutdown();
+  server_->Shutdown(std::chrono::system_clock::now() + absl::ToChronoNanoseconds(options_.shutdown_grace));
+  server_->Wait();
+  options_.log("shut down");
+}
+
+PerceptionServer::~PerceptionServer() {
+  if (server_ != nullptr) Shutdown();
+}
+
+}  // namespace uavtrack::server

@@ -1,0 +1,63 @@
+// A running perception service: the PerceptionService with the standard
+// grpc.health.v1 health service and server reflection, on one address, with
+// or without (mutual) TLS, expiring idle sessions, and shutting down
+// gracefully. uavtrack_server is this class behind flags; tests and the load
+// tool start it in-process on an ephemeral port.
+#ifndef UAVTRACK_SERVER_PERCEPTION_SERVER_H_
+#define UAVTRACK_SERVER_PERCEPTION_SERVER_H_
+
+#include <condition_variable>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include <grpcpp/grpcpp.h>
+
+#include "absl/status/statusor.h"
+#include "server/perception_service_impl.h"
+#include "server/server_options.h"
+
+namespace uavtrack::server {
+
+class PerceptionServer {
+ public:
+  // Listening when it returns. InvalidArgument for bad options (naming
+  // them), NotFound for a TLS file that cannot be read, Unavailable when the
+  // address cannot be bound.
+  static absl::StatusOr<std::unique_ptr<PerceptionServer>> Start(const ServerOptions& options);
+
+  PerceptionServer(const PerceptionServer&) = delete;
+  PerceptionServer& operator=(const PerceptionServer&) = delete;
+  ~PerceptionServer();  // shuts down
+
+  // The bound port (the one picked, for port 0).
+  int port() const { return port_; }
+
+  // Graceful shutdown: health turns NOT_SERVING; new sessions and calls are
+  // refused; subscriber streams end with UNAVAILABLE; producer streams end
+  // with UNAVAILABLE at their next message, after the scan in hand is
+  // processed, and are cancelled if still open after shutdown_grace; then it
+  // returns. Idempotent.
+  void Shutdown();
+
+  PerceptionServiceImpl& service() { return *service_; }
+
+ private:
+  PerceptionServer(const ServerOptions& options);
+  // Closes idle sessions until Shutdown.
+  void ExpireIdleSessions();
+
+  const ServerOptions options_;
+  std::unique_ptr<PerceptionServiceImpl> service_;
+  std::unique_ptr<grpc::Server> server_;
+  int port_ = 0;
+
+  std::mutex mutex_;
+  std::condition_variable stop_;
+  bool stopping_ = false;
+  std::thread expirer_;
+};
+
+}  // namespace uavtrack::server
+
+#endif  // UAVTRACK_SERVER_PERCEPTION_SERVER_H_

@@ -1,0 +1,46 @@
+#include "server/server_options.h"
+
+#include <cstdio>
+#include <string>
+
+#include "absl/strings/str_cat.h"
+
+namespace uavtrack::server {
+
+EventLog StderrEventLog() {
+  return [](absl::string_view line) {
+    const std::string stamped =
+        absl::StrCat(absl::FormatTime("%Y-%m-%dT%H:%M:%E3SZ", absl::Now(), absl::UTCTimeZone()), " ", line, "\n");
+    std::fputs(stamped.c_str(), stderr);
+  };
+}
+
+absl::Status ValidateServerOptions(const ServerOptions& options) {
+  const auto at_least_one = [](const char* name, int value) {
+    return value >= 1 ? absl::OkStatus()
+                      : absl::InvalidArgumentError(absl::StrCat(name, " must be >= 1, not ", value));
+  };
+  for (const absl::Status& status :
+       {at_least_one("max_sessions", options.max_sessions),
+        at_least_one("max_subscribers_per_session", options.max_subscribers_per_session),
+        at_least_one("max_points_per_scan", options.max_points_per_scan),
+        at_least_one("max_message_bytes", options.max_message_bytes)}) {
+    if (!status.ok()) return status;
+  }
+  if (options.idle_timeout <= absl::ZeroDuration()) {
+    return absl::InvalidArgumentError("idle_timeout must be positive (inf keeps sessions until closed)");
+  }
+  if (options.shutdown_grace < absl::ZeroDuration()) {
+    return absl::InvalidArgumentError("shutdown_grace must not be negative");
+  }
+  const TlsFiles& tls = options.tls;
+  if (tls.enabled() && (tls.certificate_chain.empty() || tls.private_key.empty())) {
+    return absl::InvalidArgumentError("tls_cert and tls_key go together: set both for TLS");
+  }
+  if (!tls.client_ca.empty() && !tls.enabled()) {
+    return absl::InvalidArgumentError("tls_client_ca (mutual TLS) needs tls_cert and tls_key");
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace uavtrack::server

@@ -1,0 +1,63 @@
+// What a perception server is configured with: where it listens, its
+// limits, its TLS files and where its event log goes. Every field has a
+// default a user on loopback can keep; uavtrack_server sets each from a flag
+// of the same name.
+#ifndef UAVTRACK_SERVER_SERVER_OPTIONS_H_
+#define UAVTRACK_SERVER_SERVER_OPTIONS_H_
+
+#include <functional>
+#include <string>
+
+#include "absl/status/status.h"
+#include "absl/strings/string_view.h"
+#include "absl/time/time.h"
+
+namespace uavtrack::server {
+
+// PEM files. TLS is on when both certificate_chain and private_key are
+// set; mutual TLS when client_ca is set too: every client must then present
+// a certificate signed by it.
+struct TlsFiles {
+  std::string certificate_chain;
+  std::string private_key;
+  std::string client_ca;
+
+  bool enabled() const { return !certificate_chain.empty() || !private_key.empty(); }
+};
+
+// One line per session event (created, closed, expired, a stream attached
+// or left, a scan refused). Called from RPC threads, one call at a time.
+using EventLog = std::function<void(absl::string_view line)>;
+
+// Lines on stderr, each prefixed with the UTC time.
+EventLog StderrEventLog();
+
+struct ServerOptions {
+  // host:port; port 0 picks a free one (PerceptionServer::port()).
+  std::string address = "127.0.0.1:50051";
+  int max_sessions = 64;
+  int max_subscribers_per_session = 16;
+  // More points in one scan is RESOURCE_EXHAUSTED; a detector's own
+  // max_points may refuse fewer.
+  int max_points_per_scan = 200'000;
+  // Largest request the server reads: 200,000 points with intensities and
+  // time offsets are 4 MB, so 8 MB leaves room. Past it the call fails with
+  // RESOURCE_EXHAUSTED (gRPC's own check).
+  int max_message_bytes = 8 << 20;
+  // A session without scans, calls or open streams for this long is closed.
+  // absl::InfiniteDuration() keeps sessions until they are closed.
+  absl::Duration idle_timeout = absl::Minutes(10);
+  // On shutdown, how long open producer streams may still run before they
+  // are cancelled.
+  absl::Duration shutdown_grace = absl::Seconds(5);
+  TlsFiles tls;
+  EventLog log = StderrEventLog();
+};
+
+// InvalidArgument naming the field for a limit below 1, a non-positive
+// duration or half a TLS pair.
+absl::Status ValidateServerOptions(const ServerOptions& options);
+
+}  // namespace uavtrack::server
+
+#endif  // UAVTRACK_SERVER_SERVER_OPTIONS_H_
