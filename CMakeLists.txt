@@ -16,6 +16,8 @@ endif()
 option(UAVTRACK_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(UAVTRACK_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
 option(UAVTRACK_WERROR "Treat compiler warnings as errors" OFF)
+# libFuzzer targets: needs clang (14) and libclang-rt-14-dev; see fuzz/README.md.
+option(UAVTRACK_FUZZ "Build the libFuzzer targets (clang only)" OFF)
 
 # Warnings apply to our own targets only (system headers stay quiet).
 add_library(uavtrack_warnings INTERFACE)
@@ -53,3 +55,7 @@ if(UAVTRACK_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED CONFIG)
   add_subdirectory(bench)
 endif()
+
+# The fuzz targets' inputs replay as tests in every build; with UAVTRACK_FUZZ
+# they are real libFuzzer binaries too.
+add_subdirectory(fuzz)

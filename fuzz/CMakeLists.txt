@@ -1,0 +1,1 @@
+# libFuzzer targets and their regression replays (issue 5): being written.
