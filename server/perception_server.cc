@@ -66,7 +66,10 @@ absl::StatusOr<std::unique_ptr<PerceptionServer>> PerceptionServer::Start(const 
   if (server->server_ == nullptr || server->port_ == 0) {
     return absl::UnavailableError(absl::StrCat("cannot listen on ", options.address));
   }
+  // "" is the whole server; the service's own name too, for clients that
+  // ask for it.
   server->server_->GetHealthCheckService()->SetServingStatus(true);
+  server->server_->GetHealthCheckService()->SetServingStatus(v1::PerceptionService::service_full_name(), true);
   if (options.idle_timeout != absl::InfiniteDuration()) {
     server->expirer_ = std::thread([s = server.get()] { s->ExpireIdleSessions(); });
   }

@@ -48,7 +48,8 @@ struct ServerOptions {
   // absl::InfiniteDuration() keeps sessions until they are closed.
   absl::Duration idle_timeout = absl::Minutes(10);
   // On shutdown, how long open producer streams may still run before they
-  // are cancelled.
+  // are cancelled. gRPC also waits, up to this long, for clients to drop
+  // their connections.
   absl::Duration shutdown_grace = absl::Seconds(5);
   TlsFiles tls;
   EventLog log = StderrEventLog();

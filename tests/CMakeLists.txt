@@ -137,8 +137,17 @@ uavtrack_test(wire_test
   DEPS uavtrack_wire)
 
 # --- tests/server: the real server on an ephemeral loopback port ---
+# The standard health and reflection messages the tests speak, as raw bytes.
+add_library(uavtrack_standard_services_proto ${CMAKE_CURRENT_SOURCE_DIR}/server/standard_services.proto)
+target_link_libraries(uavtrack_standard_services_proto PUBLIC protobuf::libprotobuf)
+target_include_directories(uavtrack_standard_services_proto PUBLIC ${PROJECT_BINARY_DIR}/tests)
+protobuf_generate(
+  TARGET uavtrack_standard_services_proto
+  LANGUAGE cpp
+  IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
+  PROTOC_OUT_DIR ${PROJECT_BINARY_DIR}/tests)
 uavtrack_test(server_test
-  SOURCES server/perception_service_test.cc
-  DEPS uavtrack_service uavtrack_sim)
+  SOURCES server/perception_service_test.cc server/perception_server_test.cc
+  DEPS uavtrack_service uavtrack_sim uavtrack_testing_server uavtrack_standard_services_proto)
 add_dependencies(server_test server_uavtrack_server)
 target_compile_definitions(server_test PRIVATE UAVTRACK_SERVER_BIN="$<TARGET_FILE:server_uavtrack_server>")

@@ -1,9 +1,7 @@
 // The service as a client sees it: the real server on an ephemeral loopback
 // port, the generated stubs, and the tracks compared with a direct library
 // run of the same scans.
-#include "server/perception_server.h"
-
-#include <mutex>
+#include "server/perception_service_impl.h"
 
 #include <memory>
 #include <string>
@@ -18,6 +16,7 @@
 #include "lib/sim/scenario_presets.h"
 #include "lib/wire/frame_codec.h"
 #include "lib/wire/scan_codec.h"
+#include "tests/server/test_server.h"
 #include "tests/testing/run_command.h"
 
 namespace uavtrack::server {
@@ -27,59 +26,22 @@ using ::testing::HasSubstr;
 
 class PerceptionServiceTest : public ::testing::Test {
  protected:
-  void SetUp() override {
+  static ServerOptions FourSessions() {
     ServerOptions options;
-    options.address = "127.0.0.1:0";
     options.max_sessions = 4;
-    options.log = [this](absl::string_view line) {
-      std::lock_guard<std::mutex> lock(log_mutex_);
-      log_.emplace_back(line);
-    };
-    absl::StatusOr<std::unique_ptr<PerceptionServer>> server = PerceptionServer::Start(options);
-    ASSERT_TRUE(server.ok()) << server.status();
-    server_ = *std::move(server);
-    port_ = server_->port();
-    ASSERT_GT(port_, 0);
-    channel_ = grpc::CreateChannel("127.0.0.1:" + std::to_string(port_), grpc::InsecureChannelCredentials());
-    stub_ = v1::PerceptionService::NewStub(channel_);
-  }
-  void TearDown() override { server_->Shutdown(); }
-
-  std::vector<std::string> Log() {
-    std::lock_guard<std::mutex> lock(log_mutex_);
-    return log_;
+    return options;
   }
 
-  v1::CreateSessionResponse Create(const std::string& preset = "A_s") {
-    v1::CreateSessionRequest request;
-    *request.mutable_config()->mutable_detector() = *detect::DetectorPreset(preset);
-    v1::CreateSessionResponse response;
-    grpc::ClientContext context;
-    const grpc::Status status = stub_->CreateSession(&context, request, &response);
-    EXPECT_TRUE(status.ok()) << status.error_message();
-    return response;
-  }
-
+  v1::CreateSessionResponse Create(const std::string& preset = "A_s") { return server_.Create(preset); }
   static void Authorize(grpc::ClientContext& context, const std::string& token) {
-    context.AddMetadata(kAuthorizationKey, "Bearer " + token);
+    TestServer::Authorize(context, token);
   }
 
-  std::mutex log_mutex_;
-  std::vector<std::string> log_;
-  int port_ = 0;
-  std::unique_ptr<PerceptionServer> server_;
-  std::shared_ptr<grpc::Channel> channel_;
-  std::unique_ptr<v1::PerceptionService::Stub> stub_;
+  TestServer server_{FourSessions()};
+  v1::PerceptionService::Stub* stub_ = &server_.stub();
 };
 
-std::vector<sim::SimFrame> Scans(int n) {
-  sim::PresetOptions preset;
-  preset.num_scans = n;
-  auto scenario = sim::Scenario::Create(*sim::MakeScenarioPreset("sc2-crossings", preset), 2);
-  std::vector<sim::SimFrame> frames;
-  for (int k = 0; k < n; ++k) frames.push_back(*scenario->Next());
-  return frames;
-}
+std::vector<sim::SimFrame> Scans(int n) { return SimulatedScans(n); }
 
 // No logic lives only in the server: its frames equal a direct session run
 // of the same scans, bit for bit.
@@ -109,16 +71,8 @@ TEST_F(PerceptionServiceTest, ProcessGivesTheLibrarysTracksBitForBit) {
     ASSERT_TRUE(expected.ok());
     ASSERT_EQ(expected->size(), 1u);
     EXPECT_EQ(frame.t_ns(), f.scan.t_ns);
-    EXPECT_EQ(frame.detections_size(), static_cast<int>(expected->front().detections.size()));
-    const std::vector<TrackEstimate> got = wire::DecodeTracks(frame);
-    ASSERT_EQ(got.size(), expected->front().tracks.size());
-    for (size_t i = 0; i < got.size(); ++i) {
-      EXPECT_EQ(got[i].track_id, expected->front().tracks[i].track_id);
-      EXPECT_EQ(got[i].status, expected->front().tracks[i].status);
-      EXPECT_EQ(got[i].position, expected->front().tracks[i].position);
-      EXPECT_EQ(got[i].covariance, expected->front().tracks[i].covariance);
-      confirmed += got[i].status == TrackStatus::kConfirmed;
-    }
+    ExpectSameFrame(frame, expected->front());
+    for (const TrackEstimate& track : expected->front().tracks) confirmed += track.status == TrackStatus::kConfirmed;
   }
   ASSERT_TRUE(stream->WritesDone());
   EXPECT_TRUE(stream->Finish().ok());

@@ -1,0 +1,518 @@
+// The server around the service: health, reflection, TLS, limits, idle
+// expiry, isolation of concurrent sessions, clients that vanish, and the
+// graceful shutdown of the in-process server and of the binary.
+#include "server/perception_server.h"
+
+#include <csignal>
+#include <fstream>
+#include <thread>
+
+#include <grpcpp/generic/generic_stub.h>
+
+#include "gmock/gmock.h"
+#include "google/protobuf/descriptor.pb.h"
+#include "gtest/gtest.h"
+#include "lib/wire/scan_codec.h"
+#include "server/standard_services.pb.h"  // generated from tests/server/standard_services.proto
+#include "tests/server/test_server.h"
+#include "tests/testing/child_process.h"
+#include "tests/testing/test_certificates.h"
+
+namespace uavtrack::server {
+namespace {
+
+using ::testing::Contains;
+using ::testing::HasSubstr;
+
+// Calls `method` (a full path) with raw protobuf messages through the
+// generic stub: the standard services' messages have no C++ headers here.
+grpc::Status CallRaw(const std::shared_ptr<grpc::Channel>& channel, const std::string& method,
+                     const std::vector<std::string>& requests, std::vector<std::string>* responses) {
+  grpc::GenericStub stub(channel);
+  grpc::CompletionQueue queue;
+  grpc::ClientContext context;
+  context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(30));
+  std::unique_ptr<grpc::GenericClientAsyncReaderWriter> call = stub.PrepareCall(&context, method, &queue);
+  void* tag = nullptr;
+  bool ok = false;
+  const auto step = [&](void* expected) {
+    EXPECT_TRUE(queue.Next(&tag, &ok));
+    EXPECT_EQ(tag, expected);
+    return ok;
+  };
+  int tags[4];
+  call->StartCall(&tags[0]);
+  if (step(&tags[0])) {
+    for (const std::string& request : requests) {
+      grpc::Slice slice(request);
+      grpc::ByteBuffer buffer(&slice, 1);
+      call->Write(buffer, &tags[1]);
+      if (!step(&tags[1])) break;
+    }
+    call->WritesDone(&tags[2]);
+    step(&tags[2]);
+    while (true) {
+      grpc::ByteBuffer buffer;
+      call->Read(&buffer, &tags[3]);
+      if (!step(&tags[3])) break;
+      std::vector<grpc::Slice> slices;
+      (void)buffer.Dump(&slices);
+      std::string bytes;
+      for (const grpc::Slice& s : slices) bytes.append(reinterpret_cast<const char*>(s.begin()), s.size());
+      responses->push_back(std::move(bytes));
+    }
+  }
+  grpc::Status status;
+  call->Finish(&status, &tags[0]);
+  step(&tags[0]);
+  queue.Shutdown();
+  while (queue.Next(&tag, &ok)) {
+  }
+  return status;
+}
+
+testing::HealthCheckResponse::ServingStatus Health(const std::shared_ptr<grpc::Channel>& channel,
+                                                   const std::string& service, grpc::Status* status) {
+  testing::HealthCheckRequest request;
+  request.set_service(service);
+  std::vector<std::string> responses;
+  *status = CallRaw(channel, "/grpc.health.v1.Health/Check", {request.SerializeAsString()}, &responses);
+  testing::HealthCheckResponse response;
+  if (responses.size() == 1) response.ParseFromString(responses[0]);
+  return response.status();
+}
+
+TEST(PerceptionServerTest, HealthAnswersServingForTheServerAndTheService) {
+  TestServer server;
+  ASSERT_NE(server.server(), nullptr);
+  grpc::Status status;
+  EXPECT_EQ(Health(server.channel(), "", &status), testing::HealthCheckResponse::SERVING);
+  EXPECT_TRUE(status.ok()) << status.error_message();
+  EXPECT_EQ(Health(server.channel(), "uavtrack.v1.PerceptionService", &status),
+            testing::HealthCheckResponse::SERVING);
+  EXPECT_TRUE(status.ok());
+  Health(server.channel(), "no.such.Service", &status);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::NOT_FOUND);
+}
+
+TEST(PerceptionServerTest, ReflectionListsTheServicesAndDescribesTheContract) {
+  TestServer server;
+  ASSERT_NE(server.server(), nullptr);
+  testing::ServerReflectionRequest list;
+  list.set_list_services("");
+  testing::ServerReflectionRequest describe;
+  describe.set_file_containing_symbol("uavtrack.v1.PerceptionService");
+  std::vector<std::string> responses;
+  const grpc::Status status =
+      CallRaw(server.channel(), "/grpc.reflection.v1alpha.ServerReflection/ServerReflectionInfo",
+              {list.SerializeAsString(), describe.SerializeAsString()}, &responses);
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  ASSERT_EQ(responses.size(), 2u);
+
+  testing::ServerReflectionResponse services;
+  ASSERT_TRUE(services.ParseFromString(responses[0]));
+  std::vector<std::string> names;
+  for (const testing::ServiceResponse& s : services.list_services_response().service()) names.push_back(s.name());
+  EXPECT_THAT(names, Contains("uavtrack.v1.PerceptionService"));
+  EXPECT_THAT(names, Contains("grpc.health.v1.Health"));
+
+  testing::ServerReflectionResponse file;
+  ASSERT_TRUE(file.ParseFromString(responses[1]));
+  ASSERT_GE(file.file_descriptor_response().file_descriptor_proto_size(), 1);
+  google::protobuf::FileDescriptorProto descriptor;
+  ASSERT_TRUE(descriptor.ParseFromString(file.file_descriptor_response().file_descriptor_proto(0)));
+  EXPECT_EQ(descriptor.name(), "uavtrack/v1/perception_service.proto");
+  ASSERT_EQ(descriptor.service_size(), 1);
+  std::vector<std::string> methods;
+  for (const auto& m : descriptor.service(0).method()) methods.push_back(m.name());
+  EXPECT_THAT(methods, ::testing::IsSupersetOf({"CreateSession", "Process", "PublishScans", "SubscribeTracks",
+                                                "GetStats", "CloseSession"}));
+}
+
+// --- TLS -------------------------------------------------------------------
+
+class TlsTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    pki_ = testing_util::MakeTestPki();
+    ASSERT_FALSE(pki_.server_key.empty());
+    dir_ = ::testing::TempDir() + "/uavtrack_tls_" + std::to_string(getpid());
+    ASSERT_EQ(system(("mkdir -p " + dir_).c_str()), 0);
+  }
+
+  std::string Write(const std::string& name, const std::string& pem) {
+    const std::string path = dir_ + "/" + name;
+    std::ofstream(path) << pem;
+    return path;
+  }
+
+  ServerOptions TlsOptions(bool mutual) {
+    ServerOptions options;
+    options.tls.certificate_chain = Write("server.pem", pki_.server_cert);
+    options.tls.private_key = Write("server.key", pki_.server_key);
+    if (mutual) options.tls.client_ca = Write("ca.pem", pki_.ca_cert);
+    return options;
+  }
+
+  // CreateSession over a channel with these credentials.
+  static grpc::Status TryCreate(const std::string& address, const std::shared_ptr<grpc::ChannelCredentials>& creds) {
+    auto stub = v1::PerceptionService::NewStub(grpc::CreateChannel(address, creds));
+    grpc::ClientContext context;
+    context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
+    v1::CreateSessionRequest request;
+    v1::CreateSessionResponse response;
+    return stub->CreateSession(&context, request, &response);
+  }
+
+  std::shared_ptr<grpc::ChannelCredentials> Tls(const std::string& root, const std::string& cert = "",
+                                                const std::string& key = "") {
+    grpc::SslCredentialsOptions ssl;
+    ssl.pem_root_certs = root;
+    ssl.pem_cert_chain = cert;
+    ssl.pem_private_key = key;
+    return grpc::SslCredentials(ssl);
+  }
+
+  testing_util::TestPki pki_;
+  std::string dir_;
+};
+
+TEST_F(TlsTest, ATlsServerAnswersClientsThatTrustItsCaOnly) {
+  TestServer server(TlsOptions(false));
+  ASSERT_NE(server.server(), nullptr);
+  const std::string address = server.address();
+  EXPECT_TRUE(TryCreate(address, Tls(pki_.ca_cert)).ok());
+  EXPECT_EQ(TryCreate(address, Tls(pki_.other_ca_cert)).error_code(), grpc::StatusCode::UNAVAILABLE);
+  EXPECT_EQ(TryCreate(address, grpc::InsecureChannelCredentials()).error_code(), grpc::StatusCode::UNAVAILABLE);
+}
+
+TEST_F(TlsTest, MutualTlsNeedsAClientCertificateSignedByTheClientCa) {
+  TestServer server(TlsOptions(true));
+  ASSERT_NE(server.server(), nullptr);
+  const std::string address = server.address();
+  EXPECT_TRUE(TryCreate(address, Tls(pki_.ca_cert, pki_.client_cert, pki_.client_key)).ok());
+  EXPECT_EQ(TryCreate(address, Tls(pki_.ca_cert)).error_code(), grpc::StatusCode::UNAVAILABLE);
+  EXPECT_EQ(TryCreate(address, Tls(pki_.ca_cert, pki_.other_client_cert, pki_.other_client_key)).error_code(),
+            grpc::StatusCode::UNAVAILABLE);
+}
+
+TEST_F(TlsTest, BadTlsFilesAreRefusedNamingTheFlag) {
+  ServerOptions options = TlsOptions(false);
+  options.address = "127.0.0.1:0";
+  options.tls.private_key = dir_ + "/missing.key";
+  absl::StatusOr<std::unique_ptr<PerceptionServer>> server = PerceptionServer::Start(options);
+  EXPECT_EQ(server.status().code(), absl::StatusCode::kNotFound);
+  EXPECT_THAT(server.status().message(), HasSubstr("tls_key"));
+  options = TlsOptions(false);
+  options.tls.private_key.clear();
+  EXPECT_EQ(PerceptionServer::Start(options).status().code(), absl::StatusCode::kInvalidArgument);
+  options = TlsOptions(false);
+  options.tls.certificate_chain = Write("not.pem", "hello");
+  server = PerceptionServer::Start(options);
+  EXPECT_EQ(server.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(server.status().message(), HasSubstr("tls_cert"));
+}
+
+// --- Sessions under load and clients that vanish ---------------------------
+
+// Streams `scans` through a Process stream of the session; its frames.
+std::vector<v1::TrackFrame> ProcessAll(v1::PerceptionService::Stub& stub, const v1::CreateSessionResponse& session,
+                                       const std::vector<v1::ScanMessage>& scans, grpc::Status* status) {
+  grpc::ClientContext context;
+  TestServer::Authorize(context, session.access_token());
+  auto stream = stub.Process(&context);
+  v1::ProcessRequest first;
+  first.mutable_session()->set_session_id(session.session_id());
+  stream->Write(first);
+  std::vector<v1::TrackFrame> frames;
+  for (const v1::ScanMessage& scan : scans) {
+    v1::ProcessRequest request;
+    *request.mutable_scan() = scan;
+    if (!stream->Write(request)) break;
+    v1::TrackFrame frame;
+    if (!stream->Read(&frame)) break;
+    frames.push_back(std::move(frame));
+  }
+  stream->WritesDone();
+  v1::TrackFrame extra;
+  while (stream->Read(&extra)) frames.push_back(extra);
+  *status = stream->Finish();
+  return frames;
+}
+
+// The library's frames for the same scans.
+std::vector<session::Frame> DirectRun(const std::string& preset, const std::vector<v1::ScanMessage>& scans) {
+  auto direct = session::PerceptionSession::Create(*detect::DetectorPreset(preset), track::TrackerConfig());
+  EXPECT_TRUE(direct.ok());
+  std::vector<session::Frame> frames;
+  for (const v1::ScanMessage& scan : scans) {
+    auto decoded = wire::DecodeScan(scan);
+    auto out = (*direct)->Submit(decoded->scan, decoded->pose);
+    EXPECT_TRUE(out.ok()) << out.status();
+    for (session::Frame& f : *out) frames.push_back(std::move(f));
+  }
+  return frames;
+}
+
+TEST(PerceptionServerTest, TwentyConcurrentSessionsStayIsolated) {
+  constexpr int kSessions = 20;
+  constexpr int kScans = 8;
+  ServerOptions options;
+  options.max_sessions = kSessions;
+  TestServer server(options);
+  ASSERT_NE(server.server(), nullptr);
+  // Each session sees other scans (a window of the scenario of its own)
+  // with another sensor id and one of two detector presets.
+  const std::vector<sim::SimFrame> frames = SimulatedScans(kScans + kSessions);
+  std::vector<std::vector<v1::ScanMessage>> scans(kSessions);
+  std::vector<std::string> presets(kSessions);
+  std::vector<v1::CreateSessionResponse> sessions(kSessions);
+  for (int s = 0; s < kSessions; ++s) {
+    presets[s] = s % 2 == 0 ? "A_s" : "C_s";
+    sessions[s] = server.Create(presets[s]);
+    for (int k = 0; k < kScans; ++k) {
+      Scan scan = frames[s + k].scan;
+      scan.sensor_id = "observer-" + std::to_string(s);
+      scans[s].push_back(wire::EncodeScan(scan, frames[s + k].sensor_pose));
+    }
+  }
+  std::vector<std::vector<v1::TrackFrame>> got(kSessions);
+  std::vector<grpc::Status> statuses(kSessions);
+  std::vector<std::thread> clients;
+  for (int s = 0; s < kSessions; ++s) {
+    clients.emplace_back([&, s] { got[s] = ProcessAll(server.stub(), sessions[s], scans[s], &statuses[s]); });
+  }
+  for (std::thread& t : clients) t.join();
+  for (int s = 0; s < kSessions; ++s) {
+    SCOPED_TRACE("session " + std::to_string(s));
+    EXPECT_TRUE(statuses[s].ok()) << statuses[s].error_message();
+    const std::vector<session::Frame> expected = DirectRun(presets[s], scans[s]);
+    ASSERT_EQ(got[s].size(), expected.size());
+    for (size_t k = 0; k < expected.size(); ++k) {
+      EXPECT_EQ(got[s][k].sensor_id(), "observer-" + std::to_string(s));
+      ExpectSameFrame(got[s][k], expected[k]);
+    }
+    grpc::ClientContext context;
+    TestServer::Authorize(context, sessions[s].access_token());
+    v1::SessionRef ref;
+    ref.set_session_id(sessions[s].session_id());
+    v1::SessionStatsMessage stats;
+    ASSERT_TRUE(server.stub().GetStats(&context, ref, &stats).ok());
+    EXPECT_EQ(stats.scans(), kScans);
+  }
+  // One session's token opens no other session's tracks.
+  grpc::ClientContext context;
+  TestServer::Authorize(context, sessions[1].access_token());
+  v1::SessionRef other;
+  other.set_session_id(sessions[0].session_id());
+  auto reader = server.stub().SubscribeTracks(&context, other);
+  v1::TrackFrame frame;
+  EXPECT_FALSE(reader->Read(&frame));
+  EXPECT_EQ(reader->Finish().error_code(), grpc::StatusCode::PERMISSION_DENIED);
+}
+
+TEST(PerceptionServerTest, AProducerThatVanishesMidStreamLeavesTheSessionUsable) {
+  TestServer server;
+  ASSERT_NE(server.server(), nullptr);
+  const v1::CreateSessionResponse session = server.Create();
+  std::vector<v1::ScanMessage> scans;
+  for (const sim::SimFrame& f : SimulatedScans(8)) scans.push_back(wire::EncodeScan(f.scan, f.sensor_pose));
+  {
+    // Three scans, then the client goes without closing its side.
+    grpc::ClientContext context;
+    TestServer::Authorize(context, session.access_token());
+    auto stream = server.stub().Process(&context);
+    v1::ProcessRequest request;
+    request.mutable_session()->set_session_id(session.session_id());
+    ASSERT_TRUE(stream->Write(request));
+    for (int k = 0; k < 3; ++k) {
+      *request.mutable_scan() = scans[k];
+      ASSERT_TRUE(stream->Write(request));
+      v1::TrackFrame frame;
+      ASSERT_TRUE(stream->Read(&frame));
+    }
+    context.TryCancel();
+    stream->Finish();
+  }
+  ASSERT_TRUE(server.WaitForLog("Process stream ended"));
+  // Another producer carries on where it stopped: the session is the same
+  // as one that got all the scans from one client.
+  grpc::Status status;
+  const std::vector<v1::TrackFrame> rest =
+      ProcessAll(server.stub(), session, std::vector<v1::ScanMessage>(scans.begin() + 3, scans.end()), &status);
+  EXPECT_TRUE(status.ok()) << status.error_message();
+  const std::vector<session::Frame> expected = DirectRun("A_s", scans);
+  ASSERT_EQ(rest.size(), 5u);
+  for (size_t k = 0; k < rest.size(); ++k) ExpectSameFrame(rest[k], expected[k + 3]);
+}
+
+TEST(PerceptionServerTest, SubscribersAndMessageSizeAreLimited) {
+  ServerOptions options;
+  options.max_subscribers_per_session = 2;
+  options.max_message_bytes = 100'000;  // a full 20k-point scan is 240 kB of xyz
+  TestServer server(options);
+  ASSERT_NE(server.server(), nullptr);
+  const v1::CreateSessionResponse session = server.Create();
+  v1::SessionRef ref;
+  ref.set_session_id(session.session_id());
+  std::vector<std::unique_ptr<grpc::ClientContext>> contexts;
+  std::vector<std::unique_ptr<grpc::ClientReader<v1::TrackFrame>>> readers;
+  for (int i = 0; i < 2; ++i) {
+    contexts.push_back(std::make_unique<grpc::ClientContext>());
+    TestServer::Authorize(*contexts.back(), session.access_token());
+    readers.push_back(server.stub().SubscribeTracks(contexts.back().get(), ref));
+  }
+  ASSERT_TRUE(server.WaitForLog("(2 open)"));  // both are in
+  grpc::ClientContext third_context;
+  TestServer::Authorize(third_context, session.access_token());
+  auto third = server.stub().SubscribeTracks(&third_context, ref);
+  v1::TrackFrame frame;
+  EXPECT_FALSE(third->Read(&frame));
+  const grpc::Status refused = third->Finish();
+  EXPECT_EQ(refused.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_THAT(refused.error_message(), HasSubstr("max_subscribers_per_session"));
+
+  const std::vector<sim::SimFrame> frames = SimulatedScans(2);
+  ASSERT_GT(frames[0].scan.points.size() * 12, 100'000u);
+  grpc::Status status;
+  ProcessAll(server.stub(), session, {wire::EncodeScan(frames[0].scan, frames[0].sensor_pose)}, &status);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  // A small scan still goes through, and the subscribers get it.
+  Scan small = frames[1].scan;
+  small.points.resize(1000);
+  small.time_offset_ns.clear();
+  const std::vector<v1::TrackFrame> out =
+      ProcessAll(server.stub(), session, {wire::EncodeScan(small, frames[1].sensor_pose)}, &status);
+  EXPECT_TRUE(status.ok()) << status.error_message();
+  EXPECT_EQ(out.size(), 1u);
+  for (auto& reader : readers) {
+    ASSERT_TRUE(reader->Read(&frame));
+    EXPECT_EQ(frame.t_ns(), small.t_ns);
+  }
+  for (auto& context : contexts) context->TryCancel();
+  for (auto& reader : readers) reader->Finish();
+}
+
+TEST(PerceptionServerTest, IdleSessionsExpireAndTheEventLogSaysSo) {
+  ServerOptions options;
+  options.idle_timeout = absl::Milliseconds(50);
+  TestServer server(options);
+  ASSERT_NE(server.server(), nullptr);
+  const v1::CreateSessionResponse session = server.Create();
+  ASSERT_TRUE(server.WaitForLog("expired"));
+  grpc::ClientContext context;
+  TestServer::Authorize(context, session.access_token());
+  v1::SessionRef ref;
+  ref.set_session_id(session.session_id());
+  v1::SessionStatsMessage stats;
+  EXPECT_EQ(server.stub().GetStats(&context, ref, &stats).error_code(), grpc::StatusCode::NOT_FOUND);
+  const std::vector<std::string> log = server.Log();
+  EXPECT_THAT(log, Contains(HasSubstr("session " + session.session_id() + ": created")));
+  EXPECT_THAT(log, Contains(HasSubstr("session " + session.session_id() + ": expired")));
+}
+
+TEST(SessionRegistryTest, ExpiresOnlySessionsUnusedForTheTimeoutAndWithoutStreams) {
+  SessionRegistry registry(RegistryLimits{}, nullptr);
+  auto idle = registry.Create(v1::SessionConfig());
+  auto streaming = registry.Create(v1::SessionConfig());
+  ASSERT_TRUE(idle.ok() && streaming.ok());
+  ++(*streaming)->open_streams;
+  const auto now = std::chrono::steady_clock::now();
+  EXPECT_TRUE(registry.ExpireIdle(now, std::chrono::minutes(10)).empty());  // not yet
+  const std::vector<std::string> expired = registry.ExpireIdle(now + std::chrono::minutes(11), std::chrono::minutes(10));
+  EXPECT_EQ(expired, std::vector<std::string>{(*idle)->id});
+  EXPECT_EQ(registry.Find((*idle)->id, (*idle)->token).status().code(), absl::StatusCode::kNotFound);
+  EXPECT_TRUE(registry.Find((*streaming)->id, (*streaming)->token).ok());
+  // Its subscribers and producers learn why.
+  EXPECT_EQ((*idle)->broadcaster.Subscribe().status().code(), absl::StatusCode::kCancelled);
+  EXPECT_THAT((*idle)->ended.message(), HasSubstr("expired"));
+}
+
+// --- Shutdown --------------------------------------------------------------
+
+TEST(PerceptionServerTest, ShutdownEndsEveryStreamWithAStatusAfterTheScanInHand) {
+  TestServer server;
+  ASSERT_NE(server.server(), nullptr);
+  const v1::CreateSessionResponse session = server.Create();
+  const std::vector<sim::SimFrame> frames = SimulatedScans(2);
+  v1::SessionRef ref;
+  ref.set_session_id(session.session_id());
+  grpc::ClientContext subscriber_context;
+  TestServer::Authorize(subscriber_context, session.access_token());
+  auto subscriber = server.stub().SubscribeTracks(&subscriber_context, ref);
+  grpc::ClientContext producer_context;
+  TestServer::Authorize(producer_context, session.access_token());
+  auto producer = server.stub().Process(&producer_context);
+  v1::ProcessRequest request;
+  request.mutable_session()->set_session_id(session.session_id());
+  ASSERT_TRUE(producer->Write(request));
+  *request.mutable_scan() = wire::EncodeScan(frames[0].scan, frames[0].sensor_pose);
+  ASSERT_TRUE(producer->Write(request));
+  v1::TrackFrame frame;
+  ASSERT_TRUE(producer->Read(&frame));
+  ASSERT_TRUE(subscriber->Read(&frame));
+
+  std::thread shutdown([&] { server.server()->Shutdown(); });
+  // The subscriber is told first...
+  while (subscriber->Read(&frame)) {
+  }
+  const grpc::Status ended = subscriber->Finish();
+  EXPECT_EQ(ended.error_code(), grpc::StatusCode::UNAVAILABLE);
+  EXPECT_THAT(ended.error_message(), HasSubstr("shutting down"));
+  // ...and a producer's scan in hand is still processed, then its stream
+  // ends with UNAVAILABLE.
+  *request.mutable_scan() = wire::EncodeScan(frames[1].scan, frames[1].sensor_pose);
+  ASSERT_TRUE(producer->Write(request));
+  ASSERT_TRUE(producer->Read(&frame));
+  EXPECT_EQ(frame.t_ns(), frames[1].scan.t_ns);
+  EXPECT_FALSE(producer->Read(&frame));
+  const grpc::Status producer_ended = producer->Finish();
+  EXPECT_EQ(producer_ended.error_code(), grpc::StatusCode::UNAVAILABLE);
+  EXPECT_THAT(producer_ended.error_message(), HasSubstr("shutting down"));
+  shutdown.join();
+  EXPECT_THAT(server.Log(), Contains(HasSubstr("shut down")));
+}
+
+TEST(ServerBinaryTest, SigtermShutsDownGracefullyAndExitsZero) {
+  // gRPC waits for clients to drop their connections, up to the grace: a
+  // short one keeps the test short.
+  testing_util::ChildProcess child({UAVTRACK_SERVER_BIN, "--address=127.0.0.1:0", "--shutdown_grace=1s"});
+  ASSERT_TRUE(child.running());
+  const std::optional<std::string> line = child.ReadLine();
+  ASSERT_TRUE(line.has_value());
+  ASSERT_THAT(*line, HasSubstr("listening on port "));
+  const std::string address = "127.0.0.1:" + line->substr(line->rfind(' ') + 1);
+  auto stub = v1::PerceptionService::NewStub(grpc::CreateChannel(address, grpc::InsecureChannelCredentials()));
+  v1::CreateSessionRequest create;
+  v1::CreateSessionResponse session;
+  {
+    grpc::ClientContext context;
+    ASSERT_TRUE(stub->CreateSession(&context, create, &session).ok());
+  }
+  grpc::ClientContext context;
+  TestServer::Authorize(context, session.access_token());
+  v1::SessionRef ref;
+  ref.set_session_id(session.session_id());
+  auto subscriber = stub->SubscribeTracks(&context, ref);
+  // The subscription is in once GetStats counts it.
+  for (int tries = 0; tries < 1000; ++tries) {
+    grpc::ClientContext stats_context;
+    TestServer::Authorize(stats_context, session.access_token());
+    v1::SessionStatsMessage stats;
+    ASSERT_TRUE(stub->GetStats(&stats_context, ref, &stats).ok());
+    if (stats.subscribers() == 1) break;
+    std::this_thread::yield();
+  }
+  child.Signal(SIGTERM);
+  v1::TrackFrame frame;
+  EXPECT_FALSE(subscriber->Read(&frame));
+  EXPECT_EQ(subscriber->Finish().error_code(), grpc::StatusCode::UNAVAILABLE);
+  EXPECT_EQ(child.Wait(), 0);
+  const std::string log = child.Stderr();
+  EXPECT_THAT(log, HasSubstr("SIGTERM: shutting down"));
+  EXPECT_THAT(log, HasSubstr("session " + session.session_id() + ": created"));
+  EXPECT_THAT(log, HasSubstr("shut down"));
+}
+
+}  // namespace
+}  // namespace uavtrack::server

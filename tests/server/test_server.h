@@ -1,0 +1,119 @@
+// The real perception server on an ephemeral loopback port with its
+// generated stub, its event log captured, and the scans and comparisons the
+// service's contract tests share.
+#ifndef UAVTRACK_TESTS_SERVER_TEST_SERVER_H_
+#define UAVTRACK_TESTS_SERVER_TEST_SERVER_H_
+
+#include <chrono>
+#include <condition_variable>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include <grpcpp/grpcpp.h>
+
+#include "absl/strings/match.h"
+#include "gtest/gtest.h"
+#include "lib/detect/detector_config.h"
+#include "lib/session/perception_session.h"
+#include "lib/sim/scenario_presets.h"
+#include "lib/wire/frame_codec.h"
+#include "server/perception_server.h"
+#include "uavtrack/v1/perception_service.grpc.pb.h"
+
+namespace uavtrack::server {
+
+class TestServer {
+ public:
+  // Starts on 127.0.0.1:0 with `options` otherwise; check server() != nullptr.
+  explicit TestServer(ServerOptions options = {}) {
+    options.address = "127.0.0.1:0";
+    options.log = [this](absl::string_view line) {
+      {
+        std::lock_guard<std::mutex> lock(log_mutex_);
+        log_.emplace_back(line);
+      }
+      logged_.notify_all();
+    };
+    absl::StatusOr<std::unique_ptr<PerceptionServer>> server = PerceptionServer::Start(options);
+    EXPECT_TRUE(server.ok()) << server.status();
+    if (!server.ok()) return;
+    server_ = *std::move(server);
+    channel_ = grpc::CreateChannel(address(), grpc::InsecureChannelCredentials());
+    stub_ = v1::PerceptionService::NewStub(channel_);
+  }
+
+  PerceptionServer* server() { return server_.get(); }
+  std::string address() const { return "127.0.0.1:" + std::to_string(server_->port()); }
+  v1::PerceptionService::Stub& stub() { return *stub_; }
+  const std::shared_ptr<grpc::Channel>& channel() { return channel_; }
+
+  v1::CreateSessionResponse Create(const std::string& preset = "A_s") {
+    v1::CreateSessionRequest request;
+    *request.mutable_config()->mutable_detector() = *detect::DetectorPreset(preset);
+    v1::CreateSessionResponse response;
+    grpc::ClientContext context;
+    const grpc::Status status = stub_->CreateSession(&context, request, &response);
+    EXPECT_TRUE(status.ok()) << status.error_message();
+    return response;
+  }
+
+  static void Authorize(grpc::ClientContext& context, const std::string& token) {
+    context.AddMetadata(kAuthorizationKey, "Bearer " + token);
+  }
+
+  std::vector<std::string> Log() {
+    std::lock_guard<std::mutex> lock(log_mutex_);
+    return log_;
+  }
+  // Waits until a log line contains `text`; false if none did within
+  // `timeout` (a bound against hangs, not a timing assertion).
+  bool WaitForLog(const std::string& text, std::chrono::seconds timeout = std::chrono::seconds(30)) {
+    std::unique_lock<std::mutex> lock(log_mutex_);
+    return logged_.wait_for(lock, timeout, [&] {
+      for (const std::string& line : log_) {
+        if (absl::StrContains(line, text)) return true;
+      }
+      return false;
+    });
+  }
+
+ private:
+  std::mutex log_mutex_;
+  std::condition_variable logged_;
+  std::vector<std::string> log_;
+  std::unique_ptr<PerceptionServer> server_;
+  std::shared_ptr<grpc::Channel> channel_;
+  std::unique_ptr<v1::PerceptionService::Stub> stub_;
+};
+
+// The first n scans of a simulated scenario (two UAVs crossing by default).
+inline std::vector<sim::SimFrame> SimulatedScans(int n, const std::string& scenario = "sc2-crossings",
+                                                 uint64_t seed = 2) {
+  sim::PresetOptions preset;
+  preset.num_scans = n;
+  auto made = sim::Scenario::Create(*sim::MakeScenarioPreset(scenario, preset), seed);
+  std::vector<sim::SimFrame> frames;
+  for (int k = 0; k < n; ++k) frames.push_back(*made->Next());
+  return frames;
+}
+
+// A frame off the wire equals the library's own, bit for bit.
+inline void ExpectSameFrame(const v1::TrackFrame& got, const session::Frame& expected) {
+  EXPECT_EQ(got.t_ns(), expected.t_ns);
+  EXPECT_EQ(got.detections_size(), static_cast<int>(expected.detections.size()));
+  const std::vector<TrackEstimate> tracks = wire::DecodeTracks(got);
+  ASSERT_EQ(tracks.size(), expected.tracks.size());
+  for (size_t i = 0; i < tracks.size(); ++i) {
+    EXPECT_EQ(tracks[i].track_id, expected.tracks[i].track_id);
+    EXPECT_EQ(tracks[i].status, expected.tracks[i].status);
+    EXPECT_EQ(tracks[i].position, expected.tracks[i].position);
+    EXPECT_EQ(tracks[i].velocity, expected.tracks[i].velocity);
+    EXPECT_EQ(tracks[i].covariance, expected.tracks[i].covariance);
+  }
+}
+
+}  // namespace uavtrack::server
+
+#endif  // UAVTRACK_TESTS_SERVER_TEST_SERVER_H_
