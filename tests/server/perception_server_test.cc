@@ -428,6 +428,156 @@ TEST(SessionRegistryTest, ExpiresOnlySessionsUnusedForTheTimeoutAndWithoutStream
   EXPECT_THAT((*idle)->ended.message(), HasSubstr("expired"));
 }
 
+// Opens a PublishScans stream of the session; its first message sent.
+struct Publisher {
+  Publisher(v1::PerceptionService::Stub& stub, const v1::CreateSessionResponse& session) {
+    TestServer::Authorize(context, session.access_token());
+    writer = stub.PublishScans(&context, &response);
+    v1::ProcessRequest first;
+    first.mutable_session()->set_session_id(session.session_id());
+    EXPECT_TRUE(writer->Write(first));
+  }
+  bool Send(const v1::ScanMessage& scan) {
+    v1::ProcessRequest request;
+    *request.mutable_scan() = scan;
+    return writer->Write(request);
+  }
+  grpc::Status Finish() {
+    writer->WritesDone();
+    return writer->Finish();
+  }
+
+  grpc::ClientContext context;
+  v1::PublishScansResponse response;
+  std::unique_ptr<grpc::ClientWriter<v1::ProcessRequest>> writer;
+};
+
+// Two observer UAVs feed one session from two clients; a ground station
+// reads the merged tracks. Their scans are put into time order across the
+// streams, and equal a direct run fed the same scans in that order.
+TEST(PerceptionServerTest, TwoSensorsOnTwoStreamsAreMergedInTimeOrder) {
+  TestServer server;
+  ASSERT_NE(server.server(), nullptr);
+  v1::CreateSessionRequest create;
+  *create.mutable_config()->mutable_detector() = *detect::DetectorPreset("A_s");
+  create.mutable_config()->add_expected_sensors("a");
+  create.mutable_config()->add_expected_sensors("b");
+  v1::CreateSessionResponse session;
+  {
+    grpc::ClientContext context;
+    ASSERT_TRUE(server.stub().CreateSession(&context, create, &session).ok());
+  }
+  grpc::ClientContext subscriber_context;
+  TestServer::Authorize(subscriber_context, session.access_token());
+  v1::SessionRef ref;
+  ref.set_session_id(session.session_id());
+  auto subscriber = server.stub().SubscribeTracks(&subscriber_context, ref);
+  ASSERT_TRUE(server.WaitForLog("SubscribeTracks stream opened"));
+
+  const std::vector<sim::SimFrame> frames = SimulatedScans(6);
+  std::vector<v1::ScanMessage> in_time_order;  // a0 b0 a1 b1 ...
+  for (const sim::SimFrame& f : frames) {
+    for (const char* sensor : {"a", "b"}) {
+      Scan scan = f.scan;
+      scan.sensor_id = sensor;
+      in_time_order.push_back(wire::EncodeScan(scan, f.sensor_pose));
+    }
+  }
+  session::SessionOptions options;
+  options.expected_sensors = {"a", "b"};
+  auto direct = session::PerceptionSession::Create(*detect::DetectorPreset("A_s"), track::TrackerConfig(), options);
+  ASSERT_TRUE(direct.ok());
+
+  Publisher a(server.stub(), session), b(server.stub(), session);
+  v1::TrackFrame frame;
+  for (size_t k = 0; k + 1 < in_time_order.size(); k += 2) {
+    // Whichever arrives first waits for the other.
+    ASSERT_TRUE(b.Send(in_time_order[k + 1]));
+    ASSERT_TRUE(a.Send(in_time_order[k]));
+    std::vector<session::Frame> expected;
+    for (size_t i : {k, k + 1}) {
+      auto decoded = wire::DecodeScan(in_time_order[i]);
+      auto out = (*direct)->Submit(decoded->scan, decoded->pose);
+      ASSERT_TRUE(out.ok());
+      expected.insert(expected.end(), out->begin(), out->end());
+    }
+    ASSERT_EQ(expected.size(), 2u);
+    for (const session::Frame& e : expected) {
+      ASSERT_TRUE(subscriber->Read(&frame));
+      EXPECT_EQ(frame.sensor_id(), e.sensor_id);
+      ExpectSameFrame(frame, e);
+    }
+  }
+  // A scan of a new sensor from before what was processed is late
+  // (OUT_OF_RANGE); one of a sensor going back in time is INVALID_ARGUMENT.
+  Scan late = frames.back().scan;
+  late.sensor_id = "c";
+  late.t_ns -= 1;
+  Publisher c(server.stub(), session);
+  EXPECT_TRUE(c.Send(wire::EncodeScan(late, frames.back().sensor_pose)));
+  const grpc::Status too_late = c.Finish();
+  EXPECT_EQ(too_late.error_code(), grpc::StatusCode::OUT_OF_RANGE);
+  EXPECT_THAT(too_late.error_message(), HasSubstr("late"));
+  late.sensor_id = "a";
+  EXPECT_TRUE(a.Send(wire::EncodeScan(late, frames.back().sensor_pose)));
+  const grpc::Status back = a.Finish();
+  EXPECT_EQ(back.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(back.error_message(), HasSubstr("not later than the previous scan"));
+  EXPECT_TRUE(b.Finish().ok());
+  grpc::ClientContext stats_context;
+  TestServer::Authorize(stats_context, session.access_token());
+  v1::SessionStatsMessage stats;
+  ASSERT_TRUE(server.stub().GetStats(&stats_context, ref, &stats).ok());
+  EXPECT_EQ(stats.scans(), 12);
+  EXPECT_EQ(stats.late_scans(), 1);
+  EXPECT_EQ(stats.rejected_scans(), 2);
+  subscriber_context.TryCancel();
+  subscriber->Finish();
+}
+
+// A subscriber that reads nothing while the producer streams: the producer
+// is never held up, and every frame is either delivered or counted in
+// dropped_before.
+TEST(PerceptionServerTest, ASubscriberThatDoesNotReadNeverHoldsUpTheProducerNorLosesFramesUntold) {
+  TestServer server;
+  ASSERT_NE(server.server(), nullptr);
+  const v1::CreateSessionResponse session = server.Create();
+  grpc::ClientContext subscriber_context;
+  TestServer::Authorize(subscriber_context, session.access_token());
+  v1::SessionRef ref;
+  ref.set_session_id(session.session_id());
+  auto subscriber = server.stub().SubscribeTracks(&subscriber_context, ref);
+  ASSERT_TRUE(server.WaitForLog("SubscribeTracks stream opened"));
+
+  // Small scans, many of them: more frames than the queue and gRPC's
+  // buffers hold.
+  const sim::SimFrame base = SimulatedScans(1)[0];
+  constexpr int kScans = 3000;
+  Publisher publisher(server.stub(), session);
+  for (int k = 0; k < kScans; ++k) {
+    Scan scan = base.scan;
+    scan.points.resize(20);
+    scan.time_offset_ns.clear();
+    scan.t_ns = base.scan.t_ns + int64_t{k} * 100'000'000;
+    ASSERT_TRUE(publisher.Send(wire::EncodeScan(scan, base.sensor_pose)));
+  }
+  const grpc::Status published = publisher.Finish();
+  ASSERT_TRUE(published.ok()) << published.error_message();
+  EXPECT_EQ(publisher.response.scans_accepted(), kScans);
+
+  int64_t received = 0, dropped = 0;
+  v1::TrackFrame frame;
+  while (subscriber->Read(&frame)) {
+    ++received;
+    dropped += frame.dropped_before();
+    if (frame.t_ns() == base.scan.t_ns + int64_t{kScans - 1} * 100'000'000) break;
+  }
+  EXPECT_EQ(received + dropped, kScans);
+  EXPECT_GT(dropped, 0);  // the slow path was taken
+  subscriber_context.TryCancel();
+  subscriber->Finish();
+}
+
 // --- Shutdown --------------------------------------------------------------
 
 TEST(PerceptionServerTest, ShutdownEndsEveryStreamWithAStatusAfterTheScanInHand) {
