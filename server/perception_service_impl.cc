@@ -29,7 +29,7 @@ v1::SessionStatsMessage StatsOf(const HostedSession& hosted) {
   out.set_points(s.points);
   out.set_detections(s.detections);
   out.set_frames(s.frames);
-  out.set_rejected_scans(s.rejected_scans);
+  out.set_rejected_scans(s.rejected_scans + hosted.undecodable_scans);
   out.set_late_scans(s.late_scans);
   out.set_sensors(s.sensors);
   out.set_live_tracks(hosted.live_tracks);
@@ -112,6 +112,7 @@ absl::StatusOr<std::vector<v1::TrackFrame>> PerceptionServiceImpl::Submit(Hosted
   std::lock_guard<std::mutex> lock(hosted.mutex);
   if (!hosted.ended.ok()) return hosted.ended;
   if (!decoded.ok()) {
+    ++hosted.undecodable_scans;
     registry_.Log(hosted, absl::StrCat("scan refused: ", decoded.status().ToString()));
     return decoded.status();
   }

@@ -52,6 +52,9 @@ struct HostedSession {
   std::unique_ptr<session::PerceptionSession> session;
   LatencyWindow processing_us;
   int live_tracks = 0;  // tracks in the latest frame
+  // Scans refused before they reached the session (malformed bytes or
+  // pose); the session counts the others.
+  int64_t undecodable_scans = 0;
   // Not OK once the session was closed or expired: producers still attached
   // get it at their next scan.
   absl::Status ended;

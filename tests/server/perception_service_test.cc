@@ -3,6 +3,7 @@
 // run of the same scans.
 #include "server/perception_service_impl.h"
 
+#include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
@@ -110,6 +111,79 @@ TEST_F(PerceptionServiceTest, WrongTokenUnknownSessionAndBadScansAreRefused) {
   // The session is still usable after the refusals.
   const v1::ScanMessage good = wire::EncodeScan(Scans(1)[0].scan, Scans(1)[0].sensor_pose);
   EXPECT_TRUE(process(created.session_id(), created.access_token(), &good).ok());
+}
+
+// Every malformed scan is INVALID_ARGUMENT naming what is wrong, and none
+// of them changes the session: the frames after them equal a direct run of
+// the good scans alone.
+TEST_F(PerceptionServiceTest, RefusedScansNameTheFieldAndLeaveTheSessionAsItWas) {
+  const v1::CreateSessionResponse created = Create();
+  const std::vector<sim::SimFrame> scans = Scans(6);
+  std::vector<v1::ScanMessage> good;
+  for (const sim::SimFrame& f : scans) good.push_back(wire::EncodeScan(f.scan, f.sensor_pose));
+  struct Bad {
+    std::string name;
+    v1::ScanMessage scan;
+    std::string says;
+  };
+  std::vector<Bad> bad;
+  const v1::ScanMessage& next = good[3];  // each bad one stands in for it
+  bad.push_back({"odd xyz", next, "multiple of 12"});
+  bad.back().scan.mutable_xyz()->append("abcde");
+  bad.push_back({"short intensity", next, "intensity"});
+  bad.back().scan.set_intensity("abc");
+  bad.push_back({"short time offsets", next, "time_offset_ns"});
+  bad.back().scan.set_time_offset_ns(std::string(8, '\0'));
+  bad.push_back({"NaN position", next, "pose"});
+  bad.back().scan.mutable_pose()->set_x(std::nan(""));
+  bad.push_back({"NaN quaternion", next, "pose"});
+  bad.back().scan.mutable_pose()->set_qx(std::nan(""));
+  bad.push_back({"non-unit quaternion", next, "pose"});
+  bad.back().scan.mutable_pose()->set_qw(3.0);
+  bad.push_back({"time going back", next, "not later than the previous scan"});
+  bad.back().scan.set_t_ns(good[1].t_ns());
+
+  auto direct = session::PerceptionSession::Create(*detect::DetectorPreset("A_s"), track::TrackerConfig());
+  ASSERT_TRUE(direct.ok());
+  const auto send = [&](const v1::ScanMessage& scan, v1::TrackFrame* frame) {
+    grpc::ClientContext context;
+    Authorize(context, created.access_token());
+    auto stream = stub_->Process(&context);
+    v1::ProcessRequest request;
+    request.mutable_session()->set_session_id(created.session_id());
+    stream->Write(request);
+    *request.mutable_scan() = scan;
+    stream->Write(request);
+    stream->WritesDone();
+    const bool got = stream->Read(frame);
+    const grpc::Status status = stream->Finish();
+    EXPECT_EQ(got, status.ok());
+    return status;
+  };
+  v1::TrackFrame frame;
+  for (size_t k = 0; k < good.size(); ++k) {
+    if (k == 3) {
+      for (const Bad& b : bad) {
+        SCOPED_TRACE(b.name);
+        const grpc::Status status = send(b.scan, &frame);
+        EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+        EXPECT_THAT(status.error_message(), HasSubstr(b.says));
+      }
+    }
+    ASSERT_TRUE(send(good[k], &frame).ok());
+    auto decoded = wire::DecodeScan(good[k]);
+    auto expected = (*direct)->Submit(decoded->scan, decoded->pose);
+    ASSERT_TRUE(expected.ok());
+    ExpectSameFrame(frame, expected->front());
+  }
+  grpc::ClientContext context;
+  Authorize(context, created.access_token());
+  v1::SessionRef ref;
+  ref.set_session_id(created.session_id());
+  v1::SessionStatsMessage stats;
+  ASSERT_TRUE(stub_->GetStats(&context, ref, &stats).ok());
+  EXPECT_EQ(stats.scans(), 6);
+  EXPECT_EQ(stats.rejected_scans(), static_cast<int64_t>(bad.size()));
 }
 
 TEST_F(PerceptionServiceTest, SessionsAreLimitedAndClosed) {
