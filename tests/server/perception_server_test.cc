@@ -292,13 +292,7 @@ TEST(PerceptionServerTest, TwentyConcurrentSessionsStayIsolated) {
       EXPECT_EQ(got[s][k].sensor_id(), "observer-" + std::to_string(s));
       ExpectSameFrame(got[s][k], expected[k]);
     }
-    grpc::ClientContext context;
-    TestServer::Authorize(context, sessions[s].access_token());
-    v1::SessionRef ref;
-    ref.set_session_id(sessions[s].session_id());
-    v1::SessionStatsMessage stats;
-    ASSERT_TRUE(server.stub().GetStats(&context, ref, &stats).ok());
-    EXPECT_EQ(stats.scans(), kScans);
+    EXPECT_EQ(server.Stats(sessions[s]).scans(), kScans);
   }
   // One session's token opens no other session's tracks.
   grpc::ClientContext context;
@@ -428,30 +422,6 @@ TEST(SessionRegistryTest, ExpiresOnlySessionsUnusedForTheTimeoutAndWithoutStream
   EXPECT_THAT((*idle)->ended.message(), HasSubstr("expired"));
 }
 
-// Opens a PublishScans stream of the session; its first message sent.
-struct Publisher {
-  Publisher(v1::PerceptionService::Stub& stub, const v1::CreateSessionResponse& session) {
-    TestServer::Authorize(context, session.access_token());
-    writer = stub.PublishScans(&context, &response);
-    v1::ProcessRequest first;
-    first.mutable_session()->set_session_id(session.session_id());
-    EXPECT_TRUE(writer->Write(first));
-  }
-  bool Send(const v1::ScanMessage& scan) {
-    v1::ProcessRequest request;
-    *request.mutable_scan() = scan;
-    return writer->Write(request);
-  }
-  grpc::Status Finish() {
-    writer->WritesDone();
-    return writer->Finish();
-  }
-
-  grpc::ClientContext context;
-  v1::PublishScansResponse response;
-  std::unique_ptr<grpc::ClientWriter<v1::ProcessRequest>> writer;
-};
-
 // Two observer UAVs feed one session from two clients; a ground station
 // reads the merged tracks. Their scans are put into time order across the
 // streams, and equal a direct run fed the same scans in that order.
@@ -467,11 +437,7 @@ TEST(PerceptionServerTest, TwoSensorsOnTwoStreamsAreMergedInTimeOrder) {
     grpc::ClientContext context;
     ASSERT_TRUE(server.stub().CreateSession(&context, create, &session).ok());
   }
-  grpc::ClientContext subscriber_context;
-  TestServer::Authorize(subscriber_context, session.access_token());
-  v1::SessionRef ref;
-  ref.set_session_id(session.session_id());
-  auto subscriber = server.stub().SubscribeTracks(&subscriber_context, ref);
+  Subscriber subscriber(server.stub(), session);
   ASSERT_TRUE(server.WaitForLog("SubscribeTracks stream opened"));
 
   const std::vector<sim::SimFrame> frames = SimulatedScans(6);
@@ -503,7 +469,7 @@ TEST(PerceptionServerTest, TwoSensorsOnTwoStreamsAreMergedInTimeOrder) {
     }
     ASSERT_EQ(expected.size(), 2u);
     for (const session::Frame& e : expected) {
-      ASSERT_TRUE(subscriber->Read(&frame));
+      ASSERT_TRUE(subscriber.Read(&frame));
       EXPECT_EQ(frame.sensor_id(), e.sensor_id);
       ExpectSameFrame(frame, e);
     }
@@ -524,15 +490,11 @@ TEST(PerceptionServerTest, TwoSensorsOnTwoStreamsAreMergedInTimeOrder) {
   EXPECT_EQ(back.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_THAT(back.error_message(), HasSubstr("not later than the previous scan"));
   EXPECT_TRUE(b.Finish().ok());
-  grpc::ClientContext stats_context;
-  TestServer::Authorize(stats_context, session.access_token());
-  v1::SessionStatsMessage stats;
-  ASSERT_TRUE(server.stub().GetStats(&stats_context, ref, &stats).ok());
+  const v1::SessionStatsMessage stats = server.Stats(session);
   EXPECT_EQ(stats.scans(), 12);
   EXPECT_EQ(stats.late_scans(), 1);
   EXPECT_EQ(stats.rejected_scans(), 2);
-  subscriber_context.TryCancel();
-  subscriber->Finish();
+  subscriber.Leave();
 }
 
 // A subscriber that reads nothing while the producer streams: the producer
@@ -542,11 +504,7 @@ TEST(PerceptionServerTest, ASubscriberThatDoesNotReadNeverHoldsUpTheProducerNorL
   TestServer server;
   ASSERT_NE(server.server(), nullptr);
   const v1::CreateSessionResponse session = server.Create();
-  grpc::ClientContext subscriber_context;
-  TestServer::Authorize(subscriber_context, session.access_token());
-  v1::SessionRef ref;
-  ref.set_session_id(session.session_id());
-  auto subscriber = server.stub().SubscribeTracks(&subscriber_context, ref);
+  Subscriber subscriber(server.stub(), session);
   ASSERT_TRUE(server.WaitForLog("SubscribeTracks stream opened"));
 
   // Small scans, many of them: more frames than the queue and gRPC's
@@ -567,15 +525,14 @@ TEST(PerceptionServerTest, ASubscriberThatDoesNotReadNeverHoldsUpTheProducerNorL
 
   int64_t received = 0, dropped = 0;
   v1::TrackFrame frame;
-  while (subscriber->Read(&frame)) {
+  while (subscriber.Read(&frame)) {
     ++received;
     dropped += frame.dropped_before();
     if (frame.t_ns() == base.scan.t_ns + int64_t{kScans - 1} * 100'000'000) break;
   }
   EXPECT_EQ(received + dropped, kScans);
   EXPECT_GT(dropped, 0);  // the slow path was taken
-  subscriber_context.TryCancel();
-  subscriber->Finish();
+  subscriber.Leave();
 }
 
 // --- Shutdown --------------------------------------------------------------
@@ -585,11 +542,7 @@ TEST(PerceptionServerTest, ShutdownEndsEveryStreamWithAStatusAfterTheScanInHand)
   ASSERT_NE(server.server(), nullptr);
   const v1::CreateSessionResponse session = server.Create();
   const std::vector<sim::SimFrame> frames = SimulatedScans(2);
-  v1::SessionRef ref;
-  ref.set_session_id(session.session_id());
-  grpc::ClientContext subscriber_context;
-  TestServer::Authorize(subscriber_context, session.access_token());
-  auto subscriber = server.stub().SubscribeTracks(&subscriber_context, ref);
+  Subscriber subscriber(server.stub(), session);
   grpc::ClientContext producer_context;
   TestServer::Authorize(producer_context, session.access_token());
   auto producer = server.stub().Process(&producer_context);
@@ -600,13 +553,11 @@ TEST(PerceptionServerTest, ShutdownEndsEveryStreamWithAStatusAfterTheScanInHand)
   ASSERT_TRUE(producer->Write(request));
   v1::TrackFrame frame;
   ASSERT_TRUE(producer->Read(&frame));
-  ASSERT_TRUE(subscriber->Read(&frame));
+  ASSERT_TRUE(subscriber.Read(&frame));
 
   std::thread shutdown([&] { server.server()->Shutdown(); });
   // The subscriber is told first...
-  while (subscriber->Read(&frame)) {
-  }
-  const grpc::Status ended = subscriber->Finish();
+  const grpc::Status ended = subscriber.Finish();
   EXPECT_EQ(ended.error_code(), grpc::StatusCode::UNAVAILABLE);
   EXPECT_THAT(ended.error_message(), HasSubstr("shutting down"));
   // ...and a producer's scan in hand is still processed, then its stream
@@ -639,24 +590,25 @@ TEST(ServerBinaryTest, SigtermShutsDownGracefullyAndExitsZero) {
     grpc::ClientContext context;
     ASSERT_TRUE(stub->CreateSession(&context, create, &session).ok());
   }
-  grpc::ClientContext context;
-  TestServer::Authorize(context, session.access_token());
   v1::SessionRef ref;
   ref.set_session_id(session.session_id());
-  auto subscriber = stub->SubscribeTracks(&context, ref);
-  // The subscription is in once GetStats counts it.
-  for (int tries = 0; tries < 1000; ++tries) {
+  Subscriber subscriber(*stub, session);
+  // The subscription is in once GetStats counts it (the bound is against
+  // a hang only).
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  int subscribers = 0;
+  while (subscribers == 0 && std::chrono::steady_clock::now() < give_up) {
     grpc::ClientContext stats_context;
     TestServer::Authorize(stats_context, session.access_token());
     v1::SessionStatsMessage stats;
     ASSERT_TRUE(stub->GetStats(&stats_context, ref, &stats).ok());
-    if (stats.subscribers() == 1) break;
-    std::this_thread::yield();
+    subscribers = stats.subscribers();
   }
+  ASSERT_EQ(subscribers, 1);
   child.Signal(SIGTERM);
-  v1::TrackFrame frame;
-  EXPECT_FALSE(subscriber->Read(&frame));
-  EXPECT_EQ(subscriber->Finish().error_code(), grpc::StatusCode::UNAVAILABLE);
+  const grpc::Status ended = subscriber.Finish();
+  EXPECT_EQ(ended.error_code(), grpc::StatusCode::UNAVAILABLE);
+  EXPECT_THAT(ended.error_message(), HasSubstr("shutting down"));
   EXPECT_EQ(child.Wait(), 0);
   const std::string log = child.Stderr();
   EXPECT_THAT(log, HasSubstr("SIGTERM: shutting down"));

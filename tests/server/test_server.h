@@ -63,6 +63,18 @@ class TestServer {
     context.AddMetadata(kAuthorizationKey, "Bearer " + token);
   }
 
+  // GetStats of the session (empty when it fails, which is a failure).
+  v1::SessionStatsMessage Stats(const v1::CreateSessionResponse& session) {
+    grpc::ClientContext context;
+    Authorize(context, session.access_token());
+    v1::SessionRef ref;
+    ref.set_session_id(session.session_id());
+    v1::SessionStatsMessage stats;
+    const grpc::Status status = stub_->GetStats(&context, ref, &stats);
+    EXPECT_TRUE(status.ok()) << status.error_message();
+    return stats;
+  }
+
   std::vector<std::string> Log() {
     std::lock_guard<std::mutex> lock(log_mutex_);
     return log_;
@@ -86,6 +98,56 @@ class TestServer {
   std::unique_ptr<PerceptionServer> server_;
   std::shared_ptr<grpc::Channel> channel_;
   std::unique_ptr<v1::PerceptionService::Stub> stub_;
+};
+
+// A PublishScans stream of a session, its first message sent.
+struct Publisher {
+  Publisher(v1::PerceptionService::Stub& stub, const v1::CreateSessionResponse& session) {
+    TestServer::Authorize(context, session.access_token());
+    writer = stub.PublishScans(&context, &response);
+    v1::ProcessRequest first;
+    first.mutable_session()->set_session_id(session.session_id());
+    EXPECT_TRUE(writer->Write(first));
+  }
+  bool Send(const v1::ScanMessage& scan) {
+    v1::ProcessRequest request;
+    *request.mutable_scan() = scan;
+    return writer->Write(request);
+  }
+  grpc::Status Finish() {
+    writer->WritesDone();
+    return writer->Finish();
+  }
+
+  grpc::ClientContext context;
+  v1::PublishScansResponse response;
+  std::unique_ptr<grpc::ClientWriter<v1::ProcessRequest>> writer;
+};
+
+// A SubscribeTracks stream of a session.
+struct Subscriber {
+  Subscriber(v1::PerceptionService::Stub& stub, const v1::CreateSessionResponse& session) {
+    TestServer::Authorize(context, session.access_token());
+    v1::SessionRef ref;
+    ref.set_session_id(session.session_id());
+    reader = stub.SubscribeTracks(&context, ref);
+  }
+  bool Read(v1::TrackFrame* frame) { return reader->Read(frame); }
+  // Reads to the end of the stream; its status.
+  grpc::Status Finish() {
+    v1::TrackFrame ignored;
+    while (reader->Read(&ignored)) {
+    }
+    return reader->Finish();
+  }
+  // The client goes away.
+  void Leave() {
+    context.TryCancel();
+    Finish();
+  }
+
+  grpc::ClientContext context;
+  std::unique_ptr<grpc::ClientReader<v1::TrackFrame>> reader;
 };
 
 // The first n scans of a simulated scenario (two UAVs crossing by default).
