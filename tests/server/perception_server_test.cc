@@ -560,6 +560,14 @@ TEST(PerceptionServerTest, ShutdownEndsEveryStreamWithAStatusAfterTheScanInHand)
   const grpc::Status ended = subscriber.Finish();
   EXPECT_EQ(ended.error_code(), grpc::StatusCode::UNAVAILABLE);
   EXPECT_THAT(ended.error_message(), HasSubstr("shutting down"));
+  // No new sessions...
+  {
+    grpc::ClientContext context;
+    v1::CreateSessionRequest request;
+    v1::CreateSessionResponse response;
+    EXPECT_EQ(server.stub().CreateSession(&context, request, &response).error_code(),
+              grpc::StatusCode::UNAVAILABLE);
+  }
   // ...and a producer's scan in hand is still processed, then its stream
   // ends with UNAVAILABLE.
   *request.mutable_scan() = wire::EncodeScan(frames[1].scan, frames[1].sensor_pose);

@@ -434,6 +434,22 @@ TEST(ServerBinaryTest, HelpAndBadFlags) {
   const auto bad = testing_util::RunCommand(std::string(UAVTRACK_SERVER_BIN) + " --max_sessions 0 2>&1");
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_THAT(bad.output, HasSubstr("error: max_sessions must be >= 1"));
+  for (const char* flag : {"--max_subscribers_per_session", "--max_points_per_scan", "--max_message_bytes",
+                           "--idle_timeout", "--shutdown_grace", "--tls_cert", "--tls_key", "--tls_client_ca",
+                           "--flagfile"}) {
+    EXPECT_THAT(help.output, HasSubstr(flag));
+  }
+  // Flags from a file: the same checks.
+  const std::string flagfile = ::testing::TempDir() + "/uavtrack_server_test.flags";
+  ASSERT_EQ(testing_util::RunCommand("printf -- '--idle_timeout=0s\\n' > " + flagfile).exit_code, 0);
+  const auto from_file =
+      testing_util::RunCommand(std::string(UAVTRACK_SERVER_BIN) + " --flagfile=" + flagfile + " 2>&1");
+  EXPECT_EQ(from_file.exit_code, 1);
+  EXPECT_THAT(from_file.output, HasSubstr("idle_timeout must be positive"));
+  const auto half_tls =
+      testing_util::RunCommand(std::string(UAVTRACK_SERVER_BIN) + " --tls_cert=/nonexistent.pem 2>&1");
+  EXPECT_EQ(half_tls.exit_code, 1);
+  EXPECT_THAT(half_tls.output, HasSubstr("tls_cert and tls_key go together"));
 }
 
 }  // namespace
