@@ -146,9 +146,9 @@ grpc::Status PerceptionServiceImpl::PublishScans(grpc::ServerContext* context,
   absl::StatusOr<std::shared_ptr<HostedSession>> hosted = OpenProducer(*context, request);
   if (!hosted.ok()) return ToGrpc(hosted.status());
   OpenStream open(registry_, **hosted, "PublishScans");
-  while (true) {
+  while (reader->Read(&request)) {
+    // Checked after the read: the status then says which scan was refused.
     if (shutting_down_) return open.End(grpc::Status(grpc::StatusCode::UNAVAILABLE, kShuttingDown));
-    if (!reader->Read(&request)) break;
     if (!request.has_scan()) {
       return open.End(
           grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "after the first message, every message is a scan"));
@@ -219,9 +219,9 @@ grpc::Status PerceptionServiceImpl::Process(grpc::ServerContext* context,
   absl::StatusOr<std::shared_ptr<HostedSession>> hosted = OpenProducer(*context, request);
   if (!hosted.ok()) return ToGrpc(hosted.status());
   OpenStream open(registry_, **hosted, "Process");
-  while (true) {
+  while (stream->Read(&request)) {
+    // Checked after the read: the status then says which scan was refused.
     if (shutting_down_) return open.End(grpc::Status(grpc::StatusCode::UNAVAILABLE, kShuttingDown));
-    if (!stream->Read(&request)) break;
     if (!request.has_scan()) {
       return open.End(
           grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "after the first message, every message is a scan"));

@@ -24,7 +24,8 @@ class PerceptionServiceImpl final : public v1::PerceptionService::Service {
   explicit PerceptionServiceImpl(const ServerOptions& options);
 
   // Refuses new sessions, ends subscriber streams with UNAVAILABLE and
-  // producer streams at their next message (the scan in hand is finished).
+  // producer streams at their next message, refusing it (a scan being
+  // processed is finished and answered).
   void BeginShutdown();
 
   SessionRegistry& registry() { return registry_; }

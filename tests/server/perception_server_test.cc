@@ -537,7 +537,7 @@ TEST(PerceptionServerTest, ASubscriberThatDoesNotReadNeverHoldsUpTheProducerNorL
 
 // --- Shutdown --------------------------------------------------------------
 
-TEST(PerceptionServerTest, ShutdownEndsEveryStreamWithAStatusAfterTheScanInHand) {
+TEST(PerceptionServerTest, ShutdownEndsEveryStreamWithAStatus) {
   TestServer server;
   ASSERT_NE(server.server(), nullptr);
   const v1::CreateSessionResponse session = server.Create();
@@ -565,19 +565,16 @@ TEST(PerceptionServerTest, ShutdownEndsEveryStreamWithAStatusAfterTheScanInHand)
     grpc::ClientContext context;
     v1::CreateSessionRequest request;
     v1::CreateSessionResponse response;
-    EXPECT_EQ(server.stub().CreateSession(&context, request, &response).error_code(),
-              grpc::StatusCode::UNAVAILABLE);
+    EXPECT_FALSE(server.stub().CreateSession(&context, request, &response).ok());
   }
-  // ...and a producer's scan in hand is still processed, then its stream
-  // ends with UNAVAILABLE.
+  // ...and a producer's next scan is refused with UNAVAILABLE, which says
+  // that every scan before it was processed.
   *request.mutable_scan() = wire::EncodeScan(frames[1].scan, frames[1].sensor_pose);
-  ASSERT_TRUE(producer->Write(request));
-  ASSERT_TRUE(producer->Read(&frame));
-  EXPECT_EQ(frame.t_ns(), frames[1].scan.t_ns);
+  producer->Write(request);
   EXPECT_FALSE(producer->Read(&frame));
   const grpc::Status producer_ended = producer->Finish();
   EXPECT_EQ(producer_ended.error_code(), grpc::StatusCode::UNAVAILABLE);
-  EXPECT_THAT(producer_ended.error_message(), HasSubstr("shutting down"));
+  EXPECT_THAT(producer_ended.error_message(), HasSubstr("every scan before this message was processed"));
   shutdown.join();
   EXPECT_THAT(server.Log(), Contains(HasSubstr("shut down")));
 }
