@@ -34,10 +34,10 @@ class PerceptionServer {
   int port() const { return port_; }
 
   // Graceful shutdown: health turns NOT_SERVING; new sessions and calls are
-  // refused; subscriber streams end with UNAVAILABLE; producer streams end
-  // with UNAVAILABLE at their next message, after the scan in hand is
-  // processed, and are cancelled if still open after shutdown_grace; then it
-  // returns. Idempotent.
+  // refused; subscriber streams end with UNAVAILABLE; a scan being
+  // processed is finished and answered, and a producer's next message is
+  // refused with UNAVAILABLE; streams still open after shutdown_grace are
+  // cancelled; then it returns. Idempotent.
   void Shutdown();
 
   PerceptionServiceImpl& service() { return *service_; }
