@@ -18,6 +18,19 @@ option(UAVTRACK_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
 option(UAVTRACK_WERROR "Treat compiler warnings as errors" OFF)
 # libFuzzer targets: needs clang (14) and libclang-rt-14-dev; see fuzz/README.md.
 option(UAVTRACK_FUZZ "Build the libFuzzer targets (clang only)" OFF)
+# With UAVTRACK_FUZZ every target is built for fuzzing: coverage hooks for
+# libFuzzer plus ASan and UBSan (UB aborts, so libFuzzer reports it as a
+# crash). Set here, before any target, so that the libraries the fuzzers call
+# are instrumented too; fuzz/CMakeLists.txt links the fuzzers themselves.
+if(UAVTRACK_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "UAVTRACK_FUZZ=ON needs clang (libFuzzer), not ${CMAKE_CXX_COMPILER_ID}: "
+                        "configure with CC=clang CXX=clang++ (scripts/fuzz does)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # Warnings apply to our own targets only (system headers stay quiet).
 add_library(uavtrack_warnings INTERFACE)

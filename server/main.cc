@@ -78,7 +78,7 @@ int main(int argc, char** argv) {
 
   int signal = 0;
   sigwait(&signals, &signal);
-  options.log(signal == SIGINT ? "SIGINT: shutting down" : "SIGTERM: shutting down");
+  (*server)->Log(signal == SIGINT ? "SIGINT: shutting down" : "SIGTERM: shutting down");
   (*server)->Shutdown();
   return 0;
 }

@@ -61,6 +61,14 @@ absl::StatusOr<std::unique_ptr<PerceptionServer>> PerceptionServer::Start(const 
   grpc::ServerBuilder builder;
   builder.AddListeningPort(options.address, *credentials, &server->port_);
   builder.SetMaxReceiveMessageSize(options.max_message_bytes);
+  // A client that vanishes without closing its connection (a radio link
+  // lost) would otherwise hold its streams, threads and session for the
+  // default two hours: ping idle connections every 20 s, drop them after
+  // 10 s without an answer. Clients may ping every 10 s.
+  builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_TIME_MS, 20'000);
+  builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_TIMEOUT_MS, 10'000);
+  builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_PERMIT_WITHOUT_CALLS, 1);
+  builder.AddChannelArgument(GRPC_ARG_HTTP2_MIN_RECV_PING_INTERVAL_WITHOUT_DATA_MS, 10'000);
   builder.RegisterService(server->service_.get());
   server->server_ = builder.BuildAndStart();
   if (server->server_ == nullptr || server->port_ == 0) {
@@ -83,27 +91,38 @@ void PerceptionServer::ExpireIdleSessions() {
   const auto period = std::clamp<std::chrono::nanoseconds>(idle / 10, std::chrono::milliseconds(10),
                                                            std::chrono::seconds(1));
   std::unique_lock<std::mutex> lock(mutex_);
-  while (!stop_.wait_for(lock, period, [this] { return stopping_; })) {
+  while (!stop_.wait_for(lock, period, [this] { return state_ != State::kServing; })) {
     lock.unlock();
     service_->registry().ExpireIdle(std::chrono::steady_clock::now(), idle);
     lock.lock();
   }
 }
 
+void PerceptionServer::Log(absl::string_view line) { service_->registry().Log(line); }
+
 void PerceptionServer::Shutdown() {
   {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (stopping_) return;
-    stopping_ = true;
+    std::unique_lock<std::mutex> lock(mutex_);
+    if (state_ != State::kServing) {
+      // Another caller is shutting down: return when it is done.
+      stop_.wait(lock, [this] { return state_ == State::kStopped; });
+      return;
+    }
+    state_ = State::kStopping;
   }
   stop_.notify_all();
   if (expirer_.joinable()) expirer_.join();
-  options_.log(absl::StrCat("shutting down: ", service_->registry().List().size(), " sessions open"));
+  Log(absl::StrCat("shutting down: ", service_->registry().List().size(), " sessions open"));
   server_->GetHealthCheckService()->SetServingStatus(false);
   service_->BeginShutdown();
   server_->Shutdown(std::chrono::system_clock::now() + absl::ToChronoNanoseconds(options_.shutdown_grace));
   server_->Wait();
-  options_.log("shut down");
+  Log("shut down");
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    state_ = State::kStopped;
+  }
+  stop_.notify_all();
 }
 
 PerceptionServer::~PerceptionServer() {

@@ -37,8 +37,12 @@ class PerceptionServer {
   // refused; subscriber streams end with UNAVAILABLE; a scan being
   // processed is finished and answered, and a producer's next message is
   // refused with UNAVAILABLE; streams still open after shutdown_grace are
-  // cancelled; then it returns. Idempotent.
+  // cancelled; then it returns. Idempotent: a second caller returns when
+  // the first is done.
   void Shutdown();
+
+  // A line in the server's event log.
+  void Log(absl::string_view line);
 
   PerceptionServiceImpl& service() { return *service_; }
 
@@ -52,9 +56,10 @@ class PerceptionServer {
   std::unique_ptr<grpc::Server> server_;
   int port_ = 0;
 
+  enum class State { kServing, kStopping, kStopped };
   std::mutex mutex_;
   std::condition_variable stop_;
-  bool stopping_ = false;
+  State state_ = State::kServing;
   std::thread expirer_;
 };
 

@@ -29,7 +29,8 @@ v1::SessionStatsMessage StatsOf(const HostedSession& hosted) {
   out.set_points(s.points);
   out.set_detections(s.detections);
   out.set_frames(s.frames);
-  out.set_rejected_scans(s.rejected_scans + hosted.undecodable_scans);
+  out.set_rejected_scans(s.rejected_scans + hosted.scans_refused_by_server);
+  out.set_detections_not_tracked(s.detections_not_tracked);
   out.set_late_scans(s.late_scans);
   out.set_sensors(s.sensors);
   out.set_live_tracks(hosted.live_tracks);
@@ -74,6 +75,13 @@ class OpenStream {
   const std::string kind_;
 };
 
+// How a producer stream ended when its reads ran out: the client closed
+// its side, or it left (or its message was over the size limit).
+grpc::Status StreamEnd(grpc::ServerContext& context) {
+  if (context.IsCancelled()) return grpc::Status(grpc::StatusCode::CANCELLED, "the client left");
+  return grpc::Status::OK;
+}
+
 constexpr char kShuttingDown[] = "the server is shutting down; every scan before this message was processed";
 
 }  // namespace
@@ -109,26 +117,35 @@ grpc::Status PerceptionServiceImpl::CloseSession(grpc::ServerContext* context, c
 absl::StatusOr<std::vector<v1::TrackFrame>> PerceptionServiceImpl::Submit(HostedSession& hosted,
                                                                            const v1::ScanMessage& scan) {
   absl::StatusOr<wire::DecodedScan> decoded = wire::DecodeScan(scan);
+  absl::StatusOr<std::vector<v1::TrackFrame>> out = SubmitDecoded(hosted, std::move(decoded));
+  // Logged outside the session's mutex: a slow log must not stall it.
+  if (!out.ok() && !absl::IsCancelled(out.status())) {
+    registry_.Log(hosted, absl::StrCat("scan refused: ", out.status().ToString()));
+  }
+  return out;
+}
+
+absl::StatusOr<std::vector<v1::TrackFrame>> PerceptionServiceImpl::SubmitDecoded(
+    HostedSession& hosted, absl::StatusOr<wire::DecodedScan> decoded) {
   std::lock_guard<std::mutex> lock(hosted.mutex);
+  hosted.Touch();
   if (!hosted.ended.ok()) return hosted.ended;
+  if (shutting_down_) {
+    ++hosted.scans_refused_by_server;
+    return absl::UnavailableError(kShuttingDown);
+  }
   if (!decoded.ok()) {
-    ++hosted.undecodable_scans;
-    registry_.Log(hosted, absl::StrCat("scan refused: ", decoded.status().ToString()));
+    ++hosted.scans_refused_by_server;
     return decoded.status();
   }
   const auto start = std::chrono::steady_clock::now();
   absl::StatusOr<std::vector<session::Frame>> frames = hosted.session->Submit(std::move(decoded->scan), decoded->pose);
+  if (!frames.ok()) return frames.status();
   hosted.processing_us.Add(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count());
-  if (!frames.ok()) {
-    registry_.Log(hosted, absl::StrCat("scan refused: ", frames.status().ToString()));
-    return frames.status();
-  }
-  std::vector<v1::TrackFrame> out;
-  for (const session::Frame& frame : *frames) {
-    out.push_back(wire::EncodeFrame(frame));
-    hosted.broadcaster.Publish(out.back());  // in order: under the session's mutex
-    hosted.live_tracks = static_cast<int>(frame.tracks.size());
-  }
+  std::vector<v1::TrackFrame> out = hosted.PublishLocked(*frames);  // in order: under the session's mutex
+  // A shutdown that began while this scan was processed has flushed the
+  // session already, or will; this scan may have been held after it.
+  if (shutting_down_) hosted.FlushLocked();
   return out;
 }
 
@@ -146,18 +163,22 @@ grpc::Status PerceptionServiceImpl::PublishScans(grpc::ServerContext* context,
   absl::StatusOr<std::shared_ptr<HostedSession>> hosted = OpenProducer(*context, request);
   if (!hosted.ok()) return ToGrpc(hosted.status());
   OpenStream open(registry_, **hosted, "PublishScans");
+  // A client-streaming call sends no response with an error, so the count
+  // of what was taken goes into the status.
+  const auto refused = [&](const absl::Status& why) {
+    return open.End(grpc::Status(static_cast<grpc::StatusCode>(why.code()),
+                                 absl::StrCat(why.message(), " (", response->scans_accepted(),
+                                              " scans of this stream were accepted before it)")));
+  };
   while (reader->Read(&request)) {
-    // Checked after the read: the status then says which scan was refused.
-    if (shutting_down_) return open.End(grpc::Status(grpc::StatusCode::UNAVAILABLE, kShuttingDown));
     if (!request.has_scan()) {
-      return open.End(
-          grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "after the first message, every message is a scan"));
+      return refused(absl::InvalidArgumentError("after the first message, every message is a scan"));
     }
     absl::StatusOr<std::vector<v1::TrackFrame>> frames = Submit(**hosted, request.scan());
-    if (!frames.ok()) return open.End(ToGrpc(frames.status()));
+    if (!frames.ok()) return refused(frames.status());
     response->set_scans_accepted(response->scans_accepted() + 1);
   }
-  return open.End(grpc::Status::OK);
+  return open.End(StreamEnd(*context));
 }
 
 grpc::Status PerceptionServiceImpl::SubscribeTracks(grpc::ServerContext* context, const v1::SessionRef* request,
@@ -220,8 +241,6 @@ grpc::Status PerceptionServiceImpl::Process(grpc::ServerContext* context,
   if (!hosted.ok()) return ToGrpc(hosted.status());
   OpenStream open(registry_, **hosted, "Process");
   while (stream->Read(&request)) {
-    // Checked after the read: the status then says which scan was refused.
-    if (shutting_down_) return open.End(grpc::Status(grpc::StatusCode::UNAVAILABLE, kShuttingDown));
     if (!request.has_scan()) {
       return open.End(
           grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "after the first message, every message is a scan"));
@@ -232,7 +251,7 @@ grpc::Status PerceptionServiceImpl::Process(grpc::ServerContext* context,
       if (!stream->Write(frame)) return open.End(grpc::Status(grpc::StatusCode::CANCELLED, "the client left"));
     }
   }
-  return open.End(grpc::Status::OK);
+  return open.End(StreamEnd(*context));
 }
 
 }  // namespace uavtrack::server

@@ -10,6 +10,7 @@
 
 #include <grpcpp/grpcpp.h>
 
+#include "lib/wire/scan_codec.h"
 #include "server/server_options.h"
 #include "server/session_registry.h"
 #include "uavtrack/v1/perception_service.grpc.pb.h"
@@ -57,8 +58,12 @@ class PerceptionServiceImpl final : public v1::PerceptionService::Service {
                        grpc::ServerReaderWriter<v1::TrackFrame, v1::ProcessRequest>* stream) override;
 
  private:
-  // Decodes a scan, submits it to the session and publishes its frames.
+  // Decodes a scan, submits it to the session and publishes its frames;
+  // logs a refusal.
   absl::StatusOr<std::vector<v1::TrackFrame>> Submit(HostedSession& hosted, const v1::ScanMessage& scan);
+  // Submit's part under the session's mutex.
+  absl::StatusOr<std::vector<v1::TrackFrame>> SubmitDecoded(HostedSession& hosted,
+                                                            absl::StatusOr<wire::DecodedScan> decoded);
   // The session named by a producer stream's first message, or why not.
   absl::StatusOr<std::shared_ptr<HostedSession>> OpenProducer(grpc::ServerContext& context,
                                                               const v1::ProcessRequest& first);

@@ -1,22 +1,31 @@
 #include "server/session_registry.h"
 
+#include <sys/random.h>
+
 #include <algorithm>
 #include <cmath>
-#include <random>
+#include <cstdint>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "lib/core/status_macros.h"
+#include "lib/wire/frame_codec.h"
 
 namespace uavtrack::server {
 namespace {
 
-// 128 random bits from the operating system, as hex.
+// 128 random bits from the kernel's generator (getrandom(2)), as hex.
 std::string RandomHex() {
-  std::random_device device;
+  uint32_t words[4] = {0, 0, 0, 0};
+  size_t filled = 0;
+  while (filled < sizeof words) {
+    const ssize_t n = getrandom(reinterpret_cast<char*>(words) + filled, sizeof words - filled, 0);
+    if (n > 0) filled += static_cast<size_t>(n);
+    // EINTR: try again. Nothing else can fail for 16 bytes on Linux >= 3.17.
+  }
   std::string out;
-  for (int i = 0; i < 4; ++i) absl::StrAppendFormat(&out, "%08x", device());
+  for (const uint32_t w : words) absl::StrAppendFormat(&out, "%08x", w);
   return out;
 }
 
@@ -50,16 +59,40 @@ double LatencyWindow::Quantile(double q) const {
 void HostedSession::Touch() {
   last_used_ns.store(std::chrono::duration_cast<std::chrono::nanoseconds>(
                          std::chrono::steady_clock::now().time_since_epoch())
-                         .count(),
-                     std::memory_order_relaxed);
+                         .count());
+}
+
+std::vector<v1::TrackFrame> HostedSession::PublishLocked(const std::vector<session::Frame>& frames) {
+  std::vector<v1::TrackFrame> out;
+  for (const session::Frame& frame : frames) {
+    out.push_back(wire::EncodeFrame(frame));
+    broadcaster.Publish(out.back());
+    live_tracks = static_cast<int>(frame.tracks.size());
+  }
+  return out;
+}
+
+void HostedSession::FlushLocked() {
+  // Only a failed session refuses to flush, and it has nothing to give.
+  if (absl::StatusOr<std::vector<session::Frame>> held = session->Flush(); held.ok()) PublishLocked(*held);
+}
+
+void HostedSession::EndLocked(const absl::Status& why) {
+  if (!ended.ok()) return;
+  FlushLocked();
+  ended = why;
 }
 
 SessionRegistry::SessionRegistry(const RegistryLimits& limits, EventLog log)
     : limits_(limits), log_(log ? std::move(log) : [](absl::string_view) {}) {}
 
 void SessionRegistry::Log(const HostedSession& hosted, absl::string_view what) {
+  Log(absl::StrCat("session ", hosted.id, ": ", what));
+}
+
+void SessionRegistry::Log(absl::string_view what) {
   std::lock_guard<std::mutex> lock(log_mutex_);
-  log_(absl::StrCat("session ", hosted.id, ": ", what));
+  log_(what);
 }
 
 absl::StatusOr<std::shared_ptr<HostedSession>> SessionRegistry::Create(const v1::SessionConfig& config) {
@@ -73,6 +106,7 @@ absl::StatusOr<std::shared_ptr<HostedSession>> SessionRegistry::Create(const v1:
   hosted->token = RandomHex();
   hosted->config = config;
   *hosted->config.mutable_detector() = made->detector_config();
+  hosted->config.set_reorder_window_ns(options.reorder_window_ns);  // as resolved
   hosted->session = std::move(made);
   hosted->Touch();
   {
@@ -86,18 +120,24 @@ absl::StatusOr<std::shared_ptr<HostedSession>> SessionRegistry::Create(const v1:
     sessions_[hosted->id] = hosted;
   }
   Log(*hosted, absl::StrCat("created (", config.expected_sensors_size(), " expected sensors, reorder window ",
-                            hosted->session->options().reorder_window_ns / 1e6, " ms)"));
+                            options.reorder_window_ns / 1e6, " ms)"));
   return hosted;
 }
 
-absl::StatusOr<std::shared_ptr<HostedSession>> SessionRegistry::Find(const std::string& id,
-                                                                     const std::string& token) {
-  std::lock_guard<std::mutex> lock(mutex_);
+absl::StatusOr<SessionRegistry::SessionMap::iterator> SessionRegistry::FindLocked(const std::string& id,
+                                                                                   const std::string& token) {
   const auto it = sessions_.find(id);
   if (it == sessions_.end()) return absl::NotFoundError(absl::StrCat("session \"", id, "\": no such session"));
   if (!SameToken(it->second->token, token)) {
     return absl::PermissionDeniedError(absl::StrCat("session \"", id, "\": wrong or missing access token"));
   }
+  return it;
+}
+
+absl::StatusOr<std::shared_ptr<HostedSession>> SessionRegistry::Find(const std::string& id,
+                                                                     const std::string& token) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  UAVTRACK_ASSIGN_OR_RETURN(const SessionMap::iterator it, FindLocked(id, token));
   it->second->Touch();
   return it->second;
 }
@@ -109,25 +149,25 @@ std::vector<std::shared_ptr<HostedSession>> SessionRegistry::List() const {
   return out;
 }
 
-void SessionRegistry::EndLocked(std::map<std::string, std::shared_ptr<HostedSession>>::iterator it,
-                                const absl::Status& why) {
-  const std::shared_ptr<HostedSession> hosted = it->second;
-  sessions_.erase(it);
+void SessionRegistry::End(HostedSession& hosted, const absl::Status& why) {
   {
-    std::lock_guard<std::mutex> lock(hosted->mutex);
-    hosted->ended = why;
+    std::lock_guard<std::mutex> lock(hosted.mutex);
+    hosted.EndLocked(why);
   }
-  hosted->broadcaster.CloseAll(why);  // subscribers' streams end
+  hosted.broadcaster.CloseAll(why);  // subscribers' streams end
 }
 
 absl::Status SessionRegistry::Close(const std::string& id, const std::string& token) {
-  UAVTRACK_ASSIGN_OR_RETURN(std::shared_ptr<HostedSession> hosted, Find(id, token));
+  std::shared_ptr<HostedSession> hosted;
   {
+    // Only the map is touched under the registry's lock: ending the session
+    // may process held scans, and other sessions must not wait for that.
     std::lock_guard<std::mutex> lock(mutex_);
-    const auto it = sessions_.find(id);
-    if (it == sessions_.end()) return absl::NotFoundError(absl::StrCat("session \"", id, "\": no such session"));
-    EndLocked(it, absl::CancelledError("session closed"));
+    UAVTRACK_ASSIGN_OR_RETURN(const SessionMap::iterator it, FindLocked(id, token));
+    hosted = it->second;
+    sessions_.erase(it);
   }
+  End(*hosted, absl::CancelledError("session closed"));
   Log(*hosted, "closed by a client");
   return absl::OkStatus();
 }
@@ -140,10 +180,13 @@ std::vector<std::string> SessionRegistry::ExpireIdle(std::chrono::steady_clock::
     std::lock_guard<std::mutex> lock(mutex_);
     for (auto it = sessions_.begin(); it != sessions_.end();) {
       const HostedSession& hosted = *it->second;
-      const bool unused = now_ns - hosted.last_used_ns.load(std::memory_order_relaxed) >= idle.count();
-      if (unused && hosted.open_streams.load() == 0) {
+      // Streams first: a stream touches the session before it stops
+      // counting, so a session whose last stream just ended looks used.
+      const bool streaming = hosted.open_streams.load() > 0;
+      const bool unused = now_ns - hosted.last_used_ns.load() >= idle.count();
+      if (!streaming && unused) {
         expired.push_back(it->second);
-        EndLocked(it++, absl::CancelledError("session expired: idle too long"));
+        it = sessions_.erase(it);
       } else {
         ++it;
       }
@@ -151,6 +194,7 @@ std::vector<std::string> SessionRegistry::ExpireIdle(std::chrono::steady_clock::
   }
   std::vector<std::string> ids;
   for (const std::shared_ptr<HostedSession>& hosted : expired) {
+    End(*hosted, absl::CancelledError("session expired: idle too long"));
     Log(*hosted, absl::StrCat("expired after ", std::chrono::duration<double>(idle).count(), " s without use"));
     ids.push_back(hosted->id);
   }
@@ -158,9 +202,17 @@ std::vector<std::string> SessionRegistry::ExpireIdle(std::chrono::steady_clock::
 }
 
 void SessionRegistry::BeginShutdown() {
-  std::lock_guard<std::mutex> lock(mutex_);
-  shutting_down_ = true;
-  for (const auto& [id, hosted] : sessions_) {
+  std::vector<std::shared_ptr<HostedSession>> open;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    shutting_down_ = true;
+    for (const auto& [id, hosted] : sessions_) open.push_back(hosted);
+  }
+  for (const std::shared_ptr<HostedSession>& hosted : open) {
+    {
+      std::lock_guard<std::mutex> lock(hosted->mutex);
+      hosted->FlushLocked();
+    }
     hosted->broadcaster.CloseAll(absl::UnavailableError("the server is shutting down"));
   }
 }

@@ -43,6 +43,16 @@ struct HostedSession {
   // Marks the session as used now: idle expiry counts from the latest use.
   void Touch();
 
+  // The next three need `mutex`.
+  // Encodes frames, publishes them to the subscribers in order and returns
+  // them.
+  std::vector<v1::TrackFrame> PublishLocked(const std::vector<session::Frame>& frames);
+  // Processes and publishes every scan the re-order buffer still holds:
+  // nothing accepted is dropped when a session ends.
+  void FlushLocked();
+  // Flushes, then refuses every later scan with `why`.
+  void EndLocked(const absl::Status& why);
+
   std::string id;
   std::string token;
   v1::SessionConfig config;
@@ -52,9 +62,9 @@ struct HostedSession {
   std::unique_ptr<session::PerceptionSession> session;
   LatencyWindow processing_us;
   int live_tracks = 0;  // tracks in the latest frame
-  // Scans refused before they reached the session (malformed bytes or
-  // pose); the session counts the others.
-  int64_t undecodable_scans = 0;
+  // Scans refused before they reached the session (malformed bytes, a
+  // shutting-down server); the session counts the others.
+  int64_t scans_refused_by_server = 0;
   // Not OK once the session was closed or expired: producers still attached
   // get it at their next scan.
   absl::Status ended;
@@ -86,27 +96,36 @@ class SessionRegistry {
   absl::Status Close(const std::string& id, const std::string& token);
 
   // Closes every session unused for `idle` before `now` that has no open
-  // stream; their ids.
+  // stream (its held scans are processed and published first); their ids.
   std::vector<std::string> ExpireIdle(std::chrono::steady_clock::time_point now, std::chrono::nanoseconds idle);
 
-  // Refuses new sessions and ends every subscriber stream with Unavailable.
+  // Refuses new sessions; processes and publishes every held scan, then
+  // ends every subscriber stream with Unavailable.
   void BeginShutdown();
 
   // Every hosted session, by id.
   std::vector<std::shared_ptr<HostedSession>> List() const;
 
-  // A line about one session in the event log.
+  // A line about one session in the event log; a line about the server.
+  // Never call them holding a session's mutex: a slow log must not stall
+  // a session.
   void Log(const HostedSession& hosted, absl::string_view what);
+  void Log(absl::string_view what);
 
  private:
-  // Removes a session and ends its streams with `why`; needs `mutex_`.
-  void EndLocked(std::map<std::string, std::shared_ptr<HostedSession>>::iterator it, const absl::Status& why);
+  // Ends a session already removed from the map: flushes it, refuses its
+  // later scans and ends its subscribers' streams with `why`.
+  static void End(HostedSession& hosted, const absl::Status& why);
+
+  using SessionMap = std::map<std::string, std::shared_ptr<HostedSession>>;
+  // The session, or NotFound / PermissionDenied; needs `mutex_`.
+  absl::StatusOr<SessionMap::iterator> FindLocked(const std::string& id, const std::string& token);
 
   const RegistryLimits limits_;
   const EventLog log_;
   std::mutex log_mutex_;
   mutable std::mutex mutex_;
-  std::map<std::string, std::shared_ptr<HostedSession>> sessions_;
+  SessionMap sessions_;
   int64_t created_ = 0;
   bool shutting_down_ = false;
 };

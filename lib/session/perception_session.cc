@@ -23,6 +23,9 @@ absl::StatusOr<std::unique_ptr<PerceptionSession>> PerceptionSession::Create(con
   if (options.max_sensors < 1) {
     return absl::InvalidArgumentError(absl::StrCat("max_sensors = ", options.max_sensors, ": must be >= 1"));
   }
+  if (options.max_held_points < 0) {
+    return absl::InvalidArgumentError(absl::StrCat("max_held_points = ", options.max_held_points, ": must be >= 0"));
+  }
   if (options.max_points_per_scan < 1) {
     return absl::InvalidArgumentError(
         absl::StrCat("max_points_per_scan = ", options.max_points_per_scan, ": must be >= 1"));
@@ -125,6 +128,14 @@ absl::StatusOr<std::vector<Frame>> PerceptionSession::Process(std::vector<TimedS
       stats_.detections += static_cast<int64_t>(frame.detections.size());
       frames.push_back(std::move(frame));
       ++end;
+    }
+    // The tracker refuses more than its limit in one step; a session must
+    // not fail on an accepted scan, so it takes the first ones (in sensor
+    // order) and counts the rest.
+    const size_t max_detections = static_cast<size_t>(tracker_config_.max_detections_per_step());
+    if (step_detections.size() > max_detections) {
+      stats_.detections_not_tracked += static_cast<int64_t>(step_detections.size() - max_detections);
+      step_detections.resize(max_detections);
     }
     absl::StatusOr<std::vector<TrackEstimate>> tracks = tracker_->Step(scans[begin].scan.t_ns, step_detections);
     if (!tracks.ok()) {

@@ -39,6 +39,10 @@ struct SessionOptions {
   // observers starting together); others join with their first scan, which
   // is late if scans after it were already processed.
   std::vector<std::string> expected_sensors;
+  // Points held for re-ordering at most: past it the oldest scans are
+  // processed without waiting (a silent sensor's later scans are then
+  // late). 50 Mid-360 frames; 16 sensors with a 200 ms window hold 32.
+  int64_t max_held_points = 1'000'000;
   // Detectors are made per sensor id; a session accepts at most this many.
   int max_sensors = 16;
   // Scans with more points are rejected (ResourceExhausted): one Mid-360
@@ -64,6 +68,10 @@ struct SessionStats {
   int64_t tracker_steps = 0;
   int64_t rejected_scans = 0;   // any error
   int64_t late_scans = 0;       // of those, late for the re-order window
+  // Detections beyond the tracker's max_detections_per_step in one step
+  // (several sensors' at one instant): reported in their frames, not
+  // tracked.
+  int64_t detections_not_tracked = 0;
   int sensors = 0;
 };
 
@@ -104,7 +112,7 @@ class PerceptionSession {
         tracker_config_(std::move(tracker_config)),
         options_(options),
         tracker_(std::move(tracker)),
-        buffer_(options.reorder_window_ns, options.expected_sensors) {}
+        buffer_(options.reorder_window_ns, options.expected_sensors, options.max_held_points) {}
 
   // Detects and tracks released scans, one tracker step per distinct time.
   absl::StatusOr<std::vector<Frame>> Process(std::vector<TimedScan> scans);

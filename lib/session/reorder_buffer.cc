@@ -8,8 +8,9 @@
 
 namespace uavtrack::session {
 
-ReorderBuffer::ReorderBuffer(int64_t window_ns, const std::vector<std::string>& expected_sensors)
-    : window_ns_(std::max<int64_t>(window_ns, 0)) {
+ReorderBuffer::ReorderBuffer(int64_t window_ns, const std::vector<std::string>& expected_sensors,
+                             int64_t max_held_points)
+    : window_ns_(std::max<int64_t>(window_ns, 0)), max_held_points_(std::max<int64_t>(max_held_points, 0)) {
   for (const std::string& sensor : expected_sensors) latest_by_sensor_[sensor] = std::nullopt;
 }
 
@@ -28,6 +29,7 @@ absl::Status ReorderBuffer::Add(TimedScan scan) {
   }
   latest_by_sensor_[sensor] = t;
   newest_ = newest_ ? std::max(*newest_, t) : t;
+  held_points_ += static_cast<int64_t>(scan.scan.points.size());
   held_.emplace(std::make_tuple(t, sensor), std::move(scan));
   return absl::OkStatus();
 }
@@ -42,7 +44,12 @@ std::vector<TimedScan> ReorderBuffer::TakeReady() {
   const int64_t aged = *newest_ < std::numeric_limits<int64_t>::min() + window_ns_
                            ? std::numeric_limits<int64_t>::min()
                            : *newest_ - window_ns_;
-  return TakeUpTo(std::max(earliest_latest, aged));
+  std::vector<TimedScan> ready = TakeUpTo(std::max(earliest_latest, aged));
+  while (held_points_ > max_held_points_) {
+    std::vector<TimedScan> oldest = TakeUpTo(std::get<0>(held_.begin()->first));
+    for (TimedScan& scan : oldest) ready.push_back(std::move(scan));
+  }
+  return ready;
 }
 
 std::vector<TimedScan> ReorderBuffer::TakeAll() { return TakeUpTo(std::numeric_limits<int64_t>::max()); }
@@ -51,6 +58,7 @@ std::vector<TimedScan> ReorderBuffer::TakeUpTo(int64_t t_ns) {
   std::vector<TimedScan> ready;
   while (!held_.empty() && std::get<0>(held_.begin()->first) <= t_ns) {
     last_released_ = std::get<0>(held_.begin()->first);
+    held_points_ -= static_cast<int64_t>(held_.begin()->second.scan.points.size());
     ready.push_back(std::move(held_.begin()->second));
     held_.erase(held_.begin());
   }

@@ -9,6 +9,7 @@
 #define UAVTRACK_SESSION_REORDER_BUFFER_H_
 
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -31,8 +32,12 @@ class ReorderBuffer {
   // window_ns: a negative one counts as 0, which releases every scan at once
   // (a second sensor's scan of the same instant is then late). `expected_sensors` are waited for from the
   // first scan on; any other sensor becomes known with its first scan, which
-  // is late if scans after it were already released.
-  explicit ReorderBuffer(int64_t window_ns, const std::vector<std::string>& expected_sensors = {});
+  // is late if scans after it were already released. At most
+  // `max_held_points` points are held: past it the oldest instants are
+  // released without waiting, so that a client cannot fill the server's
+  // memory by naming a sensor that never sends.
+  explicit ReorderBuffer(int64_t window_ns, const std::vector<std::string>& expected_sensors = {},
+                         int64_t max_held_points = std::numeric_limits<int64_t>::max());
 
   // InvalidArgument when the scan is not later than the previous scan of
   // its sensor (timestamps going back); OutOfRange when it is not later than
@@ -42,18 +47,22 @@ class ReorderBuffer {
 
   // The held scans that can no longer be preceded by another, in (t_ns,
   // sensor_id) order: those at or before the earliest of the sensors'
-  // latest times, and those at least window_ns older than the newest scan.
+  // latest times, and those at least window_ns older than the newest scan;
+  // then the oldest while more than max_held_points are held.
   std::vector<TimedScan> TakeReady();
 
   // Every held scan, in order (end of stream).
   std::vector<TimedScan> TakeAll();
 
   size_t pending() const { return held_.size(); }
+  int64_t held_points() const { return held_points_; }
 
  private:
   std::vector<TimedScan> TakeUpTo(int64_t t_ns);
 
   int64_t window_ns_;
+  int64_t max_held_points_;
+  int64_t held_points_ = 0;
   // Per known sensor, its latest scan's time; nothing yet for an expected
   // sensor that has not sent one.
   std::map<std::string, std::optional<int64_t>> latest_by_sensor_;

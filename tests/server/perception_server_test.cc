@@ -4,6 +4,7 @@
 #include "server/perception_server.h"
 
 #include <csignal>
+#include <functional>
 #include <fstream>
 #include <thread>
 
@@ -12,6 +13,10 @@
 #include "gmock/gmock.h"
 #include "google/protobuf/descriptor.pb.h"
 #include "gtest/gtest.h"
+#include "lib/detect/detector.h"
+#include "lib/io/recorded_log.h"
+#include "lib/sim/scenario_log.h"
+#include "lib/track/tracker.h"
 #include "lib/wire/scan_codec.h"
 #include "server/standard_services.pb.h"  // generated from tests/server/standard_services.proto
 #include "tests/server/test_server.h"
@@ -383,8 +388,256 @@ TEST(PerceptionServerTest, SubscribersAndMessageSizeAreLimited) {
     ASSERT_TRUE(reader->Read(&frame));
     EXPECT_EQ(frame.t_ns(), small.t_ns);
   }
+  // Leaving frees the places.
   for (auto& context : contexts) context->TryCancel();
   for (auto& reader : readers) reader->Finish();
+  ASSERT_TRUE(server.WaitForLog("SubscribeTracks stream ended", 2));
+  EXPECT_EQ(server.Stats(session).subscribers(), 0);
+  Subscriber again(server.stub(), session);
+  ASSERT_TRUE(again.Read(&frame));  // the latest frame, first
+  EXPECT_EQ(frame.t_ns(), small.t_ns);
+  again.Leave();
+}
+
+TEST(PerceptionServerTest, PointsPerScanAndSensorsPerSessionAreLimited) {
+  ServerOptions options;
+  options.max_points_per_scan = 1000;
+  TestServer server(options);
+  ASSERT_NE(server.server(), nullptr);
+  const v1::CreateSessionResponse session = server.Create();
+  const std::vector<sim::SimFrame> frames = SimulatedScans(1);
+  grpc::Status status;
+  ProcessAll(server.stub(), session, {wire::EncodeScan(frames[0].scan, frames[0].sensor_pose)}, &status);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_THAT(status.error_message(), HasSubstr("max_points_per_scan = 1000"));
+  // A session takes 16 sensors; the 17th is one too many.
+  std::vector<v1::ScanMessage> scans;
+  for (int k = 0; k < 17; ++k) {
+    Scan scan = frames[0].scan;
+    scan.points.resize(10);
+    scan.time_offset_ns.clear();
+    scan.sensor_id = "observer-" + std::to_string(k);
+    scan.t_ns += k;
+    scans.push_back(wire::EncodeScan(scan, frames[0].sensor_pose));
+  }
+  Publisher publisher(server.stub(), session);
+  for (const v1::ScanMessage& scan : scans) publisher.Send(scan);
+  status = publisher.Finish();
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_THAT(status.error_message(), HasSubstr("max_sensors"));
+  EXPECT_THAT(status.error_message(), HasSubstr("16 scans of this stream were accepted"));
+}
+
+// Every call that names a session checks that it exists and that the
+// token is its own, and producer streams check their messages' kinds.
+TEST(PerceptionServerTest, EveryCallNamingASessionChecksItAndItsToken) {
+  TestServer server;
+  ASSERT_NE(server.server(), nullptr);
+  const v1::CreateSessionResponse mine = server.Create();
+  const v1::CreateSessionResponse other = server.Create();
+  v1::PerceptionService::Stub& stub = server.stub();
+  // Each call, given a session id and a token: its status.
+  const std::vector<std::pair<std::string, std::function<grpc::Status(const std::string&, const std::string&)>>>
+      calls = {
+          {"GetSession",
+           [&](const std::string& id, const std::string& token) {
+             grpc::ClientContext context;
+             TestServer::Authorize(context, token);
+             v1::SessionRef ref;
+             ref.set_session_id(id);
+             v1::SessionInfo info;
+             return stub.GetSession(&context, ref, &info);
+           }},
+          {"GetStats",
+           [&](const std::string& id, const std::string& token) {
+             grpc::ClientContext context;
+             TestServer::Authorize(context, token);
+             v1::SessionRef ref;
+             ref.set_session_id(id);
+             v1::SessionStatsMessage stats;
+             return stub.GetStats(&context, ref, &stats);
+           }},
+          {"CloseSession",
+           [&](const std::string& id, const std::string& token) {
+             grpc::ClientContext context;
+             TestServer::Authorize(context, token);
+             v1::SessionRef ref;
+             ref.set_session_id(id);
+             v1::CloseSessionResponse closed;
+             return stub.CloseSession(&context, ref, &closed);
+           }},
+          {"SubscribeTracks",
+           [&](const std::string& id, const std::string& token) {
+             v1::CreateSessionResponse named;
+             named.set_session_id(id);
+             named.set_access_token(token);
+             return Subscriber(stub, named).Finish();
+           }},
+          {"Process",
+           [&](const std::string& id, const std::string& token) {
+             v1::CreateSessionResponse named;
+             named.set_session_id(id);
+             named.set_access_token(token);
+             grpc::Status status;
+             ProcessAll(stub, named, {}, &status);
+             return status;
+           }},
+          {"PublishScans",
+           [&](const std::string& id, const std::string& token) {
+             v1::CreateSessionResponse named;
+             named.set_session_id(id);
+             named.set_access_token(token);
+             return Publisher(stub, named).Finish();
+           }},
+      };
+  for (const auto& [name, call] : calls) {
+    SCOPED_TRACE(name);
+    const grpc::Status unknown = call("s999-00000000", mine.access_token());
+    EXPECT_EQ(unknown.error_code(), grpc::StatusCode::NOT_FOUND);
+    EXPECT_THAT(unknown.error_message(), HasSubstr("no such session"));
+    EXPECT_EQ(call(mine.session_id(), other.access_token()).error_code(), grpc::StatusCode::PERMISSION_DENIED);
+    EXPECT_EQ(call(mine.session_id(), "").error_code(), grpc::StatusCode::PERMISSION_DENIED);
+  }
+  // A stream's first message must name the session, and the later ones be
+  // scans.
+  for (const bool publish : {false, true}) {
+    SCOPED_TRACE(publish ? "PublishScans" : "Process");
+    v1::ProcessRequest scan_first;
+    *scan_first.mutable_scan() = v1::ScanMessage();
+    v1::ProcessRequest session_again;
+    session_again.mutable_session()->set_session_id(mine.session_id());
+    for (const auto& messages : std::vector<std::vector<v1::ProcessRequest>>{{scan_first},
+                                                                              {session_again, session_again}}) {
+      grpc::ClientContext context;
+      TestServer::Authorize(context, mine.access_token());
+      grpc::Status status;
+      if (publish) {
+        v1::PublishScansResponse response;
+        auto writer = stub.PublishScans(&context, &response);
+        for (const v1::ProcessRequest& m : messages) writer->Write(m);
+        writer->WritesDone();
+        status = writer->Finish();
+      } else {
+        auto stream = stub.Process(&context);
+        for (const v1::ProcessRequest& m : messages) stream->Write(m);
+        stream->WritesDone();
+        v1::TrackFrame ignored;
+        while (stream->Read(&ignored)) {
+        }
+        status = stream->Finish();
+      }
+      EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+      EXPECT_THAT(status.error_message(), ::testing::AnyOf(HasSubstr("first message must name the session"),
+                                                           HasSubstr("every message is a scan")));
+    }
+  }
+  // None of that touched the sessions.
+  EXPECT_EQ(server.Stats(mine).scans(), 0);
+  EXPECT_EQ(server.Stats(other).scans(), 0);
+}
+
+// Scans a multi-sensor session still holds for re-ordering are processed
+// and published when it closes, before its subscribers are told.
+TEST(PerceptionServerTest, ClosingASessionPublishesTheScansItStillHolds) {
+  TestServer server;
+  ASSERT_NE(server.server(), nullptr);
+  v1::CreateSessionRequest create;
+  create.mutable_config()->add_expected_sensors("a");
+  create.mutable_config()->add_expected_sensors("b");
+  v1::CreateSessionResponse session;
+  {
+    grpc::ClientContext context;
+    ASSERT_TRUE(server.stub().CreateSession(&context, create, &session).ok());
+  }
+  Subscriber subscriber(server.stub(), session);
+  ASSERT_TRUE(server.WaitForLog("SubscribeTracks stream opened"));
+  Scan scan = SimulatedScans(1)[0].scan;
+  scan.sensor_id = "a";
+  Publisher publisher(server.stub(), session);
+  publisher.Send(wire::EncodeScan(scan, SimulatedScans(1)[0].sensor_pose));
+  ASSERT_TRUE(publisher.Finish().ok());
+  EXPECT_EQ(server.Stats(session).frames(), 0);  // held: b has not sent yet
+  {
+    grpc::ClientContext context;
+    TestServer::Authorize(context, session.access_token());
+    v1::SessionRef ref;
+    ref.set_session_id(session.session_id());
+    v1::CloseSessionResponse closed;
+    ASSERT_TRUE(server.stub().CloseSession(&context, ref, &closed).ok());
+  }
+  v1::TrackFrame frame;
+  ASSERT_TRUE(subscriber.Read(&frame));
+  EXPECT_EQ(frame.t_ns(), scan.t_ns);
+  EXPECT_EQ(frame.sensor_id(), "a");
+  const grpc::Status ended = subscriber.Finish();
+  EXPECT_EQ(ended.error_code(), grpc::StatusCode::CANCELLED);
+  EXPECT_THAT(ended.error_message(), HasSubstr("session closed"));
+}
+
+// The service's frames equal a direct run of the library's detector and
+// tracker, without lib/session, over the same recorded log.
+TEST(PerceptionServerTest, TracksEqualADirectDetectorAndTrackerRunOverARecordedLog) {
+  sim::PresetOptions preset;
+  preset.num_scans = 30;
+  auto scenario = sim::Scenario::Create(*sim::MakeScenarioPreset("sc4-moderate", preset), 3);
+  ASSERT_TRUE(scenario.ok());
+  const std::string dir = ::testing::TempDir() + "/uavtrack_server_log_" + std::to_string(getpid());
+  ASSERT_TRUE(sim::RecordScenario(*scenario, dir, /*overwrite=*/true, nullptr).ok());
+  absl::StatusOr<io::RecordedLog> log = io::RecordedLog::Open(dir);
+  ASSERT_TRUE(log.ok()) << log.status();
+
+  TestServer server;
+  ASSERT_NE(server.server(), nullptr);
+  const v1::CreateSessionResponse session = server.Create("C_s");
+  auto detector = detect::Detector::Create(*detect::ResolveDetectorConfig(*detect::DetectorPreset("C_s")));
+  auto tracker = track::Tracker::Create(track::TrackerConfig());
+  ASSERT_TRUE(detector.ok() && tracker.ok());
+
+  std::vector<v1::ScanMessage> scans;
+  for (size_t i = 0; i < log->size(); ++i) {
+    absl::StatusOr<Scan> scan = log->ReadScan(i);
+    ASSERT_TRUE(scan.ok());
+    scans.push_back(wire::EncodeScan(*scan, log->PoseAt(i)));
+  }
+  grpc::Status status;
+  const std::vector<v1::TrackFrame> got = ProcessAll(server.stub(), session, scans, &status);
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  ASSERT_EQ(got.size(), log->size());
+  int tracked = 0;
+  for (size_t i = 0; i < log->size(); ++i) {
+    auto decoded = wire::DecodeScan(scans[i]);  // what the server was given
+    absl::StatusOr<detect::DetectorOutput> detected = detector->Process(decoded->scan, decoded->pose);
+    ASSERT_TRUE(detected.ok());
+    session::Frame expected;
+    expected.t_ns = decoded->scan.t_ns;
+    expected.sensor_id = decoded->scan.sensor_id;
+    expected.detections = detected->detections;
+    absl::StatusOr<std::vector<TrackEstimate>> tracks = (*tracker)->Step(expected.t_ns, expected.detections);
+    ASSERT_TRUE(tracks.ok());
+    expected.tracks = *tracks;
+    tracked += static_cast<int>(tracks->size());
+    ExpectSameFrame(got[i], expected);
+  }
+  EXPECT_GT(tracked, 0);  // tracks were compared, not only empty frames
+}
+
+// A session with an open stream does not expire, however long it is idle;
+// it expires once the stream ends.
+TEST(PerceptionServerTest, AnOpenStreamKeepsASessionFromExpiring) {
+  ServerOptions options;
+  options.idle_timeout = absl::Milliseconds(50);
+  TestServer server(options);
+  ASSERT_NE(server.server(), nullptr);
+  const v1::CreateSessionResponse watched = server.Create();
+  auto subscriber = std::make_unique<Subscriber>(server.stub(), watched);
+  ASSERT_TRUE(server.WaitForLog("SubscribeTracks stream opened"));
+  // A younger session without streams expires: the watched one was idle
+  // longer, and is still there.
+  const v1::CreateSessionResponse idle = server.Create();
+  ASSERT_TRUE(server.WaitForLog("session " + idle.session_id() + ": expired"));
+  EXPECT_EQ(server.Stats(watched).subscribers(), 1);
+  subscriber->Leave();
+  ASSERT_TRUE(server.WaitForLog("session " + watched.session_id() + ": expired"));
 }
 
 TEST(PerceptionServerTest, IdleSessionsExpireAndTheEventLogSaysSo) {
@@ -420,6 +673,15 @@ TEST(SessionRegistryTest, ExpiresOnlySessionsUnusedForTheTimeoutAndWithoutStream
   // Its subscribers and producers learn why.
   EXPECT_EQ((*idle)->broadcaster.Subscribe().status().code(), absl::StatusCode::kCancelled);
   EXPECT_THAT((*idle)->ended.message(), HasSubstr("expired"));
+}
+
+TEST(SessionRegistryTest, RefusesNewSessionsOnceShuttingDown) {
+  SessionRegistry registry(RegistryLimits{}, nullptr);
+  auto open = registry.Create(v1::SessionConfig());
+  ASSERT_TRUE(open.ok());
+  registry.BeginShutdown();
+  EXPECT_EQ(registry.Create(v1::SessionConfig()).status().code(), absl::StatusCode::kUnavailable);
+  EXPECT_EQ((*open)->broadcaster.Subscribe().status().code(), absl::StatusCode::kUnavailable);
 }
 
 // Two observer UAVs feed one session from two clients; a ground station
@@ -504,11 +766,19 @@ TEST(PerceptionServerTest, ASubscriberThatDoesNotReadNeverHoldsUpTheProducerNorL
   TestServer server;
   ASSERT_NE(server.server(), nullptr);
   const v1::CreateSessionResponse session = server.Create();
-  Subscriber subscriber(server.stub(), session);
+  // The subscriber's connection takes little before it stops reading (a
+  // small HTTP/2 window, not grown by bandwidth probes), so its queue at the
+  // server must overflow.
+  grpc::ChannelArguments small_window;
+  small_window.SetInt(GRPC_ARG_HTTP2_STREAM_LOOKAHEAD_BYTES, 1024);
+  small_window.SetInt(GRPC_ARG_HTTP2_BDP_PROBE, 0);
+  auto slow_stub = v1::PerceptionService::NewStub(
+      grpc::CreateCustomChannel(server.address(), grpc::InsecureChannelCredentials(), small_window));
+  Subscriber subscriber(*slow_stub, session);
   ASSERT_TRUE(server.WaitForLog("SubscribeTracks stream opened"));
 
-  // Small scans, many of them: more frames than the queue and gRPC's
-  // buffers hold.
+  // Small scans, many of them: more frames than the queue and the window
+  // hold.
   const sim::SimFrame base = SimulatedScans(1)[0];
   constexpr int kScans = 3000;
   Publisher publisher(server.stub(), session);
@@ -595,21 +865,15 @@ TEST(ServerBinaryTest, SigtermShutsDownGracefullyAndExitsZero) {
     grpc::ClientContext context;
     ASSERT_TRUE(stub->CreateSession(&context, create, &session).ok());
   }
-  v1::SessionRef ref;
-  ref.set_session_id(session.session_id());
   Subscriber subscriber(*stub, session);
-  // The subscription is in once GetStats counts it (the bound is against
-  // a hang only).
-  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(30);
-  int subscribers = 0;
-  while (subscribers == 0 && std::chrono::steady_clock::now() < give_up) {
-    grpc::ClientContext stats_context;
-    TestServer::Authorize(stats_context, session.access_token());
-    v1::SessionStatsMessage stats;
-    ASSERT_TRUE(stub->GetStats(&stats_context, ref, &stats).ok());
-    subscribers = stats.subscribers();
-  }
-  ASSERT_EQ(subscribers, 1);
+  // The subscription is in once it gets a frame.
+  const sim::SimFrame scan = SimulatedScans(1)[0];
+  grpc::Status processed;
+  ProcessAll(*stub, session, {wire::EncodeScan(scan.scan, scan.sensor_pose)}, &processed);
+  ASSERT_TRUE(processed.ok()) << processed.error_message();
+  v1::TrackFrame frame;
+  ASSERT_TRUE(subscriber.Read(&frame));
+  EXPECT_EQ(frame.t_ns(), scan.scan.t_ns);
   child.Signal(SIGTERM);
   const grpc::Status ended = subscriber.Finish();
   EXPECT_EQ(ended.error_code(), grpc::StatusCode::UNAVAILABLE);

@@ -27,6 +27,8 @@ using ::testing::HasSubstr;
 
 class PerceptionServiceTest : public ::testing::Test {
  protected:
+  void SetUp() override { ASSERT_NE(server_.server(), nullptr); }
+
   static ServerOptions FourSessions() {
     ServerOptions options;
     options.max_sessions = 4;
@@ -39,7 +41,7 @@ class PerceptionServiceTest : public ::testing::Test {
   }
 
   TestServer server_{FourSessions()};
-  v1::PerceptionService::Stub* stub_ = &server_.stub();
+  v1::PerceptionService::Stub* stub_ = server_.server() != nullptr ? &server_.stub() : nullptr;
 };
 
 std::vector<sim::SimFrame> Scans(int n) { return SimulatedScans(n); }

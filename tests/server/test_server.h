@@ -79,15 +79,14 @@ class TestServer {
     std::lock_guard<std::mutex> lock(log_mutex_);
     return log_;
   }
-  // Waits until a log line contains `text`; false if none did within
-  // `timeout` (a bound against hangs, not a timing assertion).
-  bool WaitForLog(const std::string& text, std::chrono::seconds timeout = std::chrono::seconds(30)) {
+  // Waits until `count` log lines contain `text`; false if they did not
+  // within `timeout` (a bound against hangs, not a timing assertion).
+  bool WaitForLog(const std::string& text, int count = 1, std::chrono::seconds timeout = std::chrono::seconds(30)) {
     std::unique_lock<std::mutex> lock(log_mutex_);
     return logged_.wait_for(lock, timeout, [&] {
-      for (const std::string& line : log_) {
-        if (absl::StrContains(line, text)) return true;
-      }
-      return false;
+      int seen = 0;
+      for (const std::string& line : log_) seen += absl::StrContains(line, text);
+      return seen >= count;
     });
   }
 
@@ -161,10 +160,21 @@ inline std::vector<sim::SimFrame> SimulatedScans(int n, const std::string& scena
   return frames;
 }
 
-// A frame off the wire equals the library's own, bit for bit.
+// A frame off the wire equals the library's own, bit for bit: every
+// field of every detection and track.
 inline void ExpectSameFrame(const v1::TrackFrame& got, const session::Frame& expected) {
   EXPECT_EQ(got.t_ns(), expected.t_ns);
-  EXPECT_EQ(got.detections_size(), static_cast<int>(expected.detections.size()));
+  EXPECT_EQ(got.sensor_id(), expected.sensor_id);
+  ASSERT_EQ(got.detections_size(), static_cast<int>(expected.detections.size()));
+  for (int i = 0; i < got.detections_size(); ++i) {
+    const v1::DetectionMessage& d = got.detections(i);
+    const Detection& e = expected.detections[i];
+    EXPECT_EQ(d.t_ns(), e.t_ns);
+    EXPECT_EQ(d.sensor_id(), e.sensor_id);
+    EXPECT_EQ(Eigen::Vector3d(d.position().x(), d.position().y(), d.position().z()), e.position_global);
+    EXPECT_EQ(d.point_count(), e.point_count);
+    EXPECT_EQ(d.range(), e.range);
+  }
   const std::vector<TrackEstimate> tracks = wire::DecodeTracks(got);
   ASSERT_EQ(tracks.size(), expected.tracks.size());
   for (size_t i = 0; i < tracks.size(); ++i) {

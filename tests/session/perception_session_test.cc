@@ -1,5 +1,6 @@
 #include "lib/session/perception_session.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -8,6 +9,7 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "lib/sim/scenario_presets.h"
+#include "lib/track/tracker.h"
 #include "tests/testing/status_matchers.h"
 
 namespace uavtrack::session {
@@ -273,19 +275,34 @@ TEST(PerceptionSessionTest, WhatWouldFailPastTheBufferIsRefusedBeforeIt) {
   EXPECT_TRUE((*session)->Submit(scan, Pose()).ok());  // still usable
 }
 
-TEST(PerceptionSessionTest, ATrackerFailureFailsTheSessionForGood) {
+// More detections in one step than the tracker takes must not fail an
+// accepted scan: the step takes the first ones, the frames still report all,
+// and the rest are counted.
+TEST(PerceptionSessionTest, DetectionsBeyondTheTrackersLimitAreReportedAndCountedNotTracked) {
   track::TrackerConfig tracker;
   tracker.set_max_detections_per_step(1);
   auto session = PerceptionSession::Create(Preset("S1"), tracker);
   ASSERT_TRUE(session.ok());
-  absl::Status failure;
-  for (size_t k = 0; k < Frames().size() && failure.ok(); ++k) {
-    failure = (*session)->Submit(Frames()[k].scan, Frames()[k].sensor_pose).status();
+  auto tracker_alone = track::Tracker::Create(tracker);
+  ASSERT_TRUE(tracker_alone.ok());
+  int64_t reported = 0, over = 0;
+  for (const sim::SimFrame& f : Frames()) {
+    absl::StatusOr<std::vector<Frame>> frames = (*session)->Submit(f.scan, f.sensor_pose);
+    ASSERT_TRUE(frames.ok()) << frames.status();
+    ASSERT_EQ(frames->size(), 1u);
+    const Frame& frame = frames->front();
+    reported += static_cast<int64_t>(frame.detections.size());
+    over += std::max<int64_t>(0, static_cast<int64_t>(frame.detections.size()) - 1);
+    // The tracker was given the first detection only.
+    std::vector<Detection> first(frame.detections.begin(), frame.detections.begin() + std::min<size_t>(1, frame.detections.size()));
+    absl::StatusOr<std::vector<TrackEstimate>> expected = (*tracker_alone)->Step(frame.t_ns, first);
+    ASSERT_TRUE(expected.ok());
+    ASSERT_EQ(frame.tracks.size(), expected->size());
+    for (size_t i = 0; i < expected->size(); ++i) EXPECT_EQ(frame.tracks[i].position, (*expected)[i].position);
   }
-  ASSERT_THAT(failure, StatusIs(absl::StatusCode::kInternal, "session failed: tracker"));
-  EXPECT_THAT((*session)->Submit(Frames().back().scan, Frames().back().sensor_pose),
-              StatusIs(absl::StatusCode::kInternal, "session failed"));
-  EXPECT_THAT((*session)->Flush(), StatusIs(absl::StatusCode::kInternal, "session failed"));
+  EXPECT_GT(over, 0);  // the limit was reached
+  EXPECT_EQ((*session)->stats().detections, reported);
+  EXPECT_EQ((*session)->stats().detections_not_tracked, over);
 }
 
 TEST(PerceptionSessionTest, BadConfigsAndOptionsAreRejectedAtCreation) {
@@ -301,6 +318,10 @@ TEST(PerceptionSessionTest, BadConfigsAndOptionsAreRejectedAtCreation) {
   options.reorder_window_ns = -1;
   EXPECT_THAT(PerceptionSession::Create(Preset("A_s"), track::TrackerConfig(), options),
               StatusIs(absl::StatusCode::kInvalidArgument, "reorder_window_ns"));
+  options = SessionOptions();
+  options.max_held_points = -1;
+  EXPECT_THAT(PerceptionSession::Create(Preset("A_s"), track::TrackerConfig(), options),
+              StatusIs(absl::StatusCode::kInvalidArgument, "max_held_points"));
 }
 
 }  // namespace

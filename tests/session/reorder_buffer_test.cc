@@ -88,6 +88,30 @@ TEST(ReorderBufferTest, ExpectedSensorsAreWaitedForFromTheFirstScan) {
   EXPECT_THAT(unannounced.Add(At("b", 0)), StatusIs(absl::StatusCode::kOutOfRange, "late"));
 }
 
+// A sensor that is expected but never sends holds scans for at most the
+// window of scan time; a client sending many scans inside that window must
+// not fill the memory: past max_held_points the oldest go.
+TEST(ReorderBufferTest, HeldPointsAreBoundedAndTheOldestGoFirst) {
+  ReorderBuffer buffer(1'000'000, {"a", "silent"}, 25);
+  for (int64_t t = 1; t <= 5; ++t) {
+    TimedScan scan = At("a", t);
+    scan.scan.points.resize(10);
+    ASSERT_TRUE(buffer.Add(std::move(scan)).ok());
+    const std::vector<TimedScan> ready = buffer.TakeReady();
+    // Two scans (20 points) fit; the third pushes the oldest out.
+    if (t <= 2) {
+      EXPECT_TRUE(ready.empty());
+    } else {
+      EXPECT_THAT(Names(ready), ElementsAre("a@" + std::to_string(t - 2)));
+    }
+    EXPECT_LE(buffer.held_points(), 25);
+  }
+  // The silent sensor's scan from before is now late.
+  EXPECT_THAT(buffer.Add(At("silent", 2)), StatusIs(absl::StatusCode::kOutOfRange, "late"));
+  EXPECT_THAT(Names(buffer.TakeAll()), ElementsAre("a@4", "a@5"));
+  EXPECT_EQ(buffer.held_points(), 0);
+}
+
 TEST(ReorderBufferTest, TimeGoingBackIsInvalidAndChangesNothing) {
   ReorderBuffer buffer(0);
   ASSERT_TRUE(buffer.Add(At("a", 100)).ok());

@@ -1,6 +1,7 @@
 #include "tests/testing/child_process.h"
 
 #include <fcntl.h>
+#include <poll.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -19,15 +20,17 @@ ChildProcess::ChildProcess(const std::vector<std::string>& argv) {
   stderr_path_ = path;
   int out[2];
   if (pipe(out) != 0) return;
+  // Built before fork: a multithreaded parent's child may only make
+  // async-signal-safe calls (no malloc) until exec.
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
   const pid_t pid = fork();
   if (pid == 0) {
     dup2(out[1], STDOUT_FILENO);
     dup2(stderr_fd, STDERR_FILENO);
     close(out[0]);
     close(out[1]);
-    std::vector<char*> args;
-    for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
     execv(args[0], args.data());
     _exit(127);
   }
@@ -58,6 +61,9 @@ std::optional<std::string> ChildProcess::ReadLine() {
       pending_.erase(0, newline + 1);
       return line;
     }
+    // A bound against a hung child, not a timing assertion.
+    pollfd ready{stdout_fd_, POLLIN, 0};
+    if (poll(&ready, 1, 30'000) <= 0) return std::nullopt;
     char buffer[512];
     const ssize_t n = read(stdout_fd_, buffer, sizeof buffer);
     if (n <= 0) return std::nullopt;

@@ -21,7 +21,8 @@ class ChildProcess {
   ~ChildProcess();  // kills it if still running
 
   bool running() const { return pid_ > 0; }
-  // The next line of stdout without its newline; nothing at end of file.
+  // The next line of stdout without its newline; nothing at end of file or
+  // after 30 s without output.
   std::optional<std::string> ReadLine();
   void Signal(int signal);
   // Waits for the exit: its exit code, or -1 when it did not exit normally.
