@@ -25,7 +25,7 @@ option(UAVTRACK_FUZZ "Build the libFuzzer targets (clang only)" OFF)
 if(UAVTRACK_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "UAVTRACK_FUZZ=ON needs clang (libFuzzer), not ${CMAKE_CXX_COMPILER_ID}: "
-                        "configure with CC=clang CXX=clang++ (scripts/fuzz does)")
+                        "configure with CC=clang-14 CXX=clang++-14 (scripts/fuzz does)")
   endif()
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
                       -fno-omit-frame-pointer)
