@@ -537,8 +537,12 @@ TEST(PerceptionServerTest, EveryCallNamingASessionChecksItAndItsToken) {
 }
 
 // Scans a multi-sensor session still holds for re-ordering are processed
-// and published when it closes, before its subscribers are told.
-TEST(PerceptionServerTest, ClosingASessionPublishesTheScansItStillHolds) {
+// and published when it closes or the server shuts down, before its
+// subscribers are told.
+class HeldScansTest : public ::testing::TestWithParam<bool> {};
+
+TEST_P(HeldScansTest, AreProcessedAndPublishedWhenTheSessionEnds) {
+  const bool shutdown = GetParam();
   TestServer server;
   ASSERT_NE(server.server(), nullptr);
   v1::CreateSessionRequest create;
@@ -557,22 +561,32 @@ TEST(PerceptionServerTest, ClosingASessionPublishesTheScansItStillHolds) {
   publisher.Send(wire::EncodeScan(scan, SimulatedScans(1)[0].sensor_pose));
   ASSERT_TRUE(publisher.Finish().ok());
   EXPECT_EQ(server.Stats(session).frames(), 0);  // held: b has not sent yet
-  {
+  std::thread ending([&] {
+    if (shutdown) {
+      server.server()->Shutdown();
+      return;
+    }
     grpc::ClientContext context;
     TestServer::Authorize(context, session.access_token());
     v1::SessionRef ref;
     ref.set_session_id(session.session_id());
     v1::CloseSessionResponse closed;
-    ASSERT_TRUE(server.stub().CloseSession(&context, ref, &closed).ok());
-  }
+    EXPECT_TRUE(server.stub().CloseSession(&context, ref, &closed).ok());
+  });
   v1::TrackFrame frame;
   ASSERT_TRUE(subscriber.Read(&frame));
   EXPECT_EQ(frame.t_ns(), scan.t_ns);
   EXPECT_EQ(frame.sensor_id(), "a");
   const grpc::Status ended = subscriber.Finish();
-  EXPECT_EQ(ended.error_code(), grpc::StatusCode::CANCELLED);
-  EXPECT_THAT(ended.error_message(), HasSubstr("session closed"));
+  EXPECT_EQ(ended.error_code(), shutdown ? grpc::StatusCode::UNAVAILABLE : grpc::StatusCode::CANCELLED);
+  EXPECT_THAT(ended.error_message(), HasSubstr(shutdown ? "shutting down" : "session closed"));
+  ending.join();
 }
+
+INSTANTIATE_TEST_SUITE_P(CloseOrShutdown, HeldScansTest, ::testing::Bool(),
+                         [](const ::testing::TestParamInfo<bool>& info) {
+                           return info.param ? "ServerShutsDown" : "SessionCloses";
+                         });
 
 // The service's frames equal a direct run of the library's detector and
 // tracker, without lib/session, over the same recorded log.
