@@ -17,3 +17,11 @@ target_link_libraries(tracker_benchmark PRIVATE
 add_executable(sim_benchmark sim_benchmark.cc)
 target_include_directories(sim_benchmark PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(sim_benchmark PRIVATE uavtrack_sim benchmark::benchmark uavtrack_warnings)
+
+# Not a Google Benchmark: a load generator for the gRPC service (N sessions
+# streaming simulated scans), with its own flags; figures in bench/README.md.
+add_executable(uavtrack_load uavtrack_load.cc)
+target_include_directories(uavtrack_load PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(uavtrack_load PRIVATE
+  uavtrack_service uavtrack_sim uavtrack_wire uavtrack_cli uavtrack_warnings)
+target_compile_definitions(uavtrack_load PRIVATE UAVTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

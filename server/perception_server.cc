@@ -69,6 +69,14 @@ absl::StatusOr<std::unique_ptr<PerceptionServer>> PerceptionServer::Start(const 
   builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_TIMEOUT_MS, 10'000);
   builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_PERMIT_WITHOUT_CALLS, 1);
   builder.AddChannelArgument(GRPC_ARG_HTTP2_MIN_RECV_PING_INTERVAL_WITHOUT_DATA_MS, 10'000);
+  // Back-pressure: what a producer can have in flight is its stream's HTTP/2
+  // window. gRPC grows windows with bandwidth probes, which under overload
+  // let every stream queue megabytes (2 GB at 120 sessions of 10 Hz scans,
+  // bench/README.md); a fixed 1 MiB window holds about three 20k-point
+  // scans, ample for 10 Hz at radio round trips, and then slows the
+  // producer's Write instead.
+  builder.AddChannelArgument(GRPC_ARG_HTTP2_BDP_PROBE, 0);
+  builder.AddChannelArgument(GRPC_ARG_HTTP2_STREAM_LOOKAHEAD_BYTES, 1 << 20);
   builder.RegisterService(server->service_.get());
   server->server_ = builder.BuildAndStart();
   if (server->server_ == nullptr || server->port_ == 0) {
