@@ -135,3 +135,8 @@ uavtrack_library(uavtrack_session
 uavtrack_library(uavtrack_wire
   SOURCES wire/scan_codec.cc wire/frame_codec.cc
   DEPS uavtrack_core uavtrack_session uavtrack_service_proto absl::status absl::statusor absl::strings)
+
+# What the client programs share (issue 6): channels, session tickets.
+uavtrack_library(uavtrack_client
+  SOURCES client/service_client.cc
+  DEPS uavtrack_service_proto gRPC::grpc++ absl::status absl::statusor absl::strings)
