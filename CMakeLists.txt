@@ -51,6 +51,7 @@ add_subdirectory(proto)
 add_subdirectory(lib)
 add_subdirectory(tools)
 add_subdirectory(server)
+add_subdirectory(client)
 
 # Reference implementations shared by the tests and the benchmarks.
 if(UAVTRACK_BUILD_TESTS OR UAVTRACK_BUILD_BENCHMARKS)

@@ -3,6 +3,7 @@
 #   config_loader   lib/config's ParseProto into Detector/TrackerConfig, then
 #                   the libraries' resolution and validation
 #   process_stream  one Process stream of a real in-process server
+#   livox_packet    lib/livox's Mid-360 packet decoder and frame assembler
 # Every build compiles each target's source with fuzz/replay_main.cc into
 # <name>_replay and replays fuzz/corpus/<name>/ and fuzz/regressions/<name>/
 # as a test, so a crash once found stays a test in the normal (gcc) suite.
@@ -10,10 +11,11 @@
 # CMakeLists.txt) each is also a libFuzzer binary <name>_fuzzer, with a 30 s
 # run as a test. fuzz/README.md has the details and the figures.
 
-set(UAVTRACK_FUZZ_TARGETS scan_decoder config_loader process_stream)
+set(UAVTRACK_FUZZ_TARGETS scan_decoder config_loader process_stream livox_packet)
 set(uavtrack_fuzz_deps_scan_decoder uavtrack_wire)
 set(uavtrack_fuzz_deps_config_loader uavtrack_config uavtrack_detect uavtrack_track)
 set(uavtrack_fuzz_deps_process_stream uavtrack_service uavtrack_wire uavtrack_service_proto)
+set(uavtrack_fuzz_deps_livox_packet uavtrack_livox)
 
 foreach(name IN LISTS UAVTRACK_FUZZ_TARGETS)
   set(source ${CMAKE_CURRENT_SOURCE_DIR}/${name}_fuzzer.cc)

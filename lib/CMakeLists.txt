@@ -137,6 +137,32 @@ uavtrack_library(uavtrack_wire
   DEPS uavtrack_core uavtrack_session uavtrack_service_proto absl::status absl::statusor absl::strings)
 
 # What the client programs share (issue 6): channels, session tickets.
+# The standard health messages (grpc.health.v1) by their field numbers, for
+# health checks through the generic stub (lib/client/health.proto says why).
+add_library(uavtrack_client_health_proto client/health.proto)
+target_link_libraries(uavtrack_client_health_proto PUBLIC protobuf::libprotobuf)
+# The generated code includes "client/health.pb.h"; ours "lib/client/health.pb.h".
+target_include_directories(uavtrack_client_health_proto PUBLIC ${PROJECT_BINARY_DIR}/generated ${PROJECT_BINARY_DIR}/generated/lib)
+protobuf_generate(
+  TARGET uavtrack_client_health_proto
+  LANGUAGE cpp
+  IMPORT_DIRS ${PROJECT_SOURCE_DIR}
+  PROTOC_OUT_DIR ${PROJECT_BINARY_DIR}/generated/lib)
+
 uavtrack_library(uavtrack_client
-  SOURCES client/service_client.cc
-  DEPS uavtrack_service_proto gRPC::grpc++ absl::status absl::statusor absl::strings)
+  SOURCES client/service_client.cc client/raw_call.cc client/health.cc
+  DEPS uavtrack_service_proto uavtrack_client_health_proto gRPC::grpc++ absl::status absl::statusor
+       absl::strings absl::time)
+
+# --- lib/livox: the Livox Mid-360's UDP packets, frames, control command and pose sources (issue 6) ---
+uavtrack_library(uavtrack_livox
+  SOURCES
+    livox/crc.cc
+    livox/packet.cc
+    livox/packet_file.cc
+    livox/frame_assembler.cc
+    livox/control.cc
+    livox/udp_socket.cc
+    livox/pose_source.cc
+  DEPS uavtrack_core uavtrack_io Threads::Threads absl::status absl::statusor absl::strings
+       absl::str_format absl::span)

@@ -5,6 +5,7 @@ add_library(uavtrack_service
   perception_server.cc
   perception_service_impl.cc
   server_options.cc
+  session_id.cc
   session_registry.cc)
 target_include_directories(uavtrack_service PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(uavtrack_service

@@ -5,6 +5,7 @@
 
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <string>
 
@@ -20,6 +21,9 @@ const uavtrack::server::ServerOptions kDefaults;
 ABSL_FLAG(std::string, address, kDefaults.address,
           "host:port to listen on; port 0 picks a free one (printed). Without TLS, keep it on loopback or a "
           "trusted network.");
+ABSL_FLAG(std::string, advertise_address, "",
+          "host:port clients dial to reach this replica when several serve one service; session ids carry it. "
+          "Empty: $UAVTRACK_ADVERTISE_ADDRESS, else --address with the bound port.");
 ABSL_FLAG(int, max_sessions, kDefaults.max_sessions, "Sessions at once; more is RESOURCE_EXHAUSTED.");
 ABSL_FLAG(int, max_subscribers_per_session, kDefaults.max_subscribers_per_session,
           "SubscribeTracks streams per session at once; more is RESOURCE_EXHAUSTED.");
@@ -39,7 +43,8 @@ ABSL_FLAG(std::string, tls_client_ca, "",
 namespace {
 
 constexpr char kUsage[] =
-    "uavtrack_server [--address 127.0.0.1:50051] [--max_sessions 64] [--idle_timeout 10m]\n"
+    "uavtrack_server [--address 127.0.0.1:50051] [--advertise_address HOST:PORT] [--max_sessions 64]\n"
+    "                [--idle_timeout 10m]\n"
     "                [--tls_cert server.pem --tls_key server.key [--tls_client_ca ca.pem]] [--flagfile FILE]\n\n"
     "Serves the uavtrack perception service (proto/uavtrack/v1/perception_service.proto), the standard\n"
     "grpc.health.v1.Health service and server reflection. Prints \"listening on port N\" once it serves,\n"
@@ -52,6 +57,10 @@ int main(int argc, char** argv) {
   uavtrack::cli::ParseCommandLine(argc, argv, kUsage);
   uavtrack::server::ServerOptions options;
   options.address = absl::GetFlag(FLAGS_address);
+  // The flag wins over the environment: a command line is the more
+  // deliberate of the two.
+  options.advertise_address = uavtrack::server::AdvertiseAddressFrom(
+      absl::GetFlag(FLAGS_advertise_address), std::getenv(uavtrack::server::kAdvertiseAddressEnv));
   options.max_sessions = absl::GetFlag(FLAGS_max_sessions);
   options.max_subscribers_per_session = absl::GetFlag(FLAGS_max_subscribers_per_session);
   options.max_points_per_scan = absl::GetFlag(FLAGS_max_points_per_scan);

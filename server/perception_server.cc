@@ -11,6 +11,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
+#include "server/session_id.h"
 
 namespace uavtrack::server {
 namespace {
@@ -82,6 +83,13 @@ absl::StatusOr<std::unique_ptr<PerceptionServer>> PerceptionServer::Start(const 
   if (server->server_ == nullptr || server->port_ == 0) {
     return absl::UnavailableError(absl::StrCat("cannot listen on ", options.address));
   }
+  // Until this is set CreateSession answers UNAVAILABLE: the port of
+  // "host:0" is known only now, and before it no client can know it either.
+  server->advertise_address_ = options.advertise_address.empty()
+                                   ? DefaultAdvertiseAddress(options.address, server->port_)
+                                   : options.advertise_address;
+  server->service_->registry().SetOwner(server->advertise_address_);
+  server->Log(absl::StrCat("listening on port ", server->port_, ", advertised as ", server->advertise_address_));
   // "" is the whole server; the service's own name too, for clients that
   // ask for it.
   server->server_->GetHealthCheckService()->SetServingStatus(true);

@@ -9,6 +9,7 @@
 #include <condition_variable>
 #include <memory>
 #include <mutex>
+#include <string>
 #include <thread>
 
 #include <grpcpp/grpcpp.h>
@@ -32,6 +33,10 @@ class PerceptionServer {
 
   // The bound port (the one picked, for port 0).
   int port() const { return port_; }
+  // The host:port session ids carry and CreateSession answers with:
+  // options.advertise_address, or the listening address with the bound
+  // port.
+  const std::string& advertise_address() const { return advertise_address_; }
 
   // Graceful shutdown: health turns NOT_SERVING; new sessions and calls are
   // refused; subscriber streams end with UNAVAILABLE; a scan being
@@ -55,6 +60,7 @@ class PerceptionServer {
   std::unique_ptr<PerceptionServiceImpl> service_;
   std::unique_ptr<grpc::Server> server_;
   int port_ = 0;
+  std::string advertise_address_;
 
   enum class State { kServing, kStopping, kStopped };
   std::mutex mutex_;

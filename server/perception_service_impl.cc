@@ -8,6 +8,7 @@
 #include "absl/strings/str_cat.h"
 #include "lib/wire/frame_codec.h"
 #include "lib/wire/scan_codec.h"
+#include "server/session_id.h"
 
 namespace uavtrack::server {
 namespace {
@@ -82,6 +83,13 @@ grpc::Status StreamEnd(grpc::ServerContext& context) {
   return grpc::Status::OK;
 }
 
+// A refusal of a call naming session `id`, with the owner as trailing
+// metadata when another replica owns it (the only FailedPrecondition of
+// SessionRegistry::Find and Close).
+void NameOwner(grpc::ServerContext& context, const std::string& id, const absl::Status& status) {
+  if (absl::IsFailedPrecondition(status)) context.AddTrailingMetadata(kOwnerKey, OwnerOfSessionId(id));
+}
+
 constexpr char kShuttingDown[] = "the server is shutting down; every scan before this message was processed";
 
 }  // namespace
@@ -102,16 +110,31 @@ void PerceptionServiceImpl::BeginShutdown() {
 
 grpc::Status PerceptionServiceImpl::CreateSession(grpc::ServerContext*, const v1::CreateSessionRequest* request,
                                                   v1::CreateSessionResponse* response) {
+  // PerceptionServer sets the owner once the port is bound: a session made
+  // before would carry no owner, and other replicas could not send its
+  // clients here.
+  const std::string owner = registry_.owner();
+  if (owner.empty()) return grpc::Status(grpc::StatusCode::UNAVAILABLE, "the server is starting");
   absl::StatusOr<std::shared_ptr<HostedSession>> hosted = registry_.Create(request->config());
   if (!hosted.ok()) return ToGrpc(hosted.status());
   response->set_session_id((*hosted)->id);
   response->set_access_token((*hosted)->token);
+  response->set_owner_address(owner);
   return grpc::Status::OK;
 }
 
 grpc::Status PerceptionServiceImpl::CloseSession(grpc::ServerContext* context, const v1::SessionRef* request,
                                                  v1::CloseSessionResponse*) {
-  return ToGrpc(registry_.Close(request->session_id(), TokenOf(*context)));
+  const absl::Status closed = registry_.Close(request->session_id(), TokenOf(*context));
+  NameOwner(*context, request->session_id(), closed);
+  return ToGrpc(closed);
+}
+
+absl::StatusOr<std::shared_ptr<HostedSession>> PerceptionServiceImpl::FindNamed(grpc::ServerContext& context,
+                                                                                const std::string& id) {
+  absl::StatusOr<std::shared_ptr<HostedSession>> hosted = registry_.Find(id, TokenOf(context));
+  NameOwner(context, id, hosted.status());
+  return hosted;
 }
 
 absl::StatusOr<std::vector<v1::TrackFrame>> PerceptionServiceImpl::Submit(HostedSession& hosted,
@@ -152,7 +175,7 @@ absl::StatusOr<std::vector<v1::TrackFrame>> PerceptionServiceImpl::SubmitDecoded
 absl::StatusOr<std::shared_ptr<HostedSession>> PerceptionServiceImpl::OpenProducer(grpc::ServerContext& context,
                                                                                    const v1::ProcessRequest& first) {
   if (!first.has_session()) return absl::InvalidArgumentError("the first message must name the session");
-  return registry_.Find(first.session().session_id(), TokenOf(context));
+  return FindNamed(context, first.session().session_id());
 }
 
 grpc::Status PerceptionServiceImpl::PublishScans(grpc::ServerContext* context,
@@ -183,12 +206,17 @@ grpc::Status PerceptionServiceImpl::PublishScans(grpc::ServerContext* context,
 
 grpc::Status PerceptionServiceImpl::SubscribeTracks(grpc::ServerContext* context, const v1::SessionRef* request,
                                                     grpc::ServerWriter<v1::TrackFrame>* writer) {
-  absl::StatusOr<std::shared_ptr<HostedSession>> hosted = registry_.Find(request->session_id(), TokenOf(*context));
+  absl::StatusOr<std::shared_ptr<HostedSession>> hosted = FindNamed(*context, request->session_id());
   if (!hosted.ok()) return ToGrpc(hosted.status());
   FrameBroadcaster& broadcaster = (*hosted)->broadcaster;
   absl::StatusOr<std::shared_ptr<Subscription>> subscription = broadcaster.Subscribe();
   if (!subscription.ok()) return ToGrpc(subscription.status());
   OpenStream open(registry_, **hosted, "SubscribeTracks");
+  // Initial metadata now tells the client that it is subscribed
+  // (ClientReader::WaitForInitialMetadata, then the key below): from here
+  // on it misses no frame.
+  context->AddInitialMetadata(kSubscribedKey, "1");
+  writer->SendInitialMetadata();
   // Waits in short slices so that a client that left is noticed.
   while (!context->IsCancelled()) {
     std::optional<v1::TrackFrame> frame =
@@ -205,7 +233,7 @@ grpc::Status PerceptionServiceImpl::SubscribeTracks(grpc::ServerContext* context
 
 grpc::Status PerceptionServiceImpl::GetSession(grpc::ServerContext* context, const v1::SessionRef* request,
                                                v1::SessionInfo* response) {
-  absl::StatusOr<std::shared_ptr<HostedSession>> hosted = registry_.Find(request->session_id(), TokenOf(*context));
+  absl::StatusOr<std::shared_ptr<HostedSession>> hosted = FindNamed(*context, request->session_id());
   if (!hosted.ok()) return ToGrpc(hosted.status());
   response->set_session_id((*hosted)->id);
   *response->mutable_config() = (*hosted)->config;
@@ -226,7 +254,7 @@ grpc::Status PerceptionServiceImpl::ListSessions(grpc::ServerContext*, const v1:
 
 grpc::Status PerceptionServiceImpl::GetStats(grpc::ServerContext* context, const v1::SessionRef* request,
                                              v1::SessionStatsMessage* response) {
-  absl::StatusOr<std::shared_ptr<HostedSession>> hosted = registry_.Find(request->session_id(), TokenOf(*context));
+  absl::StatusOr<std::shared_ptr<HostedSession>> hosted = FindNamed(*context, request->session_id());
   if (!hosted.ok()) return ToGrpc(hosted.status());
   std::lock_guard<std::mutex> lock((*hosted)->mutex);
   *response = StatsOf(**hosted);

@@ -19,6 +19,12 @@ namespace uavtrack::server {
 
 // Call metadata carrying a session's token: "authorization: Bearer <token>".
 inline constexpr char kAuthorizationKey[] = "authorization";
+// Initial metadata of a SubscribeTracks stream once the subscriber is in.
+inline constexpr char kSubscribedKey[] = "uavtrack-subscribed";
+// Trailing metadata of a call refused because another replica owns its
+// session (FAILED_PRECONDITION): that replica's address, for clients to
+// follow without parsing the status message.
+inline constexpr char kOwnerKey[] = "uavtrack-owner";
 
 class PerceptionServiceImpl final : public v1::PerceptionService::Service {
  public:
@@ -64,6 +70,10 @@ class PerceptionServiceImpl final : public v1::PerceptionService::Service {
   // Submit's part under the session's mutex.
   absl::StatusOr<std::vector<v1::TrackFrame>> SubmitDecoded(HostedSession& hosted,
                                                             absl::StatusOr<wire::DecodedScan> decoded);
+  // The session a call names, its token checked (SessionRegistry::Find);
+  // when another replica owns it, the owner also goes into the call's
+  // trailing metadata (kOwnerKey).
+  absl::StatusOr<std::shared_ptr<HostedSession>> FindNamed(grpc::ServerContext& context, const std::string& id);
   // The session named by a producer stream's first message, or why not.
   absl::StatusOr<std::shared_ptr<HostedSession>> OpenProducer(grpc::ServerContext& context,
                                                               const v1::ProcessRequest& first);

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "absl/strings/str_cat.h"
+#include "server/session_id.h"
 
 namespace uavtrack::server {
 
@@ -40,7 +41,21 @@ absl::Status ValidateServerOptions(const ServerOptions& options) {
   if (!tls.client_ca.empty() && !tls.enabled()) {
     return absl::InvalidArgumentError("tls_client_ca (mutual TLS) needs tls_cert and tls_key");
   }
+  if (!options.advertise_address.empty()) {
+    if (absl::Status valid = ValidateReplicaAddress(options.advertise_address); !valid.ok()) {
+      return absl::InvalidArgumentError(absl::StrCat("advertise_address: ", valid.message()));
+    }
+  } else if (DefaultAdvertiseAddress(options.address, 1).empty()) {
+    // Checked with any port: the bound one is known only once listening.
+    return absl::InvalidArgumentError(absl::StrCat("address \"", options.address,
+                                                   "\" is no <host>:<port> clients could dial; set advertise_address"));
+  }
   return absl::OkStatus();
+}
+
+std::string AdvertiseAddressFrom(absl::string_view flag, const char* environment) {
+  if (!flag.empty()) return std::string(flag);
+  return environment == nullptr ? "" : environment;
 }
 
 }  // namespace uavtrack::server

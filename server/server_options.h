@@ -35,6 +35,12 @@ EventLog StderrEventLog();
 struct ServerOptions {
   // host:port; port 0 picks a free one (PerceptionServer::port()).
   std::string address = "127.0.0.1:50051";
+  // host:port that clients dial to reach this server, when several replicas
+  // serve one service: session ids carry it (server/session_id.h), and a
+  // replica sends a client holding another's session there. Empty: the
+  // listening address with the bound port, which is right for one server
+  // but not behind a wildcard host (0.0.0.0) or a load balancer.
+  std::string advertise_address;
   int max_sessions = 64;
   int max_subscribers_per_session = 16;
   // More points in one scan is RESOURCE_EXHAUSTED; a detector's own
@@ -56,8 +62,18 @@ struct ServerOptions {
 };
 
 // InvalidArgument naming the field for a limit below 1, a non-positive
-// duration or half a TLS pair.
+// duration, half a TLS pair or an advertise_address that is not host:port.
 absl::Status ValidateServerOptions(const ServerOptions& options);
+
+// The environment variable a replica's advertised address may come from:
+// in a Kubernetes StatefulSet the pod's name is known from its environment,
+// not when its command line is written.
+inline constexpr char kAdvertiseAddressEnv[] = "UAVTRACK_ADVERTISE_ADDRESS";
+
+// The advertise address a server is given: the flag when it is set, else
+// the environment variable's value (`environment`, null when unset), else
+// empty (the bound address).
+std::string AdvertiseAddressFrom(absl::string_view flag, const char* environment);
 
 }  // namespace uavtrack::server
 

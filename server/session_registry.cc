@@ -11,6 +11,7 @@
 #include "absl/strings/str_format.h"
 #include "lib/core/status_macros.h"
 #include "lib/wire/frame_codec.h"
+#include "server/session_id.h"
 
 namespace uavtrack::server {
 namespace {
@@ -116,7 +117,7 @@ absl::StatusOr<std::shared_ptr<HostedSession>> SessionRegistry::Create(const v1:
       return absl::ResourceExhaustedError(
           absl::StrCat("the server already hosts ", limits_.max_sessions, " sessions (max_sessions)"));
     }
-    hosted->id = absl::StrCat("s", ++created_, "-", RandomHex().substr(0, 8));
+    hosted->id = MakeSessionId(absl::StrCat("s", ++created_, "-", RandomHex().substr(0, 8)), owner_);
     sessions_[hosted->id] = hosted;
   }
   Log(*hosted, absl::StrCat("created (", config.expected_sensors_size(), " expected sensors, reorder window ",
@@ -127,7 +128,16 @@ absl::StatusOr<std::shared_ptr<HostedSession>> SessionRegistry::Create(const v1:
 absl::StatusOr<SessionRegistry::SessionMap::iterator> SessionRegistry::FindLocked(const std::string& id,
                                                                                    const std::string& token) {
   const auto it = sessions_.find(id);
-  if (it == sessions_.end()) return absl::NotFoundError(absl::StrCat("session \"", id, "\": no such session"));
+  if (it == sessions_.end()) {
+    // Only the owner knows whether its session exists: another replica's
+    // id is a wrong address, not a missing session.
+    if (const std::string owner = OwnerOfSessionId(id); !owner.empty() && owner != owner_) {
+      return absl::FailedPreconditionError(
+          absl::StrCat("session \"", id, "\" is owned by replica ", owner,
+                       owner_.empty() ? "" : absl::StrCat(", not this one (", owner_, ")"), "; connect there"));
+    }
+    return absl::NotFoundError(absl::StrCat("session \"", id, "\": no such session"));
+  }
   if (!SameToken(it->second->token, token)) {
     return absl::PermissionDeniedError(absl::StrCat("session \"", id, "\": wrong or missing access token"));
   }
@@ -140,6 +150,16 @@ absl::StatusOr<std::shared_ptr<HostedSession>> SessionRegistry::Find(const std::
   UAVTRACK_ASSIGN_OR_RETURN(const SessionMap::iterator it, FindLocked(id, token));
   it->second->Touch();
   return it->second;
+}
+
+void SessionRegistry::SetOwner(const std::string& address) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  owner_ = address;
+}
+
+std::string SessionRegistry::owner() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return owner_;
 }
 
 std::vector<std::shared_ptr<HostedSession>> SessionRegistry::List() const {

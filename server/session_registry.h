@@ -88,12 +88,22 @@ class SessionRegistry {
   // ResourceExhausted past max_sessions; Unavailable once shutting down.
   absl::StatusOr<std::shared_ptr<HostedSession>> Create(const v1::SessionConfig& config);
 
-  // NotFound for an unknown id; PermissionDenied for a wrong or missing
-  // token (the same for every session, so that ids cannot be probed with
-  // tokens of other sessions). Touches the session.
+  // NotFound for an unknown id; FailedPrecondition, naming the owner, for
+  // the id of a session another replica owns (OwnerOfSessionId): the
+  // session may well exist, the call came to the wrong server; its token
+  // is the owner's to check. PermissionDenied for a wrong or missing token
+  // (the same for every session, so that ids cannot be probed with tokens
+  // of other sessions). Touches the session.
   absl::StatusOr<std::shared_ptr<HostedSession>> Find(const std::string& id, const std::string& token);
 
+  // As Find, then the session is ended.
   absl::Status Close(const std::string& id, const std::string& token);
+
+  // The advertised address of this replica, which the ids of sessions
+  // created from now on carry (server/session_id.h). Empty (the default):
+  // ids name no owner, and every id naming one is another replica's.
+  void SetOwner(const std::string& address);
+  std::string owner() const;
 
   // Closes every session unused for `idle` before `now` that has no open
   // stream (its held scans are processed and published first); their ids.
@@ -126,6 +136,7 @@ class SessionRegistry {
   std::mutex log_mutex_;
   mutable std::mutex mutex_;
   SessionMap sessions_;
+  std::string owner_;
   int64_t created_ = 0;
   bool shutting_down_ = false;
 };

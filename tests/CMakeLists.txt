@@ -147,7 +147,42 @@ protobuf_generate(
   IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
   PROTOC_OUT_DIR ${PROJECT_BINARY_DIR}/tests)
 uavtrack_test(server_test
-  SOURCES server/perception_service_test.cc server/perception_server_test.cc
-  DEPS uavtrack_service uavtrack_sim uavtrack_testing_server uavtrack_standard_services_proto)
+  SOURCES server/perception_service_test.cc server/perception_server_test.cc server/scale_out_test.cc
+  DEPS uavtrack_service uavtrack_client uavtrack_sim uavtrack_testing_server uavtrack_standard_services_proto)
 add_dependencies(server_test server_uavtrack_server)
 target_compile_definitions(server_test PRIVATE UAVTRACK_SERVER_BIN="$<TARGET_FILE:server_uavtrack_server>")
+
+# --- tests/client: the client programs end to end, as separate processes ---
+uavtrack_test(client_test
+  SOURCES client/end_to_end_test.cc
+  DEPS uavtrack_sim uavtrack_testing_server)
+add_dependencies(client_test server_uavtrack_server client_uavtrack_replay client_uavtrack_session
+                 client_uavtrack_ground_station)
+target_compile_definitions(client_test PRIVATE
+  UAVTRACK_SERVER_BIN="$<TARGET_FILE:server_uavtrack_server>"
+  UAVTRACK_REPLAY_BIN="$<TARGET_FILE:client_uavtrack_replay>"
+  UAVTRACK_SESSION_BIN="$<TARGET_FILE:client_uavtrack_session>"
+  UAVTRACK_GROUND_STATION_BIN="$<TARGET_FILE:client_uavtrack_ground_station>")
+
+# --- tests/deploy: the entrypoint, the systemd unit's command line and the manifests against the real server ---
+uavtrack_test(deploy_test
+  SOURCES deploy/deploy_test.cc deploy/yaml_subset.cc
+  DEPS uavtrack_client uavtrack_detect uavtrack_track uavtrack_testing_server absl::time)
+add_dependencies(deploy_test server_uavtrack_server client_uavtrack_health_check)
+target_compile_definitions(deploy_test PRIVATE
+  UAVTRACK_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy"
+  UAVTRACK_SERVER_BIN="$<TARGET_FILE:server_uavtrack_server>"
+  UAVTRACK_HEALTH_CHECK_BIN="$<TARGET_FILE:client_uavtrack_health_check>")
+
+# --- tests/livox and tests/client/livox_*: the Mid-360 bridge (issue 6) ---
+uavtrack_test(livox_test
+  SOURCES
+    livox/packet_test.cc
+    livox/frame_assembler_test.cc
+    livox/control_test.cc
+    livox/pose_source_test.cc
+    livox/packet_file_test.cc
+  DEPS uavtrack_livox uavtrack_io)
+uavtrack_test(livox_bridge_test
+  SOURCES client/livox_bridge_test.cc
+  DEPS uavtrack_livox_bridge uavtrack_service uavtrack_sim uavtrack_detect)

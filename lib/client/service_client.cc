@@ -55,7 +55,10 @@ absl::Status WriteTicket(const std::string& path, const SessionTicket& ticket) {
   {
     std::ofstream out(path, std::ios::trunc);
     if (!out) return absl::PermissionDeniedError(absl::StrCat("ticket: cannot write \"", path, "\""));
-    out << ticket.session_id << " " << ticket.access_token << "\n";
+    out << ticket.session_id << " " << ticket.access_token;
+    // Without an owner the file stays the two-field format older readers take.
+    if (!ticket.owner_address.empty()) out << " " << ticket.owner_address;
+    out << "\n";
     if (!out) return absl::DataLossError(absl::StrCat("ticket: writing \"", path, "\" failed"));
   }
   if (chmod(path.c_str(), S_IRUSR | S_IWUSR) != 0) {
@@ -69,11 +72,11 @@ absl::StatusOr<SessionTicket> ReadTicket(const std::string& path) {
   if (!text.ok()) return text.status();
   const std::vector<std::string> fields =
       absl::StrSplit(absl::StripAsciiWhitespace(*text), ' ', absl::SkipEmpty());
-  if (fields.size() != 2) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("ticket \"", path, "\": expected one line \"<session_id> <access_token>\""));
+  if (fields.size() != 2 && fields.size() != 3) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "ticket \"", path, "\": expected one line \"<session_id> <access_token> [<owner_address>]\""));
   }
-  return SessionTicket{fields[0], fields[1]};
+  return SessionTicket{fields[0], fields[1], fields.size() == 3 ? fields[2] : ""};
 }
 
 void Authorize(grpc::ClientContext& context, const SessionTicket& ticket) {
@@ -87,7 +90,7 @@ absl::StatusOr<SessionTicket> CreateSession(v1::PerceptionService::Stub& stub, c
   v1::CreateSessionResponse response;
   const grpc::Status status = stub.CreateSession(&context, request, &response);
   if (!status.ok()) return FromGrpc(status, "CreateSession");
-  return SessionTicket{response.session_id(), response.access_token()};
+  return SessionTicket{response.session_id(), response.access_token(), response.owner_address()};
 }
 
 absl::Status CloseSession(v1::PerceptionService::Stub& stub, const SessionTicket& ticket) {
@@ -97,6 +100,14 @@ absl::Status CloseSession(v1::PerceptionService::Stub& stub, const SessionTicket
   ref.set_session_id(ticket.session_id);
   v1::CloseSessionResponse response;
   return FromGrpc(stub.CloseSession(&context, ref, &response), "CloseSession");
+}
+
+std::string OwnerOf(const grpc::Status& status, const grpc::ClientContext& context) {
+  if (status.error_code() != grpc::StatusCode::FAILED_PRECONDITION) return "";
+  const auto& trailing = context.GetServerTrailingMetadata();
+  const auto it = trailing.find(kOwnerMetadataKey);
+  if (it == trailing.end()) return "";
+  return std::string(it->second.data(), it->second.size());
 }
 
 absl::Status FromGrpc(const grpc::Status& status, const std::string& what) {

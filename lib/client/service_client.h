@@ -36,10 +36,15 @@ absl::StatusOr<std::shared_ptr<grpc::Channel>> OpenChannel(const ConnectionOptio
 struct SessionTicket {
   std::string session_id;
   std::string access_token;
+  // host:port of the server replica that owns the session, to which every
+  // call naming it goes; empty when unknown (a ticket file of two fields).
+  // The initializer keeps {id, token} free of missing-field warnings.
+  std::string owner_address = {};
 };
 
-// The ticket file: one line "<session_id> <access_token>\n", readable by
-// its owner only (0600): it is the key to the session's tracks.
+// The ticket file: one line "<session_id> <access_token>[ <owner_address>]\n",
+// readable by its owner only (0600): it is the key to the session's
+// tracks. Files of two fields (no owner) are read as well.
 absl::Status WriteTicket(const std::string& path, const SessionTicket& ticket);
 absl::StatusOr<SessionTicket> ReadTicket(const std::string& path);
 
@@ -49,6 +54,15 @@ void Authorize(grpc::ClientContext& context, const SessionTicket& ticket);
 // A new session with `config`.
 absl::StatusOr<SessionTicket> CreateSession(v1::PerceptionService::Stub& stub, const v1::SessionConfig& config);
 absl::Status CloseSession(v1::PerceptionService::Stub& stub, const SessionTicket& ticket);
+
+// Trailing metadata of a call that went to a replica not owning its
+// session: the owner's host:port (server/perception_service_impl.h).
+inline constexpr char kOwnerMetadataKey[] = "uavtrack-owner";
+
+// The replica to connect to when a finished call failed because another
+// replica owns its session (FAILED_PRECONDITION with kOwnerMetadataKey);
+// empty for any other outcome. Redial there with the same ticket.
+std::string OwnerOf(const grpc::Status& status, const grpc::ClientContext& context);
 
 // grpc::Status -> absl::Status (the same canonical codes), the message
 // prefixed with what was being done: "CreateSession at 127.0.0.1:50051: ...".

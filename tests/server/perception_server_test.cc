@@ -8,11 +8,11 @@
 #include <fstream>
 #include <thread>
 
-#include <grpcpp/generic/generic_stub.h>
-
 #include "gmock/gmock.h"
 #include "google/protobuf/descriptor.pb.h"
 #include "gtest/gtest.h"
+#include "lib/client/health.h"
+#include "lib/client/raw_call.h"
 #include "lib/detect/detector.h"
 #include "lib/io/recorded_log.h"
 #include "lib/sim/scenario_log.h"
@@ -29,72 +29,27 @@ namespace {
 using ::testing::Contains;
 using ::testing::HasSubstr;
 
-// Calls `method` (a full path) with raw protobuf messages through the
-// generic stub: the standard services' messages have no C++ headers here.
-grpc::Status CallRaw(const std::shared_ptr<grpc::Channel>& channel, const std::string& method,
-                     const std::vector<std::string>& requests, std::vector<std::string>* responses) {
-  grpc::GenericStub stub(channel);
-  grpc::CompletionQueue queue;
-  grpc::ClientContext context;
-  context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(30));
-  std::unique_ptr<grpc::GenericClientAsyncReaderWriter> call = stub.PrepareCall(&context, method, &queue);
-  void* tag = nullptr;
-  bool ok = false;
-  const auto step = [&](void* expected) {
-    EXPECT_TRUE(queue.Next(&tag, &ok));
-    EXPECT_EQ(tag, expected);
-    return ok;
-  };
-  int tags[4];
-  call->StartCall(&tags[0]);
-  if (step(&tags[0])) {
-    for (const std::string& request : requests) {
-      grpc::Slice slice(request);
-      grpc::ByteBuffer buffer(&slice, 1);
-      call->Write(buffer, &tags[1]);
-      if (!step(&tags[1])) break;
-    }
-    call->WritesDone(&tags[2]);
-    step(&tags[2]);
-    while (true) {
-      grpc::ByteBuffer buffer;
-      call->Read(&buffer, &tags[3]);
-      if (!step(&tags[3])) break;
-      std::vector<grpc::Slice> slices;
-      (void)buffer.Dump(&slices);
-      std::string bytes;
-      for (const grpc::Slice& s : slices) bytes.append(reinterpret_cast<const char*>(s.begin()), s.size());
-      responses->push_back(std::move(bytes));
-    }
-  }
-  grpc::Status status;
-  call->Finish(&status, &tags[0]);
-  step(&tags[0]);
-  queue.Shutdown();
-  while (queue.Next(&tag, &ok)) {
-  }
-  return status;
-}
+// The standard services' messages have no C++ headers here: they are
+// called through the generic stub with raw bytes (lib/client/raw_call.h).
+using client::CallRaw;
 
-testing::HealthCheckResponse::ServingStatus Health(const std::shared_ptr<grpc::Channel>& channel,
-                                                   const std::string& service, grpc::Status* status) {
-  testing::HealthCheckRequest request;
-  request.set_service(service);
-  std::vector<std::string> responses;
-  *status = CallRaw(channel, "/grpc.health.v1.Health/Check", {request.SerializeAsString()}, &responses);
-  testing::HealthCheckResponse response;
-  if (responses.size() == 1) response.ParseFromString(responses[0]);
-  return response.status();
+client::HealthStatus Health(const std::shared_ptr<grpc::Channel>& channel, const std::string& service,
+                            grpc::Status* status) {
+  absl::StatusOr<client::HealthStatus> health = client::HealthCheck(channel, service);
+  *status = health.ok() ? grpc::Status::OK
+                        : grpc::Status(static_cast<grpc::StatusCode>(health.status().code()),
+                                       std::string(health.status().message()));
+  return health.value_or(client::health::HealthCheckResponse::UNKNOWN);
 }
 
 TEST(PerceptionServerTest, HealthAnswersServingForTheServerAndTheService) {
   TestServer server;
   ASSERT_NE(server.server(), nullptr);
   grpc::Status status;
-  EXPECT_EQ(Health(server.channel(), "", &status), testing::HealthCheckResponse::SERVING);
+  EXPECT_EQ(Health(server.channel(), "", &status), client::health::HealthCheckResponse::SERVING);
   EXPECT_TRUE(status.ok()) << status.error_message();
   EXPECT_EQ(Health(server.channel(), "uavtrack.v1.PerceptionService", &status),
-            testing::HealthCheckResponse::SERVING);
+            client::health::HealthCheckResponse::SERVING);
   EXPECT_TRUE(status.ok());
   Health(server.channel(), "no.such.Service", &status);
   EXPECT_EQ(status.error_code(), grpc::StatusCode::NOT_FOUND);

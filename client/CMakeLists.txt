@@ -1,0 +1,34 @@
+# The client programs (issue 6): thin programs over lib/client and the
+# generated stubs. Each binary is named after its file.
+add_library(uavtrack_client_programs
+  client_flags.cc
+  log_replay.cc
+  scan_source.cc
+  track_board.cc)
+target_include_directories(uavtrack_client_programs PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(uavtrack_client_programs
+  PUBLIC uavtrack_client uavtrack_wire uavtrack_io uavtrack_detect uavtrack_track absl::flags
+  PRIVATE uavtrack_warnings)
+
+foreach(program uavtrack_replay uavtrack_session uavtrack_ground_station)
+  add_executable(client_${program} ${program}.cc)
+  set_target_properties(client_${program} PROPERTIES OUTPUT_NAME ${program})
+  target_link_libraries(client_${program} PRIVATE uavtrack_client_programs uavtrack_cli uavtrack_report uavtrack_warnings)
+endforeach()
+
+# --- The Livox Mid-360 bridge (issue 6): its logic in a library the tests drive ---
+add_library(uavtrack_livox_bridge livox_bridge.cc)
+target_include_directories(uavtrack_livox_bridge PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(uavtrack_livox_bridge
+  PUBLIC uavtrack_livox uavtrack_client uavtrack_wire gRPC::grpc++
+  PRIVATE uavtrack_warnings)
+add_executable(client_uavtrack_livox_bridge uavtrack_livox_bridge.cc)
+set_target_properties(client_uavtrack_livox_bridge PROPERTIES OUTPUT_NAME uavtrack_livox_bridge)
+target_link_libraries(client_uavtrack_livox_bridge
+  PRIVATE uavtrack_livox_bridge uavtrack_client_programs uavtrack_cli absl::flags uavtrack_warnings)
+
+# uavtrack_health_check: grpc.health.v1 Check, exit 0 when SERVING; the
+# container and compose health checks run it (deploy/).
+add_executable(client_uavtrack_health_check uavtrack_health_check.cc)
+set_target_properties(client_uavtrack_health_check PROPERTIES OUTPUT_NAME uavtrack_health_check)
+target_link_libraries(client_uavtrack_health_check PRIVATE uavtrack_client uavtrack_cli uavtrack_warnings)

@@ -1,0 +1,233 @@
+#include "client/livox_bridge.h"
+
+#include <arpa/inet.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include "absl/strings/str_cat.h"
+#include "lib/wire/scan_codec.h"
+
+namespace uavtrack::client {
+
+// ---------------------------------------------------------------------------
+// PublishScansSink
+
+PublishScansSink::PublishScansSink(std::shared_ptr<grpc::Channel> channel, SessionTicket ticket,
+                                   std::function<void(const std::string&)> log)
+    : stub_(v1::PerceptionService::NewStub(channel)), ticket_(std::move(ticket)), log_(std::move(log)) {}
+
+PublishScansSink::~PublishScansSink() { Close().IgnoreError(); }
+
+absl::Status PublishScansSink::Open() {
+  context_ = std::make_unique<grpc::ClientContext>();
+  Authorize(*context_, ticket_);
+  response_.Clear();
+  writer_ = stub_->PublishScans(context_.get(), &response_);
+  v1::ProcessRequest first;
+  first.mutable_session()->set_session_id(ticket_.session_id);
+  ++streams_opened_;
+  if (!writer_->Write(first)) return FinishStream();
+  return absl::OkStatus();
+}
+
+absl::Status PublishScansSink::FinishStream() {
+  if (writer_ == nullptr) return absl::OkStatus();
+  writer_->WritesDone();
+  const grpc::Status status = writer_->Finish();
+  writer_.reset();
+  context_.reset();
+  return FromGrpc(status, "PublishScans");
+}
+
+absl::Status PublishScansSink::Publish(const Scan& scan, const Pose& pose) {
+  if (writer_ == nullptr) {
+    if (absl::Status s = Open(); !s.ok()) {
+      if (log_) log_(absl::StrCat("stream did not open: ", s.ToString()));
+      return s;
+    }
+    if (streams_opened_ > 1 && log_) log_("PublishScans stream reopened");
+  }
+  v1::ProcessRequest request;
+  *request.mutable_scan() = wire::EncodeScan(scan, pose);
+  if (writer_->Write(request)) {
+    ++scans_written_;
+    return absl::OkStatus();
+  }
+  // The stream ended under us: its status says why (a refused scan, the
+  // server going away, the session closed). The next scan reopens it.
+  absl::Status status = FinishStream();
+  if (status.ok()) status = absl::UnavailableError("PublishScans: the stream ended");
+  if (log_) log_(absl::StrCat("PublishScans stream ended: ", status.ToString()));
+  return status;
+}
+
+absl::Status PublishScansSink::Close() {
+  const absl::Status status = FinishStream();
+  if (status.ok() && log_ && streams_opened_ > 0) {
+    log_(absl::StrCat("PublishScans: server accepted ", response_.scans_accepted(), " scans on the last stream"));
+  }
+  return status;
+}
+
+// ---------------------------------------------------------------------------
+// LivoxBridge
+
+absl::StatusOr<std::unique_ptr<LivoxBridge>> LivoxBridge::Create(BridgeOptions options, livox::PoseSource* pose,
+                                                                 ScanSink* sink,
+                                                                 std::function<void(const std::string&)> log,
+                                                                 livox::PacketFileWriter* recorder) {
+  if (pose == nullptr || sink == nullptr) return absl::InvalidArgumentError("a bridge needs a pose source and a sink");
+  if (options.max_frames < 0) return absl::InvalidArgumentError("max_frames must not be negative");
+  absl::StatusOr<livox::FrameAssembler> assembler = livox::FrameAssembler::Create(options.assembler);
+  if (!assembler.ok()) return assembler.status();
+  return std::unique_ptr<LivoxBridge>(
+      new LivoxBridge(std::move(options), *std::move(assembler), pose, sink, std::move(log), recorder));
+}
+
+bool LivoxBridge::done() const { return options_.max_frames > 0 && frames_assembled_ >= options_.max_frames; }
+
+void LivoxBridge::HandleDatagram(absl::Span<const uint8_t> datagram) {
+  if (recorder_ != nullptr && !recorder_failed_) {
+    if (absl::Status s = recorder_->Write(datagram); !s.ok()) {
+      recorder_failed_ = true;
+      Log(absl::StrCat("recording stopped: ", s.ToString()));
+    }
+  }
+  std::vector<Scan> scans;
+  assembler_.AddDatagram(datagram, &scans);
+  Send(scans);
+  {
+    std::lock_guard<std::mutex> lock(handled_mutex_);
+    ++handled_;
+  }
+  handled_cv_.notify_all();
+}
+
+void LivoxBridge::Send(std::vector<Scan>& scans) {
+  for (Scan& scan : scans) {
+    if (done()) {
+      ++counters_.frames_over_limit;
+      continue;
+    }
+    ++frames_assembled_;
+    absl::StatusOr<Pose> pose = pose_->At(scan.t_ns);
+    if (!pose.ok()) {
+      ++counters_.frames_without_pose;
+      Log(absl::StrCat("frame at ", scan.t_ns, " ns not sent: ", pose.status().ToString()));
+    } else if (absl::Status s = sink_->Publish(scan, *pose); !s.ok()) {
+      ++counters_.frames_not_sent;
+    } else {
+      ++counters_.frames_sent;
+    }
+    if (options_.stats_every > 0 && frames_assembled_ % options_.stats_every == 0) Log(FormatStats());
+  }
+}
+
+absl::Status LivoxBridge::RunUdp(livox::UdpSocket& socket, const std::atomic<bool>& stop) {
+  while (!stop && !done()) {
+    // The timeout only bounds how long a stop request waits.
+    absl::StatusOr<std::optional<std::vector<uint8_t>>> got = socket.Receive(200);
+    if (!got.ok()) return got.status();
+    if (got->has_value()) HandleDatagram(**got);
+  }
+  return absl::OkStatus();
+}
+
+absl::Status LivoxBridge::Replay(const std::string& path, const std::atomic<bool>& stop) {
+  const absl::Status status = livox::ReadPacketFile(path, [&](absl::Span<const uint8_t> d) {
+    if (stop || done()) return absl::CancelledError("stopped");
+    HandleDatagram(d);
+    return absl::OkStatus();
+  });
+  return absl::IsCancelled(status) ? absl::OkStatus() : status;
+}
+
+absl::Status LivoxBridge::Finish() {
+  std::vector<Scan> scans;
+  assembler_.Flush(&scans);
+  Send(scans);
+  return sink_->Close();
+}
+
+bool LivoxBridge::WaitForDatagrams(int64_t n, std::chrono::milliseconds timeout) {
+  std::unique_lock<std::mutex> lock(handled_mutex_);
+  return handled_cv_.wait_for(lock, timeout, [&] { return handled_ >= n; });
+}
+
+std::string LivoxBridge::FormatStats() const {
+  return absl::StrCat(livox::FormatCounters(assembler_.counters()), " frames_sent ", counters_.frames_sent,
+                      " frames_without_pose ", counters_.frames_without_pose, " frames_not_sent ",
+                      counters_.frames_not_sent);
+}
+
+// ---------------------------------------------------------------------------
+// The control command
+
+namespace {
+
+// The local address the kernel would send to the sensor from: a connected
+// UDP socket's own address (nothing is sent).
+absl::StatusOr<std::string> LocalAddressTowards(const sockaddr_in& sensor) {
+  const int fd = socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  if (fd < 0) return absl::InternalError("socket");
+  sockaddr_in local{};
+  socklen_t len = sizeof local;
+  const bool ok = connect(fd, reinterpret_cast<const sockaddr*>(&sensor), sizeof sensor) == 0 &&
+                  getsockname(fd, reinterpret_cast<sockaddr*>(&local), &len) == 0;
+  close(fd);
+  if (!ok) return absl::UnavailableError("no route to the sensor");
+  char text[INET_ADDRSTRLEN];
+  inet_ntop(AF_INET, &local.sin_addr, text, sizeof text);
+  return std::string(text);
+}
+
+}  // namespace
+
+absl::Status SendDestinationCommand(const ControlOptions& options,
+                                    const std::function<void(const std::string&)>& log) {
+  std::string host_ip = options.host_ip;
+  if (host_ip.empty()) {
+    absl::StatusOr<std::string> local = LocalAddressTowards(options.sensor);
+    if (!local.ok()) return local.status();
+    host_ip = *local;
+  }
+  absl::StatusOr<std::array<uint8_t, 4>> ip = livox::ParseIpv4(host_ip);
+  if (!ip.ok()) return ip.status();
+  // Any local port: the sensor answers to the request's source (notes §1.1
+  // recommend 56101, which a second program may hold).
+  absl::StatusOr<livox::UdpSocket> socket = livox::UdpSocket::Bind("0.0.0.0:0");
+  if (!socket.ok()) return socket.status();
+  char sensor_text[INET_ADDRSTRLEN];
+  inet_ntop(AF_INET, &options.sensor.sin_addr, sensor_text, sizeof sensor_text);
+  for (int attempt = 1; attempt <= options.attempts; ++attempt) {
+    livox::DestinationCommand command;
+    command.host_ip = *ip;
+    command.host_port = options.host_port;
+    command.seq_num = static_cast<uint32_t>(attempt);
+    const std::vector<uint8_t> bytes = livox::EncodeDestinationCommand(command);
+    if (log) {
+      log(absl::StrCat("control: asking ", sensor_text, ":", ntohs(options.sensor.sin_port),
+                       " to send point clouds to ", host_ip, ":", options.host_port, " and to sample (attempt ",
+                       attempt, ")"));
+    }
+    if (absl::Status s = socket->SendTo(bytes, options.sensor); !s.ok()) return s;
+    // Answers other than our ACK (late ACKs of an earlier attempt, noise)
+    // are skipped until the attempt's time is up.
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(options.timeout_ms);
+    while (true) {
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+      if (left.count() <= 0) break;
+      absl::StatusOr<std::optional<std::vector<uint8_t>>> got = socket->Receive(static_cast<int>(left.count()));
+      if (!got.ok()) return got.status();
+      if (!got->has_value()) break;
+      const absl::Status ack = livox::CheckSetParametersAck(**got, command.seq_num);
+      if (absl::IsInvalidArgument(ack)) continue;  // not our ACK
+      if (log) log(ack.ok() ? "control: the sensor acknowledged" : absl::StrCat("control: ", ack.ToString()));
+      return ack;
+    }
+  }
+  return absl::DeadlineExceededError(absl::StrCat("control: no ACK from ", sensor_text, " after ", options.attempts,
+                                                  " attempts"));
+}
+
+}  // namespace uavtrack::client

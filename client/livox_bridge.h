@@ -1,0 +1,173 @@
+// The Livox Mid-360 bridge's logic, without a process: datagrams (from a UDP
+// socket or a recorded packet file) -> FrameAssembler -> a pose per scan ->
+// a ScanSink (the service's PublishScans, or a vector in tests). The
+// program (uavtrack_livox_bridge.cc) only parses flags and wires these up.
+#ifndef UAVTRACK_CLIENT_LIVOX_BRIDGE_H_
+#define UAVTRACK_CLIENT_LIVOX_BRIDGE_H_
+
+#include <netinet/in.h>
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <grpcpp/grpcpp.h>
+
+#include "absl/status/status.h"
+#include "absl/types/span.h"
+#include "lib/client/service_client.h"
+#include "lib/core/pose.h"
+#include "lib/core/scan.h"
+#include "lib/livox/control.h"
+#include "lib/livox/frame_assembler.h"
+#include "lib/livox/packet_file.h"
+#include "lib/livox/pose_source.h"
+#include "lib/livox/udp_socket.h"
+#include "uavtrack/v1/perception_service.grpc.pb.h"
+
+namespace uavtrack::client {
+
+// Where finished scans go.
+class ScanSink {
+ public:
+  virtual ~ScanSink() = default;
+  // An error drops this scan (counted); the next scan is tried again.
+  virtual absl::Status Publish(const Scan& scan, const Pose& pose) = 0;
+  // Ends the stream, waiting for the server to take what was written.
+  virtual absl::Status Close() = 0;
+};
+
+// One PublishScans stream of a session, opened at the first scan and
+// reopened at the next scan after it ends (server restart, network, a
+// refused scan): one scan is lost per break, the status is logged.
+class PublishScansSink : public ScanSink {
+ public:
+  PublishScansSink(std::shared_ptr<grpc::Channel> channel, SessionTicket ticket,
+                   std::function<void(const std::string&)> log);
+  ~PublishScansSink() override;
+
+  absl::Status Publish(const Scan& scan, const Pose& pose) override;
+  absl::Status Close() override;
+
+  int64_t streams_opened() const { return streams_opened_; }
+  int64_t scans_written() const { return scans_written_; }
+
+ private:
+  absl::Status Open();
+  absl::Status FinishStream();  // the stream's final status
+
+  std::unique_ptr<v1::PerceptionService::Stub> stub_;
+  SessionTicket ticket_;
+  std::function<void(const std::string&)> log_;
+  std::unique_ptr<grpc::ClientContext> context_;
+  std::unique_ptr<grpc::ClientWriter<v1::ProcessRequest>> writer_;
+  v1::PublishScansResponse response_;
+  int64_t streams_opened_ = 0;
+  int64_t scans_written_ = 0;
+};
+
+struct BridgeCounters {
+  int64_t frames_sent = 0;          // published
+  int64_t frames_without_pose = 0;  // the pose source had none: not sent
+  int64_t frames_not_sent = 0;      // the sink refused them
+  int64_t frames_over_limit = 0;    // assembled after --max_frames: not sent
+};
+
+struct BridgeOptions {
+  livox::AssemblerOptions assembler;
+  int64_t max_frames = 0;  // stop after this many assembled frames; 0: never
+  int stats_every = 0;     // log the counters every N frames; 0: never
+};
+
+class LivoxBridge {
+ public:
+  // `pose` and `sink` must outlive the bridge; `log` gets one line per event
+  // (may be empty). `recorder`, when given, gets every datagram received.
+  static absl::StatusOr<std::unique_ptr<LivoxBridge>> Create(BridgeOptions options, livox::PoseSource* pose,
+                                                             ScanSink* sink,
+                                                             std::function<void(const std::string&)> log = {},
+                                                             livox::PacketFileWriter* recorder = nullptr);
+
+  // One datagram as received.
+  void HandleDatagram(absl::Span<const uint8_t> datagram);
+
+  // Receives on `socket` until `stop` is set or max_frames frames are done.
+  // Errors only for a failing socket.
+  absl::Status RunUdp(livox::UdpSocket& socket, const std::atomic<bool>& stop);
+
+  // Every datagram of a recorded packet file (packet_file.h), as fast as
+  // the sink takes the scans, until its end, `stop` or max_frames.
+  absl::Status Replay(const std::string& path, const std::atomic<bool>& stop);
+
+  // Emits and sends the frame in progress (unless max_frames is reached)
+  // and closes the sink. Returns the sink's final status.
+  absl::Status Finish();
+
+  bool done() const;  // max_frames reached
+
+  // Thread-safe: for a test sending datagrams to wait until the bridge has
+  // taken them (a real event, not a sleep); false after `timeout`.
+  bool WaitForDatagrams(int64_t n, std::chrono::milliseconds timeout);
+
+  // Copies of the counters (not thread-safe against a running RunUdp
+  // except datagrams_handled).
+  const livox::AssemblerCounters& assembler_counters() const { return assembler_.counters(); }
+  const BridgeCounters& counters() const { return counters_; }
+  int64_t datagrams_handled() const { return handled_; }
+
+  // Every counter on one line.
+  std::string FormatStats() const;
+
+ private:
+  LivoxBridge(BridgeOptions options, livox::FrameAssembler assembler, livox::PoseSource* pose, ScanSink* sink,
+              std::function<void(const std::string&)> log, livox::PacketFileWriter* recorder)
+      : options_(std::move(options)),
+        assembler_(std::move(assembler)),
+        pose_(pose),
+        sink_(sink),
+        log_(std::move(log)),
+        recorder_(recorder) {}
+  void Send(std::vector<Scan>& scans);
+  void Log(const std::string& line) const {
+    if (log_) log_(line);
+  }
+
+  BridgeOptions options_;
+  livox::FrameAssembler assembler_;
+  livox::PoseSource* pose_;
+  ScanSink* sink_;
+  std::function<void(const std::string&)> log_;
+  livox::PacketFileWriter* recorder_;
+  BridgeCounters counters_;
+  int64_t frames_assembled_ = 0;
+  bool recorder_failed_ = false;
+
+  std::mutex handled_mutex_;
+  std::condition_variable handled_cv_;
+  std::atomic<int64_t> handled_{0};
+};
+
+// The optional active mode (MID360_PROTOCOL.md §1.2, §6): sends the sensor
+// cmd 0x0100 setting its point-cloud destination to host_ip:host_port and
+// its work mode to SAMPLING, and waits for the ACK.
+struct ControlOptions {
+  sockaddr_in sensor{};         // the sensor's control address (port 56100)
+  std::string host_ip;          // empty: the local address the kernel routes to the sensor from
+  uint16_t host_port = livox::kPointCloudHostPort;
+  int attempts = 3;
+  int timeout_ms = 1000;        // per attempt
+};
+// OK on a success ACK; DeadlineExceeded when no ACK came; the sensor's
+// refusal (FailedPrecondition) otherwise. Logs what it sends.
+absl::Status SendDestinationCommand(const ControlOptions& options, const std::function<void(const std::string&)>& log);
+
+}  // namespace uavtrack::client
+
+#endif  // UAVTRACK_CLIENT_LIVOX_BRIDGE_H_

@@ -1,0 +1,50 @@
+// What the ground station knows of each session: its latest tracks, when
+// each was first seen (for its age), and every track row received, kept to
+// write as CSV and draw as a map.
+#ifndef UAVTRACK_CLIENT_TRACK_BOARD_H_
+#define UAVTRACK_CLIENT_TRACK_BOARD_H_
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "lib/core/track_estimate.h"
+#include "uavtrack/v1/perception_service.pb.h"
+
+namespace uavtrack::client {
+
+class TrackBoard {
+ public:
+  // Takes a frame of `session`; false (and nothing changes) for a frame not
+  // later than the session's latest: a resubscription starts with the latest
+  // frame again, and several sensors' frames of one instant share tracks.
+  bool Update(const std::string& session, const v1::TrackFrame& frame);
+
+  // The latest tracks of every session as a fixed-width table: session,
+  // id, status, position (m, G), velocity (m/s), speed, age (s since the
+  // track was first seen).
+  std::string Table() const;
+
+  // Every track row of `session` received, in time order (the tools' track
+  // CSV rows).
+  const std::vector<TrackEstimate>& rows(const std::string& session) const;
+  std::vector<std::string> sessions() const;
+
+  // One JSON object per track of a frame, one per line.
+  static std::string JsonLines(const std::string& session, const v1::TrackFrame& frame);
+
+ private:
+  struct SessionState {
+    int64_t latest_t_ns = 0;
+    bool any = false;
+    std::vector<TrackEstimate> latest;
+    std::map<int64_t, int64_t> first_seen_ns;  // by track id
+    std::vector<TrackEstimate> rows;
+  };
+  std::map<std::string, SessionState> sessions_;
+};
+
+}  // namespace uavtrack::client
+
+#endif  // UAVTRACK_CLIENT_TRACK_BOARD_H_

@@ -1,0 +1,238 @@
+// uavtrack_ground_station: subscribes to the tracks of one or more sessions
+// of uavtrack_server, shows them in a live table on a terminal, writes them
+// as CSV and JSON lines, draws an SVG map of their history on exit (or on
+// SIGUSR1), and reconnects with back-off when the server goes away.
+#include <pthread.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <csignal>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "absl/flags/flag.h"
+#include "absl/strings/str_cat.h"
+#include "absl/time/time.h"
+#include "client/client_flags.h"
+#include "client/track_board.h"
+#include "lib/cli/command_line.h"
+#include "lib/io/track_file.h"
+#include "lib/report/xy_plot_svg.h"
+
+ABSL_FLAG(std::vector<std::string>, ticket, {},
+          "Ticket file(s) of the session(s) to follow, comma-separated. Required. A ticket file re-read after "
+          "the server restarts follows the session that replaced it.");
+ABSL_FLAG(std::string, csv, "",
+          "Write the tracks (all statuses) as the tools' track CSV; with several sessions, one file each, "
+          "the session id before the extension.");
+ABSL_FLAG(std::string, jsonl, "", "Write one JSON object per track per frame to this file.");
+ABSL_FLAG(std::string, svg, "", "Draw the tracks' history (confirmed) as an SVG map here on exit and on SIGUSR1.");
+ABSL_FLAG(std::string, table, "auto", "Live table of tracks refreshed in place: auto (on a terminal), on, off.");
+ABSL_FLAG(absl::Duration, max_backoff, absl::Seconds(10), "Longest wait between reconnection attempts.");
+
+namespace {
+
+using namespace uavtrack;
+
+constexpr char kUsage[] =
+    "uavtrack_ground_station --ticket FILE[,FILE...] [--server 127.0.0.1:50051] [--csv tracks.csv]\n"
+    "                        [--jsonl tracks.jsonl] [--svg map.svg]\n\n"
+    "Follows the tracks of sessions of uavtrack_server. Prints \"subscribed to session ID\" once it misses\n"
+    "no frame of it; ends when every session was closed (exit 0), on SIGINT/SIGTERM (exit 0, files\n"
+    "written), or on a ticket the server refuses at the start (exit 1). Reconnects with back-off (0.5 s,\n"
+    "doubling up to --max_backoff) when the server is unavailable, and says so on stderr.";
+
+std::string PathFor(const std::string& path, const std::string& session, bool several) {
+  if (!several) return path;
+  const size_t dot = path.rfind('.');
+  return dot == std::string::npos ? path + "-" + session : path.substr(0, dot) + "-" + session + path.substr(dot);
+}
+
+class GroundStation {
+ public:
+  explicit GroundStation(bool table) : table_(table) {
+    if (!absl::GetFlag(FLAGS_jsonl).empty()) jsonl_.open(absl::GetFlag(FLAGS_jsonl), std::ios::trunc);
+  }
+
+  // Follows the session of one ticket file until it closes or Stop().
+  absl::Status Follow(const std::string& ticket_path) {
+    absl::StatusOr<client::SessionTicket> ticket = client::ReadTicket(ticket_path);
+    if (!ticket.ok()) return ticket.status();
+    // The replica that owns the session (several replicas), else --server.
+    absl::StatusOr<std::shared_ptr<grpc::Channel>> channel =
+        client::OpenChannel(client::ConnectionFromFlags(&*ticket));
+    if (!channel.ok()) return channel.status();
+    std::unique_ptr<v1::PerceptionService::Stub> stub = v1::PerceptionService::NewStub(*channel);
+    auto backoff = std::chrono::milliseconds(500);
+    bool ever_subscribed = false;
+    while (!stopping_) {
+      auto context = std::make_shared<grpc::ClientContext>();
+      client::Authorize(*context, *ticket);
+      Register(context);
+      v1::SessionRef ref;
+      ref.set_session_id(ticket->session_id);
+      std::unique_ptr<grpc::ClientReader<v1::TrackFrame>> reader = stub->SubscribeTracks(context.get(), ref);
+      reader->WaitForInitialMetadata();
+      if (context->GetServerInitialMetadata().count("uavtrack-subscribed") > 0) {
+        ever_subscribed = true;
+        backoff = std::chrono::milliseconds(500);
+        Announce("subscribed to session " + ticket->session_id);
+      }
+      v1::TrackFrame frame;
+      while (reader->Read(&frame)) Take(ticket->session_id, frame);
+      const grpc::Status status = reader->Finish();
+      Unregister(context);
+      if (stopping_) break;
+      if (status.error_code() == grpc::StatusCode::CANCELLED) {
+        Say(absl::StrCat("session ", ticket->session_id, " ended: ", status.error_message()));
+        return absl::OkStatus();
+      }
+      if ((status.error_code() == grpc::StatusCode::NOT_FOUND ||
+           status.error_code() == grpc::StatusCode::PERMISSION_DENIED) && !ever_subscribed) {
+        return client::FromGrpc(status, "SubscribeTracks " + ticket->session_id);
+      }
+      if (status.error_code() == grpc::StatusCode::NOT_FOUND ||
+          status.error_code() == grpc::StatusCode::PERMISSION_DENIED) {
+        // The server restarted without the session: a new one may be in
+        // the ticket file.
+        absl::StatusOr<client::SessionTicket> again = client::ReadTicket(ticket_path);
+        if (again.ok() && again->session_id != ticket->session_id) {
+          Say(absl::StrCat("following session ", again->session_id, " (new in ", ticket_path, ")"));
+          ticket = again;
+          channel = client::OpenChannel(client::ConnectionFromFlags(&*ticket));
+          if (!channel.ok()) return channel.status();
+          stub = v1::PerceptionService::NewStub(*channel);
+          continue;
+        }
+      }
+      Say(absl::StrCat("server unavailable for session ", ticket->session_id, " (", status.error_message(),
+                       "); reconnecting in ", backoff.count(), " ms"));
+      std::unique_lock<std::mutex> lock(mutex_);
+      stop_.wait_for(lock, backoff, [this] { return stopping_.load(); });
+      backoff = std::min<std::chrono::milliseconds>(backoff * 2, absl::ToChronoMilliseconds(absl::GetFlag(FLAGS_max_backoff)));
+    }
+    return absl::OkStatus();
+  }
+
+  // A line on stdout, for scripts that wait for it.
+  void Announce(const std::string& line) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::fprintf(stdout, "%s\n", line.c_str());
+    std::fflush(stdout);
+  }
+
+  void Stop() {
+    stopping_ = true;
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const auto& context : contexts_) context->TryCancel();
+    stop_.notify_all();
+  }
+
+  // Writes the CSV and SVG files; the error of the first that fails.
+  absl::Status WriteFiles() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const std::vector<std::string> sessions = board_.sessions();
+    if (!absl::GetFlag(FLAGS_csv).empty()) {
+      for (const std::string& s : sessions) {
+        if (absl::Status st = io::WriteTrackFile(PathFor(absl::GetFlag(FLAGS_csv), s, sessions.size() > 1), board_.rows(s));
+            !st.ok()) {
+          return st;
+        }
+      }
+    }
+    if (!absl::GetFlag(FLAGS_svg).empty()) {
+      std::vector<TrackEstimate> all;
+      for (const std::string& s : sessions) all.insert(all.end(), board_.rows(s).begin(), board_.rows(s).end());
+      absl::StatusOr<std::string> svg = report::RenderXyPlotSvg(report::MakeTrackPlot("tracks", {}, all));
+      if (!svg.ok()) return svg.status();
+      std::ofstream out(absl::GetFlag(FLAGS_svg), std::ios::trunc);
+      out << *svg;
+      if (!out) return absl::PermissionDeniedError("cannot write " + absl::GetFlag(FLAGS_svg));
+    }
+    return absl::OkStatus();
+  }
+
+  void Say(const std::string& line) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::fprintf(stderr, "%s\n", line.c_str());
+  }
+
+ private:
+  void Take(const std::string& session, const v1::TrackFrame& frame) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!board_.Update(session, frame)) return;
+    if (jsonl_.is_open()) jsonl_ << client::TrackBoard::JsonLines(session, frame) << std::flush;
+    if (table_) std::fprintf(stdout, "\x1b[H\x1b[2J%s", board_.Table().c_str());
+    std::fflush(stdout);
+  }
+  void Register(const std::shared_ptr<grpc::ClientContext>& context) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    contexts_.push_back(context);
+    if (stopping_) context->TryCancel();
+  }
+  void Unregister(const std::shared_ptr<grpc::ClientContext>& context) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    contexts_.erase(std::remove(contexts_.begin(), contexts_.end(), context), contexts_.end());
+  }
+
+  const bool table_;
+  std::mutex mutex_;
+  std::condition_variable stop_;
+  std::atomic<bool> stopping_{false};
+  std::vector<std::shared_ptr<grpc::ClientContext>> contexts_;
+  client::TrackBoard board_;
+  std::ofstream jsonl_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  cli::ParseCommandLine(argc, argv, kUsage);
+  const std::vector<std::string> tickets = absl::GetFlag(FLAGS_ticket);
+  if (tickets.empty()) return cli::ReportError(absl::InvalidArgumentError("--ticket is required"));
+  const std::string table = absl::GetFlag(FLAGS_table);
+  if (table != "auto" && table != "on" && table != "off") {
+    return cli::ReportError(absl::InvalidArgumentError("--table: auto, on or off"));
+  }
+  sigset_t signals;
+  sigemptyset(&signals);
+  for (int s : {SIGINT, SIGTERM, SIGUSR1}) sigaddset(&signals, s);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);  // taken by sigwait below
+
+  GroundStation station(table == "on" || (table == "auto" && isatty(STDOUT_FILENO)));
+
+  std::vector<absl::Status> results(tickets.size());
+  std::vector<std::thread> followers;
+  std::atomic<size_t> done{0};
+  for (size_t i = 0; i < tickets.size(); ++i) {
+    followers.emplace_back([&, i] {
+      results[i] = station.Follow(tickets[i]);
+      if (++done == tickets.size()) kill(getpid(), SIGTERM);  // wakes the sigwait below
+    });
+  }
+  while (true) {
+    int signal = 0;
+    sigwait(&signals, &signal);
+    if (signal == SIGUSR1) {
+      if (absl::Status s = station.WriteFiles(); !s.ok()) station.Say("error: " + std::string(s.message()));
+      continue;
+    }
+    break;
+  }
+  station.Stop();
+  for (std::thread& t : followers) t.join();
+  absl::Status written = station.WriteFiles();
+  for (const absl::Status& r : results) {
+    if (!r.ok()) return cli::ReportError(r);
+  }
+  if (!written.ok()) return cli::ReportError(written);
+  return 0;
+}

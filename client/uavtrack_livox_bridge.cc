@@ -1,0 +1,197 @@
+// uavtrack_livox_bridge: receives a Livox Mid-360's point-cloud packets over
+// UDP (or replays a recorded packet file), cuts them into 100 ms frames,
+// takes each frame's ego pose from a TUM file, a fixed pose or a live UDP
+// feed, and pushes the scans to a session of uavtrack_server with
+// PublishScans. The logic is client/livox_bridge.h; client/README.md has
+// the flags and formats.
+#include <pthread.h>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "absl/flags/flag.h"
+#include "absl/strings/str_cat.h"
+#include "client/livox_bridge.h"
+#include "lib/cli/command_line.h"
+#include "client/client_flags.h"
+#include "lib/client/service_client.h"
+#include "lib/detect/detector_config.h"
+
+ABSL_FLAG(std::string, listen, "0.0.0.0:56301",
+          "UDP host:port to receive point-cloud packets on (the Mid-360 sends from 56300 to host port 56301).");
+ABSL_FLAG(std::string, replay_packets, "",
+          "Instead of --listen, read datagrams from this recorded packet file (client/README.md) as fast as the "
+          "server takes the scans.");
+ABSL_FLAG(std::string, record_packets, "", "Also write every datagram received to this packet file.");
+ABSL_FLAG(std::string, ticket, "", "Ticket file of an existing session (\"<session_id> <access_token>\").");
+ABSL_FLAG(std::string, ticket_out, "",
+          "Without --ticket, a session is created; its ticket is written here (mode 0600) for subscribers.");
+ABSL_FLAG(std::string, sensor_id, "mid360", "Sensor id of the scans (one detector per id in a session).");
+ABSL_FLAG(std::string, pose_tum, "", "TUM pose file (t_s tx ty tz qx qy qz qw), interpolated at each scan's time.");
+ABSL_FLAG(std::string, pose, "",
+          "Fixed pose \"x,y,z,qw,qx,qy,qz\" of the sensor in the global frame. Default when no pose flag is "
+          "given: identity.");
+ABSL_FLAG(std::string, pose_udp, "",
+          "UDP host:port receiving live pose lines \"t_ns x y z qw qx qy qz\" (client/README.md).");
+ABSL_FLAG(int, frame_ms, 100, "Frame length, ms: frames are cut at whole multiples of it of the packet timestamps.");
+ABSL_FLAG(std::string, control_sensor_ip, "",
+          "Send the sensor at this IP (port 56100) the command that sets its point-cloud destination to this "
+          "host's --listen port and its work mode to SAMPLING, before listening. Default: passive.");
+ABSL_FLAG(std::string, control_host_ip, "",
+          "The destination IP sent with --control_sensor_ip. Empty: the local address routed to the sensor.");
+ABSL_FLAG(int64_t, max_frames, 0, "Stop after this many frames (tests). 0: until SIGINT/SIGTERM or the file's end.");
+ABSL_FLAG(int, stats_every, 0, "Print the counters every N frames. 0: only on exit.");
+
+namespace uavtrack {
+namespace {
+
+constexpr char kUsage[] =
+    "uavtrack_livox_bridge [--listen 0.0.0.0:56301 | --replay_packets FILE] [--server host:port]\n"
+    "    [--ticket FILE | --ticket_out FILE] [--pose_tum FILE | --pose x,y,z,qw,qx,qy,qz | --pose_udp host:port]\n\n"
+    "Receives a Livox Mid-360's point-cloud packets (data types 1, 2 and 3; IMU packets are skipped), cuts\n"
+    "them into frames by their timestamps, and pushes each frame with its ego pose to a uavtrack_server\n"
+    "session (PublishScans; the stream is reopened when it ends). Malformed, truncated, wrong-version,\n"
+    "duplicate and out-of-order packets are counted and dropped. Prints the counters on exit; exits 0 on\n"
+    "SIGINT/SIGTERM after sending the frame in progress, 1 on a usage or setup error.";
+
+void Log(const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); }
+
+absl::StatusOr<std::unique_ptr<livox::PoseSource>> PoseSourceFromFlags() {
+  const std::string tum = absl::GetFlag(FLAGS_pose_tum);
+  const std::string fixed = absl::GetFlag(FLAGS_pose);
+  const std::string udp = absl::GetFlag(FLAGS_pose_udp);
+  if (!tum.empty() + !fixed.empty() + !udp.empty() > 1) {
+    return absl::InvalidArgumentError("give at most one of --pose_tum, --pose and --pose_udp");
+  }
+  if (!tum.empty()) return livox::MakeTumPoseSource(tum);
+  if (!udp.empty()) {
+    absl::StatusOr<std::unique_ptr<livox::UdpPoseReceiver>> receiver = livox::UdpPoseReceiver::Start(udp);
+    if (!receiver.ok()) return receiver.status();
+    Log(absl::StrCat("pose feed on UDP port ", (*receiver)->port()));
+    return std::unique_ptr<livox::PoseSource>(std::move(*receiver));
+  }
+  Pose pose;
+  if (!fixed.empty()) {
+    absl::StatusOr<Pose> parsed = livox::ParsePoseFlag(fixed);
+    if (!parsed.ok()) return parsed.status();
+    pose = *parsed;
+  }
+  return livox::MakeFixedPoseSource(pose);
+}
+
+// The session's ticket (--ticket, or a session created from the shared
+// session flags) and a channel to the replica that owns it.
+absl::StatusOr<std::pair<client::SessionTicket, std::shared_ptr<grpc::Channel>>> SessionFromFlags() {
+  if (!absl::GetFlag(FLAGS_ticket).empty()) {
+    absl::StatusOr<client::SessionTicket> ticket = client::ReadTicket(absl::GetFlag(FLAGS_ticket));
+    if (!ticket.ok()) return ticket.status();
+    absl::StatusOr<std::shared_ptr<grpc::Channel>> channel = client::OpenChannel(client::ConnectionFromFlags(&*ticket));
+    if (!channel.ok()) return channel.status();
+    return std::make_pair(*ticket, *channel);
+  }
+  absl::StatusOr<std::shared_ptr<grpc::Channel>> channel = client::OpenChannel(client::ConnectionFromFlags());
+  if (!channel.ok()) return channel.status();
+  absl::StatusOr<v1::SessionConfig> config = client::SessionConfigFromFlags();
+  if (!config.ok()) return config.status();
+  std::unique_ptr<v1::PerceptionService::Stub> stub = v1::PerceptionService::NewStub(*channel);
+  absl::StatusOr<client::SessionTicket> ticket = client::CreateSession(*stub, *config);
+  if (!ticket.ok()) return ticket.status();
+  Log(absl::StrCat("created session ", ticket->session_id));
+  if (!absl::GetFlag(FLAGS_ticket_out).empty()) {
+    if (absl::Status s = client::WriteTicket(absl::GetFlag(FLAGS_ticket_out), *ticket); !s.ok()) return s;
+  }
+  return std::make_pair(*ticket, *channel);
+}
+
+int Run() {
+  // Signals are taken by one thread with sigwait, never by a handler: every
+  // thread started after this (gRPC's, the pose feed's) inherits the mask.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
+  if (absl::GetFlag(FLAGS_frame_ms) < 1) return cli::ReportError(absl::InvalidArgumentError("--frame_ms must be >= 1"));
+  client::BridgeOptions options;
+  options.assembler.frame_ns = int64_t{absl::GetFlag(FLAGS_frame_ms)} * 1'000'000;
+  options.assembler.max_jump_ns = std::max<int64_t>(options.assembler.max_jump_ns, options.assembler.frame_ns);
+  options.assembler.sensor_id = absl::GetFlag(FLAGS_sensor_id);
+  options.max_frames = absl::GetFlag(FLAGS_max_frames);
+  options.stats_every = absl::GetFlag(FLAGS_stats_every);
+
+  absl::StatusOr<std::unique_ptr<livox::PoseSource>> pose = PoseSourceFromFlags();
+  if (!pose.ok()) return cli::ReportError(pose.status());
+
+  // Bind before anything talks to the sensor, so its first packets land.
+  const std::string replay = absl::GetFlag(FLAGS_replay_packets);
+  std::optional<livox::UdpSocket> socket;
+  if (replay.empty()) {
+    absl::StatusOr<livox::UdpSocket> bound = livox::UdpSocket::Bind(absl::GetFlag(FLAGS_listen));
+    if (!bound.ok()) return cli::ReportError(bound.status());
+    socket.emplace(*std::move(bound));
+    Log(absl::StrCat("listening for Mid-360 packets on UDP port ", socket->port()));
+  }
+
+  absl::StatusOr<std::pair<client::SessionTicket, std::shared_ptr<grpc::Channel>>> session = SessionFromFlags();
+  if (!session.ok()) return cli::ReportError(session.status());
+  const client::SessionTicket& ticket_value = session->first;
+  const std::shared_ptr<grpc::Channel>& channel_value = session->second;
+
+  std::optional<livox::PacketFileWriter> recorder;
+  if (!absl::GetFlag(FLAGS_record_packets).empty()) {
+    absl::StatusOr<livox::PacketFileWriter> opened = livox::PacketFileWriter::Open(absl::GetFlag(FLAGS_record_packets));
+    if (!opened.ok()) return cli::ReportError(opened.status());
+    recorder.emplace(*std::move(opened));
+  }
+
+  if (!absl::GetFlag(FLAGS_control_sensor_ip).empty()) {
+    absl::StatusOr<sockaddr_in> sensor =
+        livox::ParseHostPort(absl::StrCat(absl::GetFlag(FLAGS_control_sensor_ip), ":", livox::kControlSensorPort));
+    if (!sensor.ok()) return cli::ReportError(sensor.status());
+    client::ControlOptions control;
+    control.sensor = *sensor;
+    control.host_ip = absl::GetFlag(FLAGS_control_host_ip);
+    control.host_port = static_cast<uint16_t>(socket.has_value() ? socket->port() : livox::kPointCloudHostPort);
+    // A sensor that does not answer is not fatal: it may already stream.
+    const absl::Status sent = client::SendDestinationCommand(control, Log);
+    if (!sent.ok()) Log(absl::StrCat("warning: ", sent.ToString(), "; listening anyway"));
+  }
+
+  client::PublishScansSink sink(channel_value, ticket_value, Log);
+  absl::StatusOr<std::unique_ptr<client::LivoxBridge>> bridge =
+      client::LivoxBridge::Create(options, pose->get(), &sink, Log, recorder.has_value() ? &*recorder : nullptr);
+  if (!bridge.ok()) return cli::ReportError(bridge.status());
+
+  std::atomic<bool> stop{false};
+  // Detached: it may still sit in sigwait when the input ends first.
+  std::thread([&stop, signals]() mutable {
+    int signal = 0;
+    sigwait(&signals, &signal);
+    Log(signal == SIGINT ? "SIGINT: finishing" : "SIGTERM: finishing");
+    stop = true;
+  }).detach();
+
+  const absl::Status ran = replay.empty() ? (*bridge)->RunUdp(*socket, stop) : (*bridge)->Replay(replay, stop);
+  const absl::Status finished = (*bridge)->Finish();
+  if (recorder.has_value()) {
+    if (absl::Status s = recorder->Close(); !s.ok()) Log(absl::StrCat("warning: ", s.ToString()));
+  }
+  std::printf("%s\n", (*bridge)->FormatStats().c_str());
+  std::fflush(stdout);
+  if (!ran.ok()) return cli::ReportError(ran);
+  if (!finished.ok()) Log(absl::StrCat("warning: closing the stream: ", finished.ToString()));
+  return 0;
+}
+
+}  // namespace
+}  // namespace uavtrack
+
+int main(int argc, char** argv) {
+  uavtrack::cli::ParseCommandLine(argc, argv, uavtrack::kUsage);
+  return uavtrack::Run();
+}

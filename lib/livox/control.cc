@@ -1,0 +1,133 @@
+#include "lib/livox/control.h"
+
+#include <arpa/inet.h>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "lib/livox/byte_order.h"
+#include "lib/livox/crc.h"
+
+namespace uavtrack::livox {
+namespace {
+
+// Header offsets, notes §6.1.
+constexpr size_t kOffSof = 0;
+constexpr size_t kOffVersion = 1;
+constexpr size_t kOffLength = 2;
+constexpr size_t kOffSeq = 4;
+constexpr size_t kOffCmdId = 8;
+constexpr size_t kOffCmdType = 10;
+constexpr size_t kOffSenderType = 11;
+constexpr size_t kOffCrc16 = 18;
+constexpr size_t kOffCrc32 = 20;
+
+const char* ReturnCodeName(uint8_t code) {
+  switch (code) {
+    case 0x00: return "success";
+    case 0x01: return "failure";
+    case 0x02: return "not permitted now";
+    case 0x03: return "out of range";
+    case 0x20: return "parameter not supported";
+    case 0x21: return "needs reboot";
+    case 0x22: return "read-only";
+    case 0x23: return "bad length";
+    case 0x24: return "key_num mismatch";
+    default: return "unknown return code";
+  }
+}
+
+}  // namespace
+
+std::vector<uint8_t> EncodeControlFrame(const ControlFrame& frame) {
+  std::vector<uint8_t> out(kControlHeaderSize, 0);
+  out[kOffSof] = kControlSof;
+  out[kOffVersion] = 0;
+  StoreLe(&out[kOffLength], kControlHeaderSize + frame.data.size(), 2);
+  StoreLe(&out[kOffSeq], frame.seq_num, 4);
+  StoreLe(&out[kOffCmdId], frame.cmd_id, 2);
+  out[kOffCmdType] = frame.cmd_type;
+  out[kOffSenderType] = frame.sender_type;
+  StoreLe(&out[kOffCrc16], Crc16CcittFalse(absl::MakeConstSpan(out).subspan(0, kOffCrc16)), 2);
+  // Notes §6.1: crc32 is 0 when the data length is 0.
+  StoreLe(&out[kOffCrc32], frame.data.empty() ? 0 : Crc32(frame.data), 4);
+  out.insert(out.end(), frame.data.begin(), frame.data.end());
+  return out;
+}
+
+absl::StatusOr<ControlFrame> DecodeControlFrame(absl::Span<const uint8_t> d) {
+  if (d.size() < kControlHeaderSize) {
+    return absl::InvalidArgumentError(absl::StrCat("control frame: ", d.size(), " bytes, the header is 24"));
+  }
+  if (d[kOffSof] != kControlSof) return absl::InvalidArgumentError("control frame: sof is not 0xAA");
+  if (d[kOffVersion] != 0) return absl::InvalidArgumentError("control frame: version is not 0");
+  const uint16_t length = LoadU16(&d[kOffLength]);
+  if (length != d.size()) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("control frame: length field ", length, " but ", d.size(), " bytes"));
+  }
+  if (LoadU16(&d[kOffCrc16]) != Crc16CcittFalse(d.subspan(0, kOffCrc16))) {
+    return absl::InvalidArgumentError("control frame: header CRC-16 mismatch");
+  }
+  const absl::Span<const uint8_t> data = d.subspan(kControlHeaderSize);
+  if (LoadU32(&d[kOffCrc32]) != (data.empty() ? 0 : Crc32(data))) {
+    return absl::InvalidArgumentError("control frame: data CRC-32 mismatch");
+  }
+  ControlFrame frame;
+  frame.seq_num = LoadU32(&d[kOffSeq]);
+  frame.cmd_id = LoadU16(&d[kOffCmdId]);
+  frame.cmd_type = d[kOffCmdType];
+  frame.sender_type = d[kOffSenderType];
+  frame.data.assign(data.begin(), data.end());
+  return frame;
+}
+
+std::vector<uint8_t> EncodeDestinationCommand(const DestinationCommand& command) {
+  ControlFrame frame;
+  frame.cmd_id = kCmdSetParameters;
+  frame.cmd_type = 0;
+  frame.sender_type = 0;
+  frame.seq_num = command.seq_num;
+  std::vector<uint8_t>& d = frame.data;
+  AppendLe(d, 2, 2);  // key_num
+  AppendLe(d, 0, 2);  // rsvd
+  AppendLe(d, kKeyPointCloudHostIpCfg, 2);
+  AppendLe(d, 8, 2);
+  d.insert(d.end(), command.host_ip.begin(), command.host_ip.end());
+  AppendLe(d, command.host_port, 2);
+  AppendLe(d, command.sensor_port, 2);
+  AppendLe(d, kKeyWorkTargetMode, 2);
+  AppendLe(d, 1, 2);
+  d.push_back(command.work_mode);
+  return EncodeControlFrame(frame);
+}
+
+absl::Status CheckSetParametersAck(absl::Span<const uint8_t> datagram, uint32_t seq_num) {
+  absl::StatusOr<ControlFrame> frame = DecodeControlFrame(datagram);
+  if (!frame.ok()) return frame.status();
+  if (frame->cmd_id != kCmdSetParameters || frame->cmd_type != 1) {
+    return absl::InvalidArgumentError(absl::StrFormat("control frame: cmd 0x%04x type %d is not the ACK of 0x0100",
+                                                      frame->cmd_id, frame->cmd_type));
+  }
+  // SDK2 fills only 16 bits of seq_num (notes §6.1): compare those.
+  if ((frame->seq_num & 0xFFFF) != (seq_num & 0xFFFF)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("control frame: ACK of seq ", frame->seq_num, ", expected ", seq_num));
+  }
+  if (frame->data.size() < 3) return absl::InvalidArgumentError("control frame: ACK data shorter than 3 bytes");
+  const uint8_t ret = frame->data[0];
+  if (ret == 0) return absl::OkStatus();
+  return absl::FailedPreconditionError(absl::StrFormat("sensor refused the parameters: 0x%02x %s (key 0x%04x)", ret,
+                                                       ReturnCodeName(ret), LoadU16(&frame->data[1])));
+}
+
+absl::StatusOr<std::array<uint8_t, 4>> ParseIpv4(const std::string& text) {
+  in_addr addr{};
+  if (inet_pton(AF_INET, text.c_str(), &addr) != 1) {
+    return absl::InvalidArgumentError(absl::StrCat("not an IPv4 address: \"", text, "\""));
+  }
+  std::array<uint8_t, 4> ip;
+  std::memcpy(ip.data(), &addr.s_addr, 4);  // network order: dotted order, byte 0 first
+  return ip;
+}
+
+}  // namespace uavtrack::livox

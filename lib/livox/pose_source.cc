@@ -1,0 +1,184 @@
+#include "lib/livox/pose_source.h"
+
+#include <algorithm>
+#include <vector>
+
+#include "absl/strings/ascii.h"
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_split.h"
+#include "lib/io/tum_file.h"
+
+namespace uavtrack::livox {
+namespace {
+
+class FixedPoseSource : public PoseSource {
+ public:
+  explicit FixedPoseSource(const Pose& pose) : pose_(pose) {}
+  absl::StatusOr<Pose> At(int64_t) override { return pose_; }
+
+ private:
+  Pose pose_;
+};
+
+class TrajectoryPoseSource : public PoseSource {
+ public:
+  explicit TrajectoryPoseSource(Trajectory trajectory) : trajectory_(std::move(trajectory)) {}
+  absl::StatusOr<Pose> At(int64_t t_ns) override { return trajectory_.At(t_ns); }
+
+ private:
+  Trajectory trajectory_;
+};
+
+// x y z qw qx qy qz, already split.
+absl::StatusOr<Pose> PoseFromFields(const std::vector<absl::string_view>& f, size_t first) {
+  double v[7];
+  for (int k = 0; k < 7; ++k) {
+    if (!absl::SimpleAtod(f[first + k], &v[k])) {
+      return absl::InvalidArgumentError(absl::StrCat("pose: \"", f[first + k], "\" is not a number"));
+    }
+  }
+  Pose pose;
+  pose.position = Eigen::Vector3d(v[0], v[1], v[2]);
+  pose.orientation = Eigen::Quaterniond(v[3], v[4], v[5], v[6]);
+  return ValidatePose(pose);
+}
+
+}  // namespace
+
+std::unique_ptr<PoseSource> MakeFixedPoseSource(const Pose& pose) { return std::make_unique<FixedPoseSource>(pose); }
+
+std::unique_ptr<PoseSource> MakeTrajectoryPoseSource(Trajectory trajectory) {
+  return std::make_unique<TrajectoryPoseSource>(std::move(trajectory));
+}
+
+absl::StatusOr<std::unique_ptr<PoseSource>> MakeTumPoseSource(const std::string& path, int64_t max_gap_ns) {
+  absl::StatusOr<std::vector<StampedPose>> poses = io::ReadTumFile(path);
+  if (!poses.ok()) return poses.status();
+  if (poses->empty()) return absl::InvalidArgumentError(absl::StrCat("\"", path, "\": no poses"));
+  absl::StatusOr<Trajectory> trajectory = Trajectory::Create(*std::move(poses), max_gap_ns);
+  if (!trajectory.ok()) return trajectory.status();
+  return MakeTrajectoryPoseSource(*std::move(trajectory));
+}
+
+absl::StatusOr<Pose> ParsePoseFlag(absl::string_view text) {
+  const std::vector<absl::string_view> f = absl::StrSplit(text, ',');
+  if (f.size() != 7) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--pose \"", text, "\": expected 7 comma-separated numbers x,y,z,qw,qx,qy,qz"));
+  }
+  std::vector<absl::string_view> stripped;
+  for (absl::string_view s : f) stripped.push_back(absl::StripAsciiWhitespace(s));
+  return PoseFromFields(stripped, 0);
+}
+
+absl::StatusOr<StampedPose> ParsePoseLine(absl::string_view line) {
+  line = absl::StripAsciiWhitespace(line);
+  if (line.empty() || line[0] == '#') return absl::NotFoundError("not a pose line");
+  const std::vector<absl::string_view> f = absl::StrSplit(line, absl::ByAnyChar(" \t"), absl::SkipEmpty());
+  if (f.size() != 8) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("pose line \"", line, "\": expected 8 fields \"t_ns x y z qw qx qy qz\", got ", f.size()));
+  }
+  StampedPose out;
+  if (!absl::SimpleAtoi(f[0], &out.t_ns)) {
+    return absl::InvalidArgumentError(absl::StrCat("pose line: t_ns \"", f[0], "\" is not an integer"));
+  }
+  absl::StatusOr<Pose> pose = PoseFromFields(f, 1);
+  if (!pose.ok()) return pose.status();
+  out.pose = *pose;
+  return out;
+}
+
+absl::Status LivePoseFeed::Add(const StampedPose& pose) {
+  absl::StatusOr<Pose> valid = ValidatePose(pose.pose);
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!valid.ok()) {
+    ++rejected_;
+    return valid.status();
+  }
+  if (!poses_.empty() && pose.t_ns <= poses_.back().t_ns) {
+    ++rejected_;
+    return absl::InvalidArgumentError(
+        absl::StrCat("pose at ", pose.t_ns, " ns is not later than the previous at ", poses_.back().t_ns));
+  }
+  poses_.push_back(StampedPose{pose.t_ns, *valid});
+  if (poses_.size() > capacity_) poses_.pop_front();
+  ++accepted_;
+  return absl::OkStatus();
+}
+
+void LivePoseFeed::AddDatagram(absl::string_view text) {
+  for (absl::string_view line : absl::StrSplit(text, '\n')) {
+    absl::StatusOr<StampedPose> pose = ParsePoseLine(line);
+    if (absl::IsNotFound(pose.status())) continue;  // blank or comment
+    if (!pose.ok()) {
+      ++rejected_;
+      continue;
+    }
+    Add(*pose).IgnoreError();  // counted by Add
+  }
+}
+
+absl::StatusOr<Pose> LivePoseFeed::At(int64_t t_ns) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (poses_.empty()) return absl::UnavailableError("no pose received yet");
+  const StampedPose& newest = poses_.back();
+  if (t_ns >= newest.t_ns) {
+    // Unsigned difference: t_ns - newest.t_ns may not fit int64.
+    const uint64_t ahead = static_cast<uint64_t>(t_ns) - static_cast<uint64_t>(newest.t_ns);
+    if (ahead > static_cast<uint64_t>(max_gap_ns_)) {
+      return absl::UnavailableError(absl::StrCat("the newest pose (", newest.t_ns, " ns) is ", ahead,
+                                                 " ns before the scan, more than ", max_gap_ns_));
+    }
+    return newest.pose;
+  }
+  std::vector<StampedPose> window(poses_.begin(), poses_.end());
+  // A copy per scan (at most `capacity` poses, 10 Hz): simpler than
+  // reimplementing Trajectory's search on a deque.
+  absl::StatusOr<Trajectory> trajectory = Trajectory::Create(std::move(window), max_gap_ns_);
+  if (!trajectory.ok()) return trajectory.status();
+  if (t_ns < trajectory->poses().front().t_ns) {
+    return absl::OutOfRangeError(absl::StrCat("scan at ", t_ns, " ns is older than the poses held"));
+  }
+  return trajectory->At(t_ns);
+}
+
+absl::StatusOr<std::unique_ptr<UdpPoseReceiver>> UdpPoseReceiver::Start(const std::string& address,
+                                                                        int64_t max_gap_ns) {
+  absl::StatusOr<UdpSocket> socket = UdpSocket::Bind(address);
+  if (!socket.ok()) return socket.status();
+  return std::unique_ptr<UdpPoseReceiver>(new UdpPoseReceiver(*std::move(socket), max_gap_ns));
+}
+
+UdpPoseReceiver::UdpPoseReceiver(UdpSocket socket, int64_t max_gap_ns)
+    : socket_(std::move(socket)), port_(socket_.port()), feed_(max_gap_ns) {
+  thread_ = std::thread([this] { Run(); });
+}
+
+UdpPoseReceiver::~UdpPoseReceiver() {
+  stop_ = true;
+  thread_.join();
+}
+
+void UdpPoseReceiver::Run() {
+  while (!stop_) {
+    // The timeout only bounds how long destruction waits.
+    absl::StatusOr<std::optional<std::vector<uint8_t>>> got = socket_.Receive(100);
+    if (!got.ok() || !got->has_value()) continue;
+    const std::vector<uint8_t>& bytes = **got;
+    feed_.AddDatagram(absl::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+    {
+      std::lock_guard<std::mutex> lock(datagrams_mutex_);
+      ++datagrams_;  // after the poses are in: a test waiting on it sees them
+    }
+    datagrams_cv_.notify_all();
+  }
+}
+
+bool UdpPoseReceiver::WaitForDatagrams(int64_t n, std::chrono::milliseconds timeout) {
+  std::unique_lock<std::mutex> lock(datagrams_mutex_);
+  return datagrams_cv_.wait_for(lock, timeout, [&] { return datagrams_ >= n; });
+}
+
+}  // namespace uavtrack::livox

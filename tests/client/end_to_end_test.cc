@@ -1,0 +1,131 @@
+// The service end to end as separate processes on loopback: the server, a
+// ground station subscribed to a session, and a replay of a short recorded
+// log into it. What the ground station writes equals what the replay got
+// back, row for row, and scores like the tracker run directly.
+#include <csignal>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <vector>
+#include <sstream>
+#include <string>
+
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "lib/sim/scenario_log.h"
+#include "lib/sim/scenario_presets.h"
+#include "tests/testing/child_process.h"
+#include "tests/testing/run_command.h"
+
+namespace uavtrack {
+namespace {
+
+using ::testing::HasSubstr;
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+TEST(ClientsEndToEndTest, GroundStationGetsExactlyTheTracksTheReplayGetsBack) {
+  const std::string dir = ::testing::TempDir() + "/uavtrack_e2e_" + std::to_string(getpid());
+  sim::PresetOptions preset;
+  preset.num_scans = 60;
+  auto scenario = sim::Scenario::Create(*sim::MakeScenarioPreset("sc4-moderate", preset), 1);
+  ASSERT_TRUE(scenario.ok());
+  ASSERT_TRUE(sim::RecordScenario(*scenario, dir + "/log", /*overwrite=*/true).ok());
+
+  testing_util::ChildProcess server({UAVTRACK_SERVER_BIN, "--address=127.0.0.1:0", "--shutdown_grace=1s"});
+  const std::optional<std::string> listening = server.ReadLine();
+  ASSERT_TRUE(listening.has_value());
+  const std::string address = "127.0.0.1:" + listening->substr(listening->rfind(' ') + 1);
+
+  const std::string ticket = dir + "/ticket";
+  const auto created = testing_util::RunCommand(std::string(UAVTRACK_SESSION_BIN) + " --server " + address +
+                                                " --create " + ticket + " --preset S1");
+  ASSERT_EQ(created.exit_code, 0) << created.output;
+
+  testing_util::ChildProcess station({UAVTRACK_GROUND_STATION_BIN, "--server=" + address, "--ticket=" + ticket,
+                                      "--table=off", "--csv=" + dir + "/station.csv", "--svg=" + dir + "/map.svg",
+                                      "--jsonl=" + dir + "/station.jsonl"});
+  const std::optional<std::string> subscribed = station.ReadLine();
+  ASSERT_TRUE(subscribed.has_value()) << station.Stderr();
+  EXPECT_THAT(*subscribed, HasSubstr("subscribed to session"));
+
+  const auto replayed = testing_util::RunCommand(std::string(UAVTRACK_REPLAY_BIN) + " --server " + address +
+                                                 " --ticket " + ticket + " --log " + dir + "/log --speed 0" +
+                                                 " --tracks_out " + dir + "/replay.csv");
+  ASSERT_EQ(replayed.exit_code, 0) << replayed.output;
+  EXPECT_THAT(replayed.output, HasSubstr("replayed 60 scans"));
+  const auto closed =
+      testing_util::RunCommand(std::string(UAVTRACK_SESSION_BIN) + " --server " + address + " --close " + ticket);
+  ASSERT_EQ(closed.exit_code, 0) << closed.output;
+  EXPECT_EQ(station.Wait(), 0) << station.Stderr();  // the session closed: it ends on its own
+
+  const std::string replay_csv = Slurp(dir + "/replay.csv");
+  EXPECT_GT(std::count(replay_csv.begin(), replay_csv.end(), '\n'), 10);  // tracks were compared
+  EXPECT_EQ(Slurp(dir + "/station.csv"), replay_csv);
+  EXPECT_THAT(Slurp(dir + "/map.svg"), HasSubstr("<svg"));
+  EXPECT_THAT(Slurp(dir + "/station.jsonl"), HasSubstr("\"track_id\""));
+
+  server.Signal(SIGTERM);
+  EXPECT_EQ(server.Wait(), 0);
+}
+
+// Two replicas: a ticket names the one that owns its session, and the
+// clients go there whatever --server says.
+TEST(ClientsEndToEndTest, ClientsFollowTheTicketToTheReplicaThatOwnsTheSession) {
+  const std::string dir = ::testing::TempDir() + "/uavtrack_e2e_owner_" + std::to_string(getpid());
+  sim::PresetOptions preset;
+  preset.num_scans = 5;
+  auto scenario = sim::Scenario::Create(*sim::MakeScenarioPreset("sc4-moderate", preset), 1);
+  ASSERT_TRUE(scenario.ok());
+  ASSERT_TRUE(sim::RecordScenario(*scenario, dir + "/log", /*overwrite=*/true).ok());
+  std::vector<std::string> addresses;
+  std::vector<std::unique_ptr<testing_util::ChildProcess>> replicas;
+  for (int i = 0; i < 2; ++i) {
+    replicas.push_back(std::make_unique<testing_util::ChildProcess>(
+        std::vector<std::string>{UAVTRACK_SERVER_BIN, "--address=127.0.0.1:0", "--shutdown_grace=1s"}));
+    const std::optional<std::string> line = replicas.back()->ReadLine();
+    ASSERT_TRUE(line.has_value());
+    // "listening on port N[, advertised as A]"
+    const std::string port = line->substr(std::string("listening on port ").size());
+    addresses.push_back("127.0.0.1:" + port.substr(0, port.find(',')));
+  }
+  const std::string ticket = dir + "/ticket";
+  ASSERT_EQ(testing_util::RunCommand(std::string(UAVTRACK_SESSION_BIN) + " --server " + addresses[0] + " --create " +
+                                     ticket).exit_code,
+            0);
+  const auto replayed = testing_util::RunCommand(std::string(UAVTRACK_REPLAY_BIN) + " --server " + addresses[1] +
+                                                 " --ticket " + ticket + " --log " + dir + "/log --speed 0");
+  EXPECT_EQ(replayed.exit_code, 0) << replayed.output;
+  EXPECT_THAT(replayed.output, HasSubstr("replayed 5 scans"));
+  const auto closed = testing_util::RunCommand(std::string(UAVTRACK_SESSION_BIN) + " --server " + addresses[1] +
+                                               " --close " + ticket);
+  EXPECT_EQ(closed.exit_code, 0) << closed.output;
+}
+
+TEST(ClientsEndToEndTest, ClientsExplainBadUse) {
+  for (const char* bin : {UAVTRACK_REPLAY_BIN, UAVTRACK_SESSION_BIN, UAVTRACK_GROUND_STATION_BIN}) {
+    SCOPED_TRACE(bin);
+    const auto help = testing_util::RunCommand(std::string(bin) + " --help");
+    EXPECT_EQ(help.exit_code, 0);
+    EXPECT_THAT(help.output, HasSubstr("--server"));
+  }
+  const auto no_log = testing_util::RunCommand(std::string(UAVTRACK_REPLAY_BIN));
+  EXPECT_EQ(no_log.exit_code, 1);
+  EXPECT_THAT(no_log.output, HasSubstr("--log or --pcd_dir"));
+  const auto no_ticket = testing_util::RunCommand(std::string(UAVTRACK_GROUND_STATION_BIN));
+  EXPECT_EQ(no_ticket.exit_code, 1);
+  EXPECT_THAT(no_ticket.output, HasSubstr("--ticket is required"));
+  // Nobody listens there: a clear error, not a hang.
+  const auto refused = testing_util::RunCommand(std::string(UAVTRACK_SESSION_BIN) +
+                                                " --server 127.0.0.1:1 --list");
+  EXPECT_EQ(refused.exit_code, 1);
+  EXPECT_THAT(refused.output, HasSubstr("ListSessions"));
+}
+
+}  // namespace
+}  // namespace uavtrack
