@@ -113,8 +113,13 @@ class GroundStation {
           continue;
         }
       }
-      Say(absl::StrCat("server unavailable for session ", ticket->session_id, " (", status.error_message(),
-                       "); reconnecting in ", backoff.count(), " ms"));
+      const bool gone = status.error_code() == grpc::StatusCode::NOT_FOUND ||
+                        status.error_code() == grpc::StatusCode::PERMISSION_DENIED;
+      Say(absl::StrCat(gone ? "session " + ticket->session_id + " is gone from the server (" + status.error_message() +
+                                  "); waiting for a new one in " + ticket_path
+                            : "server unavailable for session " + ticket->session_id + " (" + status.error_message() +
+                                  ")",
+                       "; reconnecting in ", backoff.count(), " ms"));
       std::unique_lock<std::mutex> lock(mutex_);
       stop_.wait_for(lock, backoff, [this] { return stopping_.load(); });
       backoff = std::min<std::chrono::milliseconds>(backoff * 2, absl::ToChronoMilliseconds(absl::GetFlag(FLAGS_max_backoff)));

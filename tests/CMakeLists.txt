@@ -154,8 +154,8 @@ target_compile_definitions(server_test PRIVATE UAVTRACK_SERVER_BIN="$<TARGET_FIL
 
 # --- tests/client: the client programs end to end, as separate processes ---
 uavtrack_test(client_test
-  SOURCES client/end_to_end_test.cc
-  DEPS uavtrack_sim uavtrack_testing_server)
+  SOURCES client/end_to_end_test.cc client/scan_source_test.cc client/track_board_test.cc
+  DEPS uavtrack_client_programs uavtrack_sim uavtrack_testing_server)
 add_dependencies(client_test server_uavtrack_server client_uavtrack_replay client_uavtrack_session
                  client_uavtrack_ground_station)
 target_compile_definitions(client_test PRIVATE

@@ -107,6 +107,47 @@ TEST(ClientsEndToEndTest, ClientsFollowTheTicketToTheReplicaThatOwnsTheSession) 
   EXPECT_EQ(closed.exit_code, 0) << closed.output;
 }
 
+// The server restarts: the ground station says so, retries with back-off,
+// and follows the session written into its ticket file on the new server.
+TEST(ClientsEndToEndTest, GroundStationReconnectsWhenTheServerRestarts) {
+  const std::string dir = ::testing::TempDir() + "/uavtrack_e2e_restart_" + std::to_string(getpid());
+  ASSERT_EQ(testing_util::RunCommand("mkdir -p " + dir).exit_code, 0);
+  auto first = std::make_unique<testing_util::ChildProcess>(
+      std::vector<std::string>{UAVTRACK_SERVER_BIN, "--address=127.0.0.1:0", "--shutdown_grace=1s"});
+  const std::optional<std::string> line = first->ReadLine();
+  ASSERT_TRUE(line.has_value());
+  std::string port = line->substr(std::string("listening on port ").size());
+  port = port.substr(0, port.find(','));
+  const std::string address = "127.0.0.1:" + port;
+  const std::string ticket = dir + "/ticket";
+  const std::string create = std::string(UAVTRACK_SESSION_BIN) + " --server " + address + " --create " + ticket;
+  ASSERT_EQ(testing_util::RunCommand(create).exit_code, 0);
+
+  testing_util::ChildProcess station({UAVTRACK_GROUND_STATION_BIN, "--server=" + address, "--ticket=" + ticket,
+                                      "--table=off", "--max_backoff=500ms"});
+  std::optional<std::string> subscribed = station.ReadLine();
+  ASSERT_TRUE(subscribed.has_value()) << station.Stderr();
+  const std::string first_session = subscribed->substr(subscribed->rfind(' ') + 1);
+
+  first->Signal(SIGTERM);
+  ASSERT_EQ(first->Wait(), 0);
+  // A new server on the same port, and a new session in the ticket file.
+  testing_util::ChildProcess second({UAVTRACK_SERVER_BIN, "--address=" + address, "--shutdown_grace=1s"});
+  ASSERT_TRUE(second.ReadLine().has_value());
+  ASSERT_EQ(testing_util::RunCommand(create).exit_code, 0);
+  subscribed = station.ReadLine();
+  ASSERT_TRUE(subscribed.has_value()) << station.Stderr();
+  EXPECT_THAT(*subscribed, HasSubstr("subscribed to session"));
+  EXPECT_NE(subscribed->substr(subscribed->rfind(' ') + 1), first_session);
+  ASSERT_EQ(testing_util::RunCommand(std::string(UAVTRACK_SESSION_BIN) + " --close " + ticket).exit_code, 0);
+  EXPECT_EQ(station.Wait(), 0);
+  const std::string said = station.Stderr();
+  EXPECT_THAT(said, HasSubstr("reconnecting in"));
+  EXPECT_THAT(said, HasSubstr("(new in " + ticket + ")"));
+  second.Signal(SIGTERM);
+  EXPECT_EQ(second.Wait(), 0);
+}
+
 TEST(ClientsEndToEndTest, ClientsExplainBadUse) {
   for (const char* bin : {UAVTRACK_REPLAY_BIN, UAVTRACK_SESSION_BIN, UAVTRACK_GROUND_STATION_BIN}) {
     SCOPED_TRACE(bin);

@@ -1,0 +1,56 @@
+#include "client/track_board.h"
+
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "lib/wire/frame_codec.h"
+
+namespace uavtrack::client {
+namespace {
+
+using ::testing::HasSubstr;
+
+v1::TrackFrame FrameAt(int64_t t_ns, std::vector<int64_t> ids) {
+  session::Frame frame;
+  frame.t_ns = t_ns;
+  for (int64_t id : ids) {
+    TrackEstimate t;
+    t.track_id = id;
+    t.t_ns = t_ns;
+    t.status = TrackStatus::kConfirmed;
+    t.position = Eigen::Vector3d(1.0 * id, 2.0, 3.0);
+    t.velocity = Eigen::Vector3d(3.0, 4.0, 0.0);
+    frame.tracks.push_back(t);
+  }
+  return wire::EncodeFrame(frame);
+}
+
+TEST(TrackBoardTest, KeepsEachSessionsRowsOnceAndTheLatestTracks) {
+  TrackBoard board;
+  EXPECT_TRUE(board.Update("a", FrameAt(1'000'000'000, {1})));
+  EXPECT_TRUE(board.Update("a", FrameAt(3'500'000'000, {1, 2})));
+  // The latest frame again (a resubscription) and another sensor's frame of
+  // the same instant add nothing.
+  EXPECT_FALSE(board.Update("a", FrameAt(3'500'000'000, {1, 2})));
+  EXPECT_FALSE(board.Update("a", FrameAt(2'000'000'000, {1})));
+  EXPECT_TRUE(board.Update("b", FrameAt(1'000'000'000, {7})));
+  ASSERT_EQ(board.rows("a").size(), 3u);
+  EXPECT_EQ(board.rows("a")[2].track_id, 2);
+  EXPECT_EQ(board.rows("b").size(), 1u);
+  EXPECT_TRUE(board.rows("c").empty());
+  EXPECT_EQ(board.sessions(), (std::vector<std::string>{"a", "b"}));
+  const std::string table = board.Table();
+  // Track 1 of a: first seen at 1 s, now 3.5 s: 2.5 s old, at 5 m/s.
+  EXPECT_THAT(table, HasSubstr("confirmed"));
+  EXPECT_THAT(table, HasSubstr("5.00     2.5"));
+  EXPECT_THAT(table, HasSubstr("b"));
+}
+
+TEST(TrackBoardTest, JsonLinesHaveOneObjectPerTrack) {
+  const std::string lines = TrackBoard::JsonLines("s1", FrameAt(42, {3, 4}));
+  EXPECT_EQ(std::count(lines.begin(), lines.end(), '\n'), 2);
+  EXPECT_THAT(lines, HasSubstr("{\"session\":\"s1\",\"t_ns\":42,\"track_id\":3,\"status\":\"confirmed\","
+                               "\"position\":[3,2,3],\"velocity\":[3,4,0]}"));
+}
+
+}  // namespace
+}  // namespace uavtrack::client
