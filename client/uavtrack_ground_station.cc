@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "absl/flags/flag.h"
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/time/time.h"
 #include "client/client_flags.h"
@@ -91,7 +92,10 @@ class GroundStation {
       const grpc::Status status = reader->Finish();
       Unregister(context);
       if (stopping_) break;
-      if (status.error_code() == grpc::StatusCode::CANCELLED) {
+      // The server ends a closed or expired session's streams with CANCELLED
+      // "session ..."; gRPC's own CANCELLED (a call cut by a shutdown) is
+      // a server going away, and is retried.
+      if (status.error_code() == grpc::StatusCode::CANCELLED && absl::StartsWith(status.error_message(), "session ")) {
         Say(absl::StrCat("session ", ticket->session_id, " ended: ", status.error_message()));
         return absl::OkStatus();
       }
