@@ -22,8 +22,8 @@ class TrackBoard {
   bool Update(const std::string& session, const v1::TrackFrame& frame);
 
   // The latest tracks of every session as a fixed-width table: session,
-  // id, status, position (m, G), velocity (m/s), speed, age (s since the
-  // track was first seen).
+  // id, status, position (m, G), velocity (m/s), speed, range (m, from the
+  // sensor of the latest frame), age (s since the track was first seen).
   std::string Table() const;
 
   // Every track row of `session` received, in time order (the tools' track
@@ -39,6 +39,7 @@ class TrackBoard {
     int64_t latest_t_ns = 0;
     bool any = false;
     std::vector<TrackEstimate> latest;
+    Eigen::Vector3d sensor_position = Eigen::Vector3d::Zero();  // of the latest frame
     std::map<int64_t, int64_t> first_seen_ns;  // by track id
     std::vector<TrackEstimate> rows;
   };

@@ -123,6 +123,7 @@ absl::StatusOr<std::vector<Frame>> PerceptionSession::Process(std::vector<TimedS
       Frame frame;
       frame.t_ns = timed.scan.t_ns;
       frame.sensor_id = timed.scan.sensor_id;
+      frame.sensor_pose = timed.pose;
       frame.detections = std::move(out->detections);
       step_detections.insert(step_detections.end(), frame.detections.begin(), frame.detections.end());
       stats_.detections += static_cast<int64_t>(frame.detections.size());

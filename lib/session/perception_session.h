@@ -54,6 +54,7 @@ struct SessionOptions {
 struct Frame {
   int64_t t_ns = 0;
   std::string sensor_id;
+  Pose sensor_pose;  // the scan's ego pose (L in G at t_ns), as it came
   std::vector<Detection> detections;  // this scan's
   // The tracker's estimates after the step at t_ns (all statuses); scans of
   // several sensors at the same t_ns share one step and these.

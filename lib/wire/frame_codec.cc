@@ -1,5 +1,7 @@
 #include "lib/wire/frame_codec.h"
 
+#include "lib/wire/scan_codec.h"
+
 namespace uavtrack::wire {
 namespace {
 
@@ -34,6 +36,7 @@ v1::TrackFrame EncodeFrame(const session::Frame& frame) {
   v1::TrackFrame out;
   out.set_t_ns(frame.t_ns);
   out.set_sensor_id(frame.sensor_id);
+  EncodePose(frame.sensor_pose, out.mutable_sensor_pose());
   for (const Detection& d : frame.detections) {
     v1::DetectionMessage* m = out.add_detections();
     m->set_t_ns(d.t_ns);

@@ -84,14 +84,7 @@ v1::ScanMessage EncodeScan(const Scan& scan, const Pose& pose) {
   v1::ScanMessage message;
   message.set_t_ns(scan.t_ns);
   message.set_sensor_id(scan.sensor_id);
-  v1::Pose* p = message.mutable_pose();
-  p->set_x(pose.position.x());
-  p->set_y(pose.position.y());
-  p->set_z(pose.position.z());
-  p->set_qw(pose.orientation.w());
-  p->set_qx(pose.orientation.x());
-  p->set_qy(pose.orientation.y());
-  p->set_qz(pose.orientation.z());
+  EncodePose(pose, message.mutable_pose());
   std::string* xyz = message.mutable_xyz();
   xyz->reserve(12 * scan.points.size());
   bool any_intensity = false;
@@ -115,6 +108,16 @@ v1::ScanMessage EncodeScan(const Scan& scan, const Pose& pose) {
     for (const uint32_t offset : scan.time_offset_ns) AppendU32(*offsets, offset);
   }
   return message;
+}
+
+void EncodePose(const Pose& pose, v1::Pose* p) {
+  p->set_x(pose.position.x());
+  p->set_y(pose.position.y());
+  p->set_z(pose.position.z());
+  p->set_qw(pose.orientation.w());
+  p->set_qx(pose.orientation.x());
+  p->set_qy(pose.orientation.y());
+  p->set_qz(pose.orientation.z());
 }
 
 }  // namespace uavtrack::wire

@@ -28,6 +28,9 @@ absl::StatusOr<DecodedScan> DecodeScan(const v1::ScanMessage& message);
 // time offsets only when the scan has them.
 v1::ScanMessage EncodeScan(const Scan& scan, const Pose& pose);
 
+// A pose on the wire, as it is (not normalised).
+void EncodePose(const Pose& pose, v1::Pose* out);
+
 }  // namespace uavtrack::wire
 
 #endif  // UAVTRACK_WIRE_SCAN_CODEC_H_

@@ -12,6 +12,7 @@ using ::testing::HasSubstr;
 v1::TrackFrame FrameAt(int64_t t_ns, std::vector<int64_t> ids) {
   session::Frame frame;
   frame.t_ns = t_ns;
+  frame.sensor_pose.position = Eigen::Vector3d(0.0, 2.0, 3.0);  // 1 m per id from the tracks
   for (int64_t id : ids) {
     TrackEstimate t;
     t.track_id = id;
@@ -39,9 +40,11 @@ TEST(TrackBoardTest, KeepsEachSessionsRowsOnceAndTheLatestTracks) {
   EXPECT_TRUE(board.rows("c").empty());
   EXPECT_EQ(board.sessions(), (std::vector<std::string>{"a", "b"}));
   const std::string table = board.Table();
-  // Track 1 of a: first seen at 1 s, now 3.5 s: 2.5 s old, at 5 m/s.
+  // Track 1 of a: 1 m from the sensor, first seen at 1 s, now 3.5 s: 2.5 s
+  // old, at 5 m/s; track 2, 2 m away.
   EXPECT_THAT(table, HasSubstr("confirmed"));
-  EXPECT_THAT(table, HasSubstr("5.00     2.5"));
+  EXPECT_THAT(table, HasSubstr("5.00      1.00     2.5"));
+  EXPECT_THAT(table, HasSubstr("5.00      2.00     0.0"));
   EXPECT_THAT(table, HasSubstr("b"));
 }
 

@@ -580,6 +580,7 @@ TEST(PerceptionServerTest, TracksEqualADirectDetectorAndTrackerRunOverARecordedL
     session::Frame expected;
     expected.t_ns = decoded->scan.t_ns;
     expected.sensor_id = decoded->scan.sensor_id;
+    expected.sensor_pose = decoded->pose;
     expected.detections = detected->detections;
     absl::StatusOr<std::vector<TrackEstimate>> tracks = (*tracker)->Step(expected.t_ns, expected.detections);
     ASSERT_TRUE(tracks.ok());

@@ -165,6 +165,9 @@ inline std::vector<sim::SimFrame> SimulatedScans(int n, const std::string& scena
 inline void ExpectSameFrame(const v1::TrackFrame& got, const session::Frame& expected) {
   EXPECT_EQ(got.t_ns(), expected.t_ns);
   EXPECT_EQ(got.sensor_id(), expected.sensor_id);
+  EXPECT_EQ(Eigen::Vector3d(got.sensor_pose().x(), got.sensor_pose().y(), got.sensor_pose().z()),
+            expected.sensor_pose.position);
+  EXPECT_EQ(got.sensor_pose().qw(), expected.sensor_pose.orientation.w());
   ASSERT_EQ(got.detections_size(), static_cast<int>(expected.detections.size()));
   for (int i = 0; i < got.detections_size(); ++i) {
     const v1::DetectionMessage& d = got.detections(i);
