@@ -74,6 +74,50 @@ TEST(ClientsEndToEndTest, GroundStationGetsExactlyTheTracksTheReplayGetsBack) {
   EXPECT_EQ(server.Wait(), 0);
 }
 
+// One ground station, two sessions: one CSV each, named by session.
+TEST(ClientsEndToEndTest, GroundStationFollowsSeveralSessions) {
+  const std::string dir = ::testing::TempDir() + "/uavtrack_e2e_two_" + std::to_string(getpid());
+  sim::PresetOptions preset;
+  preset.num_scans = 8;
+  auto scenario = sim::Scenario::Create(*sim::MakeScenarioPreset("sc4-moderate", preset), 1);
+  ASSERT_TRUE(scenario.ok());
+  ASSERT_TRUE(sim::RecordScenario(*scenario, dir + "/log", /*overwrite=*/true).ok());
+  testing_util::ChildProcess server({UAVTRACK_SERVER_BIN, "--address=127.0.0.1:0", "--shutdown_grace=1s"});
+  const std::optional<std::string> line = server.ReadLine();
+  ASSERT_TRUE(line.has_value());
+  std::string port = line->substr(std::string("listening on port ").size());
+  const std::string address = "127.0.0.1:" + port.substr(0, port.find(','));
+  std::vector<std::string> tickets, ids;
+  for (const char* name : {"/one", "/two"}) {
+    tickets.push_back(dir + name);
+    const auto created = testing_util::RunCommand(std::string(UAVTRACK_SESSION_BIN) + " --server " + address +
+                                                  " --create " + tickets.back());
+    ASSERT_EQ(created.exit_code, 0) << created.output;
+    ids.push_back(created.output.substr(std::string("created session ").size(),
+                                        created.output.find(' ', 16) - std::string("created session ").size()));
+  }
+  testing_util::ChildProcess station({UAVTRACK_GROUND_STATION_BIN, "--ticket=" + tickets[0] + "," + tickets[1],
+                                      "--table=off", "--csv=" + dir + "/station.csv"});
+  for (int i = 0; i < 2; ++i) {
+    const std::optional<std::string> subscribed = station.ReadLine();
+    ASSERT_TRUE(subscribed.has_value()) << station.Stderr();
+  }
+  for (int i = 0; i < 2; ++i) {
+    const auto replayed = testing_util::RunCommand(std::string(UAVTRACK_REPLAY_BIN) + " --ticket " + tickets[i] +
+                                                   " --log " + dir + "/log --speed 0 --tracks_out " + dir +
+                                                   "/replay" + std::to_string(i) + ".csv");
+    ASSERT_EQ(replayed.exit_code, 0) << replayed.output;
+    ASSERT_EQ(testing_util::RunCommand(std::string(UAVTRACK_SESSION_BIN) + " --close " + tickets[i]).exit_code, 0);
+  }
+  EXPECT_EQ(station.Wait(), 0) << station.Stderr();
+  for (int i = 0; i < 2; ++i) {
+    SCOPED_TRACE(ids[i]);
+    EXPECT_EQ(Slurp(dir + "/station-" + ids[i] + ".csv"), Slurp(dir + "/replay" + std::to_string(i) + ".csv"));
+  }
+  server.Signal(SIGTERM);
+  EXPECT_EQ(server.Wait(), 0);
+}
+
 // Two replicas: a ticket names the one that owns its session, and the
 // clients go there whatever --server says.
 TEST(ClientsEndToEndTest, ClientsFollowTheTicketToTheReplicaThatOwnsTheSession) {
