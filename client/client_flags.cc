@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "absl/flags/flag.h"
+#include "absl/strings/match.h"
 #include "lib/core/status_macros.h"
 #include "lib/detect/detector_config.h"
 #include "lib/track/tracker_config.h"
@@ -27,7 +28,12 @@ namespace uavtrack::client {
 ConnectionOptions ConnectionFromFlags(const SessionTicket* ticket) {
   ConnectionOptions options;
   options.address = absl::GetFlag(FLAGS_server);
-  if (ticket != nullptr && !ticket->owner_address.empty()) options.address = ticket->owner_address;
+  // A server listening on all interfaces without --advertise_address names
+  // itself 0.0.0.0 or [::], which is no address to dial: --server then.
+  if (ticket != nullptr && !ticket->owner_address.empty() && !absl::StartsWith(ticket->owner_address, "0.0.0.0:") &&
+      !absl::StartsWith(ticket->owner_address, "[::]:")) {
+    options.address = ticket->owner_address;
+  }
   options.tls_ca = absl::GetFlag(FLAGS_tls_ca);
   options.tls_cert = absl::GetFlag(FLAGS_tls_cert);
   options.tls_key = absl::GetFlag(FLAGS_tls_key);
