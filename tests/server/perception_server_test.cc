@@ -383,6 +383,22 @@ TEST(PerceptionServerTest, PointsPerScanAndSensorsPerSessionAreLimited) {
   EXPECT_THAT(status.error_message(), HasSubstr("16 scans of this stream were accepted"));
 }
 
+// A unary call of `stub` naming a session, as a function of the session id
+// and the token: its status.
+template <typename Response>
+std::function<grpc::Status(const std::string&, const std::string&)> UnaryNaming(
+    v1::PerceptionService::Stub& stub,
+    grpc::Status (v1::PerceptionService::Stub::*method)(grpc::ClientContext*, const v1::SessionRef&, Response*)) {
+  return [&stub, method](const std::string& id, const std::string& token) {
+    grpc::ClientContext context;
+    TestServer::Authorize(context, token);
+    v1::SessionRef ref;
+    ref.set_session_id(id);
+    Response response;
+    return (stub.*method)(&context, ref, &response);
+  };
+}
+
 // Every call that names a session checks that it exists and that the
 // token is its own, and producer streams check their messages' kinds.
 TEST(PerceptionServerTest, EveryCallNamingASessionChecksItAndItsToken) {
@@ -394,33 +410,9 @@ TEST(PerceptionServerTest, EveryCallNamingASessionChecksItAndItsToken) {
   // Each call, given a session id and a token: its status.
   const std::vector<std::pair<std::string, std::function<grpc::Status(const std::string&, const std::string&)>>>
       calls = {
-          {"GetSession",
-           [&](const std::string& id, const std::string& token) {
-             grpc::ClientContext context;
-             TestServer::Authorize(context, token);
-             v1::SessionRef ref;
-             ref.set_session_id(id);
-             v1::SessionInfo info;
-             return stub.GetSession(&context, ref, &info);
-           }},
-          {"GetStats",
-           [&](const std::string& id, const std::string& token) {
-             grpc::ClientContext context;
-             TestServer::Authorize(context, token);
-             v1::SessionRef ref;
-             ref.set_session_id(id);
-             v1::SessionStatsMessage stats;
-             return stub.GetStats(&context, ref, &stats);
-           }},
-          {"CloseSession",
-           [&](const std::string& id, const std::string& token) {
-             grpc::ClientContext context;
-             TestServer::Authorize(context, token);
-             v1::SessionRef ref;
-             ref.set_session_id(id);
-             v1::CloseSessionResponse closed;
-             return stub.CloseSession(&context, ref, &closed);
-           }},
+          {"GetSession", UnaryNaming(stub, &v1::PerceptionService::Stub::GetSession)},
+          {"GetStats", UnaryNaming(stub, &v1::PerceptionService::Stub::GetStats)},
+          {"CloseSession", UnaryNaming(stub, &v1::PerceptionService::Stub::CloseSession)},
           {"SubscribeTracks",
            [&](const std::string& id, const std::string& token) {
              v1::CreateSessionResponse named;
