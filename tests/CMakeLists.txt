@@ -155,14 +155,15 @@ target_compile_definitions(server_test PRIVATE UAVTRACK_SERVER_BIN="$<TARGET_FIL
 # --- tests/client: the client programs end to end, as separate processes ---
 uavtrack_test(client_test
   SOURCES client/end_to_end_test.cc client/scan_source_test.cc client/track_board_test.cc
-  DEPS uavtrack_client_programs uavtrack_sim uavtrack_testing_server)
+  DEPS uavtrack_client_programs uavtrack_livox uavtrack_sim uavtrack_testing_server)
 add_dependencies(client_test server_uavtrack_server client_uavtrack_replay client_uavtrack_session
-                 client_uavtrack_ground_station)
+                 client_uavtrack_ground_station client_uavtrack_livox_bridge)
 target_compile_definitions(client_test PRIVATE
   UAVTRACK_SERVER_BIN="$<TARGET_FILE:server_uavtrack_server>"
   UAVTRACK_REPLAY_BIN="$<TARGET_FILE:client_uavtrack_replay>"
   UAVTRACK_SESSION_BIN="$<TARGET_FILE:client_uavtrack_session>"
-  UAVTRACK_GROUND_STATION_BIN="$<TARGET_FILE:client_uavtrack_ground_station>")
+  UAVTRACK_GROUND_STATION_BIN="$<TARGET_FILE:client_uavtrack_ground_station>"
+  UAVTRACK_LIVOX_BRIDGE_BIN="$<TARGET_FILE:client_uavtrack_livox_bridge>")
 
 # --- tests/deploy: the entrypoint, the systemd unit's command line and the manifests against the real server ---
 uavtrack_test(deploy_test

@@ -12,8 +12,10 @@
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "lib/livox/packet_file.h"
 #include "lib/sim/scenario_log.h"
 #include "lib/sim/scenario_presets.h"
+#include "tests/livox/packet_builder.h"
 #include "tests/testing/child_process.h"
 #include "tests/testing/run_command.h"
 
@@ -190,6 +192,55 @@ TEST(ClientsEndToEndTest, GroundStationReconnectsWhenTheServerRestarts) {
   EXPECT_THAT(said, HasSubstr("(new in " + ticket + ")"));
   second.Signal(SIGTERM);
   EXPECT_EQ(second.Wait(), 0);
+}
+
+// The bridge binary: a recorded Mid-360 packet stream into a session, the
+// scans' frames to a ground station, and its counters on exit.
+TEST(ClientsEndToEndTest, TheLivoxBridgeReplaysARecordedPacketStreamIntoASession) {
+  const std::string dir = ::testing::TempDir() + "/uavtrack_e2e_bridge_" + std::to_string(getpid());
+  ASSERT_EQ(testing_util::RunCommand("mkdir -p " + dir).exit_code, 0);
+  // Three 100 ms frames of simulated points as type-1 packets, recorded.
+  sim::PresetOptions preset;
+  preset.num_scans = 3;
+  auto scenario = sim::Scenario::Create(*sim::MakeScenarioPreset("sc4-moderate", preset), 1);
+  ASSERT_TRUE(scenario.ok());
+  {
+    absl::StatusOr<livox::PacketFileWriter> file = livox::PacketFileWriter::Open(dir + "/packets.bin");
+    ASSERT_TRUE(file.ok()) << file.status();
+    uint16_t counter = 0;
+    for (int k = 0; k < 3; ++k) {
+      const sim::SimFrame frame = *scenario->Next();
+      std::vector<LidarPoint> points(frame.scan.points.begin(),
+                                     frame.scan.points.begin() + std::min<size_t>(960, frame.scan.points.size()));
+      for (const auto& packet : livox::testing::PacketsOf(points, int64_t{k} * 100'000'000 + 1'000'000, 1, &counter)) {
+        ASSERT_TRUE(file->Write(packet).ok());
+      }
+    }
+    ASSERT_TRUE(file->Close().ok());
+  }
+  testing_util::ChildProcess server({UAVTRACK_SERVER_BIN, "--address=127.0.0.1:0", "--shutdown_grace=1s"});
+  const std::optional<std::string> line = server.ReadLine();
+  ASSERT_TRUE(line.has_value());
+  std::string port = line->substr(std::string("listening on port ").size());
+  const std::string address = "127.0.0.1:" + port.substr(0, port.find(','));
+  const std::string ticket = dir + "/ticket";
+  ASSERT_EQ(testing_util::RunCommand(std::string(UAVTRACK_SESSION_BIN) + " --server " + address + " --create " +
+                                     ticket).exit_code,
+            0);
+  testing_util::ChildProcess station({UAVTRACK_GROUND_STATION_BIN, "--ticket=" + ticket, "--table=off",
+                                      "--jsonl=" + dir + "/station.jsonl"});
+  ASSERT_TRUE(station.ReadLine().has_value()) << station.Stderr();
+
+  const auto bridged = testing_util::RunCommand(std::string(UAVTRACK_LIVOX_BRIDGE_BIN) + " --ticket " + ticket +
+                                                " --replay_packets " + dir + "/packets.bin --pose 0,0,10,1,0,0,0");
+  EXPECT_EQ(bridged.exit_code, 0) << bridged.output;
+  // The last frame is sent when the file ends: all three.
+  EXPECT_THAT(bridged.output, HasSubstr("frames_sent 3"));
+  EXPECT_THAT(bridged.output, ::testing::Not(HasSubstr("warning")));  // the stream ended OK
+  ASSERT_EQ(testing_util::RunCommand(std::string(UAVTRACK_SESSION_BIN) + " --close " + ticket).exit_code, 0);
+  EXPECT_EQ(station.Wait(), 0) << station.Stderr();
+  server.Signal(SIGTERM);
+  EXPECT_EQ(server.Wait(), 0);
 }
 
 TEST(ClientsEndToEndTest, ClientsExplainBadUse) {
