@@ -10,6 +10,7 @@
 #include <sstream>
 #include <string>
 
+#include "absl/strings/match.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "lib/livox/packet_file.h"
@@ -31,6 +32,16 @@ std::string Slurp(const std::string& path) {
   return text.str();
 }
 
+// The loopback address a server child serves on, from its first line
+// "listening on port N[, advertised as A]"; empty if it printed none.
+std::string ServedAddress(testing_util::ChildProcess& server) {
+  const std::optional<std::string> line = server.ReadLine();
+  constexpr absl::string_view kListening = "listening on port ";
+  if (!line.has_value() || !absl::StartsWith(*line, kListening)) return "";
+  const std::string port = line->substr(kListening.size());
+  return "127.0.0.1:" + port.substr(0, port.find(','));
+}
+
 TEST(ClientsEndToEndTest, GroundStationGetsExactlyTheTracksTheReplayGetsBack) {
   const std::string dir = ::testing::TempDir() + "/uavtrack_e2e_" + std::to_string(getpid());
   sim::PresetOptions preset;
@@ -40,9 +51,8 @@ TEST(ClientsEndToEndTest, GroundStationGetsExactlyTheTracksTheReplayGetsBack) {
   ASSERT_TRUE(sim::RecordScenario(*scenario, dir + "/log", /*overwrite=*/true).ok());
 
   testing_util::ChildProcess server({UAVTRACK_SERVER_BIN, "--address=127.0.0.1:0", "--shutdown_grace=1s"});
-  const std::optional<std::string> listening = server.ReadLine();
-  ASSERT_TRUE(listening.has_value());
-  const std::string address = "127.0.0.1:" + listening->substr(listening->rfind(' ') + 1);
+  const std::string address = ServedAddress(server);
+  ASSERT_FALSE(address.empty());
 
   const std::string ticket = dir + "/ticket";
   const auto created = testing_util::RunCommand(std::string(UAVTRACK_SESSION_BIN) + " --server " + address +
@@ -85,10 +95,8 @@ TEST(ClientsEndToEndTest, GroundStationFollowsSeveralSessions) {
   ASSERT_TRUE(scenario.ok());
   ASSERT_TRUE(sim::RecordScenario(*scenario, dir + "/log", /*overwrite=*/true).ok());
   testing_util::ChildProcess server({UAVTRACK_SERVER_BIN, "--address=127.0.0.1:0", "--shutdown_grace=1s"});
-  const std::optional<std::string> line = server.ReadLine();
-  ASSERT_TRUE(line.has_value());
-  std::string port = line->substr(std::string("listening on port ").size());
-  const std::string address = "127.0.0.1:" + port.substr(0, port.find(','));
+  const std::string address = ServedAddress(server);
+  ASSERT_FALSE(address.empty());
   std::vector<std::string> tickets, ids;
   for (const char* name : {"/one", "/two"}) {
     tickets.push_back(dir + name);
@@ -134,11 +142,8 @@ TEST(ClientsEndToEndTest, ClientsFollowTheTicketToTheReplicaThatOwnsTheSession) 
   for (int i = 0; i < 2; ++i) {
     replicas.push_back(std::make_unique<testing_util::ChildProcess>(
         std::vector<std::string>{UAVTRACK_SERVER_BIN, "--address=127.0.0.1:0", "--shutdown_grace=1s"}));
-    const std::optional<std::string> line = replicas.back()->ReadLine();
-    ASSERT_TRUE(line.has_value());
-    // "listening on port N[, advertised as A]"
-    const std::string port = line->substr(std::string("listening on port ").size());
-    addresses.push_back("127.0.0.1:" + port.substr(0, port.find(',')));
+    addresses.push_back(ServedAddress(*replicas.back()));
+    ASSERT_FALSE(addresses.back().empty());
   }
   const std::string ticket = dir + "/ticket";
   ASSERT_EQ(testing_util::RunCommand(std::string(UAVTRACK_SESSION_BIN) + " --server " + addresses[0] + " --create " +
@@ -160,11 +165,8 @@ TEST(ClientsEndToEndTest, GroundStationReconnectsWhenTheServerRestarts) {
   ASSERT_EQ(testing_util::RunCommand("mkdir -p " + dir).exit_code, 0);
   auto first = std::make_unique<testing_util::ChildProcess>(
       std::vector<std::string>{UAVTRACK_SERVER_BIN, "--address=127.0.0.1:0", "--shutdown_grace=1s"});
-  const std::optional<std::string> line = first->ReadLine();
-  ASSERT_TRUE(line.has_value());
-  std::string port = line->substr(std::string("listening on port ").size());
-  port = port.substr(0, port.find(','));
-  const std::string address = "127.0.0.1:" + port;
+  const std::string address = ServedAddress(*first);
+  ASSERT_FALSE(address.empty());
   const std::string ticket = dir + "/ticket";
   const std::string create = std::string(UAVTRACK_SESSION_BIN) + " --server " + address + " --create " + ticket;
   ASSERT_EQ(testing_util::RunCommand(create).exit_code, 0);
@@ -219,10 +221,8 @@ TEST(ClientsEndToEndTest, TheLivoxBridgeReplaysARecordedPacketStreamIntoASession
     ASSERT_TRUE(file->Close().ok());
   }
   testing_util::ChildProcess server({UAVTRACK_SERVER_BIN, "--address=127.0.0.1:0", "--shutdown_grace=1s"});
-  const std::optional<std::string> line = server.ReadLine();
-  ASSERT_TRUE(line.has_value());
-  std::string port = line->substr(std::string("listening on port ").size());
-  const std::string address = "127.0.0.1:" + port.substr(0, port.find(','));
+  const std::string address = ServedAddress(server);
+  ASSERT_FALSE(address.empty());
   const std::string ticket = dir + "/ticket";
   ASSERT_EQ(testing_util::RunCommand(std::string(UAVTRACK_SESSION_BIN) + " --server " + address + " --create " +
                                      ticket).exit_code,
