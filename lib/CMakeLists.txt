@@ -68,6 +68,7 @@ uavtrack_library(uavtrack_cli
 uavtrack_library(uavtrack_sim
   SOURCES
     sim/shapes.cc
+    sim/foliage.cc
     sim/shape_validation.cc
     sim/quadrotor.cc
     sim/scene.cc
@@ -83,8 +84,12 @@ uavtrack_library(uavtrack_sim
     sim/point_targets.cc
     sim/target_path.cc
     sim/observer_motion.cc
+    sim/vehicle.cc
+    sim/pose_noise.cc
     sim/scenario.cc
     sim/scenario_presets.cc
+    sim/family_layout.cc
+    sim/scenario_family.cc
     sim/scenario_stats.cc
     sim/scenario_log.cc
   DEPS uavtrack_core uavtrack_io uavtrack_config Eigen3::Eigen absl::status

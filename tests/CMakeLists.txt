@@ -80,6 +80,11 @@ uavtrack_test(sim_test
     sim/scenario_test.cc
     sim/scenario_presets_test.cc
     sim/scenario_stats_test.cc
+    sim/scenario_family_test.cc
+    sim/foliage_test.cc
+    sim/vehicle_test.cc
+    sim/pose_noise_test.cc
+    sim/family_layout_test.cc
   DEPS uavtrack_sim)
 # The recorded flights the scenarios replay (data/mocap/README.md).
 target_compile_definitions(sim_test PRIVATE

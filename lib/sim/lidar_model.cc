@@ -64,6 +64,10 @@ absl::StatusOr<LidarModel> LidarModel::Create(LidarOptions options) {
     return absl::InvalidArgumentError(absl::StrCat(
         "min_range_m = ", options.min_range_m, ": must be finite and >= 0"));
   }
+  if (!(options.dropout_probability >= 0.0 && options.dropout_probability <= 1.0)) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "dropout_probability = ", options.dropout_probability, ": must be in [0, 1]"));
+  }
   absl::StatusOr<Scene> airframe = Scene::Create(options.airframe, {});
   if (!airframe.ok()) {
     return absl::InvalidArgumentError(
@@ -96,7 +100,9 @@ absl::StatusOr<RenderedScan> LidarModel::Render(const Scene& scene,
   const Scene::RayFan airframe_fan = airframe_.FanFrom(Eigen::Vector3d::Zero());
   const Scene::RayFan world_fan = scene.FanFrom(pose->position);
   ReachCache reach;
+  const double dropout = options_.dropout_probability;
   for (const PatternDirection& shot : shots) {
+    if (dropout > 0.0 && UnitUniform(dropout_rng_) < dropout) continue;
     // The airframe is cast in L, the world in G; the nearer hit stops the
     // beam.
     const std::optional<RayHit> airframe_hit = airframe_fan.RayCast(

@@ -15,6 +15,7 @@
 #include "lib/core/pose.h"
 #include "lib/core/scan.h"
 #include "lib/sim/mid360_pattern.h"
+#include "lib/sim/portable_random.h"
 #include "lib/sim/scene.h"
 #include "lib/sim/shapes.h"
 
@@ -45,6 +46,14 @@ struct LidarOptions {
   // The observer's own airframe (landing gear, arms) in frame L: it moves
   // with the sensor, so it is placed there rather than in the scene.
   std::vector<Shape> airframe;
+  // The probability, in [0, 1], that a beam returns nothing, whatever it
+  // would have hit (a weak echo, a wet or dark spot, the sensor's own
+  // losses), independently per beam. When it is above 0, every beam of the
+  // pattern takes one draw (portable_random.h's UnitUniform), in firing
+  // order, from a stream of its own (DeriveSeed(seed, 1)): the dropout does
+  // not depend on the scene, and the range noise of the beams that return
+  // is drawn as before from the main stream. At 0 nothing is drawn.
+  double dropout_probability = 0.0;
 };
 
 struct RenderedScan {
@@ -58,7 +67,8 @@ struct RenderedScan {
 class LidarModel {
  public:
   // InvalidArgument naming the offending option: a negative or non-finite
-  // noise or minimum range, or an airframe shape that fails ValidateShape.
+  // noise or minimum range, a dropout probability outside [0, 1], or an
+  // airframe shape that fails ValidateShape.
   static absl::StatusOr<LidarModel> Create(LidarOptions options);
 
   // The next frame of the pattern seen from `sensor_pose` (L in G: a point
@@ -80,13 +90,17 @@ class LidarModel {
   LidarModel(LidarOptions options, Scene airframe)
       : options_(std::move(options)),
         airframe_(std::move(airframe)),
-        rng_(options_.seed) {}
+        rng_(options_.seed),
+        dropout_rng_(DeriveSeed(options_.seed, kDropoutStream)) {}
+
+  static constexpr uint64_t kDropoutStream = 1;
 
   LidarOptions options_;
   Scene airframe_;  // static shapes in frame L
   Mid360Pattern pattern_;
   std::mt19937_64 rng_;
   std::normal_distribution<double> unit_normal_{0.0, 1.0};
+  std::mt19937_64 dropout_rng_;
 };
 
 }  // namespace uavtrack::sim

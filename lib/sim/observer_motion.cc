@@ -21,8 +21,12 @@ ObserverMotion SwayingFlight(TargetPath path, const HoverSway& sway) {
     const double roll = sway.tilt_amplitude_rad * std::sin(2.0 * M_PI * t_s / sway.roll_period_s);
     const double pitch =
         sway.tilt_amplitude_rad * std::sin(2.0 * M_PI * t_s / sway.pitch_period_s + sway.pitch_phase_rad);
+    double yaw = sway.initial_yaw_rad + sway.yaw_rate_rad_per_s * t_s;
+    if (sway.yaw_swing_amplitude_rad != 0.0) {
+      yaw += sway.yaw_swing_amplitude_rad * std::sin(2.0 * M_PI * t_s / sway.yaw_swing_period_s + sway.yaw_swing_phase_rad);
+    }
     body.orientation =
-        Eigen::AngleAxisd(sway.initial_yaw_rad + sway.yaw_rate_rad_per_s * t_s, Eigen::Vector3d::UnitZ()) *
+        Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
         Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) * Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX());
     return body;
   };

@@ -31,6 +31,11 @@ struct HoverSway {
   // A slow constant turn; yaw = initial + rate t.
   double yaw_rate_rad_per_s = 2.0 * M_PI / 180.0;
   double initial_yaw_rad = 0.0;
+  // Slow turns back and forth on top of that: yaw += amplitude * sin(2 pi t
+  // / period + phase). None by default.
+  double yaw_swing_amplitude_rad = 0.0;
+  double yaw_swing_period_s = 60.0;
+  double yaw_swing_phase_rad = 0.0;
 };
 
 // Flying `path` (a hover when the path is fixed) with `sway` on top: yaw,

@@ -1,24 +1,31 @@
 // A simulated recording: an observer with an inverted (or upright) Mid-360
-// flying among static scenery, walking pedestrians and target UAVs, rendered
-// scan by scan with exact ground truth. Every scenario preset
-// (scenario_presets.h) is one ScenarioSpec; this class plays any of them.
+// flying among static scenery, walking pedestrians, swaying trees, parking
+// cars and target UAVs, rendered scan by scan with exact ground truth, and
+// optionally with the faults of a real system (beams that return nothing, a
+// noisy ego pose). Every scenario preset (scenario_presets.h) and every
+// scenario family's draw (scenario_family.h) is one ScenarioSpec; this class
+// plays any of them.
 #ifndef UAVTRACK_SIM_SCENARIO_H_
 #define UAVTRACK_SIM_SCENARIO_H_
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "lib/sim/foliage.h"
 #include "lib/sim/lidar_model.h"
 #include "lib/sim/observer_motion.h"
+#include "lib/sim/pose_noise.h"
 #include "lib/sim/quadrotor.h"
 #include "lib/sim/scenery.h"
 #include "lib/sim/sensor_mount.h"
 #include "lib/sim/shapes.h"
 #include "lib/sim/sim_frame.h"
 #include "lib/sim/target_path.h"
+#include "lib/sim/vehicle.h"
 
 namespace uavtrack::sim {
 
@@ -44,30 +51,53 @@ struct ScenarioSpec {
   std::vector<Shape> airframe;
   std::vector<Shape> scenery;  // static, in G
   std::vector<Walk> pedestrians;
+  // Scenery that moves, placed at each scan after the pedestrians: tree
+  // crowns in the wind and cars that park and leave.
+  std::vector<SwayingCrown> crowns;
+  std::vector<ParkingVehicle> vehicles;
   std::vector<ScenarioTarget> targets;
+  // The sensor's faults, none by default (and then no random number is
+  // drawn for them): the probability that a beam returns nothing
+  // (LidarOptions::dropout_probability), and the error of the ego pose
+  // written to the log (pose_noise.h; the scan is rendered from the true
+  // pose).
+  double ray_dropout_probability = 0.0;
+  PoseNoiseOptions pose_noise;
 };
 
 class Scenario {
  public:
-  // `seed` drives the range noise; the motion is part of the spec.
+  // `seed` drives the range noise, and through streams of their own the ray
+  // dropout and the pose noise; the motion is part of the spec.
   // InvalidArgument for num_scans < 1, a missing observer motion or target
-  // path, and the errors of MakeQuadrotor and LidarModel::Create. Shapes and
-  // target positions are checked by Scene::Create at each scan.
+  // path, and the errors of MakeQuadrotor, LidarModel::Create and
+  // PoseNoise::Create. Shapes and target positions are checked by
+  // Scene::Create at each scan.
   static absl::StatusOr<Scenario> Create(ScenarioSpec spec, uint64_t seed);
 
   const ScenarioSpec& spec() const { return spec_; }
   int num_scans() const { return spec_.num_scans; }
 
   // The next scan with its truth; OutOfRange once num_scans have been made.
+  // Its sensor_pose is the logged pose (with the spec's pose noise), its
+  // true_sensor_pose the one it was rendered from.
   absl::StatusOr<SimFrame> Next();
 
  private:
-  Scenario(ScenarioSpec spec, std::vector<QuadrotorModel> models, LidarModel lidar)
-      : spec_(std::move(spec)), models_(std::move(models)), lidar_(std::move(lidar)) {}
+  Scenario(ScenarioSpec spec, std::vector<QuadrotorModel> models, LidarModel lidar,
+           std::optional<PoseNoise> pose_noise)
+      : spec_(std::move(spec)),
+        models_(std::move(models)),
+        lidar_(std::move(lidar)),
+        pose_noise_(std::move(pose_noise)) {}
+
+  // The scene at t_s: scenery, pedestrians, crowns, cars, targets.
+  absl::StatusOr<Scene> SceneAt(double t_s) const;
 
   ScenarioSpec spec_;
   std::vector<QuadrotorModel> models_;  // per target
   LidarModel lidar_;
+  std::optional<PoseNoise> pose_noise_;  // only when the spec asks for it
   int next_scan_ = 0;
 };
 

@@ -21,6 +21,17 @@ double TargetStats::mean_returns() const {
   return static_cast<double>(returns) / visible_scans;
 }
 
+std::array<int64_t, 6> TargetStats::binned_returns() const {
+  std::array<int64_t, 6> bins{};
+  for (const auto& [n, count] : returns_histogram) bins[std::clamp(n, 0, 5)] += count;
+  return bins;
+}
+
+double TargetStats::hit_fraction() const {
+  if (visible_scans == 0) return 0.0;
+  return 1.0 - static_cast<double>(binned_returns()[0]) / visible_scans;
+}
+
 double TargetStats::shortest_gap_s() const {
   if (gap_lengths_scans.empty()) return 0.0;
   return *std::min_element(gap_lengths_scans.begin(), gap_lengths_scans.end()) * kScanPeriodS;
@@ -53,7 +64,7 @@ void ScenarioStats::Add(const SimFrame& frame) {
     current_gap_[i] = 0;
     ++stats.visible_scans;
     ++stats.returns_histogram[i < frame.returns_per_target.size() ? frame.returns_per_target[i] : 0];
-    const double range = (frame.truth[i].position - frame.sensor_pose.position).norm();
+    const double range = (frame.truth[i].position - frame.true_sensor_pose.position).norm();
     stats.min_range_m = std::min(stats.min_range_m, range);
     stats.max_range_m = std::max(stats.max_range_m, range);
   }
@@ -73,6 +84,29 @@ void ScenarioStats::Add(const SimFrame& frame) {
   if (closest < 1.0 && !within_1m_) ++s.approaches_within_1m;
   within_1m_ = closest < 1.0;
 }
+
+namespace {
+
+// "<label>: returns per visible scan 0/1/2/3/4/5+: ... (...%), >= 1 return
+// in ...% of visible scans, mean ..., range ...-... m".
+void AppendBinned(std::string& out, const std::string& label, const TargetStats& t) {
+  const std::array<int64_t, 6> bins = t.binned_returns();
+  absl::StrAppendFormat(&out, "%s: returns per visible scan 0/1/2/3/4/5+: %d/%d/%d/%d/%d/%d", label, bins[0], bins[1],
+                        bins[2], bins[3], bins[4], bins[5]);
+  if (t.visible_scans == 0) {
+    out += " (never visible)\n";
+    return;
+  }
+  const double v = static_cast<double>(t.visible_scans);
+  absl::StrAppendFormat(&out,
+                        " (%.1f/%.1f/%.1f/%.1f/%.1f/%.1f%%), >= 1 return in %.1f%% of %d visible scans, mean %.2f, "
+                        "range %.1f-%.1f m\n",
+                        100 * bins[0] / v, 100 * bins[1] / v, 100 * bins[2] / v, 100 * bins[3] / v, 100 * bins[4] / v,
+                        100 * bins[5] / v, 100 * t.hit_fraction(), t.visible_scans, t.mean_returns(), t.min_range_m,
+                        t.max_range_m);
+}
+
+}  // namespace
 
 std::string ScenarioStats::Format() const {
   std::string out;
@@ -100,6 +134,18 @@ std::string ScenarioStats::Format() const {
                           s.min_m, s.max_m, 100.0 * s.scans_below_3m / s.scans, 100.0 * s.scans_above_5m / s.scans,
                           s.approaches_within_1m);
   }
+  TargetStats all;
+  all.min_range_m = std::numeric_limits<double>::infinity();
+  for (const TargetStats& t : targets_) {
+    AppendBinned(out, absl::StrCat("target ", t.target_id), t);
+    all.visible_scans += t.visible_scans;
+    for (const auto& [n, count] : t.returns_histogram) all.returns_histogram[n] += count;
+    if (t.visible_scans > 0) {
+      all.min_range_m = std::min(all.min_range_m, t.min_range_m);
+      all.max_range_m = std::max(all.max_range_m, t.max_range_m);
+    }
+  }
+  if (targets_.size() > 1) AppendBinned(out, "all targets", all);
   return out;
 }
 

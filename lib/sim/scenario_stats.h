@@ -5,6 +5,7 @@
 #ifndef UAVTRACK_SIM_SCENARIO_STATS_H_
 #define UAVTRACK_SIM_SCENARIO_STATS_H_
 
+#include <array>
 #include <cstdint>
 #include <map>
 #include <string>
@@ -19,13 +20,19 @@ struct TargetStats {
   int64_t scans = 0;
   int64_t visible_scans = 0;
   std::map<int, int64_t> returns_histogram;  // returns per visible scan -> scans
-  double min_range_m = 0.0;  // sensor to centre, over visible scans
+  // Sensor (its true pose) to centre, over visible scans.
+  double min_range_m = 0.0;
   double max_range_m = 0.0;
   // Runs of consecutive scans without visibility, between visible scans
   // (not at the start or the end of the recording): the detection gaps.
   std::vector<int64_t> gap_lengths_scans;
 
   double mean_returns() const;  // per visible scan; 0 without one
+  // The visible scans by returns, in six bins: 0, 1, 2, 3, 4, 5 or more.
+  std::array<int64_t, 6> binned_returns() const;
+  // The fraction of visible scans with at least one return: how often a
+  // detector has anything of the target at all; 0 without a visible scan.
+  double hit_fraction() const;
   // The shortest and longest gap in seconds; 0 without gaps.
   double shortest_gap_s() const;
   double longest_gap_s() const;
@@ -51,7 +58,9 @@ class ScenarioStats {
   const std::vector<TargetStats>& targets() const { return targets_; }
   const SeparationStats& separation() const { return separation_; }
 
-  // Human-readable lines: one per target, then the separation.
+  // Human-readable lines: one per target, then the separation, then per
+  // target and over all targets the binned returns per visible scan, the
+  // fraction of visible scans with a return and the range span.
   std::string Format() const;
 
  private:

@@ -38,11 +38,20 @@ Box Building(const Eigen::Vector2d& center, const Eigen::Vector2d& half_size,
 
 std::vector<Shape> Tree(const Eigen::Vector2d& base, double trunk_height,
                         double crown_radius) {
-  // The crown's centre two thirds of a radius above the trunk's top: the
-  // crown sits on the trunk and hides its top.
-  const double crown_z = trunk_height + crown_radius * 2.0 / 3.0;
-  return {Upright(base, kTrunkRadius, trunk_height, kBarkReflectivity),
-          Sphere{OnGround(base, crown_z), crown_radius, kFoliageReflectivity}};
+  return {Trunk(base, trunk_height),
+          Sphere{CrownCenter(base, trunk_height, crown_radius), crown_radius,
+                 kFoliageReflectivity}};
+}
+
+Cylinder Trunk(const Eigen::Vector2d& base, double trunk_height) {
+  return Upright(base, kTrunkRadius, trunk_height, kBarkReflectivity);
+}
+
+Eigen::Vector3d CrownCenter(const Eigen::Vector2d& base, double trunk_height,
+                            double crown_radius) {
+  // Two thirds of a radius above the trunk's top: the crown sits on the
+  // trunk and hides its top.
+  return OnGround(base, trunk_height + crown_radius * 2.0 / 3.0);
 }
 
 Cylinder Pole(const Eigen::Vector2d& base, double height) {

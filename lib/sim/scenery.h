@@ -28,6 +28,12 @@ Box Building(const Eigen::Vector2d& center, const Eigen::Vector2d& half_size,
 std::vector<Shape> Tree(const Eigen::Vector2d& base, double trunk_height,
                         double crown_radius);
 
+// Tree's parts, for a tree whose crown is foliage of leaf clumps instead
+// (foliage.h): its trunk, and where the centre of its crown goes.
+Cylinder Trunk(const Eigen::Vector2d& base, double trunk_height);
+Eigen::Vector3d CrownCenter(const Eigen::Vector2d& base, double trunk_height,
+                            double crown_radius);
+
 // A 0.1 m-radius lamp or utility pole.
 Cylinder Pole(const Eigen::Vector2d& base, double height);
 

@@ -85,6 +85,13 @@ absl::StatusOr<Shape> Validate(const Sphere& sphere) {
   return sphere;
 }
 
+// The clumps were checked when they were made (LeafClumps::Create).
+absl::StatusOr<Shape> Validate(const Foliage& foliage) {
+  if (!foliage.clumps) return absl::InvalidArgumentError("foliage has no clumps");
+  UAVTRACK_RETURN_IF_ERROR(CheckReflectivity("foliage", foliage.reflectivity));
+  return foliage;
+}
+
 }  // namespace
 
 absl::StatusOr<Shape> ValidateShape(const Shape& shape) {

@@ -6,6 +6,8 @@
 #include <limits>
 #include <utility>
 
+#include "lib/sim/foliage.h"
+
 namespace uavtrack::sim {
 namespace {
 
@@ -114,6 +116,12 @@ std::optional<double> Intersect(const Ray& ray, const Sphere& sphere,
   return NearestInRange({-b - root, -b + root}, t_min, t_max);
 }
 
+std::optional<double> Intersect(const Ray& ray, const Foliage& foliage,
+                                double t_min, double t_max) {
+  if (!foliage.clumps) return std::nullopt;
+  return foliage.clumps->Intersect(ray, t_min, t_max);
+}
+
 std::optional<double> Intersect(const Ray& ray, const Shape& shape,
                                 double t_min, double t_max) {
   return std::visit(
@@ -137,6 +145,10 @@ std::optional<BoundingSphere> BoundsOf(const Shape& shape) {
     }
     std::optional<BoundingSphere> operator()(const Sphere& s) const {
       return BoundingSphere{s.center, s.radius};
+    }
+    std::optional<BoundingSphere> operator()(const Foliage& f) const {
+      if (!f.clumps) return std::nullopt;
+      return f.clumps->bounds();
     }
   };
   return std::visit(Visitor{}, shape);

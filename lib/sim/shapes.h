@@ -7,6 +7,7 @@
 #ifndef UAVTRACK_SIM_SHAPES_H_
 #define UAVTRACK_SIM_SHAPES_H_
 
+#include <memory>
 #include <optional>
 #include <variant>
 
@@ -58,7 +59,17 @@ struct Sphere {
   double reflectivity = 0.2;
 };
 
-using Shape = std::variant<HorizontalPlane, Box, Cylinder, Sphere>;
+// A tree crown's foliage: many small leaf clumps (foliage.h), shared by
+// every copy of the shape, so copying a scene's shapes stays cheap. A ray
+// tests the clumps only when it meets their bounding sphere (BoundsOf), and
+// then only those along its way.
+class LeafClumps;
+struct Foliage {
+  std::shared_ptr<const LeafClumps> clumps;  // never null in a valid shape
+  double reflectivity = 0.15;
+};
+
+using Shape = std::variant<HorizontalPlane, Box, Cylinder, Sphere, Foliage>;
 
 // The intersections below take a shape as valid (shape_validation.h: finite,
 // positive sizes, unit rotation and axis); Scene::Create checks and
@@ -75,6 +86,9 @@ std::optional<double> Intersect(const Ray& ray, const Cylinder& cylinder,
                                 double t_min, double t_max);
 std::optional<double> Intersect(const Ray& ray, const Sphere& sphere,
                                 double t_min, double t_max);
+// The nearest clump crossed.
+std::optional<double> Intersect(const Ray& ray, const Foliage& foliage,
+                                double t_min, double t_max);
 std::optional<double> Intersect(const Ray& ray, const Shape& shape,
                                 double t_min, double t_max);
 
@@ -87,7 +101,8 @@ struct BoundingSphere {
   double radius = 0.0;
 };
 
-// Nothing for the unbounded plane.
+// Nothing for the unbounded plane (and for a Foliage without clumps, which
+// ValidateShape refuses).
 std::optional<BoundingSphere> BoundsOf(const Shape& shape);
 
 // False only when the ray certainly misses the sphere for every t in

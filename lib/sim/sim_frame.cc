@@ -16,6 +16,7 @@ absl::StatusOr<SimFrame> RenderFrame(const Scene& scene,
   frame.scan = std::move(rendered.scan);
   // Render accepted the pose, so this only normalises its quaternion.
   UAVTRACK_ASSIGN_OR_RETURN(frame.sensor_pose, ValidatePose(sensor_pose));
+  frame.true_sensor_pose = frame.sensor_pose;
   frame.returns_per_target = std::move(rendered.returns_per_target);
   for (const Target& target : scene.targets()) {
     TargetTruth truth;

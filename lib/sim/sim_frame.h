@@ -18,7 +18,13 @@ namespace uavtrack::sim {
 
 struct SimFrame {
   Scan scan;
-  Pose sensor_pose;  // L in G at scan.t_ns
+  // L in G at scan.t_ns as the log reports it: the ego pose, with whatever
+  // error the scenario gives it (pose_noise.h).
+  Pose sensor_pose;
+  // L in G at scan.t_ns as it was: the pose the scan was rendered from and
+  // the truth's visibility judged from. Equal to sensor_pose without pose
+  // noise. Ranges and evaluations that must be exact use this one.
+  Pose true_sensor_pose;
   // One entry per target, in the scene's target order.
   std::vector<TargetTruth> truth;
   // Aligned with truth: the returns of this scan on each target (the
@@ -32,7 +38,8 @@ inline constexpr double kTruthMaxRangeM = 40.0;
 
 // Renders the lidar's next frame of `scene` and the truth of every target
 // (IsTargetVisible beyond the lidar's blind zone and within kTruthMaxRangeM).
-// The frame's sensor_pose is `sensor_pose` with its quaternion normalised;
+// The frame's sensor_pose and true_sensor_pose are both `sensor_pose` with its
+// quaternion normalised;
 // InvalidArgument when ValidatePose (core/pose.h) rejects it.
 absl::StatusOr<SimFrame> RenderFrame(const Scene& scene,
                                      const Pose& sensor_pose, int64_t t_ns,

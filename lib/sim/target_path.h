@@ -57,6 +57,36 @@ TargetPath Oscillation(const Eigen::Vector3d& amplitude, double period_s, double
 // The sum of two paths.
 TargetPath Sum(TargetPath a, TargetPath b);
 
+// `path` turned by yaw_rad about the z axis through G's origin, then moved by
+// `offset`: a recorded flight or a scripted pattern placed anywhere, facing
+// any way.
+TargetPath Turned(TargetPath path, double yaw_rad, const Eigen::Vector3d& offset);
+
+// How a multirotor holds a point in a hover: a few centimetres of wander per
+// axis, amplitude * sin(2 pi t / period + phase), t from the hover's start.
+struct HoverJitter {
+  Eigen::Vector3d amplitude_m{0.03, 0.03, 0.02};
+  Eigen::Vector3d period_s{2.9, 3.7, 2.3};
+  Eigen::Vector3d phase_rad{0.0, 2.0, 4.0};
+};
+
+// The time a hovering path takes to slow down into the hover and to speed up
+// out of it.
+inline constexpr double kHoverRampS = 2.0;
+
+// `path` with a hover from start_s to start_s + duration_s. Over the
+// kHoverRampS before it, the path's own clock slows smoothly to a stop (at a
+// rate of (1 + cos) / 2); during the hover the target holds the point where
+// the clock stopped, `jitter` fading in over the first second and out over
+// the last (over a third of the hover if shorter); over the kHoverRampS after
+// it the clock speeds up again, and from then on runs duration_s +
+// kHoverRampS behind the scenario's: position path(t - duration_s -
+// kHoverRampS). Position and velocity stay continuous, the stop and the
+// restart take the deceleration a real multirotor needs, and the path
+// resumes exactly where it paused. The hover point is path(start_s -
+// kHoverRampS / 2). Hovers compose: the second's times are the scenario's.
+TargetPath WithHover(TargetPath path, double start_s, double duration_s, const HoverJitter& jitter = {});
+
 // A recorded flight displaced by `offset` and started `time_shift_s` into the
 // recording at t = 0, mirrored past its ends (MocapTrack::PositionAtMirrored)
 // so that it is defined however long the scenario runs. Resampled at any

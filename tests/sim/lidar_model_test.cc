@@ -401,5 +401,66 @@ TEST(LidarModelTest, RejectsBadOptionsNamingThem) {
               HasSubstr("airframe: static shape 0: sphere radius"));
 }
 
+
+// A sphere around the sensor: every beam hits it, so only the dropout can
+// take a point away.
+Scene Enclosing() { return *Scene::Create({Sphere{{0, 0, 0}, 10.0, 0.5}}, {}); }
+
+LidarModel DroppingLidar(double probability, uint64_t seed = 1) {
+  LidarOptions options;
+  options.seed = seed;
+  options.dropout_probability = probability;
+  return *LidarModel::Create(options);
+}
+
+TEST(LidarModelTest, DropoutRemovesBeamsAtItsRate) {
+  const Pose sensor = Pose{};
+  LidarModel none = DroppingLidar(0.0);
+  EXPECT_EQ(Render(none, Enclosing(), sensor).scan.points.size(), 20'000u);
+  LidarModel all = DroppingLidar(1.0);
+  EXPECT_TRUE(Render(all, Enclosing(), sensor).scan.points.empty());
+  // Binomial(20,000, 0.9): mean 18,000, standard deviation 42.4; 5 sigma.
+  LidarModel some = DroppingLidar(0.1, 7);
+  for (int frame = 0; frame < 3; ++frame) {
+    const RenderedScan out = Render(some, Enclosing(), sensor);
+    EXPECT_NEAR(static_cast<double>(out.scan.points.size()), 18'000.0, 5 * 42.4);
+    // Independent per beam: the four emitters lose alike (Binomial(5,000,
+    // 0.9) each: 4,500 +- 21.2).
+    std::vector<int> per_emitter(4, 0);
+    for (const uint32_t offset : out.scan.time_offset_ns) ++per_emitter[(offset / 5'000) % 4];
+    for (const int n : per_emitter) EXPECT_NEAR(n, 4'500.0, 5 * 21.2);
+  }
+}
+
+TEST(LidarModelTest, DropoutDrawsOnlyWhenEnabledAndLeavesTheOtherBeamsAlone) {
+  // With 0 the scan is the default one, bit for bit.
+  LidarModel plain = Lidar(0.02, 3);
+  LidarModel zero = DroppingLidar(0.0, 3);
+  const Scene scene = Enclosing();
+  const RenderedScan a = Render(plain, scene, Pose{});
+  const RenderedScan b = Render(zero, scene, Pose{});
+  ASSERT_EQ(a.scan.points.size(), b.scan.points.size());
+  for (size_t i = 0; i < a.scan.points.size(); ++i) ASSERT_EQ(a.scan.points[i].x, b.scan.points[i].x);
+  // Without range noise, the beams that do return are exactly the plain
+  // scan's, at the same firing times.
+  LidarModel quiet = Lidar(0.0, 3);
+  LidarOptions options;
+  options.seed = 3;
+  options.range_noise_stddev_m = 0.0;
+  options.dropout_probability = 0.3;
+  LidarModel dropping = *LidarModel::Create(options);
+  const RenderedScan full = Render(quiet, scene, Pose{});
+  const RenderedScan thinned = Render(dropping, scene, Pose{});
+  size_t j = 0;
+  for (size_t i = 0; i < thinned.scan.points.size(); ++i) {
+    while (full.scan.time_offset_ns[j] != thinned.scan.time_offset_ns[i]) ++j;
+    EXPECT_EQ(full.scan.points[j].x, thinned.scan.points[i].x);
+  }
+  for (const double bad : {-0.1, 1.5, static_cast<double>(NAN)}) {
+    options.dropout_probability = bad;
+    EXPECT_THAT(LidarModel::Create(options), StatusIs(absl::StatusCode::kInvalidArgument, "dropout_probability"));
+  }
+}
+
 }  // namespace
 }  // namespace uavtrack::sim

@@ -71,5 +71,31 @@ TEST(ScenarioStatsTest, OneTargetHasNoSeparation) {
   EXPECT_THAT(stats.Format(), Not(HasSubstr("separation")));
 }
 
+TEST(ScenarioStatsTest, BinsReturnsPerVisibleScanAndCountsTheScansWithAReturn) {
+  ScenarioStats stats;
+  for (const int n : {0, 1, 1, 2, 3, 4, 5, 9, 0, 0}) stats.Add(Frame(4.0, true, true, n, 1));
+  stats.Add(Frame(4.0, false, true, 7, 1));  // hidden: not counted
+  const TargetStats& t = stats.targets()[0];
+  EXPECT_THAT(t.binned_returns(), ElementsAre(3, 2, 1, 1, 1, 2));
+  EXPECT_DOUBLE_EQ(t.hit_fraction(), 0.7);
+  EXPECT_DOUBLE_EQ(stats.targets()[1].hit_fraction(), 1.0);
+  EXPECT_EQ(TargetStats{}.hit_fraction(), 0.0);
+  const std::string text = stats.Format();
+  EXPECT_THAT(text, HasSubstr("target 1: returns per visible scan 0/1/2/3/4/5+: 3/2/1/1/1/2 "
+                              "(30.0/20.0/10.0/10.0/10.0/20.0%), >= 1 return in 70.0% of 10 visible scans, "
+                              "mean 2.50, range 10.0-10.0 m"));
+  EXPECT_THAT(text, HasSubstr("all targets: returns per visible scan 0/1/2/3/4/5+: 3/13/1/1/1/2"));
+  // The lines that were there before stay.
+  EXPECT_THAT(text, HasSubstr("target 1: visible in 10 of 11 scans (90.9%), range 10.0-10.0 m, mean 2.50"));
+}
+
+TEST(ScenarioStatsTest, RangesAreFromTheTruePoseNotTheLoggedOne) {
+  ScenarioStats stats;
+  SimFrame frame = Frame(4.0, true, true);
+  frame.sensor_pose.position = Eigen::Vector3d(5, 0, 0);  // a noisy log
+  stats.Add(frame);
+  EXPECT_DOUBLE_EQ(stats.targets()[0].min_range_m, 10.0);
+}
+
 }  // namespace
 }  // namespace uavtrack::sim

@@ -108,5 +108,50 @@ TEST(TargetPathTest, RecordedPathReplaysTheFlightDisplacedAndShifted) {
   ExpectNear(path(end_s + 3.0), path(end_s - 3.0), 1e-6);
 }
 
+TEST(TargetPathTest, TurnedRotatesAboutZThenMoves) {
+  const TargetPath path = Turned(FixedPath({1, 0, 2}), M_PI / 2, {10, 20, 30});
+  ExpectNear(path(0.0), {10, 21, 32});
+  const TargetPath circle = Turned(CirclePath({0, 0, 0}, 2.0, 10.0), 0.3, {5, 5, 5});
+  for (const double t : {0.0, 1.7, 6.2}) EXPECT_NEAR((circle(t) - Eigen::Vector3d(5, 5, 5)).norm(), 2.0, 1e-12);
+}
+
+TEST(TargetPathTest, AHoverPausesThePathSmoothlyAndResumesWhereItStopped) {
+  const TargetPath line = PatrolPath({0, 0, 5}, {40, 0, 5}, 2.0);  // 40 s out, 40 s back
+  HoverJitter jitter;
+  jitter.amplitude_m = Eigen::Vector3d(0.03, 0.04, 0.02);
+  const TargetPath path = WithHover(line, 10.0, 20.0, jitter);
+  // Before the slow-down it is the path; after the speed-up, the path
+  // 20 + kHoverRampS seconds late.
+  ExpectNear(path(5.0), line(5.0));
+  ExpectNear(path(10.0 - kHoverRampS), line(10.0 - kHoverRampS));
+  ExpectNear(path(32.0 + 0.5), line(32.0 + 0.5 - 20.0 - kHoverRampS), 1e-12);
+  ExpectNear(path(70.0), line(70.0 - 22.0), 1e-12);
+  // During the hover: within the jitter of the point where the clock stopped.
+  const Eigen::Vector3d point = line(10.0 - kHoverRampS / 2);
+  double largest = 0.0;
+  for (double t = 10.0; t <= 30.0; t += 0.05) {
+    const Eigen::Vector3d off = path(t) - point;
+    EXPECT_LE(std::abs(off.x()), 0.03 + 1e-12);
+    EXPECT_LE(std::abs(off.y()), 0.04 + 1e-12);
+    EXPECT_LE(std::abs(off.z()), 0.02 + 1e-12);
+    largest = std::max(largest, off.norm());
+  }
+  EXPECT_GT(largest, 0.02);  // it does jitter
+  ExpectNear(path(10.0), point);
+  ExpectNear(path(30.0), point, 1e-12);
+  // Position and velocity continuous everywhere: no step between 10 ms
+  // samples beyond what the path's own speed (at most pi / 2 * 2 m/s) and
+  // the jitter give, and no jump in speed.
+  double previous_speed = 0.0;
+  for (double t = 0.01; t < 40.0; t += 0.01) {
+    const double speed = (path(t) - path(t - 0.01)).norm() / 0.01;
+    EXPECT_LE(speed, M_PI + 0.2) << "t " << t;
+    if (t > 0.02) {
+      EXPECT_LE(std::abs(speed - previous_speed), 0.15) << "t " << t;
+    }
+    previous_speed = speed;
+  }
+}
+
 }  // namespace
 }  // namespace uavtrack::sim
