@@ -7,9 +7,14 @@
 //  - "courtyard": the scene of sim::MakeBenchmarkFrame (walls all round, so
 //    nearly every beam returns), rebuilt here so that only Render is timed;
 //    it is checked point for point against MakeBenchmarkFrame before any
-//    figure is reported.
+//    figure is reported;
+//  - the scenario families (scenario_family.h), seed 1 of each, at t = 0:
+//    crowns of hundreds of leaf clumps, walls, cars, targets 5-40 m away;
+//    Render alone, and Scenario::Next whole (the scene rebuilt with every
+//    crown's clumps moved and gridded, the frame, the truth).
 // Figures: bench/README.md.
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <tuple>
@@ -25,6 +30,8 @@
 #include "lib/sim/lidar_model.h"
 #include "lib/sim/mid360_pattern.h"
 #include "lib/sim/quadrotor.h"
+#include "lib/sim/scenario.h"
+#include "lib/sim/scenario_family.h"
 #include "lib/sim/scene.h"
 #include "lib/sim/scenery.h"
 #include "lib/sim/sensor_mount.h"
@@ -186,6 +193,35 @@ bool CourtyardMatchesBenchmarkFrame() {
   return mine->returns_per_target == reference->returns_per_target;
 }
 
+// The recorded flights the families replay: data/mocap of the source tree,
+// found from this file's own path.
+std::string MocapDir() {
+  const std::string file = __FILE__;
+  return file.substr(0, file.rfind('/')) + "/../data/mocap";
+}
+
+// A family's scene at t = 0 (seed 1), with its sensor and airframe.
+const Setup& Family(const std::string& name) {
+  static auto* setups = new std::map<std::string, Setup>;
+  auto it = setups->find(name);
+  if (it != setups->end()) return it->second;
+  Setup& s = (*setups)[name];
+  sim::FamilyOptions options;
+  options.mocap_dir = MocapDir();
+  absl::StatusOr<sim::ScenarioSpec> spec = sim::MakeFamilyScenario(name, 1, options);
+  if (!spec.ok()) return s;  // no scene: the benchmark reports the error
+  absl::StatusOr<sim::Scenario> scenario = sim::Scenario::Create(*spec, 1);
+  if (!scenario.ok()) return s;
+  absl::StatusOr<sim::Scene> scene = scenario->SceneAt(0.0);
+  if (!scene.ok()) return s;
+  s.scene = *std::move(scene);
+  s.sensor_pose = sim::SensorPose(spec->observer(0.0), spec->mount);
+  s.airframe = spec->airframe;
+  s.objects = static_cast<int>(spec->scenery.size() + spec->pedestrians.size() + spec->crowns.size() +
+                               spec->vehicles.size() + spec->targets.size());
+  return s;
+}
+
 // One whole frame: the pattern's next 20,000 directions (Mid360Pattern, part
 // of Render), each cast against the airframe and the scene, range noise,
 // points out. Every iteration renders the next frame of the pattern, so the
@@ -227,6 +263,62 @@ void BM_RenderBenchmarkFrame(benchmark::State& state) {
   RenderFrames(state, Courtyard());
 }
 BENCHMARK(BM_RenderBenchmarkFrame)->Unit(benchmark::kMillisecond);
+
+// A family's frame: crowns of leaf clumps (a few thousand spheres in all),
+// tested by a beam only inside their bounding spheres and then cell by cell.
+void BM_RenderFamilyFrame(benchmark::State& state, const char* family) {
+  const Setup& setup = Family(family);
+  if (!setup.scene) {
+    state.SkipWithError("the family's scene could not be made (data/mocap?)");
+    return;
+  }
+  RenderFrames(state, setup);
+}
+BENCHMARK_CAPTURE(BM_RenderFamilyFrame, urban, "urban")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_RenderFamilyFrame, park, "park")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_RenderFamilyFrame, patrol, "patrol")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_RenderFamilyFrame, mast, "mast")->Unit(benchmark::kMillisecond);
+
+// A whole scan of a family, as uavtrack_simulate makes it: the scene at the
+// scan's time (crowns swayed and gridded anew, cars and walkers moved),
+// the frame, the truth's visibility, the pose noise. The scenario restarts
+// (untimed) when its 1200 scans run out.
+void BM_FamilyScenarioNext(benchmark::State& state, const char* family) {
+  sim::FamilyOptions options;
+  options.mocap_dir = MocapDir();
+  absl::StatusOr<sim::ScenarioSpec> spec = sim::MakeFamilyScenario(family, 1, options);
+  if (!spec.ok()) {
+    state.SkipWithError(std::string(spec.status().message()).c_str());
+    return;
+  }
+  std::optional<sim::Scenario> scenario;
+  int left = 0;
+  int64_t returns = 0;
+  for (auto _ : state) {
+    if (left == 0) {
+      state.PauseTiming();
+      scenario = sim::Scenario::Create(*spec, 1).value();
+      left = scenario->num_scans();
+      state.ResumeTiming();
+    }
+    absl::StatusOr<sim::SimFrame> frame = scenario->Next();
+    --left;
+    if (!frame.ok()) {
+      state.SkipWithError(std::string(frame.status().message()).c_str());
+      return;
+    }
+    returns += static_cast<int64_t>(frame->scan.points.size());
+  }
+  state.counters["returns"] = benchmark::Counter(static_cast<double>(returns), benchmark::Counter::kAvgIterations);
+  state.counters["crowns"] = static_cast<double>(spec->crowns.size());
+  int clumps = 0;
+  for (const sim::SwayingCrown& crown : spec->crowns) clumps += crown.num_clumps();
+  state.counters["clumps"] = clumps;
+}
+BENCHMARK_CAPTURE(BM_FamilyScenarioNext, urban, "urban")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_FamilyScenarioNext, park, "park")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_FamilyScenarioNext, patrol, "patrol")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_FamilyScenarioNext, mast, "mast")->Unit(benchmark::kMillisecond);
 
 // For reference, the whole of sim::MakeBenchmarkFrame: builds the scene and
 // the lidar, renders the first frame and computes every target's
@@ -304,6 +396,7 @@ void BM_FanRayCast(benchmark::State& state, const Setup& (*scene)()) {
 }
 BENCHMARK_CAPTURE(BM_FanRayCast, town, &Town);
 BENCHMARK_CAPTURE(BM_FanRayCast, courtyard, &Courtyard);
+BENCHMARK_CAPTURE(BM_FanRayCast, park, +[]() -> const Setup& { return Family("park"); });
 
 // Sorting the objects into sectors, once per frame in Render.
 void BM_FanFrom(benchmark::State& state, const Setup& (*scene)()) {

@@ -41,10 +41,16 @@ int CellIndex(double x, double lo, double cell, int dims) {
 absl::StatusOr<std::shared_ptr<const LeafClumps>> LeafClumps::Create(std::vector<Sphere> clumps) {
   if (clumps.empty()) return absl::InvalidArgumentError("leaf clumps: none");
   for (size_t i = 0; i < clumps.size(); ++i) {
-    const absl::StatusOr<Shape> valid = ValidateShape(clumps[i]);
-    if (!valid.ok()) {
-      return absl::InvalidArgumentError(absl::StrCat("leaf clump ", i, ": ", valid.status().message()));
+    // ValidateShape's checks, spelled out: it names its fields with a
+    // string per check, a tenth of a crowded frame's time when thousands of
+    // clumps are made every scan. It words the message when one fails.
+    const Sphere& c = clumps[i];
+    if (c.center.allFinite() && c.radius > 0.0 && std::isfinite(c.radius) && c.reflectivity >= 0.0 &&
+        c.reflectivity <= 1.0) {
+      continue;
     }
+    const absl::StatusOr<Shape> valid = ValidateShape(c);
+    return absl::InvalidArgumentError(absl::StrCat("leaf clump ", i, ": ", valid.status().message()));
   }
   auto leaves = std::shared_ptr<LeafClumps>(new LeafClumps(std::move(clumps)));
   leaves->BuildGrid();

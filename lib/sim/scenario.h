@@ -83,6 +83,11 @@ class Scenario {
   // true_sensor_pose the one it was rendered from.
   absl::StatusOr<SimFrame> Next();
 
+  // The world at t_s seconds after the first scan: the scenery, the
+  // pedestrians, the crowns and cars as they are then, and the targets, in
+  // that order. Scene::Create's errors.
+  absl::StatusOr<Scene> SceneAt(double t_s) const;
+
  private:
   Scenario(ScenarioSpec spec, std::vector<QuadrotorModel> models, LidarModel lidar,
            std::optional<PoseNoise> pose_noise)
@@ -90,9 +95,6 @@ class Scenario {
         models_(std::move(models)),
         lidar_(std::move(lidar)),
         pose_noise_(std::move(pose_noise)) {}
-
-  // The scene at t_s: scenery, pedestrians, crowns, cars, targets.
-  absl::StatusOr<Scene> SceneAt(double t_s) const;
 
   ScenarioSpec spec_;
   std::vector<QuadrotorModel> models_;  // per target

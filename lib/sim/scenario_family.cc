@@ -40,7 +40,7 @@ constexpr double kTargetClearanceM = 2.0;
 // Beyond every surface's reach (MaxRangeForReflectivity(1) is 70.4 m): a
 // car appears and disappears out of sight.
 constexpr double kRoadHalfLengthM = 80.0;
-constexpr double kMaxBackgroundShare = 0.03;  // mast: per building or tree
+constexpr double kMaxSightShare = 0.03;  // mast: per building or tree
 constexpr int kMaxPathDraws = 400;
 // The highest point a target beside a wall must come down to: walls are 4-12
 // m high, and the wall's target passes below its top.
@@ -166,6 +166,11 @@ class Drawer {
   double Angle() { return Uniform(rng_, 0.0, 2.0 * M_PI); }
   // Where the observer's body is at t = 0: distances "from the observer".
   Eigen::Vector2d ObserverXy() const { return out_.spec.observer(0.0).position.head<2>(); }
+  // The highest a target may fly.
+  double TargetCeiling() const {
+    return config_.ceiling_above_observer > 0.0 ? out_.draw.observer_height_m + config_.ceiling_above_observer
+                                                : config_.target_z_m.hi;
+  }
   Eigen::Vector2d AtDistance(double distance) {
     const double azimuth = Angle();
     return ObserverXy() + distance * Eigen::Vector2d(std::cos(azimuth), std::sin(azimuth));
@@ -186,7 +191,7 @@ class Drawer {
   void PlacePoles();
   void PlaceWalks();
   void DrawFaults();
-  double BackgroundShare(const Shape& shape) const;
+  double SightShare(const Shape& shape) const;
   double MeasureBackground() const;
   std::string Describe() const;
 
@@ -206,7 +211,7 @@ absl::StatusOr<FamilyScenario> Drawer::Run() {
   out_.spec.num_scans = options_.num_scans > 0 ? options_.num_scans : kFamilyScans;
   out_.spec.scenery = {Ground()};
   DrawObserver();
-  const int walls = UniformInt(rng_, config_.walls.lo, config_.walls.hi);
+  const int walls = I(config_.walls);
   UAVTRACK_RETURN_IF_ERROR(DrawTargets(walls));
   PlaceWalls(walls);
   AddTargetsToLayout();
@@ -294,7 +299,6 @@ absl::StatusOr<const Flight*> Drawer::FlightOf(int kind) {
   return flights_[kind].get();
 }
 
-
 // The first `walls` targets (or all, if fewer) will fly beside a wall.
 absl::Status Drawer::DrawTargets(int walls) {
   const int n = UniformInt(rng_, 1, 5);
@@ -350,9 +354,9 @@ absl::StatusOr<TargetPath> Drawer::DrawPath(FamilyTarget& target) {
   target.path_kind = kPathKinds[kind];
   const double range = U(5, 40);
   const double sensor_z = sensor_[0].position.z();
+  // Centres 1.5 m inside the heights allowed: a path climbs and sinks.
   const double z_lo = config_.target_z_m.lo + 1.5;
-  const double z_hi = (config_.ceiling_above_observer > 0.0 ? out_.draw.observer_height_m + config_.ceiling_above_observer
-                                                             : config_.target_z_m.hi) - 1.5;
+  const double z_hi = TargetCeiling() - 1.5;
   auto elevation_of = [&](double z) { return std::asin(std::clamp((z - sensor_z) / range, -1.0, 1.0)); };
   const double el_lo = std::max(config_.centre_elevation_deg.lo * kDegToRad, elevation_of(z_lo));
   const double el_hi = std::min(config_.centre_elevation_deg.hi * kDegToRad, elevation_of(z_hi));
@@ -397,9 +401,7 @@ absl::StatusOr<TargetPath> Drawer::DrawPath(FamilyTarget& target) {
 double Drawer::PathScore(const TargetPath& path, bool beside_wall) const {
   const double start_range = (path(0.0) - sensor_[0].position).norm();
   const double z_lo = config_.target_z_m.lo;
-  const double z_hi = config_.ceiling_above_observer > 0.0
-                          ? out_.draw.observer_height_m + config_.ceiling_above_observer
-                          : config_.target_z_m.hi;
+  const double z_hi = TargetCeiling();
   int in_bounds = 0;
   int in_view = 0;
   double lowest = 1e300;
@@ -415,7 +417,6 @@ double Drawer::PathScore(const TargetPath& path, bool beside_wall) const {
   return (start_range >= 5.0 && start_range <= 40.0) + static_cast<double>(in_bounds) / kChecks +
          std::min(1.0, in_view / (0.75 * kChecks));
 }
-
 
 // The target's positions at every scan time of the family's length.
 std::vector<Eigen::Vector3d> AtScanTimes(const TargetPath& path) {
@@ -496,7 +497,7 @@ void Drawer::AddTargetsToLayout() {
 }
 
 void Drawer::PlaceRoad() {
-  const int count = UniformInt(rng_, config_.vehicles.lo, config_.vehicles.hi);
+  const int count = I(config_.vehicles);
   if (count == 0) return;
   for (int attempt = 0; attempt < 100; ++attempt) {
     const double heading = Angle();
@@ -530,14 +531,14 @@ void Drawer::PlaceRoad() {
 }
 
 void Drawer::PlaceBuildings() {
-  const int count = UniformInt(rng_, config_.buildings.lo, config_.buildings.hi);
+  const int count = I(config_.buildings);
   for (int attempt = 0; attempt < 100 * count && static_cast<int>(out_.draw.buildings.size()) < count; ++attempt) {
     const Eigen::Vector2d centre = AtDistance(U(10, 36));
     const Eigen::Vector2d half(U(config_.building_half_m), U(config_.building_half_m));
     Box building = Building(centre, half, U(config_.building_height_m));
     building.rotation = Eigen::AngleAxisd(U(0, M_PI / 2), Eigen::Vector3d::UnitZ());
     if (!layout_.IsFree(FootprintOf(building), kTargetClearanceM)) continue;
-    if (config_.sky_behind_targets && BackgroundShare(building) > kMaxBackgroundShare) continue;
+    if (config_.sky_behind_targets && SightShare(building) > kMaxSightShare) continue;
     out_.spec.scenery.push_back(building);
     layout_.Add(FootprintOf(building));
     out_.draw.buildings.push_back(building);
@@ -545,7 +546,7 @@ void Drawer::PlaceBuildings() {
 }
 
 absl::Status Drawer::PlaceTrees() {
-  const int count = UniformInt(rng_, config_.trees.lo, config_.trees.hi);
+  const int count = I(config_.trees);
   for (int attempt = 0; attempt < 100 * count && out_.draw.trees < count; ++attempt) {
     const Eigen::Vector2d base = AtDistance(U(5, 35));
     const double trunk = U(2, 4);
@@ -553,7 +554,7 @@ absl::Status Drawer::PlaceTrees() {
     const Eigen::Vector3d centre = CrownCenter(base, trunk, radius);
     const Footprint footprint{base, Eigen::Vector2d::Zero(), 0.0, radius, 0.0, centre.z() + radius};
     if (!layout_.IsFree(footprint, 1.5)) continue;
-    if (config_.sky_behind_targets && BackgroundShare(Sphere{centre, radius}) > kMaxBackgroundShare) continue;
+    if (config_.sky_behind_targets && SightShare(Sphere{centre, radius}) > kMaxSightShare) continue;
     CrownOptions crown;
     crown.center = centre;
     crown.radius_m = radius;
@@ -611,22 +612,25 @@ void Drawer::DrawFaults() {
 }
 
 // The share of the targets' checked positions whose line of sight from the
-// sensor, continued beyond the target to 70 m, meets `shape`.
-double Drawer::BackgroundShare(const Shape& shape) const {
+// sensor, continued beyond the target to 70 m, meets `shape`, in front of
+// the target (hiding it) or behind it (a background to it).
+double Drawer::SightShare(const Shape& shape) const {
   int behind = 0;
   int total = 0;
   for (const ScenarioTarget& target : out_.spec.targets) {
     for (int k = 0; k < kChecks; ++k) {
       const Eigen::Vector3d offset = target.path(k * kCheckStepS) - sensor_[k].position;
       const double range = offset.norm();
-      behind += Intersect(Ray{sensor_[k].position, offset / range}, shape, range + 0.5, 70.0).has_value();
+      const Ray sight{sensor_[k].position, offset / range};
+      behind += Intersect(sight, shape, 0.0, range - 0.5).has_value() ||
+                Intersect(sight, shape, range + 0.5, 70.0).has_value();
       ++total;
     }
   }
   return total == 0 ? 0.0 : static_cast<double>(behind) / total;
 }
 
-// BackgroundShare of all the scenery at once, crowns taken as solid balls.
+// The background alone, of all the scenery at once, crowns taken as solid balls.
 double Drawer::MeasureBackground() const {
   std::vector<Shape> shapes = out_.spec.scenery;
   for (const SwayingCrown& crown : out_.spec.crowns) {

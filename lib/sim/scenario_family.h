@@ -19,7 +19,7 @@
 //    inside the sensor's field of view (InMid360FieldOfView, the pose
 //    without its sway) at least 75 % of the time.
 //  - With probability 0.8 one or two targets hover once (WithHover) for
-//    10-60 s, with 2-5 cm of jitter.
+//    10-60 s, with 2-5 cm of jitter (1-3 cm in height).
 //  - 2-8 pedestrians pacing 4-25 m at 0.8-1.6 m/s, 0-2 cars (park: 1-2) on
 //    one straight road at 4-10 m/s that park 10-30 m from the sensor for
 //    20-40 s and drive away (ParkingVehicle; some were parked before the
@@ -47,8 +47,8 @@
 //  - mast: an upright Mid-360 on a static mast 1.5-4 m above the ground (no
 //    airframe), targets 3-25 m up, 5-40 m away, 3-45 degrees above the
 //    sensor's horizon; 2-5 buildings (6-20 m) and 2-6 trees, each kept only
-//    if it stands behind at most 3 % of the targets' sampled positions, so
-//    the targets are seen mostly against the sky.
+//    if it stands behind or in front of at most 3 % of the targets' sampled
+//    positions, so the targets are seen mostly against the sky.
 #ifndef UAVTRACK_SIM_SCENARIO_FAMILY_H_
 #define UAVTRACK_SIM_SCENARIO_FAMILY_H_
 
