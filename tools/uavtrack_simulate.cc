@@ -57,7 +57,7 @@ int List() {
     std::printf("%-14s %5d scans  %s\n", name.c_str(), spec->num_scans, spec->description.c_str());
   }
   for (const std::string& name : sim::ScenarioFamilyNames()) {
-    std::printf("--family %-5s %5d scans  %s\n", name.c_str(), sim::kFamilyScans,
+    std::printf("%-14s %5d scans  family (--family %s): %s\n", name.c_str(), sim::kFamilyScans, name.c_str(),
                 sim::DescribeScenarioFamily(name).c_str());
   }
   return 0;
