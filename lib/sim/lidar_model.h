@@ -50,7 +50,7 @@ struct LidarOptions {
   // would have hit (a weak echo, a wet or dark spot, the sensor's own
   // losses), independently per beam. When it is above 0, every beam of the
   // pattern takes one draw (portable_random.h's UnitUniform), in firing
-  // order, from a stream of its own (DeriveSeed(seed, 1)): the dropout does
+  // order, from a stream of its own (kDropoutStream): the dropout does
   // not depend on the scene, and the range noise of the beams that return
   // is drawn as before from the main stream. At 0 nothing is drawn.
   double dropout_probability = 0.0;
@@ -92,8 +92,6 @@ class LidarModel {
         airframe_(std::move(airframe)),
         rng_(options_.seed),
         dropout_rng_(DeriveSeed(options_.seed, kDropoutStream)) {}
-
-  static constexpr uint64_t kDropoutStream = 1;
 
   LidarOptions options_;
   Scene airframe_;  // static shapes in frame L

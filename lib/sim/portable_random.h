@@ -24,6 +24,14 @@ inline uint64_t DeriveSeed(uint64_t seed, uint64_t stream) {
   return z ^ (z >> 31);
 }
 
+// The streams the simulator draws from one seed, each for one purpose; a
+// number is never used for two. The range noise (lidar_model.h) draws from
+// the seed itself.
+inline constexpr uint64_t kDropoutStream = 1;         // LidarModel's ray dropout
+inline constexpr uint64_t kPoseBiasStream = 2;        // PoseNoise's bias periods and phases
+inline constexpr uint64_t kPoseWhiteNoiseStream = 3;  // PoseNoise's white noise
+inline constexpr uint64_t kFamilyDrawStream = 16;     // + the family's index: its scene
+
 // Uniform in [0, 1): the top 53 bits of one draw.
 inline double UnitUniform(std::mt19937_64& rng) {
   return static_cast<double>(rng() >> 11) * 0x1.0p-53;

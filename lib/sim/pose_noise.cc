@@ -37,7 +37,7 @@ absl::StatusOr<PoseNoise> PoseNoise::Create(const PoseNoiseOptions& options, uin
                                     {"angle_bias_rad", options.angle_bias_rad}}) {
     if (absl::Status status = CheckNonNegative(name, value); !status.ok()) return status;
   }
-  std::mt19937_64 rng(DeriveSeed(seed, 0));
+  std::mt19937_64 rng(DeriveSeed(seed, kPoseBiasStream));
   std::array<Sinusoids, 6> bias;
   for (Sinusoids& axis : bias) {
     for (int k = 0; k < 3; ++k) {
@@ -45,7 +45,7 @@ absl::StatusOr<PoseNoise> PoseNoise::Create(const PoseNoiseOptions& options, uin
       axis.phase_rad[k] = Uniform(rng, 0.0, 2.0 * M_PI);
     }
   }
-  return PoseNoise(options, bias, DeriveSeed(seed, 1));
+  return PoseNoise(options, bias, DeriveSeed(seed, kPoseWhiteNoiseStream));
 }
 
 std::pair<Eigen::Vector3d, Eigen::Vector3d> PoseNoise::BiasAt(double t_s) const {

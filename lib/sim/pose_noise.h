@@ -45,8 +45,8 @@ class PoseNoise {
 
   // The reported pose for the true pose at t_s: translated by the position
   // error, turned by the rotation-vector error (in G, applied on the left).
-  // Draws one scan's white noise (six normal variates, none when both sigmas
-  // are 0): call once per scan, in order.
+  // Draws one scan's white noise (three normal variates per sigma above 0):
+  // call once per scan, in order.
   Pose Apply(const Pose& true_pose, double t_s);
 
   // The bias alone at t_s: position (metres) and rotation vector (radians).

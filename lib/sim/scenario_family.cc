@@ -155,7 +155,7 @@ class Drawer {
         name_(std::move(name)),
         seed_(seed),
         options_(options),
-        rng_(DeriveSeed(seed, static_cast<uint64_t>(family))) {}
+        rng_(DeriveSeed(seed, kFamilyDrawStream + static_cast<uint64_t>(family))) {}
 
   absl::StatusOr<FamilyScenario> Run();
 
@@ -328,8 +328,8 @@ absl::Status Drawer::DrawTargets(int walls) {
       jitter.phase_rad = Eigen::Vector3d(Angle(), Angle(), Angle());
       target.hovers.push_back(*hover);
     }
-    // Paths are drawn until one keeps every promise; the best of them all
-    // if none does (none has, over the seeds tested).
+    // Paths are drawn until one keeps every promise, or the best of them if
+    // none does (the tests check that 50 seeds of each family keep them).
     TargetPath best_path;
     FamilyTarget best = target;
     double best_score = -1.0;
@@ -655,12 +655,15 @@ std::string SizeName(double scale) {
   return scale < 0.8 ? "250 mm" : scale < 1.1 ? "450 mm" : "550 mm";
 }
 
+// "1 car", "2 cars".
+std::string Count(size_t n, absl::string_view noun) { return absl::StrCat(n, " ", noun, n == 1 ? "" : "s"); }
+
 std::string Drawer::Describe() const {
   const FamilyDraw& d = out_.draw;
-  std::string out = absl::StrFormat(
-      "%s %.1f m up; %d target%s:",
-      !config_.inverted ? "upright Mid-360 on a mast" : config_.moving ? "inverted Mid-360 cruising" : "inverted Mid-360 hovering",
-      d.observer_height_m, d.targets.size(), d.targets.size() == 1 ? "" : "s");
+  const char* observer = !config_.inverted ? "upright Mid-360 on a mast"
+                         : config_.moving  ? "inverted Mid-360 cruising"
+                                           : "inverted Mid-360 hovering";
+  std::string out = absl::StrFormat("%s %.1f m up; %s:", observer, d.observer_height_m, Count(d.targets.size(), "target"));
   std::vector<std::string> targets;
   for (const FamilyTarget& t : d.targets) {
     std::string one = absl::StrFormat(" %s %s %.1f m/s at %.0f m", SizeName(t.scale), t.path_kind, t.mean_speed_mps,
@@ -670,11 +673,13 @@ std::string Drawer::Describe() const {
   }
   absl::StrAppend(&out, absl::StrJoin(targets, ","));
   const ScenarioSpec& s = out_.spec;
+  absl::StrAppend(&out, "; ",
+                  absl::StrJoin({Count(d.buildings.size(), "building"), Count(d.walls.size(), "wall"),
+                                 Count(d.trees, "tree"), Count(d.poles, "pole"),
+                                 Count(s.pedestrians.size(), "pedestrian"), Count(s.vehicles.size(), "car")},
+                                ", "));
   const PoseNoiseOptions& n = s.pose_noise;
-  absl::StrAppendFormat(&out,
-                        "; %d buildings, %d walls, %d trees, %d poles, %d pedestrians, %d cars; dropout %.1f%%; pose "
-                        "noise %.1f cm %.2f deg, bias %.1f cm %.2f deg",
-                        d.buildings.size(), d.walls.size(), d.trees, d.poles, s.pedestrians.size(), s.vehicles.size(),
+  absl::StrAppendFormat(&out, "; dropout %.1f%%; pose noise %.1f cm %.2f deg, bias %.1f cm %.2f deg",
                         100 * s.ray_dropout_probability, 100 * n.position_sigma_m, n.angle_sigma_rad / kDegToRad,
                         100 * n.position_bias_m, n.angle_bias_rad / kDegToRad);
   if (config_.sky_behind_targets) {

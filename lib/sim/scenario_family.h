@@ -16,8 +16,8 @@
 //    path is centred at 5-40 m from the sensor; a draw is kept only if the
 //    target is 5-40 m from the sensor at t = 0, 3-45 m from it at every
 //    half second of the family's 120 s, within the family's heights and
-//    inside the sensor's field of view (InMid360FieldOfView, the pose
-//    without its sway) at least 75 % of the time.
+//    inside the sensor's field of view (InMid360FieldOfView, from the
+//    sensor's pose at that time) at least 75 % of the time.
 //  - With probability 0.8 one or two targets hover once (WithHover) for
 //    10-60 s, with 2-5 cm of jitter (1-3 cm in height).
 //  - 2-8 pedestrians pacing 4-25 m at 0.8-1.6 m/s, 0-2 cars (park: 1-2) on
@@ -97,10 +97,10 @@ struct FamilyTarget {
 };
 
 struct FamilyWall {
-  Box box;            // also in spec.scenery
-  int64_t target_id;  // the target that flies beside it
-  double gap_m;       // drawn: the path's minimum distance from the wall
-  double min_distance_m;  // measured: over the scan times, target centre to box
+  Box box;                    // also in spec.scenery
+  int64_t target_id = 0;      // the target that flies beside it
+  double gap_m = 0.0;         // drawn: the path's minimum distance from the wall
+  double min_distance_m = 0.0;  // measured: over the scan times, target centre to box
 };
 
 struct FamilyDraw {

@@ -199,117 +199,148 @@ void ExpectTargetsKeepTheirPromises(const std::string& family, const FamilyScena
   }
 }
 
+// What each family promises (scenario_family.h), as ranges.
+struct Promises {
+  double min_height, max_height;  // of the observer
+  int min_buildings, max_buildings;
+  double max_building_height;
+  int min_walls, max_walls;
+  int min_trees, max_trees;
+  size_t min_cars;
+  double noise_scale;
+};
+
+Promises PromisesOf(const std::string& family) {
+  if (family == "urban") return {8, 16, 3, 6, 20, 1, 2, 2, 5, 0, 1};
+  if (family == "park") return {6, 14, 0, 1, 6, 0, 0, 4, 10, 1, 1};
+  if (family == "patrol") return {8, 15, 2, 5, 20, 0, 1, 3, 7, 0, 2};
+  return {1.5, 4, 2, 5, 20, 0, 0, 2, 6, 0, 1};  // mast
+}
+
+bool InScenery(const ScenarioSpec& spec, const Box& box) {
+  return std::any_of(spec.scenery.begin(), spec.scenery.end(), [&](const Shape& shape) {
+    const Box* b = std::get_if<Box>(&shape);
+    return b != nullptr && b->center == box.center && b->half_extents == box.half_extents;
+  });
+}
+
+void ExpectObserverKeepsItsPromises(const std::string& family, const FamilyScenario& drawn) {
+  const ScenarioSpec& spec = drawn.spec;
+  const Promises p = PromisesOf(family);
+  const bool mast = family == "mast";
+  const double height = drawn.draw.observer_height_m;
+  EXPECT_GE(height, p.min_height);
+  EXPECT_LE(height, p.max_height);
+  EXPECT_NEAR(spec.observer(33.0).position.z(), height, mast ? 1e-9 : 0.21);
+  EXPECT_EQ(spec.mount.inverted, !mast);  // the mast upright, the others the paper's way
+  EXPECT_EQ(spec.airframe.empty(), mast);
+  double travelled = 0.0;
+  for (double t = 0.0; t < 120.0; t += 1.0) {
+    travelled = std::max(travelled, (spec.observer(t).position - spec.observer(0.0).position).head<2>().norm());
+  }
+  if (family == "patrol") {
+    EXPECT_GT(travelled, 5.0);
+  } else {
+    EXPECT_LT(travelled, 1.0);
+  }
+}
+
+void ExpectBuildingsAndWallsKeepTheirPromises(const std::string& family, const FamilyScenario& drawn) {
+  const ScenarioSpec& spec = drawn.spec;
+  const Promises p = PromisesOf(family);
+  EXPECT_GE(static_cast<int>(drawn.draw.buildings.size()), p.min_buildings);
+  EXPECT_LE(static_cast<int>(drawn.draw.buildings.size()), p.max_buildings);
+  for (const Box& b : drawn.draw.buildings) {
+    EXPECT_TRUE(InScenery(spec, b));
+    const double distance = (b.center.head<2>() - spec.observer(0.0).position.head<2>()).norm();
+    EXPECT_GE(distance, 10.0);
+    EXPECT_LE(distance, 36.0);
+    EXPECT_GE(2 * b.half_extents.z(), family == "park" ? 3.0 : 6.0);
+    EXPECT_LE(2 * b.half_extents.z(), p.max_building_height);
+  }
+  EXPECT_GE(static_cast<int>(drawn.draw.walls.size()), p.min_walls);
+  EXPECT_LE(static_cast<int>(drawn.draw.walls.size()), p.max_walls);
+  for (const FamilyWall& wall : drawn.draw.walls) {
+    EXPECT_TRUE(InScenery(spec, wall.box));
+    EXPECT_NEAR(wall.box.half_extents.y(), 0.15, 1e-12);
+    EXPECT_GE(2 * wall.box.half_extents.x(), 8.0);
+    EXPECT_LE(2 * wall.box.half_extents.x(), 20.0);
+    EXPECT_GE(2 * wall.box.half_extents.z(), 4.0);
+    EXPECT_LE(2 * wall.box.half_extents.z(), 12.0);
+    // Measured here, from the spec: the target's nearest approach over the
+    // scan times.
+    double nearest = 1e9;
+    for (int k = 0; k < kFamilyScans; ++k) {
+      nearest = std::min(nearest, DistanceToBox(spec.targets[wall.target_id - 1].path(0.1 * k), wall.box));
+    }
+    EXPECT_GE(nearest, 1.0);
+    EXPECT_LE(nearest, 3.0);
+    EXPECT_NEAR(nearest, wall.min_distance_m, 1e-9);
+  }
+}
+
+void ExpectSmallThingsKeepTheirPromises(const std::string& family, const FamilyScenario& drawn) {
+  const ScenarioSpec& spec = drawn.spec;
+  const Promises p = PromisesOf(family);
+  EXPECT_GE(drawn.draw.trees, p.min_trees);
+  EXPECT_LE(drawn.draw.trees, p.max_trees);
+  EXPECT_EQ(static_cast<int>(spec.crowns.size()), drawn.draw.trees);
+  EXPECT_GE(drawn.draw.poles, 2);
+  EXPECT_LE(drawn.draw.poles, 8);
+  EXPECT_GE(spec.pedestrians.size(), 2u);
+  EXPECT_LE(spec.pedestrians.size(), 8u);
+  EXPECT_GE(spec.vehicles.size(), p.min_cars);
+  EXPECT_LE(spec.vehicles.size(), 2u);
+  for (const ParkingVehicle& car : spec.vehicles) {
+    EXPECT_GE(car.speed_mps, 4.0);
+    EXPECT_LE(car.speed_mps, 10.0);
+    EXPECT_GE(car.park_s, 20.0);
+    EXPECT_LE(car.park_s, 40.0);
+    // Parked in sight, gone before the end.
+    const std::optional<Box> parked = car.At(car.arrive_s + 1.0);
+    ASSERT_TRUE(parked.has_value());
+    const double distance = (parked->center.head<2>() - spec.observer(0.0).position.head<2>()).norm();
+    EXPECT_GE(distance, 9.9);
+    EXPECT_LE(distance, 30.1);
+    EXPECT_GE(car.arrive_s, -15.0);
+    EXPECT_LE(car.arrive_s + car.park_s, 90.0);
+    EXPECT_FALSE(car.At(car.arrive_s + car.park_s + 40.0).has_value());
+  }
+  if (family == "mast") {
+    EXPECT_LT(drawn.draw.background_fraction, 0.2);
+  }
+  // The faults.
+  EXPECT_GE(spec.ray_dropout_probability, 0.0);
+  EXPECT_LE(spec.ray_dropout_probability, 0.15);
+  EXPECT_LE(spec.pose_noise.position_sigma_m, 0.03 * p.noise_scale);
+  EXPECT_LE(spec.pose_noise.angle_sigma_rad, 0.2 * p.noise_scale * kDegToRad);
+  EXPECT_LE(spec.pose_noise.position_bias_m, 0.05 * p.noise_scale);
+  EXPECT_LE(spec.pose_noise.angle_bias_rad, 0.2 * p.noise_scale * kDegToRad);
+}
+
 TEST(ScenarioFamilyTest, EveryDrawnParameterIsInItsRange) {
   for (const std::string& family : ScenarioFamilyNames()) {
     int with_hover = 0;
+    double largest_noise = 0.0;
     for (uint64_t seed = 1; seed <= kSeeds; ++seed) {
       const FamilyScenario drawn = Draw(family, seed);
-      const ScenarioSpec& spec = drawn.spec;
-      const FamilyDraw& d = drawn.draw;
-      SCOPED_TRACE(spec.name);
+      SCOPED_TRACE(drawn.spec.name);
       const bool mast = family == "mast";
-      // The observer.
-      const double height = d.observer_height_m;
-      const std::pair<double, double> heights = family == "urban"    ? std::pair(8.0, 16.0)
-                                                : family == "park"   ? std::pair(6.0, 14.0)
-                                                : family == "patrol" ? std::pair(8.0, 15.0)
-                                                                     : std::pair(1.5, 4.0);
-      EXPECT_GE(height, heights.first);
-      EXPECT_LE(height, heights.second);
-      EXPECT_NEAR(spec.observer(33.0).position.z(), height, mast ? 1e-9 : 0.21);
-      EXPECT_EQ(spec.mount.inverted, !mast);
-      EXPECT_EQ(spec.airframe.empty(), mast);
-      double travelled = 0.0;
-      for (double t = 0.0; t < 120.0; t += 1.0) {
-        travelled = std::max(travelled, (spec.observer(t).position - spec.observer(0.0).position).head<2>().norm());
-      }
-      if (family == "patrol") {
-        EXPECT_GT(travelled, 5.0);
-      } else {
-        EXPECT_LT(travelled, 1.0);
-      }
-      // The targets.
-      ExpectTargetsKeepTheirPromises(family, drawn, mast ? 3.0 : 1.5, mast ? 25.0 : height + 3.0);
+      ExpectObserverKeepsItsPromises(family, drawn);
+      ExpectTargetsKeepTheirPromises(family, drawn, mast ? 3.0 : 1.5,
+                                     mast ? 25.0 : drawn.draw.observer_height_m + 3.0);
+      ExpectBuildingsAndWallsKeepTheirPromises(family, drawn);
+      ExpectSmallThingsKeepTheirPromises(family, drawn);
       bool hovers = false;
-      for (const FamilyTarget& t : d.targets) hovers |= !t.hovers.empty();
+      for (const FamilyTarget& t : drawn.draw.targets) hovers |= !t.hovers.empty();
       with_hover += hovers;
-      // The scenery.
-      const std::pair<int, int> buildings = family == "urban"    ? std::pair(3, 6)
-                                            : family == "park"   ? std::pair(0, 1)
-                                            : family == "patrol" ? std::pair(2, 5)
-                                                                 : std::pair(2, 5);
-      EXPECT_GE(static_cast<int>(d.buildings.size()), buildings.first);
-      EXPECT_LE(static_cast<int>(d.buildings.size()), buildings.second);
-      for (const Box& b : d.buildings) {
-        const double distance = (b.center.head<2>() - spec.observer(0.0).position.head<2>()).norm();
-        EXPECT_GE(distance, 10.0);
-        EXPECT_LE(distance, 36.0);
-        EXPECT_GE(2 * b.half_extents.z(), family == "park" ? 3.0 : 6.0);
-        EXPECT_LE(2 * b.half_extents.z(), family == "park" ? 6.0 : 20.0);
-      }
-      const std::pair<int, int> walls = family == "urban" ? std::pair(1, 2) : family == "patrol" ? std::pair(0, 1)
-                                                                                                  : std::pair(0, 0);
-      EXPECT_GE(static_cast<int>(d.walls.size()), walls.first);
-      EXPECT_LE(static_cast<int>(d.walls.size()), walls.second);
-      for (const FamilyWall& wall : d.walls) {
-        EXPECT_NEAR(wall.box.half_extents.y(), 0.15, 1e-12);
-        EXPECT_GE(2 * wall.box.half_extents.x(), 8.0);
-        EXPECT_LE(2 * wall.box.half_extents.x(), 20.0);
-        EXPECT_GE(2 * wall.box.half_extents.z(), 4.0);
-        EXPECT_LE(2 * wall.box.half_extents.z(), 12.0);
-        // Measured here, from the spec: the target's nearest approach over
-        // the scan times.
-        double nearest = 1e9;
-        for (int k = 0; k < kFamilyScans; ++k) {
-          nearest = std::min(nearest, DistanceToBox(spec.targets[wall.target_id - 1].path(0.1 * k), wall.box));
-        }
-        EXPECT_GE(nearest, 1.0);
-        EXPECT_LE(nearest, 3.0);
-        EXPECT_NEAR(nearest, wall.min_distance_m, 1e-9);
-      }
-      const std::pair<int, int> trees = family == "urban"    ? std::pair(2, 5)
-                                        : family == "park"   ? std::pair(4, 10)
-                                        : family == "patrol" ? std::pair(3, 7)
-                                                             : std::pair(2, 6);
-      EXPECT_GE(d.trees, trees.first);
-      EXPECT_LE(d.trees, trees.second);
-      EXPECT_EQ(static_cast<int>(spec.crowns.size()), d.trees);
-      EXPECT_GE(d.poles, 2);
-      EXPECT_LE(d.poles, 8);
-      EXPECT_GE(spec.pedestrians.size(), 2u);
-      EXPECT_LE(spec.pedestrians.size(), 8u);
-      EXPECT_GE(spec.vehicles.size(), family == "park" ? 1u : 0u);
-      EXPECT_LE(spec.vehicles.size(), 2u);
-      for (const ParkingVehicle& car : spec.vehicles) {
-        EXPECT_GE(car.speed_mps, 4.0);
-        EXPECT_LE(car.speed_mps, 10.0);
-        EXPECT_GE(car.park_s, 20.0);
-        EXPECT_LE(car.park_s, 40.0);
-        // Parked in sight, gone before the end.
-        const std::optional<Box> parked = car.At(car.arrive_s + 1.0);
-        ASSERT_TRUE(parked.has_value());
-        const double distance = (parked->center.head<2>() - spec.observer(0.0).position.head<2>()).norm();
-        EXPECT_GE(distance, 9.9);
-        EXPECT_LE(distance, 30.1);
-        EXPECT_GE(car.arrive_s, -15.0);
-        EXPECT_LE(car.arrive_s + car.park_s, 90.0);
-        EXPECT_FALSE(car.At(car.arrive_s + car.park_s + 40.0).has_value());
-      }
-      if (mast) {
-        EXPECT_LT(d.background_fraction, 0.2);
-      }
-      // The faults.
-      const double scale = family == "patrol" ? 2.0 : 1.0;
-      EXPECT_GE(spec.ray_dropout_probability, 0.0);
-      EXPECT_LE(spec.ray_dropout_probability, 0.15);
-      EXPECT_LE(spec.pose_noise.position_sigma_m, 0.03 * scale);
-      EXPECT_LE(spec.pose_noise.angle_sigma_rad, 0.2 * scale * kDegToRad);
-      EXPECT_LE(spec.pose_noise.position_bias_m, 0.05 * scale);
-      EXPECT_LE(spec.pose_noise.angle_bias_rad, 0.2 * scale * kDegToRad);
+      largest_noise = std::max(largest_noise, drawn.spec.pose_noise.position_sigma_m);
     }
     // With probability 0.8: 40 of 50 on average, 33-46 in 99.8 % of runs.
     EXPECT_GE(with_hover, 30) << family;
     EXPECT_LE(with_hover, 48) << family;
+    // patrol draws up to twice the others' pose noise, and uses it.
+    EXPECT_GT(largest_noise, 0.03 * PromisesOf(family).noise_scale * 0.8) << family;
   }
 }
 
