@@ -41,6 +41,9 @@ constexpr double kTargetClearanceM = 2.0;
 // car appears and disappears out of sight.
 constexpr double kRoadHalfLengthM = 80.0;
 constexpr double kMaxSightShare = 0.03;  // mast: per building or tree
+// No target may be hidden by scenery at more than this share of its checks:
+// a wall or building may hide a target for a while, never for the scenario.
+constexpr double kMaxHiddenShare = 0.5;
 constexpr int kMaxPathDraws = 400;
 // The highest point a target beside a wall must come down to: walls are 4-12
 // m high, and the wall's target passes below its top.
@@ -192,6 +195,7 @@ class Drawer {
   void PlaceWalks();
   void DrawFaults();
   double SightShare(const Shape& shape) const;
+  std::optional<std::vector<std::vector<bool>>> HiddenWith(const std::vector<Shape>& shapes) const;
   double MeasureBackground() const;
   std::string Describe() const;
 
@@ -203,6 +207,10 @@ class Drawer {
   FamilyScenario out_;
   SiteLayout layout_;
   std::vector<Pose> sensor_;  // at k * kCheckStepS, k < kChecks
+  // Per target, where it is at each check, and whether the scenery placed
+  // so far stands on the line of sight to it there.
+  std::vector<std::vector<Eigen::Vector3d>> target_at_;
+  std::vector<std::vector<bool>> hidden_;
   std::array<std::unique_ptr<Flight>, 3> flights_;  // loaded when first drawn
 };
 
@@ -213,6 +221,12 @@ absl::StatusOr<FamilyScenario> Drawer::Run() {
   DrawObserver();
   const int walls = I(config_.walls);
   UAVTRACK_RETURN_IF_ERROR(DrawTargets(walls));
+  for (const ScenarioTarget& target : out_.spec.targets) {
+    std::vector<Eigen::Vector3d> at;
+    for (int k = 0; k < kChecks; ++k) at.push_back(target.path(k * kCheckStepS));
+    target_at_.push_back(std::move(at));
+    hidden_.emplace_back(kChecks, false);
+  }
   PlaceWalls(walls);
   AddTargetsToLayout();
   PlaceRoad();
@@ -460,10 +474,10 @@ std::optional<FamilyWall> Drawer::WallBeside(size_t target, const std::vector<Ei
   for (const Eigen::Vector3d& p : positions) nearest = std::min(nearest, DistanceToBox(p, wall));
   if (nearest < 1.0 || nearest > 3.0) return std::nullopt;
   if (!layout_.IsFree(FootprintOf(wall), 1.0)) return std::nullopt;
-  for (size_t other = 0; other < out_.spec.targets.size(); ++other) {
+  for (size_t other = 0; other < target_at_.size(); ++other) {
     if (other == target) continue;
-    for (int k = 0; k < kChecks; ++k) {
-      if (DistanceToBox(out_.spec.targets[other].path(k * kCheckStepS), wall) < 1.0) return std::nullopt;
+    for (const Eigen::Vector3d& p : target_at_[other]) {
+      if (DistanceToBox(p, wall) < 1.0) return std::nullopt;
     }
   }
   return FamilyWall{wall, out_.spec.targets[target].id, gap, nearest};
@@ -479,6 +493,9 @@ void Drawer::PlaceWalls(int count) {
       if (positions[target].empty()) positions[target] = AtScanTimes(out_.spec.targets[target].path);
       const std::optional<FamilyWall> wall = WallBeside(target, positions[target]);
       if (!wall) continue;
+      std::optional<std::vector<std::vector<bool>>> hidden = HiddenWith({wall->box});
+      if (!hidden) continue;
+      hidden_ = *std::move(hidden);
       out_.spec.scenery.push_back(wall->box);
       layout_.Add(FootprintOf(wall->box));
       out_.draw.walls.push_back(*wall);
@@ -488,9 +505,8 @@ void Drawer::PlaceWalls(int count) {
 }
 
 void Drawer::AddTargetsToLayout() {
-  for (const ScenarioTarget& target : out_.spec.targets) {
-    for (int k = 0; k < kChecks; ++k) {
-      const Eigen::Vector3d p = target.path(k * kCheckStepS);
+  for (const std::vector<Eigen::Vector3d>& at : target_at_) {
+    for (const Eigen::Vector3d& p : at) {
       layout_.Add(Footprint{p.head<2>(), Eigen::Vector2d::Zero(), 0.0, 0.0, p.z() - 1.0, p.z() + 1.0});
     }
   }
@@ -539,6 +555,9 @@ void Drawer::PlaceBuildings() {
     building.rotation = Eigen::AngleAxisd(U(0, M_PI / 2), Eigen::Vector3d::UnitZ());
     if (!layout_.IsFree(FootprintOf(building), kTargetClearanceM)) continue;
     if (config_.sky_behind_targets && SightShare(building) > kMaxSightShare) continue;
+    std::optional<std::vector<std::vector<bool>>> hidden = HiddenWith({building});
+    if (!hidden) continue;
+    hidden_ = *std::move(hidden);
     out_.spec.scenery.push_back(building);
     layout_.Add(FootprintOf(building));
     out_.draw.buildings.push_back(building);
@@ -555,6 +574,9 @@ absl::Status Drawer::PlaceTrees() {
     const Footprint footprint{base, Eigen::Vector2d::Zero(), 0.0, radius, 0.0, centre.z() + radius};
     if (!layout_.IsFree(footprint, 1.5)) continue;
     if (config_.sky_behind_targets && SightShare(Sphere{centre, radius}) > kMaxSightShare) continue;
+    // The crown as a solid ball: most of its clumps' shadows, and then some.
+    std::optional<std::vector<std::vector<bool>>> hidden = HiddenWith({Sphere{centre, radius}, Trunk(base, trunk)});
+    if (!hidden) continue;
     CrownOptions crown;
     crown.center = centre;
     crown.radius_m = radius;
@@ -563,6 +585,7 @@ absl::Status Drawer::PlaceTrees() {
     crown.sway_period_s = U(1.5, 4);
     crown.seed = rng_();
     UAVTRACK_ASSIGN_OR_RETURN(SwayingCrown swaying, SwayingCrown::Create(crown));
+    hidden_ = *std::move(hidden);
     out_.spec.scenery.push_back(Trunk(base, trunk));
     out_.spec.crowns.push_back(std::move(swaying));
     layout_.Add(footprint);
@@ -578,6 +601,9 @@ void Drawer::PlacePoles() {
     const double height = U(4, 10);
     const Footprint footprint{base, Eigen::Vector2d::Zero(), 0.0, 0.1, 0.0, height};
     if (!layout_.IsFree(footprint, 1.0)) continue;
+    std::optional<std::vector<std::vector<bool>>> hidden = HiddenWith({Pole(base, height)});
+    if (!hidden) continue;
+    hidden_ = *std::move(hidden);
     out_.spec.scenery.push_back(Pole(base, height));
     layout_.Add(footprint);
     ++out_.draw.poles;
@@ -617,9 +643,9 @@ void Drawer::DrawFaults() {
 double Drawer::SightShare(const Shape& shape) const {
   int behind = 0;
   int total = 0;
-  for (const ScenarioTarget& target : out_.spec.targets) {
+  for (const std::vector<Eigen::Vector3d>& at : target_at_) {
     for (int k = 0; k < kChecks; ++k) {
-      const Eigen::Vector3d offset = target.path(k * kCheckStepS) - sensor_[k].position;
+      const Eigen::Vector3d offset = at[k] - sensor_[k].position;
       const double range = offset.norm();
       const Ray sight{sensor_[k].position, offset / range};
       behind += Intersect(sight, shape, 0.0, range - 0.5).has_value() ||
@@ -628,6 +654,26 @@ double Drawer::SightShare(const Shape& shape) const {
     }
   }
   return total == 0 ? 0.0 : static_cast<double>(behind) / total;
+}
+
+// hidden_ with `shapes` on the lines of sight too, or nothing when a target
+// would then be hidden at more than kMaxHiddenShare of its checks.
+std::optional<std::vector<std::vector<bool>>> Drawer::HiddenWith(const std::vector<Shape>& shapes) const {
+  std::vector<std::vector<bool>> hidden = hidden_;
+  for (size_t i = 0; i < target_at_.size(); ++i) {
+    int count = 0;
+    for (int k = 0; k < kChecks; ++k) {
+      const Eigen::Vector3d offset = target_at_[i][k] - sensor_[k].position;
+      const double range = offset.norm();
+      const Ray sight{sensor_[k].position, offset / range};
+      for (const Shape& shape : shapes) {
+        if (!hidden[i][k]) hidden[i][k] = Intersect(sight, shape, 0.0, range - 0.5).has_value();
+      }
+      count += hidden[i][k];
+    }
+    if (count > kMaxHiddenShare * kChecks) return std::nullopt;
+  }
+  return hidden;
 }
 
 // The background alone, of all the scenery at once, crowns taken as solid balls.
@@ -640,9 +686,9 @@ double Drawer::MeasureBackground() const {
   if (!scene.ok()) return 1.0;
   int behind = 0;
   int total = 0;
-  for (const ScenarioTarget& target : out_.spec.targets) {
+  for (const std::vector<Eigen::Vector3d>& at : target_at_) {
     for (int k = 0; k < kChecks; ++k) {
-      const Eigen::Vector3d offset = target.path(k * kCheckStepS) - sensor_[k].position;
+      const Eigen::Vector3d offset = at[k] - sensor_[k].position;
       const double range = offset.norm();
       behind += scene->RayCast(Ray{sensor_[k].position, offset / range}, range + 0.5, 70.0).has_value();
       ++total;

@@ -21,7 +21,7 @@
 //  - With probability 0.8 one or two targets hover once (WithHover) for
 //    10-60 s, with 2-5 cm of jitter (1-3 cm in height).
 //  - 2-8 pedestrians pacing 4-25 m at 0.8-1.6 m/s, 0-2 cars (park: 1-2) on
-//    one straight road at 4-10 m/s that park 10-30 m from the sensor for
+//    one straight road at 4-10 m/s that park 10-30 m from the observer for
 //    20-40 s and drive away (ParkingVehicle; some were parked before the
 //    scenario began), 2-8 poles 4-10 m tall.
 //  - Ray dropout probability in [0, 0.15]; pose noise: white 0-3 cm and
@@ -30,8 +30,11 @@
 // Trees are trunks under swaying crowns of leaf clumps (foliage.h): 1.5-3.5
 // m crowns on 2-4 m trunks, optical depth 0.8-2, sway 2-6 cm. Buildings are
 // boxes turned any way about z. Nothing is placed under the observer, in the
-// road, or where a target flies (2 m around its path below the object's top),
-// except the walls that are meant to be there.
+// road, or where a target flies (1-2 m around its path, where the path is
+// lower than the object's top plus that), except the walls that are meant
+// to be there; and no wall, building or crown (taken as a solid ball) is
+// placed where it would leave a target hidden behind scenery at more than
+// half of its checks.
 //
 // Per family:
 //  - urban: observer hovering (SwayingFlight about a fixed point) 8-16 m up,
@@ -45,8 +48,8 @@
 //    back and forth along a 10-40 m line or round a loop of 6-15 m radius,
 //    with slow yaw turns; 2-5 buildings, 0-1 wall, 3-7 trees.
 //  - mast: an upright Mid-360 on a static mast 1.5-4 m above the ground (no
-//    airframe), targets 3-25 m up, 5-40 m away, 3-45 degrees above the
-//    sensor's horizon; 2-5 buildings (6-20 m) and 2-6 trees, each kept only
+//    airframe), targets 3-25 m up, 5-40 m away, their paths centred 3-45
+//    degrees above the sensor's horizon; 2-5 buildings (6-20 m) and 2-6 trees, each kept only
 //    if it stands behind or in front of at most 3 % of the targets' sampled
 //    positions, so the targets are seen mostly against the sky.
 #ifndef UAVTRACK_SIM_SCENARIO_FAMILY_H_
@@ -100,7 +103,7 @@ struct FamilyWall {
   Box box;                    // also in spec.scenery
   int64_t target_id = 0;      // the target that flies beside it
   double gap_m = 0.0;         // drawn: the path's minimum distance from the wall
-  double min_distance_m = 0.0;  // measured: over the scan times, target centre to box
+  double min_distance_m = 0.0;  // measured: target centre to box, over the family's 1200 scan times
 };
 
 struct FamilyDraw {

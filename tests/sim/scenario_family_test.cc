@@ -10,6 +10,7 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "lib/sim/mid360_pattern.h"
+#include "lib/sim/scene.h"
 #include "lib/sim/scenario_stats.h"
 #include "lib/sim/sensor_mount.h"
 #include "tests/testing/status_matchers.h"
@@ -155,10 +156,18 @@ TEST(ScenarioFamilyTest, SameSeedSameScenarioOtherSeedOtherScenario) {
   EXPECT_NE(Draw("urban", 5).spec.targets[0].path(0.0), Draw("park", 5).spec.targets[0].path(0.0));
 }
 
+// The static scenery, crowns as solid balls: what may hide a target.
+Scene Occluders(const ScenarioSpec& spec) {
+  std::vector<Shape> shapes = spec.scenery;
+  for (const SwayingCrown& crown : spec.crowns) shapes.push_back(Sphere{crown.options().center, crown.options().radius_m});
+  return *Scene::Create(std::move(shapes), {});
+}
+
 // What every family promises of its targets, checked on the spec itself.
 void ExpectTargetsKeepTheirPromises(const std::string& family, const FamilyScenario& drawn, double z_lo,
                                     double z_hi) {
   const ScenarioSpec& spec = drawn.spec;
+  const Scene occluders = Occluders(spec);
   ASSERT_GE(spec.targets.size(), 1u);
   ASSERT_LE(spec.targets.size(), 5u);
   ASSERT_EQ(drawn.draw.targets.size(), spec.targets.size());
@@ -173,6 +182,7 @@ void ExpectTargetsKeepTheirPromises(const std::string& family, const FamilyScena
     EXPECT_GE(drawn.draw.targets[i].centre_range_m, 5.0);
     EXPECT_LE(drawn.draw.targets[i].centre_range_m, 40.0);
     int in_view = 0;
+    int hidden = 0;
     for (int k = 0; k < kFamilyScans; k += 5) {
       const double t = 0.1 * k;
       const Eigen::Vector3d p = target.path(t);
@@ -183,8 +193,10 @@ void ExpectTargetsKeepTheirPromises(const std::string& family, const FamilyScena
       ASSERT_GE(p.z(), z_lo) << "t " << t;
       ASSERT_LE(p.z(), z_hi) << "t " << t;
       in_view += InMid360FieldOfView(sensor.orientation.conjugate() * (p - sensor.position));
+      hidden += occluders.RayCast(Ray{sensor.position, (p - sensor.position) / range}, 0.0, range - 0.5).has_value();
     }
     EXPECT_GE(in_view, 0.75 * kFamilyScans / 5);
+    EXPECT_LE(hidden, 0.5 * kFamilyScans / 5);
     for (const FamilyHover& hover : drawn.draw.targets[i].hovers) {
       EXPECT_GE(hover.duration_s, 10.0);
       EXPECT_LE(hover.duration_s, 60.0);
