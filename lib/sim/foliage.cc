@@ -8,6 +8,7 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
+#include "lib/core/status_macros.h"
 #include "lib/sim/portable_random.h"
 #include "lib/sim/shape_validation.h"
 
@@ -38,8 +39,11 @@ int CellIndex(double x, double lo, double cell, int dims) {
 
 }  // namespace
 
-absl::StatusOr<std::shared_ptr<const LeafClumps>> LeafClumps::Create(std::vector<Sphere> clumps) {
+absl::StatusOr<std::shared_ptr<const LeafClumps>> LeafClumps::Create(std::vector<Sphere> clumps, double slack_m) {
   if (clumps.empty()) return absl::InvalidArgumentError("leaf clumps: none");
+  if (!(slack_m >= 0.0 && std::isfinite(slack_m))) {
+    return absl::InvalidArgumentError(absl::StrCat("leaf clumps: slack_m = ", slack_m, ": must be finite and >= 0"));
+  }
   for (size_t i = 0; i < clumps.size(); ++i) {
     // ValidateShape's checks, spelled out: it names its fields with a
     // string per check, a tenth of a crowded frame's time when thousands of
@@ -52,64 +56,86 @@ absl::StatusOr<std::shared_ptr<const LeafClumps>> LeafClumps::Create(std::vector
     const absl::StatusOr<Shape> valid = ValidateShape(c);
     return absl::InvalidArgumentError(absl::StrCat("leaf clump ", i, ": ", valid.status().message()));
   }
-  auto leaves = std::shared_ptr<LeafClumps>(new LeafClumps(std::move(clumps)));
-  leaves->BuildGrid();
-  return std::shared_ptr<const LeafClumps>(std::move(leaves));
+  std::shared_ptr<const Grid> grid = BuildGrid(clumps, slack_m);
+  return std::shared_ptr<const LeafClumps>(new LeafClumps(std::move(clumps), std::move(grid)));
 }
 
-void LeafClumps::BuildGrid() {
-  lo_ = Eigen::Vector3d::Constant(kInf);
-  hi_ = Eigen::Vector3d::Constant(-kInf);
-  for (const Sphere& s : clumps_) {
-    lo_ = lo_.cwiseMin(s.center - Eigen::Vector3d::Constant(s.radius + kWidenM));
-    hi_ = hi_.cwiseMax(s.center + Eigen::Vector3d::Constant(s.radius + kWidenM));
+absl::StatusOr<std::shared_ptr<const LeafClumps>> LeafClumps::Moved(std::vector<Eigen::Vector3d> centers) const {
+  if (centers.size() != clumps_.size()) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("leaf clumps: ", centers.size(), " centres for ", clumps_.size(), " clumps"));
   }
-  bounds_.center = (lo_ + hi_) / 2;
-  bounds_.radius = 0.0;
-  for (const Sphere& s : clumps_) {
-    bounds_.radius = std::max(bounds_.radius, (s.center - bounds_.center).norm() + s.radius);
+  std::vector<Sphere> moved = clumps_;
+  for (size_t i = 0; i < centers.size(); ++i) {
+    if (!centers[i].allFinite() || !((centers[i] - grid_->rest_centers[i]).norm() <= grid_->slack_m)) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("leaf clump ", i, ": moved beyond its slack of ", grid_->slack_m, " m (or not finite)"));
+    }
+    moved[i].center = centers[i];
   }
-  const Eigen::Vector3d extent = hi_ - lo_;
+  return std::shared_ptr<const LeafClumps>(new LeafClumps(std::move(moved), grid_));
+}
+
+std::shared_ptr<const LeafClumps::Grid> LeafClumps::BuildGrid(const std::vector<Sphere>& clumps, double slack_m) {
+  auto grid = std::make_shared<Grid>();
+  Grid& g = *grid;
+  g.slack_m = slack_m;
+  // Each clump's reach: its radius, the slack it may move by, the widening.
+  auto reach = [&](const Sphere& s) { return s.radius + slack_m + kWidenM; };
+  g.lo = Eigen::Vector3d::Constant(kInf);
+  g.hi = Eigen::Vector3d::Constant(-kInf);
+  for (const Sphere& s : clumps) {
+    g.rest_centers.push_back(s.center);
+    g.lo = g.lo.cwiseMin(s.center - Eigen::Vector3d::Constant(reach(s)));
+    g.hi = g.hi.cwiseMax(s.center + Eigen::Vector3d::Constant(reach(s)));
+  }
+  g.bounds.center = (g.lo + g.hi) / 2;
+  for (const Sphere& s : clumps) {
+    g.bounds.radius = std::max(g.bounds.radius, (s.center - g.bounds.center).norm() + s.radius + slack_m);
+  }
+  const Eigen::Vector3d extent = g.hi - g.lo;
   for (int a = 0; a < 3; ++a) {
-    dims_[a] = std::clamp(static_cast<int>(std::ceil(extent[a] / kTargetCellM)), 1, kMaxCellsPerAxis);
-    cell_[a] = extent[a] / dims_[a];
+    g.dims[a] = std::clamp(static_cast<int>(std::ceil(extent[a] / kTargetCellM)), 1, kMaxCellsPerAxis);
+    g.cell[a] = extent[a] / g.dims[a];
   }
-  // Cells each clump touches, counted, then filled (CSR).
+  // Cells each clump may touch, counted, then filled (CSR).
   auto for_each_cell = [&](const Sphere& s, auto&& visit) {
     Eigen::Vector3i from, to;
     for (int a = 0; a < 3; ++a) {
-      from[a] = CellIndex(s.center[a] - s.radius - kWidenM, lo_[a], cell_[a], dims_[a]);
-      to[a] = CellIndex(s.center[a] + s.radius + kWidenM, lo_[a], cell_[a], dims_[a]);
+      from[a] = CellIndex(s.center[a] - reach(s), g.lo[a], g.cell[a], g.dims[a]);
+      to[a] = CellIndex(s.center[a] + reach(s), g.lo[a], g.cell[a], g.dims[a]);
     }
     for (int k = from.z(); k <= to.z(); ++k) {
       for (int j = from.y(); j <= to.y(); ++j) {
-        for (int i = from.x(); i <= to.x(); ++i) visit(i + dims_.x() * (j + dims_.y() * k));
+        for (int i = from.x(); i <= to.x(); ++i) visit(i + g.dims.x() * (j + g.dims.y() * k));
       }
     }
   };
-  const int cells = dims_.x() * dims_.y() * dims_.z();
-  cell_start_.assign(cells + 1, 0);
-  for (const Sphere& s : clumps_) for_each_cell(s, [&](int c) { ++cell_start_[c + 1]; });
-  for (int c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
-  indices_.resize(cell_start_[cells]);
-  std::vector<int> next(cell_start_.begin(), cell_start_.end() - 1);
-  for (size_t n = 0; n < clumps_.size(); ++n) {
-    for_each_cell(clumps_[n], [&](int c) { indices_[next[c]++] = static_cast<int>(n); });
+  const int cells = g.dims.x() * g.dims.y() * g.dims.z();
+  g.cell_start.assign(cells + 1, 0);
+  for (const Sphere& s : clumps) for_each_cell(s, [&](int c) { ++g.cell_start[c + 1]; });
+  for (int c = 0; c < cells; ++c) g.cell_start[c + 1] += g.cell_start[c];
+  g.indices.resize(g.cell_start[cells]);
+  std::vector<int> next(g.cell_start.begin(), g.cell_start.end() - 1);
+  for (size_t n = 0; n < clumps.size(); ++n) {
+    for_each_cell(clumps[n], [&](int c) { g.indices[next[c]++] = static_cast<int>(n); });
   }
+  return grid;
 }
 
 std::optional<double> LeafClumps::Intersect(const Ray& ray, double t_min, double t_max) const {
+  const Grid& g = *grid_;
   // Where the ray is inside the grid's box (slabs), within (t_min, t_max).
   double t0 = t_min;
   double t1 = t_max;
   for (int a = 0; a < 3; ++a) {
     const double d = ray.direction[a];
     if (d == 0.0) {
-      if (ray.origin[a] < lo_[a] || ray.origin[a] > hi_[a]) return std::nullopt;
+      if (ray.origin[a] < g.lo[a] || ray.origin[a] > g.hi[a]) return std::nullopt;
       continue;
     }
-    double near = (lo_[a] - ray.origin[a]) / d;
-    double far = (hi_[a] - ray.origin[a]) / d;
+    double near = (g.lo[a] - ray.origin[a]) / d;
+    double far = (g.hi[a] - ray.origin[a]) / d;
     if (near > far) std::swap(near, far);
     t0 = std::max(t0, near);
     t1 = std::min(t1, far);
@@ -122,23 +148,23 @@ std::optional<double> LeafClumps::Intersect(const Ray& ray, double t_min, double
   Eigen::Vector3d next, delta;
   for (int a = 0; a < 3; ++a) {
     const double d = ray.direction[a];
-    cell[a] = CellIndex(start[a], lo_[a], cell_[a], dims_[a]);
+    cell[a] = CellIndex(start[a], g.lo[a], g.cell[a], g.dims[a]);
     step[a] = d > 0.0 ? 1 : -1;
     if (d == 0.0) {
       next[a] = kInf;
       delta[a] = kInf;
       continue;
     }
-    const double wall = lo_[a] + (cell[a] + (d > 0.0 ? 1 : 0)) * cell_[a];
+    const double wall = g.lo[a] + (cell[a] + (d > 0.0 ? 1 : 0)) * g.cell[a];
     next[a] = (wall - ray.origin[a]) / d;
-    delta[a] = cell_[a] / std::abs(d);
+    delta[a] = g.cell[a] / std::abs(d);
   }
   double best = t_max;
   bool found = false;
   while (true) {
-    const int c = cell.x() + dims_.x() * (cell.y() + dims_.y() * cell.z());
-    for (int k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
-      const std::optional<double> t = sim::Intersect(ray, clumps_[indices_[k]], t_min, best);
+    const int c = cell.x() + g.dims.x() * (cell.y() + g.dims.y() * cell.z());
+    for (int k = g.cell_start[c]; k < g.cell_start[c + 1]; ++k) {
+      const std::optional<double> t = sim::Intersect(ray, clumps_[g.indices[k]], t_min, best);
       if (!t) continue;
       best = *t;
       found = true;
@@ -151,7 +177,7 @@ std::optional<double> LeafClumps::Intersect(const Ray& ray, double t_min, double
     if (found && best <= exit) return best;
     if (exit >= t1) break;
     cell[axis] += step[axis];
-    if (cell[axis] < 0 || cell[axis] >= dims_[axis]) break;
+    if (cell[axis] < 0 || cell[axis] >= g.dims[axis]) break;
     next[axis] += delta[axis];
   }
   if (!found) return std::nullopt;
@@ -184,25 +210,34 @@ absl::StatusOr<SwayingCrown> SwayingCrown::Create(const CrownOptions& o) {
   if (!(count <= kMaxClumps)) return bad(absl::StrCat("of ", count, " clumps: more than ", kMaxClumps));
   const int num_clumps = std::max(1, static_cast<int>(count));
   std::mt19937_64 rng(o.seed);
-  auto clumps = std::make_shared<std::vector<Clump>>();
-  clumps->reserve(num_clumps);
+  std::vector<Sphere> rest;
+  auto phases = std::make_shared<std::vector<Phases>>();
+  rest.reserve(num_clumps);
+  phases->reserve(num_clumps);
   for (int n = 0; n < num_clumps; ++n) {
-    Clump clump;
-    clump.rest.radius = Uniform(rng, a, b);
-    clump.rest.reflectivity = o.reflectivity;
+    Sphere clump;
+    clump.radius = Uniform(rng, a, b);
+    clump.reflectivity = o.reflectivity;
     Eigen::Vector3d v;
     do {
       v = Eigen::Vector3d(Uniform(rng, -1, 1), Uniform(rng, -1, 1), Uniform(rng, -1, 1));
     } while (v.squaredNorm() > 1.0);
-    clump.rest.center = o.center + (o.radius_m - clump.rest.radius) * v;
+    clump.center = o.center + (o.radius_m - clump.radius) * v;
+    Phases p;
     for (int axis = 0; axis < 3; ++axis) {
       const double phase = Uniform(rng, 0.0, 2.0 * M_PI);
-      clump.cos_phase[axis] = std::cos(phase);
-      clump.sin_phase[axis] = std::sin(phase);
+      p.cos_phase[axis] = std::cos(phase);
+      p.sin_phase[axis] = std::sin(phase);
     }
-    clumps->push_back(clump);
+    rest.push_back(clump);
+    phases->push_back(p);
   }
-  return SwayingCrown(o, std::move(clumps));
+  // The farthest a clump sways from its rest, with room for rounding.
+  double weights = 0.0;
+  for (const double w : kSwayWeight) weights += w * w;
+  const double slack = o.sway_amplitude_m * std::sqrt(weights) * (1.0 + 1e-9) + 1e-12;
+  UAVTRACK_ASSIGN_OR_RETURN(std::shared_ptr<const LeafClumps> leaves, LeafClumps::Create(std::move(rest), slack));
+  return SwayingCrown(o, std::move(leaves), std::move(phases));
 }
 
 absl::StatusOr<Foliage> SwayingCrown::At(double t_s) const {
@@ -213,20 +248,21 @@ absl::StatusOr<Foliage> SwayingCrown::At(double t_s) const {
     sin_t[axis] = std::sin(angle);
     cos_t[axis] = std::cos(angle);
   }
-  std::vector<Sphere> spheres;
-  spheres.reserve(rest_->size());
-  for (const Clump& clump : *rest_) {
-    Sphere moved = clump.rest;
+  const std::vector<Sphere>& rest = rest_->clumps();
+  std::vector<Eigen::Vector3d> centers;
+  centers.reserve(rest.size());
+  for (size_t i = 0; i < rest.size(); ++i) {
+    const Phases& p = (*phases_)[i];
+    Eigen::Vector3d c = rest[i].center;
     for (int axis = 0; axis < 3; ++axis) {
       // sin(w t + p) = sin(w t) cos(p) + cos(w t) sin(p).
-      moved.center[axis] += options_.sway_amplitude_m * kSwayWeight[axis] *
-                            (sin_t[axis] * clump.cos_phase[axis] + cos_t[axis] * clump.sin_phase[axis]);
+      c[axis] += options_.sway_amplitude_m * kSwayWeight[axis] *
+                 (sin_t[axis] * p.cos_phase[axis] + cos_t[axis] * p.sin_phase[axis]);
     }
-    spheres.push_back(moved);
+    centers.push_back(c);
   }
-  absl::StatusOr<std::shared_ptr<const LeafClumps>> leaves = LeafClumps::Create(std::move(spheres));
-  if (!leaves.ok()) return leaves.status();
-  return Foliage{*std::move(leaves), options_.reflectivity};
+  UAVTRACK_ASSIGN_OR_RETURN(std::shared_ptr<const LeafClumps> leaves, rest_->Moved(std::move(centers)));
+  return Foliage{std::move(leaves), options_.reflectivity};
 }
 
 }  // namespace uavtrack::sim

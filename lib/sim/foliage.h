@@ -29,34 +29,54 @@ namespace uavtrack::sim {
 // nearest crossing over all clumps (each clump is listed in every cell its
 // slightly widened bounding box touches, so a hit is always in a cell the
 // ray has visited when it is found).
+//
+// Clumps that sway are made once with room to move (`slack_m`): the grid
+// lists each clump wherever it may go, and Moved places the clumps anew
+// without rebuilding it, as a crown does every scan.
 class LeafClumps {
  public:
-  // InvalidArgument for no clumps or a clump that fails ValidateShape.
-  static absl::StatusOr<std::shared_ptr<const LeafClumps>> Create(std::vector<Sphere> clumps);
+  // InvalidArgument for no clumps, a clump that fails ValidateShape, or a
+  // negative or non-finite slack.
+  static absl::StatusOr<std::shared_ptr<const LeafClumps>> Create(std::vector<Sphere> clumps,
+                                                                 double slack_m = 0.0);
+
+  // The same clumps (sizes, reflectivities, grid) with their centres at
+  // `centers`, one per clump in order, each within slack_m of where Create
+  // put it. InvalidArgument for a wrong count, a non-finite centre or one
+  // beyond the slack.
+  absl::StatusOr<std::shared_ptr<const LeafClumps>> Moved(std::vector<Eigen::Vector3d> centers) const;
 
   // The nearest t in (t_min, t_max) at which the ray crosses any clump's
   // surface (Intersect(ray, Sphere) of each), or nothing.
   std::optional<double> Intersect(const Ray& ray, double t_min, double t_max) const;
 
   const std::vector<Sphere>& clumps() const { return clumps_; }
-  // Encloses every clump.
-  const BoundingSphere& bounds() const { return bounds_; }
+  // Encloses every clump wherever it may move within the slack.
+  const BoundingSphere& bounds() const { return grid_->bounds; }
 
  private:
-  explicit LeafClumps(std::vector<Sphere> clumps) : clumps_(std::move(clumps)) {}
-  void BuildGrid();
+  // Where the clumps may be (their places at Create widened by the slack),
+  // shared by every Moved copy: cells of `cell` metres from `lo`, `dims`
+  // per axis; cell (i, j, k) lists indices[cell_start[c], cell_start[c +
+  // 1]), c = i + dims_x (j + dims_y k).
+  struct Grid {
+    std::vector<Eigen::Vector3d> rest_centers;
+    double slack_m = 0.0;
+    BoundingSphere bounds;
+    Eigen::Vector3d lo = Eigen::Vector3d::Zero();
+    Eigen::Vector3d hi = Eigen::Vector3d::Zero();
+    Eigen::Vector3d cell = Eigen::Vector3d::Ones();
+    Eigen::Vector3i dims = Eigen::Vector3i::Ones();
+    std::vector<int> cell_start;
+    std::vector<int> indices;
+  };
+  static std::shared_ptr<const Grid> BuildGrid(const std::vector<Sphere>& clumps, double slack_m);
+
+  LeafClumps(std::vector<Sphere> clumps, std::shared_ptr<const Grid> grid)
+      : clumps_(std::move(clumps)), grid_(std::move(grid)) {}
 
   std::vector<Sphere> clumps_;
-  BoundingSphere bounds_;
-  // The grid: cells of cell_ metres from lo_, dims_ per axis; cell (i, j, k)
-  // lists indices_[cell_start_[c], cell_start_[c + 1]), c = i + dims_x (j +
-  // dims_y k).
-  Eigen::Vector3d lo_ = Eigen::Vector3d::Zero();
-  Eigen::Vector3d hi_ = Eigen::Vector3d::Zero();
-  Eigen::Vector3d cell_ = Eigen::Vector3d::Ones();
-  Eigen::Vector3i dims_ = Eigen::Vector3i::Ones();
-  std::vector<int> cell_start_;
-  std::vector<int> indices_;
+  std::shared_ptr<const Grid> grid_;
 };
 
 // A crown of leaf clumps that sways in the wind. The clumps' rest positions
@@ -96,21 +116,22 @@ class SwayingCrown {
   absl::StatusOr<Foliage> At(double t_s) const;
 
   const CrownOptions& options() const { return options_; }
-  int num_clumps() const { return static_cast<int>(rest_->size()); }
+  int num_clumps() const { return static_cast<int>(rest_->clumps().size()); }
 
  private:
   // Per clump, the phases of its three sway terms as (cos, sin) pairs: the
   // sines at time t come from three sin/cos of t shared by every clump.
-  struct Clump {
-    Sphere rest;
+  struct Phases {
     Eigen::Vector3d cos_phase;
     Eigen::Vector3d sin_phase;
   };
-  SwayingCrown(CrownOptions options, std::shared_ptr<const std::vector<Clump>> rest)
-      : options_(std::move(options)), rest_(std::move(rest)) {}
+  SwayingCrown(CrownOptions options, std::shared_ptr<const LeafClumps> rest,
+               std::shared_ptr<const std::vector<Phases>> phases)
+      : options_(std::move(options)), rest_(std::move(rest)), phases_(std::move(phases)) {}
 
   CrownOptions options_;
-  std::shared_ptr<const std::vector<Clump>> rest_;
+  std::shared_ptr<const LeafClumps> rest_;  // with room for the sway
+  std::shared_ptr<const std::vector<Phases>> phases_;
 };
 
 }  // namespace uavtrack::sim

@@ -680,7 +680,12 @@ std::optional<std::vector<std::vector<bool>>> Drawer::HiddenWith(const std::vect
 double Drawer::MeasureBackground() const {
   std::vector<Shape> shapes = out_.spec.scenery;
   for (const SwayingCrown& crown : out_.spec.crowns) {
-    shapes.push_back(Sphere{crown.options().center, crown.options().radius_m});
+    Sphere ball;
+    ball.center = crown.options().center;
+    ball.radius = crown.options().radius_m;
+    // Built in place: GCC 12 takes a pushed temporary's variant for
+    // uninitialised (-Wmaybe-uninitialized) here.
+    shapes.emplace_back(std::in_place_type<Sphere>, ball);
   }
   const absl::StatusOr<Scene> scene = Scene::Create(std::move(shapes), {});
   if (!scene.ok()) return 1.0;

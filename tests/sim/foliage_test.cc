@@ -132,6 +132,15 @@ TEST(FoliageTest, RejectsBadOptions) {
   EXPECT_THAT(LeafClumps::Create({Sphere{{0, 0, 0}, -1.0, 0.1}}),
               StatusIs(absl::StatusCode::kInvalidArgument, "leaf clump 0"));
   EXPECT_THAT(Scene::Create({Foliage{}}, {}), StatusIs(absl::StatusCode::kInvalidArgument, "no clumps"));
+  // Moving clumps: within their slack only.
+  absl::StatusOr<std::shared_ptr<const LeafClumps>> two =
+      LeafClumps::Create({Sphere{{0, 0, 0}, 0.1, 0.1}, Sphere{{1, 0, 0}, 0.1, 0.1}}, 0.05);
+  ASSERT_TRUE(two.ok());
+  EXPECT_TRUE((*two)->Moved({{0.04, 0, 0}, {1, 0.03, 0.03}}).ok());
+  EXPECT_THAT((*two)->Moved({{0.06, 0, 0}, {1, 0, 0}}), StatusIs(absl::StatusCode::kInvalidArgument, "leaf clump 0"));
+  EXPECT_THAT((*two)->Moved({{0, 0, 0}}), StatusIs(absl::StatusCode::kInvalidArgument, "1 centres for 2"));
+  EXPECT_THAT((*two)->Moved({{0, 0, 0}, {NAN, 0, 0}}), StatusIs(absl::StatusCode::kInvalidArgument, "leaf clump 1"));
+  EXPECT_THAT(LeafClumps::Create({Sphere{}}, -1.0), StatusIs(absl::StatusCode::kInvalidArgument, "slack_m"));
 }
 
 // Parallel rays spread evenly over the crown's disc: the share that passes
