@@ -32,8 +32,10 @@ uavtrack_library(uavtrack_detect
     detect/geometry_validator.cc
     detect/jump_validator.cc
     detect/consistency_validator.cc
+    detect/range_image.cc
+    detect/static_scene_map.cc
     detect/detector.cc
-  DEPS uavtrack_core uavtrack_config uavtrack_proto uavtrack_pcl
+  DEPS uavtrack_core uavtrack_config uavtrack_proto uavtrack_pcl absl::flat_hash_map
        ${PCL_COMMON_LIBRARIES} ${PCL_FILTERS_LIBRARIES})
 
 uavtrack_library(uavtrack_io
@@ -127,7 +129,7 @@ uavtrack_library(uavtrack_report
 
 # --- lib/experiment: the paper's experiments, end to end (simulate, detect, track, score, report) ---
 uavtrack_library(uavtrack_experiment
-  SOURCES experiment/scenario_run.cc experiment/paper_reference.cc experiment/paper_report.cc
+  SOURCES experiment/scenario_run.cc experiment/family_run.cc experiment/paper_reference.cc experiment/paper_report.cc
   DEPS uavtrack_sim uavtrack_eval uavtrack_detect uavtrack_track uavtrack_io uavtrack_report
        absl::status absl::statusor absl::strings absl::str_format)
 

@@ -73,8 +73,10 @@ std::string OutPath(const std::string& out, const std::string& preset, bool seve
 const char* VerdictName(detect::Verdict v) {
   switch (v) {
     case detect::Verdict::kAccepted: return "accepted";
+    case detect::Verdict::kWarmup: return "warmup";
     case detect::Verdict::kGeometry: return "layer1_geometry";
     case detect::Verdict::kClearance: return "layer1_clearance";
+    case detect::Verdict::kGrounded: return "layer1_grounded";
     case detect::Verdict::kJump: return "layer2_jump";
     case detect::Verdict::kConsistency: return "layer3_consistency";
   }

@@ -1,6 +1,7 @@
 #include "lib/detect/detector.h"
 
 #include <algorithm>
+#include <cmath>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
@@ -21,6 +22,8 @@ DetectorStats& DetectorStats::operator+=(const DetectorStats& o) {
   roi.self_return += o.roi.self_return;
   roi.below_floor += o.roi.below_floor;
   roi.kept += o.roi.kept;
+  background_points += o.background_points;
+  rejected_warmup += o.rejected_warmup;
   voxels += o.voxels;
   clusters += o.clusters;
   rejected_geometry += o.rejected_geometry;
@@ -38,7 +41,40 @@ absl::StatusOr<Detector> Detector::Create(const DetectorConfig& config) {
 Detector::Detector(DetectorConfig config)
     : config_(std::move(config)),
       // Layer 2 needs the previous scan, Layer 3 the last k.
-      history_(std::max(1, config_.consistency().k())) {}
+      history_(std::max(1, config_.consistency().k())) {
+  if (config_.static_map().enabled()) map_.emplace(config_.static_map(), config_.roi().r_max());
+}
+
+bool Detector::WarmingUp(int64_t t_ns) const {
+  return map_ && first_t_ns_ &&
+         static_cast<double>(t_ns - *first_t_ns_) * 1e-9 < config_.static_map().warmup_s();
+}
+
+void Detector::SubtractStaticScene(const Scan& scan, const Pose& pose, std::vector<Eigen::Vector3f>& points,
+                                   DetectorStats& stats) {
+  // Free space comes from every return, beyond r_max and below h_min too:
+  // a ray to the ground 12 m below passes through the air the targets fly
+  // in. The map learns every return but the airframe's out to a margin past
+  // r_max, the ground under h_min too: it knows the edge of the ROI before
+  // a candidate can come from there, and what stands on the ground.
+  const double learn_sq = std::pow(config_.roi().r_max() + config_.static_map().keep_margin(), 2);
+  returns_.clear();
+  global_.clear();
+  for (const LidarPoint& p : scan.points) {
+    const Eigen::Vector3f v(p.x, p.y, p.z);
+    if (!v.allFinite() || v.isZero()) continue;
+    returns_.push_back(v);
+    const Eigen::Vector3d q = v.cast<double>();
+    if (q.squaredNorm() <= learn_sq && !InSelfExclusion(config_.roi(), q)) global_.push_back(pose.ToGlobal(q));
+  }
+  image_.Build(returns_, pose);
+  size_t kept = 0;
+  for (const Eigen::Vector3f& p : points) {
+    if (!map_->Explains(pose.ToGlobal(p.cast<double>()))) points[kept++] = p;
+  }
+  stats.background_points = static_cast<int64_t>(points.size() - kept);
+  points.resize(kept);
+}
 
 absl::Status Detector::CheckInput(const Scan& scan) const {
   if (last_t_ns_.has_value() && scan.t_ns <= *last_t_ns_) {
@@ -70,6 +106,9 @@ absl::StatusOr<DetectorOutput> Detector::Process(const Scan& scan, const Pose& r
   RoiResult roi = ApplyRoiFilter(config_.roi(), scan.points, pose.orientation);
   stats.roi = roi.counts;
   stats.mean_range = roi.mean_range;
+  if (!first_t_ns_) first_t_ns_ = scan.t_ns;
+  if (map_) SubtractStaticScene(scan, pose, roi.points, stats);
+  const bool warming_up = WarmingUp(scan.t_ns);
 
   const auto& clustering = config_.clustering();
   UAVTRACK_ASSIGN_OR_RETURN(std::vector<Eigen::Vector3f> voxels,
@@ -112,7 +151,17 @@ absl::StatusOr<DetectorOutput> Detector::Process(const Scan& scan, const Pose& r
       ++stats.rejected_geometry;
       continue;
     }
+    if (map_ && map_->NearFloor(global, config_.static_map().ground_clearance())) {
+      candidate.verdict = Verdict::kGrounded;
+      ++stats.rejected_geometry;
+      continue;
+    }
     history_entry.positions.push_back(global);
+    if (warming_up) {
+      candidate.verdict = Verdict::kWarmup;
+      ++stats.rejected_warmup;
+      continue;
+    }
     if (!PassesJump(config_.jump(), history_, scan.t_ns, global)) {
       candidate.verdict = Verdict::kJump;
       ++stats.rejected_jump;
@@ -135,6 +184,13 @@ absl::StatusOr<DetectorOutput> Detector::Process(const Scan& scan, const Pose& r
   stats.detections = static_cast<int>(out.detections.size());
 
   history_.Push(std::move(history_entry));
+  // Learned last: every test of this scan read the map as the scans before
+  // it left it.
+  if (map_) {
+    detected_.clear();
+    for (const Detection& d : out.detections) detected_.push_back(d.position_global);
+    map_->Learn(global_, image_, scan.t_ns, detected_);  // TODO: which to mask
+  }
   last_t_ns_ = scan.t_ns;
   return out;
 }

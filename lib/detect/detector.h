@@ -20,7 +20,9 @@
 #include "lib/detect/cluster_shape.h"
 #include "lib/detect/dbscan.h"
 #include "lib/detect/detector_config.h"
+#include "lib/detect/range_image.h"
 #include "lib/detect/roi_filter.h"
+#include "lib/detect/static_scene_map.h"
 
 namespace uavtrack::detect {
 
@@ -32,7 +34,9 @@ struct DetectorStats {
   double mean_range = 0.0;      // r of eq. 2
   double eps = 0.0;             // eps(r) of eq. 2 (scan-mean mode; else eps0)
   int clusters = 0;
-  int rejected_geometry = 0;    // Layer 1 (size, extent, clearance)
+  int64_t background_points = 0;  // kept by the ROI, explained by the static-scene map
+  int rejected_warmup = 0;      // clusters before the static-scene map has learned the scene
+  int rejected_geometry = 0;    // Layer 1 (size, extent, clearance, structure below)
   int rejected_jump = 0;        // Layer 2
   int rejected_consistency = 0; // Layer 3 (only counts Layer-2 survivors)
   int detections = 0;
@@ -43,7 +47,7 @@ struct DetectorStats {
 };
 
 // Why a cluster did not become a detection (kAccepted: it did).
-enum class Verdict { kAccepted, kGeometry, kClearance, kJump, kConsistency };
+enum class Verdict { kAccepted, kWarmup, kGeometry, kClearance, kGrounded, kJump, kConsistency };
 
 // One cluster of the scan and its fate: for diagnostics ("why was my target
 // not detected?") and for evaluating the layers one by one.
@@ -78,15 +82,29 @@ class Detector {
   absl::StatusOr<DetectorOutput> Process(const Scan& scan, const Pose& pose);
 
   const DetectorConfig& config() const { return config_; }
+  // The static-scene model, when the config enables it.
+  const StaticSceneMap* static_map() const { return map_ ? &*map_ : nullptr; }
 
  private:
   explicit Detector(DetectorConfig config);
 
   absl::Status CheckInput(const Scan& scan) const;
+  // Removes from `points` (sensor frame) the returns the static-scene map
+  // explains, counted in `stats`; keeps the scan's range image and its
+  // points in G for the map to learn.
+  void SubtractStaticScene(const Scan& scan, const Pose& pose, std::vector<Eigen::Vector3f>& points,
+                           DetectorStats& stats);
+  bool WarmingUp(int64_t t_ns) const;
 
   DetectorConfig config_;
   CandidateHistory history_;
   std::optional<int64_t> last_t_ns_;
+  std::optional<int64_t> first_t_ns_;
+  std::optional<StaticSceneMap> map_;
+  RangeImage image_;  // the current scan's, kept for its memory
+  std::vector<Eigen::Vector3f> returns_;  // scratch: the scan's valid returns
+  std::vector<Eigen::Vector3d> global_;   // scratch: the returns to learn, in G
+  std::vector<Eigen::Vector3d> detected_; // scratch: the detections' positions
   // Working memory kept across scans.
   DbscanClusterer clusterer_;
 };

@@ -45,6 +45,33 @@ constexpr PresetRow kPresets[] = {
 // The paper's reference range for every configuration.
 constexpr double kPaperRRef = 10.0;
 
+absl::Status ValidateStaticMapConfig(const v1::StaticMapConfig& m) {
+  UAVTRACK_RETURN_IF_ERROR(CheckInRange("static_map.cell_size", m.cell_size(), 0.05, 100.0));
+  // A floor of zero would let a cell of coplanar returns have a singular
+  // covariance.
+  UAVTRACK_RETURN_IF_ERROR(CheckInRange("static_map.sigma_floor", m.sigma_floor(), 1e-3, 10.0));
+  UAVTRACK_RETURN_IF_ERROR(CheckInRange("static_map.explain_sigmas", m.explain_sigmas(), 0.0, 100.0));
+  UAVTRACK_RETURN_IF_ERROR(CheckInRange("static_map.learn_sigmas", m.learn_sigmas(), 0.0, 100.0));
+  UAVTRACK_RETURN_IF_ERROR(CheckIntInRange("static_map.max_weight", m.max_weight(), 2, 1 << 20));
+  UAVTRACK_RETURN_IF_ERROR(CheckIntInRange("static_map.persist_scans", m.persist_scans(), 1, 65535));
+  UAVTRACK_RETURN_IF_ERROR(CheckInRange("static_map.persist_s", m.persist_s(), 0.0, 1e4));
+  UAVTRACK_RETURN_IF_ERROR(CheckInRange("static_map.gap_s", m.gap_s(), 0.0, 1e4));
+  UAVTRACK_RETURN_IF_ERROR(CheckInRange("static_map.structure_extent", m.structure_extent(), 0.0, 1000.0));
+  UAVTRACK_RETURN_IF_ERROR(CheckInRange("static_map.touch_gap", m.touch_gap(), 0.0, 100.0));
+  UAVTRACK_RETURN_IF_ERROR(CheckIntInRange("static_map.free_checks", m.free_checks(), 1, 255));
+  UAVTRACK_RETURN_IF_ERROR(CheckInRange("static_map.free_margin", m.free_margin(), 0.0, 100.0));
+  UAVTRACK_RETURN_IF_ERROR(CheckInRange("static_map.free_margin_per_m", m.free_margin_per_m(), 0.0, 10.0));
+  UAVTRACK_RETURN_IF_ERROR(CheckIntInRange("static_map.checks_per_scan", m.checks_per_scan(), 0, 10'000'000));
+  UAVTRACK_RETURN_IF_ERROR(CheckInRange("static_map.idle_s", m.idle_s(), 0.0, 1e6));
+  UAVTRACK_RETURN_IF_ERROR(CheckInRange("static_map.forget_s", m.forget_s(), 0.0, 1e6));
+  UAVTRACK_RETURN_IF_ERROR(CheckInRange("static_map.keep_margin", m.keep_margin(), 0.0, 1e4));
+  UAVTRACK_RETURN_IF_ERROR(CheckIntInRange("static_map.max_cells", m.max_cells(), 1, 1 << 26));
+  UAVTRACK_RETURN_IF_ERROR(CheckInRange("static_map.warmup_s", m.warmup_s(), 0.0, 1e4));
+  UAVTRACK_RETURN_IF_ERROR(CheckInRange("static_map.ground_clearance", m.ground_clearance(), 0.0, 100.0));
+  UAVTRACK_RETURN_IF_ERROR(CheckInRange("static_map.mask_radius", m.mask_radius(), 0.0, 100.0));
+  return CheckInRange("static_map.surface_sigma", m.surface_sigma(), 0.0, 100.0);
+}
+
 }  // namespace
 
 const std::vector<std::string>& DetectorPresetNames() {
@@ -110,7 +137,7 @@ absl::Status ValidateDetectorConfig(const DetectorConfig& c) {
   UAVTRACK_RETURN_IF_ERROR(CheckAbove("consistency.t_cons", k.t_cons(), 0.0, false));
 
   UAVTRACK_RETURN_IF_ERROR(CheckIntInRange("max_points", c.max_points(), 1, 1 << 30));
-  return absl::OkStatus();
+  return ValidateStaticMapConfig(c.static_map());
 }
 
 absl::StatusOr<DetectorConfig> ResolveDetectorConfig(const DetectorConfig& overrides) {

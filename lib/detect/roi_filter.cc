@@ -13,8 +13,6 @@ RoiResult ApplyRoiFilter(const v1::RoiConfig& config,
   const Eigen::RowVector3d up_row =
       sensor_to_global.normalized().toRotationMatrix().row(2);
   const double r_max_sq = config.r_max() * config.r_max();
-  const double r_excl_sq = config.r_excl() * config.r_excl();
-  const double half_height = config.excl_half_height();
   const double h_min = config.h_min();
 
   double range_sum = 0.0;
@@ -37,7 +35,7 @@ RoiResult ApplyRoiFilter(const v1::RoiConfig& config,
       ++counts.beyond_range;
       continue;
     }
-    if (q.x() * q.x() + q.y() * q.y() < r_excl_sq && std::abs(q.z()) < half_height) {
+    if (InSelfExclusion(config, q)) {
       ++counts.self_return;
       continue;
     }

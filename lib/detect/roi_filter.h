@@ -6,6 +6,7 @@
 #ifndef UAVTRACK_DETECT_ROI_FILTER_H_
 #define UAVTRACK_DETECT_ROI_FILTER_H_
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -37,6 +38,13 @@ struct RoiResult {
   // before any ROI rule.
   double mean_range = 0.0;
 };
+
+// Whether a return (sensor frame L) lies inside the self-return exclusion
+// cylinder about the sensor's z axis: the observer's own airframe.
+inline bool InSelfExclusion(const v1::RoiConfig& config, const Eigen::Vector3d& q) {
+  return q.x() * q.x() + q.y() * q.y() < config.r_excl() * config.r_excl() &&
+         std::abs(q.z()) < config.excl_half_height();
+}
 
 // `sensor_to_global` is the ego pose's rotation; height is measured along the
 // global frame's z axis so that an inverted or tilted sensor still drops the

@@ -183,7 +183,7 @@ class Drawer {
   HoverSway DrawSway();
   absl::Status DrawTargets(int walls);
   absl::StatusOr<TargetPath> DrawPath(FamilyTarget& target);
-  double PathScore(const TargetPath& path, bool beside_wall) const;
+  double PathScore(const TargetPath& path, double scale, bool beside_wall) const;
   absl::StatusOr<const Flight*> FlightOf(int kind);
   void PlaceWalls(int count);
   std::optional<FamilyWall> WallBeside(size_t target, const std::vector<Eigen::Vector3d>& positions);
@@ -351,7 +351,7 @@ absl::Status Drawer::DrawTargets(int walls) {
       FamilyTarget candidate = target;
       UAVTRACK_ASSIGN_OR_RETURN(TargetPath path, DrawPath(candidate));
       if (hover) path = WithHover(std::move(path), hover->start_s, hover->duration_s, jitter);
-      const double score = PathScore(path, i < walls);
+      const double score = PathScore(path, target.scale, i < walls);
       if (score <= best_score) continue;
       best_score = score;
       best_path = std::move(path);
@@ -366,7 +366,7 @@ absl::Status Drawer::DrawTargets(int walls) {
 absl::StatusOr<TargetPath> Drawer::DrawPath(FamilyTarget& target) {
   const int kind = UniformInt(rng_, 0, 5);
   target.path_kind = kPathKinds[kind];
-  const double range = U(5, 40);
+  const double range = U(5, MaxTargetRangeM(target.scale));
   const double sensor_z = sensor_[0].position.z();
   // Centres 1.5 m inside the heights allowed: a path climbs and sinks.
   const double z_lo = config_.target_z_m.lo + 1.5;
@@ -408,11 +408,13 @@ absl::StatusOr<TargetPath> Drawer::DrawPath(FamilyTarget& target) {
 }
 
 // How well a path keeps the promises of scenario_family.h, each scoring 1
-// when kept: the range at t = 0; range and height at every check (the
+// when kept: the range at t = 0 (MaxTargetRangeM of the target's `scale`);
+// range and height at every check (the
 // fraction kept); in view at 3 checks in 4 (the fraction of that); and, for
 // a path to run beside a wall, dipping under kWallReachM somewhere (all or
 // nothing, with the height's point). 3 when all are kept.
-double Drawer::PathScore(const TargetPath& path, bool beside_wall) const {
+double Drawer::PathScore(const TargetPath& path, double scale, bool beside_wall) const {
+  const double farthest = MaxTargetRangeM(scale);
   const double start_range = (path(0.0) - sensor_[0].position).norm();
   const double z_lo = config_.target_z_m.lo;
   const double z_hi = TargetCeiling();
@@ -423,12 +425,12 @@ double Drawer::PathScore(const TargetPath& path, bool beside_wall) const {
     const Eigen::Vector3d p = path(k * kCheckStepS);
     const Eigen::Vector3d offset = p - sensor_[k].position;
     const double range = offset.norm();
-    in_bounds += range >= 3.0 && range <= 45.0 && p.z() >= z_lo && p.z() <= z_hi;
+    in_bounds += range >= 3.0 && range <= farthest + 5.0 && p.z() >= z_lo && p.z() <= z_hi;
     in_view += InMid360FieldOfView(sensor_[k].orientation.conjugate() * offset);
     lowest = std::min(lowest, p.z());
   }
   if (beside_wall && lowest > kWallReachM) in_bounds = std::min(in_bounds, kChecks - 1);
-  return (start_range >= 5.0 && start_range <= 40.0) + static_cast<double>(in_bounds) / kChecks +
+  return (start_range >= 5.0 && start_range <= farthest) + static_cast<double>(in_bounds) / kChecks +
          std::min(1.0, in_view / (0.75 * kChecks));
 }
 

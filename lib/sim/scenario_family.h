@@ -13,9 +13,13 @@
 //    three real recorded flights of data/mocap (holybro, autel, tello:
 //    turned about z, moved, started at any time into the recording) or a
 //    scripted patrol line, circle or figure-eight at a mean 0.5-4 m/s. Its
-//    path is centred at 5-40 m from the sensor; a draw is kept only if the
-//    target is 5-40 m from the sensor at t = 0, 3-45 m from it at every
-//    half second of the family's 120 s, within the family's heights and
+//    path is centred 5 m to MaxTargetRangeM of its size from the sensor
+//    (40 m for the 550 mm class, 33 m for 450 mm, 18 m for 250 mm: a
+//    LiDAR's returns on a target fall with (size / range)^2, so each class
+//    reaches as far as gives it as many returns as the largest at 40 m,
+//    about 0.2 per scan; farther, no detector sees it); a draw is kept only
+//    if the target is within those ranges at t = 0, 3 m to 5 m past them at
+//    every half second of the family's 120 s, within the family's heights and
 //    inside the sensor's field of view (InMid360FieldOfView, from the
 //    sensor's pose at that time) at least 75 % of the time.
 //  - With probability 0.8 one or two targets hover once (WithHover) for
@@ -67,6 +71,10 @@ namespace uavtrack::sim {
 
 // "urban", "park", "patrol", "mast", in that order.
 const std::vector<std::string>& ScenarioFamilyNames();
+
+// The farthest a target of MakeQuadrotor scale `scale` is placed: 40 m for
+// the 550 mm class (scale 1.22), in proportion to the size below it.
+inline double MaxTargetRangeM(double scale) { return 40.0 * scale / 1.22; }
 
 // One line on what `family` draws, for listings; empty for an unknown name.
 std::string DescribeScenarioFamily(absl::string_view family);

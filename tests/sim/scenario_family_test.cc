@@ -177,10 +177,12 @@ void ExpectTargetsKeepTheirPromises(const std::string& family, const FamilyScena
     EXPECT_THAT((std::set<double>{0.56, 1.0, 1.22}), ::testing::Contains(target.scale));
     EXPECT_EQ(drawn.draw.targets[i].scale, target.scale);
     const double start = (target.path(0.0) - SensorAt(spec, 0.0)).norm();
+    // 40 m for the 550 mm class, in proportion to the size below it.
+    const double farthest = target.scale == 1.22 ? 40.0 : target.scale == 1.0 ? 40.0 / 1.22 : 40.0 * 0.56 / 1.22;
     EXPECT_GE(start, 5.0);
-    EXPECT_LE(start, 40.0);
+    EXPECT_LE(start, farthest);
     EXPECT_GE(drawn.draw.targets[i].centre_range_m, 5.0);
-    EXPECT_LE(drawn.draw.targets[i].centre_range_m, 40.0);
+    EXPECT_LE(drawn.draw.targets[i].centre_range_m, farthest);
     int in_view = 0;
     int hidden = 0;
     for (int k = 0; k < kFamilyScans; k += 5) {
@@ -189,7 +191,7 @@ void ExpectTargetsKeepTheirPromises(const std::string& family, const FamilyScena
       const Pose sensor = SensorPose(spec.observer(t), spec.mount);
       const double range = (p - sensor.position).norm();
       ASSERT_GE(range, 3.0) << "t " << t;
-      ASSERT_LE(range, 45.0) << "t " << t;
+      ASSERT_LE(range, farthest + 5.0) << "t " << t;
       ASSERT_GE(p.z(), z_lo) << "t " << t;
       ASSERT_LE(p.z(), z_hi) << "t " << t;
       in_view += InMid360FieldOfView(sensor.orientation.conjugate() * (p - sensor.position));
