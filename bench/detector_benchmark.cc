@@ -11,6 +11,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include "lib/config/proto_file.h"
 #include "lib/detect/cluster_shape.h"
 #include "lib/detect/dbscan.h"
 #include "lib/detect/detector.h"
@@ -181,6 +182,38 @@ BENCHMARK_CAPTURE(BM_Detector, MR, "MR", false)->Arg(14)->Arg(10)->ArgName("obse
 BENCHMARK_CAPTURE(BM_Detector, S1, "S1", false)->Arg(14)->Arg(10)->ArgName("observer_m")->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_Detector, B, "B", false)->Arg(14)->Arg(10)->ArgName("observer_m")->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_Detector, C_per_point_eps, "C", true)->Arg(14)->Arg(10)->ArgName("observer_m")->Unit(benchmark::kMicrosecond);
+
+// The static-scene preset on the same frame every 100 ms: after the first
+// few seconds the map has learned it (the steady state of a hovering
+// observer), so this measures the map's per-return cost with nearly every
+// return explained.
+void BM_DetectorStaticMap(benchmark::State& state) {
+  const Inputs& in = InputsFor(state);
+  detect::DetectorConfig config;
+  if (!config::ParseProto("preset: \"S1\" roi { r_max: 40 } geometry { clearance: 0 } jump { enabled: false } "
+                              "consistency { enabled: false } static_map { enabled: true warmup_s: 5 "
+                              "ground_clearance: 2.0 keep_margin: 10 }", config::ProtoFormat::kText, &config).ok()) {
+    state.SkipWithError("config");
+    return;
+  }
+  detect::Detector detector = detect::Detector::Create(config).value();
+  Scan scan = in.frame.scan;
+  for (int warm = 0; warm < 100; ++warm) {
+    scan.t_ns += 100'000'000;
+    (void)detector.Process(scan, in.frame.sensor_pose);
+  }
+  int detections = 0;
+  for (auto _ : state) {
+    scan.t_ns += 100'000'000;
+    auto out = detector.Process(scan, in.frame.sensor_pose);
+    detections = out->stats.detections;
+    benchmark::DoNotOptimize(out);
+  }
+  state.counters["points"] = static_cast<double>(scan.points.size());
+  state.counters["detections"] = detections;
+  state.counters["map_MB"] = detector.static_map()->stats().bytes / 1e6;
+}
+BENCHMARK(BM_DetectorStaticMap)->Arg(14)->Arg(10)->ArgName("observer_m")->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace uavtrack

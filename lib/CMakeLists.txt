@@ -33,6 +33,8 @@ uavtrack_library(uavtrack_detect
     detect/jump_validator.cc
     detect/consistency_validator.cc
     detect/range_image.cc
+    detect/cell_gaussian.cc
+    detect/floor_map.cc
     detect/static_scene_map.cc
     detect/detector.cc
   DEPS uavtrack_core uavtrack_config uavtrack_proto uavtrack_pcl absl::flat_hash_map

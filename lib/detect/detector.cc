@@ -41,8 +41,23 @@ absl::StatusOr<Detector> Detector::Create(const DetectorConfig& config) {
 Detector::Detector(DetectorConfig config)
     : config_(std::move(config)),
       // Layer 2 needs the previous scan, Layer 3 the last k.
-      history_(std::max(1, config_.consistency().k())) {
+      history_(std::max(1, config_.consistency().k())),
+      images_(config_.static_map().enabled() ? config_.static_map().support_scans() + 1 : 1) {
   if (config_.static_map().enabled()) map_.emplace(config_.static_map(), config_.roi().r_max());
+}
+
+Verdict Detector::SceneVerdict(const Eigen::Vector3d& global) const {
+  if (!map_) return Verdict::kAccepted;
+  const v1::StaticMapConfig& m = config_.static_map();
+  if (map_->NearFloor(global, m.ground_clearance())) return Verdict::kGrounded;
+  if (m.support_depth() > 0.0) {
+    // Within the range noise and the bin's depth at grazing incidence.
+    constexpr double kSupportMargin = 0.3;
+    if (images_.CountHits(global - Eigen::Vector3d(0.0, 0.0, m.support_depth()), kSupportMargin) > 0) {
+      return Verdict::kSupported;
+    }
+  }
+  return Verdict::kAccepted;
 }
 
 bool Detector::WarmingUp(int64_t t_ns) const {
@@ -67,7 +82,7 @@ void Detector::SubtractStaticScene(const Scan& scan, const Pose& pose, std::vect
     const Eigen::Vector3d q = v.cast<double>();
     if (q.squaredNorm() <= learn_sq && !InSelfExclusion(config_.roi(), q)) global_.push_back(pose.ToGlobal(q));
   }
-  image_.Build(returns_, pose);
+  images_.StartScan().Build(returns_, pose);
   size_t kept = 0;
   for (const Eigen::Vector3f& p : points) {
     if (!map_->Explains(pose.ToGlobal(p.cast<double>()))) points[kept++] = p;
@@ -151,8 +166,8 @@ absl::StatusOr<DetectorOutput> Detector::Process(const Scan& scan, const Pose& r
       ++stats.rejected_geometry;
       continue;
     }
-    if (map_ && map_->NearFloor(global, config_.static_map().ground_clearance())) {
-      candidate.verdict = Verdict::kGrounded;
+    if (const Verdict scene = SceneVerdict(global); scene != Verdict::kAccepted) {
+      candidate.verdict = scene;
       ++stats.rejected_geometry;
       continue;
     }
@@ -189,7 +204,7 @@ absl::StatusOr<DetectorOutput> Detector::Process(const Scan& scan, const Pose& r
   if (map_) {
     detected_.clear();
     for (const Detection& d : out.detections) detected_.push_back(d.position_global);
-    map_->Learn(global_, image_, scan.t_ns, detected_);  // TODO: which to mask
+    map_->Learn(global_, images_.latest(), scan.t_ns, detected_);
   }
   last_t_ns_ = scan.t_ns;
   return out;

@@ -20,7 +20,7 @@
 #include "lib/detect/cluster_shape.h"
 #include "lib/detect/dbscan.h"
 #include "lib/detect/detector_config.h"
-#include "lib/detect/range_image.h"
+#include "lib/detect/range_image_history.h"
 #include "lib/detect/roi_filter.h"
 #include "lib/detect/static_scene_map.h"
 
@@ -47,7 +47,7 @@ struct DetectorStats {
 };
 
 // Why a cluster did not become a detection (kAccepted: it did).
-enum class Verdict { kAccepted, kWarmup, kGeometry, kClearance, kGrounded, kJump, kConsistency };
+enum class Verdict { kAccepted, kWarmup, kGeometry, kClearance, kGrounded, kSupported, kJump, kConsistency };
 
 // One cluster of the scan and its fate: for diagnostics ("why was my target
 // not detected?") and for evaluating the layers one by one.
@@ -95,13 +95,16 @@ class Detector {
   void SubtractStaticScene(const Scan& scan, const Pose& pose, std::vector<Eigen::Vector3f>& points,
                            DetectorStats& stats);
   bool WarmingUp(int64_t t_ns) const;
+  // The static-scene tests of a candidate at `global`: kAccepted when it
+  // passes them.
+  Verdict SceneVerdict(const Eigen::Vector3d& global) const;
 
   DetectorConfig config_;
   CandidateHistory history_;
   std::optional<int64_t> last_t_ns_;
   std::optional<int64_t> first_t_ns_;
   std::optional<StaticSceneMap> map_;
-  RangeImage image_;  // the current scan's, kept for its memory
+  RangeImageHistory images_;  // the current scan's and the ones before
   std::vector<Eigen::Vector3f> returns_;  // scratch: the scan's valid returns
   std::vector<Eigen::Vector3d> global_;   // scratch: the returns to learn, in G
   std::vector<Eigen::Vector3d> detected_; // scratch: the detections' positions

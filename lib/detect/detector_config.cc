@@ -54,7 +54,8 @@ absl::Status ValidateStaticMapConfig(const v1::StaticMapConfig& m) {
   UAVTRACK_RETURN_IF_ERROR(CheckInRange("static_map.learn_sigmas", m.learn_sigmas(), 0.0, 100.0));
   UAVTRACK_RETURN_IF_ERROR(CheckIntInRange("static_map.max_weight", m.max_weight(), 2, 1 << 20));
   UAVTRACK_RETURN_IF_ERROR(CheckIntInRange("static_map.persist_scans", m.persist_scans(), 1, 65535));
-  UAVTRACK_RETURN_IF_ERROR(CheckInRange("static_map.persist_s", m.persist_s(), 0.0, 1e4));
+  // Persistence is read off the last 64 slots of 100 ms.
+  UAVTRACK_RETURN_IF_ERROR(CheckInRange("static_map.persist_s", m.persist_s(), 0.0, 6.3));
   UAVTRACK_RETURN_IF_ERROR(CheckInRange("static_map.gap_s", m.gap_s(), 0.0, 1e4));
   UAVTRACK_RETURN_IF_ERROR(CheckInRange("static_map.structure_extent", m.structure_extent(), 0.0, 1000.0));
   UAVTRACK_RETURN_IF_ERROR(CheckInRange("static_map.touch_gap", m.touch_gap(), 0.0, 100.0));
@@ -69,7 +70,10 @@ absl::Status ValidateStaticMapConfig(const v1::StaticMapConfig& m) {
   UAVTRACK_RETURN_IF_ERROR(CheckInRange("static_map.warmup_s", m.warmup_s(), 0.0, 1e4));
   UAVTRACK_RETURN_IF_ERROR(CheckInRange("static_map.ground_clearance", m.ground_clearance(), 0.0, 100.0));
   UAVTRACK_RETURN_IF_ERROR(CheckInRange("static_map.mask_radius", m.mask_radius(), 0.0, 100.0));
-  return CheckInRange("static_map.surface_sigma", m.surface_sigma(), 0.0, 100.0);
+  UAVTRACK_RETURN_IF_ERROR(CheckInRange("static_map.surface_sigma", m.surface_sigma(), 0.0, 100.0));
+  UAVTRACK_RETURN_IF_ERROR(CheckInRange("static_map.coactive_s", m.coactive_s(), 0.0, 1e4));
+  UAVTRACK_RETURN_IF_ERROR(CheckInRange("static_map.support_depth", m.support_depth(), 0.0, 100.0));
+  return CheckIntInRange("static_map.support_scans", m.support_scans(), 0, 100);
 }
 
 }  // namespace

@@ -2,9 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-
-#include <Eigen/Eigenvalues>
-
+#include <limits>
+#include <utility>
 
 namespace uavtrack::detect {
 namespace {
@@ -16,6 +15,9 @@ constexpr int64_t kKeyOffset = int64_t{1} << (kKeyBits - 1);
 constexpr uint64_t kKeyMask = (uint64_t{1} << kKeyBits) - 1;
 // One cell short of the key range, so that every neighbour has a key too.
 constexpr int64_t kKeyLimit = kKeyOffset - 2;
+
+// Returns a cell needs before its covariance is taken as its shape.
+constexpr float kShapeWeight = 5.0f;
 
 uint64_t Pack(const Eigen::Array3i& c) {
   return (static_cast<uint64_t>(c.x() + kKeyOffset) << (2 * kKeyBits)) |
@@ -29,8 +31,10 @@ Eigen::Array3i Unpack(uint64_t key) {
   return Eigen::Array3i(axis(2 * kKeyBits), axis(kKeyBits), axis(0));
 }
 
-// Returns a cell needs before its covariance is taken as its shape.
-constexpr float kShapeWeight = 5.0f;
+// The n-th of the 27 cells around (and including, n = 13) `key`.
+uint64_t NeighbourOf(uint64_t key, int n) {
+  return Pack(Unpack(key) + Eigen::Array3i(n % 3 - 1, (n / 3) % 3 - 1, n / 9 - 1));
+}
 
 int64_t Nanoseconds(double seconds) { return static_cast<int64_t>(std::llround(seconds * 1e9)); }
 
@@ -39,9 +43,10 @@ int64_t Nanoseconds(double seconds) { return static_cast<int64_t>(std::llround(s
 StaticSceneMap::StaticSceneMap(const v1::StaticMapConfig& config, double r_max)
     : config_(config),
       keep_radius_(r_max + config.keep_margin()),
-      inverse_cell_(1.0 / config.cell_size()),
-      explain2_(config.explain_sigmas() * config.explain_sigmas()),
-      learn2_(config.learn_sigmas() * config.learn_sigmas()) {}
+      inverse_cell_(1.0 / config.cell_size()) {
+  shape_options_.floor_variance = static_cast<float>(config.sigma_floor() * config.sigma_floor());
+  shape_options_.surface_variance = static_cast<float>(config.surface_sigma() * config.surface_sigma());
+}
 
 std::optional<uint64_t> StaticSceneMap::KeyOf(const Eigen::Vector3d& p) const {
   if (!origin_) return std::nullopt;
@@ -59,14 +64,17 @@ Eigen::Vector3d StaticSceneMap::CornerOf(uint64_t key) const {
   return *origin_ + Unpack(key).cast<double>().matrix() * config_.cell_size();
 }
 
+Eigen::Vector3f StaticSceneMap::Local(const Cell& cell, const Eigen::Vector3d& p) const {
+  return (p - CornerOf(cell.key)).cast<float>();
+}
+
+Eigen::Vector3d StaticSceneMap::MeanOf(const Cell& cell) const {
+  return CornerOf(cell.key) + cell.shape.mean().cast<double>();
+}
+
 const StaticSceneMap::Cell* StaticSceneMap::Find(uint64_t key) const {
   const auto it = index_.find(key);
   return it == index_.end() ? nullptr : &cells_[it->second];
-}
-
-double StaticSceneMap::Distance2(const Cell& cell, const Eigen::Vector3d& p) const {
-  const Eigen::Vector3f d = (p - CornerOf(cell.key)).cast<float>() - cell.mean;
-  return d.dot(cell.information * d);
 }
 
 bool StaticSceneMap::Explains(const Eigen::Vector3d& p) const {
@@ -77,94 +85,26 @@ bool StaticSceneMap::Explains(const Eigen::Vector3d& p) const {
   // towards the nearest corner cover every such case.
   const Eigen::Array3i own = Unpack(*key);
   const Eigen::Vector3d local = (p - CornerOf(*key)) * inverse_cell_;
-  const Eigen::Array3i toward((local.x() < 0.5) ? -1 : 1, (local.y() < 0.5) ? -1 : 1, (local.z() < 0.5) ? -1 : 1);
+  const Eigen::Array3i toward(local.x() < 0.5 ? -1 : 1, local.y() < 0.5 ? -1 : 1, local.z() < 0.5 ? -1 : 1);
+  const float explain2 = static_cast<float>(config_.explain_sigmas() * config_.explain_sigmas());
   for (int corner = 0; corner < 8; ++corner) {
     const Eigen::Array3i step((corner & 1) ? toward.x() : 0, (corner & 2) ? toward.y() : 0,
                               (corner & 4) ? toward.z() : 0);
     const Cell* cell = Find(Pack(own + step));
-    if (cell != nullptr && cell->state == State::kStatic && Distance2(*cell, p) <= explain2_) return true;
+    if (cell != nullptr && cell->state == State::kStatic && cell->shape.Distance2(Local(*cell, p)) <= explain2) {
+      return true;
+    }
   }
   return false;
-}
-
-uint64_t StaticSceneMap::ColumnOf(const Eigen::Vector3d& p) const {
-  const Eigen::Vector2d scaled = (p - *origin_).head<2>() / kFloorColumn;
-  const auto axis = [](double v) {
-    return static_cast<int>(std::clamp(std::floor(v), -static_cast<double>(kKeyLimit), static_cast<double>(kKeyLimit)));
-  };
-  return Pack(Eigen::Array3i(axis(scaled.x()), axis(scaled.y()), 0));
-}
-
-void StaticSceneMap::UpdateFloor(const Cell& cell) {
-  const Eigen::Vector3d mean = CornerOf(cell.key) + cell.mean.cast<double>();
-  const auto [it, inserted] = floor_.try_emplace(ColumnOf(mean), static_cast<float>(mean.z()));
-  if (!inserted) it->second = std::min(it->second, static_cast<float>(mean.z()));
 }
 
 bool StaticSceneMap::NearFloor(const Eigen::Vector3d& p, double depth) const {
-  if (!origin_ || !(depth > 0.0) || !p.allFinite()) return false;
-  // The floor of the nearest ring of columns that knows one: the ground is
-  // smooth enough that where it was never seen (beside an upright sensor
-  // on a mast, whose field of view meets the ground only 20 m away, or in
-  // an occlusion's shadow) the ground around it tells its height.
-  const Eigen::Array3i column = Unpack(ColumnOf(p));
-  for (int ring = 0; ring <= kFloorRings; ++ring) {
-    std::optional<float> lowest;
-    for (int dx = -ring; dx <= ring; ++dx) {
-      for (int dy = -ring; dy <= ring; ++dy) {
-        if (std::max(std::abs(dx), std::abs(dy)) != ring) continue;
-        const auto it = floor_.find(Pack(column + Eigen::Array3i(dx, dy, 0)));
-        if (it != floor_.end()) lowest = std::min(lowest.value_or(it->second), it->second);
-      }
-    }
-    if (lowest) return p.z() - *lowest < depth;
-  }
-  return false;
-}
-
-void StaticSceneMap::Accumulate(Cell& cell, const Eigen::Vector3d& p) const {
-  const float max_weight = static_cast<float>(config_.max_weight());
-  if (cell.weight >= max_weight) {
-    // Exponential forgetting: the statistics weigh the last ~max_weight returns.
-    const float keep = (max_weight - 1.0f) / max_weight;
-    cell.weight *= keep;
-    cell.scatter *= keep;
-  }
-  const Eigen::Vector3f x = (p - CornerOf(cell.key)).cast<float>();
-  cell.weight += 1.0f;
-  const Eigen::Vector3f delta = x - cell.mean;
-  cell.mean += delta / cell.weight;
-  cell.scatter += delta * (x - cell.mean).transpose();
-}
-
-void StaticSceneMap::UpdateCovariance(Cell& cell) const {
-  const float floor = static_cast<float>(config_.sigma_floor() * config_.sigma_floor());
-  cell.covariance = cell.scatter / cell.weight;
-  // Welford's update keeps the scatter symmetric only up to rounding.
-  cell.covariance = (0.5f * (cell.covariance + cell.covariance.transpose())).eval();
-  cell.covariance.diagonal().array() += floor;
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f> eigen;
-  eigen.computeDirect(cell.covariance);
-  const Eigen::Vector3f variances = eigen.eigenvalues().cwiseMax(floor);
-  const Eigen::Matrix3f& axes = eigen.eigenvectors();  // columns, by increasing variance
-  cell.thin_axis = axes.col(0);
-  cell.thin_sigma = std::sqrt(variances[0]);
-  // A surface is seen a little at a time: a roof at grazing incidence along
-  // a few curves of the pattern per scan, a wall at the edge of the field
-  // of view or of an occlusion only when the observer sways. Along the axes
-  // in which a cell's returns already spread (two floors or more), its
-  // structure is taken to continue with sigma at least surface_sigma,
-  // within the cell and past it, so that the next part of the surface to
-  // come into view is explained before it has been learned. Never across
-  // the thin axis (a UAV 1 m in front of a wall), never across a line (a
-  // pole, an edge).
-  const float spread = 4.0f * floor;
-  const float even = static_cast<float>(config_.surface_sigma() * config_.surface_sigma());
-  cell.information.setZero();
-  for (int i = 0; i < 3; ++i) {
-    const float variance = i > 0 && variances[i] >= spread ? std::max(variances[i], even) : variances[i];
-    cell.information += axes.col(i) * axes.col(i).transpose() / variance;
-  }
+  if (!(depth > 0.0) || !p.allFinite()) return false;
+  const std::optional<double> floor = floor_.FloorUnder(p);
+  // A metre of the floor's depth below it too: ground returns that pose
+  // error carries under the learned ground. Farther below, the floor is a
+  // roof and the ground under it was never seen.
+  return floor && p.z() >= *floor - 1.0 && p.z() - *floor < depth;
 }
 
 StaticSceneMap::Cell* StaticSceneMap::Seen(uint64_t key, int64_t t_ns) {
@@ -177,77 +117,65 @@ StaticSceneMap::Cell* StaticSceneMap::Seen(uint64_t key, int64_t t_ns) {
     }
     Cell made;
     made.key = key;
-    made.seen_first_ns = t_ns;
     cells_.push_back(made);
   }
   Cell& c = cells_[it->second];
-  if (t_ns - c.seen_last_ns > Nanoseconds(config_.gap_s())) c.seen_first_ns = t_ns;
-  c.seen_last_ns = t_ns;
+  c.seen.Mark(SlotWindow::SlotOf(t_ns));
+  c.last_seen_ns = t_ns;
   return &c;
-}
-
-bool StaticSceneMap::Stationary(const Eigen::Vector3d& p, int64_t t_ns) const {
-  const std::optional<uint64_t> key = KeyOf(p);
-  if (!key) return false;
-  const Eigen::Array3i centre = Unpack(*key);
-  for (int n = 0; n < 27; ++n) {
-    const Cell* cell = Find(Pack(centre + Eigen::Array3i(n % 3 - 1, (n / 3) % 3 - 1, n / 9 - 1)));
-    if (cell != nullptr && t_ns - cell->seen_last_ns <= Nanoseconds(config_.gap_s()) &&
-        t_ns - cell->seen_first_ns >= Nanoseconds(config_.persist_s())) {
-      return true;
-    }
-  }
-  return false;
 }
 
 void StaticSceneMap::Hit(uint64_t key, const Eigen::Vector3d& p, int64_t t_ns) {
   Cell* cell = Seen(key, t_ns);
   if (cell == nullptr) return;
   Cell& c = *cell;
-  // Structure learns only returns close to it across its thinnest axis (its
+  // A surface learns only returns close to it across its thinnest axis (its
   // plane), so that a UAV next to a wall never becomes part of the wall,
   // while a sparsely seen roof still fills in along its plane.
-  if (c.state == State::kStatic) {
-    const float across = c.thin_axis.dot((p - CornerOf(c.key)).cast<float>() - c.mean);
-    if (std::abs(across) > static_cast<float>(config_.learn_sigmas()) * c.thin_sigma) return;
+  if (c.state == State::kStatic && c.shape.surface() &&
+      c.shape.AcrossSigmas(Local(c, p)) > static_cast<float>(config_.learn_sigmas())) {
+    return;
   }
-  if (c.hit_scans == 0 || c.last_hit_ns != t_ns) {  // the scan's first return in the cell
-    if (c.state == State::kTransient &&
-        (c.hit_scans == 0 || t_ns - c.last_hit_ns > Nanoseconds(config_.gap_s()))) {
-      c.first_hit_ns = t_ns;
-      c.hit_scans = 0;
-    }
-    if (c.hit_scans < UINT16_MAX) ++c.hit_scans;
+  if (c.last_hit_ns != t_ns) {  // the scan's first learned return in the cell
+    c.hits.Mark(SlotWindow::SlotOf(t_ns));
     c.last_hit_ns = t_ns;
     c.free_checks = 0;
     touched_.push_back(key);
   }
-  Accumulate(c, p);
+  c.shape.Add(Local(c, p), static_cast<float>(config_.max_weight()));
+}
+
+uint64_t StaticSceneMap::PooledSlots(uint64_t key, int64_t t_ns, SlotWindow Cell::*window,
+                                     bool with_static) const {
+  const int64_t slot = SlotWindow::SlotOf(t_ns);
+  uint64_t bits = 0;
+  for (int n = 0; n < 27; ++n) {
+    const Cell* cell = Find(NeighbourOf(key, n));
+    if (cell != nullptr && (with_static || cell->state != State::kStatic)) bits |= (cell->*window).At(slot);
+  }
+  return bits;
 }
 
 bool StaticSceneMap::Persistent(uint64_t key, int64_t t_ns) const {
-  // The runs of the cell and of its neighbours not yet static pool their
-  // hits: a sparsely seen surface (a facade edge-on at 35 m gets a return
-  // per cell every few seconds) is hit often enough as a neighbourhood long
-  // before each of its cells is.
-  const Eigen::Array3i centre = Unpack(key);
-  const int64_t gap_ns = Nanoseconds(config_.gap_s());
-  int64_t scans = 0;
-  int64_t first = t_ns;
-  for (int n = 0; n < 27; ++n) {
-    const Cell* cell = Find(Pack(centre + Eigen::Array3i(n % 3 - 1, (n / 3) % 3 - 1, n / 9 - 1)));
-    if (cell == nullptr || cell->state == State::kStatic || cell->hit_scans == 0 ||
-        t_ns - cell->last_hit_ns > gap_ns) {
-      continue;
-    }
-    scans += cell->hit_scans;
-    first = std::min(first, cell->first_hit_ns);
-  }
-  return scans >= config_.persist_scans() && t_ns - first >= Nanoseconds(config_.persist_s());
+  // The slots of the cell and of its neighbours not yet static pool: a
+  // sparsely seen surface (a facade edge-on at 35 m gets a return per cell
+  // every few seconds) is hit often enough as a neighbourhood long before
+  // each of its cells is.
+  const uint64_t bits = PooledSlots(key, t_ns, &Cell::hits, /*with_static=*/false);
+  return SlotWindow::Count(bits) >= config_.persist_scans() &&
+         SlotWindow::OldestAge(bits) * SlotWindow::kSlotNs >= Nanoseconds(config_.persist_s());
+}
+
+bool StaticSceneMap::Stationary(const Eigen::Vector3d& p, int64_t t_ns) const {
+  const std::optional<uint64_t> key = KeyOf(p);
+  if (!key) return false;
+  const uint64_t bits = PooledSlots(*key, t_ns, &Cell::seen, /*with_static=*/true);
+  return SlotWindow::Count(bits) >= config_.persist_scans() &&
+         SlotWindow::OldestAge(bits) * SlotWindow::kSlotNs >= Nanoseconds(config_.persist_s());
 }
 
 bool StaticSceneMap::Touch(const Cell& a, const Cell& b) const {
-  const Eigen::Vector3f d = (CornerOf(b.key) - CornerOf(a.key)).cast<float>() + b.mean - a.mean;
+  const Eigen::Vector3f d = (MeanOf(b) - MeanOf(a)).cast<float>();
   const float distance = d.norm();
   if (!(distance > 1e-6f)) return true;
   const Eigen::Vector3f u = d / distance;
@@ -255,47 +183,71 @@ bool StaticSceneMap::Touch(const Cell& a, const Cell& b) const {
   // fill itself evenly (sigma c / sqrt(12) every way).
   const float even = static_cast<float>(config_.cell_size() / std::sqrt(12.0));
   const auto sigma = [&](const Cell& cell) {
-    const float along = std::sqrt(u.dot(cell.covariance * u));
-    return cell.weight < kShapeWeight ? std::max(along, even) : along;
+    const float along = cell.shape.SigmaAlong(u);
+    return cell.shape.weight() < kShapeWeight ? std::max(along, even) : along;
   };
-  const float sigma_a = sigma(a);
-  const float sigma_b = sigma(b);
-  return distance - 2.0f * (sigma_a + sigma_b) < static_cast<float>(config_.touch_gap());
+  return distance - 2.0f * (sigma(a) + sigma(b)) < static_cast<float>(config_.touch_gap());
 }
 
-void StaticSceneMap::ResolveStructure(uint64_t seed) {
+void StaticSceneMap::ResolveStructure(uint64_t seed, int64_t t_ns) {
   const Cell* start = Find(seed);
   if (start == nullptr || start->state != State::kCompact) return;
   // Breadth first through the compact cells joined to the seed: they become
-  // static together when one touches a static cell or their means span more
-  // than structure_extent less one cell (a cell's own extent). A compact
-  // group stays smaller than that, so the walk is short; the bound only
-  // guards against a pathological one.
+  // static together when one touches a static cell or the means of those
+  // hit within the last coactive_s span more than structure_extent less one
+  // cell (a cell's own extent). Structure is there all at once; a slow UAV
+  // leaves a trail of cells each hit for a while, one after the other, and
+  // only the last few of them are recent. A compact group stays small, so
+  // the walk is short; the bound only guards against a pathological one.
   constexpr size_t kMaxGroup = 512;
   const double span_limit = config_.structure_extent() - config_.cell_size();
+  const int64_t coactive_ns = Nanoseconds(config_.coactive_s());
   group_.assign(1, seed);
-  Eigen::Vector3d lo = CornerOf(seed) + start->mean.cast<double>(), hi = lo;
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d hi = -lo;
   bool structure = false;
   for (size_t head = 0; head < group_.size() && group_.size() < kMaxGroup; ++head) {
     const Cell& from = *Find(group_[head]);
-    const Eigen::Array3i centre = Unpack(group_[head]);
+    if (t_ns - from.last_hit_ns <= coactive_ns) {
+      lo = lo.cwiseMin(MeanOf(from));
+      hi = hi.cwiseMax(MeanOf(from));
+    }
     for (int n = 0; n < 27; ++n) {
-      const uint64_t next = Pack(centre + Eigen::Array3i(n % 3 - 1, (n / 3) % 3 - 1, n / 9 - 1));
+      const uint64_t next = NeighbourOf(group_[head], n);
       const Cell* cell = Find(next);
       if (n == 13 || cell == nullptr || cell->state == State::kTransient || !Touch(from, *cell)) continue;
       if (cell->state == State::kStatic) {
         structure = true;
       } else if (std::find(group_.begin(), group_.end(), next) == group_.end()) {
         group_.push_back(next);
-        const Eigen::Vector3d mean = CornerOf(next) + cell->mean.cast<double>();
-        lo = lo.cwiseMin(mean);
-        hi = hi.cwiseMax(mean);
       }
     }
   }
   structure = structure || (hi - lo).maxCoeff() > span_limit || group_.size() >= kMaxGroup;
   if (!structure) return;
   for (uint64_t key : group_) cells_[index_.at(key)].state = State::kStatic;
+}
+
+bool StaticSceneMap::SeenThrough(const Eigen::Vector3d& mean, const RangeImage& image) const {
+  const float nearest = image.NearestReturn(mean);
+  const double range = (mean - image.origin()).norm();
+  return nearest != 0.0f && nearest > range + config_.free_margin() + config_.free_margin_per_m() * range;
+}
+
+int StaticSceneMap::FreeChecksNeeded(const Cell& cell, const Eigen::Vector3d& mean, const RangeImage& image) const {
+  const Eigen::Vector3d ray = mean - image.origin();
+  const double range = ray.norm();
+  // The bin's nearest return may come from any ray within a bin's angle of
+  // the cell's direction. When the structure is narrower across the ray
+  // than the bin is wide there, such a ray may have passed beside it, not
+  // through it: a pole, a trunk, a UAV-sized blob far away, a roof seen at
+  // grazing incidence. The evidence then counts in proportion to the width,
+  // by asking for more checks; a thin structure that is really there is hit
+  // again before that many checks pass and starts the count over.
+  const double width = cell.shape.WidthAcross((ray / range).cast<float>());
+  const double footprint = range * RangeImage::kBinAngle;
+  const double needed = config_.free_checks() * std::max(1.0, footprint / width);
+  return static_cast<int>(std::min(std::ceil(needed), 255.0));
 }
 
 void StaticSceneMap::Remove(size_t index) {
@@ -307,70 +259,40 @@ void StaticSceneMap::Remove(size_t index) {
   cells_.pop_back();
 }
 
-int StaticSceneMap::FreeChecksNeeded(const Cell& cell, const Eigen::Vector3d& mean,
-                                     const RangeImage& image) const {
-  const Eigen::Vector3d ray = mean - image.origin();
-  const double range = ray.norm();
-  // The bin's nearest return may come from any ray within a bin's angle of
-  // the cell's direction. When the structure is narrower across the ray
-  // (its two-sigma width, the narrower way across) than the bin is wide
-  // there, such a ray may have passed beside it, not through it: a pole, a
-  // trunk, a UAV-sized blob far away, a roof seen at grazing incidence. The
-  // evidence then counts in proportion to the width, by asking for more
-  // checks; a thin structure that is really there is hit again before that
-  // many checks pass and starts the count over.
-  const Eigen::Vector3f u = (ray / range).cast<float>();
-  const Eigen::Vector3f e1 = u.unitOrthogonal();
-  const Eigen::Vector3f e2 = u.cross(e1);
-  const Eigen::Matrix3f& s = cell.covariance;
-  const float a = e1.dot(s * e1), b = e1.dot(s * e2), c = e2.dot(s * e2);
-  const float narrowest = 0.5f * (a + c) - std::sqrt(0.25f * (a - c) * (a - c) + b * b);
-  const double width = 2.0 * std::sqrt(std::max(narrowest, 0.0f));
-  const double footprint = range * RangeImage::kBinAngle;
-  const double needed = config_.free_checks() * std::max(1.0, footprint / width);
-  return static_cast<int>(std::min(std::ceil(needed), 255.0));
-}
-
-bool StaticSceneMap::SeenThrough(const Eigen::Vector3d& mean, const RangeImage& image) const {
-  const float nearest = image.NearestReturn(mean);
-  const double range = (mean - image.origin()).norm();
-  return nearest != 0.0f && nearest > range + config_.free_margin() + config_.free_margin_per_m() * range;
-}
-
 void StaticSceneMap::Sweep(const RangeImage& image, int64_t t_ns) {
   const int64_t idle_ns = Nanoseconds(config_.idle_s());
   const int64_t forget_ns = Nanoseconds(config_.forget_s());
+  const int64_t gap_ns = Nanoseconds(config_.gap_s());
   const double keep_sq = keep_radius_ * keep_radius_;
   const int64_t checks = std::min<int64_t>(config_.checks_per_scan(), static_cast<int64_t>(cells_.size()));
   for (int64_t n = 0; n < checks && !cells_.empty(); ++n) {
     if (cursor_ >= cells_.size()) cursor_ = 0;
     Cell& c = cells_[cursor_];
-    const Eigen::Vector3d mean = CornerOf(c.key) + c.mean.cast<double>();
-    const double range_sq = (mean - image.origin()).squaredNorm();
-    const int64_t quiet_ns = t_ns - c.last_hit_ns;
-    // Masked returns (Learn) keep a cell too: its seen run tells whether a
-    // detection there stays put.
-    const int64_t unseen_ns = t_ns - std::max(c.last_hit_ns, c.seen_last_ns);
+    // Masked returns keep a cell too: they tell whether a detection there
+    // stays put.
+    const int64_t unseen_ns = t_ns - c.last_seen_ns;
+    const double range_sq = (CornerOf(c.key) - image.origin()).squaredNorm();
     if (range_sq > keep_sq || unseen_ns > (c.state == State::kStatic ? forget_ns : idle_ns)) {
       Remove(cursor_);
       continue;
     }
-    if (c.state != State::kTransient && quiet_ns > 0 && SeenThrough(mean, image) &&
-        ++c.free_checks >= FreeChecksNeeded(c, mean, image)) {
-      freed_ += c.state == State::kStatic;
-      Remove(cursor_);
-      continue;
+    const int64_t quiet_ns = t_ns - c.last_hit_ns;
+    if (c.state != State::kTransient && quiet_ns > 0) {
+      const Eigen::Vector3d mean = MeanOf(c);
+      if (SeenThrough(mean, image) && ++c.free_checks >= FreeChecksNeeded(c, mean, image)) {
+        freed_ += 1;
+        Remove(cursor_);
+        continue;
+      }
     }
     if (c.state == State::kCompact) {
-      if (quiet_ns > Nanoseconds(config_.gap_s())) {
-        // Persistence is a run of hits: a UAV that lingered and left, or
-        // returns now and then, starts again.
+      if (quiet_ns > gap_ns) {
+        // A UAV that hovered and left, or comes back now and then.
         c.state = State::kTransient;
-        c.hit_scans = 0;
       } else {
         // Covariances change as cells fill in: a compact group is looked
         // at again on every sweep.
-        ResolveStructure(c.key);
+        ResolveStructure(c.key, t_ns);
       }
     }
     ++cursor_;
@@ -398,7 +320,6 @@ void StaticSceneMap::Learn(absl::Span<const Eigen::Vector3d> points, const Range
     return false;
   };
   touched_.clear();
-  newly_persistent_.clear();
   for (const Eigen::Vector3d& p : points) {
     const std::optional<uint64_t> key = KeyOf(p);
     if (!key) {
@@ -409,20 +330,38 @@ void StaticSceneMap::Learn(absl::Span<const Eigen::Vector3d> points, const Range
       Hit(*key, p, t_ns);
     }
   }
+  newly_persistent_.clear();
   for (uint64_t key : touched_) {
     Cell& cell = cells_[index_.at(key)];
-    UpdateCovariance(cell);
+    cell.shape.Update(shape_options_);
     if (cell.state == State::kTransient && Persistent(key, t_ns)) newly_persistent_.push_back(key);
   }
   // Marked after all were decided, so that the order of the scan's returns
   // does not matter.
   for (uint64_t key : newly_persistent_) cells_[index_.at(key)].state = State::kCompact;
-  for (uint64_t key : newly_persistent_) ResolveStructure(key);
+  for (uint64_t key : newly_persistent_) ResolveStructure(key, t_ns);
   for (uint64_t key : touched_) {
+    // Level surfaces only (the thin axis within 37 degrees of vertical):
+    // the ground, a roof; not a wall's foot or a crown's underside.
     const Cell& cell = cells_[index_.at(key)];
-    if (cell.state == State::kStatic) UpdateFloor(cell);
+    if (cell.state == State::kStatic && cell.shape.surface() && std::abs(cell.shape.thin_axis().z()) >= 0.8f) {
+      floor_.Add(MeanOf(cell));
+    }
   }
   Sweep(image, t_ns);
+}
+
+StaticSceneMap::CellReport StaticSceneMap::ReportAt(const Eigen::Vector3d& p, int64_t t_ns) const {
+  const std::optional<uint64_t> key = KeyOf(p);
+  const Cell* cell = key ? Find(*key) : nullptr;
+  if (cell == nullptr) return {};
+  CellReport report;
+  report.state = cell->state == State::kStatic    ? CellState::kStatic
+                 : cell->state == State::kCompact ? CellState::kCompact
+                                                  : CellState::kTransient;
+  report.weight = cell->shape.weight();
+  report.hit_slots = SlotWindow::Count(cell->hits.At(SlotWindow::SlotOf(t_ns)));
+  return report;
 }
 
 StaticMapStats StaticSceneMap::stats() const {
@@ -437,8 +376,8 @@ StaticMapStats StaticSceneMap::stats() const {
   // A flat_hash_map slot is the key-value pair plus one control byte.
   s.bytes = static_cast<int64_t>(
       cells_.capacity() * sizeof(Cell) + index_.capacity() * (sizeof(std::pair<uint64_t, uint32_t>) + 1) +
-      floor_.capacity() * (sizeof(std::pair<uint64_t, float>) + 1) +
-      (touched_.capacity() + newly_persistent_.capacity() + group_.capacity()) * sizeof(uint64_t));
+      (touched_.capacity() + newly_persistent_.capacity() + group_.capacity()) * sizeof(uint64_t) +
+      masked_.capacity() * sizeof(Eigen::Vector3d)) + floor_.bytes();
   return s;
 }
 

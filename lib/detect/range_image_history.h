@@ -1,0 +1,47 @@
+// The range images of a sensor's last few scans (range_image.h), kept in a
+// ring: what those scans saw at any point, for the tests of a candidate
+// that one scan cannot answer, such as whether something stands under it.
+#ifndef UAVTRACK_DETECT_RANGE_IMAGE_HISTORY_H_
+#define UAVTRACK_DETECT_RANGE_IMAGE_HISTORY_H_
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "lib/detect/range_image.h"
+
+namespace uavtrack::detect {
+
+class RangeImageHistory {
+ public:
+  // Keeps `capacity` (>= 1) images.
+  explicit RangeImageHistory(int capacity) : images_(static_cast<size_t>(capacity < 1 ? 1 : capacity)) {}
+
+  // The image of the newest scan, to be built into (it reuses the oldest
+  // one's memory); the scans before it stay as they were.
+  RangeImage& StartScan() {
+    latest_ = (latest_ + 1) % images_.size();
+    if (kept_ < static_cast<int>(images_.size())) ++kept_;
+    return images_[latest_];
+  }
+  const RangeImage& latest() const { return images_[latest_]; }
+
+  // How many of the kept scans (the newest included) had a return at
+  // `p_global`, within `margin` of its range.
+  int CountHits(const Eigen::Vector3d& p_global, double margin) const {
+    int hits = 0;
+    for (int i = 0; i < kept_; ++i) {
+      hits += images_[(latest_ + images_.size() - i) % images_.size()].Classify(p_global, margin) == RayEvidence::kHit;
+    }
+    return hits;
+  }
+
+ private:
+  std::vector<RangeImage> images_;
+  size_t latest_ = 0;
+  int kept_ = 0;
+};
+
+}  // namespace uavtrack::detect
+
+#endif  // UAVTRACK_DETECT_RANGE_IMAGE_HISTORY_H_
