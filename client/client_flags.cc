@@ -15,9 +15,9 @@ ABSL_FLAG(std::string, tls_cert, "", "PEM client certificate, for a server that 
 ABSL_FLAG(std::string, tls_key, "", "PEM private key of --tls_cert.");
 ABSL_FLAG(std::string, tls_server_name, "",
           "Name the server's certificate carries, when it is not --server's host (e.g. dialling an IP).");
-ABSL_FLAG(std::string, preset, "S1",
-          "Detector preset of a session this program creates (O A B C D S1 S4 MR A_s B_s C_s). Ignored with "
-          "--detector_config.");
+ABSL_FLAG(std::string, preset, uavtrack::detect::kDefaultPreset,
+          "Detector preset of a session this program creates (SM SM_L3, or the paper's O A B C D S1 S4 MR A_s "
+          "B_s C_s). Ignored with --detector_config.");
 ABSL_FLAG(std::string, detector_config, "", "Detector config file (protobuf text or JSON) of a session created here.");
 ABSL_FLAG(std::string, tracker_config, "", "Tracker config file (protobuf text or JSON). Empty: defaults.");
 ABSL_FLAG(std::vector<std::string>, expected_sensors, {},

@@ -10,6 +10,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "lib/core/status_macros.h"
+#include "lib/detect/detector_config.h"
 #include "lib/wire/frame_codec.h"
 #include "server/session_id.h"
 
@@ -101,8 +102,13 @@ absl::StatusOr<std::shared_ptr<HostedSession>> SessionRegistry::Create(const v1:
   if (config.has_reorder_window_ns()) options.reorder_window_ns = config.reorder_window_ns();
   options.expected_sensors.assign(config.expected_sensors().begin(), config.expected_sensors().end());
   options.max_points_per_scan = limits_.max_points_per_scan;
+  // A session created without a detector config gets the default preset,
+  // as the clients' --preset does; a config given (an empty one too) is
+  // resolved as it is.
+  v1::DetectorConfig detector = config.detector();
+  if (!config.has_detector()) detector.set_preset(detect::kDefaultPreset);
   UAVTRACK_ASSIGN_OR_RETURN(std::unique_ptr<session::PerceptionSession> made,
-                            session::PerceptionSession::Create(config.detector(), config.tracker(), options));
+                            session::PerceptionSession::Create(detector, config.tracker(), options));
   auto hosted = std::make_shared<HostedSession>(static_cast<size_t>(limits_.max_subscribers_per_session));
   hosted->token = RandomHex();
   hosted->config = config;

@@ -21,9 +21,10 @@
 #include "lib/io/text_file.h"
 
 ABSL_FLAG(std::string, log, "", "Recorded log directory (scans.csv, ego_poses.txt, ...). Required.");
-ABSL_FLAG(std::string, preset, "MR",
-          "Comma-separated detector presets: O,A,B,C,D,S1,S4,MR (Table I), A_s,B_s,C_s (Table II), "
-          "or 'table1' for all eight of Table I. Ignored when --config is given.");
+ABSL_FLAG(std::string, preset, uavtrack::detect::kDefaultPreset,
+          "Comma-separated detector presets: SM, SM_L3 (single returns against a learned static-scene model; "
+          "SM is the default), O,A,B,C,D,S1,S4,MR (the paper's Table I), A_s,B_s,C_s (Table II), or 'table1' "
+          "for all eight of Table I. Ignored when --config is given.");
 ABSL_FLAG(std::string, config, "",
           "Detector config file (protobuf text or JSON DetectorConfig; may name a preset to start from).");
 ABSL_FLAG(std::string, out, "",

@@ -21,7 +21,8 @@
 #include "lib/track/tracker_config.h"
 
 ABSL_FLAG(std::string, log, "", "Recorded log directory (scans.csv, ego_poses.txt, ...). Required.");
-ABSL_FLAG(std::string, preset, "MR", "Detector preset (see uavtrack_detect --help). Ignored with --detector_config or --detections.");
+ABSL_FLAG(std::string, preset, uavtrack::detect::kDefaultPreset,
+          "Detector preset (see uavtrack_detect --help). Ignored with --detector_config or --detections.");
 ABSL_FLAG(std::string, detector_config, "", "Detector config file (protobuf text or JSON DetectorConfig).");
 ABSL_FLAG(std::string, detections, "",
           "Track these detections (a CSV written by uavtrack_detect --out for this log) instead of running "

@@ -45,6 +45,41 @@ constexpr PresetRow kPresets[] = {
 // The paper's reference range for every configuration.
 constexpr double kPaperRRef = 10.0;
 
+// The presets of the sparse regime, beside the paper's: S1's clustering
+// (min_pts 1: a single return is a cluster), the static-scene model (its
+// defaults), Layer 1's size and extent limits kept and its clearance check
+// left to the map, Layer 2 off (at a return in every second scan the
+// previous scan rarely holds the target: it lost 40 % of true clusters on
+// outside logs), the ROI out to the Mid-360's 40 m and with no floor (the
+// map learns the ground and the floor test replaces h_min). SM leaves the
+// temporal evidence to the tracker; SM_L3 keeps Layer 3 at one earlier
+// candidate within d_cons in k scans. docs/static_scene_model.md has their
+// measurements.
+struct RegimePreset {
+  const char* name;
+  bool consistency;
+};
+constexpr RegimePreset kRegimePresets[] = {{"SM", false}, {"SM_L3", true}};
+
+DetectorConfig RegimeConfig(const RegimePreset& row) {
+  DetectorConfig config;
+  config.set_preset(row.name);
+  auto* clustering = config.mutable_clustering();
+  clustering->set_eps0(0.80);
+  clustering->set_min_pts(1);
+  clustering->set_voxel_size(0.06);
+  clustering->set_alpha(0.0);
+  clustering->set_r_ref(kPaperRRef);
+  config.mutable_roi()->set_r_max(40.0);
+  config.mutable_roi()->set_h_min(-1000.0);
+  config.mutable_geometry()->set_clearance(0.0);
+  config.mutable_jump()->set_enabled(false);
+  config.mutable_consistency()->set_enabled(row.consistency);
+  if (row.consistency) config.mutable_consistency()->set_m(1);
+  config.mutable_static_map()->set_enabled(true);
+  return config;
+}
+
 absl::Status ValidateStaticMapConfig(const v1::StaticMapConfig& m) {
   UAVTRACK_RETURN_IF_ERROR(CheckInRange("static_map.cell_size", m.cell_size(), 0.05, 100.0));
   // A floor of zero would let a cell of coplanar returns have a singular
@@ -82,6 +117,7 @@ const std::vector<std::string>& DetectorPresetNames() {
   static const auto* names = [] {
     auto* v = new std::vector<std::string>;
     for (const PresetRow& row : kPresets) v->push_back(row.name);
+    for (const RegimePreset& row : kRegimePresets) v->push_back(row.name);
     return v;
   }();
   return *names;
@@ -101,6 +137,9 @@ absl::StatusOr<DetectorConfig> DetectorPreset(absl::string_view name) {
     config.mutable_geometry()->set_enabled(row.geometry);
     config.mutable_consistency()->set_enabled(row.consistency);
     return config;
+  }
+  for (const RegimePreset& row : kRegimePresets) {
+    if (name == row.name) return RegimeConfig(row);
   }
   return absl::NotFoundError(absl::StrCat("preset = \"", name, "\": unknown; known presets: ",
                                           absl::StrJoin(DetectorPresetNames(), ", ")));

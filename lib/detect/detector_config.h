@@ -16,13 +16,20 @@ namespace uavtrack::detect {
 
 using ::uavtrack::v1::DetectorConfig;
 
-// Names in table order: O A B C D S1 S4 MR (Table I, real flight) and
-// A_s B_s C_s (Table II, simulation).
+// The preset the tools, the clients and the demo use when none is named:
+// the best of the sparse-regime presets on the scenario families' report
+// seeds (docs/static_scene_model.md).
+inline constexpr char kDefaultPreset[] = "SM";
+
+// Names in table order: O A B C D S1 S4 MR (Table I, real flight), A_s B_s
+// C_s (Table II, simulation), then ours for the sparse regime: SM and SM_L3
+// (single returns against a learned static-scene model).
 const std::vector<std::string>& DetectorPresetNames();
 
 // The preset with the paper's eps0, minPts, voxel size, r_ref = 10 m and
 // Layer-3 flag; the values the paper leaves open keep the proto defaults.
-// NotFound for an unknown name, listing the known ones.
+// SM and SM_L3 are described in detector_config.cc. NotFound for an
+// unknown name, listing the known ones.
 absl::StatusOr<DetectorConfig> DetectorPreset(absl::string_view name);
 
 // OK when every field is in range; otherwise InvalidArgument naming the first

@@ -32,7 +32,9 @@ TEST(DetectorPresetTest, TablesOneAndTwoAsThePaperPrintsThem) {
       {"C", 0.60, 2, 0.04, false},  {"D", 0.55, 2, 0.05, false}, {"S1", 0.80, 1, 0.06, true},
       {"S4", 0.50, 4, 0.04, true},  {"MR", 0.80, 2, 0.07, true}, {"A_s", 0.50, 3, 0.05, false},
       {"B_s", 0.40, 2, 0.05, false}, {"C_s", 0.45, 3, 0.05, false}};
-  ASSERT_EQ(DetectorPresetNames().size(), std::size(rows));
+  // The paper's presets first, in the paper's order, then ours.
+  ASSERT_EQ(DetectorPresetNames().size(), std::size(rows) + 2);
+  for (size_t i = 0; i < std::size(rows); ++i) EXPECT_EQ(DetectorPresetNames()[i], rows[i].name);
   for (const PaperRow& row : rows) {
     auto c = DetectorPreset(row.name);
     ASSERT_TRUE(c.ok()) << row.name;
@@ -47,6 +49,36 @@ TEST(DetectorPresetTest, TablesOneAndTwoAsThePaperPrintsThem) {
   }
   EXPECT_FALSE(DetectorPreset("B")->geometry().enabled());
   EXPECT_TRUE(DetectorPreset("MR")->geometry().enabled());
+}
+
+// The paper's presets keep the detector of the paper (and Tables I and III
+// as they were): none of them learns a static-scene model.
+TEST(DetectorPresetTest, ThePapersPresetsHaveNoStaticSceneModel) {
+  for (const std::string& name : DetectorPresetNames()) {
+    if (name == "SM" || name == "SM_L3") continue;
+    auto c = ResolveDetectorConfig(DetectorPreset(name).value());
+    ASSERT_TRUE(c.ok()) << name;
+    EXPECT_FALSE(c->static_map().enabled()) << name;
+    EXPECT_EQ(c->roi().r_max(), 30.0) << name;
+    EXPECT_EQ(c->roi().h_min(), -10.0) << name;
+  }
+}
+
+TEST(DetectorPresetTest, TheSparseRegimePresets) {
+  EXPECT_EQ(std::string(kDefaultPreset), "SM");
+  for (const char* name : {"SM", "SM_L3"}) {
+    auto c = ResolveDetectorConfig(DetectorPreset(name).value());
+    ASSERT_TRUE(c.ok()) << name;
+    EXPECT_TRUE(c->static_map().enabled()) << name;
+    EXPECT_EQ(c->clustering().min_pts(), 1) << name;  // a single return is a cluster
+    EXPECT_EQ(c->roi().r_max(), 40.0) << name;
+    EXPECT_LT(c->roi().h_min(), -100.0) << name;      // the map knows the ground
+    EXPECT_FALSE(c->jump().enabled()) << name;
+    EXPECT_EQ(c->geometry().clearance(), 0.0) << name;
+  }
+  EXPECT_FALSE(DetectorPreset("SM")->consistency().enabled());
+  EXPECT_TRUE(DetectorPreset("SM_L3")->consistency().enabled());
+  EXPECT_EQ(DetectorPreset("SM_L3")->consistency().m(), 1);
 }
 
 TEST(DetectorPresetTest, UnknownPresetListsTheKnownOnes) {
