@@ -131,7 +131,7 @@ uavtrack_library(uavtrack_report
 
 # --- lib/experiment: the paper's experiments, end to end (simulate, detect, track, score, report) ---
 uavtrack_library(uavtrack_experiment
-  SOURCES experiment/scenario_run.cc experiment/family_run.cc experiment/paper_reference.cc experiment/paper_report.cc
+  SOURCES experiment/scenario_run.cc experiment/family_run.cc experiment/family_experiment.cc experiment/family_report.cc experiment/paper_reference.cc experiment/paper_report.cc
   DEPS uavtrack_sim uavtrack_eval uavtrack_detect uavtrack_track uavtrack_io uavtrack_report
        absl::status absl::statusor absl::strings absl::str_format)
 

@@ -16,11 +16,15 @@
 
 #include "absl/flags/flag.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/numbers.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
 #include "lib/cli/command_line.h"
 #include "lib/core/status_macros.h"
+#include "lib/detect/detector_config.h"
+#include "lib/experiment/family_experiment.h"
+#include "lib/experiment/family_report.h"
 #include "lib/experiment/paper_reference.h"
 #include "lib/experiment/paper_report.h"
 #include "lib/experiment/scenario_run.h"
@@ -42,6 +46,15 @@ ABSL_FLAG(uint64_t, seed, 1, "Seed of the sensor noise of every scenario.");
 ABSL_FLAG(int, jobs, 0, "Scenarios run in parallel; 0: one per hardware thread.");
 ABSL_FLAG(std::string, mocap_dir, UAVTRACK_SOURCE_DIR "/data/mocap",
           "Directory of the recorded flights the scenarios replay.");
+ABSL_FLAG(bool, families, true,
+          "Also run the scenario families (urban, park, patrol, mast) over the tuning and report seeds with "
+          "--family_presets, and write families.md and families.csv.");
+ABSL_FLAG(std::string, family_tuning_seeds, "1-5",
+          "Seeds the sparse-regime defaults were tuned on: a list of seeds and ranges, e.g. 1-5 or 1,3,7-9.");
+ABSL_FLAG(std::string, family_report_seeds, "101-125",
+          "Seeds the families are reported on, never used for tuning (same syntax); with --quick: 101,102.");
+ABSL_FLAG(std::string, family_presets, "SM,SM_L3,S1,MR,B_s",
+          "Detector presets run on the families, the sparse-regime ones beside the paper's.");
 ABSL_FLAG(std::string, tracker_config, "",
           "Tracker config file (protobuf text or JSON TrackerConfig) for every tracking run; its association "
           "method is overridden per run. Empty: defaults.");
@@ -54,10 +67,30 @@ constexpr char kUsage[] =
     "Regenerates the paper's Table I (eight detector configurations on the simulated flight, plus a\n"
     "minPts sweep) and Table III (A_s, B_s, C_s x Hungarian, JPDA x four two-UAV scenarios: MOTA,\n"
     "RMSE, IDSW, MOTP, IDF1, aggregates), an XY plot per scenario and association (SVG), and\n"
-    "report.md setting every figure beside the paper's. Prints a progress line and the tables.\n"
-    "Exit status 0 on success, 1 on any error.";
+    "report.md setting every figure beside the paper's. Then (--families) the scenario families of the\n"
+    "sparse regime over the tuning and report seeds with the sparse-regime presets beside the paper's:\n"
+    "families.md (precision, recall against the ceiling, false detections, MOTA, IDF1, identity\n"
+    "switches, false tracks, the bars) and families.csv (every scenario's numbers). Prints a progress\n"
+    "line and the tables. Exit status 0 on success, 1 on any error.";
 
 constexpr int kQuickScans = 150;
+constexpr char kQuickReportSeeds[] = "101,102";
+constexpr char kQuickTuningSeeds[] = "1";
+
+// "1-5,9" -> 1 2 3 4 5 9.
+absl::StatusOr<std::vector<uint64_t>> ParseSeeds(const std::string& flag, const std::string& text) {
+  std::vector<uint64_t> seeds;
+  for (absl::string_view part : absl::StrSplit(text, ',', absl::SkipEmpty())) {
+    const std::vector<std::string> ends = absl::StrSplit(part, '-');
+    uint64_t lo = 0, hi = 0;
+    if (ends.size() > 2 || !absl::SimpleAtoi(ends[0], &lo) || !absl::SimpleAtoi(ends.back(), &hi) || hi < lo ||
+        hi - lo > 100000) {
+      return absl::InvalidArgumentError(absl::StrCat("--", flag, ": \"", part, "\" is no seed or range of seeds"));
+    }
+    for (uint64_t seed = lo; seed <= hi; ++seed) seeds.push_back(seed);
+  }
+  return seeds;
+}
 
 // One progress slot per scenario, printed together on one line.
 class Progress {
@@ -172,6 +205,51 @@ std::string TableIIICsv(const std::vector<experiment::ScenarioRun>& runs) {
   return csv;
 }
 
+absl::StatusOr<std::vector<experiment::NamedDetector>> FamilyDetectors() {
+  std::vector<experiment::NamedDetector> detectors;
+  for (absl::string_view name : absl::StrSplit(absl::GetFlag(FLAGS_family_presets), ',', absl::SkipEmpty())) {
+    absl::StatusOr<detect::DetectorConfig> config = detect::DetectorPreset(name);
+    if (!config.ok()) return absl::InvalidArgumentError(absl::StrCat("--family_presets: ", config.status().message()));
+    detectors.push_back({std::string(name), *std::move(config)});
+  }
+  if (detectors.empty()) return absl::InvalidArgumentError("--family_presets: no preset named");
+  return detectors;
+}
+
+// The families' part: families.md and families.csv.
+absl::Status RunFamilies(const std::string& out, const std::string& command, bool quick, int scans, int jobs,
+                         const track::TrackerConfig& tracker) {
+  experiment::FamilyExperimentOptions options;
+  UAVTRACK_ASSIGN_OR_RETURN(options.tuning_seeds,
+                            ParseSeeds("family_tuning_seeds", quick ? kQuickTuningSeeds
+                                                                    : absl::GetFlag(FLAGS_family_tuning_seeds)));
+  UAVTRACK_ASSIGN_OR_RETURN(options.report_seeds,
+                            ParseSeeds("family_report_seeds", quick ? kQuickReportSeeds
+                                                                    : absl::GetFlag(FLAGS_family_report_seeds)));
+  UAVTRACK_ASSIGN_OR_RETURN(options.detectors, FamilyDetectors());
+  options.tracker = tracker;
+  options.mocap_dir = absl::GetFlag(FLAGS_mocap_dir);
+  options.num_scans = scans;
+  options.jobs = jobs;
+  const auto start = std::chrono::steady_clock::now();
+  const bool tty = isatty(fileno(stderr));
+  options.progress = [&](size_t done, size_t total) {
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (tty || done == total || done % 10 == 0) {
+      std::fprintf(stderr, "%s[%4.0f s] families: %zu of %zu scenarios%s", tty ? "\r" : "", s, done, total,
+                   tty && done < total ? "" : "\n");
+    }
+  };
+  UAVTRACK_ASSIGN_OR_RETURN(const experiment::FamilyExperimentResults results,
+                            experiment::RunFamilyExperiment(options));
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const std::string report = experiment::FormatFamilyReport(results, detect::kDefaultPreset, command, seconds);
+  UAVTRACK_RETURN_IF_ERROR(io::WriteTextFileAtomically(out + "/families.md", report));
+  UAVTRACK_RETURN_IF_ERROR(io::WriteTextFileAtomically(out + "/families.csv", experiment::FamilyRunsCsv(results)));
+  std::printf("families report: %s/families.md (%.0f s)\n", out.c_str(), seconds);
+  return absl::OkStatus();
+}
+
 absl::Status Run(const std::string& command) {
   const std::string out = absl::GetFlag(FLAGS_out);
   if (out.empty()) return absl::InvalidArgumentError("--out is empty");
@@ -219,7 +297,8 @@ absl::Status Run(const std::string& command) {
   // tracks go, so that they can never be read as describing the logs this
   // run replaces.
   UAVTRACK_RETURN_IF_ERROR(io::CreateDirectories(out + "/logs"));
-  for (const char* stale : {"report.md", "table1.csv", "table3.csv", "figures", "detections", "tracks"}) {
+  for (const char* stale :
+       {"report.md", "table1.csv", "table3.csv", "figures", "detections", "tracks", "families.md", "families.csv"}) {
     std::error_code ec;
     std::filesystem::remove_all(absl::StrCat(out, "/", stale), ec);
     if (ec) return absl::PermissionDeniedError(absl::StrCat(out, "/", stale, ": cannot remove the previous run's: ", ec.message()));
@@ -266,7 +345,8 @@ absl::Status Run(const std::string& command) {
   std::printf("== aggregates\n%s\n", experiment::FormatAggregates(results.tracking).c_str());
   std::printf("== findings\n%s\n", experiment::FormatFindings(results.flight, results.tracking).c_str());
   std::printf("report: %s/report.md (%.0f s)\n", out.c_str(), results.seconds);
-  return absl::OkStatus();
+  if (!absl::GetFlag(FLAGS_families)) return absl::OkStatus();
+  return RunFamilies(out, command, quick, scans, jobs, tracker);
 }
 
 }  // namespace

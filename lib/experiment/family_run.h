@@ -24,6 +24,14 @@
 
 namespace uavtrack::experiment {
 
+// A target holding still for a while (ScenarioTarget's hover phase), in
+// seconds from the scenario's first scan.
+struct HoverInterval {
+  int64_t target_id = 0;
+  double start_s = 0.0;
+  double duration_s = 0.0;
+};
+
 struct FamilyRunOptions {
   uint64_t noise_seed = 1;  // of the simulated sensor
   std::vector<NamedDetector> detectors;
@@ -34,6 +42,17 @@ struct FamilyRunOptions {
   // False detections are also counted over the scans of the first
   // `early_s` seconds: what a detector does before it knows the scene.
   double early_s = 5.0;
+  // Scored per tracking run (FamilyTracking::hovers).
+  std::vector<HoverInterval> hovers;
+};
+
+// How the tracker held a hovering target: over the scans of the hover, the
+// distinct confirmed tracks that came within the MOT threshold of it, and
+// the share of those scans in which one did.
+struct HoverOutcome {
+  HoverInterval hover;
+  int track_ids = 0;
+  double covered = 0.0;
 };
 
 struct FamilyDetection {
@@ -64,6 +83,7 @@ struct FamilyTracking {
   // within the MOT threshold of a target at that time.
   int64_t false_tracks = 0;
   int64_t confirmed_tracks = 0;
+  std::vector<HoverOutcome> hovers;  // per FamilyRunOptions::hovers
 };
 
 struct FamilyRun {
@@ -84,6 +104,10 @@ absl::StatusOr<FamilyRun> RunFamilyScenario(sim::ScenarioSpec spec, const Family
 // within `threshold_m` of a target row of the same time.
 int64_t CountFalseTracks(const std::vector<TargetTruth>& truth, const std::vector<TrackEstimate>& tracks,
                          double threshold_m, int64_t* confirmed_tracks);
+
+// The HoverOutcome of `hover` (times from `first_t_ns`).
+HoverOutcome ScoreHover(const HoverInterval& hover, int64_t first_t_ns, const std::vector<TargetTruth>& truth,
+                        const std::vector<TrackEstimate>& tracks, double threshold_m);
 
 }  // namespace uavtrack::experiment
 
