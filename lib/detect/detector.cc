@@ -110,6 +110,81 @@ absl::Status Detector::CheckInput(const Scan& scan) const {
   return absl::OkStatus();
 }
 
+const Clustering& Detector::Cluster(absl::Span<const Eigen::Vector3f> voxels, double mean_range,
+                                    DetectorStats& stats) {
+  const auto& clustering = config_.clustering();
+  if (clustering.eps_mode() == v1::EPS_PER_POINT_RANGE) {
+    std::vector<float> eps(voxels.size());
+    for (size_t i = 0; i < voxels.size(); ++i) {
+      eps[i] = static_cast<float>(AdaptiveEps(clustering, voxels[i].norm()));
+    }
+    stats.eps = clustering.eps0();
+    return clusterer_.RunPerPointEps(voxels, eps, clustering.min_pts());
+  }
+  stats.eps = AdaptiveEps(clustering, mean_range);
+  return clusterer_.Run(voxels, static_cast<float>(stats.eps), clustering.min_pts());
+}
+
+void Detector::ValidateOne(const std::vector<Eigen::Vector3f>& voxels, const Clustering& clusters, int c,
+                           const Pose& pose, Candidate& candidate, DetectorStats& stats) const {
+  candidate.shape = MeasureCluster(voxels, clusters.cluster(c));
+  ClusterShape& shape = candidate.shape;
+  if (!PassesGeometry(config_.geometry(), shape)) {
+    candidate.position_global = pose.ToGlobal(shape.centroid);  // the mean
+    candidate.verdict = Verdict::kGeometry;
+    ++stats.rejected_geometry;
+    return;
+  }
+  shape.centroid = RobustCentroid(voxels, clusters.cluster(c));
+  candidate.position_global = pose.ToGlobal(shape.centroid);
+  // The clustering's own grid answers the clearance query.
+  if (!PassesClearance(config_.geometry(), clusterer_.grid(), clusters.label, c, shape.centroid)) {
+    candidate.verdict = Verdict::kClearance;
+    ++stats.rejected_geometry;
+    return;
+  }
+  if (const Verdict scene = SceneVerdict(candidate.position_global); scene != Verdict::kAccepted) {
+    candidate.verdict = scene;
+    ++stats.rejected_geometry;
+  }
+}
+
+void Detector::Validate(const Scan& scan, const std::vector<Eigen::Vector3f>& voxels, const Clustering& clusters,
+                        const Pose& pose, DetectorOutput& out, ScanCandidates& entry) const {
+  // Layer 1 and the scene tests for all clusters first: Layers 2 and 3 of
+  // each candidate read the history, not this scan's others.
+  DetectorStats& stats = out.stats;
+  out.candidates.resize(clusters.num_clusters());
+  for (int c = 0; c < clusters.num_clusters(); ++c) {
+    ValidateOne(voxels, clusters, c, pose, out.candidates[c], stats);
+    if (out.candidates[c].verdict == Verdict::kAccepted) entry.positions.push_back(out.candidates[c].position_global);
+  }
+  const bool warming_up = WarmingUp(scan.t_ns);
+  for (Candidate& candidate : out.candidates) {
+    if (candidate.verdict != Verdict::kAccepted) continue;
+    const Eigen::Vector3d& global = candidate.position_global;
+    if (warming_up) {
+      candidate.verdict = Verdict::kWarmup;
+      ++stats.rejected_warmup;
+    } else if (!PassesJump(config_.jump(), history_, scan.t_ns, global)) {
+      candidate.verdict = Verdict::kJump;
+      ++stats.rejected_jump;
+    } else if (!PassesConsistency(config_.consistency(), history_, scan.t_ns, global)) {
+      candidate.verdict = Verdict::kConsistency;
+      ++stats.rejected_consistency;
+    } else {
+      Detection& d = out.detections.emplace_back();
+      d.t_ns = scan.t_ns;
+      d.sensor_id = scan.sensor_id;
+      d.position_sensor = candidate.shape.centroid;
+      d.position_global = global;
+      d.point_count = candidate.shape.count;
+      d.extent = candidate.shape.extent;
+      d.range = candidate.shape.centroid.norm();
+    }
+  }
+}
+
 absl::StatusOr<DetectorOutput> Detector::Process(const Scan& scan, const Pose& raw_pose) {
   UAVTRACK_RETURN_IF_ERROR(CheckInput(scan));
   UAVTRACK_ASSIGN_OR_RETURN(const Pose pose, ValidatePose(raw_pose));
@@ -117,85 +192,20 @@ absl::StatusOr<DetectorOutput> Detector::Process(const Scan& scan, const Pose& r
   DetectorOutput out;
   DetectorStats& stats = out.stats;
   stats.input_points = static_cast<int64_t>(scan.points.size());
-
   RoiResult roi = ApplyRoiFilter(config_.roi(), scan.points, pose.orientation);
   stats.roi = roi.counts;
   stats.mean_range = roi.mean_range;
   if (!first_t_ns_) first_t_ns_ = scan.t_ns;
   if (map_) SubtractStaticScene(scan, pose, roi.points, stats);
-  const bool warming_up = WarmingUp(scan.t_ns);
 
-  const auto& clustering = config_.clustering();
-  UAVTRACK_ASSIGN_OR_RETURN(std::vector<Eigen::Vector3f> voxels,
-                            VoxelDownsample(roi.points, clustering.voxel_size()));
+  UAVTRACK_ASSIGN_OR_RETURN(const std::vector<Eigen::Vector3f> voxels,
+                            VoxelDownsample(roi.points, config_.clustering().voxel_size()));
   stats.voxels = static_cast<int64_t>(voxels.size());
-
-  const Clustering* clustered = nullptr;
-  if (clustering.eps_mode() == v1::EPS_PER_POINT_RANGE) {
-    std::vector<float> eps(voxels.size());
-    for (size_t i = 0; i < voxels.size(); ++i) {
-      eps[i] = static_cast<float>(AdaptiveEps(clustering, voxels[i].norm()));
-    }
-    stats.eps = clustering.eps0();
-    clustered = &clusterer_.RunPerPointEps(voxels, eps, clustering.min_pts());
-  } else {
-    stats.eps = AdaptiveEps(clustering, roi.mean_range);
-    clustered = &clusterer_.Run(voxels, static_cast<float>(stats.eps), clustering.min_pts());
-  }
-  const Clustering& clusters = *clustered;
+  const Clustering& clusters = Cluster(voxels, roi.mean_range, stats);
   stats.clusters = clusters.num_clusters();
 
   ScanCandidates history_entry{scan.t_ns, {}};
-  out.candidates.reserve(clusters.num_clusters());
-  for (int c = 0; c < clusters.num_clusters(); ++c) {
-    Candidate& candidate = out.candidates.emplace_back();
-    candidate.shape = MeasureCluster(voxels, clusters.cluster(c));
-    ClusterShape& shape = candidate.shape;
-    if (!PassesGeometry(config_.geometry(), shape)) {
-      candidate.position_global = pose.ToGlobal(shape.centroid);  // the mean
-      candidate.verdict = Verdict::kGeometry;
-      ++stats.rejected_geometry;
-      continue;
-    }
-    shape.centroid = RobustCentroid(voxels, clusters.cluster(c));
-    candidate.position_global = pose.ToGlobal(shape.centroid);
-    const Eigen::Vector3d& global = candidate.position_global;
-    // The clustering's own grid answers the clearance query.
-    if (!PassesClearance(config_.geometry(), clusterer_.grid(), clusters.label, c, shape.centroid)) {
-      candidate.verdict = Verdict::kClearance;
-      ++stats.rejected_geometry;
-      continue;
-    }
-    if (const Verdict scene = SceneVerdict(global); scene != Verdict::kAccepted) {
-      candidate.verdict = scene;
-      ++stats.rejected_geometry;
-      continue;
-    }
-    history_entry.positions.push_back(global);
-    if (warming_up) {
-      candidate.verdict = Verdict::kWarmup;
-      ++stats.rejected_warmup;
-      continue;
-    }
-    if (!PassesJump(config_.jump(), history_, scan.t_ns, global)) {
-      candidate.verdict = Verdict::kJump;
-      ++stats.rejected_jump;
-      continue;
-    }
-    if (!PassesConsistency(config_.consistency(), history_, scan.t_ns, global)) {
-      candidate.verdict = Verdict::kConsistency;
-      ++stats.rejected_consistency;
-      continue;
-    }
-    Detection& d = out.detections.emplace_back();
-    d.t_ns = scan.t_ns;
-    d.sensor_id = scan.sensor_id;
-    d.position_sensor = shape.centroid;
-    d.position_global = global;
-    d.point_count = shape.count;
-    d.extent = shape.extent;
-    d.range = shape.centroid.norm();
-  }
+  Validate(scan, voxels, clusters, pose, out, history_entry);
   stats.detections = static_cast<int>(out.detections.size());
 
   history_.Push(std::move(history_entry));

@@ -47,7 +47,16 @@ struct DetectorStats {
 };
 
 // Why a cluster did not become a detection (kAccepted: it did).
-enum class Verdict { kAccepted, kWarmup, kGeometry, kClearance, kGrounded, kSupported, kJump, kConsistency };
+enum class Verdict {
+  kAccepted,
+  kWarmup,
+  kGeometry,
+  kClearance,
+  kGrounded,
+  kSupported,
+  kJump,
+  kConsistency,
+};
 
 // One cluster of the scan and its fate: for diagnostics ("why was my target
 // not detected?") and for evaluating the layers one by one.
@@ -98,6 +107,14 @@ class Detector {
   // The static-scene tests of a candidate at `global`: kAccepted when it
   // passes them.
   Verdict SceneVerdict(const Eigen::Vector3d& global) const;
+  const Clustering& Cluster(absl::Span<const Eigen::Vector3f> voxels, double mean_range, DetectorStats& stats);
+  // Layer 1 and the scene tests of cluster c.
+  void ValidateOne(const std::vector<Eigen::Vector3f>& voxels, const Clustering& clusters, int c, const Pose& pose,
+                   Candidate& candidate, DetectorStats& stats) const;
+  // Every cluster through the layers: the candidates and detections into
+  // `out`, the positions of those that passed Layer 1 into `entry`.
+  void Validate(const Scan& scan, const std::vector<Eigen::Vector3f>& voxels, const Clustering& clusters,
+                const Pose& pose, DetectorOutput& out, ScanCandidates& entry) const;
 
   DetectorConfig config_;
   CandidateHistory history_;
