@@ -189,13 +189,7 @@ BENCHMARK_CAPTURE(BM_Detector, C_per_point_eps, "C", true)->Arg(14)->Arg(10)->Ar
 // return explained.
 void BM_DetectorStaticMap(benchmark::State& state) {
   const Inputs& in = InputsFor(state);
-  detect::DetectorConfig config;
-  if (!config::ParseProto("preset: \"S1\" roi { r_max: 40 } geometry { clearance: 0 } jump { enabled: false } "
-                              "consistency { enabled: false } static_map { enabled: true warmup_s: 5 "
-                              "ground_clearance: 2.0 keep_margin: 10 }", config::ProtoFormat::kText, &config).ok()) {
-    state.SkipWithError("config");
-    return;
-  }
+  const detect::DetectorConfig config = detect::DetectorPreset("SM").value();
   detect::Detector detector = detect::Detector::Create(config).value();
   Scan scan = in.frame.scan;
   for (int warm = 0; warm < 100; ++warm) {

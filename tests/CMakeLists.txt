@@ -32,6 +32,7 @@ uavtrack_test(detect_test
     detect/jump_validator_test.cc
     detect/consistency_validator_test.cc
     detect/detector_test.cc
+    detect/static_scene_map_test.cc
   DEPS uavtrack_detect uavtrack_testing_pcl)
 
 uavtrack_test(assign_test
@@ -128,6 +129,7 @@ uavtrack_test(report_test
 # --- tests/experiment ---
 uavtrack_test(experiment_test
   SOURCES experiment/paper_reference_test.cc experiment/paper_report_test.cc experiment/scenario_run_test.cc
+    experiment/family_run_test.cc
   DEPS uavtrack_experiment)
 target_compile_definitions(experiment_test PRIVATE UAVTRACK_MOCAP_DIR="${PROJECT_SOURCE_DIR}/data/mocap")
 

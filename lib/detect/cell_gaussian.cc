@@ -21,12 +21,14 @@ void CellGaussian::Add(const Eigen::Vector3f& x, float max_weight) {
     scatter_ *= keep;
   }
   weight_ += 1.0f;
+  ++pending_;
   const Eigen::Vector3f delta = x - mean_;
   mean_ += delta / weight_;
   scatter_ += delta * (x - mean_).transpose();
 }
 
 void CellGaussian::Update(const CellShapeOptions& options) {
+  pending_ = 0;
   const float floor = options.floor_variance;
   // Welford's update keeps the scatter symmetric only up to rounding.
   covariance_ = (0.5f / weight_) * (scatter_ + scatter_.transpose());
@@ -36,7 +38,6 @@ void CellGaussian::Update(const CellShapeOptions& options) {
   const Eigen::Vector3f variances = eigen.eigenvalues().cwiseMax(floor);
   const Eigen::Matrix3f& axes = eigen.eigenvectors();  // columns, by increasing variance
   thin_axis_ = axes.col(0);
-  thin_sigma_ = std::sqrt(variances[0]);
   // The returns of foliage fill a volume, clumps behind clumps seen through
   // the gaps now and then; a wall's or a roof's lie on a plane.
   surface_ = (variances[0] - floor) * kSurfaceRatio2 < (variances[1] - floor);

@@ -30,12 +30,18 @@ class CellGaussian {
   // Recomputes the covariance and what depends on it; call after Adds and
   // before the queries below. Needs at least one return.
   void Update(const CellShapeOptions& options);
+  // Whether enough returns came since the last Update to move the shape:
+  // any while the cell holds few, a sixteenth of its weight once it holds
+  // many. A saturated cell's moments move by 1/max_weight a return, and the
+  // eigen decomposition of every hit cell in every scan would be a third of
+  // the map's time.
+  bool Stale() const { return pending_ > 0 && (weight_ <= 32.0f || pending_ * 16.0f >= weight_); }
 
   // Squared Mahalanobis distance of x from the structure as Update widened
   // it: the test of whether the cell explains a return.
   float Distance2(const Eigen::Vector3f& x) const { return (x - mean_).dot(information_ * (x - mean_)); }
-  // Distance of x from the mean across the thinnest axis, in sigmas.
-  float AcrossSigmas(const Eigen::Vector3f& x) const { return std::abs(thin_axis_.dot(x - mean_)) / thin_sigma_; }
+  // Distance of x from the mean across the thinnest axis.
+  float AcrossDistance(const Eigen::Vector3f& x) const { return std::abs(thin_axis_.dot(x - mean_)); }
   // The standard deviation along unit direction u.
   float SigmaAlong(const Eigen::Vector3f& u) const { return std::sqrt(u.dot(covariance_ * u)); }
   // The two-sigma width across unit direction u, the narrower way: how
@@ -56,8 +62,8 @@ class CellGaussian {
   Eigen::Matrix3f covariance_ = Eigen::Matrix3f::Identity();
   Eigen::Matrix3f information_ = Eigen::Matrix3f::Identity();
   Eigen::Vector3f thin_axis_ = Eigen::Vector3f::UnitZ();
-  float thin_sigma_ = 1.0f;
   bool surface_ = false;
+  int pending_ = 0;  // Adds since the last Update
 };
 
 }  // namespace uavtrack::detect

@@ -65,8 +65,7 @@ bool Detector::WarmingUp(int64_t t_ns) const {
          static_cast<double>(t_ns - *first_t_ns_) * 1e-9 < config_.static_map().warmup_s();
 }
 
-void Detector::SubtractStaticScene(const Scan& scan, const Pose& pose, std::vector<Eigen::Vector3f>& points,
-                                   DetectorStats& stats) {
+void Detector::SubtractStaticScene(const Scan& scan, const Pose& pose, RoiResult& roi, DetectorStats& stats) {
   // Free space comes from every return, beyond r_max and below h_min too:
   // a ray to the ground 12 m below passes through the air the targets fly
   // in. The map learns every return but the airframe's out to a margin past
@@ -74,21 +73,38 @@ void Detector::SubtractStaticScene(const Scan& scan, const Pose& pose, std::vect
   // a candidate can come from there, and what stands on the ground.
   const double learn_sq = std::pow(config_.roi().r_max() + config_.static_map().keep_margin(), 2);
   returns_.clear();
-  global_.clear();
-  for (const LidarPoint& p : scan.points) {
+  std::vector<Eigen::Vector3d>& global = located_.points;
+  global.clear();
+  learned_of_input_.assign(scan.points.size(), kNotLearned);
+  for (size_t i = 0; i < scan.points.size(); ++i) {
+    const LidarPoint& p = scan.points[i];
     const Eigen::Vector3f v(p.x, p.y, p.z);
     if (!v.allFinite() || v.isZero()) continue;
     returns_.push_back(v);
     const Eigen::Vector3d q = v.cast<double>();
-    if (q.squaredNorm() <= learn_sq && !InSelfExclusion(config_.roi(), q)) global_.push_back(pose.ToGlobal(q));
+    if (q.squaredNorm() <= learn_sq && !InSelfExclusion(config_.roi(), q)) {
+      learned_of_input_[i] = static_cast<uint32_t>(global.size());
+      global.push_back(pose.ToGlobal(q));
+    }
   }
   images_.StartScan().Build(returns_, pose);
+  map_->Locate(located_);
+  // Every ROI point lies within r_max outside the airframe, so it is among
+  // the located returns; the fallback only guards a keep_margin below 0.
+  std::vector<Eigen::Vector3f>& points = roi.points;
   size_t kept = 0;
-  for (const Eigen::Vector3f& p : points) {
-    if (!map_->Explains(pose.ToGlobal(p.cast<double>()))) points[kept++] = p;
+  for (size_t j = 0; j < points.size(); ++j) {
+    const uint32_t i = learned_of_input_[roi.source[j]];
+    const bool background = i != kNotLearned ? map_->Explains(located_, i)
+                                             : map_->Explains(pose.ToGlobal(points[j].cast<double>()));
+    if (!background) {
+      points[kept] = points[j];
+      roi.source[kept++] = roi.source[j];
+    }
   }
   stats.background_points = static_cast<int64_t>(points.size() - kept);
   points.resize(kept);
+  roi.source.resize(kept);
 }
 
 absl::Status Detector::CheckInput(const Scan& scan) const {
@@ -196,7 +212,7 @@ absl::StatusOr<DetectorOutput> Detector::Process(const Scan& scan, const Pose& r
   stats.roi = roi.counts;
   stats.mean_range = roi.mean_range;
   if (!first_t_ns_) first_t_ns_ = scan.t_ns;
-  if (map_) SubtractStaticScene(scan, pose, roi.points, stats);
+  if (map_) SubtractStaticScene(scan, pose, roi, stats);
 
   UAVTRACK_ASSIGN_OR_RETURN(const std::vector<Eigen::Vector3f> voxels,
                             VoxelDownsample(roi.points, config_.clustering().voxel_size()));
@@ -214,7 +230,7 @@ absl::StatusOr<DetectorOutput> Detector::Process(const Scan& scan, const Pose& r
   if (map_) {
     detected_.clear();
     for (const Detection& d : out.detections) detected_.push_back(d.position_global);
-    map_->Learn(global_, images_.latest(), scan.t_ns, detected_);
+    map_->Learn(located_, images_.latest(), scan.t_ns, detected_);
   }
   last_t_ns_ = scan.t_ns;
   return out;

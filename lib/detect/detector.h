@@ -98,11 +98,10 @@ class Detector {
   explicit Detector(DetectorConfig config);
 
   absl::Status CheckInput(const Scan& scan) const;
-  // Removes from `points` (sensor frame) the returns the static-scene map
+  // Removes from the ROI's points the returns the static-scene map
   // explains, counted in `stats`; keeps the scan's range image and its
-  // points in G for the map to learn.
-  void SubtractStaticScene(const Scan& scan, const Pose& pose, std::vector<Eigen::Vector3f>& points,
-                           DetectorStats& stats);
+  // returns in G, located in the map, for the map to learn.
+  void SubtractStaticScene(const Scan& scan, const Pose& pose, RoiResult& roi, DetectorStats& stats);
   bool WarmingUp(int64_t t_ns) const;
   // The static-scene tests of a candidate at `global`: kAccepted when it
   // passes them.
@@ -123,7 +122,11 @@ class Detector {
   std::optional<StaticSceneMap> map_;
   RangeImageHistory images_;  // the current scan's and the ones before
   std::vector<Eigen::Vector3f> returns_;  // scratch: the scan's valid returns
-  std::vector<Eigen::Vector3d> global_;   // scratch: the returns to learn, in G
+  // Scratch: the returns to learn, in G, located in the map; the position
+  // among them of each input point (kNotLearned: not learned).
+  StaticSceneMap::ScanReturns located_;
+  std::vector<uint32_t> learned_of_input_;
+  static constexpr uint32_t kNotLearned = ~uint32_t{0};
   std::vector<Eigen::Vector3d> detected_; // scratch: the detections' positions
   // Working memory kept across scans.
   DbscanClusterer clusterer_;

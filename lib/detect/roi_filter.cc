@@ -9,6 +9,7 @@ RoiResult ApplyRoiFilter(const v1::RoiConfig& config,
                          const Eigen::Quaterniond& sensor_to_global) {
   RoiResult result;
   result.points.reserve(points.size());
+  result.source.reserve(points.size());
   // Only the global z of each point is needed: the last row of R_GL.
   const Eigen::RowVector3d up_row =
       sensor_to_global.normalized().toRotationMatrix().row(2);
@@ -18,7 +19,8 @@ RoiResult ApplyRoiFilter(const v1::RoiConfig& config,
   double range_sum = 0.0;
   int64_t valid_returns = 0;
   RoiCounts& counts = result.counts;
-  for (const LidarPoint& p : points) {
+  for (size_t i = 0; i < points.size(); ++i) {
+    const LidarPoint& p = points[i];
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
       ++counts.non_finite;
       continue;
@@ -45,6 +47,7 @@ RoiResult ApplyRoiFilter(const v1::RoiConfig& config,
     }
     ++counts.kept;
     result.points.emplace_back(p.x, p.y, p.z);
+    result.source.push_back(static_cast<uint32_t>(i));
   }
   result.mean_range = valid_returns > 0 ? range_sum / valid_returns : 0.0;
   return result;

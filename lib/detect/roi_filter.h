@@ -32,6 +32,7 @@ struct RoiCounts {
 
 struct RoiResult {
   std::vector<Eigen::Vector3f> points;  // kept points, sensor frame L
+  std::vector<uint32_t> source;         // each kept point's index in the input
   RoiCounts counts;
   // Mean range of the scan's valid returns, r in eq. 2: every finite point
   // not at the origin (a Livox "no return" is reported as a zero point),

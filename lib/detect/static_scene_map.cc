@@ -77,23 +77,50 @@ const StaticSceneMap::Cell* StaticSceneMap::Find(uint64_t key) const {
   return it == index_.end() ? nullptr : &cells_[it->second];
 }
 
+const StaticSceneMap::Cell* StaticSceneMap::Find(uint64_t key, uint32_t hint) const {
+  if (hint < cells_.size() && cells_[hint].key == key) return &cells_[hint];
+  return Find(key);
+}
+
+void StaticSceneMap::Locate(ScanReturns& returns) const {
+  const size_t n = returns.points.size();
+  returns.keys.assign(n, kNoKey);
+  returns.cells.assign(n, kNoCell);
+  for (size_t i = 0; i < n; ++i) {
+    const std::optional<uint64_t> key = KeyOf(returns.points[i]);
+    if (!key) continue;
+    returns.keys[i] = *key;
+    const auto it = index_.find(*key);
+    if (it != index_.end()) returns.cells[i] = it->second;
+  }
+}
+
 bool StaticSceneMap::Explains(const Eigen::Vector3d& p) const {
   const std::optional<uint64_t> key = KeyOf(p);
-  if (!key) return false;
+  return key && ExplainsAt(p, *key, Find(*key));
+}
+
+bool StaticSceneMap::Explains(const ScanReturns& returns, size_t i) const {
+  const uint64_t key = returns.keys[i];
+  return key != kNoKey && ExplainsAt(returns.points[i], key, Find(key, returns.cells[i]));
+}
+
+bool StaticSceneMap::ExplainsAt(const Eigen::Vector3d& p, uint64_t key, const Cell* own_cell) const {
+  const float explain2 = static_cast<float>(config_.explain_sigmas() * config_.explain_sigmas());
+  const auto explains = [&](const Cell* cell) {
+    return cell != nullptr && cell->state == State::kStatic && cell->shape.Distance2(Local(*cell, p)) <= explain2;
+  };
+  if (explains(own_cell)) return true;
   // The structure that can explain p lies in its own cell or, when p is
   // near a face, edge or corner, in the cells across it: the seven cells
   // towards the nearest corner cover every such case.
-  const Eigen::Array3i own = Unpack(*key);
-  const Eigen::Vector3d local = (p - CornerOf(*key)) * inverse_cell_;
+  const Eigen::Array3i own = Unpack(key);
+  const Eigen::Vector3d local = (p - CornerOf(key)) * inverse_cell_;
   const Eigen::Array3i toward(local.x() < 0.5 ? -1 : 1, local.y() < 0.5 ? -1 : 1, local.z() < 0.5 ? -1 : 1);
-  const float explain2 = static_cast<float>(config_.explain_sigmas() * config_.explain_sigmas());
-  for (int corner = 0; corner < 8; ++corner) {
+  for (int corner = 1; corner < 8; ++corner) {
     const Eigen::Array3i step((corner & 1) ? toward.x() : 0, (corner & 2) ? toward.y() : 0,
                               (corner & 4) ? toward.z() : 0);
-    const Cell* cell = Find(Pack(own + step));
-    if (cell != nullptr && cell->state == State::kStatic && cell->shape.Distance2(Local(*cell, p)) <= explain2) {
-      return true;
-    }
+    if (explains(Find(Pack(own + step)))) return true;
   }
   return false;
 }
@@ -107,13 +134,23 @@ bool StaticSceneMap::NearFloor(const Eigen::Vector3d& p, double depth) const {
   return floor && p.z() >= *floor - 1.0 && p.z() - *floor < depth;
 }
 
-StaticSceneMap::Cell* StaticSceneMap::Seen(uint64_t key, int64_t t_ns) {
+StaticSceneMap::Cell* StaticSceneMap::Seen(uint64_t key, uint32_t hint, int64_t t_ns) {
+  if (hint < cells_.size() && cells_[hint].key == key) {
+    Cell& c = cells_[hint];
+    c.seen.Mark(SlotWindow::SlotOf(t_ns));
+    c.last_seen_ns = t_ns;
+    return &c;
+  }
   const auto [it, inserted] = index_.try_emplace(key, static_cast<uint32_t>(cells_.size()));
   if (inserted) {
     if (static_cast<int64_t>(cells_.size()) >= config_.max_cells()) {
       index_.erase(it);
       ++refused_;
       return nullptr;
+    }
+    if (cells_.size() == cells_.capacity()) {
+      // Grown by doubling, but never past the bound: the bound is memory.
+      cells_.reserve(std::min<size_t>(std::max<size_t>(2 * cells_.capacity(), 1024), config_.max_cells()));
     }
     Cell made;
     made.key = key;
@@ -125,22 +162,22 @@ StaticSceneMap::Cell* StaticSceneMap::Seen(uint64_t key, int64_t t_ns) {
   return &c;
 }
 
-void StaticSceneMap::Hit(uint64_t key, const Eigen::Vector3d& p, int64_t t_ns) {
-  Cell* cell = Seen(key, t_ns);
-  if (cell == nullptr) return;
-  Cell& c = *cell;
+void StaticSceneMap::Hit(Cell& c, const Eigen::Vector3d& p, int64_t t_ns) {
   // A surface learns only returns close to it across its thinnest axis (its
   // plane), so that a UAV next to a wall never becomes part of the wall,
-  // while a sparsely seen roof still fills in along its plane.
+  // while a sparsely seen roof still fills in along its plane. Close means
+  // learn_sigmas of sigma_floor, not of the cell's own spread: a spread
+  // widened by the stray returns it let in would widen the gate for more,
+  // and a UAV hovering a metre from the wall for minutes would be absorbed.
   if (c.state == State::kStatic && c.shape.surface() &&
-      c.shape.AcrossSigmas(Local(c, p)) > static_cast<float>(config_.learn_sigmas())) {
+      c.shape.AcrossDistance(Local(c, p)) > static_cast<float>(config_.learn_sigmas() * config_.sigma_floor())) {
     return;
   }
   if (c.last_hit_ns != t_ns) {  // the scan's first learned return in the cell
     c.hits.Mark(SlotWindow::SlotOf(t_ns));
     c.last_hit_ns = t_ns;
     c.free_checks = 0;
-    touched_.push_back(key);
+    touched_.push_back(c.key);
   }
   c.shape.Add(Local(c, p), static_cast<float>(config_.max_weight()));
 }
@@ -180,11 +217,15 @@ bool StaticSceneMap::Touch(const Cell& a, const Cell& b) const {
   if (!(distance > 1e-6f)) return true;
   const Eigen::Vector3f u = d / distance;
   // A cell of a few returns does not know its shape yet: it is taken to
-  // fill itself evenly (sigma c / sqrt(12) every way).
+  // fill itself evenly (sigma c / sqrt(12) every way), so that the sparse
+  // cells of a far facade join up. Not towards static structure, though:
+  // the stray return of a UAV hovering a metre from a wall, alone in its
+  // cell, would join the wall, and the UAV's cells with it.
+  const bool toward_static = a.state == State::kStatic || b.state == State::kStatic;
   const float even = static_cast<float>(config_.cell_size() / std::sqrt(12.0));
   const auto sigma = [&](const Cell& cell) {
     const float along = cell.shape.SigmaAlong(u);
-    return cell.shape.weight() < kShapeWeight ? std::max(along, even) : along;
+    return cell.shape.weight() < kShapeWeight && !toward_static ? std::max(along, even) : along;
   };
   return distance - 2.0f * (sigma(a) + sigma(b)) < static_cast<float>(config_.touch_gap());
 }
@@ -299,7 +340,7 @@ void StaticSceneMap::Sweep(const RangeImage& image, int64_t t_ns) {
   }
 }
 
-void StaticSceneMap::Learn(absl::Span<const Eigen::Vector3d> points, const RangeImage& image, int64_t t_ns,
+void StaticSceneMap::Learn(const ScanReturns& returns, const RangeImage& image, int64_t t_ns,
                            absl::Span<const Eigen::Vector3d> detections) {
   if (!origin_) {
     // On the lattice through G's origin, so that the cells of one place do
@@ -320,20 +361,21 @@ void StaticSceneMap::Learn(absl::Span<const Eigen::Vector3d> points, const Range
     return false;
   };
   touched_.clear();
-  for (const Eigen::Vector3d& p : points) {
-    const std::optional<uint64_t> key = KeyOf(p);
+  for (size_t i = 0; i < returns.points.size(); ++i) {
+    const Eigen::Vector3d& p = returns.points[i];
+    // Before the first Learn nothing could be located.
+    const std::optional<uint64_t> key = returns.keys[i] != kNoKey ? returns.keys[i] : KeyOf(p);
+    Cell* cell = key ? Seen(*key, returns.cells[i], t_ns) : nullptr;
     if (!key) {
       ++refused_;
-    } else if (near_masked(p)) {
-      Seen(*key, t_ns);
-    } else {
-      Hit(*key, p, t_ns);
+    } else if (cell != nullptr && !near_masked(p)) {
+      Hit(*cell, p, t_ns);
     }
   }
   newly_persistent_.clear();
   for (uint64_t key : touched_) {
     Cell& cell = cells_[index_.at(key)];
-    cell.shape.Update(shape_options_);
+    if (cell.shape.Stale()) cell.shape.Update(shape_options_);
     if (cell.state == State::kTransient && Persistent(key, t_ns)) newly_persistent_.push_back(key);
   }
   // Marked after all were decided, so that the order of the scan's returns

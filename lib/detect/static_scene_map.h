@@ -76,10 +76,25 @@ class StaticSceneMap {
   // `config` validated; `r_max` the ROI's, which the map covers.
   StaticSceneMap(const v1::StaticMapConfig& config, double r_max);
 
+  // One scan's returns in G and the cells they fall in, looked up once for
+  // both the background test and learning: at 20,000 returns a scan, the
+  // lookups are most of the map's time.
+  struct ScanReturns {
+    std::vector<Eigen::Vector3d> points;
+    std::vector<uint64_t> keys;   // kNoKey: outside the key range, or no Learn yet
+    std::vector<uint32_t> cells;  // the cell's position; kNoCell: none yet
+  };
+  static constexpr uint64_t kNoKey = ~uint64_t{0};
+  static constexpr uint32_t kNoCell = ~uint32_t{0};
+  // Fills `returns.keys` and `returns.cells` for `returns.points`.
+  void Locate(ScanReturns& returns) const;
+
   // True when a static cell (the point's own or one of the seven that share
   // the corner of the cell nearest to the point) explains `p`. Reads the map
   // as the previous Learn left it.
   bool Explains(const Eigen::Vector3d& p) const;
+  // The same for the located return i.
+  bool Explains(const ScanReturns& returns, size_t i) const;
 
   // True when the floor (floor_map.h) under `p` lies at most `depth` below
   // it: what stands on the ground (a pedestrian, a car) rather than flies.
@@ -94,7 +109,9 @@ class StaticSceneMap {
   // persist_scans slots, the oldest persist_s ago: what stays put, a pole the
   // map has not learned yet or a UAV hovering, is learned, and the size test
   // decides.
-  void Learn(absl::Span<const Eigen::Vector3d> points, const RangeImage& image, int64_t t_ns,
+  // `returns` located since the previous Learn (a stale cell position is
+  // looked up again, so it costs time, never correctness).
+  void Learn(const ScanReturns& returns, const RangeImage& image, int64_t t_ns,
              absl::Span<const Eigen::Vector3d> detections);
 
   StaticMapStats stats() const;
@@ -126,11 +143,14 @@ class StaticSceneMap {
   Eigen::Vector3f Local(const Cell& cell, const Eigen::Vector3d& p) const;
   Eigen::Vector3d MeanOf(const Cell& cell) const;
   const Cell* Find(uint64_t key) const;
-  // The cell of `key`, made when missing (nullptr past max_cells), with the
-  // scan's return counted as seen.
-  Cell* Seen(uint64_t key, int64_t t_ns);
-  // Learns a return of the scan at t_ns in the cell of `key`.
-  void Hit(uint64_t key, const Eigen::Vector3d& p, int64_t t_ns);
+  // The cell of `key`, found at `hint` when it is there.
+  const Cell* Find(uint64_t key, uint32_t hint) const;
+  bool ExplainsAt(const Eigen::Vector3d& p, uint64_t key, const Cell* own) const;
+  // The cell of `key` (at `hint` when it is there), made when missing
+  // (nullptr past max_cells), with the scan's return counted as seen.
+  Cell* Seen(uint64_t key, uint32_t hint, int64_t t_ns);
+  // Learns a return of the scan at t_ns in `cell`.
+  void Hit(Cell& cell, const Eigen::Vector3d& p, int64_t t_ns);
   // The slots marked in `window` of the cell of `key` and of its 26
   // neighbours (static ones too when `with_static`), as of t_ns.
   uint64_t PooledSlots(uint64_t key, int64_t t_ns, SlotWindow Cell::*window, bool with_static) const;

@@ -101,7 +101,7 @@ std::string DetectionTable(const std::vector<FamilyScore>& scores, SeedSet set) 
                     absl::StrFormat("%.3f", Ratio(s.early_fp, s.early_scans))});
   }
   return report::MarkdownTable({"group", "detector", "logs", "precision", "recall", "ceiling", "recall / ceiling",
-                                "false det. / scan", "false det. / scan, first 5 s"},
+                                "false det. / scan", "false det. / scan, first 10 s"},
                                rows);
 }
 

@@ -40,8 +40,9 @@ struct FamilyRunOptions {
   eval::DetectionMatchOptions match;
   eval::MotOptions mot;
   // False detections are also counted over the scans of the first
-  // `early_s` seconds: what a detector does before it knows the scene.
-  double early_s = 5.0;
+  // `early_s` seconds: what a detector does before it knows the scene (a
+  // static-scene model's warm-up of 5 s and the 5 s after it).
+  double early_s = 10.0;
   // Scored per tracking run (FamilyTracking::hovers).
   std::vector<HoverInterval> hovers;
 };
