@@ -80,7 +80,10 @@ std::vector<FamilyScore> Score(const FamilyExperimentResults& results, Include i
       const auto key = std::make_tuple(group_of(s), static_cast<int>(s.set), s.run.detection[d].detector);
       auto [it, inserted] = index.try_emplace(key, scores.size());
       if (inserted) {
-        scores.push_back({group_of(s), s.set, s.run.detection[d].detector});
+        FamilyScore& score = scores.emplace_back();
+        score.group = group_of(s);
+        score.set = s.set;
+        score.detector = s.run.detection[d].detector;
         tracked.push_back({0, 0});
       }
       AddScenario(s.run, d, scores[it->second], tracked[it->second]);
