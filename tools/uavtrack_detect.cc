@@ -79,6 +79,7 @@ const char* VerdictName(detect::Verdict v) {
     case detect::Verdict::kClearance: return "layer1_clearance";
     case detect::Verdict::kGrounded: return "layer1_grounded";
     case detect::Verdict::kSupported: return "layer1_supported";
+    case detect::Verdict::kHidden: return "layer1_hidden";
     case detect::Verdict::kJump: return "layer2_jump";
     case detect::Verdict::kConsistency: return "layer3_consistency";
   }

@@ -42,7 +42,9 @@ Detector::Detector(DetectorConfig config)
     : config_(std::move(config)),
       // Layer 2 needs the previous scan, Layer 3 the last k.
       history_(std::max(1, config_.consistency().k())),
-      images_(config_.static_map().enabled() ? config_.static_map().support_scans() + 1 : 1) {
+      images_(config_.static_map().enabled()
+                  ? std::max(config_.static_map().support_scans(), config_.static_map().hidden_window()) + 1
+                  : 1) {
   if (config_.static_map().enabled()) map_.emplace(config_.static_map(), config_.roi().r_max());
 }
 
@@ -53,8 +55,18 @@ Verdict Detector::SceneVerdict(const Eigen::Vector3d& global) const {
   if (m.support_depth() > 0.0) {
     // Within the range noise and the bin's depth at grazing incidence.
     constexpr double kSupportMargin = 0.3;
-    if (images_.CountHits(global - Eigen::Vector3d(0.0, 0.0, m.support_depth()), kSupportMargin) > 0) {
+    const Eigen::Vector3d below = global - Eigen::Vector3d(0.0, 0.0, m.support_depth());
+    if (images_.Count(below, kSupportMargin, RayEvidence::kHit, 0, m.support_scans() + 1) > 0) {
       return Verdict::kSupported;
+    }
+  }
+  if (m.hidden_scans() > 0) {
+    // Beyond a UAV's size and the range noise.
+    constexpr double kHiddenMargin = 1.0;
+    const int window = m.hidden_window() + 1;
+    if (images_.Count(global, kHiddenMargin, RayEvidence::kOccluded, 1, window) >= m.hidden_scans() &&
+        images_.Count(global, kHiddenMargin, RayEvidence::kSeenThrough, 1, window) == 0) {
+      return Verdict::kHidden;
     }
   }
   return Verdict::kAccepted;

@@ -54,6 +54,7 @@ enum class Verdict {
   kClearance,
   kGrounded,
   kSupported,
+  kHidden,
   kJump,
   kConsistency,
 };

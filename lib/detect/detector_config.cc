@@ -108,7 +108,9 @@ absl::Status ValidateStaticMapConfig(const v1::StaticMapConfig& m) {
   UAVTRACK_RETURN_IF_ERROR(CheckInRange("static_map.surface_sigma", m.surface_sigma(), 0.0, 100.0));
   UAVTRACK_RETURN_IF_ERROR(CheckInRange("static_map.coactive_s", m.coactive_s(), 0.0, 1e4));
   UAVTRACK_RETURN_IF_ERROR(CheckInRange("static_map.support_depth", m.support_depth(), 0.0, 100.0));
-  return CheckIntInRange("static_map.support_scans", m.support_scans(), 0, 100);
+  UAVTRACK_RETURN_IF_ERROR(CheckIntInRange("static_map.support_scans", m.support_scans(), 0, 100));
+  UAVTRACK_RETURN_IF_ERROR(CheckIntInRange("static_map.hidden_scans", m.hidden_scans(), 0, 100));
+  return CheckIntInRange("static_map.hidden_window", m.hidden_window(), 0, 100);
 }
 
 }  // namespace

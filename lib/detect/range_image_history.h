@@ -4,6 +4,7 @@
 #ifndef UAVTRACK_DETECT_RANGE_IMAGE_HISTORY_H_
 #define UAVTRACK_DETECT_RANGE_IMAGE_HISTORY_H_
 
+#include <algorithm>
 #include <vector>
 
 #include <Eigen/Core>
@@ -29,11 +30,17 @@ class RangeImageHistory {
   // How many of the kept scans (the newest included) had a return at
   // `p_global`, within `margin` of its range.
   int CountHits(const Eigen::Vector3d& p_global, double margin) const {
-    int hits = 0;
-    for (int i = 0; i < kept_; ++i) {
-      hits += images_[(latest_ + images_.size() - i) % images_.size()].Classify(p_global, margin) == RayEvidence::kHit;
+    return Count(p_global, margin, RayEvidence::kHit, 0, kept_);
+  }
+
+  // How many of the newest `newest` kept scans but the newest `skip` said
+  // `evidence` of `p_global` (RangeImage::Classify with `margin`).
+  int Count(const Eigen::Vector3d& p_global, double margin, RayEvidence evidence, int skip, int newest) const {
+    int count = 0;
+    for (int i = skip; i < std::min(kept_, newest); ++i) {
+      count += images_[(latest_ + images_.size() - i) % images_.size()].Classify(p_global, margin) == evidence;
     }
-    return hits;
+    return count;
   }
 
  private:

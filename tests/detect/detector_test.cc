@@ -1,8 +1,10 @@
 #include "lib/detect/detector.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
+#include <random>
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -305,6 +307,98 @@ TEST(DetectorTest, VerdictsNameTheRejectingLayer) {
   EXPECT_EQ(stay->stats.rejected_jump, 0);
   EXPECT_EQ(stay->stats.rejected_consistency, 0);  // scans 1 and 3 hold it
   EXPECT_EQ(stay->detections.size(), 1u);
+}
+
+// The sparse regime's preset on a scene the tests can reason about: a wall
+// 12 m away of 400 returns a scan, a stretch of ground 6 m below, and what
+// each test adds, seen from a sensor at rest.
+Scan SparseScene(int64_t k, std::mt19937_64& rng) {
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  Scan s;
+  s.t_ns = k * kScanNs;
+  s.sensor_id = "mid360";
+  for (int i = 0; i < 400; ++i) s.points.push_back({12.0f, -3.0f + 6.0f * u(rng), -6.0f + 8.0f * u(rng), 50});
+  for (int i = 0; i < 300; ++i) s.points.push_back({-8.0f + 16.0f * u(rng), -8.0f + 16.0f * u(rng), -6.0f, 5});
+  return s;
+}
+
+int CountVerdict(const DetectorOutput& out, Verdict verdict) {
+  int n = 0;
+  for (const Candidate& c : out.candidates) n += c.verdict == verdict;
+  return n;
+}
+
+TEST(DetectorTest, WithTheStaticSceneModelASingleReturnInFreeAirIsADetectionAfterTheWarmUp) {
+  Detector d = MakeDetector(kDefaultPreset);
+  std::mt19937_64 rng(11);
+  const Pose pose = At(0, 0, 0);
+  int warmup = 0;
+  for (int k = 1; k <= 80; ++k) {
+    Scan scan = SparseScene(k, rng);
+    // A UAV's single return every second scan, moving 0.2 m a scan.
+    if (k % 2 == 0) scan.points.push_back({8.0f, -4.0f + 0.1f * k, 1.0f, 10});
+    auto out = d.Process(scan, pose);
+    ASSERT_TRUE(out.ok()) << out.status();
+    if (k <= 50) {
+      EXPECT_TRUE(out->detections.empty()) << "scan " << k << ": the map knows nothing yet";
+      warmup += CountVerdict(*out, Verdict::kWarmup);
+      continue;
+    }
+    // The wall and the ground are background: only the UAV remains.
+    ASSERT_EQ(out->detections.size(), k % 2 == 0 ? 1u : 0u) << "scan " << k;
+    if (k % 2 == 0) {
+      EXPECT_EQ(out->detections[0].point_count, 1);
+      EXPECT_NEAR(out->detections[0].position_global.x(), 8.0, 1e-6);
+    }
+    EXPECT_GE(out->stats.background_points, 690) << "scan " << k;
+  }
+  EXPECT_GT(warmup, 0);
+}
+
+TEST(DetectorTest, WithTheStaticSceneModelWhatStandsOnTheGroundIsNotADetection) {
+  Detector d = MakeDetector(kDefaultPreset);
+  std::mt19937_64 rng(12);
+  int grounded = 0, detections = 0;
+  for (int k = 1; k <= 80; ++k) {
+    Scan scan = SparseScene(k, rng);
+    // A walker's head 1.7 m above the ground, one return, walking.
+    if (k > 50) scan.points.push_back({3.0f, -4.0f + 0.12f * (k - 50), -4.3f, 10});
+    auto out = d.Process(scan, At(0, 0, 0));
+    ASSERT_TRUE(out.ok()) << out.status();
+    if (k > 50) grounded += CountVerdict(*out, Verdict::kGrounded);
+    detections += static_cast<int>(out->detections.size());
+  }
+  EXPECT_EQ(detections, 0);
+  EXPECT_EQ(grounded, 30);
+}
+
+TEST(DetectorTest, WithTheStaticSceneModelStructureJustUncoveredIsHidden) {
+  Detector d = MakeDetector(kDefaultPreset);
+  std::mt19937_64 rng(13);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  int hidden = 0, accepted_behind = 0, accepted_open = 0;
+  // The second after the uncovering, as long as hidden_window reaches back.
+  for (int k = 1; k <= 90; ++k) {
+    Scan scan = SparseScene(k, rng);
+    if (k <= 80) {
+      // A truck 11 m away, densely seen, in front of ...
+      for (int i = 0; i < 400; ++i) scan.points.push_back({11.0f, -1.0f + 3.0f * u(rng), -2.0f + 4.0f * u(rng), 40});
+    } else {
+      // ... a sparse post 20 m away, first seen when the truck has left at 8 s;
+      if (k % 2 == 0) scan.points.push_back({20.0f, 0.5f, 0.3f, 30});
+      // and a UAV in the open beside the wall, never behind anything.
+      if (k % 2 == 1) scan.points.push_back({9.0f, 5.5f, 1.0f, 10});
+    }
+    auto out = d.Process(scan, At(0, 0, 0));
+    ASSERT_TRUE(out.ok()) << out.status();
+    hidden += CountVerdict(*out, Verdict::kHidden);
+    for (const Detection& det : out->detections) {
+      (det.position_global.x() > 15.0 ? accepted_behind : accepted_open) += 1;
+    }
+  }
+  EXPECT_EQ(accepted_behind, 0);
+  EXPECT_EQ(hidden, 5);
+  EXPECT_EQ(accepted_open, 5);
 }
 
 }  // namespace

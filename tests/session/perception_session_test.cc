@@ -17,19 +17,27 @@ namespace {
 
 using testing_util::StatusIs;
 
-// The first scans of sc2-crossings: two targets always in view.
+// The first `n` scans of sc2-crossings: two targets always in view.
+std::vector<sim::SimFrame>* MakeFrames(int n) {
+  auto* out = new std::vector<sim::SimFrame>;
+  sim::PresetOptions preset;
+  preset.num_scans = n;
+  auto spec = sim::MakeScenarioPreset("sc2-crossings", preset);
+  EXPECT_TRUE(spec.ok()) << spec.status();
+  auto scenario = sim::Scenario::Create(*spec, 3);
+  EXPECT_TRUE(scenario.ok());
+  for (int k = 0; k < scenario->num_scans(); ++k) out->push_back(*scenario->Next());
+  return out;
+}
+
 const std::vector<sim::SimFrame>& Frames() {
-  static const auto* frames = [] {
-    auto* out = new std::vector<sim::SimFrame>;
-    sim::PresetOptions preset;
-    preset.num_scans = 40;
-    auto spec = sim::MakeScenarioPreset("sc2-crossings", preset);
-    EXPECT_TRUE(spec.ok()) << spec.status();
-    auto scenario = sim::Scenario::Create(*spec, 3);
-    EXPECT_TRUE(scenario.ok());
-    for (int k = 0; k < scenario->num_scans(); ++k) out->push_back(*scenario->Next());
-    return out;
-  }();
+  static const auto* frames = MakeFrames(40);
+  return *frames;
+}
+
+// Long enough for the static-scene model's warm-up (5 s) and a while after.
+const std::vector<sim::SimFrame>& LongFrames() {
+  static const auto* frames = MakeFrames(150);
   return *frames;
 }
 
@@ -82,6 +90,41 @@ TEST(PerceptionSessionTest, OneSensorGivesExactlyTheLibrariesOutputScanByScan) {
   EXPECT_EQ(stats.tracker_steps, 40);
   EXPECT_EQ(stats.detections, detections);
   EXPECT_EQ(stats.sensors, 1);
+}
+
+// The static-scene model is session state: a session with the default
+// preset gives the libraries' outputs bit for bit, and the same scans give
+// the same frames in a second session.
+TEST(PerceptionSessionTest, WithTheStaticSceneModelTwoRunsAndTheLibrariesAgreeBitForBit) {
+  auto first = PerceptionSession::Create(Preset(detect::kDefaultPreset), track::TrackerConfig());
+  auto second = PerceptionSession::Create(Preset(detect::kDefaultPreset), track::TrackerConfig());
+  auto detector = detect::Detector::Create(*detect::ResolveDetectorConfig(Preset(detect::kDefaultPreset)));
+  auto tracker = track::Tracker::Create(track::TrackerConfig());
+  ASSERT_TRUE(first.ok() && second.ok() && detector.ok() && tracker.ok());
+  ASSERT_NE(detector->static_map(), nullptr);
+  int64_t detections = 0, confirmed = 0;
+  for (const sim::SimFrame& f : LongFrames()) {
+    auto a = (*first)->Submit(f.scan, f.sensor_pose);
+    auto b = (*second)->Submit(f.scan, f.sensor_pose);
+    auto direct = detector->Process(f.scan, f.sensor_pose);
+    ASSERT_TRUE(a.ok() && b.ok() && direct.ok());
+    ASSERT_EQ(a->size(), 1u);
+    ASSERT_EQ(b->size(), 1u);
+    auto tracks = (*tracker)->Step(f.scan.t_ns, direct->detections);
+    ASSERT_TRUE(tracks.ok());
+    for (const Frame* frame : {&a->front(), &b->front()}) {
+      ASSERT_EQ(frame->detections.size(), direct->detections.size());
+      for (size_t i = 0; i < frame->detections.size(); ++i) {
+        EXPECT_EQ(frame->detections[i].position_global, direct->detections[i].position_global);
+      }
+      ExpectSameTracks(frame->tracks, *tracks);
+    }
+    detections += static_cast<int64_t>(direct->detections.size());
+    for (const TrackEstimate& t : *tracks) confirmed += t.status == TrackStatus::kConfirmed;
+  }
+  EXPECT_GT(detections, 50);  // after the warm-up, the comparison compared something
+  EXPECT_GT(confirmed, 20);
+  EXPECT_GT(detector->static_map()->stats().static_cells, 100);
 }
 
 // Two observers scanning at the same instants: one detector each, one
