@@ -18,6 +18,10 @@ constexpr int64_t kKeyLimit = kKeyOffset - 2;
 
 // Returns a cell needs before its covariance is taken as its shape.
 constexpr float kShapeWeight = 5.0f;
+// What a level surface needs to count as floor: returns, and a two-sigma
+// width along its plane, the narrower way (a 1 m cell filled evenly: 0.58 m).
+constexpr float kFloorWeight = 10.0f;
+constexpr float kFloorWidth = 0.3f;
 
 uint64_t Pack(const Eigen::Array3i& c) {
   return (static_cast<uint64_t>(c.x() + kKeyOffset) << (2 * kKeyBits)) |
@@ -384,9 +388,13 @@ void StaticSceneMap::Learn(const ScanReturns& returns, const RangeImage& image, 
   for (uint64_t key : newly_persistent_) ResolveStructure(key, t_ns);
   for (uint64_t key : touched_) {
     // Level surfaces only (the thin axis within 37 degrees of vertical):
-    // the ground, a roof; not a wall's foot or a crown's underside.
+    // the ground, a roof; not a wall's foot or a crown's underside. And
+    // surfaces that fill the cell: a handful of returns always lie on some
+    // plane (three do exactly), and the top of a pole or a clump of a crown
+    // seen four times made a "floor" 7 m up beside which a UAV stood.
     const Cell& cell = cells_[index_.at(key)];
-    if (cell.state == State::kStatic && cell.shape.surface() && std::abs(cell.shape.thin_axis().z()) >= 0.8f) {
+    if (cell.state == State::kStatic && cell.shape.surface() && std::abs(cell.shape.thin_axis().z()) >= 0.8f &&
+        cell.shape.weight() >= kFloorWeight && cell.shape.WidthAcross(cell.shape.thin_axis()) >= kFloorWidth) {
       floor_.Add(MeanOf(cell));
     }
   }

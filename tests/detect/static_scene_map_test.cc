@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "gtest/gtest.h"
@@ -201,7 +202,12 @@ TEST_P(MovingObserverTest, ExplainsTheWallItPassesDespitePoseNoise) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Noise, MovingObserverTest,
-                         ::testing::Values(PoseNoise{0.0, 0.0}, PoseNoise{0.03, 0.2}, PoseNoise{0.06, 0.4}));
+                         ::testing::Values(PoseNoise{0.0, 0.0}, PoseNoise{0.03, 0.2}, PoseNoise{0.06, 0.4}),
+                         [](const ::testing::TestParamInfo<PoseNoise>& info) {
+                           return "cm" + std::to_string(static_cast<int>(std::lround(info.param.position_sigma * 100))) +
+                                  "_decideg" +
+                                  std::to_string(static_cast<int>(std::lround(info.param.angle_sigma_deg * 10)));
+                         });
 
 TEST(StaticSceneMapTest, TheSameScansGiveTheSameMap) {
   StaticSceneMap a(v1::StaticMapConfig(), kRMax), b(v1::StaticMapConfig(), kRMax);
