@@ -164,9 +164,10 @@ uavtrack_test(client_test
   SOURCES client/end_to_end_test.cc client/scan_source_test.cc client/track_board_test.cc
   DEPS uavtrack_client_programs uavtrack_livox uavtrack_sim uavtrack_testing_server)
 add_dependencies(client_test server_uavtrack_server client_uavtrack_replay client_uavtrack_session
-                 client_uavtrack_ground_station client_uavtrack_livox_bridge)
+                 client_uavtrack_ground_station client_uavtrack_livox_bridge tool_uavtrack_track)
 target_compile_definitions(client_test PRIVATE
   UAVTRACK_SERVER_BIN="$<TARGET_FILE:server_uavtrack_server>"
+  UAVTRACK_TRACK_BIN="$<TARGET_FILE:tool_uavtrack_track>"
   UAVTRACK_REPLAY_BIN="$<TARGET_FILE:client_uavtrack_replay>"
   UAVTRACK_SESSION_BIN="$<TARGET_FILE:client_uavtrack_session>"
   UAVTRACK_GROUND_STATION_BIN="$<TARGET_FILE:client_uavtrack_ground_station>"

@@ -43,11 +43,11 @@ namespace uavtrack {
 namespace {
 
 constexpr char kUsage[] =
-    "uavtrack_detect --log DIR [--preset MR | --config FILE] [--out detections.csv]\n\n"
-    "Detects small UAVs in a recorded Mid-360 log with the paper's detector (ROI, voxel grid,\n"
-    "range-adaptive DBSCAN, three validation layers) and prints the detections and, when the\n"
-    "log has ground_truth.csv, TP/FP/FN, precision, recall, F1, Det%, RMSE and the\n"
-    "points-per-target histogram. Exit status 0 on success, 1 on any error.";
+    "uavtrack_detect --log DIR [--preset SM | --config FILE] [--out detections.csv]\n\n"
+    "Detects small UAVs in a recorded Mid-360 log (ROI, by default a static-scene model learned\n"
+    "online, voxel grid, range-adaptive DBSCAN, the validation layers) and prints the detections\n"
+    "and, when the log has ground_truth.csv, TP/FP/FN, precision, recall, F1, Det%, RMSE and\n"
+    "the points-per-target histogram. Exit status 0 on success, 1 on any error.";
 
 absl::StatusOr<std::vector<detect::DetectorConfig>> Configs() {
   if (!absl::GetFlag(FLAGS_config).empty()) {

@@ -38,9 +38,9 @@ namespace uavtrack {
 namespace {
 
 constexpr char kUsage[] =
-    "uavtrack_track --log DIR [--preset MR | --detector_config FILE | --detections FILE]\n"
+    "uavtrack_track --log DIR [--preset SM | --detector_config FILE | --detections FILE]\n"
     "               [--tracker_config FILE] [--association jpda|hungarian] [--out tracks.csv]\n\n"
-    "Tracks small UAVs through a recorded Mid-360 log: the paper's detector, then the IMM tracker\n"
+    "Tracks small UAVs through a recorded Mid-360 log: the detector, then the IMM tracker\n"
     "with Hungarian or JPDA association and tentative/confirmed/dormant track management. Prints\n"
     "the tracker's counters and, when the log has ground_truth.csv, the CLEAR MOT metrics of the\n"
     "confirmed tracks (MOTA, MOTP, IDSW, ...; see uavtrack_mot --help). Exit status 0 on success,\n"

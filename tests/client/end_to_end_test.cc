@@ -86,6 +86,34 @@ TEST(ClientsEndToEndTest, GroundStationGetsExactlyTheTracksTheReplayGetsBack) {
   EXPECT_EQ(server.Wait(), 0);
 }
 
+// The static-scene model is session state: a log replayed through the
+// service with the default preset gives uavtrack_track's tracks on the same
+// log, byte for byte (both write the tools' track format).
+TEST(ClientsEndToEndTest, TheServiceTracksALogAsUavtrackTrackDoesWithTheDefaultPreset) {
+  const std::string dir = ::testing::TempDir() + "/uavtrack_e2e_sm_" + std::to_string(getpid());
+  sim::PresetOptions preset;
+  preset.num_scans = 120;  // past the static-scene model's 5 s warm-up
+  auto scenario = sim::Scenario::Create(*sim::MakeScenarioPreset("sc2-crossings", preset), 2);
+  ASSERT_TRUE(scenario.ok());
+  ASSERT_TRUE(sim::RecordScenario(*scenario, dir + "/log", /*overwrite=*/true).ok());
+  testing_util::ChildProcess server({UAVTRACK_SERVER_BIN, "--address=127.0.0.1:0", "--shutdown_grace=1s"});
+  const std::string address = ServedAddress(server);
+  ASSERT_FALSE(address.empty());
+
+  const auto replayed = testing_util::RunCommand(std::string(UAVTRACK_REPLAY_BIN) + " --server " + address +
+                                                 " --log " + dir + "/log --speed 0 --tracks_out " + dir +
+                                                 "/replay.csv");
+  ASSERT_EQ(replayed.exit_code, 0) << replayed.output;
+  const auto tracked = testing_util::RunCommand(std::string(UAVTRACK_TRACK_BIN) + " --log " + dir +
+                                                "/log --out " + dir + "/track.csv");
+  ASSERT_EQ(tracked.exit_code, 0) << tracked.output;
+  const std::string replay_csv = Slurp(dir + "/replay.csv");
+  EXPECT_GT(std::count(replay_csv.begin(), replay_csv.end(), '\n'), 50);  // tracks after the warm-up
+  EXPECT_EQ(Slurp(dir + "/track.csv"), replay_csv);
+  server.Signal(SIGTERM);
+  EXPECT_EQ(server.Wait(), 0);
+}
+
 // One ground station, two sessions: one CSV each, named by session.
 TEST(ClientsEndToEndTest, GroundStationFollowsSeveralSessions) {
   const std::string dir = ::testing::TempDir() + "/uavtrack_e2e_two_" + std::to_string(getpid());
