@@ -11,7 +11,6 @@
 
 #include <benchmark/benchmark.h>
 
-#include "lib/config/proto_file.h"
 #include "lib/detect/cluster_shape.h"
 #include "lib/detect/dbscan.h"
 #include "lib/detect/detector.h"
@@ -161,53 +160,38 @@ void BM_ClusterShapesAndLayerOne(benchmark::State& state) {
 BENCHMARK(BM_ClusterShapesAndLayerOne)->Arg(14)->Arg(10)->ArgName("observer_m")->Unit(benchmark::kMicrosecond);
 
 // The whole Detector::Process for a preset, Layers 2 and 3 included (the
-// same frame every 100 ms, so the history holds real candidates).
+// same frame every 100 ms, so the history holds real candidates). A preset
+// with a static-scene model first sees the frame for 10 s: the map has
+// learned it (the steady state of a hovering observer), so this measures
+// the map's per-return cost with nearly every return explained.
 void BM_Detector(benchmark::State& state, const char* preset, bool per_point_eps) {
   const Inputs& in = InputsFor(state);
   detect::DetectorConfig config = detect::DetectorPreset(preset).value();
   if (per_point_eps) config.mutable_clustering()->set_eps_mode(v1::EPS_PER_POINT_RANGE);
   detect::Detector detector = detect::Detector::Create(config).value();
   Scan scan = in.frame.scan;
+  const auto process = [&] {
+    scan.t_ns += 100'000'000;
+    return detector.Process(scan, in.frame.sensor_pose);
+  };
+  if (detector.static_map() != nullptr) {
+    for (int warm = 0; warm < 100; ++warm) (void)process();
+  }
   int detections = 0;
   for (auto _ : state) {
-    scan.t_ns += 100'000'000;
-    auto out = detector.Process(scan, in.frame.sensor_pose);
+    auto out = process();
     detections = out->stats.detections;
     benchmark::DoNotOptimize(out);
   }
   state.counters["points"] = static_cast<double>(scan.points.size());
   state.counters["detections"] = detections;
+  if (detector.static_map() != nullptr) state.counters["map_MB"] = detector.static_map()->stats().bytes / 1e6;
 }
 BENCHMARK_CAPTURE(BM_Detector, MR, "MR", false)->Arg(14)->Arg(10)->ArgName("observer_m")->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_Detector, S1, "S1", false)->Arg(14)->Arg(10)->ArgName("observer_m")->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_Detector, B, "B", false)->Arg(14)->Arg(10)->ArgName("observer_m")->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_Detector, C_per_point_eps, "C", true)->Arg(14)->Arg(10)->ArgName("observer_m")->Unit(benchmark::kMicrosecond);
-
-// The static-scene preset on the same frame every 100 ms: after the first
-// few seconds the map has learned it (the steady state of a hovering
-// observer), so this measures the map's per-return cost with nearly every
-// return explained.
-void BM_DetectorStaticMap(benchmark::State& state) {
-  const Inputs& in = InputsFor(state);
-  const detect::DetectorConfig config = detect::DetectorPreset("SM").value();
-  detect::Detector detector = detect::Detector::Create(config).value();
-  Scan scan = in.frame.scan;
-  for (int warm = 0; warm < 100; ++warm) {
-    scan.t_ns += 100'000'000;
-    (void)detector.Process(scan, in.frame.sensor_pose);
-  }
-  int detections = 0;
-  for (auto _ : state) {
-    scan.t_ns += 100'000'000;
-    auto out = detector.Process(scan, in.frame.sensor_pose);
-    detections = out->stats.detections;
-    benchmark::DoNotOptimize(out);
-  }
-  state.counters["points"] = static_cast<double>(scan.points.size());
-  state.counters["detections"] = detections;
-  state.counters["map_MB"] = detector.static_map()->stats().bytes / 1e6;
-}
-BENCHMARK(BM_DetectorStaticMap)->Arg(14)->Arg(10)->ArgName("observer_m")->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Detector, SM, "SM", false)->Arg(14)->Arg(10)->ArgName("observer_m")->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace uavtrack
