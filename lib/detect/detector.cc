@@ -101,14 +101,12 @@ void Detector::SubtractStaticScene(const Scan& scan, const Pose& pose, RoiResult
   }
   images_.StartScan().Build(returns_, pose);
   map_->Locate(located_);
-  // Every ROI point lies within r_max outside the airframe, so it is among
-  // the located returns; the fallback only guards a keep_margin below 0.
+  // Every ROI point lies within r_max (keep_margin >= 0) outside the
+  // airframe, so it is among the located returns.
   std::vector<Eigen::Vector3f>& points = roi.points;
   size_t kept = 0;
   for (size_t j = 0; j < points.size(); ++j) {
-    const uint32_t i = learned_of_input_[roi.source[j]];
-    const bool background = i != kNotLearned ? map_->Explains(located_, i)
-                                             : map_->Explains(pose.ToGlobal(points[j].cast<double>()));
+    const bool background = map_->Explains(located_, learned_of_input_[roi.source[j]]);
     if (!background) {
       points[kept] = points[j];
       roi.source[kept++] = roi.source[j];

@@ -27,12 +27,6 @@ class RangeImageHistory {
   }
   const RangeImage& latest() const { return images_[latest_]; }
 
-  // How many of the kept scans (the newest included) had a return at
-  // `p_global`, within `margin` of its range.
-  int CountHits(const Eigen::Vector3d& p_global, double margin) const {
-    return Count(p_global, margin, RayEvidence::kHit, 0, kept_);
-  }
-
   // How many of the newest `newest` kept scans but the newest `skip` said
   // `evidence` of `p_global` (RangeImage::Classify with `margin`).
   int Count(const Eigen::Vector3d& p_global, double margin, RayEvidence evidence, int skip, int newest) const {
