@@ -52,8 +52,8 @@ uavtrack_library(uavtrack_io
   DEPS uavtrack_core uavtrack_pcl ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES})
 
 uavtrack_library(uavtrack_assign
-  SOURCES assign/hungarian.cc assign/linear_assignment.cc assign/jpda_marginals.cc
-  DEPS Eigen3::Eigen absl::status absl::statusor absl::strings)
+  SOURCES assign/hungarian.cc assign/linear_assignment.cc assign/jpda_marginals.cc assign/jpda_star.cc
+  DEPS Eigen3::Eigen absl::status absl::statusor absl::strings absl::flat_hash_map)
 
 uavtrack_library(uavtrack_eval
   SOURCES
@@ -118,11 +118,14 @@ uavtrack_library(uavtrack_track
     track/data_associator.cc
     track/hungarian_associator.cc
     track/jpda_associator.cc
+    track/jipda_associator.cc
+    track/clutter_map.cc
+    track/range_detection_probability.cc
     track/track_lifecycle.cc
     track/track_initiator.cc
     track/tracker.cc
   DEPS uavtrack_core uavtrack_config uavtrack_proto uavtrack_filter uavtrack_assign
-       absl::status absl::statusor absl::strings absl::span)
+       absl::status absl::statusor absl::strings absl::span absl::flat_hash_map)
 
 # --- lib/report: figures and reports of the experiments ---
 uavtrack_library(uavtrack_report

@@ -29,7 +29,7 @@ ABSL_FLAG(std::string, detections, "",
           "the detector.");
 ABSL_FLAG(std::string, tracker_config, "", "Tracker config file (protobuf text or JSON TrackerConfig). Empty: defaults.");
 ABSL_FLAG(std::string, association, "",
-          "hungarian or jpda: overrides the tracker config's association method. Empty: keep it.");
+          "hungarian, jpda, jipda or jipda_star: overrides the tracker config's association method. Empty: keep it.");
 ABSL_FLAG(std::string, out, "", "Write every step's tracks (all statuses) to this CSV. Empty: do not write.");
 ABSL_FLAG(double, threshold_m, 2.0, "MOT metrics: a track within this distance (m) of a target matches it.");
 ABSL_FLAG(bool, show_config, false, "Print the resolved tracker configuration in protobuf text format.");
@@ -39,7 +39,7 @@ namespace {
 
 constexpr char kUsage[] =
     "uavtrack_track --log DIR [--preset SM | --detector_config FILE | --detections FILE]\n"
-    "               [--tracker_config FILE] [--association jpda|hungarian] [--out tracks.csv]\n\n"
+    "               [--tracker_config FILE] [--association NAME] [--out tracks.csv]\n\n"
     "Tracks small UAVs through a recorded Mid-360 log: the detector, then the IMM tracker\n"
     "with Hungarian or JPDA association and tentative/confirmed/dormant track management. Prints\n"
     "the tracker's counters and, when the log has ground_truth.csv, the CLEAR MOT metrics of the\n"

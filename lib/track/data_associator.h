@@ -1,8 +1,8 @@
 // The data associator's contract: from the gated pairs of a step, how much
 // each detection belongs to each track. Implementations: Hungarian (one
-// detection per track, weight 1) and JPDA (marginal probabilities). A third
-// one (e.g. JIPDA) is a new class and a new AssociationMethod value; the
-// filter and the track life cycle consume only Association and do not change.
+// detection per track, weight 1), JPDA (marginal probabilities) and JIPDA
+// (marginals with track existence, jipda_associator.h). The filter consumes
+// only the weights; the life cycle, the existence when there is one.
 #ifndef UAVTRACK_TRACK_DATA_ASSOCIATOR_H_
 #define UAVTRACK_TRACK_DATA_ASSOCIATOR_H_
 
@@ -23,11 +23,17 @@ struct DetectionWeight {
 struct Association {
   // Per track: the detections that update it with their weights (summing to
   // at most 1; the rest, beta_0, is the probability the track was missed).
+  // With existence these are conditional on the track existing.
   std::vector<std::vector<DetectionWeight>> track_weights;
-  // Per detection: sum over tracks of its weights, the probability that it
-  // belongs to some track. Detections left unclaimed may start tracks.
+  // Per detection: the probability that it belongs to some track (the sum
+  // of its unconditional weights). Detections left unclaimed may start tracks.
   std::vector<double> claimed;
-  // JPDA only: the error bound of approximated clusters (0 when exact) and
+  // Associators with existence (JIPDA): per track, the posterior existence
+  // probability; empty for the others.
+  std::vector<double> existence;
+  // JIPDA*: clusters too large to enumerate, solved as JIPDA.
+  int unpruned_clusters = 0;
+  // JPDA and JIPDA: the error bound of approximated clusters (0 when exact) and
   // their number.
   double error_bound = 0.0;
   int approximated_clusters = 0;

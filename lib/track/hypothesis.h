@@ -31,6 +31,13 @@ struct HypothesisTable {
   int detections = 0;
   // Per track: the gate's probability P_G (a correct detection falls inside).
   std::vector<double> gate_probability;
+  // For associators with track existence (JIPDA), filled by the tracker from
+  // what it has learned, empty otherwise: per track, the predicted existence
+  // probability and P_D at its range; per detection, the clutter density
+  // (per m^3 per step) at its place.
+  std::vector<double> existence;
+  std::vector<double> detection_probability;
+  std::vector<double> clutter_density;
   // Only the gated pairs, ordered by track, then detection.
   std::vector<Hypothesis> gated;
 };

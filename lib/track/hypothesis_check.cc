@@ -20,6 +20,31 @@ absl::Status CheckHypothesisTable(const HypothesisTable& table) {
           absl::StrCat("hypothesis table: gate probability of track ", i, " = ", pg));
     }
   }
+  if (!table.existence.empty() || !table.detection_probability.empty() || !table.clutter_density.empty()) {
+    if (static_cast<int>(table.existence.size()) != table.tracks ||
+        static_cast<int>(table.detection_probability.size()) != table.tracks ||
+        static_cast<int>(table.clutter_density.size()) != table.detections) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "hypothesis table: ", table.existence.size(), " existence and ", table.detection_probability.size(),
+          " detection probabilities for ", table.tracks, " tracks, ", table.clutter_density.size(),
+          " clutter densities for ", table.detections, " detections"));
+    }
+    for (int i = 0; i < table.tracks; ++i) {
+      // Existence 1 with P_D P_G near 1 would leave the miss no weight.
+      if (!(table.existence[i] >= 0.0 && table.existence[i] < 1.0) ||
+          !(table.detection_probability[i] > 0.0 && table.detection_probability[i] < 1.0)) {
+        return absl::InvalidArgumentError(absl::StrCat("hypothesis table: track ", i, " has existence ",
+                                                       table.existence[i], ", P_D ",
+                                                       table.detection_probability[i]));
+      }
+    }
+    for (int j = 0; j < table.detections; ++j) {
+      if (!(table.clutter_density[j] > 0.0) || !std::isfinite(table.clutter_density[j])) {
+        return absl::InvalidArgumentError(
+            absl::StrCat("hypothesis table: clutter density of detection ", j, " = ", table.clutter_density[j]));
+      }
+    }
+  }
   for (size_t k = 0; k < table.gated.size(); ++k) {
     const Hypothesis& h = table.gated[k];
     if (h.track < 0 || h.track >= table.tracks || h.detection < 0 ||

@@ -44,6 +44,7 @@ InitiationResult TrackInitiator::Initiate(int64_t t_ns, absl::Span<const Detecti
     track.created_ns = t_ns;
     track.last_hit_ns = t_ns;
     track.last_hit_state = track.state;
+    track.last_range = d.range;
     track.steps = 1;
     track.hits = 1;
     track.window_steps = 1;

@@ -40,11 +40,13 @@ LifecycleDecision ApplyTimeouts(Track& track, int64_t t_ns, const v1::Management
     track.status = TrackStatus::kDormant;
     track.state = track.last_hit_state;
   }
-  if (track.status == TrackStatus::kDormant) {
-    const double since_s = static_cast<double>(t_ns - track.last_hit_ns) / kNsPerS;
-    if (since_s >= config.delete_after()) return LifecycleDecision::kDelete;
-  }
-  return LifecycleDecision::kKeep;
+  return ApplyDormantTimeout(track, t_ns, config);
+}
+
+LifecycleDecision ApplyDormantTimeout(const Track& track, int64_t t_ns, const v1::ManagementConfig& config) {
+  if (track.status != TrackStatus::kDormant) return LifecycleDecision::kKeep;
+  const double since_s = static_cast<double>(t_ns - track.last_hit_ns) / kNsPerS;
+  return since_s >= config.delete_after() ? LifecycleDecision::kDelete : LifecycleDecision::kKeep;
 }
 
 LifecycleDecision AdvanceLifecycle(Track& track, int64_t t_ns,
@@ -60,6 +62,23 @@ LifecycleDecision AdvanceLifecycle(Track& track, int64_t t_ns,
     }
   }
   return ApplyTimeouts(track, t_ns, config);
+}
+
+LifecycleDecision AdvanceLifecycleByExistence(Track& track, int64_t t_ns, const v1::ManagementConfig& management,
+                                              const v1::JipdaConfig& jipda) {
+  if (track.status == TrackStatus::kTentative) {
+    if (track.existence >= jipda.confirm_existence()) {
+      track.status = TrackStatus::kConfirmed;
+      track.on_probation = false;
+    } else if (track.existence < jipda.delete_existence()) {
+      if (!track.on_probation) return LifecycleDecision::kDelete;
+      ReturnToDormancy(track);
+    }
+  } else if (track.status == TrackStatus::kConfirmed && track.existence < jipda.dormant_existence()) {
+    track.status = TrackStatus::kDormant;
+    track.state = track.last_hit_state;
+  }
+  return ApplyDormantTimeout(track, t_ns, management);
 }
 
 void Resurrect(Track& track, const filter::ImmState& restarted) {

@@ -31,12 +31,28 @@ enum class LifecycleDecision { kKeep, kDelete };
 // cannot carry a stale track into association.
 LifecycleDecision ApplyTimeouts(Track& track, int64_t t_ns, const v1::ManagementConfig& config);
 
+// A dormant track unseen for delete_after is deleted; others are kept.
+LifecycleDecision ApplyDormantTimeout(const Track& track, int64_t t_ns, const v1::ManagementConfig& config);
+
 // After RecordStep at t_ns: a tentative track is confirmed once it has
 // confirm_hits hits within its first confirm_window steps, and deleted (or,
 // on probation, returned to dormancy) as soon as that can no longer happen;
 // then ApplyTimeouts.
 LifecycleDecision AdvanceLifecycle(Track& track, int64_t t_ns,
                                    const v1::ManagementConfig& config);
+
+// The life cycle by existence (JIPDA), after RecordStep at t_ns with the
+// track's posterior existence stored:
+//  - tentative: confirmed once existence >= confirm_existence, deleted (or,
+//    on probation, returned to dormancy) once it is below delete_existence;
+//  - confirmed: dormant once existence is below dormant_existence, its
+//    state frozen at the last hit;
+//  - dormant: deleted after delete_after without a hit (ApplyTimeouts).
+// Existence replaces the M-of-N window and the dormant_after clock: how fast
+// a track unseen loses existence follows P_D at its range and the clutter
+// where it is, which no fixed count or clock can.
+LifecycleDecision AdvanceLifecycleByExistence(Track& track, int64_t t_ns, const v1::ManagementConfig& management,
+                                              const v1::JipdaConfig& jipda);
 
 // Puts a dormant `track` on probation with `restarted` as its state (the
 // filter restarted at the detection that found it again).

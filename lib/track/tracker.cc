@@ -12,6 +12,8 @@ namespace uavtrack::track {
 namespace {
 
 constexpr double kNsPerS = 1e9;
+// Existence is kept below 1 (see UpdateTrack).
+constexpr double kMaxExistence = 1.0 - 1e-9;
 
 bool IsFinite(const Eigen::Vector3d& v) { return v.allFinite(); }
 
@@ -71,7 +73,11 @@ Tracker::Tracker(const TrackerConfig& config)
       associator_(MakeDataAssociator(config)),
       resurrector_(config.hungarian()),
       initiator_(config),
-      confident_gate_(ChiSquare3Quantile(config.management().confident_gate_probability())) {}
+      confident_gate_(ChiSquare3Quantile(config.management().confident_gate_probability())),
+      by_existence_(config.association() == v1::ASSOCIATION_JIPDA ||
+                    config.association() == v1::ASSOCIATION_JIPDA_STAR),
+      detection_probability_(config.jipda()),
+      clutter_map_(config.jipda()) {}
 
 TrackEstimate Tracker::Estimate(const Track& track, int64_t t_ns) const {
   const filter::GaussianState fused = filter::FuseImm(track.state);
@@ -89,8 +95,29 @@ TrackEstimate Tracker::Estimate(const Track& track, int64_t t_ns) const {
   return e;
 }
 
-absl::StatusOr<std::vector<TrackEstimate>> Tracker::Step(int64_t t_ns,
-                                                         absl::Span<const Detection> detections) {
+struct Tracker::StepWork {
+  int64_t t_ns = 0;
+  double dt_s = 0.0;
+  TrackerStats stats;
+  std::vector<Track> tracks;  // the step's tracks, committed at the end
+  int64_t next_id = 0;
+  // Detections with a finite position; source[j] is z[j]'s index in the
+  // step's detections.
+  std::vector<Eigen::Vector3d> z;
+  std::vector<double> ranges;
+  std::vector<int> source;
+  std::vector<char> failed, hit;  // per track
+  std::vector<int> live, dormant;  // indices into tracks
+  std::vector<filter::ImmPrediction> predictions;  // per live track
+  Association association;  // of the live tracks
+  std::vector<char> used;   // per detection: claimed or resurrecting
+  // JIPDA's learning, applied at commit: the confirmed tracks' (range,
+  // detected) steps and each detection's weight unclaimed by them.
+  std::vector<std::pair<double, double>> detection_steps;
+  std::vector<double> unclaimed_by_confirmed;
+};
+
+absl::Status Tracker::CheckStep(int64_t t_ns, size_t detections) const {
   if (started_ && t_ns < last_t_ns_) {
     return absl::InvalidArgumentError(absl::StrCat("step time ", t_ns,
                                                    " ns is before the previous step's ",
@@ -102,193 +129,259 @@ absl::StatusOr<std::vector<TrackEstimate>> Tracker::Step(int64_t t_ns,
         "step time ", t_ns, " ns is too far from the first step's ", first_t_ns_,
         " ns: time differences would overflow 64-bit nanoseconds"));
   }
-  if (static_cast<int64_t>(detections.size()) > config_.max_detections_per_step()) {
+  if (static_cast<int64_t>(detections) > config_.max_detections_per_step()) {
     return absl::ResourceExhaustedError(
-        absl::StrCat(detections.size(), " detections in one step exceed max_detections_per_step = ",
+        absl::StrCat(detections, " detections in one step exceed max_detections_per_step = ",
                      config_.max_detections_per_step()));
   }
-  const auto& management = config_.management();
-  // Work on copies and commit at the end, so that an error leaves the
-  // tracker as it was.
-  TrackerStats stats = stats_;
-  // Time-based transitions first: after a gap between scans, a track unseen
-  // for dormant_after is dormant (frozen at its last hit) before it is
-  // gated, and one unseen for delete_after is gone.
-  // A Track is a few kB of fixed-size matrices, so moving one is copying
-  // it: the list is copied once, compacted in place and grown into space
-  // reserved here for the tracks this step can start.
-  std::vector<Track> next;
-  next.reserve(tracks_.size() +
-               std::min<size_t>(detections.size(), static_cast<size_t>(management.max_tracks())));
+  return absl::OkStatus();
+}
+
+// Time-based transitions first: after a gap between scans, a track unseen
+// for dormant_after is dormant (frozen at its last hit) before it is gated,
+// and one unseen for delete_after is gone. A Track is a few kB of fixed-size
+// matrices, so moving one is copying it: the list is copied once, compacted
+// in place and grown into space reserved for the tracks this step can start.
+void Tracker::Expire(StepWork& work) const {
   for (const Track& track : tracks_) {
-    next.push_back(track);
-    if (ApplyTimeouts(next.back(), t_ns, management) == LifecycleDecision::kDelete) {
-      ++stats.tracks_deleted;
-      next.pop_back();
+    work.tracks.push_back(track);
+    const LifecycleDecision decision = by_existence_
+                                           ? ApplyDormantTimeout(work.tracks.back(), work.t_ns, config_.management())
+                                           : ApplyTimeouts(work.tracks.back(), work.t_ns, config_.management());
+    if (decision == LifecycleDecision::kDelete) {
+      ++work.stats.tracks_deleted;
+      work.tracks.pop_back();
     }
   }
-  int64_t next_id = next_id_;
-  ++stats.steps;
-  stats.detections += static_cast<int64_t>(detections.size());
+}
 
-  // Detections with a finite position; `source[j]` is z[j]'s index in
-  // `detections`.
-  std::vector<Eigen::Vector3d> z;
-  std::vector<int> source;
-  z.reserve(detections.size());
-  source.reserve(detections.size());
+void Tracker::ScreenDetections(absl::Span<const Detection> detections, StepWork& work) const {
+  work.z.reserve(detections.size());
+  work.source.reserve(detections.size());
   for (size_t k = 0; k < detections.size(); ++k) {
     if (!IsFinite(detections[k].position_global)) {
-      ++stats.dropped_non_finite;
+      ++work.stats.dropped_non_finite;
       continue;
     }
-    z.push_back(detections[k].position_global);
-    source.push_back(static_cast<int>(k));
+    work.z.push_back(detections[k].position_global);
+    work.ranges.push_back(detections[k].range);
+    work.source.push_back(static_cast<int>(k));
   }
-  const double dt_s = started_ ? static_cast<double>(t_ns - last_t_ns_) / kNsPerS : 0.0;
+}
 
-  // Predict every live track.
-  std::vector<bool> failed(next.size(), false), hit(next.size(), false);
-  std::vector<int> live, dormant;
-  std::vector<filter::ImmPrediction> predictions;
-  predictions.reserve(next.size());
-  for (size_t k = 0; k < next.size(); ++k) {
-    if (next[k].status == TrackStatus::kDormant) {
-      dormant.push_back(static_cast<int>(k));
+void Tracker::Predict(StepWork& work) const {
+  work.failed.assign(work.tracks.size(), 0);
+  work.hit.assign(work.tracks.size(), 0);
+  work.predictions.reserve(work.tracks.size());
+  const double survival = std::pow(config_.jipda().survival_per_second(), work.dt_s);
+  for (size_t k = 0; k < work.tracks.size(); ++k) {
+    Track& track = work.tracks[k];
+    if (track.status == TrackStatus::kDormant) {
+      work.dormant.push_back(static_cast<int>(k));
       continue;
     }
-    absl::StatusOr<filter::ImmPrediction> prediction = filter::ImmPredict(next[k].state, dt_s, imm_);
+    absl::StatusOr<filter::ImmPrediction> prediction = filter::ImmPredict(track.state, work.dt_s, imm_);
     if (!prediction.ok()) {
-      failed[k] = true;
+      work.failed[k] = 1;
       continue;
     }
-    live.push_back(static_cast<int>(k));
-    predictions.push_back(*std::move(prediction));
+    if (by_existence_) track.existence *= survival;
+    work.live.push_back(static_cast<int>(k));
+    work.predictions.push_back(*std::move(prediction));
   }
+}
 
-  // Gate, associate, update.
+absl::Status Tracker::AssociateAndUpdate(StepWork& work) const {
   std::vector<const Track*> live_tracks;
-  for (int k : live) live_tracks.push_back(&next[k]);
-  const HypothesisTable table = hypothesiser_.Gate(t_ns, live_tracks, predictions, z);
+  for (int k : work.live) live_tracks.push_back(&work.tracks[k]);
+  HypothesisTable table = hypothesiser_.Gate(work.t_ns, live_tracks, work.predictions, work.z);
+  if (by_existence_) {
+    for (const Track* track : live_tracks) {
+      table.existence.push_back(track->existence);
+      table.detection_probability.push_back(detection_probability_.At(track->last_range));
+    }
+    for (const Eigen::Vector3d& z : work.z) table.clutter_density.push_back(clutter_map_.Density(z));
+  }
   absl::StatusOr<Association> associated = associator_->Associate(table);
   if (!associated.ok()) return AsInternal(associated.status());
   UAVTRACK_RETURN_IF_ERROR(CheckAssociation(*associated, table));
-  const Association& association = *associated;
-  stats.jpda_approximated_clusters += association.approximated_clusters;
-  stats.jpda_max_error_bound = std::max(stats.jpda_max_error_bound, association.error_bound);
-  for (size_t i = 0; i < live.size(); ++i) {
-    Track& track = next[live[i]];
-    std::vector<filter::WeightedMeasurement> measurements;
-    double total = 0.0, best = 0.0;
-    int best_detection = -1;
-    for (const DetectionWeight& w : association.track_weights[i]) {
-      measurements.push_back({z[w.detection], w.probability});
-      total += w.probability;
-      if (w.probability > best) {
-        best = w.probability;
-        best_detection = w.detection;
-      }
-    }
-    absl::StatusOr<filter::ImmState> updated = filter::ImmUpdate(predictions[i], measurements, imm_);
-    if (!updated.ok()) {
-      failed[live[i]] = true;
-      continue;
-    }
-    track.state = *std::move(updated);
-    hit[live[i]] = total >= management.hit_probability();
-    if (best_detection >= 0 && best >= management.confident_probability()) {
-      const Hypothesis* pair = FindPair(table, static_cast<int>(i), best_detection);
-      if (pair != nullptr && pair->mahalanobis_squared <= confident_gate_) {
-        track.anchor_position = z[best_detection];
-        track.anchor_t_ns = t_ns;
-      }
+  if (by_existence_ && associated->existence.size() != work.live.size()) {
+    return absl::InternalError("association with existence has no existence per track");
+  }
+  work.association = *std::move(associated);
+  work.stats.jpda_approximated_clusters += work.association.approximated_clusters;
+  work.stats.jpda_max_error_bound = std::max(work.stats.jpda_max_error_bound, work.association.error_bound);
+  work.stats.jipda_unpruned_clusters += work.association.unpruned_clusters;
+  if (by_existence_) work.unclaimed_by_confirmed.assign(work.z.size(), 1.0);
+  for (size_t i = 0; i < work.live.size(); ++i) UpdateTrack(static_cast<int>(i), table, work);
+  return absl::OkStatus();
+}
+
+// The i-th live track with its weighted detections: the filter, the hit,
+// the anchor, and for JIPDA its existence and what it teaches.
+void Tracker::UpdateTrack(int i, const HypothesisTable& table, StepWork& work) const {
+  const auto& management = config_.management();
+  Track& track = work.tracks[work.live[i]];
+  std::vector<filter::WeightedMeasurement> measurements;
+  double total = 0.0, best = 0.0;
+  int best_detection = -1;
+  for (const DetectionWeight& w : work.association.track_weights[i]) {
+    measurements.push_back({work.z[w.detection], w.probability});
+    total += w.probability;
+    if (w.probability > best) {
+      best = w.probability;
+      best_detection = w.detection;
     }
   }
+  absl::StatusOr<filter::ImmState> updated = filter::ImmUpdate(work.predictions[i], measurements, imm_);
+  if (!updated.ok()) {
+    work.failed[work.live[i]] = 1;
+    return;
+  }
+  track.state = *std::move(updated);
+  work.hit[work.live[i]] = total >= management.hit_probability();
+  if (best_detection >= 0 && best >= management.confident_probability()) {
+    const Hypothesis* pair = FindPair(table, i, best_detection);
+    if (pair != nullptr && pair->mahalanobis_squared <= confident_gate_) {
+      track.anchor_position = work.z[best_detection];
+      track.anchor_t_ns = work.t_ns;
+    }
+  }
+  if (!by_existence_) return;
+  const double existence = work.association.existence[i];
+  if (track.status == TrackStatus::kConfirmed) {
+    work.detection_steps.emplace_back(track.last_range, total);
+    for (const DetectionWeight& w : work.association.track_weights[i]) {
+      work.unclaimed_by_confirmed[w.detection] -= w.probability * existence;
+    }
+  }
+  // Below 1: the table refuses existence 1, which would leave a miss no weight.
+  track.existence = std::min(existence, kMaxExistence);
+  if (work.hit[work.live[i]]) track.last_range = work.ranges[best_detection];
+}
 
-  // Resurrect dormant tracks with the detections no live track claimed.
-  std::vector<bool> used(z.size(), false);
+absl::Status Tracker::ResurrectDormant(StepWork& work) const {
+  const auto& management = config_.management();
+  work.used.assign(work.z.size(), 0);
   std::vector<int> unclaimed;
-  for (size_t j = 0; j < z.size(); ++j) {
-    if (association.claimed[j] < management.hit_probability()) unclaimed.push_back(static_cast<int>(j));
-    else used[j] = true;
-  }
-  if (!dormant.empty() && !unclaimed.empty()) {
-    std::vector<const Track*> dormant_tracks;
-    for (int k : dormant) dormant_tracks.push_back(&next[k]);
-    const HypothesisTable dormant_table =
-        hypothesiser_.GateDormant(t_ns, dormant_tracks, z, unclaimed);
-    absl::StatusOr<Association> revived_or = resurrector_.Associate(dormant_table);
-    if (!revived_or.ok()) return AsInternal(revived_or.status());
-    UAVTRACK_RETURN_IF_ERROR(CheckAssociation(*revived_or, dormant_table));
-    const Association& revived = *revived_or;
-    for (size_t i = 0; i < dormant.size(); ++i) {
-      if (revived.track_weights[i].empty()) continue;
-      const int j = unclaimed[revived.track_weights[i].front().detection];
-      Track& track = next[dormant[i]];
-      Resurrect(track, initiator_.StartState(z[j]));
-      track.anchor_position = z[j];
-      track.anchor_t_ns = t_ns;
-      hit[dormant[i]] = true;
-      used[j] = true;
-      ++stats.resurrections;
+  for (size_t j = 0; j < work.z.size(); ++j) {
+    if (work.association.claimed[j] < management.hit_probability()) {
+      unclaimed.push_back(static_cast<int>(j));
+    } else {
+      work.used[j] = 1;
     }
   }
+  if (work.dormant.empty() || unclaimed.empty()) return absl::OkStatus();
+  std::vector<const Track*> dormant_tracks;
+  for (int k : work.dormant) dormant_tracks.push_back(&work.tracks[k]);
+  const HypothesisTable table = hypothesiser_.GateDormant(work.t_ns, dormant_tracks, work.z, unclaimed);
+  absl::StatusOr<Association> revived_or = resurrector_.Associate(table);
+  if (!revived_or.ok()) return AsInternal(revived_or.status());
+  UAVTRACK_RETURN_IF_ERROR(CheckAssociation(*revived_or, table));
+  const Association& revived = *revived_or;
+  for (size_t i = 0; i < work.dormant.size(); ++i) {
+    if (revived.track_weights[i].empty()) continue;
+    const int j = unclaimed[revived.track_weights[i].front().detection];
+    Track& track = work.tracks[work.dormant[i]];
+    Resurrect(track, initiator_.StartState(work.z[j]));
+    track.anchor_position = work.z[j];
+    track.anchor_t_ns = work.t_ns;
+    track.existence = config_.jipda().initial_existence();
+    track.last_range = work.ranges[j];
+    work.hit[work.dormant[i]] = 1;
+    work.used[j] = 1;
+    ++work.stats.resurrections;
+  }
+  return absl::OkStatus();
+}
 
-  // Life cycle; drop the deleted and the failed.
-  size_t kept = 0;  // next[0, kept) are the survivors so far
-  for (size_t k = 0; k < next.size(); ++k) {
-    if (failed[k]) {
-      ++stats.filter_failures;
-      ++stats.tracks_deleted;
+LifecycleDecision Tracker::Advance(Track& track, int64_t t_ns) const {
+  return by_existence_ ? AdvanceLifecycleByExistence(track, t_ns, config_.management(), config_.jipda())
+                       : AdvanceLifecycle(track, t_ns, config_.management());
+}
+
+// Life cycle; drop the deleted and the failed.
+void Tracker::AdvanceLifecycles(StepWork& work) const {
+  size_t kept = 0;  // tracks[0, kept) are the survivors so far
+  for (size_t k = 0; k < work.tracks.size(); ++k) {
+    if (work.failed[k]) {
+      ++work.stats.filter_failures;
+      ++work.stats.tracks_deleted;
       continue;
     }
-    Track& track = next[k];
+    Track& track = work.tracks[k];
     const TrackStatus before = track.status;
-    RecordStep(track, hit[k], t_ns);
-    if (AdvanceLifecycle(track, t_ns, management) == LifecycleDecision::kDelete) {
-      ++stats.tracks_deleted;
+    RecordStep(track, work.hit[k], work.t_ns);
+    if (Advance(track, work.t_ns) == LifecycleDecision::kDelete) {
+      ++work.stats.tracks_deleted;
       continue;
     }
     if (before == TrackStatus::kTentative && track.status == TrackStatus::kConfirmed) {
-      ++stats.tracks_confirmed;
+      ++work.stats.tracks_confirmed;
     }
-    if (kept != k) next[kept] = std::move(track);
+    if (kept != k) work.tracks[kept] = std::move(track);
     ++kept;
   }
-  next.resize(kept);
+  work.tracks.resize(kept);
+}
 
-  // Start tracks from what is left.
+// Start tracks from what is left.
+void Tracker::Initiate(absl::Span<const Detection> detections, StepWork& work) const {
   std::vector<int> candidates;
-  for (size_t j = 0; j < z.size(); ++j) {
-    if (!used[j]) candidates.push_back(source[j]);
+  for (size_t j = 0; j < work.z.size(); ++j) {
+    if (!work.used[j]) candidates.push_back(work.source[j]);
   }
   std::vector<Eigen::Vector3d> existing;
-  existing.reserve(next.size());
-  for (const Track& track : next) {
-    existing.push_back(filter::FuseImm(track.state).mean.head<3>());
-  }
-  const int capacity = std::max(0, management.max_tracks() - static_cast<int>(next.size()));
-  InitiationResult started =
-      initiator_.Initiate(t_ns, detections, candidates, existing, capacity, &next_id);
-  stats.dropped_by_track_limit += started.dropped_by_limit;
+  existing.reserve(work.tracks.size());
+  for (const Track& track : work.tracks) existing.push_back(filter::FuseImm(track.state).mean.head<3>());
+  const int capacity = std::max(0, config_.management().max_tracks() - static_cast<int>(work.tracks.size()));
+  InitiationResult started = initiator_.Initiate(work.t_ns, detections, candidates, existing, capacity, &work.next_id);
+  work.stats.dropped_by_track_limit += started.dropped_by_limit;
   for (Track& track : started.tracks) {
-    ++stats.tracks_started;
+    ++work.stats.tracks_started;
+    track.existence = config_.jipda().initial_existence();
     // A one-hit confirmation rule confirms at once.
-    if (AdvanceLifecycle(track, t_ns, management) == LifecycleDecision::kKeep) {
-      if (track.status == TrackStatus::kConfirmed) ++stats.tracks_confirmed;
-      next.push_back(std::move(track));
+    if (Advance(track, work.t_ns) == LifecycleDecision::kKeep) {
+      if (track.status == TrackStatus::kConfirmed) ++work.stats.tracks_confirmed;
+      work.tracks.push_back(std::move(track));
     } else {
-      ++stats.tracks_deleted;
+      ++work.stats.tracks_deleted;
     }
   }
+}
 
-  // Commit.
-  tracks_ = std::move(next);
-  stats_ = stats;
-  next_id_ = next_id;
-  if (!started_) first_t_ns_ = t_ns;
+void Tracker::Commit(StepWork& work) {
+  tracks_ = std::move(work.tracks);
+  stats_ = work.stats;
+  next_id_ = work.next_id;
+  if (!started_) first_t_ns_ = work.t_ns;
   started_ = true;
-  last_t_ns_ = t_ns;
+  last_t_ns_ = work.t_ns;
+  if (!by_existence_) return;
+  for (const auto& [range, detected] : work.detection_steps) detection_probability_.Observe(range, detected);
+  for (size_t j = 0; j < work.z.size(); ++j) clutter_map_.Add(work.z[j], work.unclaimed_by_confirmed[j]);
+  clutter_map_.EndStep();
+}
+
+absl::StatusOr<std::vector<TrackEstimate>> Tracker::Step(int64_t t_ns, absl::Span<const Detection> detections) {
+  UAVTRACK_RETURN_IF_ERROR(CheckStep(t_ns, detections.size()));
+  StepWork work;
+  work.t_ns = t_ns;
+  work.dt_s = started_ ? static_cast<double>(t_ns - last_t_ns_) / kNsPerS : 0.0;
+  work.stats = stats_;
+  work.next_id = next_id_;
+  work.tracks.reserve(tracks_.size() + std::min<size_t>(detections.size(),
+                                                        static_cast<size_t>(config_.management().max_tracks())));
+  Expire(work);
+  ++work.stats.steps;
+  work.stats.detections += static_cast<int64_t>(detections.size());
+  ScreenDetections(detections, work);
+  Predict(work);
+  UAVTRACK_RETURN_IF_ERROR(AssociateAndUpdate(work));
+  UAVTRACK_RETURN_IF_ERROR(ResurrectDormant(work));
+  AdvanceLifecycles(work);
+  Initiate(detections, work);
+  Commit(work);
 
   std::vector<TrackEstimate> out;
   out.reserve(tracks_.size());

@@ -1,15 +1,23 @@
 // The multi-UAV tracker (paper Sec. III-C): detections of one step in, the
-// tracks out. It composes the components of lib/track, each with one job:
+// tracks out. Step composes the components of lib/track, each with one job,
+// in these phases (one private function each):
 //   expire    tracks by time since their last hit (track_lifecycle.h);
-//   predict   every live track's IMM filter to the step's time (lib/filter);
-//   gate      detections against the predictions (Hypothesiser);
-//   associate gated pairs, Hungarian or JPDA (DataAssociator);
-//   update    each live track with its weighted detections (ImmUpdate);
+//   predict   every live track's IMM filter to the step's time (lib/filter),
+//             and its existence by the survival chain (JIPDA);
+//   associate gate detections against the predictions (Hypothesiser), with
+//             P_D at each track's range and the clutter density at each
+//             detection for JIPDA, associate them (DataAssociator: Hungarian,
+//             JPDA, JIPDA or JIPDA*), and update each live track with its
+//             weighted detections (ImmUpdate);
 //   resurrect dormant tracks with unclaimed detections near their last
 //             known position, inside the wider dormant gate (Hungarian),
-//             on probation until M of N hits confirm them again;
-//   advance   every track's life cycle (track_lifecycle.h);
-//   initiate  tracks from the detections still unclaimed (TrackInitiator).
+//             on probation until they are confirmed again;
+//   life cycle every track's: M of N and a clock, or existence for JIPDA
+//             (track_lifecycle.h);
+//   initiate  tracks from the detections still unclaimed (TrackInitiator);
+//   commit    the step's tracks and counters, and what JIPDA learns from
+//             them: P_D by range (range_detection_probability.h) and the
+//             clutter map (clutter_map.h).
 //
 // All state lives in the object: trackers are independent and may run in
 // parallel threads (one tracker is not safe for concurrent Steps). The same
@@ -26,10 +34,13 @@
 #include "lib/core/detection.h"
 #include "lib/core/track_estimate.h"
 #include "lib/track/data_associator.h"
+#include "lib/track/clutter_map.h"
 #include "lib/track/hungarian_associator.h"
 #include "lib/track/hypothesiser.h"
+#include "lib/track/range_detection_probability.h"
 #include "lib/track/track.h"
 #include "lib/track/track_initiator.h"
+#include "lib/track/track_lifecycle.h"
 #include "lib/track/tracker_config.h"
 
 namespace uavtrack::track {
@@ -49,6 +60,7 @@ struct TrackerStats {
   int64_t tracks_deleted = 0;
   int64_t jpda_approximated_clusters = 0;
   double jpda_max_error_bound = 0.0;
+  int64_t jipda_unpruned_clusters = 0;  // JIPDA*: clusters solved as JIPDA
 };
 
 class Tracker {
@@ -70,9 +82,28 @@ class Tracker {
 
   const TrackerStats& stats() const { return stats_; }
   const TrackerConfig& config() const { return config_; }
+  // What JIPDA has learned (unused, at their priors, for the others).
+  const RangeDetectionProbability& detection_probability() const { return detection_probability_; }
+  const ClutterMap& clutter_map() const { return clutter_map_; }
 
  private:
+  // One step's work, built on copies so that an error leaves the tracker
+  // as it was; Commit makes it the tracker's state.
+  struct StepWork;
+
   explicit Tracker(const TrackerConfig& config);
+
+  absl::Status CheckStep(int64_t t_ns, size_t detections) const;
+  void Expire(StepWork& work) const;
+  void ScreenDetections(absl::Span<const Detection> detections, StepWork& work) const;
+  void Predict(StepWork& work) const;
+  absl::Status AssociateAndUpdate(StepWork& work) const;
+  void UpdateTrack(int i, const HypothesisTable& table, StepWork& work) const;
+  absl::Status ResurrectDormant(StepWork& work) const;
+  void AdvanceLifecycles(StepWork& work) const;
+  void Initiate(absl::Span<const Detection> detections, StepWork& work) const;
+  void Commit(StepWork& work);
+  LifecycleDecision Advance(Track& track, int64_t t_ns) const;
 
   TrackEstimate Estimate(const Track& track, int64_t t_ns) const;
 
@@ -83,6 +114,9 @@ class Tracker {
   HungarianAssociator resurrector_;
   TrackInitiator initiator_;
   double confident_gate_;
+  bool by_existence_;  // JIPDA's life cycle and learning
+  RangeDetectionProbability detection_probability_;
+  ClutterMap clutter_map_;
 
   std::vector<Track> tracks_;  // ordered by id
   int64_t next_id_ = 1;

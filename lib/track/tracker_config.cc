@@ -86,6 +86,39 @@ absl::Status ValidateGating(const v1::GatingConfig& g) {
   return absl::OkStatus();
 }
 
+absl::Status ValidateJipda(const v1::JipdaConfig& j) {
+  // Survival 1 would let no track lose existence without a miss; below 0.01
+  // per second no track would survive a tenth of a second unseen.
+  UAVTRACK_RETURN_IF_ERROR(CheckInRange("jipda.survival_per_second", j.survival_per_second(), 0.01, 0.999999));
+  UAVTRACK_RETURN_IF_ERROR(CheckInRange("jipda.delete_existence", j.delete_existence(), 1e-9, 0.5));
+  UAVTRACK_RETURN_IF_ERROR(
+      CheckInRange("jipda.initial_existence", j.initial_existence(), j.delete_existence(), 0.99));
+  UAVTRACK_RETURN_IF_ERROR(
+      CheckInRange("jipda.confirm_existence", j.confirm_existence(), j.initial_existence(), 0.999999));
+  UAVTRACK_RETURN_IF_ERROR(
+      CheckInRange("jipda.dormant_existence", j.dormant_existence(), 1e-9, j.confirm_existence()));
+  UAVTRACK_RETURN_IF_ERROR(CheckInRange("jipda.min_detection_probability", j.min_detection_probability(), 1e-6,
+                                        0.999));
+  UAVTRACK_RETURN_IF_ERROR(CheckInRange("jipda.max_detection_probability", j.max_detection_probability(),
+                                        j.min_detection_probability(), 0.999));
+  UAVTRACK_RETURN_IF_ERROR(CheckInRange("jipda.prior_detection_probability", j.prior_detection_probability(),
+                                        1e-6, 0.999));
+  UAVTRACK_RETURN_IF_ERROR(CheckInRange("jipda.reference_range", j.reference_range(), 0.1, 1e4));
+  UAVTRACK_RETURN_IF_ERROR(CheckInRange("jipda.range_bin", j.range_bin(), 0.1, 1e4));
+  // At most 10,000 bins.
+  UAVTRACK_RETURN_IF_ERROR(CheckInRange("jipda.max_range", j.max_range(), j.range_bin(), 1e4 * j.range_bin()));
+  UAVTRACK_RETURN_IF_ERROR(CheckInRange("jipda.prior_weight", j.prior_weight(), 1e-3, 1e9));
+  UAVTRACK_RETURN_IF_ERROR(
+      CheckInRange("jipda.detection_memory_steps", j.detection_memory_steps(), 1.0, 1e12));
+  UAVTRACK_RETURN_IF_ERROR(CheckInRange("jipda.clutter_cell", j.clutter_cell(), 0.1, 1e3));
+  UAVTRACK_RETURN_IF_ERROR(CheckInRange("jipda.clutter_memory_steps", j.clutter_memory_steps(), 1.0, 1e9));
+  UAVTRACK_RETURN_IF_ERROR(CheckInRange("jipda.min_clutter_density", j.min_clutter_density(), 1e-12, 1e6));
+  UAVTRACK_RETURN_IF_ERROR(CheckIntInRange("jipda.max_clutter_cells", j.max_clutter_cells(), 1, 10000000));
+  UAVTRACK_RETURN_IF_ERROR(CheckIntInRange("jipda.max_exact_side", j.max_exact_side(), 1, 20));
+  UAVTRACK_RETURN_IF_ERROR(CheckIntInRange("jipda.max_star_events", j.max_star_events(), 1, 10000000));
+  return absl::OkStatus();
+}
+
 absl::Status ValidateAssociation(const TrackerConfig& c) {
   if (!v1::AssociationMethod_IsValid(c.association())) {
     return absl::InvalidArgumentError(
@@ -105,7 +138,7 @@ absl::Status ValidateAssociation(const TrackerConfig& c) {
       CheckInRange("jpda.detection_probability", j.detection_probability(), 1e-6, 1.0 - 1e-6));
   UAVTRACK_RETURN_IF_ERROR(CheckInRange("jpda.clutter_density", j.clutter_density(), 1e-12, 1e6));
   UAVTRACK_RETURN_IF_ERROR(CheckIntInRange("jpda.max_exact_side", j.max_exact_side(), 1, 20));
-  return absl::OkStatus();
+  return ValidateJipda(c.jipda());
 }
 
 absl::Status ValidateManagement(const v1::ManagementConfig& m) {
@@ -209,6 +242,8 @@ absl::string_view AssociationMethodName(v1::AssociationMethod method) {
   switch (method) {
     case v1::ASSOCIATION_HUNGARIAN: return "hungarian";
     case v1::ASSOCIATION_JPDA: return "jpda";
+    case v1::ASSOCIATION_JIPDA: return "jipda";
+    case v1::ASSOCIATION_JIPDA_STAR: return "jipda_star";
   }
   return "unknown";
 }
@@ -216,7 +251,10 @@ absl::string_view AssociationMethodName(v1::AssociationMethod method) {
 absl::StatusOr<v1::AssociationMethod> ParseAssociationMethod(absl::string_view name) {
   if (name == "hungarian") return v1::ASSOCIATION_HUNGARIAN;
   if (name == "jpda") return v1::ASSOCIATION_JPDA;
-  return absl::InvalidArgumentError(absl::StrCat("association \"", name, "\": must be hungarian or jpda"));
+  if (name == "jipda") return v1::ASSOCIATION_JIPDA;
+  if (name == "jipda_star") return v1::ASSOCIATION_JIPDA_STAR;
+  return absl::InvalidArgumentError(
+      absl::StrCat("association \"", name, "\": must be hungarian, jpda, jipda or jipda_star"));
 }
 
 }  // namespace uavtrack::track

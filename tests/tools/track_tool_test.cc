@@ -37,7 +37,7 @@ TEST(TrackToolTest, ErrorsNameTheProblemAndExitOne) {
   EXPECT_THAT(r.output, HasSubstr("/nonexistent/log"));
   r = RunCommand(kTrack + " --log /tmp --association greedy");
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_THAT(r.output, HasSubstr("must be hungarian or jpda"));
+  EXPECT_THAT(r.output, HasSubstr("must be hungarian, jpda, jipda or jipda_star"));
   const std::string dir = testing_util::MakeTempDir();
   const std::string bad = dir + "/bad.txtpb";
   ASSERT_TRUE(io::WriteTextFileAtomically(bad, "motion { q_low: 0 }\n").ok());
