@@ -36,7 +36,7 @@ uavtrack_test(detect_test
   DEPS uavtrack_detect uavtrack_testing_pcl)
 
 uavtrack_test(assign_test
-  SOURCES assign/linear_assignment_test.cc assign/jpda_marginals_test.cc
+  SOURCES assign/linear_assignment_test.cc assign/jpda_marginals_test.cc assign/jpda_star_test.cc
   DEPS uavtrack_assign)
 
 uavtrack_test(eval_test
@@ -116,6 +116,9 @@ uavtrack_test(track_test
     track/hypothesiser_test.cc
     track/hungarian_associator_test.cc
     track/jpda_associator_test.cc
+    track/jipda_associator_test.cc
+    track/jipda_models_test.cc
+    track/proximity_test.cc
     track/track_lifecycle_test.cc
     track/track_initiator_test.cc
     track/tracker_test.cc

@@ -6,8 +6,10 @@
 // after scan, while the open sky gives almost none. A constant lambda either
 // lets recurring clutter confirm tracks (too low there) or makes a real
 // target's single returns worthless (too high elsewhere). So each cubic cell
-// of `clutter_cell` metres counts the detections that no confirmed track
-// claims (fractionally: 1 minus the probability that one does), with an
+// of `clutter_cell` metres counts the detections that no track claims
+// (fractionally: 1 minus the probability, existence included, that one
+// does; a target's own detections count once its track's existence is
+// high, a passing clutter track's barely at all), with an
 // exponential memory of clutter_memory_steps steps; the density is the
 // cell's rate per step over its volume, never below min_clutter_density.
 // Bounded: at most max_clutter_cells cells, the one with the smallest count

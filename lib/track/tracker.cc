@@ -111,10 +111,10 @@ struct Tracker::StepWork {
   std::vector<filter::ImmPrediction> predictions;  // per live track
   Association association;  // of the live tracks
   std::vector<char> used;   // per detection: claimed or resurrecting
+  std::vector<char> resurrecting;  // per detection: found a dormant track
   // JIPDA's learning, applied at commit: the confirmed tracks' (range,
-  // detected) steps and each detection's weight unclaimed by them.
+  // detected) steps.
   std::vector<std::pair<double, double>> detection_steps;
-  std::vector<double> unclaimed_by_confirmed;
 };
 
 absl::Status Tracker::CheckStep(int64_t t_ns, size_t detections) const {
@@ -212,7 +212,6 @@ absl::Status Tracker::AssociateAndUpdate(StepWork& work) const {
   work.stats.jpda_approximated_clusters += work.association.approximated_clusters;
   work.stats.jpda_max_error_bound = std::max(work.stats.jpda_max_error_bound, work.association.error_bound);
   work.stats.jipda_unpruned_clusters += work.association.unpruned_clusters;
-  if (by_existence_) work.unclaimed_by_confirmed.assign(work.z.size(), 1.0);
   for (size_t i = 0; i < work.live.size(); ++i) UpdateTrack(static_cast<int>(i), table, work);
   return absl::OkStatus();
 }
@@ -249,12 +248,7 @@ void Tracker::UpdateTrack(int i, const HypothesisTable& table, StepWork& work) c
   }
   if (!by_existence_) return;
   const double existence = work.association.existence[i];
-  if (track.status == TrackStatus::kConfirmed) {
-    work.detection_steps.emplace_back(track.last_range, total);
-    for (const DetectionWeight& w : work.association.track_weights[i]) {
-      work.unclaimed_by_confirmed[w.detection] -= w.probability * existence;
-    }
-  }
+  if (track.status == TrackStatus::kConfirmed) work.detection_steps.emplace_back(track.last_range, total);
   // Below 1: the table refuses existence 1, which would leave a miss no weight.
   track.existence = std::min(existence, kMaxExistence);
   if (work.hit[work.live[i]]) track.last_range = work.ranges[best_detection];
@@ -263,6 +257,7 @@ void Tracker::UpdateTrack(int i, const HypothesisTable& table, StepWork& work) c
 absl::Status Tracker::ResurrectDormant(StepWork& work) const {
   const auto& management = config_.management();
   work.used.assign(work.z.size(), 0);
+  work.resurrecting.assign(work.z.size(), 0);
   std::vector<int> unclaimed;
   for (size_t j = 0; j < work.z.size(); ++j) {
     if (work.association.claimed[j] < management.hit_probability()) {
@@ -286,10 +281,11 @@ absl::Status Tracker::ResurrectDormant(StepWork& work) const {
     Resurrect(track, initiator_.StartState(work.z[j]));
     track.anchor_position = work.z[j];
     track.anchor_t_ns = work.t_ns;
-    track.existence = config_.jipda().initial_existence();
+    track.existence = config_.jipda().resurrection_existence();
     track.last_range = work.ranges[j];
     work.hit[work.dormant[i]] = 1;
     work.used[j] = 1;
+    work.resurrecting[j] = 1;
     ++work.stats.resurrections;
   }
   return absl::OkStatus();
@@ -359,7 +355,13 @@ void Tracker::Commit(StepWork& work) {
   last_t_ns_ = work.t_ns;
   if (!by_existence_) return;
   for (const auto& [range, detected] : work.detection_steps) detection_probability_.Observe(range, detected);
-  for (size_t j = 0; j < work.z.size(); ++j) clutter_map_.Add(work.z[j], work.unclaimed_by_confirmed[j]);
+  // A detection is clutter with the probability that no track took it (the
+  // association's joint probabilities, existence included); one that found
+  // a dormant track again is not.
+  for (size_t j = 0; j < work.z.size(); ++j) {
+    if (work.resurrecting[j]) continue;
+    clutter_map_.Add(work.z[j], 1.0 - std::min(1.0, work.association.claimed[j]));
+  }
   clutter_map_.EndStep();
 }
 
