@@ -55,6 +55,10 @@ ABSL_FLAG(std::string, family_report_seeds, "101-125",
           "Seeds the families are reported on, never used for tuning (same syntax); with --quick: 101,102.");
 ABSL_FLAG(std::string, family_presets, "SM,SM_L3,S1,MR,B_s",
           "Detector presets run on the families, the sparse-regime ones beside the paper's.");
+ABSL_FLAG(std::string, associations, "hungarian,jpda,jipda,jipda_star",
+          "Association methods every tracking run is repeated with (the flight, the tracking scenarios, the "
+          "families): the paper's two (M of N) beside JIPDA and JIPDA* (existence). Table III shows the first "
+          "two; the comparison section and families.md all of them.");
 ABSL_FLAG(std::string, tracker_config, "",
           "Tracker config file (protobuf text or JSON TrackerConfig) for every tracking run; its association "
           "method is overridden per run. Empty: defaults.");
@@ -130,6 +134,21 @@ class Progress {
   std::mutex mutex_;
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
+
+absl::StatusOr<std::vector<v1::AssociationMethod>> AssociationsFromFlags() {
+  std::vector<v1::AssociationMethod> methods;
+  for (absl::string_view name : absl::StrSplit(absl::GetFlag(FLAGS_associations), ',', absl::SkipEmpty())) {
+    absl::StatusOr<v1::AssociationMethod> method = track::ParseAssociationMethod(name);
+    if (!method.ok()) return absl::InvalidArgumentError(absl::StrCat("--associations: ", method.status().message()));
+    methods.push_back(*method);
+  }
+  for (v1::AssociationMethod paper : {v1::ASSOCIATION_HUNGARIAN, v1::ASSOCIATION_JPDA}) {
+    if (std::find(methods.begin(), methods.end(), paper) == methods.end()) {
+      return absl::InvalidArgumentError("--associations: must include hungarian and jpda (Table III)");
+    }
+  }
+  return methods;
+}
 
 absl::StatusOr<track::TrackerConfig> TrackerConfigFromFlags() {
   if (absl::GetFlag(FLAGS_tracker_config).empty()) return track::TrackerConfig();
@@ -228,6 +247,7 @@ absl::Status RunFamilies(const std::string& out, const std::string& command, boo
                                                                     : absl::GetFlag(FLAGS_family_report_seeds)));
   UAVTRACK_ASSIGN_OR_RETURN(options.detectors, FamilyDetectors());
   options.tracker = tracker;
+  UAVTRACK_ASSIGN_OR_RETURN(options.associations, AssociationsFromFlags());
   options.mocap_dir = absl::GetFlag(FLAGS_mocap_dir);
   options.num_scans = scans;
   options.jobs = jobs;
@@ -262,6 +282,7 @@ absl::Status Run(const std::string& command) {
   if (jobs == 0) jobs = std::max(1u, std::thread::hardware_concurrency());
 
   UAVTRACK_ASSIGN_OR_RETURN(const track::TrackerConfig tracker, TrackerConfigFromFlags());
+  UAVTRACK_ASSIGN_OR_RETURN(const std::vector<v1::AssociationMethod> associations, AssociationsFromFlags());
   UAVTRACK_RETURN_IF_ERROR(track::ValidateTrackerConfig(tracker));
   UAVTRACK_ASSIGN_OR_RETURN(std::vector<experiment::NamedDetector> flight_detectors, experiment::TableIDetectors());
   UAVTRACK_ASSIGN_OR_RETURN(const std::vector<experiment::NamedDetector> sweep, experiment::MinPtsSweepDetectors());
@@ -286,7 +307,7 @@ absl::Status Run(const std::string& command) {
     o.log_dir = absl::StrCat(out, "/logs/", names[i]);
     o.seed = absl::GetFlag(FLAGS_seed);
     o.detectors = i == 0 ? flight_detectors : tracking_detectors;
-    if (i > 0) o.associations = {v1::ASSOCIATION_HUNGARIAN, v1::ASSOCIATION_JPDA};
+    o.associations = associations;
     o.tracker = tracker;
     o.progress = [&progress, i](const std::string& phase, size_t done, size_t total) {
       progress.Update(i, phase, done, total);

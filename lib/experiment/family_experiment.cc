@@ -65,7 +65,7 @@ absl::StatusOr<FamilyScenarioResult> RunJob(const Job& job, const FamilyExperime
   FamilyRunOptions run;
   run.noise_seed = job.seed;
   run.detectors = options.detectors;
-  run.associations = {v1::ASSOCIATION_HUNGARIAN, v1::ASSOCIATION_JPDA};
+  run.associations = options.associations;
   run.tracker = options.tracker;
   run.hovers = std::move(hovers);
   UAVTRACK_ASSIGN_OR_RETURN(result.run, RunFamilyScenario(std::move(spec), run));

@@ -31,6 +31,8 @@ struct FamilyExperimentOptions {
   bool paper_scenarios = true;             // the paper's five, seed = the first report seed
   std::vector<NamedDetector> detectors;
   track::TrackerConfig tracker;
+  // Every detector's detections are tracked with each of these.
+  std::vector<v1::AssociationMethod> associations = {v1::ASSOCIATION_HUNGARIAN, v1::ASSOCIATION_JPDA};
   std::string mocap_dir;
   int num_scans = 0;                       // 0: each scenario's own length
   int jobs = 1;

@@ -33,7 +33,7 @@ const char* SetName(SeedSet set) { return set == SeedSet::kTuning ? "tuning" : "
 std::string F3(double v) { return absl::StrFormat("%.3f", v); }
 
 // Adds one scenario's figures for detector `d` to `score`.
-void AddScenario(const FamilyRun& run, size_t d, FamilyScore& score, std::array<int, 2>& tracked) {
+void AddScenario(const FamilyRun& run, size_t d, FamilyScore& score) {
   const FamilyDetection& det = run.detection[d];
   ++score.scenarios;
   score.tp += det.metrics.tp;
@@ -45,26 +45,49 @@ void AddScenario(const FamilyRun& run, size_t d, FamilyScore& score, std::array<
   score.early_scans += det.early_scans;
   for (const FamilyTracking& t : run.tracking) {
     if (t.detector != det.detector) continue;
-    const int k = t.association == v1::ASSOCIATION_HUNGARIAN ? 0 : 1;
-    FamilyTrackingScore& s = k == 0 ? score.hungarian : score.jpda;
+    auto it = std::find_if(score.tracking.begin(), score.tracking.end(),
+                           [&t](const FamilyTrackingScore& s) { return s.association == t.association; });
+    if (it == score.tracking.end()) {
+      score.tracking.push_back({});
+      score.tracking.back().association = t.association;
+      it = score.tracking.end() - 1;
+    }
+    FamilyTrackingScore& s = *it;
+    ++s.runs;
     s.mota += t.mot.mota;
     s.idf1 += t.mot.idf1;
     s.id_switches += t.mot.id_switches;
     s.false_tracks += t.false_tracks;
     s.minutes += run.duration_s / 60.0;
-    ++tracked[k];
   }
 }
 
-void FinishMeans(FamilyScore& score, const std::array<int, 2>& tracked) {
-  if (tracked[0] > 0) {
-    score.hungarian.mota /= tracked[0];
-    score.hungarian.idf1 /= tracked[0];
+void FinishMeans(FamilyScore& score) {
+  for (FamilyTrackingScore& s : score.tracking) {
+    s.mota /= s.runs;
+    s.idf1 /= s.runs;
   }
-  if (tracked[1] > 0) {
-    score.jpda.mota /= tracked[1];
-    score.jpda.idf1 /= tracked[1];
+}
+
+// Short names for table columns: H, J, JI, JI*.
+std::string Abbreviation(v1::AssociationMethod method) {
+  switch (method) {
+    case v1::ASSOCIATION_HUNGARIAN: return "H";
+    case v1::ASSOCIATION_JPDA: return "J";
+    case v1::ASSOCIATION_JIPDA: return "JI";
+    case v1::ASSOCIATION_JIPDA_STAR: return "JI*";
   }
+  return std::string(track::AssociationMethodName(method));
+}
+
+std::string DisplayName(v1::AssociationMethod method) {
+  switch (method) {
+    case v1::ASSOCIATION_HUNGARIAN: return "Hungarian";
+    case v1::ASSOCIATION_JPDA: return "JPDA";
+    case v1::ASSOCIATION_JIPDA: return "JIPDA";
+    case v1::ASSOCIATION_JIPDA_STAR: return "JIPDA*";
+  }
+  return std::string(track::AssociationMethodName(method));
 }
 
 // Scores per (group, set, detector) of the scenarios `include` accepts,
@@ -72,7 +95,6 @@ void FinishMeans(FamilyScore& score, const std::array<int, 2>& tracked) {
 template <typename Include, typename GroupOf>
 std::vector<FamilyScore> Score(const FamilyExperimentResults& results, Include include, GroupOf group_of) {
   std::vector<FamilyScore> scores;
-  std::vector<std::array<int, 2>> tracked;
   std::map<std::tuple<std::string, int, std::string>, size_t> index;
   for (const FamilyScenarioResult& s : results.scenarios) {
     if (!include(s)) continue;
@@ -84,12 +106,11 @@ std::vector<FamilyScore> Score(const FamilyExperimentResults& results, Include i
         score.group = group_of(s);
         score.set = s.set;
         score.detector = s.run.detection[d].detector;
-        tracked.push_back({0, 0});
       }
-      AddScenario(s.run, d, scores[it->second], tracked[it->second]);
+      AddScenario(s.run, d, scores[it->second]);
     }
   }
-  for (size_t i = 0; i < scores.size(); ++i) FinishMeans(scores[i], tracked[i]);
+  for (FamilyScore& score : scores) FinishMeans(score);
   std::stable_sort(scores.begin(), scores.end(),
                    [](const FamilyScore& a, const FamilyScore& b) { return a.set < b.set; });
   return scores;
@@ -113,15 +134,22 @@ std::string TrackingTable(const std::vector<FamilyScore>& scores, SeedSet set) {
   for (const FamilyScore& s : scores) {
     if (s.set != set) continue;
     std::vector<std::string> row = {s.group, s.detector};
-    for (const FamilyTrackingScore* t : {&s.hungarian, &s.jpda}) {
-      row.insert(row.end(), {F3(t->mota), F3(t->idf1), absl::StrCat(t->id_switches),
-                             absl::StrFormat("%.2f", t->false_tracks_per_minute())});
+    for (const FamilyTrackingScore& t : s.tracking) {
+      row.insert(row.end(), {F3(t.mota), F3(t.idf1), absl::StrCat(t.id_switches),
+                             absl::StrFormat("%.2f", t.false_tracks_per_minute())});
     }
     rows.push_back(std::move(row));
   }
-  return report::MarkdownTable({"group", "detector", "MOTA H", "IDF1 H", "IDSW H", "false tracks / min H", "MOTA J",
-                                "IDF1 J", "IDSW J", "false tracks / min J"},
-                               rows);
+  std::vector<std::string> header = {"group", "detector"};
+  for (const FamilyScore& s : scores) {
+    if (s.set != set || s.tracking.empty()) continue;
+    for (const FamilyTrackingScore& t : s.tracking) {
+      const std::string a = Abbreviation(t.association);
+      header.insert(header.end(), {"MOTA " + a, "IDF1 " + a, "IDSW " + a, "false tracks / min " + a});
+    }
+    break;
+  }
+  return report::MarkdownTable(header, rows);
 }
 
 
@@ -209,16 +237,17 @@ std::string TrackingBars(const std::vector<FamilyScore>& scores, const std::vect
   std::string out;
   const FamilyScore* pooled = Find(all, kAllFamilies, SeedSet::kReport, detector);
   if (pooled == nullptr) return out;
-  for (const auto& [name, pick] : {std::make_pair("Hungarian", &FamilyScore::hungarian),
-                                   std::make_pair("JPDA", &FamilyScore::jpda)}) {
-    const FamilyTrackingScore& t = (*pooled).*pick;
+  for (size_t k = 0; k < pooled->tracking.size(); ++k) {
+    const FamilyTrackingScore& t = pooled->tracking[k];
+    const std::string name = DisplayName(t.association);
     double worst_mota = 1.0, worst_idf1 = 1.0;
     std::string worst_family;
     for (const FamilyScore& s : scores) {
       if (s.set != SeedSet::kReport || s.detector != detector || s.group == kPaperScenarioGroup) continue;
-      if ((s.*pick).mota < worst_mota) worst_family = s.group;
-      worst_mota = std::min(worst_mota, (s.*pick).mota);
-      worst_idf1 = std::min(worst_idf1, (s.*pick).idf1);
+      if (k >= s.tracking.size()) continue;
+      if (s.tracking[k].mota < worst_mota) worst_family = s.group;
+      worst_mota = std::min(worst_mota, s.tracking[k].mota);
+      worst_idf1 = std::min(worst_idf1, s.tracking[k].idf1);
     }
     absl::StrAppendFormat(&out,
                           "- %s: mean MOTA %.3f %s, mean IDF1 %.3f %s (bars %.2f); lowest family MOTA %.3f (%s), "

@@ -24,6 +24,8 @@
 namespace uavtrack::experiment {
 
 struct FamilyTrackingScore {
+  v1::AssociationMethod association = v1::ASSOCIATION_HUNGARIAN;
+  int runs = 0;
   double mota = 0.0;  // mean over the scenarios
   double idf1 = 0.0;
   int64_t id_switches = 0;
@@ -39,7 +41,8 @@ struct FamilyScore {
   int scenarios = 0;
   int64_t tp = 0, fp = 0, visible = 0, with_return = 0, scans = 0;
   int64_t early_fp = 0, early_scans = 0;
-  FamilyTrackingScore hungarian, jpda;
+  // One per association run, in the experiment's order.
+  std::vector<FamilyTrackingScore> tracking;
 
   double precision() const;
   double recall() const;

@@ -346,7 +346,8 @@ std::string FormatFindings(const ScenarioRun& flight, const std::vector<Scenario
     for (const ScenarioRun& run : runs) {
       int64_t hungarian = 0, jpda = 0;
       for (const TrackingRun& t : run.tracking) {
-        (t.association == v1::ASSOCIATION_HUNGARIAN ? hungarian : jpda) += t.mot.id_switches;
+        if (t.association == v1::ASSOCIATION_HUNGARIAN) hungarian += t.mot.id_switches;
+        if (t.association == v1::ASSOCIATION_JPDA) jpda += t.mot.id_switches;
       }
       const bool separated = run.name == "sc3-separated";
       holds = holds && (separated ? jpda == hungarian : jpda < hungarian);
@@ -357,6 +358,67 @@ std::string FormatFindings(const ScenarioRun& flight, const std::vector<Scenario
                           "(rule: sums over the detection configs, strictly fewer in each of Sc-I, II, IV, equal "
                           "in Sc-III): %s. %s.\n",
                           Verdict(holds), absl::StrJoin(parts, "; "));
+  }
+  return out;
+}
+
+std::string FormatTrackerComparison(const ScenarioRun& flight, const std::vector<ScenarioRun>& tracking) {
+  std::vector<const ScenarioRun*> runs = {&flight};
+  for (const ScenarioRun& run : tracking) runs.push_back(&run);
+  // The associations in the order they ran.
+  std::vector<v1::AssociationMethod> methods;
+  for (const ScenarioRun* run : runs) {
+    for (const TrackingRun& t : run->tracking) {
+      if (std::find(methods.begin(), methods.end(), t.association) == methods.end()) methods.push_back(t.association);
+    }
+  }
+  if (methods.empty()) return "No tracking runs.\n";
+  std::vector<std::string> header = {"scenario", "det"};
+  for (v1::AssociationMethod m : methods) {
+    const std::string name(track::AssociationMethodName(m));
+    header.insert(header.end(), {name + " MOTA", name + " IDF1", name + " ID"});
+  }
+  std::vector<std::vector<std::string>> rows;
+  for (const ScenarioRun* run : runs) {
+    std::vector<std::string> detectors;
+    for (const TrackingRun& t : run->tracking) {
+      if (std::find(detectors.begin(), detectors.end(), t.detector) == detectors.end()) detectors.push_back(t.detector);
+    }
+    for (const std::string& detector : detectors) {
+      std::vector<std::string> row = {PaperName(run->name), detector};
+      for (v1::AssociationMethod m : methods) {
+        const TrackingRun* t = FindTracking(*run, detector, std::string(track::AssociationMethodName(m)));
+        if (t == nullptr) {
+          row.insert(row.end(), {"-", "-", "-"});
+        } else {
+          row.insert(row.end(), {absl::StrFormat("%.3f", t->mot.mota), absl::StrFormat("%.3f", t->mot.idf1),
+                                 absl::StrCat(t->mot.id_switches)});
+        }
+      }
+      rows.push_back(std::move(row));
+    }
+  }
+  std::string out = report::MarkdownTable(header, rows);
+  // The bars: identity switches summed over the detectors per scenario, and
+  // the mean MOTA over Sc-I, Sc-II and Sc-IV.
+  out += "\nSums over the detectors (identity switches) and means over Sc-I, Sc-II, Sc-IV (MOTA):\n\n";
+  for (v1::AssociationMethod m : methods) {
+    std::vector<std::string> parts;
+    double mota = 0.0;
+    int n = 0;
+    for (const ScenarioRun& run : tracking) {
+      if (run.name == "sc3-separated") continue;
+      int64_t switches = 0;
+      for (const TrackingRun& t : run.tracking) {
+        if (t.association != m) continue;
+        switches += t.mot.id_switches;
+        mota += t.mot.mota;
+        ++n;
+      }
+      parts.push_back(absl::StrFormat("%s %d", PaperName(run.name), switches));
+    }
+    absl::StrAppendFormat(&out, "- %s: identity switches %s; mean MOTA %.3f\n", track::AssociationMethodName(m),
+                          absl::StrJoin(parts, ", "), n > 0 ? mota / n : 0.0);
   }
   return out;
 }
@@ -390,6 +452,11 @@ std::string FormatReport(const ExperimentResults& results) {
   out += FormatPaperTableIII();
   out += "\n### Aggregates, ours beside the paper's\n\n";
   out += FormatAggregates(results.tracking);
+  out += "\n## The trackers compared: M of N beside existence\n\n";
+  out += "The paper's tracker (M-of-N confirmation and a dormancy clock; Hungarian and JPDA) beside track "
+         "existence (JIPDA and JIPDA*: P_D by range and the clutter density learned online; docs/tracking.md), "
+         "on the same detections, the flight included.\n\n";
+  out += FormatTrackerComparison(results.flight, results.tracking);
   out += "\n## The paper's findings, checked\n\n";
   out += FormatFindings(results.flight, results.tracking);
   out += "\n## XY trajectories (the paper's Fig. 3)\n\n";

@@ -38,6 +38,11 @@ std::string FormatMinPtsSweep(const ScenarioRun& flight);
 // is given.
 std::string FormatTrackingDetection(const std::vector<ScenarioRun>& runs);
 
+// Every association on the flight and the tracking scenarios side by side
+// (MOTA, IDF1, identity switches per detector), then per association the
+// identity switches summed per scenario and the mean MOTA over Sc-I, II, IV.
+std::string FormatTrackerComparison(const ScenarioRun& flight, const std::vector<ScenarioRun>& tracking);
+
 // Table III in the paper's layout (rows detector x association, columns
 // scenario), with MOTP and IDF1 added; then the paper's Table III.
 std::string FormatTableIII(const std::vector<ScenarioRun>& runs);

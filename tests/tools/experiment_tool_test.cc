@@ -36,17 +36,19 @@ TEST(ExperimentToolTest, AShortRunWritesTheTablesFiguresLogsAndReport) {
   const std::string report = Read(out + "/report.md");
   for (const char* section : {"## Table I", "### minPts sweep", "## Table III", "### The paper's Table III",
                               "### Aggregates", "## The paper's findings, checked", "## XY trajectories",
-                              "## Why our numbers differ", "quick mode"}) {
+                              "## Why our numbers differ", "quick mode",
+                              "## The trackers compared: M of N beside existence", "- jipda_star: identity switches"}) {
     EXPECT_THAT(report, HasSubstr(section));
   }
-  // 3 detectors x 2 associations x 4 scenarios, plus the header.
+  // 3 detectors x 4 associations (--associations' default) x 4 scenarios,
+  // plus the header.
   const std::vector<std::string> table3 = absl::StrSplit(Read(out + "/table3.csv"), '\n', absl::SkipEmpty());
-  EXPECT_EQ(table3.size(), 25u);
+  EXPECT_EQ(table3.size(), 49u);
   // Table I's 8 configurations and the 8 of the sweep.
   const std::vector<std::string> table1 = absl::StrSplit(Read(out + "/table1.csv"), '\n', absl::SkipEmpty());
   EXPECT_EQ(table1.size(), 17u);
   for (const char* scenario : {"sc1-occlusion", "sc2-crossings", "sc3-separated", "sc4-moderate"}) {
-    for (const char* association : {"hungarian", "jpda"}) {
+    for (const char* association : {"hungarian", "jpda", "jipda", "jipda_star"}) {
       const std::string figure = std::string("figures/") + scenario + "_" + association + ".svg";
       EXPECT_THAT(Read(out + "/" + figure), HasSubstr("</svg>"));
       EXPECT_THAT(report, HasSubstr("](" + figure + ")"));
