@@ -1,10 +1,14 @@
 // Speed of one tracker step against the number of targets (1, 5, 20, 100
 // well-separated targets, 10 m apart, P_D 0.7, clutter 20 % of the target
-// count per frame), for Hungarian and JPDA association. Each measured step
+// count per frame), for each association method. Each measured step
 // follows a 3 s warm-up, so the tracks are confirmed and the step is the
 // steady state: predict, gate, associate, update, life cycle, initiation.
+// Then one fully ambiguous cluster (every track gates every detection)
+// through the JIPDA associator: exact JIPDA up to 10 x 10, JIPDA* (events
+// enumerated) up to 6 x 6.
 // Figures: bench/README.md.
 #include <algorithm>
+#include <random>
 #include <chrono>
 #include <memory>
 #include <vector>
@@ -12,6 +16,7 @@
 #include <benchmark/benchmark.h>
 
 #include "lib/sim/point_targets.h"
+#include "lib/track/jipda_associator.h"
 #include "lib/track/tracker.h"
 
 namespace uavtrack {
@@ -79,6 +84,45 @@ BENCHMARK_CAPTURE(BM_TrackerStep, hungarian, v1::ASSOCIATION_HUNGARIAN)
     ->Arg(1)->Arg(5)->Arg(20)->Arg(100)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_TrackerStep, jpda, v1::ASSOCIATION_JPDA)
     ->Arg(1)->Arg(5)->Arg(20)->Arg(100)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_TrackerStep, jipda, v1::ASSOCIATION_JIPDA)
+    ->Arg(1)->Arg(5)->Arg(20)->Arg(100)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_TrackerStep, jipda_star, v1::ASSOCIATION_JIPDA_STAR)
+    ->Arg(1)->Arg(5)->Arg(20)->Arg(100)->Unit(benchmark::kMicrosecond);
+
+// n tracks x n detections, every pair gated with log-likelihoods drawn in
+// [-4, 2], existence 0.9, P_D 0.6, clutter density 1e-3.
+track::HypothesisTable AmbiguousCluster(int n) {
+  std::mt19937 rng(500 + n);
+  std::uniform_real_distribution<double> log_likelihood(-4.0, 2.0);
+  track::HypothesisTable table;
+  table.tracks = n;
+  table.detections = n;
+  table.gate_probability.assign(n, 0.99);
+  table.existence.assign(n, 0.9);
+  table.detection_probability.assign(n, 0.6);
+  table.clutter_density.assign(n, 1e-3);
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      track::Hypothesis h;
+      h.track = i;
+      h.detection = j;
+      h.mahalanobis_squared = 1.0;
+      h.log_likelihood = log_likelihood(rng);
+      table.gated.push_back(h);
+    }
+  }
+  return table;
+}
+
+void BM_JipdaCluster(benchmark::State& state, bool best_permutation) {
+  const track::HypothesisTable table = AmbiguousCluster(static_cast<int>(state.range(0)));
+  v1::JipdaConfig config;
+  config.set_max_star_events(100000000);
+  const track::JipdaAssociator associator(config, best_permutation);
+  for (auto _ : state) benchmark::DoNotOptimize(associator.Associate(table));
+}
+BENCHMARK_CAPTURE(BM_JipdaCluster, exact, false)->Arg(4)->Arg(8)->Arg(10)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_JipdaCluster, star, true)->DenseRange(2, 6)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace uavtrack

@@ -121,6 +121,7 @@ uavtrack_library(uavtrack_track
     track/jipda_associator.cc
     track/clutter_map.cc
     track/range_detection_probability.cc
+    track/track_existence.cc
     track/track_lifecycle.cc
     track/track_initiator.cc
     track/tracker.cc

@@ -119,6 +119,7 @@ uavtrack_test(track_test
     track/jipda_associator_test.cc
     track/jipda_models_test.cc
     track/proximity_test.cc
+    track/track_existence_test.cc
     track/track_lifecycle_test.cc
     track/track_initiator_test.cc
     track/tracker_test.cc

@@ -35,9 +35,9 @@ double RangeDetectionProbability::At(double range_m) const {
   return Clamp((detections_[bin] + w * Prior(range_m)) / (opportunities_[bin] + w));
 }
 
-void RangeDetectionProbability::Observe(double range_m, double detected) {
+void RangeDetectionProbability::Observe(double range_m, double visible, double detected) {
   const int bin = Bin(range_m);
-  opportunities_[bin] += 1.0;
+  opportunities_[bin] += std::clamp(visible, 0.0, 1.0);
   detections_[bin] += std::clamp(detected, 0.0, 1.0);
   const double memory = config_.detection_memory_steps();
   if (opportunities_[bin] > memory) {

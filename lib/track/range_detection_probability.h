@@ -30,9 +30,10 @@ class RangeDetectionProbability {
   // The prior alone at `range_m`, clamped the same way.
   double Prior(double range_m) const;
 
-  // One step of a track known to exist at `range_m`, detected with
-  // probability `detected` in [0, 1].
-  void Observe(double range_m, double detected);
+  // One step of a track known to exist at `range_m`, visible with
+  // probability `visible` and detected with probability `detected`, both in
+  // [0, 1] (`visible` counts as the opportunity).
+  void Observe(double range_m, double visible, double detected);
 
   int bins() const { return static_cast<int>(opportunities_.size()); }
 

@@ -36,9 +36,11 @@ struct Track {
   bool on_probation = false;
   filter::ImmState dormant_state;
   int64_t dormant_last_hit_ns = 0;
-  // JIPDA: the probability that the track is a target (its existence), and
-  // the range from the sensor of its last detection, where P_D is taken.
+  // JIPDA: the probability that the track is a target (its existence), of
+  // it the part where the target is hidden (track_existence.h), and the
+  // range from the sensor of its last detection, where P_D is taken.
   double existence = 0.0;
+  double hidden_existence = 0.0;
   double last_range = 0.0;
   // The last confident detection (hypothesis.h, anchor_distance).
   Eigen::Vector3d anchor_position = Eigen::Vector3d::Zero();

@@ -6,6 +6,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "lib/core/status_macros.h"
+#include "lib/track/track_existence.h"
 #include "lib/track/track_lifecycle.h"
 
 namespace uavtrack::track {
@@ -112,9 +113,11 @@ struct Tracker::StepWork {
   Association association;  // of the live tracks
   std::vector<char> used;   // per detection: claimed or resurrecting
   std::vector<char> resurrecting;  // per detection: found a dormant track
-  // JIPDA's learning, applied at commit: the confirmed tracks' (range,
-  // detected) steps.
-  std::vector<std::pair<double, double>> detection_steps;
+  // JIPDA's learning, applied at commit: the confirmed tracks' steps.
+  struct DetectionStep {
+    double range, visible, detected;
+  };
+  std::vector<DetectionStep> detection_steps;
 };
 
 absl::Status Tracker::CheckStep(int64_t t_ns, size_t detections) const {
@@ -173,7 +176,6 @@ void Tracker::Predict(StepWork& work) const {
   work.failed.assign(work.tracks.size(), 0);
   work.hit.assign(work.tracks.size(), 0);
   work.predictions.reserve(work.tracks.size());
-  const double survival = std::pow(config_.jipda().survival_per_second(), work.dt_s);
   for (size_t k = 0; k < work.tracks.size(); ++k) {
     Track& track = work.tracks[k];
     if (track.status == TrackStatus::kDormant) {
@@ -185,7 +187,12 @@ void Tracker::Predict(StepWork& work) const {
       work.failed[k] = 1;
       continue;
     }
-    if (by_existence_) track.existence *= survival;
+    if (by_existence_) {
+      const Existence e = PredictExistence({track.existence - track.hidden_existence, track.hidden_existence},
+                                           work.dt_s, config_.jipda());
+      track.existence = e.total();
+      track.hidden_existence = e.hidden;
+    }
     work.live.push_back(static_cast<int>(k));
     work.predictions.push_back(*std::move(prediction));
   }
@@ -197,7 +204,8 @@ absl::Status Tracker::AssociateAndUpdate(StepWork& work) const {
   HypothesisTable table = hypothesiser_.Gate(work.t_ns, live_tracks, work.predictions, work.z);
   if (by_existence_) {
     for (const Track* track : live_tracks) {
-      table.existence.push_back(track->existence);
+      // Only the visible part can be detected.
+      table.existence.push_back(track->existence - track->hidden_existence);
       table.detection_probability.push_back(detection_probability_.At(track->last_range));
     }
     for (const Eigen::Vector3d& z : work.z) table.clutter_density.push_back(clutter_map_.Density(z));
@@ -247,10 +255,17 @@ void Tracker::UpdateTrack(int i, const HypothesisTable& table, StepWork& work) c
     }
   }
   if (!by_existence_) return;
-  const double existence = work.association.existence[i];
-  if (track.status == TrackStatus::kConfirmed) work.detection_steps.emplace_back(track.last_range, total);
+  const Existence predicted{track.existence - track.hidden_existence, track.hidden_existence};
+  // P_D is learned where the target is visible: the step counts for the
+  // prior probability of that.
+  if (track.status == TrackStatus::kConfirmed && predicted.total() > 0.0) {
+    work.detection_steps.push_back({track.last_range, predicted.visible / predicted.total(), total});
+  }
+  const Existence e = UpdateExistence(predicted, work.association.existence[i], total,
+                                      table.detection_probability[i], table.gate_probability[i]);
   // Below 1: the table refuses existence 1, which would leave a miss no weight.
-  track.existence = std::min(existence, kMaxExistence);
+  track.existence = std::min(e.total(), kMaxExistence);
+  track.hidden_existence = std::min(e.hidden, track.existence);
   if (work.hit[work.live[i]]) track.last_range = work.ranges[best_detection];
 }
 
@@ -282,6 +297,7 @@ absl::Status Tracker::ResurrectDormant(StepWork& work) const {
     track.anchor_position = work.z[j];
     track.anchor_t_ns = work.t_ns;
     track.existence = config_.jipda().resurrection_existence();
+    track.hidden_existence = 0.0;
     track.last_range = work.ranges[j];
     work.hit[work.dormant[i]] = 1;
     work.used[j] = 1;
@@ -354,7 +370,9 @@ void Tracker::Commit(StepWork& work) {
   started_ = true;
   last_t_ns_ = work.t_ns;
   if (!by_existence_) return;
-  for (const auto& [range, detected] : work.detection_steps) detection_probability_.Observe(range, detected);
+  for (const StepWork::DetectionStep& d : work.detection_steps) {
+    detection_probability_.Observe(d.range, d.visible, d.detected);
+  }
   // A detection is clutter with the probability that no track took it (the
   // association's joint probabilities, existence included); one that found
   // a dormant track again is not.

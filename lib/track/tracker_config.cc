@@ -116,6 +116,8 @@ absl::Status ValidateJipda(const v1::JipdaConfig& j) {
   UAVTRACK_RETURN_IF_ERROR(CheckIntInRange("jipda.max_clutter_cells", j.max_clutter_cells(), 1, 10000000));
   UAVTRACK_RETURN_IF_ERROR(CheckIntInRange("jipda.max_exact_side", j.max_exact_side(), 1, 20));
   UAVTRACK_RETURN_IF_ERROR(CheckIntInRange("jipda.max_star_events", j.max_star_events(), 1, 10000000));
+  UAVTRACK_RETURN_IF_ERROR(CheckInRange("jipda.hide_rate", j.hide_rate(), 0.0, 1e3));
+  UAVTRACK_RETURN_IF_ERROR(CheckInRange("jipda.reappear_rate", j.reappear_rate(), 0.0, 1e3));
   UAVTRACK_RETURN_IF_ERROR(CheckInRange("jipda.resurrection_existence", j.resurrection_existence(),
                                         j.delete_existence(), 0.99));
   return absl::OkStatus();

@@ -31,8 +31,8 @@ TEST(RangeDetectionProbabilityTest, LearnsTheObservedRatePerBin) {
   std::mt19937_64 rng(5);
   std::bernoulli_distribution far(0.25), near(0.8);
   for (int k = 0; k < 5000; ++k) {
-    pd.Observe(31.0, far(rng) ? 1.0 : 0.0);
-    pd.Observe(8.0, near(rng) ? 1.0 : 0.0);
+    pd.Observe(31.0, 1.0, far(rng) ? 1.0 : 0.0);
+    pd.Observe(8.0, 1.0, near(rng) ? 1.0 : 0.0);
   }
   EXPECT_NEAR(pd.At(32.0), 0.25, 0.04);
   EXPECT_NEAR(pd.At(9.0), 0.8, 0.04);
@@ -43,17 +43,17 @@ TEST(RangeDetectionProbabilityTest, FollowsAChangeWithinItsMemory) {
   v1::JipdaConfig config;
   config.set_detection_memory_steps(500);
   RangeDetectionProbability pd(config);
-  for (int k = 0; k < 5000; ++k) pd.Observe(20.0, 0.9);
-  for (int k = 0; k < 2000; ++k) pd.Observe(20.0, 0.2);
+  for (int k = 0; k < 5000; ++k) pd.Observe(20.0, 1.0, 0.9);
+  for (int k = 0; k < 2000; ++k) pd.Observe(20.0, 1.0, 0.2);
   EXPECT_NEAR(pd.At(20.0), 0.2, 0.05);
 }
 
 TEST(RangeDetectionProbabilityTest, StaysInItsBounds) {
   v1::JipdaConfig config;
   RangeDetectionProbability pd(config);
-  for (int k = 0; k < 5000; ++k) pd.Observe(3.0, 1.0);
+  for (int k = 0; k < 5000; ++k) pd.Observe(3.0, 1.0, 1.0);
   EXPECT_EQ(pd.At(3.0), config.max_detection_probability());
-  for (int k = 0; k < 5000; ++k) pd.Observe(45.0, 0.0);
+  for (int k = 0; k < 5000; ++k) pd.Observe(45.0, 1.0, 0.0);
   EXPECT_EQ(pd.At(45.0), config.min_detection_probability());
 }
 
@@ -86,6 +86,7 @@ TEST(ClutterMapTest, TheRateIsRightFromTheFirstSteps) {
 TEST(ClutterMapTest, ClutterThatStopsIsForgotten) {
   v1::JipdaConfig config;
   config.set_clutter_memory_steps(100);
+  config.set_min_clutter_density(1e-9);  // the floor would hide the decay
   ClutterMap map(config);
   const Eigen::Vector3d car(5.0, 5.0, 0.5);
   for (int k = 0; k < 500; ++k) {
