@@ -3,6 +3,7 @@
 #include <cmath>
 #include <iostream>
 #include <random>
+#include <set>
 #include <thread>
 #include <vector>
 
@@ -343,7 +344,8 @@ TEST(TrackerTest, DeterministicAndIndependentAcrossThreads) {
   sim::PointSensorModel sensor;
   sensor.clutter_per_frame = 2.0;
   const auto frames = Simulate(sim::SeparatedTargets(6, 8.0, 1.5, 4), sensor, 120, 9);
-  for (v1::AssociationMethod method : {v1::ASSOCIATION_HUNGARIAN, v1::ASSOCIATION_JPDA}) {
+  for (v1::AssociationMethod method : {v1::ASSOCIATION_HUNGARIAN, v1::ASSOCIATION_JPDA, v1::ASSOCIATION_JIPDA,
+                                       v1::ASSOCIATION_JIPDA_STAR}) {
     TrackerConfig config;
     config.set_association(method);
     auto reference_tracker = MakeTracker(config);
@@ -369,6 +371,71 @@ TEST(TrackerTest, DeterministicAndIndependentAcrossThreads) {
       }
     }
   }
+}
+
+TrackerConfig Jipda() {
+  TrackerConfig config;
+  config.set_association(v1::ASSOCIATION_JIPDA_STAR);
+  return config;
+}
+
+TEST(TrackerTest, JipdaConfirmsByExistenceAndFollowsOneTarget) {
+  const auto frames = SimulateStraightTarget(Eigen::Vector3d(10, 5, 12), Eigen::Vector3d(2, 0, 0), 0.1, 50, 1);
+  auto tracker = MakeTracker(Jipda());
+  const auto steps = RunTracker(*tracker, frames);
+  ASSERT_EQ(steps[0].size(), 1u);
+  EXPECT_EQ(steps[0][0].status, TrackStatus::kTentative);  // existence 0.01
+  int confirmed_at = -1;
+  for (size_t k = 0; k < steps.size() && confirmed_at < 0; ++k) {
+    if (steps[k].size() == 1 && steps[k][0].status == TrackStatus::kConfirmed) confirmed_at = static_cast<int>(k);
+  }
+  // Two hits of likelihood ratio ~1e3 take the odds from 0.01 past 19.
+  EXPECT_GE(confirmed_at, 1);
+  EXPECT_LE(confirmed_at, 3);
+  EXPECT_EQ(steps.back().size(), 1u);
+  EXPECT_EQ(steps.back()[0].track_id, 1);
+  EXPECT_LT((steps.back()[0].position - frames.back().truth[0].position).norm(), 0.3);
+}
+
+// P_D 0.5, no clutter; the target is then unseen for 5 s and seen again:
+// the track goes dormant (existence) and is resurrected with its id.
+TEST(TrackerTest, JipdaKeepsTheIdentityOfATargetUnseenForFiveSeconds) {
+  sim::PointTarget target;
+  target.segments.position = Eigen::Vector3d(10, 5, 12);
+  target.segments.velocity = Eigen::Vector3d(1, 0, 0);
+  sim::PointSensorModel sensor;
+  sensor.detection_probability = 0.5;
+  sensor.noise_sigma_m = 0.1;
+  std::vector<sim::PointFrame> frames = Simulate({target}, sensor, 250, 4);
+  for (size_t k = 100; k < 150; ++k) frames[k].detections.clear();  // 10 s to 15 s
+  auto tracker = MakeTracker(Jipda());
+  const auto steps = RunTracker(*tracker, frames);
+  std::set<int64_t> confirmed_ids;
+  for (const auto& step : steps) {
+    for (const TrackEstimate& e : step) {
+      if (e.status == TrackStatus::kConfirmed) confirmed_ids.insert(e.track_id);
+    }
+  }
+  EXPECT_EQ(confirmed_ids.size(), 1u);
+  bool dormant_in_gap = false;
+  for (const TrackEstimate& e : steps[140]) dormant_in_gap |= e.status == TrackStatus::kDormant;
+  EXPECT_TRUE(dormant_in_gap);
+  ASSERT_FALSE(steps.back().empty());
+  EXPECT_EQ(steps.back()[0].status, TrackStatus::kConfirmed);
+  EXPECT_GE(tracker->stats().resurrections, 1);
+}
+
+// The sensor's P_D at 13-18 m is 0.5: the confirmed track teaches it.
+TEST(TrackerTest, JipdaLearnsTheDetectionProbabilityAtTheTargetsRange) {
+  sim::PointTarget target;
+  target.segments.position = Eigen::Vector3d(10, 5, 9);  // 14.4 m
+  target.segments.velocity = Eigen::Vector3d(0.2, 0, 0);
+  sim::PointSensorModel sensor;
+  sensor.detection_probability = 0.5;
+  sensor.noise_sigma_m = 0.1;
+  auto tracker = MakeTracker(Jipda());
+  (void)RunTracker(*tracker, Simulate({target}, sensor, 1500, 6));
+  EXPECT_NEAR(tracker->detection_probability().At(15.0), 0.5, 0.08);
 }
 
 // Runs `method` on a seeded two-target crossing; returns the MOT metrics of
