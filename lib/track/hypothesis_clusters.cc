@@ -59,4 +59,20 @@ std::vector<HypothesisCluster> ClusterHypotheses(const HypothesisTable& table) {
   return clusters;
 }
 
+std::vector<ClusterCell> ClusterCells(const HypothesisTable& table, const HypothesisCluster& cluster) {
+  std::vector<ClusterCell> cells;
+  cells.reserve(cluster.pairs.size());
+  // Pairs are ordered by track, then detection, as are the cluster's lists.
+  int row = 0;
+  for (int k : cluster.pairs) {
+    const Hypothesis& h = table.gated[k];
+    while (cluster.tracks[row] != h.track) ++row;
+    const int col = static_cast<int>(
+        std::lower_bound(cluster.detections.begin(), cluster.detections.end(), h.detection) -
+        cluster.detections.begin());
+    cells.push_back({row, col, &h});
+  }
+  return cells;
+}
+
 }  // namespace uavtrack::track

@@ -23,6 +23,16 @@ struct HypothesisCluster {
 // pass CheckHypothesisTable.
 std::vector<HypothesisCluster> ClusterHypotheses(const HypothesisTable& table);
 
+// Where each of the cluster's pairs sits in its weight problem: (row, column)
+// = (position of the pair's track in cluster.tracks, of its detection in
+// cluster.detections), in cluster.pairs order.
+struct ClusterCell {
+  int row = 0;
+  int col = 0;
+  const Hypothesis* pair = nullptr;
+};
+std::vector<ClusterCell> ClusterCells(const HypothesisTable& table, const HypothesisCluster& cluster);
+
 }  // namespace uavtrack::track
 
 #endif  // UAVTRACK_TRACK_HYPOTHESIS_CLUSTERS_H_

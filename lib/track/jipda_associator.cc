@@ -30,20 +30,15 @@ assign::JpdaProblem JipdaAssociator::MakeProblem(const HypothesisTable& table, c
     const int i = cluster.tracks[a];
     problem.miss(a) = 1.0 - table.existence[i] * table.detection_probability[i] * table.gate_probability[i];
   }
-  int a = 0;
-  for (int k : cluster.pairs) {
-    const Hypothesis& h = table.gated[k];
-    while (cluster.tracks[a] != h.track) ++a;
-    const int b = static_cast<int>(
-        std::lower_bound(cluster.detections.begin(), cluster.detections.end(), h.detection) -
-        cluster.detections.begin());
+  for (const ClusterCell& cell : ClusterCells(table, cluster)) {
+    const Hypothesis& h = *cell.pair;
     // Zero existence leaves the pair infeasible, as outside the gate.
     const double e = table.existence[h.track];
     if (!(e > 0.0)) continue;
     const double log_ratio = std::log(e * table.detection_probability[h.track]) + h.log_likelihood -
                              std::log(table.clutter_density[h.detection]);
     // Capped as in JPDA: e^600 is certainty against anything else.
-    problem.weight(a, b) = std::exp(std::min(log_ratio, 600.0));
+    problem.weight(cell.row, cell.col) = std::exp(std::min(log_ratio, 600.0));
   }
   return problem;
 }

@@ -18,18 +18,11 @@ assign::JpdaProblem JpdaAssociator::MakeProblem(const HypothesisTable& table,
   problem.weight = Eigen::MatrixXd::Zero(n, m);
   problem.miss.resize(n);
   for (int a = 0; a < n; ++a) problem.miss(a) = 1.0 - pd * table.gate_probability[cluster.tracks[a]];
-  // Pairs are ordered by track, then detection, as are the cluster's lists.
-  int a = 0;
-  for (int k : cluster.pairs) {
-    const Hypothesis& h = table.gated[k];
-    while (cluster.tracks[a] != h.track) ++a;
-    const int b = static_cast<int>(
-        std::lower_bound(cluster.detections.begin(), cluster.detections.end(), h.detection) -
-        cluster.detections.begin());
+  for (const ClusterCell& cell : ClusterCells(table, cluster)) {
     // ln(P_D N / lambda), kept below the double range: a likelihood ratio of
     // e^600 is already certainty against anything else in the cluster.
-    const double log_ratio = std::log(pd) + h.log_likelihood - std::log(config.clutter_density());
-    problem.weight(a, b) = std::exp(std::min(log_ratio, 600.0));
+    const double log_ratio = std::log(pd) + cell.pair->log_likelihood - std::log(config.clutter_density());
+    problem.weight(cell.row, cell.col) = std::exp(std::min(log_ratio, 600.0));
   }
   return problem;
 }
