@@ -352,7 +352,7 @@ std::string FormatFamilyReport(const FamilyExperimentResults& results, const std
          HoverLines(results, default_detector) + "\n";
   for (SeedSet set : {SeedSet::kReport, SeedSet::kTuning}) {
     absl::StrAppendFormat(&out, "## Detection, %s seeds\n\n%s\n", SetName(set), DetectionTable(table, set));
-    absl::StrAppendFormat(&out, "## Tracking, %s seeds (H: Hungarian, J: JPDA)\n\n%s\n", SetName(set),
+    absl::StrAppendFormat(&out, "## Tracking, %s seeds (H: Hungarian, J: JPDA, JI: JIPDA, JI*: JIPDA*)\n\n%s\n", SetName(set),
                           TrackingTable(table, set));
   }
   out += "## Every log and its returns per visible target-scan\n\n" + PerLogHistograms(results);

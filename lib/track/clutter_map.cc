@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace uavtrack::track {
 namespace {
@@ -53,11 +54,11 @@ int ClutterMap::Slot(int64_t key) {
     // Full: take over the cell with the least evidence (first on ties).
     slot = 0;
     for (int k = 1; k < static_cast<int>(cells_.size()); ++k) {
-      if (Decayed(cells_[k]) < Decayed(cells_[slot])) slot = k;
+      if (cells_[k].rank < cells_[slot].rank) slot = k;
     }
     slot_of_.erase(cells_[slot].key);
   }
-  cells_[slot] = Cell{key, 0.0, steps_};
+  cells_[slot] = Cell{key, 0.0, steps_, -std::numeric_limits<double>::infinity()};
   slot_of_[key] = slot;
   return slot;
 }
@@ -67,6 +68,7 @@ void ClutterMap::Add(const Eigen::Vector3d& position, double weight) {
   Cell& cell = cells_[Slot(Key(position))];
   cell.count = Decayed(cell) + std::min(weight, 1.0);
   cell.last_step = steps_;
+  cell.rank = std::log(cell.count) + static_cast<double>(steps_) / config_.clutter_memory_steps();
 }
 
 }  // namespace uavtrack::track

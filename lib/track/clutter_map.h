@@ -50,6 +50,9 @@ class ClutterMap {
     int64_t key = 0;
     double count = 0.0;    // decayed to last_step
     int64_t last_step = 0;
+    // ln(count) + last_step / memory: ordered as the decayed counts are at
+    // any later step, so that eviction compares without a power per cell.
+    double rank = 0.0;
   };
   int64_t Key(const Eigen::Vector3d& position) const;
   double Decayed(const Cell& cell) const;
