@@ -29,4 +29,3 @@ uavtrack_tool(uavtrack_experiment
   SOURCES uavtrack_experiment.cc
   DEPS uavtrack_experiment uavtrack_report uavtrack_io uavtrack_track)
 target_compile_definitions(tool_uavtrack_experiment PRIVATE UAVTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-include(${PROJECT_SOURCE_DIR}/scratch/scratch.cmake OPTIONAL)

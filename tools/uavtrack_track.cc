@@ -41,7 +41,7 @@ constexpr char kUsage[] =
     "uavtrack_track --log DIR [--preset SM | --detector_config FILE | --detections FILE]\n"
     "               [--tracker_config FILE] [--association NAME] [--out tracks.csv]\n\n"
     "Tracks small UAVs through a recorded Mid-360 log: the detector, then the IMM tracker\n"
-    "with Hungarian or JPDA association and tentative/confirmed/dormant track management. Prints\n"
+    "with Hungarian, JPDA, JIPDA or JIPDA* association and tentative/confirmed/dormant tracks. Prints\n"
     "the tracker's counters and, when the log has ground_truth.csv, the CLEAR MOT metrics of the\n"
     "confirmed tracks (MOTA, MOTP, IDSW, ...; see uavtrack_mot --help). Exit status 0 on success,\n"
     "1 on any error.";
