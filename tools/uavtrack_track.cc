@@ -107,6 +107,10 @@ absl::Status Run() {
       static_cast<long long>(s.dropped_non_finite), static_cast<long long>(s.dropped_by_track_limit),
       static_cast<long long>(s.filter_failures), static_cast<long long>(s.jpda_approximated_clusters),
       s.jpda_max_error_bound);
+  if (config.association() == v1::ASSOCIATION_JIPDA_STAR) {
+    std::printf("JIPDA*: %lld clusters too large to enumerate, solved as JIPDA\n",
+                static_cast<long long>(s.jipda_unpruned_clusters));
+  }
   if (!absl::GetFlag(FLAGS_out).empty()) {
     UAVTRACK_RETURN_IF_ERROR(io::WriteTrackFile(absl::GetFlag(FLAGS_out), replay.tracks));
     std::printf("tracks written to %s\n", absl::GetFlag(FLAGS_out).c_str());
