@@ -47,7 +47,7 @@ int64_t CountJointEvents(const JpdaProblem& problem, int64_t limit) {
 
 std::optional<JpdaMarginals> BestPermutationJpdaMarginals(const JpdaProblem& problem, int64_t max_events) {
   const int n = static_cast<int>(problem.weight.rows()), m = static_cast<int>(problem.weight.cols());
-  if (n > kMaxSide || m > kMaxSide || CountJointEvents(problem, max_events) > max_events) return std::nullopt;
+  if (n > kMaxSide || m > kMaxSide) return std::nullopt;
 
   // The best event of each (detected tracks, used measurements) pair.
   struct Best {
@@ -56,7 +56,9 @@ std::optional<JpdaMarginals> BestPermutationJpdaMarginals(const JpdaProblem& pro
   };
   absl::flat_hash_map<uint64_t, int> index_of;
   std::vector<Best> best;
-  ForEachJointEvent(problem, [&](const std::vector<int>& choice, double log_weight) {
+  int64_t events = 0;
+  const bool complete = ForEachJointEvent(problem, [&](const std::vector<int>& choice, double log_weight) {
+    if (++events > max_events) return false;
     uint64_t tracks = 0, measurements = 0;
     for (int i = 0; i < n; ++i) {
       if (choice[i] < 0) continue;
@@ -72,6 +74,7 @@ std::optional<JpdaMarginals> BestPermutationJpdaMarginals(const JpdaProblem& pro
     }
     return true;
   });
+  if (!complete) return std::nullopt;
 
   // Normalise in the log domain: weights may span e^±600 and more.
   double top = -std::numeric_limits<double>::infinity();

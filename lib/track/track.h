@@ -9,6 +9,7 @@
 
 #include "lib/core/track_estimate.h"
 #include "lib/filter/imm_filter.h"
+#include "lib/track/track_existence.h"
 
 namespace uavtrack::track {
 
@@ -36,11 +37,10 @@ struct Track {
   bool on_probation = false;
   filter::ImmState dormant_state;
   int64_t dormant_last_hit_ns = 0;
-  // JIPDA: the probability that the track is a target (its existence), of
-  // it the part where the target is hidden (track_existence.h), and the
-  // range from the sensor of its last detection, where P_D is taken.
-  double existence = 0.0;
-  double hidden_existence = 0.0;
+  // JIPDA: the probability that the track is a target, visible or hidden
+  // (track_existence.h), and the range from the sensor of its last
+  // detection, where P_D is taken.
+  Existence existence;
   double last_range = 0.0;
   // The last confident detection (hypothesis.h, anchor_distance).
   Eigen::Vector3d anchor_position = Eigen::Vector3d::Zero();

@@ -67,14 +67,14 @@ LifecycleDecision AdvanceLifecycle(Track& track, int64_t t_ns,
 LifecycleDecision AdvanceLifecycleByExistence(Track& track, int64_t t_ns, const v1::ManagementConfig& management,
                                               const v1::JipdaConfig& jipda) {
   if (track.status == TrackStatus::kTentative) {
-    if (track.existence >= jipda.confirm_existence()) {
+    if (track.existence.total() >= jipda.confirm_existence()) {
       track.status = TrackStatus::kConfirmed;
       track.on_probation = false;
-    } else if (track.existence < jipda.delete_existence()) {
+    } else if (track.existence.total() < jipda.delete_existence()) {
       if (!track.on_probation) return LifecycleDecision::kDelete;
       ReturnToDormancy(track);
     }
-  } else if (track.status == TrackStatus::kConfirmed && track.existence < jipda.dormant_existence()) {
+  } else if (track.status == TrackStatus::kConfirmed && track.existence.total() < jipda.dormant_existence()) {
     track.status = TrackStatus::kDormant;
     track.state = track.last_hit_state;
   }

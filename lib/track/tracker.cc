@@ -13,8 +13,8 @@ namespace uavtrack::track {
 namespace {
 
 constexpr double kNsPerS = 1e9;
-// Existence is kept below 1 (see UpdateTrack).
-constexpr double kMaxExistence = 1.0 - 1e-9;
+// Visible existence is kept below 1 (see UpdateTrack).
+constexpr double kMaxVisibleExistence = 1.0 - 1e-9;
 
 bool IsFinite(const Eigen::Vector3d& v) { return v.allFinite(); }
 
@@ -102,22 +102,27 @@ struct Tracker::StepWork {
   TrackerStats stats;
   std::vector<Track> tracks;  // the step's tracks, committed at the end
   int64_t next_id = 0;
-  // Detections with a finite position; source[j] is z[j]'s index in the
-  // step's detections.
+  absl::Span<const Detection> detections;  // the step's, as given
+  // Detections with a finite position; source[j] is z[j]'s index in
+  // `detections`.
   std::vector<Eigen::Vector3d> z;
-  std::vector<double> ranges;
   std::vector<int> source;
   std::vector<char> failed, hit;  // per track
   std::vector<int> live, dormant;  // indices into tracks
   std::vector<filter::ImmPrediction> predictions;  // per live track
   Association association;  // of the live tracks
   std::vector<char> used;   // per detection: claimed or resurrecting
-  std::vector<char> resurrecting;  // per detection: found a dormant track
   // JIPDA's learning, applied at commit: the confirmed tracks' steps.
   struct DetectionStep {
     double range, visible, detected;
   };
   std::vector<DetectionStep> detection_steps;
+
+  double range(int j) const { return detections[source[j]].range; }
+  // Taken by no live track, yet used: it found a dormant track.
+  bool resurrecting(size_t j, double hit_probability) const {
+    return used[j] && association.claimed[j] < hit_probability;
+  }
 };
 
 absl::Status Tracker::CheckStep(int64_t t_ns, size_t detections) const {
@@ -158,7 +163,8 @@ void Tracker::Expire(StepWork& work) const {
   }
 }
 
-void Tracker::ScreenDetections(absl::Span<const Detection> detections, StepWork& work) const {
+void Tracker::ScreenDetections(StepWork& work) const {
+  const absl::Span<const Detection> detections = work.detections;
   work.z.reserve(detections.size());
   work.source.reserve(detections.size());
   for (size_t k = 0; k < detections.size(); ++k) {
@@ -167,7 +173,6 @@ void Tracker::ScreenDetections(absl::Span<const Detection> detections, StepWork&
       continue;
     }
     work.z.push_back(detections[k].position_global);
-    work.ranges.push_back(detections[k].range);
     work.source.push_back(static_cast<int>(k));
   }
 }
@@ -187,12 +192,7 @@ void Tracker::Predict(StepWork& work) const {
       work.failed[k] = 1;
       continue;
     }
-    if (by_existence_) {
-      const Existence e = PredictExistence({track.existence - track.hidden_existence, track.hidden_existence},
-                                           work.dt_s, config_.jipda());
-      track.existence = e.total();
-      track.hidden_existence = e.hidden;
-    }
+    if (by_existence_) track.existence = PredictExistence(track.existence, work.dt_s, config_.jipda());
     work.live.push_back(static_cast<int>(k));
     work.predictions.push_back(*std::move(prediction));
   }
@@ -205,7 +205,7 @@ absl::Status Tracker::AssociateAndUpdate(StepWork& work) const {
   if (by_existence_) {
     for (const Track* track : live_tracks) {
       // Only the visible part can be detected.
-      table.existence.push_back(track->existence - track->hidden_existence);
+      table.existence.push_back(track->existence.visible);
       table.detection_probability.push_back(detection_probability_.At(track->last_range));
     }
     for (const Eigen::Vector3d& z : work.z) table.clutter_density.push_back(clutter_map_.Density(z));
@@ -255,24 +255,23 @@ void Tracker::UpdateTrack(int i, const HypothesisTable& table, StepWork& work) c
     }
   }
   if (!by_existence_) return;
-  const Existence predicted{track.existence - track.hidden_existence, track.hidden_existence};
+  const Existence& predicted = track.existence;
   // P_D is learned where the target is visible: the step counts for the
   // prior probability of that.
   if (track.status == TrackStatus::kConfirmed && predicted.total() > 0.0) {
     work.detection_steps.push_back({track.last_range, predicted.visible / predicted.total(), total});
   }
-  const Existence e = UpdateExistence(predicted, work.association.existence[i], total,
-                                      table.detection_probability[i], table.gate_probability[i]);
-  // Below 1: the table refuses existence 1, which would leave a miss no weight.
-  track.existence = std::min(e.total(), kMaxExistence);
-  track.hidden_existence = std::min(e.hidden, track.existence);
-  if (work.hit[work.live[i]]) track.last_range = work.ranges[best_detection];
+  track.existence = UpdateExistence(predicted, work.association.existence[i], total,
+                                    table.detection_probability[i], table.gate_probability[i]);
+  // Below 1: the table refuses visible existence 1, which would leave a miss
+  // no weight.
+  track.existence.visible = std::min(track.existence.visible, kMaxVisibleExistence);
+  if (work.hit[work.live[i]]) track.last_range = work.range(best_detection);
 }
 
 absl::Status Tracker::ResurrectDormant(StepWork& work) const {
   const auto& management = config_.management();
   work.used.assign(work.z.size(), 0);
-  work.resurrecting.assign(work.z.size(), 0);
   std::vector<int> unclaimed;
   for (size_t j = 0; j < work.z.size(); ++j) {
     if (work.association.claimed[j] < management.hit_probability()) {
@@ -296,12 +295,10 @@ absl::Status Tracker::ResurrectDormant(StepWork& work) const {
     Resurrect(track, initiator_.StartState(work.z[j]));
     track.anchor_position = work.z[j];
     track.anchor_t_ns = work.t_ns;
-    track.existence = config_.jipda().resurrection_existence();
-    track.hidden_existence = 0.0;
-    track.last_range = work.ranges[j];
+    track.existence = {config_.jipda().resurrection_existence(), 0.0};
+    track.last_range = work.range(j);
     work.hit[work.dormant[i]] = 1;
     work.used[j] = 1;
-    work.resurrecting[j] = 1;
     ++work.stats.resurrections;
   }
   return absl::OkStatus();
@@ -338,7 +335,7 @@ void Tracker::AdvanceLifecycles(StepWork& work) const {
 }
 
 // Start tracks from what is left.
-void Tracker::Initiate(absl::Span<const Detection> detections, StepWork& work) const {
+void Tracker::Initiate(StepWork& work) const {
   std::vector<int> candidates;
   for (size_t j = 0; j < work.z.size(); ++j) {
     if (!work.used[j]) candidates.push_back(work.source[j]);
@@ -347,11 +344,11 @@ void Tracker::Initiate(absl::Span<const Detection> detections, StepWork& work) c
   existing.reserve(work.tracks.size());
   for (const Track& track : work.tracks) existing.push_back(filter::FuseImm(track.state).mean.head<3>());
   const int capacity = std::max(0, config_.management().max_tracks() - static_cast<int>(work.tracks.size()));
-  InitiationResult started = initiator_.Initiate(work.t_ns, detections, candidates, existing, capacity, &work.next_id);
+  InitiationResult started = initiator_.Initiate(work.t_ns, work.detections, candidates, existing, capacity, &work.next_id);
   work.stats.dropped_by_track_limit += started.dropped_by_limit;
   for (Track& track : started.tracks) {
     ++work.stats.tracks_started;
-    track.existence = config_.jipda().initial_existence();
+    track.existence = {config_.jipda().initial_existence(), 0.0};
     // A one-hit confirmation rule confirms at once.
     if (Advance(track, work.t_ns) == LifecycleDecision::kKeep) {
       if (track.status == TrackStatus::kConfirmed) ++work.stats.tracks_confirmed;
@@ -377,7 +374,7 @@ void Tracker::Commit(StepWork& work) {
   // association's joint probabilities, existence included); one that found
   // a dormant track again is not.
   for (size_t j = 0; j < work.z.size(); ++j) {
-    if (work.resurrecting[j]) continue;
+    if (work.resurrecting(j, config_.management().hit_probability())) continue;
     clutter_map_.Add(work.z[j], 1.0 - std::min(1.0, work.association.claimed[j]));
   }
   clutter_map_.EndStep();
@@ -390,17 +387,18 @@ absl::StatusOr<std::vector<TrackEstimate>> Tracker::Step(int64_t t_ns, absl::Spa
   work.dt_s = started_ ? static_cast<double>(t_ns - last_t_ns_) / kNsPerS : 0.0;
   work.stats = stats_;
   work.next_id = next_id_;
+  work.detections = detections;
   work.tracks.reserve(tracks_.size() + std::min<size_t>(detections.size(),
                                                         static_cast<size_t>(config_.management().max_tracks())));
   Expire(work);
   ++work.stats.steps;
   work.stats.detections += static_cast<int64_t>(detections.size());
-  ScreenDetections(detections, work);
+  ScreenDetections(work);
   Predict(work);
   UAVTRACK_RETURN_IF_ERROR(AssociateAndUpdate(work));
   UAVTRACK_RETURN_IF_ERROR(ResurrectDormant(work));
   AdvanceLifecycles(work);
-  Initiate(detections, work);
+  Initiate(work);
   Commit(work);
 
   std::vector<TrackEstimate> out;

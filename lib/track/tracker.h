@@ -95,13 +95,13 @@ class Tracker {
 
   absl::Status CheckStep(int64_t t_ns, size_t detections) const;
   void Expire(StepWork& work) const;
-  void ScreenDetections(absl::Span<const Detection> detections, StepWork& work) const;
+  void ScreenDetections(StepWork& work) const;
   void Predict(StepWork& work) const;
   absl::Status AssociateAndUpdate(StepWork& work) const;
   void UpdateTrack(int i, const HypothesisTable& table, StepWork& work) const;
   absl::Status ResurrectDormant(StepWork& work) const;
   void AdvanceLifecycles(StepWork& work) const;
-  void Initiate(absl::Span<const Detection> detections, StepWork& work) const;
+  void Initiate(StepWork& work) const;
   void Commit(StepWork& work);
   LifecycleDecision Advance(Track& track, int64_t t_ns) const;
 

@@ -425,17 +425,18 @@ TEST(TrackerTest, JipdaKeepsTheIdentityOfATargetUnseenForFiveSeconds) {
   EXPECT_GE(tracker->stats().resurrections, 1);
 }
 
-// The sensor's P_D at 13-18 m is 0.5: the confirmed track teaches it.
+// A target hovering 14.4 m away is detected with P_D 0.5; the prior there
+// (the 10-15 m bin) is 0.73: the confirmed track teaches the bin its rate.
 TEST(TrackerTest, JipdaLearnsTheDetectionProbabilityAtTheTargetsRange) {
   sim::PointTarget target;
   target.segments.position = Eigen::Vector3d(10, 5, 9);  // 14.4 m
-  target.segments.velocity = Eigen::Vector3d(0.2, 0, 0);
   sim::PointSensorModel sensor;
   sensor.detection_probability = 0.5;
   sensor.noise_sigma_m = 0.1;
   auto tracker = MakeTracker(Jipda());
+  EXPECT_GT(tracker->detection_probability().At(14.4), 0.7);
   (void)RunTracker(*tracker, Simulate({target}, sensor, 1500, 6));
-  EXPECT_NEAR(tracker->detection_probability().At(15.0), 0.5, 0.08);
+  EXPECT_NEAR(tracker->detection_probability().At(14.4), 0.5, 0.05);
 }
 
 // Runs `method` on a seeded two-target crossing; returns the MOT metrics of
