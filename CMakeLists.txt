@@ -16,6 +16,13 @@ endif()
 option(UAVTRACK_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(UAVTRACK_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
 option(UAVTRACK_WERROR "Treat compiler warnings as errors" OFF)
+# The service and its clients only: no simulator, evaluation, experiments,
+# offline tools, tests or benchmarks (a container image, a sensor host).
+option(UAVTRACK_SERVICE_ONLY "Build only the server, the clients and the libraries they use" OFF)
+if(UAVTRACK_SERVICE_ONLY)
+  set(UAVTRACK_BUILD_TESTS OFF)
+  set(UAVTRACK_BUILD_BENCHMARKS OFF)
+endif()
 # libFuzzer targets: needs clang (14) and libclang-rt-14-dev; see fuzz/README.md.
 option(UAVTRACK_FUZZ "Build the libFuzzer targets (clang only)" OFF)
 # With UAVTRACK_FUZZ every target is built for fuzzing: coverage hooks for
@@ -49,7 +56,9 @@ find_package(PCL 1.12 REQUIRED COMPONENTS common filters io search kdtree segmen
 
 add_subdirectory(proto)
 add_subdirectory(lib)
-add_subdirectory(tools)
+if(NOT UAVTRACK_SERVICE_ONLY)
+  add_subdirectory(tools)
+endif()
 add_subdirectory(server)
 add_subdirectory(client)
 

@@ -46,6 +46,7 @@
 #include "lib/sim/scenario.h"
 #include "lib/sim/scenario_presets.h"
 #include "lib/wire/scan_codec.h"
+#include "lib/wire/service_metadata.h"
 #include "server/perception_server.h"
 #include "server/perception_service_impl.h"
 #include "uavtrack/v1/perception_service.grpc.pb.h"
@@ -438,7 +439,7 @@ class LoadSession {
   }
 
   void Authorize(grpc::ClientContext& context) const {
-    context.AddMetadata(server::kAuthorizationKey, absl::StrCat("Bearer ", token_));
+    context.AddMetadata(wire::kAuthorizationKey, absl::StrCat(wire::kBearerPrefix, token_));
   }
 
   void Write(const ScanSet& scans, const Schedule& schedule, Clock::time_point start, int64_t start_ns) {

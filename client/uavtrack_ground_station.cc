@@ -27,6 +27,7 @@
 #include "lib/cli/command_line.h"
 #include "lib/io/track_file.h"
 #include "lib/report/xy_plot_svg.h"
+#include "lib/wire/service_metadata.h"
 
 ABSL_FLAG(std::vector<std::string>, ticket, {},
           "Ticket file(s) of the session(s) to follow, comma-separated. Required. A ticket file re-read after "
@@ -82,7 +83,7 @@ class GroundStation {
       ref.set_session_id(ticket->session_id);
       std::unique_ptr<grpc::ClientReader<v1::TrackFrame>> reader = stub->SubscribeTracks(context.get(), ref);
       reader->WaitForInitialMetadata();
-      if (context->GetServerInitialMetadata().count("uavtrack-subscribed") > 0) {
+      if (context->GetServerInitialMetadata().count(wire::kSubscribedKey) > 0) {
         ever_subscribed = true;
         backoff = std::chrono::milliseconds(500);
         Announce("subscribed to session " + ticket->session_id);
@@ -92,11 +93,11 @@ class GroundStation {
       const grpc::Status status = reader->Finish();
       Unregister(context);
       if (stopping_) break;
-      // The server ends a closed or expired session's streams with CANCELLED
-      // "session ..."; gRPC's own CANCELLED (a call cut by a shutdown) is
-      // a server going away, and is retried.
-      if (status.error_code() == grpc::StatusCode::CANCELLED && absl::StartsWith(status.error_message(), "session ")) {
-        Say(absl::StrCat("session ", ticket->session_id, " ended: ", status.error_message()));
+      // A closed or expired session's streams end with a reason in their
+      // trailing metadata; any other end (gRPC's own CANCELLED when a
+      // shutdown cuts the call) is a server going away, and is retried.
+      if (const std::string ended = client::SessionEndedReason(status, *context); !ended.empty()) {
+        Say(absl::StrCat("session ", ticket->session_id, " ended (", ended, "): ", status.error_message()));
         return absl::OkStatus();
       }
       if ((status.error_code() == grpc::StatusCode::NOT_FOUND ||

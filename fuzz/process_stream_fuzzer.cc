@@ -30,6 +30,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/time/time.h"
 #include "fuzz/fuzz_input.h"
+#include "lib/wire/service_metadata.h"
 #include "server/perception_server.h"
 #include "uavtrack/v1/perception_service.grpc.pb.h"
 
@@ -80,7 +81,7 @@ Service& TheService() {
 }
 
 void Authorize(grpc::ClientContext& context, const std::string& token) {
-  context.AddMetadata(server::kAuthorizationKey, absl::StrCat("Bearer ", token));
+  context.AddMetadata(wire::kAuthorizationKey, absl::StrCat(wire::kBearerPrefix, token));
 }
 
 // A config a session is likely to accept, from the mode byte: a preset, the

@@ -55,6 +55,7 @@ uavtrack_library(uavtrack_assign
   SOURCES assign/hungarian.cc assign/linear_assignment.cc assign/jpda_marginals.cc assign/jpda_star.cc
   DEPS Eigen3::Eigen absl::status absl::statusor absl::strings absl::flat_hash_map)
 
+if(NOT UAVTRACK_SERVICE_ONLY)
 uavtrack_library(uavtrack_eval
   SOURCES
     eval/detection_metrics.cc
@@ -63,11 +64,13 @@ uavtrack_library(uavtrack_eval
     eval/tracker_replay.cc
   DEPS uavtrack_core uavtrack_assign uavtrack_detect uavtrack_io uavtrack_track
        absl::strings absl::str_format absl::span absl::flat_hash_map absl::flat_hash_set)
+endif()
 
 uavtrack_library(uavtrack_cli
   SOURCES cli/command_line.cc
   DEPS absl::flags absl::flags_parse absl::flags_usage absl::flags_reflection absl::status absl::strings)
 
+if(NOT UAVTRACK_SERVICE_ONLY)
 # --- lib/sim: simulated Mid-360 scans of a scene with target UAVs ---
 uavtrack_library(uavtrack_sim
   SOURCES
@@ -98,6 +101,7 @@ uavtrack_library(uavtrack_sim
     sim/scenario_log.cc
   DEPS uavtrack_core uavtrack_io uavtrack_config Eigen3::Eigen absl::status
        absl::statusor absl::strings absl::flat_hash_set)
+endif()
 
 # --- lib/filter: the IMM filter of one track (paper Sec. III-C1-2) ---
 uavtrack_library(uavtrack_filter
@@ -106,7 +110,7 @@ uavtrack_library(uavtrack_filter
     filter/constant_velocity.cc
     filter/kalman.cc
     filter/imm_filter.cc
-  DEPS Eigen3::Eigen absl::status absl::statusor absl::strings absl::span)
+  DEPS uavtrack_core Eigen3::Eigen absl::status absl::statusor absl::strings absl::span)
 
 # --- lib/track: multi-target tracking (paper Sec. III-C3-4) ---
 uavtrack_library(uavtrack_track
@@ -133,11 +137,13 @@ uavtrack_library(uavtrack_report
   SOURCES report/xy_plot_svg.cc report/markdown_table.cc
   DEPS uavtrack_core Eigen3::Eigen absl::status absl::statusor absl::strings absl::str_format absl::span)
 
+if(NOT UAVTRACK_SERVICE_ONLY)
 # --- lib/experiment: the paper's experiments, end to end (simulate, detect, track, score, report) ---
 uavtrack_library(uavtrack_experiment
   SOURCES experiment/scenario_run.cc experiment/family_run.cc experiment/family_experiment.cc experiment/family_report.cc experiment/paper_reference.cc experiment/paper_report.cc
   DEPS uavtrack_sim uavtrack_eval uavtrack_detect uavtrack_track uavtrack_io uavtrack_report
        absl::status absl::statusor absl::strings absl::str_format)
+endif()
 
 # --- lib/session: a perception session (detectors per sensor, one tracker), what the service hosts ---
 uavtrack_library(uavtrack_session
@@ -147,12 +153,15 @@ uavtrack_library(uavtrack_session
 # --- lib/wire: library types on the service's wire (protobuf) and back, for server and clients ---
 uavtrack_library(uavtrack_wire
   SOURCES wire/scan_codec.cc wire/frame_codec.cc
-  DEPS uavtrack_core uavtrack_session uavtrack_service_proto absl::status absl::statusor absl::strings)
+  DEPS uavtrack_core uavtrack_service_proto absl::status absl::statusor absl::strings)
 
 # What the client programs share (issue 6): channels, session tickets.
 # The standard health messages (grpc.health.v1) by their field numbers, for
 # health checks through the generic stub (lib/client/health.proto says why).
 add_library(uavtrack_client_health_proto client/health.proto)
+# protoc writes into an existing folder only; Ninja creates output folders
+# itself, Makefiles do not.
+file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/generated/lib)
 target_link_libraries(uavtrack_client_health_proto PUBLIC protobuf::libprotobuf)
 # The generated code includes "client/health.pb.h"; ours "lib/client/health.pb.h".
 target_include_directories(uavtrack_client_health_proto PUBLIC ${PROJECT_BINARY_DIR}/generated ${PROJECT_BINARY_DIR}/generated/lib)
@@ -164,7 +173,7 @@ protobuf_generate(
 
 uavtrack_library(uavtrack_client
   SOURCES client/service_client.cc client/raw_call.cc client/health.cc
-  DEPS uavtrack_service_proto uavtrack_client_health_proto gRPC::grpc++ absl::status absl::statusor
+  DEPS uavtrack_wire uavtrack_service_proto uavtrack_client_health_proto gRPC::grpc++ absl::status absl::statusor
        absl::strings absl::time)
 
 # --- lib/livox: the Livox Mid-360's UDP packets, frames, control command and pose sources (issue 6) ---

@@ -29,6 +29,8 @@ ABSL_FLAG(int, max_subscribers_per_session, kDefaults.max_subscribers_per_sessio
           "SubscribeTracks streams per session at once; more is RESOURCE_EXHAUSTED.");
 ABSL_FLAG(int, max_points_per_scan, kDefaults.max_points_per_scan,
           "Points in one scan; more is RESOURCE_EXHAUSTED (the detector's max_points may be lower).");
+ABSL_FLAG(int, max_sensors_per_session, kDefaults.max_sensors_per_session,
+          "Sensor ids (one detector each) per session; a scan from one more is RESOURCE_EXHAUSTED.");
 ABSL_FLAG(int, max_message_bytes, kDefaults.max_message_bytes,
           "Largest request read, bytes; larger is RESOURCE_EXHAUSTED. A 20,000-point scan is 240 kB of xyz.");
 ABSL_FLAG(absl::Duration, idle_timeout, kDefaults.idle_timeout,
@@ -64,6 +66,7 @@ int main(int argc, char** argv) {
   options.max_sessions = absl::GetFlag(FLAGS_max_sessions);
   options.max_subscribers_per_session = absl::GetFlag(FLAGS_max_subscribers_per_session);
   options.max_points_per_scan = absl::GetFlag(FLAGS_max_points_per_scan);
+  options.max_sensors_per_session = absl::GetFlag(FLAGS_max_sensors_per_session);
   options.max_message_bytes = absl::GetFlag(FLAGS_max_message_bytes);
   options.idle_timeout = absl::GetFlag(FLAGS_idle_timeout);
   options.shutdown_grace = absl::GetFlag(FLAGS_shutdown_grace);

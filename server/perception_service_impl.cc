@@ -1,6 +1,7 @@
 #include "server/perception_service_impl.h"
 
 #include <chrono>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -8,6 +9,7 @@
 #include "absl/strings/str_cat.h"
 #include "lib/wire/frame_codec.h"
 #include "lib/wire/scan_codec.h"
+#include "lib/wire/service_metadata.h"
 #include "server/session_id.h"
 
 namespace uavtrack::server {
@@ -15,31 +17,10 @@ namespace {
 
 std::string TokenOf(const grpc::ServerContext& context) {
   const auto& metadata = context.client_metadata();
-  const auto it = metadata.find(kAuthorizationKey);
+  const auto it = metadata.find(wire::kAuthorizationKey);
   if (it == metadata.end()) return "";
   const std::string value(it->second.data(), it->second.size());
-  constexpr absl::string_view kBearer = "Bearer ";
-  return absl::StartsWith(value, kBearer) ? value.substr(kBearer.size()) : "";
-}
-
-// Call with the session's mutex held.
-v1::SessionStatsMessage StatsOf(const HostedSession& hosted) {
-  const session::SessionStats& s = hosted.session->stats();
-  v1::SessionStatsMessage out;
-  out.set_scans(s.scans);
-  out.set_points(s.points);
-  out.set_detections(s.detections);
-  out.set_frames(s.frames);
-  out.set_rejected_scans(s.rejected_scans + hosted.scans_refused_by_server);
-  out.set_detections_not_tracked(s.detections_not_tracked);
-  out.set_late_scans(s.late_scans);
-  out.set_sensors(s.sensors);
-  out.set_live_tracks(hosted.live_tracks);
-  out.set_subscribers(static_cast<int>(hosted.broadcaster.subscribers()));
-  out.set_frames_dropped_for_subscribers(hosted.broadcaster.frames_dropped());
-  out.set_processing_us_p50(hosted.processing_us.Quantile(0.5));
-  out.set_processing_us_p99(hosted.processing_us.Quantile(0.99));
-  return out;
+  return absl::StartsWith(value, wire::kBearerPrefix) ? value.substr(std::strlen(wire::kBearerPrefix)) : "";
 }
 
 std::string Describe(const grpc::Status& status) {
@@ -54,20 +35,25 @@ class OpenStream {
  public:
   OpenStream(SessionRegistry& registry, HostedSession& hosted, std::string kind)
       : registry_(registry), hosted_(hosted), kind_(std::move(kind)) {
-    const int open = ++hosted_.open_streams;
+    const int open = hosted_.StreamOpened();
     registry_.Log(hosted_, absl::StrCat(kind_, " stream opened (", open, " open)"));
   }
   OpenStream(const OpenStream&) = delete;
   OpenStream& operator=(const OpenStream&) = delete;
-  ~OpenStream() {
-    hosted_.Touch();
-    --hosted_.open_streams;
-  }
+  ~OpenStream() { hosted_.StreamClosed(); }
 
   // Logs how the stream ends, and returns that status.
   grpc::Status End(const grpc::Status& status) {
     registry_.Log(hosted_, absl::StrCat(kind_, " stream ended: ", Describe(status)));
     return status;
+  }
+  // The same for a library status; a session's end goes into the trailing
+  // metadata as well (wire::kSessionEndedKey).
+  grpc::Status End(grpc::ServerContext& context, const absl::Status& status) {
+    if (const std::string reason = SessionEndedReason(status); !reason.empty()) {
+      context.AddTrailingMetadata(wire::kSessionEndedKey, reason);
+    }
+    return End(ToGrpc(status));
   }
 
  private:
@@ -77,20 +63,20 @@ class OpenStream {
 };
 
 // How a producer stream ended when its reads ran out: the client closed
-// its side, or it left (or its message was over the size limit).
-grpc::Status StreamEnd(grpc::ServerContext& context) {
-  if (context.IsCancelled()) return grpc::Status(grpc::StatusCode::CANCELLED, "the client left");
-  return grpc::Status::OK;
+// its side (OK), it left or its message was over the size limit
+// (CANCELLED), or the server cut it at the end of its shutdown grace.
+grpc::Status StreamEnd(grpc::ServerContext& context, bool shutting_down) {
+  if (!context.IsCancelled()) return grpc::Status::OK;
+  if (shutting_down) return grpc::Status(grpc::StatusCode::UNAVAILABLE, "the server is shutting down");
+  return grpc::Status(grpc::StatusCode::CANCELLED, "the client left");
 }
 
 // A refusal of a call naming session `id`, with the owner as trailing
 // metadata when another replica owns it (the only FailedPrecondition of
 // SessionRegistry::Find and Close).
 void NameOwner(grpc::ServerContext& context, const std::string& id, const absl::Status& status) {
-  if (absl::IsFailedPrecondition(status)) context.AddTrailingMetadata(kOwnerKey, OwnerOfSessionId(id));
+  if (absl::IsFailedPrecondition(status)) context.AddTrailingMetadata(wire::kOwnerKey, OwnerOfSessionId(id));
 }
-
-constexpr char kShuttingDown[] = "the server is shutting down; every scan before this message was processed";
 
 }  // namespace
 
@@ -100,7 +86,8 @@ grpc::Status ToGrpc(const absl::Status& status) {
 }
 
 PerceptionServiceImpl::PerceptionServiceImpl(const ServerOptions& options)
-    : registry_(RegistryLimits{options.max_sessions, options.max_subscribers_per_session, options.max_points_per_scan},
+    : registry_(RegistryLimits{options.max_sessions, options.max_subscribers_per_session, options.max_points_per_scan,
+                               options.max_sensors_per_session},
                 options.log) {}
 
 void PerceptionServiceImpl::BeginShutdown() {
@@ -117,8 +104,8 @@ grpc::Status PerceptionServiceImpl::CreateSession(grpc::ServerContext*, const v1
   if (owner.empty()) return grpc::Status(grpc::StatusCode::UNAVAILABLE, "the server is starting");
   absl::StatusOr<std::shared_ptr<HostedSession>> hosted = registry_.Create(request->config());
   if (!hosted.ok()) return ToGrpc(hosted.status());
-  response->set_session_id((*hosted)->id);
-  response->set_access_token((*hosted)->token);
+  response->set_session_id((*hosted)->id());
+  response->set_access_token((*hosted)->token());
   response->set_owner_address(owner);
   return grpc::Status::OK;
 }
@@ -139,36 +126,11 @@ absl::StatusOr<std::shared_ptr<HostedSession>> PerceptionServiceImpl::FindNamed(
 
 absl::StatusOr<std::vector<v1::TrackFrame>> PerceptionServiceImpl::Submit(HostedSession& hosted,
                                                                            const v1::ScanMessage& scan) {
-  absl::StatusOr<wire::DecodedScan> decoded = wire::DecodeScan(scan);
-  absl::StatusOr<std::vector<v1::TrackFrame>> out = SubmitDecoded(hosted, std::move(decoded));
+  absl::StatusOr<std::vector<v1::TrackFrame>> out = hosted.Submit(wire::DecodeScan(scan), shutting_down_);
   // Logged outside the session's mutex: a slow log must not stall it.
-  if (!out.ok() && !absl::IsCancelled(out.status())) {
+  if (!out.ok() && SessionEndedReason(out.status()).empty()) {
     registry_.Log(hosted, absl::StrCat("scan refused: ", out.status().ToString()));
   }
-  return out;
-}
-
-absl::StatusOr<std::vector<v1::TrackFrame>> PerceptionServiceImpl::SubmitDecoded(
-    HostedSession& hosted, absl::StatusOr<wire::DecodedScan> decoded) {
-  std::lock_guard<std::mutex> lock(hosted.mutex);
-  hosted.Touch();
-  if (!hosted.ended.ok()) return hosted.ended;
-  if (shutting_down_) {
-    ++hosted.scans_refused_by_server;
-    return absl::UnavailableError(kShuttingDown);
-  }
-  if (!decoded.ok()) {
-    ++hosted.scans_refused_by_server;
-    return decoded.status();
-  }
-  const auto start = std::chrono::steady_clock::now();
-  absl::StatusOr<std::vector<session::Frame>> frames = hosted.session->Submit(std::move(decoded->scan), decoded->pose);
-  if (!frames.ok()) return frames.status();
-  hosted.processing_us.Add(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count());
-  std::vector<v1::TrackFrame> out = hosted.PublishLocked(*frames);  // in order: under the session's mutex
-  // A shutdown that began while this scan was processed has flushed the
-  // session already, or will; this scan may have been held after it.
-  if (shutting_down_) hosted.FlushLocked();
   return out;
 }
 
@@ -189,9 +151,10 @@ grpc::Status PerceptionServiceImpl::PublishScans(grpc::ServerContext* context,
   // A client-streaming call sends no response with an error, so the count
   // of what was taken goes into the status.
   const auto refused = [&](const absl::Status& why) {
-    return open.End(grpc::Status(static_cast<grpc::StatusCode>(why.code()),
-                                 absl::StrCat(why.message(), " (", response->scans_accepted(),
-                                              " scans of this stream were accepted before it)")));
+    absl::Status counted(why.code(), absl::StrCat(why.message(), " (", response->scans_accepted(),
+                                                  " scans of this stream were accepted before it)"));
+    why.ForEachPayload([&](absl::string_view type, const absl::Cord& payload) { counted.SetPayload(type, payload); });
+    return open.End(*context, counted);
   };
   while (reader->Read(&request)) {
     if (!request.has_scan()) {
@@ -201,21 +164,21 @@ grpc::Status PerceptionServiceImpl::PublishScans(grpc::ServerContext* context,
     if (!frames.ok()) return refused(frames.status());
     response->set_scans_accepted(response->scans_accepted() + 1);
   }
-  return open.End(StreamEnd(*context));
+  return open.End(StreamEnd(*context, shutting_down_));
 }
 
 grpc::Status PerceptionServiceImpl::SubscribeTracks(grpc::ServerContext* context, const v1::SessionRef* request,
                                                     grpc::ServerWriter<v1::TrackFrame>* writer) {
   absl::StatusOr<std::shared_ptr<HostedSession>> hosted = FindNamed(*context, request->session_id());
   if (!hosted.ok()) return ToGrpc(hosted.status());
-  FrameBroadcaster& broadcaster = (*hosted)->broadcaster;
+  FrameBroadcaster& broadcaster = (*hosted)->broadcaster();
   absl::StatusOr<std::shared_ptr<Subscription>> subscription = broadcaster.Subscribe();
   if (!subscription.ok()) return ToGrpc(subscription.status());
   OpenStream open(registry_, **hosted, "SubscribeTracks");
   // Initial metadata now tells the client that it is subscribed
   // (ClientReader::WaitForInitialMetadata, then the key below): from here
   // on it misses no frame.
-  context->AddInitialMetadata(kSubscribedKey, "1");
+  context->AddInitialMetadata(wire::kSubscribedKey, "1");
   writer->SendInitialMetadata();
   // Waits in short slices so that a client that left is noticed.
   while (!context->IsCancelled()) {
@@ -225,9 +188,10 @@ grpc::Status PerceptionServiceImpl::SubscribeTracks(grpc::ServerContext* context
       if (!writer->Write(*frame)) break;
       continue;
     }
-    if ((*subscription)->closed()) return open.End(ToGrpc((*subscription)->status()));
+    if ((*subscription)->closed()) return open.End(*context, (*subscription)->status());
   }
   broadcaster.Unsubscribe(*subscription);
+  if (shutting_down_) return open.End(grpc::Status(grpc::StatusCode::UNAVAILABLE, "the server is shutting down"));
   return open.End(grpc::Status(grpc::StatusCode::CANCELLED, "the subscriber left"));
 }
 
@@ -235,10 +199,9 @@ grpc::Status PerceptionServiceImpl::GetSession(grpc::ServerContext* context, con
                                                v1::SessionInfo* response) {
   absl::StatusOr<std::shared_ptr<HostedSession>> hosted = FindNamed(*context, request->session_id());
   if (!hosted.ok()) return ToGrpc(hosted.status());
-  response->set_session_id((*hosted)->id);
-  *response->mutable_config() = (*hosted)->config;
-  std::lock_guard<std::mutex> lock((*hosted)->mutex);
-  *response->mutable_stats() = StatsOf(**hosted);
+  response->set_session_id((*hosted)->id());
+  *response->mutable_config() = (*hosted)->config();
+  *response->mutable_stats() = (*hosted)->Stats();
   return grpc::Status::OK;
 }
 
@@ -246,8 +209,8 @@ grpc::Status PerceptionServiceImpl::ListSessions(grpc::ServerContext*, const v1:
                                                  v1::ListSessionsResponse* response) {
   for (const std::shared_ptr<HostedSession>& hosted : registry_.List()) {
     v1::SessionInfo* info = response->add_sessions();
-    info->set_session_id(hosted->id);
-    *info->mutable_config() = hosted->config;
+    info->set_session_id(hosted->id());
+    *info->mutable_config() = hosted->config();
   }
   return grpc::Status::OK;
 }
@@ -256,8 +219,7 @@ grpc::Status PerceptionServiceImpl::GetStats(grpc::ServerContext* context, const
                                              v1::SessionStatsMessage* response) {
   absl::StatusOr<std::shared_ptr<HostedSession>> hosted = FindNamed(*context, request->session_id());
   if (!hosted.ok()) return ToGrpc(hosted.status());
-  std::lock_guard<std::mutex> lock((*hosted)->mutex);
-  *response = StatsOf(**hosted);
+  *response = (*hosted)->Stats();
   return grpc::Status::OK;
 }
 
@@ -268,18 +230,27 @@ grpc::Status PerceptionServiceImpl::Process(grpc::ServerContext* context,
   absl::StatusOr<std::shared_ptr<HostedSession>> hosted = OpenProducer(*context, request);
   if (!hosted.ok()) return ToGrpc(hosted.status());
   OpenStream open(registry_, **hosted, "Process");
+  const auto write_all = [&](const std::vector<v1::TrackFrame>& frames) {
+    for (const v1::TrackFrame& frame : frames) {
+      if (!stream->Write(frame)) return false;
+    }
+    return true;
+  };
+  const grpc::Status client_left(grpc::StatusCode::CANCELLED, "the client left");
   while (stream->Read(&request)) {
     if (!request.has_scan()) {
       return open.End(
           grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "after the first message, every message is a scan"));
     }
     absl::StatusOr<std::vector<v1::TrackFrame>> frames = Submit(**hosted, request.scan());
-    if (!frames.ok()) return open.End(ToGrpc(frames.status()));
-    for (const v1::TrackFrame& frame : *frames) {
-      if (!stream->Write(frame)) return open.End(grpc::Status(grpc::StatusCode::CANCELLED, "the client left"));
-    }
+    if (!frames.ok()) return open.End(*context, frames.status());
+    if (!write_all(*frames)) return open.End(client_left);
   }
-  return open.End(StreamEnd(*context));
+  const grpc::Status end = StreamEnd(*context, shutting_down_);
+  // A half-close is the end of the client's scans: what the session still
+  // holds for re-ordering is processed now and comes back on this stream.
+  if (end.ok() && !write_all((*hosted)->Flush())) return open.End(client_left);
+  return open.End(end);
 }
 
 }  // namespace uavtrack::server

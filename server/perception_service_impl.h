@@ -17,15 +17,6 @@
 
 namespace uavtrack::server {
 
-// Call metadata carrying a session's token: "authorization: Bearer <token>".
-inline constexpr char kAuthorizationKey[] = "authorization";
-// Initial metadata of a SubscribeTracks stream once the subscriber is in.
-inline constexpr char kSubscribedKey[] = "uavtrack-subscribed";
-// Trailing metadata of a call refused because another replica owns its
-// session (FAILED_PRECONDITION): that replica's address, for clients to
-// follow without parsing the status message.
-inline constexpr char kOwnerKey[] = "uavtrack-owner";
-
 class PerceptionServiceImpl final : public v1::PerceptionService::Service {
  public:
   explicit PerceptionServiceImpl(const ServerOptions& options);
@@ -54,12 +45,14 @@ class PerceptionServiceImpl final : public v1::PerceptionService::Service {
   grpc::Status PublishScans(grpc::ServerContext* context, grpc::ServerReader<v1::ProcessRequest>* reader,
                             v1::PublishScansResponse* response) override;
   // The session's frames from now on (the latest one first), until the
-  // client leaves or the session closes (then CANCELLED "session closed").
+  // client leaves or the session ends (then CANCELLED with
+  // wire::kSessionEndedKey in the trailing metadata).
   grpc::Status SubscribeTracks(grpc::ServerContext* context, const v1::SessionRef* request,
                                grpc::ServerWriter<v1::TrackFrame>* writer) override;
   // The first message names the session; each later one is a scan, answered
   // with the frames that became ready. A bad scan ends the stream with its
-  // status; the session keeps everything before it.
+  // status; the session keeps everything before it. A half-close flushes
+  // the session's held scans, their frames back on this stream.
   grpc::Status Process(grpc::ServerContext* context,
                        grpc::ServerReaderWriter<v1::TrackFrame, v1::ProcessRequest>* stream) override;
 
@@ -67,12 +60,9 @@ class PerceptionServiceImpl final : public v1::PerceptionService::Service {
   // Decodes a scan, submits it to the session and publishes its frames;
   // logs a refusal.
   absl::StatusOr<std::vector<v1::TrackFrame>> Submit(HostedSession& hosted, const v1::ScanMessage& scan);
-  // Submit's part under the session's mutex.
-  absl::StatusOr<std::vector<v1::TrackFrame>> SubmitDecoded(HostedSession& hosted,
-                                                            absl::StatusOr<wire::DecodedScan> decoded);
   // The session a call names, its token checked (SessionRegistry::Find);
   // when another replica owns it, the owner also goes into the call's
-  // trailing metadata (kOwnerKey).
+  // trailing metadata (wire::kOwnerKey).
   absl::StatusOr<std::shared_ptr<HostedSession>> FindNamed(grpc::ServerContext& context, const std::string& id);
   // The session named by a producer stream's first message, or why not.
   absl::StatusOr<std::shared_ptr<HostedSession>> OpenProducer(grpc::ServerContext& context,

@@ -25,6 +25,7 @@ absl::Status ValidateServerOptions(const ServerOptions& options) {
        {at_least_one("max_sessions", options.max_sessions),
         at_least_one("max_subscribers_per_session", options.max_subscribers_per_session),
         at_least_one("max_points_per_scan", options.max_points_per_scan),
+        at_least_one("max_sensors_per_session", options.max_sensors_per_session),
         at_least_one("max_message_bytes", options.max_message_bytes)}) {
     if (!status.ok()) return status;
   }

@@ -46,6 +46,9 @@ struct ServerOptions {
   // More points in one scan is RESOURCE_EXHAUSTED; a detector's own
   // max_points may refuse fewer.
   int max_points_per_scan = 200'000;
+  // Sensor ids per session (each gets its own detector and static-scene
+  // model); a scan from one more is RESOURCE_EXHAUSTED.
+  int max_sensors_per_session = 16;
   // Largest request the server reads: 200,000 points with intensities and
   // time offsets are 4 MB, so 8 MB leaves room. Past it the call fails with
   // RESOURCE_EXHAUSTED (gRPC's own check).

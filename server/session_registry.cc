@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
@@ -12,6 +13,7 @@
 #include "lib/core/status_macros.h"
 #include "lib/detect/detector_config.h"
 #include "lib/wire/frame_codec.h"
+#include "lib/wire/service_metadata.h"
 #include "server/session_id.h"
 
 namespace uavtrack::server {
@@ -58,42 +60,131 @@ double LatencyWindow::Quantile(double q) const {
   return sorted[rank == 0 ? 0 : rank - 1];
 }
 
-void HostedSession::Touch() {
-  last_used_ns.store(std::chrono::duration_cast<std::chrono::nanoseconds>(
-                         std::chrono::steady_clock::now().time_since_epoch())
-                         .count());
+HostedSession::HostedSession(std::string id, std::string token, v1::SessionConfig config,
+                             std::unique_ptr<session::PerceptionSession> session, size_t max_subscribers)
+    : id_(std::move(id)),
+      token_(std::move(token)),
+      config_(std::move(config)),
+      session_(std::move(session)),
+      broadcaster_(kSubscriberQueueFrames, max_subscribers) {
+  Touch();
 }
 
-std::vector<v1::TrackFrame> HostedSession::PublishLocked(const std::vector<session::Frame>& frames) {
-  std::vector<v1::TrackFrame> out;
-  for (const session::Frame& frame : frames) {
-    out.push_back(wire::EncodeFrame(frame));
-    broadcaster.Publish(out.back());
-    live_tracks = static_cast<int>(frame.tracks.size());
+void HostedSession::Touch() {
+  last_used_ns_.store(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                          std::chrono::steady_clock::now().time_since_epoch())
+                          .count());
+}
+
+void HostedSession::StreamClosed() {
+  Touch();
+  --open_streams_;
+}
+
+absl::StatusOr<std::vector<v1::TrackFrame>> HostedSession::Submit(absl::StatusOr<wire::DecodedScan> decoded,
+                                                                  const std::atomic<bool>& shutting_down) {
+  absl::MutexLock lock(&mutex_);
+  Touch();
+  if (!ended_.ok()) return ended_;
+  if (shutting_down) {
+    ++scans_refused_by_server_;
+    return absl::UnavailableError("the server is shutting down; every scan before this message was processed");
+  }
+  if (!decoded.ok()) {
+    ++scans_refused_by_server_;
+    return decoded.status();
+  }
+  const auto start = std::chrono::steady_clock::now();
+  absl::StatusOr<std::vector<PerceptionFrame>> frames = session_->Submit(std::move(decoded->scan), decoded->pose);
+  if (!frames.ok()) return frames.status();
+  processing_us_.Add(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count());
+  std::vector<v1::TrackFrame> out = PublishLocked(*frames);
+  // A shutdown that began while this scan was processed has flushed the
+  // session already, or will; this scan may have been held after it.
+  if (shutting_down) {
+    std::vector<v1::TrackFrame> held = FlushLocked();
+    out.insert(out.end(), held.begin(), held.end());
   }
   return out;
 }
 
-void HostedSession::FlushLocked() {
-  // Only a failed session refuses to flush, and it has nothing to give.
-  if (absl::StatusOr<std::vector<session::Frame>> held = session->Flush(); held.ok()) PublishLocked(*held);
+std::vector<v1::TrackFrame> HostedSession::PublishLocked(const std::vector<PerceptionFrame>& frames) {
+  std::vector<v1::TrackFrame> out;
+  for (const PerceptionFrame& frame : frames) {
+    out.push_back(wire::EncodeFrame(frame));
+    broadcaster_.Publish(out.back());
+    live_tracks_ = static_cast<int>(frame.tracks.size());
+  }
+  return out;
 }
 
-void HostedSession::EndLocked(const absl::Status& why) {
-  if (!ended.ok()) return;
-  FlushLocked();
-  ended = why;
+std::vector<v1::TrackFrame> HostedSession::FlushLocked() {
+  // Only a failed session refuses to flush, and it has nothing to give.
+  absl::StatusOr<std::vector<PerceptionFrame>> held = session_->Flush();
+  return held.ok() ? PublishLocked(*held) : std::vector<v1::TrackFrame>();
+}
+
+std::vector<v1::TrackFrame> HostedSession::Flush() {
+  absl::MutexLock lock(&mutex_);
+  if (!ended_.ok()) return {};
+  return FlushLocked();
+}
+
+void HostedSession::End(const absl::Status& why) {
+  {
+    absl::MutexLock lock(&mutex_);
+    if (!ended_.ok()) return;
+    FlushLocked();
+    ended_ = why;
+  }
+  broadcaster_.CloseAll(why);  // subscribers' streams end
+}
+
+absl::Status HostedSession::ended() const {
+  absl::MutexLock lock(&mutex_);
+  return ended_;
+}
+
+v1::SessionStatsMessage HostedSession::Stats() const {
+  absl::MutexLock lock(&mutex_);
+  const session::SessionStats& s = session_->stats();
+  v1::SessionStatsMessage out;
+  out.set_scans(s.scans);
+  out.set_points(s.points);
+  out.set_detections(s.detections);
+  out.set_frames(s.frames);
+  out.set_rejected_scans(s.rejected_scans + scans_refused_by_server_);
+  out.set_detections_not_tracked(s.detections_not_tracked);
+  out.set_late_scans(s.late_scans);
+  out.set_sensors(s.sensors);
+  out.set_live_tracks(live_tracks_);
+  out.set_subscribers(static_cast<int>(broadcaster_.subscribers()));
+  out.set_frames_dropped_for_subscribers(broadcaster_.frames_dropped());
+  out.set_processing_us_p50(processing_us_.Quantile(0.5));
+  out.set_processing_us_p99(processing_us_.Quantile(0.99));
+  return out;
+}
+
+absl::Status SessionEndedError(absl::string_view reason, absl::string_view message) {
+  absl::Status status = absl::CancelledError(message);
+  status.SetPayload(wire::kSessionEndedKey, absl::Cord(reason));
+  return status;
+}
+
+std::string SessionEndedReason(const absl::Status& status) {
+  const auto reason = status.GetPayload(wire::kSessionEndedKey);
+  return reason.has_value() ? std::string(*reason) : std::string();
 }
 
 SessionRegistry::SessionRegistry(const RegistryLimits& limits, EventLog log)
     : limits_(limits), log_(log ? std::move(log) : [](absl::string_view) {}) {}
 
 void SessionRegistry::Log(const HostedSession& hosted, absl::string_view what) {
-  Log(absl::StrCat("session ", hosted.id, ": ", what));
+  Log(absl::StrCat("session ", hosted.id(), ": ", what));
 }
 
 void SessionRegistry::Log(absl::string_view what) {
-  std::lock_guard<std::mutex> lock(log_mutex_);
+  absl::MutexLock lock(&log_mutex_);
   log_(what);
 }
 
@@ -102,6 +193,7 @@ absl::StatusOr<std::shared_ptr<HostedSession>> SessionRegistry::Create(const v1:
   if (config.has_reorder_window_ns()) options.reorder_window_ns = config.reorder_window_ns();
   options.expected_sensors.assign(config.expected_sensors().begin(), config.expected_sensors().end());
   options.max_points_per_scan = limits_.max_points_per_scan;
+  options.max_sensors_per_session = limits_.max_sensors_per_session;
   // A session created without a detector config gets the default preset,
   // as the clients' --preset does; a config given (an empty one too) is
   // resolved as it is.
@@ -109,22 +201,21 @@ absl::StatusOr<std::shared_ptr<HostedSession>> SessionRegistry::Create(const v1:
   if (!config.has_detector()) detector.set_preset(detect::kDefaultPreset);
   UAVTRACK_ASSIGN_OR_RETURN(std::unique_ptr<session::PerceptionSession> made,
                             session::PerceptionSession::Create(detector, config.tracker(), options));
-  auto hosted = std::make_shared<HostedSession>(static_cast<size_t>(limits_.max_subscribers_per_session));
-  hosted->token = RandomHex();
-  hosted->config = config;
-  *hosted->config.mutable_detector() = made->detector_config();
-  hosted->config.set_reorder_window_ns(options.reorder_window_ns);  // as resolved
-  hosted->session = std::move(made);
-  hosted->Touch();
+  v1::SessionConfig resolved = config;
+  *resolved.mutable_detector() = made->detector_config();
+  resolved.set_reorder_window_ns(options.reorder_window_ns);
+  std::shared_ptr<HostedSession> hosted;
   {
-    std::lock_guard<std::mutex> lock(mutex_);
+    absl::MutexLock lock(&mutex_);
     if (shutting_down_) return absl::UnavailableError("the server is shutting down");
     if (static_cast<int>(sessions_.size()) >= limits_.max_sessions) {
       return absl::ResourceExhaustedError(
           absl::StrCat("the server already hosts ", limits_.max_sessions, " sessions (max_sessions)"));
     }
-    hosted->id = MakeSessionId(absl::StrCat("s", ++created_, "-", RandomHex().substr(0, 8)), owner_);
-    sessions_[hosted->id] = hosted;
+    const std::string id = MakeSessionId(absl::StrCat("s", ++created_, "-", RandomHex().substr(0, 8)), owner_);
+    hosted = std::make_shared<HostedSession>(id, RandomHex(), std::move(resolved), std::move(made),
+                                             static_cast<size_t>(limits_.max_subscribers_per_session));
+    sessions_[id] = hosted;
   }
   Log(*hosted, absl::StrCat("created (", config.expected_sensors_size(), " expected sensors, reorder window ",
                             options.reorder_window_ns / 1e6, " ms)"));
@@ -144,7 +235,7 @@ absl::StatusOr<SessionRegistry::SessionMap::iterator> SessionRegistry::FindLocke
     }
     return absl::NotFoundError(absl::StrCat("session \"", id, "\": no such session"));
   }
-  if (!SameToken(it->second->token, token)) {
+  if (!SameToken(it->second->token(), token)) {
     return absl::PermissionDeniedError(absl::StrCat("session \"", id, "\": wrong or missing access token"));
   }
   return it;
@@ -152,35 +243,27 @@ absl::StatusOr<SessionRegistry::SessionMap::iterator> SessionRegistry::FindLocke
 
 absl::StatusOr<std::shared_ptr<HostedSession>> SessionRegistry::Find(const std::string& id,
                                                                      const std::string& token) {
-  std::lock_guard<std::mutex> lock(mutex_);
+  absl::MutexLock lock(&mutex_);
   UAVTRACK_ASSIGN_OR_RETURN(const SessionMap::iterator it, FindLocked(id, token));
   it->second->Touch();
   return it->second;
 }
 
 void SessionRegistry::SetOwner(const std::string& address) {
-  std::lock_guard<std::mutex> lock(mutex_);
+  absl::MutexLock lock(&mutex_);
   owner_ = address;
 }
 
 std::string SessionRegistry::owner() const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  absl::MutexLock lock(&mutex_);
   return owner_;
 }
 
 std::vector<std::shared_ptr<HostedSession>> SessionRegistry::List() const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  absl::MutexLock lock(&mutex_);
   std::vector<std::shared_ptr<HostedSession>> out;
   for (const auto& [id, hosted] : sessions_) out.push_back(hosted);
   return out;
-}
-
-void SessionRegistry::End(HostedSession& hosted, const absl::Status& why) {
-  {
-    std::lock_guard<std::mutex> lock(hosted.mutex);
-    hosted.EndLocked(why);
-  }
-  hosted.broadcaster.CloseAll(why);  // subscribers' streams end
 }
 
 absl::Status SessionRegistry::Close(const std::string& id, const std::string& token) {
@@ -188,12 +271,12 @@ absl::Status SessionRegistry::Close(const std::string& id, const std::string& to
   {
     // Only the map is touched under the registry's lock: ending the session
     // may process held scans, and other sessions must not wait for that.
-    std::lock_guard<std::mutex> lock(mutex_);
+    absl::MutexLock lock(&mutex_);
     UAVTRACK_ASSIGN_OR_RETURN(const SessionMap::iterator it, FindLocked(id, token));
     hosted = it->second;
     sessions_.erase(it);
   }
-  End(*hosted, absl::CancelledError("session closed"));
+  hosted->End(SessionEndedError(wire::kSessionClosed, "session closed"));
   Log(*hosted, "closed by a client");
   return absl::OkStatus();
 }
@@ -203,13 +286,13 @@ std::vector<std::string> SessionRegistry::ExpireIdle(std::chrono::steady_clock::
   const int64_t now_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(now.time_since_epoch()).count();
   std::vector<std::shared_ptr<HostedSession>> expired;
   {
-    std::lock_guard<std::mutex> lock(mutex_);
+    absl::MutexLock lock(&mutex_);
     for (auto it = sessions_.begin(); it != sessions_.end();) {
       const HostedSession& hosted = *it->second;
       // Streams first: a stream touches the session before it stops
       // counting, so a session whose last stream just ended looks used.
-      const bool streaming = hosted.open_streams.load() > 0;
-      const bool unused = now_ns - hosted.last_used_ns.load() >= idle.count();
+      const bool streaming = hosted.open_streams() > 0;
+      const bool unused = now_ns - hosted.last_used_ns() >= idle.count();
       if (!streaming && unused) {
         expired.push_back(it->second);
         it = sessions_.erase(it);
@@ -220,9 +303,9 @@ std::vector<std::string> SessionRegistry::ExpireIdle(std::chrono::steady_clock::
   }
   std::vector<std::string> ids;
   for (const std::shared_ptr<HostedSession>& hosted : expired) {
-    End(*hosted, absl::CancelledError("session expired: idle too long"));
+    hosted->End(SessionEndedError(wire::kSessionExpired, "session expired: idle too long"));
     Log(*hosted, absl::StrCat("expired after ", std::chrono::duration<double>(idle).count(), " s without use"));
-    ids.push_back(hosted->id);
+    ids.push_back(hosted->id());
   }
   return ids;
 }
@@ -230,16 +313,13 @@ std::vector<std::string> SessionRegistry::ExpireIdle(std::chrono::steady_clock::
 void SessionRegistry::BeginShutdown() {
   std::vector<std::shared_ptr<HostedSession>> open;
   {
-    std::lock_guard<std::mutex> lock(mutex_);
+    absl::MutexLock lock(&mutex_);
     shutting_down_ = true;
     for (const auto& [id, hosted] : sessions_) open.push_back(hosted);
   }
   for (const std::shared_ptr<HostedSession>& hosted : open) {
-    {
-      std::lock_guard<std::mutex> lock(hosted->mutex);
-      hosted->FlushLocked();
-    }
-    hosted->broadcaster.CloseAll(absl::UnavailableError("the server is shutting down"));
+    hosted->Flush();
+    hosted->broadcaster().CloseAll(absl::UnavailableError("the server is shutting down"));
   }
 }
 

@@ -8,12 +8,14 @@
 #include <chrono>
 #include <map>
 #include <memory>
-#include <mutex>
 #include <string>
 #include <vector>
 
+#include "absl/base/thread_annotations.h"
 #include "absl/status/statusor.h"
+#include "absl/synchronization/mutex.h"
 #include "lib/session/perception_session.h"
+#include "lib/wire/scan_codec.h"
 #include "server/frame_broadcaster.h"
 #include "server/server_options.h"
 #include "uavtrack/v1/perception_service.pb.h"
@@ -33,51 +35,89 @@ class LatencyWindow {
   size_t next_ = 0;
 };
 
-struct HostedSession {
+// One hosted session: the library session, what the service keeps beside
+// it (latency window, refusals, how it ended), its subscribers and its use.
+// Thread-safe: scans of one session are handled one at a time, in order,
+// under its mutex, whichever streams carry them.
+class HostedSession {
+ public:
   // A subscriber may fall this many frames (6.4 s at 10 Hz) behind before
   // it loses the oldest.
   static constexpr size_t kSubscriberQueueFrames = 64;
 
-  explicit HostedSession(size_t max_subscribers) : broadcaster(kSubscriberQueueFrames, max_subscribers) {}
+  HostedSession(std::string id, std::string token, v1::SessionConfig config,
+                std::unique_ptr<session::PerceptionSession> session, size_t max_subscribers);
+
+  const std::string& id() const { return id_; }
+  const std::string& token() const { return token_; }
+  // As resolved at creation.
+  const v1::SessionConfig& config() const { return config_; }
+
+  // Processes one decoded scan (or counts a scan the server refused before
+  // decoding it: `decoded`'s error) and publishes the frames it completes,
+  // in order; returns them. After End, its status; while the server shuts
+  // down (`shutting_down`), Unavailable.
+  absl::StatusOr<std::vector<v1::TrackFrame>> Submit(absl::StatusOr<wire::DecodedScan> decoded,
+                                                     const std::atomic<bool>& shutting_down);
+  // Processes and publishes every scan the re-order buffer still holds
+  // (nothing accepted is dropped when a stream, the session or the server
+  // ends); returns their frames. None after End.
+  std::vector<v1::TrackFrame> Flush();
+  // Flushes, then refuses every later scan with `why` and ends every
+  // subscriber stream with it.
+  void End(const absl::Status& why);
+  // Not OK once the session was closed or expired.
+  absl::Status ended() const;
+
+  // Counters since creation, for GetSession and GetStats.
+  v1::SessionStatsMessage Stats() const;
+
+  FrameBroadcaster& broadcaster() { return broadcaster_; }
 
   // Marks the session as used now: idle expiry counts from the latest use.
   void Touch();
+  int64_t last_used_ns() const { return last_used_ns_.load(); }
+  // Process, PublishScans and SubscribeTracks streams open on the session:
+  // a session with one never expires. StreamClosed touches the session
+  // before it stops counting the stream.
+  int StreamOpened() { return ++open_streams_; }
+  void StreamClosed();
+  int open_streams() const { return open_streams_.load(); }
 
-  // The next three need `mutex`.
-  // Encodes frames, publishes them to the subscribers in order and returns
-  // them.
-  std::vector<v1::TrackFrame> PublishLocked(const std::vector<session::Frame>& frames);
-  // Processes and publishes every scan the re-order buffer still holds:
-  // nothing accepted is dropped when a session ends.
-  void FlushLocked();
-  // Flushes, then refuses every later scan with `why`.
-  void EndLocked(const absl::Status& why);
+ private:
+  std::vector<v1::TrackFrame> PublishLocked(const std::vector<PerceptionFrame>& frames)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex_);
+  std::vector<v1::TrackFrame> FlushLocked() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex_);
 
-  std::string id;
-  std::string token;
-  v1::SessionConfig config;
-  // Everything below belongs to whoever holds the mutex: one session's scans
-  // are handled in order.
-  std::mutex mutex;
-  std::unique_ptr<session::PerceptionSession> session;
-  LatencyWindow processing_us;
-  int live_tracks = 0;  // tracks in the latest frame
+  const std::string id_;
+  const std::string token_;
+  const v1::SessionConfig config_;
+  mutable absl::Mutex mutex_;
+  const std::unique_ptr<session::PerceptionSession> session_ ABSL_PT_GUARDED_BY(mutex_);
+  LatencyWindow processing_us_ ABSL_GUARDED_BY(mutex_);
+  int live_tracks_ ABSL_GUARDED_BY(mutex_) = 0;  // tracks in the latest frame
   // Scans refused before they reached the session (malformed bytes, a
   // shutting-down server); the session counts the others.
-  int64_t scans_refused_by_server = 0;
-  // Not OK once the session was closed or expired: producers still attached
-  // get it at their next scan.
-  absl::Status ended;
-  // Thread-safe on their own. Frames are published in order under `mutex`.
-  FrameBroadcaster broadcaster;
-  std::atomic<int64_t> last_used_ns{0};  // steady clock
-  std::atomic<int> open_streams{0};      // Process, PublishScans, SubscribeTracks
+  int64_t scans_refused_by_server_ ABSL_GUARDED_BY(mutex_) = 0;
+  absl::Status ended_ ABSL_GUARDED_BY(mutex_);
+  // Thread-safe on its own; frames are published in order under mutex_.
+  FrameBroadcaster broadcaster_;
+  std::atomic<int64_t> last_used_ns_{0};  // steady clock
+  std::atomic<int> open_streams_{0};
 };
+
+// The status that ends a session's streams: CANCELLED, with `reason`
+// (wire::kSessionClosed or kSessionExpired) as a payload that the service
+// sends as trailing metadata (wire::kSessionEndedKey).
+absl::Status SessionEndedError(absl::string_view reason, absl::string_view message);
+// The reason SessionEndedError put in `status`; empty for any other status.
+std::string SessionEndedReason(const absl::Status& status);
 
 struct RegistryLimits {
   int max_sessions = 64;
   int max_subscribers_per_session = 16;
   int max_points_per_scan = 200'000;
+  int max_sensors_per_session = 16;
 };
 
 class SessionRegistry {
@@ -123,22 +163,19 @@ class SessionRegistry {
   void Log(absl::string_view what);
 
  private:
-  // Ends a session already removed from the map: flushes it, refuses its
-  // later scans and ends its subscribers' streams with `why`.
-  static void End(HostedSession& hosted, const absl::Status& why);
-
   using SessionMap = std::map<std::string, std::shared_ptr<HostedSession>>;
-  // The session, or NotFound / PermissionDenied; needs `mutex_`.
-  absl::StatusOr<SessionMap::iterator> FindLocked(const std::string& id, const std::string& token);
+  // The session, or NotFound / PermissionDenied.
+  absl::StatusOr<SessionMap::iterator> FindLocked(const std::string& id, const std::string& token)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex_);
 
   const RegistryLimits limits_;
   const EventLog log_;
-  std::mutex log_mutex_;
-  mutable std::mutex mutex_;
-  SessionMap sessions_;
-  std::string owner_;
-  int64_t created_ = 0;
-  bool shutting_down_ = false;
+  absl::Mutex log_mutex_;  // one log line at a time
+  mutable absl::Mutex mutex_;
+  SessionMap sessions_ ABSL_GUARDED_BY(mutex_);
+  std::string owner_ ABSL_GUARDED_BY(mutex_);
+  int64_t created_ ABSL_GUARDED_BY(mutex_) = 0;
+  bool shutting_down_ ABSL_GUARDED_BY(mutex_) = false;
 };
 
 }  // namespace uavtrack::server

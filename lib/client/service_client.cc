@@ -8,6 +8,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
+#include "lib/wire/service_metadata.h"
 
 namespace uavtrack::client {
 namespace {
@@ -80,7 +81,7 @@ absl::StatusOr<SessionTicket> ReadTicket(const std::string& path) {
 }
 
 void Authorize(grpc::ClientContext& context, const SessionTicket& ticket) {
-  context.AddMetadata("authorization", "Bearer " + ticket.access_token);
+  context.AddMetadata(wire::kAuthorizationKey, wire::kBearerPrefix + ticket.access_token);
 }
 
 absl::StatusOr<SessionTicket> CreateSession(v1::PerceptionService::Stub& stub, const v1::SessionConfig& config) {
@@ -105,7 +106,15 @@ absl::Status CloseSession(v1::PerceptionService::Stub& stub, const SessionTicket
 std::string OwnerOf(const grpc::Status& status, const grpc::ClientContext& context) {
   if (status.error_code() != grpc::StatusCode::FAILED_PRECONDITION) return "";
   const auto& trailing = context.GetServerTrailingMetadata();
-  const auto it = trailing.find(kOwnerMetadataKey);
+  const auto it = trailing.find(wire::kOwnerKey);
+  if (it == trailing.end()) return "";
+  return std::string(it->second.data(), it->second.size());
+}
+
+std::string SessionEndedReason(const grpc::Status& status, const grpc::ClientContext& context) {
+  if (status.error_code() != grpc::StatusCode::CANCELLED) return "";
+  const auto& trailing = context.GetServerTrailingMetadata();
+  const auto it = trailing.find(wire::kSessionEndedKey);
   if (it == trailing.end()) return "";
   return std::string(it->second.data(), it->second.size());
 }

@@ -55,14 +55,16 @@ void Authorize(grpc::ClientContext& context, const SessionTicket& ticket);
 absl::StatusOr<SessionTicket> CreateSession(v1::PerceptionService::Stub& stub, const v1::SessionConfig& config);
 absl::Status CloseSession(v1::PerceptionService::Stub& stub, const SessionTicket& ticket);
 
-// Trailing metadata of a call that went to a replica not owning its
-// session: the owner's host:port (server/perception_service_impl.h).
-inline constexpr char kOwnerMetadataKey[] = "uavtrack-owner";
-
 // The replica to connect to when a finished call failed because another
-// replica owns its session (FAILED_PRECONDITION with kOwnerMetadataKey);
+// replica owns its session (FAILED_PRECONDITION with wire::kOwnerKey);
 // empty for any other outcome. Redial there with the same ticket.
 std::string OwnerOf(const grpc::Status& status, const grpc::ClientContext& context);
+
+// Why a finished stream's session ended, when that is why the stream
+// ended (CANCELLED with wire::kSessionEndedKey): wire::kSessionClosed or
+// kSessionExpired. Empty for any other outcome: a CANCELLED call without it
+// was cut by gRPC, and its session may still be there.
+std::string SessionEndedReason(const grpc::Status& status, const grpc::ClientContext& context);
 
 // grpc::Status -> absl::Status (the same canonical codes), the message
 // prefixed with what was being done: "CreateSession at 127.0.0.1:50051: ...".

@@ -7,7 +7,7 @@
 
 namespace uavtrack {
 
-absl::StatusOr<Pose> ValidatePose(const Pose& pose) {
+absl::Status CheckPose(const Pose& pose) {
   if (!pose.position.allFinite()) {
     return absl::InvalidArgumentError(absl::StrCat(
         "pose position is not finite: (", pose.position.x(), ", ",
@@ -23,6 +23,11 @@ absl::StatusOr<Pose> ValidatePose(const Pose& pose) {
         absl::StrCat("pose quaternion is not unit: norm ", norm,
                      " (tolerance ", kQuaternionNormTolerance, ")"));
   }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<Pose> ValidatePose(const Pose& pose) {
+  if (absl::Status checked = CheckPose(pose); !checked.ok()) return checked;
   Pose out = pose;
   out.orientation.normalize();
   return out;

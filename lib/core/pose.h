@@ -24,9 +24,15 @@ struct Pose {
 // enough to refuse a quaternion that was never normalised.
 inline constexpr double kQuaternionNormTolerance = 1e-3;
 
-// Checks that every component is finite and the quaternion is unit within
-// kQuaternionNormTolerance; returns the pose with its quaternion normalised.
-// InvalidArgument otherwise, saying which part is wrong.
+// OK when every component is finite and the quaternion is unit within
+// kQuaternionNormTolerance; InvalidArgument otherwise, saying which part is
+// wrong. The pose itself is left as it is: readers, the wire and the session
+// only check, so that a pose is normalised once, by whoever computes with it
+// (the detector, the simulator), and every path from a recorded pose to a
+// detection gives the same bits.
+absl::Status CheckPose(const Pose& pose);
+
+// CheckPose, then the pose with its quaternion normalised.
 absl::StatusOr<Pose> ValidatePose(const Pose& pose);
 
 // Pose between `a` (w = 0) and `b` (w = 1): linear in position, slerp in

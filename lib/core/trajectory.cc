@@ -10,12 +10,9 @@ namespace uavtrack {
 absl::StatusOr<Trajectory> Trajectory::Create(std::vector<StampedPose> poses,
                                               int64_t max_gap_ns) {
   for (size_t i = 0; i < poses.size(); ++i) {
-    absl::StatusOr<Pose> valid = ValidatePose(poses[i].pose);
-    if (!valid.ok()) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("pose ", i, ": ", valid.status().message()));
+    if (absl::Status valid = CheckPose(poses[i].pose); !valid.ok()) {
+      return absl::InvalidArgumentError(absl::StrCat("pose ", i, ": ", valid.message()));
     }
-    poses[i].pose = *valid;
     if (i > 0 && poses[i].t_ns <= poses[i - 1].t_ns) {
       return absl::InvalidArgumentError(
           absl::StrCat("pose ", i, ": time ", poses[i].t_ns,

@@ -27,7 +27,7 @@ class Trajectory {
   static constexpr int64_t kDefaultMaxGapNs = 500'000'000;
 
   // InvalidArgument if the times are not strictly increasing or a pose fails
-  // ValidatePose; the message gives the index of the offending pose.
+  // CheckPose (kept as given, not normalised); the message gives the index of the offending pose.
   static absl::StatusOr<Trajectory> Create(std::vector<StampedPose> poses,
                                            int64_t max_gap_ns = kDefaultMaxGapNs);
 

@@ -156,7 +156,7 @@ absl::Status RecordedLogWriter::Add(const Scan& scan, const Pose& pose,
     return absl::InvalidArgumentError(
         absl::StrCat("scan t_ns ", scan.t_ns, " is not after the previous scan's ", *last_t_ns_));
   }
-  UAVTRACK_ASSIGN_OR_RETURN(const Pose valid, ValidatePose(pose));
+  UAVTRACK_RETURN_IF_ERROR(CheckPose(pose));
   for (const TargetTruth& row : truth) {
     if (row.t_ns != scan.t_ns) {
       return absl::InvalidArgumentError(
@@ -168,7 +168,7 @@ absl::Status RecordedLogWriter::Add(const Scan& scan, const Pose& pose,
   const std::string file = absl::StrFormat("scans/%06d.pcd", next_index_);
   UAVTRACK_RETURN_IF_ERROR(WritePcdFile(Join(dir_, file), scan));
   scans_ << next_index_ << "," << scan.t_ns << "," << file << "\n" << std::flush;
-  poses_ << FormatTumLine({scan.t_ns, valid}) << "\n" << std::flush;
+  poses_ << FormatTumLine({scan.t_ns, pose}) << "\n" << std::flush;
   if (with_ground_truth_) {
     for (const TargetTruth& row : truth) truth_ << FormatGroundTruthRow(row) << "\n";
     truth_ << std::flush;

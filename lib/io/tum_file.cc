@@ -31,9 +31,8 @@ absl::StatusOr<std::vector<StampedPose>> ReadTumFile(const std::string& path) {
     }
     p.pose.position = Eigen::Vector3d(v[0], v[1], v[2]);
     p.pose.orientation = Eigen::Quaterniond(v[6], v[3], v[4], v[5]);  // (w, x, y, z)
-    absl::StatusOr<Pose> valid = ValidatePose(p.pose);
-    if (!valid.ok()) return LineError(path, line.number, valid.status().message());
-    p.pose = *valid;
+    // Checked, not normalised: core/pose.h says where that happens.
+    if (absl::Status valid = CheckPose(p.pose); !valid.ok()) return LineError(path, line.number, valid.message());
     if (!poses.empty() && p.t_ns <= poses.back().t_ns) {
       return LineError(path, line.number,
                        absl::StrCat("time ", fields[0], " s is not after the previous pose's"));

@@ -7,6 +7,7 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
+#include "lib/core/status_macros.h"
 #include "lib/io/tum_file.h"
 
 namespace uavtrack::livox {
@@ -41,7 +42,8 @@ absl::StatusOr<Pose> PoseFromFields(const std::vector<absl::string_view>& f, siz
   Pose pose;
   pose.position = Eigen::Vector3d(v[0], v[1], v[2]);
   pose.orientation = Eigen::Quaterniond(v[3], v[4], v[5], v[6]);
-  return ValidatePose(pose);
+  UAVTRACK_RETURN_IF_ERROR(CheckPose(pose));  // sent as given: core/pose.h
+  return pose;
 }
 
 }  // namespace
@@ -91,18 +93,18 @@ absl::StatusOr<StampedPose> ParsePoseLine(absl::string_view line) {
 }
 
 absl::Status LivePoseFeed::Add(const StampedPose& pose) {
-  absl::StatusOr<Pose> valid = ValidatePose(pose.pose);
+  const absl::Status valid = CheckPose(pose.pose);
   std::lock_guard<std::mutex> lock(mutex_);
   if (!valid.ok()) {
     ++rejected_;
-    return valid.status();
+    return valid;
   }
   if (!poses_.empty() && pose.t_ns <= poses_.back().t_ns) {
     ++rejected_;
     return absl::InvalidArgumentError(
         absl::StrCat("pose at ", pose.t_ns, " ns is not later than the previous at ", poses_.back().t_ns));
   }
-  poses_.push_back(StampedPose{pose.t_ns, *valid});
+  poses_.push_back(pose);
   if (poses_.size() > capacity_) poses_.pop_front();
   ++accepted_;
   return absl::OkStatus();

@@ -13,15 +13,25 @@ namespace uavtrack::session {
 absl::StatusOr<std::unique_ptr<PerceptionSession>> PerceptionSession::Create(const detect::DetectorConfig& detector,
                                                                              const track::TrackerConfig& tracker,
                                                                              const SessionOptions& options) {
-  if (options.reorder_window_ns < 0) {
-    return absl::InvalidArgumentError(absl::StrCat("reorder_window_ns = ", options.reorder_window_ns, ": must be >= 0"));
+  if (options.reorder_window_ns < 0 || options.reorder_window_ns > SessionOptions::kMaxReorderWindowNs) {
+    return absl::InvalidArgumentError(absl::StrCat("reorder_window_ns = ", options.reorder_window_ns,
+                                                   ": must be in [0, ", SessionOptions::kMaxReorderWindowNs, "]"));
   }
-  if (static_cast<int>(options.expected_sensors.size()) > options.max_sensors) {
+  for (size_t i = 0; i < options.expected_sensors.size(); ++i) {
+    const std::string& id = options.expected_sensors[i];
+    if (std::find(options.expected_sensors.begin(), options.expected_sensors.begin() + i, id) !=
+        options.expected_sensors.begin() + i) {
+      return absl::InvalidArgumentError(absl::StrCat("expected_sensors: \"", id, "\" is named twice"));
+    }
+  }
+  if (static_cast<int>(options.expected_sensors.size()) > options.max_sensors_per_session) {
     return absl::InvalidArgumentError(absl::StrCat(options.expected_sensors.size(),
-                                                   " expected_sensors: more than max_sensors = ", options.max_sensors));
+                                                   " expected_sensors: more than max_sensors_per_session = ",
+                                                   options.max_sensors_per_session));
   }
-  if (options.max_sensors < 1) {
-    return absl::InvalidArgumentError(absl::StrCat("max_sensors = ", options.max_sensors, ": must be >= 1"));
+  if (options.max_sensors_per_session < 1) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("max_sensors_per_session = ", options.max_sensors_per_session, ": must be >= 1"));
   }
   if (options.max_held_points < 0) {
     return absl::InvalidArgumentError(absl::StrCat("max_held_points = ", options.max_held_points, ": must be >= 0"));
@@ -38,26 +48,32 @@ absl::StatusOr<std::unique_ptr<PerceptionSession>> PerceptionSession::Create(con
       new PerceptionSession(std::move(resolved), std::move(made), tracker, options));
 }
 
-absl::StatusOr<std::vector<Frame>> PerceptionSession::Submit(Scan scan, const Pose& pose) {
+absl::StatusOr<std::vector<PerceptionFrame>> PerceptionSession::Submit(Scan scan, const Pose& pose) {
   if (!failure_.ok()) return failure_;
   auto reject = [this](absl::Status status) {
     ++stats_.rejected_scans;
     if (absl::IsOutOfRange(status)) ++stats_.late_scans;
     return status;
   };
-  // Checked only: the detector normalises the quaternion itself, and doing
-  // it twice would change the bits of what a direct detector run gives.
-  if (absl::StatusOr<Pose> valid = ValidatePose(pose); !valid.ok()) return reject(valid.status());
+  // Checked only: the detector normalises the quaternion (core/pose.h).
+  if (absl::Status valid = CheckPose(pose); !valid.ok()) return reject(valid);
   if (!scan.time_offset_ns.empty() && scan.time_offset_ns.size() != scan.points.size()) {
     return reject(absl::InvalidArgumentError(absl::StrCat("time_offset_ns has ", scan.time_offset_ns.size(),
                                                           " entries for ", scan.points.size(), " points")));
   }
   // The detector's own limit too: past the buffer, a scan must not fail.
-  const int64_t max_points = std::min<int64_t>(options_.max_points_per_scan, detector_config_.max_points());
-  if (static_cast<int64_t>(scan.points.size()) > max_points) {
-    return reject(absl::ResourceExhaustedError(absl::StrCat("scan has ", scan.points.size(),
-                                                            " points, more than max_points_per_scan = ",
-                                                            max_points)));
+  // The refusal names the limit that applies, so that the user knows which
+  // to raise.
+  const int64_t points_in_scan = static_cast<int64_t>(scan.points.size());
+  if (points_in_scan > detector_config_.max_points() && detector_config_.max_points() <= options_.max_points_per_scan) {
+    return reject(absl::ResourceExhaustedError(absl::StrCat("scan has ", points_in_scan,
+                                                            " points, more than the session's detector.max_points = ",
+                                                            detector_config_.max_points())));
+  }
+  if (points_in_scan > options_.max_points_per_scan) {
+    return reject(absl::ResourceExhaustedError(absl::StrCat("scan has ", points_in_scan,
+                                                            " points, more than the server's max_points_per_scan = ",
+                                                            options_.max_points_per_scan)));
   }
   // The tracker refuses times whose differences overflow int64 ns.
   int64_t span_ns = 0;
@@ -66,14 +82,18 @@ absl::StatusOr<std::vector<Frame>> PerceptionSession::Submit(Scan scan, const Po
                                                           *first_t_ns_, ") for 64-bit nanosecond differences")));
   }
   const bool new_sensor = detectors_.find(scan.sensor_id) == detectors_.end();
-  // Expected sensors keep their places: count those not seen yet.
-  int reserved = 0;
-  for (const std::string& expected : options_.expected_sensors) {
-    reserved += detectors_.find(expected) == detectors_.end() && expected != scan.sensor_id;
+  if (new_sensor && !options_.expected_sensors.empty() &&
+      std::find(options_.expected_sensors.begin(), options_.expected_sensors.end(), scan.sensor_id) ==
+          options_.expected_sensors.end()) {
+    return reject(absl::InvalidArgumentError(absl::StrCat("sensor_id \"", scan.sensor_id,
+                                                          "\" is not one of the session's expected_sensors")));
   }
-  if (new_sensor && static_cast<int>(detectors_.size()) + reserved >= options_.max_sensors) {
+  // With expected sensors every sensor is one of them, and Create checked
+  // that they fit.
+  if (new_sensor && static_cast<int>(detectors_.size()) >= options_.max_sensors_per_session) {
     return reject(absl::ResourceExhaustedError(absl::StrCat("sensor \"", scan.sensor_id, "\": the session already has ",
-                                                            options_.max_sensors, " sensors (max_sensors)")));
+                                                            options_.max_sensors_per_session,
+                                                            " sensors (max_sensors_per_session)")));
   }
   // The new sensor's detector is made first and kept only if the scan is
   // accepted: a rejected scan changes nothing.
@@ -97,7 +117,7 @@ absl::StatusOr<std::vector<Frame>> PerceptionSession::Submit(Scan scan, const Po
   return Process(buffer_.TakeReady());
 }
 
-absl::StatusOr<std::vector<Frame>> PerceptionSession::Flush() {
+absl::StatusOr<std::vector<PerceptionFrame>> PerceptionSession::Flush() {
   if (!failure_.ok()) return failure_;
   return Process(buffer_.TakeAll());
 }
@@ -107,8 +127,8 @@ absl::Status PerceptionSession::Fail(const std::string& what) {
   return failure_;
 }
 
-absl::StatusOr<std::vector<Frame>> PerceptionSession::Process(std::vector<TimedScan> scans) {
-  std::vector<Frame> frames;
+absl::StatusOr<std::vector<PerceptionFrame>> PerceptionSession::Process(std::vector<TimedScan> scans) {
+  std::vector<PerceptionFrame> frames;
   for (size_t begin = 0; begin < scans.size();) {
     // The scans of one instant (several sensors) make one tracker step.
     size_t end = begin;
@@ -120,7 +140,7 @@ absl::StatusOr<std::vector<Frame>> PerceptionSession::Process(std::vector<TimedS
         return Fail(absl::StrCat("detector of sensor \"", timed.scan.sensor_id, "\" at t_ns ", timed.scan.t_ns,
                                  ": ", out.status().message()));
       }
-      Frame frame;
+      PerceptionFrame frame;
       frame.t_ns = timed.scan.t_ns;
       frame.sensor_id = timed.scan.sensor_id;
       frame.sensor_pose = timed.pose;

@@ -17,6 +17,7 @@
 
 #include "absl/status/statusor.h"
 #include "lib/core/detection.h"
+#include "lib/core/perception_frame.h"
 #include "lib/core/pose.h"
 #include "lib/core/scan.h"
 #include "lib/core/track_estimate.h"
@@ -35,31 +36,28 @@ struct SessionOptions {
   // scans of several sensors at one instant are then processed one by one
   // and all but the first are late.
   int64_t reorder_window_ns = 200'000'000;
+  // The longest window: a scan held longer than this for a silent sensor
+  // would stall every other sensor's tracks by as much. 50 Mid-360 frames,
+  // as many as max_held_points holds by default.
+  static constexpr int64_t kMaxReorderWindowNs = 5'000'000'000;
   // The sensors the session waits for from its first scan (several
-  // observers starting together); others join with their first scan, which
-  // is late if scans after it were already processed.
+  // observers starting together), each named once. Empty: sensors join with
+  // their first scan, which is late if scans after it were already
+  // processed. Not empty: these are the session's sensors, and a scan from
+  // any other id is refused (a typo must not add a detector that every
+  // other sensor then waits for).
   std::vector<std::string> expected_sensors;
   // Points held for re-ordering at most: past it the oldest scans are
   // processed without waiting (a silent sensor's later scans are then
   // late). 50 Mid-360 frames; 16 sensors with a 200 ms window hold 32.
   int64_t max_held_points = 1'000'000;
   // Detectors are made per sensor id; a session accepts at most this many.
-  int max_sensors = 16;
+  int max_sensors_per_session = 16;
   // Scans with more points are rejected (ResourceExhausted): one Mid-360
   // frame has 20,000; ten times that is not a Mid-360.
   int64_t max_points_per_scan = 200'000;
 };
 
-// The result of one scan.
-struct Frame {
-  int64_t t_ns = 0;
-  std::string sensor_id;
-  Pose sensor_pose;  // the scan's ego pose (L in G at t_ns), as it came
-  std::vector<Detection> detections;  // this scan's
-  // The tracker's estimates after the step at t_ns (all statuses); scans of
-  // several sensors at the same t_ns share one step and these.
-  std::vector<TrackEstimate> tracks;
-};
 
 struct SessionStats {
   int64_t scans = 0;            // accepted
@@ -79,7 +77,9 @@ struct SessionStats {
 class PerceptionSession {
  public:
   // The configs are resolved and validated (their errors, InvalidArgument
-  // naming the field); InvalidArgument for negative or zero options.
+  // naming the field); InvalidArgument for negative or zero options, a
+  // reorder window over kMaxReorderWindowNs, more expected sensors than
+  // max_sensors_per_session or one named twice.
   static absl::StatusOr<std::unique_ptr<PerceptionSession>> Create(const detect::DetectorConfig& detector,
                                                                    const track::TrackerConfig& tracker,
                                                                    const SessionOptions& options = {});
@@ -87,19 +87,21 @@ class PerceptionSession {
   // Accepts one scan (scan.sensor_id names the sensor, empty is a name too)
   // and returns the frames that became ready, in timestamp order: with one
   // sensor, this scan's. These errors leave the session as it was:
-  // InvalidArgument for a pose ValidatePose rejects, time offsets not
-  // matching the points, a scan not later than its sensor's previous, or a
-  // time too far from the first scan for int64 differences; OutOfRange for a
+  // InvalidArgument for a pose CheckPose rejects, time offsets not
+  // matching the points, a scan not later than its sensor's previous, a
+  // time too far from the first scan for int64 differences, or a sensor id
+  // not among expected_sensors when those are given; OutOfRange for a
   // scan later than the re-order window allows; ResourceExhausted past
-  // max_sensors (expected sensors keep their places) or the points limit
-  // (max_points_per_scan, or the detector's max_points if lower). Internal
+  // max_sensors_per_session (without expected sensors) or the
+  // points limit (the detector's max_points or max_points_per_scan,
+  // whichever is lower, named in the message). Internal
   // when the detector or tracker fails on an accepted scan, which the checks
   // above are there to prevent: the session is then failed, and every later
   // call returns that error (close it).
-  absl::StatusOr<std::vector<Frame>> Submit(Scan scan, const Pose& pose);
+  absl::StatusOr<std::vector<PerceptionFrame>> Submit(Scan scan, const Pose& pose);
 
   // Processes every held scan (end of a stream, closing the session).
-  absl::StatusOr<std::vector<Frame>> Flush();
+  absl::StatusOr<std::vector<PerceptionFrame>> Flush();
 
   const SessionStats& stats() const { return stats_; }
   const detect::DetectorConfig& detector_config() const { return detector_config_; }
@@ -116,7 +118,7 @@ class PerceptionSession {
         buffer_(options.reorder_window_ns, options.expected_sensors, options.max_held_points) {}
 
   // Detects and tracks released scans, one tracker step per distinct time.
-  absl::StatusOr<std::vector<Frame>> Process(std::vector<TimedScan> scans);
+  absl::StatusOr<std::vector<PerceptionFrame>> Process(std::vector<TimedScan> scans);
   // Marks the session failed with `what`, and returns the error.
   absl::Status Fail(const std::string& what);
 

@@ -32,7 +32,7 @@ TrackStatus StatusOf(v1::TrackStatusMessage status) {
 
 }  // namespace
 
-v1::TrackFrame EncodeFrame(const session::Frame& frame) {
+v1::TrackFrame EncodeFrame(const PerceptionFrame& frame) {
   v1::TrackFrame out;
   out.set_t_ns(frame.t_ns);
   out.set_sensor_id(frame.sensor_id);

@@ -6,13 +6,13 @@
 #include <vector>
 
 #include "lib/core/detection.h"
+#include "lib/core/perception_frame.h"
 #include "lib/core/track_estimate.h"
-#include "lib/session/perception_session.h"
 #include "uavtrack/v1/perception_service.pb.h"
 
 namespace uavtrack::wire {
 
-v1::TrackFrame EncodeFrame(const session::Frame& frame);
+v1::TrackFrame EncodeFrame(const PerceptionFrame& frame);
 
 // The tracks of a frame back as library types (covariance and model
 // probabilities excepted: the wire carries the covariance only), for

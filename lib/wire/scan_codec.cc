@@ -52,12 +52,15 @@ absl::StatusOr<DecodedScan> DecodeScan(const v1::ScanMessage& message) {
   const size_t n = xyz.size() / 12;
   if (absl::Status s = CheckPerPoint("intensity", message.intensity(), n); !s.ok()) return s;
   if (absl::Status s = CheckPerPoint("time_offset_ns", message.time_offset_ns(), n); !s.ok()) return s;
+  if (!message.has_pose()) {
+    return absl::InvalidArgumentError("pose: missing; every scan carries its ego pose (L in G at t_ns)");
+  }
   Pose pose;
   pose.position = Eigen::Vector3d(message.pose().x(), message.pose().y(), message.pose().z());
   pose.orientation =
       Eigen::Quaterniond(message.pose().qw(), message.pose().qx(), message.pose().qy(), message.pose().qz());
-  if (absl::StatusOr<Pose> valid = ValidatePose(pose); !valid.ok()) {
-    return absl::InvalidArgumentError(absl::StrCat("pose: ", valid.status().message()));
+  if (absl::Status valid = CheckPose(pose); !valid.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat("pose: ", valid.message()));
   }
 
   DecodedScan out;

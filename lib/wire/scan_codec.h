@@ -17,7 +17,7 @@ struct DecodedScan {
   Pose pose;  // validated, as sent: the detector normalises the quaternion
 };
 
-// InvalidArgument naming the field: `xyz` not a multiple of 12 bytes,
+// InvalidArgument naming the field: no pose, `xyz` not a multiple of 12 bytes,
 // `intensity` or `time_offset_ns` neither empty nor 4 bytes per point, a
 // pose with a non-finite number or a quaternion off unit length by more than
 // kQuaternionNormTolerance (core/pose.h). Points may be non-finite: the

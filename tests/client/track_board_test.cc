@@ -10,7 +10,7 @@ namespace {
 using ::testing::HasSubstr;
 
 v1::TrackFrame FrameAt(int64_t t_ns, std::vector<int64_t> ids) {
-  session::Frame frame;
+  PerceptionFrame frame;
   frame.t_ns = t_ns;
   frame.sensor_pose.position = Eigen::Vector3d(0.0, 2.0, 3.0);  // 1 m per id from the tracks
   for (int64_t id : ids) {

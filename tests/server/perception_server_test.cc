@@ -201,15 +201,15 @@ std::vector<v1::TrackFrame> ProcessAll(v1::PerceptionService::Stub& stub, const 
 }
 
 // The library's frames for the same scans.
-std::vector<session::Frame> DirectRun(const std::string& preset, const std::vector<v1::ScanMessage>& scans) {
+std::vector<PerceptionFrame> DirectRun(const std::string& preset, const std::vector<v1::ScanMessage>& scans) {
   auto direct = session::PerceptionSession::Create(*detect::DetectorPreset(preset), track::TrackerConfig());
   EXPECT_TRUE(direct.ok());
-  std::vector<session::Frame> frames;
+  std::vector<PerceptionFrame> frames;
   for (const v1::ScanMessage& scan : scans) {
     auto decoded = wire::DecodeScan(scan);
     auto out = (*direct)->Submit(decoded->scan, decoded->pose);
     EXPECT_TRUE(out.ok()) << out.status();
-    for (session::Frame& f : *out) frames.push_back(std::move(f));
+    for (PerceptionFrame& f : *out) frames.push_back(std::move(f));
   }
   return frames;
 }
@@ -246,7 +246,7 @@ TEST(PerceptionServerTest, TwentyConcurrentSessionsStayIsolated) {
   for (int s = 0; s < kSessions; ++s) {
     SCOPED_TRACE("session " + std::to_string(s));
     EXPECT_TRUE(statuses[s].ok()) << statuses[s].error_message();
-    const std::vector<session::Frame> expected = DirectRun(presets[s], scans[s]);
+    const std::vector<PerceptionFrame> expected = DirectRun(presets[s], scans[s]);
     ASSERT_EQ(got[s].size(), expected.size());
     for (size_t k = 0; k < expected.size(); ++k) {
       EXPECT_EQ(got[s][k].sensor_id(), "observer-" + std::to_string(s));
@@ -295,7 +295,7 @@ TEST(PerceptionServerTest, AProducerThatVanishesMidStreamLeavesTheSessionUsable)
   const std::vector<v1::TrackFrame> rest =
       ProcessAll(server.stub(), session, std::vector<v1::ScanMessage>(scans.begin() + 3, scans.end()), &status);
   EXPECT_TRUE(status.ok()) << status.error_message();
-  const std::vector<session::Frame> expected = DirectRun("A_s", scans);
+  const std::vector<PerceptionFrame> expected = DirectRun("A_s", scans);
   ASSERT_EQ(rest.size(), 5u);
   for (size_t k = 0; k < rest.size(); ++k) ExpectSameFrame(rest[k], expected[k + 3]);
 }
@@ -379,7 +379,7 @@ TEST(PerceptionServerTest, PointsPerScanAndSensorsPerSessionAreLimited) {
   for (const v1::ScanMessage& scan : scans) publisher.Send(scan);
   status = publisher.Finish();
   EXPECT_EQ(status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
-  EXPECT_THAT(status.error_message(), HasSubstr("max_sensors"));
+  EXPECT_THAT(status.error_message(), HasSubstr("max_sensors_per_session"));
   EXPECT_THAT(status.error_message(), HasSubstr("16 scans of this stream were accepted"));
 }
 
@@ -569,7 +569,7 @@ TEST(PerceptionServerTest, TracksEqualADirectDetectorAndTrackerRunOverARecordedL
     auto decoded = wire::DecodeScan(scans[i]);  // what the server was given
     absl::StatusOr<detect::DetectorOutput> detected = detector->Process(decoded->scan, decoded->pose);
     ASSERT_TRUE(detected.ok());
-    session::Frame expected;
+    PerceptionFrame expected;
     expected.t_ns = decoded->scan.t_ns;
     expected.sensor_id = decoded->scan.sensor_id;
     expected.sensor_pose = decoded->pose;
@@ -625,16 +625,16 @@ TEST(SessionRegistryTest, ExpiresOnlySessionsUnusedForTheTimeoutAndWithoutStream
   auto idle = registry.Create(v1::SessionConfig());
   auto streaming = registry.Create(v1::SessionConfig());
   ASSERT_TRUE(idle.ok() && streaming.ok());
-  ++(*streaming)->open_streams;
+  (*streaming)->StreamOpened();
   const auto now = std::chrono::steady_clock::now();
   EXPECT_TRUE(registry.ExpireIdle(now, std::chrono::minutes(10)).empty());  // not yet
   const std::vector<std::string> expired = registry.ExpireIdle(now + std::chrono::minutes(11), std::chrono::minutes(10));
-  EXPECT_EQ(expired, std::vector<std::string>{(*idle)->id});
-  EXPECT_EQ(registry.Find((*idle)->id, (*idle)->token).status().code(), absl::StatusCode::kNotFound);
-  EXPECT_TRUE(registry.Find((*streaming)->id, (*streaming)->token).ok());
+  EXPECT_EQ(expired, std::vector<std::string>{(*idle)->id()});
+  EXPECT_EQ(registry.Find((*idle)->id(), (*idle)->token()).status().code(), absl::StatusCode::kNotFound);
+  EXPECT_TRUE(registry.Find((*streaming)->id(), (*streaming)->token()).ok());
   // Its subscribers and producers learn why.
-  EXPECT_EQ((*idle)->broadcaster.Subscribe().status().code(), absl::StatusCode::kCancelled);
-  EXPECT_THAT((*idle)->ended.message(), HasSubstr("expired"));
+  EXPECT_EQ((*idle)->broadcaster().Subscribe().status().code(), absl::StatusCode::kCancelled);
+  EXPECT_THAT((*idle)->ended().message(), HasSubstr("expired"));
 }
 
 TEST(SessionRegistryTest, RefusesNewSessionsOnceShuttingDown) {
@@ -643,7 +643,7 @@ TEST(SessionRegistryTest, RefusesNewSessionsOnceShuttingDown) {
   ASSERT_TRUE(open.ok());
   registry.BeginShutdown();
   EXPECT_EQ(registry.Create(v1::SessionConfig()).status().code(), absl::StatusCode::kUnavailable);
-  EXPECT_EQ((*open)->broadcaster.Subscribe().status().code(), absl::StatusCode::kUnavailable);
+  EXPECT_EQ((*open)->broadcaster().Subscribe().status().code(), absl::StatusCode::kUnavailable);
 }
 
 // Two observer UAVs feed one session from two clients; a ground station
@@ -684,7 +684,7 @@ TEST(PerceptionServerTest, TwoSensorsOnTwoStreamsAreMergedInTimeOrder) {
     // Whichever arrives first waits for the other.
     ASSERT_TRUE(b.Send(in_time_order[k + 1]));
     ASSERT_TRUE(a.Send(in_time_order[k]));
-    std::vector<session::Frame> expected;
+    std::vector<PerceptionFrame> expected;
     for (size_t i : {k, k + 1}) {
       auto decoded = wire::DecodeScan(in_time_order[i]);
       auto out = (*direct)->Submit(decoded->scan, decoded->pose);
@@ -692,22 +692,23 @@ TEST(PerceptionServerTest, TwoSensorsOnTwoStreamsAreMergedInTimeOrder) {
       expected.insert(expected.end(), out->begin(), out->end());
     }
     ASSERT_EQ(expected.size(), 2u);
-    for (const session::Frame& e : expected) {
+    for (const PerceptionFrame& e : expected) {
       ASSERT_TRUE(subscriber.Read(&frame));
       EXPECT_EQ(frame.sensor_id(), e.sensor_id);
       ExpectSameFrame(frame, e);
     }
   }
-  // A scan of a new sensor from before what was processed is late
-  // (OUT_OF_RANGE); one of a sensor going back in time is INVALID_ARGUMENT.
+  // A scan of a sensor the session does not expect (a typo) is refused
+  // naming it, and adds no sensor; one of a sensor going back in time is
+  // INVALID_ARGUMENT too.
   Scan late = frames.back().scan;
   late.sensor_id = "c";
   late.t_ns -= 1;
   Publisher c(server.stub(), session);
   EXPECT_TRUE(c.Send(wire::EncodeScan(late, frames.back().sensor_pose)));
-  const grpc::Status too_late = c.Finish();
-  EXPECT_EQ(too_late.error_code(), grpc::StatusCode::OUT_OF_RANGE);
-  EXPECT_THAT(too_late.error_message(), HasSubstr("late"));
+  const grpc::Status unexpected = c.Finish();
+  EXPECT_EQ(unexpected.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(unexpected.error_message(), HasSubstr("sensor_id \"c\""));
   late.sensor_id = "a";
   EXPECT_TRUE(a.Send(wire::EncodeScan(late, frames.back().sensor_pose)));
   const grpc::Status back = a.Finish();
@@ -716,8 +717,9 @@ TEST(PerceptionServerTest, TwoSensorsOnTwoStreamsAreMergedInTimeOrder) {
   EXPECT_TRUE(b.Finish().ok());
   const v1::SessionStatsMessage stats = server.Stats(session);
   EXPECT_EQ(stats.scans(), 12);
-  EXPECT_EQ(stats.late_scans(), 1);
+  EXPECT_EQ(stats.late_scans(), 0);
   EXPECT_EQ(stats.rejected_scans(), 2);
+  EXPECT_EQ(stats.sensors(), 2);
   subscriber.Leave();
 }
 

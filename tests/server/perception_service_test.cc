@@ -16,6 +16,7 @@
 #include "lib/session/perception_session.h"
 #include "lib/sim/scenario_presets.h"
 #include "lib/wire/frame_codec.h"
+#include "lib/wire/service_metadata.h"
 #include "lib/wire/scan_codec.h"
 #include "tests/server/test_server.h"
 #include "tests/testing/run_command.h"
@@ -282,7 +283,7 @@ TEST_F(PerceptionServiceTest, GetSessionListSessionsAndGetStatsReportTheSession)
 std::vector<v1::TrackFrame> ProcessScans(v1::PerceptionService::Stub& stub, const v1::CreateSessionResponse& session,
                                          const std::vector<sim::SimFrame>& scans) {
   grpc::ClientContext context;
-  context.AddMetadata(kAuthorizationKey, "Bearer " + session.access_token());
+  context.AddMetadata(wire::kAuthorizationKey, wire::kBearerPrefix + session.access_token());
   auto stream = stub.Process(&context);
   v1::ProcessRequest first;
   first.mutable_session()->set_session_id(session.session_id());

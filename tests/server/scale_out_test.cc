@@ -107,11 +107,11 @@ TEST(SessionRegistryOwnerTest, AnotherReplicasIdIsRefusedNamingItsOwnerAndAnUnkn
   registry.SetOwner("10.0.0.8:50051");
   auto mine = registry.Create(v1::SessionConfig());
   ASSERT_TRUE(mine.ok());
-  EXPECT_THAT((*mine)->id, EndsWith("@10.0.0.8:50051"));
-  EXPECT_TRUE(registry.Find((*mine)->id, (*mine)->token).ok());
+  EXPECT_THAT((*mine)->id(), EndsWith("@10.0.0.8:50051"));
+  EXPECT_TRUE(registry.Find((*mine)->id(), (*mine)->token()).ok());
 
   const std::string theirs = "s1-7e628660@10.0.0.7:50051";
-  for (const std::string& token : {(*mine)->token, std::string()}) {
+  for (const std::string& token : {(*mine)->token(), std::string()}) {
     // The token is the owner's to check: any token gets the same answer.
     const absl::Status found = registry.Find(theirs, token).status();
     EXPECT_EQ(found.code(), absl::StatusCode::kFailedPrecondition);
@@ -121,7 +121,7 @@ TEST(SessionRegistryOwnerTest, AnotherReplicasIdIsRefusedNamingItsOwnerAndAnUnkn
   }
   for (const std::string id : {"s9-00000000@10.0.0.8:50051", "s9-00000000", "s9-00000000@not an address"}) {
     SCOPED_TRACE(id);
-    const absl::Status found = registry.Find(id, (*mine)->token).status();
+    const absl::Status found = registry.Find(id, (*mine)->token()).status();
     EXPECT_EQ(found.code(), absl::StatusCode::kNotFound);
     EXPECT_THAT(found.message(), HasSubstr("no such session"));
   }
@@ -150,9 +150,6 @@ TEST(PerceptionServerOwnerTest, AGivenAdvertiseAddressIsWhatSessionsCarry) {
   EXPECT_EQ(server.Stats(session).scans(), 0);
 }
 
-TEST(ServiceClientOwnerTest, TheClientLibrarySpeaksTheServersMetadataKey) {
-  EXPECT_STREQ(client::kOwnerMetadataKey, kOwnerKey);
-}
 
 // --- Two replicas, two processes ---------------------------------------------
 

@@ -19,6 +19,7 @@
 #include "lib/session/perception_session.h"
 #include "lib/sim/scenario_presets.h"
 #include "lib/wire/frame_codec.h"
+#include "lib/wire/service_metadata.h"
 #include "server/perception_server.h"
 #include "uavtrack/v1/perception_service.grpc.pb.h"
 
@@ -60,7 +61,7 @@ class TestServer {
   }
 
   static void Authorize(grpc::ClientContext& context, const std::string& token) {
-    context.AddMetadata(kAuthorizationKey, "Bearer " + token);
+    context.AddMetadata(wire::kAuthorizationKey, wire::kBearerPrefix + token);
   }
 
   // GetStats of the session (empty when it fails, which is a failure).
@@ -162,7 +163,7 @@ inline std::vector<sim::SimFrame> SimulatedScans(int n, const std::string& scena
 
 // A frame off the wire equals the library's own, bit for bit: every
 // field of every detection and track.
-inline void ExpectSameFrame(const v1::TrackFrame& got, const session::Frame& expected) {
+inline void ExpectSameFrame(const v1::TrackFrame& got, const PerceptionFrame& expected) {
   EXPECT_EQ(got.t_ns(), expected.t_ns);
   EXPECT_EQ(got.sensor_id(), expected.sensor_id);
   EXPECT_EQ(Eigen::Vector3d(got.sensor_pose().x(), got.sensor_pose().y(), got.sensor_pose().z()),

@@ -67,7 +67,7 @@ TEST(PerceptionSessionTest, OneSensorGivesExactlyTheLibrariesOutputScanByScan) {
     auto frames = (*session)->Submit(f.scan, f.sensor_pose);
     ASSERT_TRUE(frames.ok()) << frames.status();
     ASSERT_EQ(frames->size(), 1u);  // one sensor: no waiting
-    const Frame& frame = frames->front();
+    const PerceptionFrame& frame = frames->front();
     EXPECT_EQ(frame.t_ns, f.scan.t_ns);
     EXPECT_EQ(frame.sensor_id, f.scan.sensor_id);
     auto direct = detector->Process(f.scan, f.sensor_pose);
@@ -112,7 +112,7 @@ TEST(PerceptionSessionTest, WithTheStaticSceneModelTwoRunsAndTheLibrariesAgreeBi
     ASSERT_EQ(b->size(), 1u);
     auto tracks = (*tracker)->Step(f.scan.t_ns, direct->detections);
     ASSERT_TRUE(tracks.ok());
-    for (const Frame* frame : {&a->front(), &b->front()}) {
+    for (const PerceptionFrame* frame : {&a->front(), &b->front()}) {
       ASSERT_EQ(frame->detections.size(), direct->detections.size());
       for (size_t i = 0; i < frame->detections.size(); ++i) {
         EXPECT_EQ(frame->detections[i].position_global, direct->detections[i].position_global);
@@ -190,7 +190,7 @@ TEST(PerceptionSessionTest, RejectedScansChangeNothing) {
 
 TEST(PerceptionSessionTest, LimitsAreResourceExhausted) {
   SessionOptions options;
-  options.max_sensors = 1;
+  options.max_sensors_per_session = 1;
   options.max_points_per_scan = 100;
   auto session = PerceptionSession::Create(Preset("A_s"), track::TrackerConfig(), options);
   ASSERT_TRUE(session.ok());
@@ -206,7 +206,7 @@ TEST(PerceptionSessionTest, LimitsAreResourceExhausted) {
   Scan other = small;
   other.t_ns = 3;
   other.sensor_id = "b";
-  EXPECT_THAT((*session)->Submit(other, Pose()), StatusIs(absl::StatusCode::kResourceExhausted, "max_sensors"));
+  EXPECT_THAT((*session)->Submit(other, Pose()), StatusIs(absl::StatusCode::kResourceExhausted, "max_sensors_per_session"));
   EXPECT_EQ((*session)->stats().sensors, 1);
 }
 
@@ -285,9 +285,10 @@ TEST(PerceptionSessionTest, OneInstantsDetectionsOfAllSensorsAreTrackedTogether)
   }
 }
 
-TEST(PerceptionSessionTest, ExpectedSensorsKeepTheirPlaces) {
+// With expected sensors, those are the session's sensors: a typo in a
+// sensor id must not add a detector that the others then wait for.
+TEST(PerceptionSessionTest, WithExpectedSensorsAScanFromAnotherIdIsRefusedNamingIt) {
   SessionOptions options;
-  options.max_sensors = 2;
   options.expected_sensors = {"a", "b"};
   auto session = PerceptionSession::Create(Preset("A_s"), track::TrackerConfig(), options);
   ASSERT_TRUE(session.ok());
@@ -295,9 +296,62 @@ TEST(PerceptionSessionTest, ExpectedSensorsKeepTheirPlaces) {
   scan.sensor_id = "a";
   ASSERT_TRUE((*session)->Submit(scan, Pose()).ok());
   scan.sensor_id = "intruder";
-  EXPECT_THAT((*session)->Submit(scan, Pose()), StatusIs(absl::StatusCode::kResourceExhausted, "max_sensors"));
+  EXPECT_THAT((*session)->Submit(scan, Pose()), StatusIs(absl::StatusCode::kInvalidArgument, "\"intruder\""));
+  EXPECT_EQ((*session)->stats().sensors, 1);
   scan.sensor_id = "b";
   EXPECT_TRUE((*session)->Submit(scan, Pose()).ok());
+  EXPECT_EQ((*session)->stats().sensors, 2);
+}
+
+TEST(PerceptionSessionTest, WithoutExpectedSensorsTheSensorLimitHolds) {
+  SessionOptions options;
+  options.max_sensors_per_session = 2;
+  auto session = PerceptionSession::Create(Preset("A_s"), track::TrackerConfig(), options);
+  ASSERT_TRUE(session.ok());
+  Scan scan;
+  for (const char* id : {"a", "b"}) {
+    scan.sensor_id = id;
+    scan.t_ns += 1;
+    ASSERT_TRUE((*session)->Submit(scan, Pose()).ok()) << id;
+  }
+  scan.sensor_id = "c";
+  EXPECT_THAT((*session)->Submit(scan, Pose()),
+              StatusIs(absl::StatusCode::kResourceExhausted, "max_sensors_per_session"));
+}
+
+TEST(PerceptionSessionTest, RefusesAReorderWindowPastItsBoundAndASensorExpectedTwice) {
+  SessionOptions options;
+  options.reorder_window_ns = std::numeric_limits<int64_t>::max();
+  EXPECT_THAT(PerceptionSession::Create(Preset("A_s"), track::TrackerConfig(), options).status(),
+              StatusIs(absl::StatusCode::kInvalidArgument, "reorder_window_ns"));
+  options.reorder_window_ns = SessionOptions::kMaxReorderWindowNs;
+  EXPECT_TRUE(PerceptionSession::Create(Preset("A_s"), track::TrackerConfig(), options).ok());
+  options.reorder_window_ns = SessionOptions::kMaxReorderWindowNs + 1;
+  EXPECT_FALSE(PerceptionSession::Create(Preset("A_s"), track::TrackerConfig(), options).ok());
+  options.reorder_window_ns = 0;
+  options.expected_sensors = {"left", "right", "left"};
+  EXPECT_THAT(PerceptionSession::Create(Preset("A_s"), track::TrackerConfig(), options).status(),
+              StatusIs(absl::StatusCode::kInvalidArgument, "\"left\" is named twice"));
+}
+
+// The refusal names the limit the user would have to raise.
+TEST(PerceptionSessionTest, APointsRefusalNamesTheLimitThatApplies) {
+  detect::DetectorConfig small = Preset("A_s");
+  small.set_max_points(10);
+  SessionOptions options;
+  options.max_points_per_scan = 100;
+  auto session = PerceptionSession::Create(small, track::TrackerConfig(), options);
+  ASSERT_TRUE(session.ok());
+  Scan scan;
+  scan.points.resize(11);
+  EXPECT_THAT((*session)->Submit(scan, Pose()),
+              StatusIs(absl::StatusCode::kResourceExhausted, "detector.max_points = 10"));
+  small.set_max_points(1000);
+  session = PerceptionSession::Create(small, track::TrackerConfig(), options);
+  ASSERT_TRUE(session.ok());
+  scan.points.resize(101);
+  EXPECT_THAT((*session)->Submit(scan, Pose()),
+              StatusIs(absl::StatusCode::kResourceExhausted, "max_points_per_scan = 100"));
 }
 
 TEST(PerceptionSessionTest, WhatWouldFailPastTheBufferIsRefusedBeforeIt) {
@@ -330,10 +384,10 @@ TEST(PerceptionSessionTest, DetectionsBeyondTheTrackersLimitAreReportedAndCounte
   ASSERT_TRUE(tracker_alone.ok());
   int64_t reported = 0, over = 0;
   for (const sim::SimFrame& f : Frames()) {
-    absl::StatusOr<std::vector<Frame>> frames = (*session)->Submit(f.scan, f.sensor_pose);
+    absl::StatusOr<std::vector<PerceptionFrame>> frames = (*session)->Submit(f.scan, f.sensor_pose);
     ASSERT_TRUE(frames.ok()) << frames.status();
     ASSERT_EQ(frames->size(), 1u);
-    const Frame& frame = frames->front();
+    const PerceptionFrame& frame = frames->front();
     reported += static_cast<int64_t>(frame.detections.size());
     over += std::max<int64_t>(0, static_cast<int64_t>(frame.detections.size()) - 1);
     // The tracker was given the first detection only.

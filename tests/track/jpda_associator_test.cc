@@ -79,7 +79,9 @@ TEST(JpdaAssociatorTest, MarginalsEqualEnumerationOnRandomTables) {
     }
     ASSERT_EQ(reference.beta.rows(), n);
     ASSERT_EQ(reference.beta.cols(), m);
-    if (m > 0) EXPECT_LT((beta - reference.beta).cwiseAbs().maxCoeff(), 1e-9) << "trial " << trial;
+    if (m > 0) {
+      EXPECT_LT((beta - reference.beta).cwiseAbs().maxCoeff(), 1e-9) << "trial " << trial;
+    }
     for (int j = 0; j < m; ++j) {
       EXPECT_NEAR(a->claimed[j], reference.beta.col(j).sum(), 1e-9);
     }
