@@ -1,7 +1,7 @@
 // The paper's published figures, as data: Table I (detection on the real
 // flight) and Table III (tracking in the four simulated scenarios), so that
 // the report can put each of our figures beside the paper's. Values are
-// copied from ../shared/seed/paper.tex; NaN marks a value the paper does not
+// copied from docs/paper/paper.tex; NaN marks a value the paper does not
 // give.
 #ifndef UAVTRACK_EXPERIMENT_PAPER_REFERENCE_H_
 #define UAVTRACK_EXPERIMENT_PAPER_REFERENCE_H_

@@ -47,7 +47,7 @@ std::string SourceDir() {
   return ".";
 }
 
-std::string PaperPath() { return SourceDir() + "/../shared/seed/paper.tex"; }
+std::string PaperPath() { return SourceDir() + "/docs/paper/paper.tex"; }
 
 // The environment `tabular` after `label`, from its first \midrule to
 // \bottomrule (the body; `head` gets what precedes the first \midrule).
