@@ -193,8 +193,9 @@ absl::Status SendDestinationCommand(const ControlOptions& options,
   }
   absl::StatusOr<std::array<uint8_t, 4>> ip = livox::ParseIpv4(host_ip);
   if (!ip.ok()) return ip.status();
-  // Any local port: the sensor answers to the request's source (notes §1.1
-  // recommend 56101, which a second program may hold).
+  // Any local port: the sensor answers to the request's source
+  // (docs/livox-mid360.md §1.1 suggests 56101, which a second program may
+  // hold).
   absl::StatusOr<livox::UdpSocket> socket = livox::UdpSocket::Bind("0.0.0.0:0");
   if (!socket.ok()) return socket.status();
   char sensor_text[INET_ADDRSTRLEN];

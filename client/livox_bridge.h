@@ -154,7 +154,7 @@ class LivoxBridge {
   std::atomic<int64_t> handled_{0};
 };
 
-// The optional active mode (MID360_PROTOCOL.md §1.2, §6): sends the sensor
+// The optional active mode (docs/livox-mid360.md §1.2, §6): sends the sensor
 // cmd 0x0100 setting its point-cloud destination to host_ip:host_port and
 // its work mode to SAMPLING, and waits for the ACK.
 struct ControlOptions {

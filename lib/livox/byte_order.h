@@ -1,5 +1,6 @@
-// Little-endian reads and writes of the Livox wire formats (notes §1: every
-// field is little-endian and byte-packed), independent of the host's order.
+// Little-endian reads and writes of the Livox wire formats
+// (docs/livox-mid360.md §1: every field is little-endian and byte-packed),
+// independent of the host's order.
 #ifndef UAVTRACK_LIVOX_BYTE_ORDER_H_
 #define UAVTRACK_LIVOX_BYTE_ORDER_H_
 

@@ -10,7 +10,7 @@
 namespace uavtrack::livox {
 namespace {
 
-// Header offsets, notes §6.1.
+// Header offsets, docs/livox-mid360.md §6.1.
 constexpr size_t kOffSof = 0;
 constexpr size_t kOffVersion = 1;
 constexpr size_t kOffLength = 2;
@@ -48,7 +48,7 @@ std::vector<uint8_t> EncodeControlFrame(const ControlFrame& frame) {
   out[kOffCmdType] = frame.cmd_type;
   out[kOffSenderType] = frame.sender_type;
   StoreLe(&out[kOffCrc16], Crc16CcittFalse(absl::MakeConstSpan(out).subspan(0, kOffCrc16)), 2);
-  // Notes §6.1: crc32 is 0 when the data length is 0.
+  // docs/livox-mid360.md §6.1: crc32 is 0 when the data length is 0.
   StoreLe(&out[kOffCrc32], frame.data.empty() ? 0 : Crc32(frame.data), 4);
   out.insert(out.end(), frame.data.begin(), frame.data.end());
   return out;
@@ -108,7 +108,7 @@ absl::Status CheckSetParametersAck(absl::Span<const uint8_t> datagram, uint32_t 
     return absl::InvalidArgumentError(absl::StrFormat("control frame: cmd 0x%04x type %d is not the ACK of 0x0100",
                                                       frame->cmd_id, frame->cmd_type));
   }
-  // SDK2 fills only 16 bits of seq_num (notes §6.1): compare those.
+  // SDK2 fills only 16 bits of seq_num (docs/livox-mid360.md §6.1): compare those.
   if ((frame->seq_num & 0xFFFF) != (seq_num & 0xFFFF)) {
     return absl::InvalidArgumentError(
         absl::StrCat("control frame: ACK of seq ", frame->seq_num, ", expected ", seq_num));

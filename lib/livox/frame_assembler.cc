@@ -67,8 +67,8 @@ void FrameAssembler::Flush(std::vector<Scan>* out) {
 
 void FrameAssembler::Take(const DecodedPacket& packet, std::vector<Scan>* out) {
   if (packet.header.data_type == static_cast<uint8_t>(DataType::kImu)) {
-    // IMU packets share the header (notes §3.4) but carry no points; the
-    // detector has no use for them.
+    // IMU packets share the header (docs/livox-mid360.md §3.4) but carry no
+    // points; the detector has no use for them.
     ++counters_.imu_packets;
     return;
   }

@@ -1,32 +1,32 @@
-// Cuts a Mid-360's point packets into frames by time and turns each frame
-// into a Scan (lib/core/scan.h): points in the sensor frame, metres, with
-// per-point time offsets.
+// Cuts a Mid-360's point packets into frames by time and turns each frame into
+// a Scan (lib/core/scan.h): points in the sensor frame, metres, with per-point
+// time offsets.
 //
 // Time: the packet header's `timestamp` (offset 28, u64 ns, the time of the
-// packet's first point; notes §5), in whatever clock its `time_type` names
-// (0 since power-on, 1 PTP, 2 GPS); the device time is kept, never replaced
-// by host time. Point i of a packet is at PointTimeNs() (packet.h).
+// packet's first point; docs/livox-mid360.md §5), in whatever clock its
+// `time_type` names (0 since power-on, 1 PTP, 2 GPS); the device time is kept,
+// never replaced by host time. Point i of a packet is at PointTimeNs()
+// (packet.h).
 //
-// Frames: `frame_cnt` means nothing in non-repetitive scanning (notes §2,
-// §4), so frames are cut like livox_ros_driver2 does with a sync source
-// (notes §4): at whole multiples of frame_ns of the packet timestamps. A
-// packet belongs, whole, to the window its timestamp falls in (its last
-// points may lie up to one packet span, ~0.5 ms, past the window). The
-// Scan's t_ns is the window's start; the frame is emitted when the first
-// packet of a later window arrives, or on Flush(). Windows without packets
-// give no scan.
+// Frames: `frame_cnt` means nothing in non-repetitive scanning
+// (docs/livox-mid360.md §2, §4), so frames are cut like livox_ros_driver2 does
+// with a sync source (docs/livox-mid360.md §4): at whole multiples of frame_ns
+// of the packet timestamps. A packet belongs, whole, to the window its
+// timestamp falls in (its last points may lie up to one packet span, ~0.5 ms,
+// past the window). The Scan's t_ns is the window's start; the frame is emitted
+// when the first packet of a later window arrives, or on Flush(). Windows
+// without packets give no scan.
 //
 // Order: a packet not later than the previous accepted one is dropped and
-// counted (duplicate when its timestamp equals it, out of order when
-// earlier); UDP on a direct link rarely reorders, and a frame already
-// emitted cannot take more points. A timestamp more than max_jump_ns away
-// from the previous one either way (a corrupt packet, or the sensor
-// rebooted or switched clocks) is dropped as a time jump, unless
-// resync_packets such packets in a row agree with each other (each after
-// the previous, within max_jump_ns): then the assembler flushes its frame
-// and follows the new time line (counted as a resync). Note the server will
-// refuse scans earlier than the ones it has, so a backward resync needs a
-// new session.
+// counted (duplicate when its timestamp equals it, out of order when earlier);
+// UDP on a direct link rarely reorders, and a frame already emitted cannot take
+// more points. A timestamp more than max_jump_ns away from the previous one
+// either way (a corrupt packet, or the sensor rebooted or switched clocks) is
+// dropped as a time jump, unless resync_packets such packets in a row agree
+// with each other (each after the previous, within max_jump_ns): then the
+// assembler flushes its frame and follows the new time line (counted as a
+// resync). Note the server will refuse scans earlier than the ones it has, so a
+// backward resync needs a new session.
 #ifndef UAVTRACK_LIVOX_FRAME_ASSEMBLER_H_
 #define UAVTRACK_LIVOX_FRAME_ASSEMBLER_H_
 
@@ -44,7 +44,7 @@
 namespace uavtrack::livox {
 
 struct AssemblerOptions {
-  int64_t frame_ns = 100'000'000;  // 10 Hz, the ROS driver's default (notes §4)
+  int64_t frame_ns = 100'000'000;  // 10 Hz, the ROS driver's default (docs/livox-mid360.md §4)
   std::string sensor_id;
   int64_t max_jump_ns = 1'000'000'000;
   int resync_packets = 16;
@@ -58,13 +58,13 @@ struct AssemblerCounters {
   int64_t packets_ok = 0;       // decoded point packets taken into a frame
   int64_t imu_packets = 0;      // decoded, data_type 0: skipped
   std::array<int64_t, kNumPacketFaults> faults{};  // indexed by PacketFault
-  int64_t crc_mismatches = 0;   // decoded and used anyway (notes §7, §9.3)
+  int64_t crc_mismatches = 0;   // decoded and used anyway (docs/livox-mid360.md §7, §9.3)
   int64_t duplicates = 0;
   int64_t out_of_order = 0;
   int64_t time_jumps = 0;
   int64_t resyncs = 0;
   int64_t points = 0;           // in emitted scans
-  int64_t zero_points = 0;      // x = y = z = 0, "no return" / FOV-cropped (notes §3.6): dropped
+  int64_t zero_points = 0;      // x = y = z = 0, "no return" / FOV-cropped (docs/livox-mid360.md §3.6): dropped
   int64_t overflow_points = 0;  // past max_points_per_frame: dropped
   int64_t frames = 0;           // scans emitted
 

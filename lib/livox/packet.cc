@@ -9,7 +9,7 @@
 namespace uavtrack::livox {
 namespace {
 
-// Header offsets, notes §2.
+// Header offsets, docs/livox-mid360.md §2.
 constexpr size_t kOffVersion = 0;
 constexpr size_t kOffLength = 1;
 constexpr size_t kOffTimeInterval = 3;
@@ -87,7 +87,7 @@ absl::StatusOr<DecodedPacket> DecodePacket(absl::Span<const uint8_t> datagram, P
     return Fail(PacketFault::kWrongVersion, fault,
                 absl::StrCat("wrong version ", int{h.version}, " (the Mid-360's is 0)"));
   }
-  // The length field counts the whole datagram from `version` (notes §2).
+  // The length field counts the whole datagram from `version` (docs/livox-mid360.md §2).
   if (h.length < kHeaderSize) {
     return Fail(PacketFault::kLengthMismatch, fault,
                 absl::StrCat("length field ", h.length, " is shorter than the 36-byte header"));
@@ -110,7 +110,7 @@ absl::StatusOr<DecodedPacket> DecodePacket(absl::Span<const uint8_t> datagram, P
                 absl::StrCat("dot_num ", h.dot_num, " records of data_type ", int{h.data_type}, " are ",
                              size_t{h.dot_num} * record, " bytes, the payload has ", payload));
   }
-  // Notes §2: crc32 covers timestamp + data, bytes 28 .. length-1.
+  // docs/livox-mid360.md §2: crc32 covers timestamp + data, bytes 28 .. length-1.
   out.crc_ok = Crc32(datagram.subspan(kOffTimestamp)) == h.crc32;
 
   const uint8_t* r = p + kHeaderSize;
@@ -126,21 +126,21 @@ absl::StatusOr<DecodedPacket> DecodePacket(absl::Span<const uint8_t> datagram, P
   out.points.resize(h.dot_num);
   for (PacketPoint& q : out.points) {
     switch (h.data_type) {
-      case 1:  // notes §3.1: i32 mm
+      case 1:  // docs/livox-mid360.md §3.1: i32 mm
         q.x = static_cast<float>(static_cast<int32_t>(LoadU32(r)) / 1000.0);
         q.y = static_cast<float>(static_cast<int32_t>(LoadU32(r + 4)) / 1000.0);
         q.z = static_cast<float>(static_cast<int32_t>(LoadU32(r + 8)) / 1000.0);
         q.reflectivity = r[12];
         q.tag = r[13];
         break;
-      case 2:  // notes §3.2: i16 cm
+      case 2:  // docs/livox-mid360.md §3.2: i16 cm
         q.x = static_cast<float>(static_cast<int16_t>(LoadU16(r)) / 100.0);
         q.y = static_cast<float>(static_cast<int16_t>(LoadU16(r + 2)) / 100.0);
         q.z = static_cast<float>(static_cast<int16_t>(LoadU16(r + 4)) / 100.0);
         q.reflectivity = r[6];
         q.tag = r[7];
         break;
-      default: {  // 3, notes §3.3, the ROS driver's conversion
+      default: {  // 3, docs/livox-mid360.md §3.3, the ROS driver's conversion
         const double range = LoadU32(r) / 1000.0;
         const double theta = LoadU16(r + 4) / 100.0 * kDegToRad;
         const double phi = LoadU16(r + 6) / 100.0 * kDegToRad;

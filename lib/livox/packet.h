@@ -1,8 +1,8 @@
 // One UDP datagram of a Livox Mid-360's data protocol (point cloud or IMU),
 // decoded and, for tests and recordings, encoded. The layout is the one in
-// ../shared/livox/MID360_PROTOCOL.md (cited below as "notes §N"): a 36-byte
-// little-endian header (notes §2), then `dot_num` records of the header's
-// `data_type` (notes §3).
+// docs/livox-mid360.md (cited below by section): a 36-byte little-endian
+// header (docs/livox-mid360.md §2), then `dot_num` records of the header's
+// `data_type` (docs/livox-mid360.md §3).
 #ifndef UAVTRACK_LIVOX_PACKET_H_
 #define UAVTRACK_LIVOX_PACKET_H_
 
@@ -15,18 +15,19 @@
 
 namespace uavtrack::livox {
 
-// Notes §2: the header is 36 bytes, version 0.
+// docs/livox-mid360.md §2: the header is 36 bytes, version 0.
 inline constexpr size_t kHeaderSize = 36;
 inline constexpr uint8_t kPacketVersion = 0;
-// Notes §3: 96 samples per point packet (types 1, 2, 3).
+// docs/livox-mid360.md §3: 96 samples per point packet (types 1, 2, 3).
 inline constexpr int kPointsPerPacket = 96;
-// Notes §1.1: the sensor sends point clouds from 56300 to host port 56301
-// (the default), IMU from 56400 to 56401; control commands go to 56100.
+// docs/livox-mid360.md §1.1: the sensor sends point clouds from 56300 to host
+// port 56301 (the default), IMU from 56400 to 56401; control commands go to
+// 56100.
 inline constexpr uint16_t kPointCloudHostPort = 56301;
 inline constexpr uint16_t kPointCloudSensorPort = 56300;
 inline constexpr uint16_t kControlSensorPort = 56100;
 
-// Notes §3, enum LivoxLidarPointDataType.
+// docs/livox-mid360.md §3, enum LivoxLidarPointDataType.
 enum class DataType : uint8_t {
   kImu = 0,             // 24 B records
   kCartesianHigh = 1,   // 14 B: i32 x/y/z in mm, reflectivity, tag
@@ -35,10 +36,11 @@ enum class DataType : uint8_t {
 };
 
 // Bytes per record of a data type; 0 for a type this decoder does not know
-// (including 0x11, double echo, which the notes do not list for the Mid-360).
+// (including 0x11, double echo, which the Mid-360's protocol does not list;
+// docs/livox-mid360.md §3).
 size_t RecordSize(uint8_t data_type);
 
-// The header fields, as on the wire (notes §2).
+// The header fields, as on the wire (docs/livox-mid360.md §2).
 struct PacketHeader {
   uint8_t version = kPacketVersion;
   uint16_t length = 0;         // whole datagram, header included
@@ -47,9 +49,9 @@ struct PacketHeader {
   uint16_t udp_cnt = 0;
   uint8_t frame_cnt = 0;       // invalid in non-repetitive scanning
   uint8_t data_type = 1;
-  uint8_t time_type = 0;       // 0 since power-on, 1 PTP, 2 GPS (notes §5)
-  uint32_t crc32 = 0;          // over bytes 28 .. length-1 (notes §2, §7)
-  uint64_t timestamp_ns = 0;   // time of the first point (notes §5)
+  uint8_t time_type = 0;       // 0 since power-on, 1 PTP, 2 GPS (docs/livox-mid360.md §5)
+  uint32_t crc32 = 0;          // over bytes 28 .. length-1 (docs/livox-mid360.md §2, §7)
+  uint64_t timestamp_ns = 0;   // time of the first point (docs/livox-mid360.md §5)
 };
 
 // A return in the sensor frame, metres (converted from the record's mm / cm
@@ -71,8 +73,9 @@ struct DecodedPacket {
   PacketHeader header;
   std::vector<PacketPoint> points;  // types 1, 2, 3
   std::vector<ImuSample> imu;       // type 0
-  // Whether the header's crc32 matches the bytes. The notes (§7, §9.3) do
-  // not confirm that the firmware fills it, so a mismatch is only counted.
+  // Whether the header's crc32 matches the bytes. No source confirms that
+  // the firmware fills it (docs/livox-mid360.md §7, §9.3), so a mismatch is
+  // only counted.
   bool crc_ok = false;
 };
 
@@ -96,11 +99,11 @@ const char* PacketFaultName(PacketFault fault);
 // reason to refuse (see DecodedPacket::crc_ok).
 absl::StatusOr<DecodedPacket> DecodePacket(absl::Span<const uint8_t> datagram, PacketFault* fault = nullptr);
 
-// The time of point i of a packet, ns: the ROS driver's rule (notes §5),
-// timestamp + i * (time_interval * 100 / dot_num), i.e. evenly spaced with
-// the span divided by dot_num rather than dot_num - 1 (the notes leave this
-// open, §9.6; the difference is under 5 us per packet).
-// Unsigned, as the wire's timestamp.
+// The time of point i of a packet, ns: the ROS driver's rule
+// (docs/livox-mid360.md §5), timestamp + i * (time_interval * 100 / dot_num),
+// i.e. evenly spaced with the span divided by dot_num rather than dot_num - 1
+// (left open by the sources, docs/livox-mid360.md §9.6; the difference is under
+// 5 us per packet). Unsigned, as the wire's timestamp.
 uint64_t PointTimeNs(const PacketHeader& header, int i);
 
 // A packet built from the spec, for tests, seeds and recordings. The

@@ -1,9 +1,9 @@
-// Where the bridge takes the ego pose of each scan from: a TUM pose file,
-// one fixed pose, or a live feed of text lines over UDP. The pose must be
-// in the sensor's clock (the packets' timestamps, frame_assembler.h): with
-// time_type 0 that is time since the sensor powered on, so a TUM file or a
-// live feed needs the sensor on PTP/GPS time (notes §5) or poses stamped in
-// its clock.
+// Where the bridge takes the ego pose of each scan from: a TUM pose file, one
+// fixed pose, or a live feed of text lines over UDP. The pose must be in the
+// sensor's clock (the packets' timestamps, frame_assembler.h): with time_type 0
+// that is time since the sensor powered on, so a TUM file or a live feed needs
+// the sensor on PTP/GPS time (docs/livox-mid360.md §5) or poses stamped in its
+// clock.
 #ifndef UAVTRACK_LIVOX_POSE_SOURCE_H_
 #define UAVTRACK_LIVOX_POSE_SOURCE_H_
 

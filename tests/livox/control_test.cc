@@ -15,8 +15,8 @@ TEST(ControlTest, DestinationCommandBytesFollowTheNotes) {
   c.sensor_port = 56300;
   c.seq_num = 0x01020304;
   const std::vector<uint8_t> b = EncodeDestinationCommand(c);
-  // Notes §6.1 header, then §6.4 body: key_num 2, rsvd, {0x0006, 8, ip,
-  // host port, sensor port}, {0x001A, 1, 0x01}.
+  // docs/livox-mid360.md §6.1 header, then §6.4 body: key_num 2, rsvd, {0x0006,
+  // 8, ip, host port, sensor port}, {0x001A, 1, 0x01}.
   const std::vector<uint8_t> data = {0x02, 0x00, 0x00, 0x00,                          // key_num, rsvd
                                      0x06, 0x00, 0x08, 0x00, 192, 168, 1, 50,         // key 6, len 8, ip
                                      0xED, 0xDB, 0xEC, 0xDB,                          // 56301, 56300 LE

@@ -183,7 +183,7 @@ TEST(FrameAssemblerTest, ZeroPointsAreDroppedAndTheFrameSizeIsBounded) {
   o.max_points_per_frame = 100;
   FrameAssembler a = Make(o);
   std::vector<LidarPoint> points = Points(2 * 96, 1.0f);
-  points[3] = LidarPoint{0.0f, 0.0f, 0.0f, 60.0f};  // a FOV-cropped point (notes §3.6)
+  points[3] = LidarPoint{0.0f, 0.0f, 0.0f, 60.0f};  // a FOV-cropped point (docs/livox-mid360.md §3.6)
   std::vector<Scan> out;
   for (const auto& p : PacketsOf(points, kT0)) a.AddDatagram(p, &out);
   a.Flush(&out);

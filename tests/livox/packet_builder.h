@@ -1,7 +1,7 @@
-// Mid-360 point packets built from the spec (lib/livox EncodePacket) the
-// way the sensor sends them, for the livox and bridge tests: 96 points a
-// packet, packets 480 us apart, time_interval 4750 (the measured values the
-// notes quote in §4).
+// Mid-360 point packets built from the spec (lib/livox EncodePacket) the way
+// the sensor sends them, for the livox and bridge tests: 96 points a packet,
+// packets 480 us apart, time_interval 4750 (the third-party measurements of
+// docs/livox-mid360.md §4).
 #ifndef UAVTRACK_TESTS_LIVOX_PACKET_BUILDER_H_
 #define UAVTRACK_TESTS_LIVOX_PACKET_BUILDER_H_
 

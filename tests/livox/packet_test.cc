@@ -18,7 +18,8 @@ void Put16(std::vector<uint8_t>& b, size_t at, uint16_t v) {
   b[at + 1] = v >> 8;
 }
 
-// A type-1 packet written byte by byte from the notes' tables (§2, §3.1),
+// A type-1 packet written byte by byte from the tables of
+// docs/livox-mid360.md (§2, §3.1),
 // not with EncodePacket: the decoder is checked against the spec itself.
 std::vector<uint8_t> HandMadeType1() {
   std::vector<uint8_t> b(36 + 2 * 14, 0);
@@ -88,7 +89,7 @@ TEST(PacketTest, Type2IsCentimetresAnd96PointsAre804Bytes) {
   PacketHeader h;
   h.data_type = 2;
   const std::vector<uint8_t> b = EncodePacket(h, points);
-  EXPECT_EQ(b.size(), 804u);  // notes §2: 36 + 96 x 8
+  EXPECT_EQ(b.size(), 804u);  // docs/livox-mid360.md §2: 36 + 96 x 8
   EXPECT_EQ(b[36], 123);      // x = 123 cm, little-endian i16
   EXPECT_EQ(b[37], 0);
   absl::StatusOr<DecodedPacket> p = DecodePacket(b);
@@ -123,7 +124,7 @@ TEST(PacketTest, ImuPacketIsRecognisedWithItsSamples) {
   PacketHeader h;
   h.data_type = 0;
   const std::vector<uint8_t> b = EncodePacket(h, {}, {s});
-  EXPECT_EQ(b.size(), 60u);  // notes §2: 36 + 24
+  EXPECT_EQ(b.size(), 60u);  // docs/livox-mid360.md §2: 36 + 24
   absl::StatusOr<DecodedPacket> p = DecodePacket(b);
   ASSERT_TRUE(p.ok()) << p.status();
   EXPECT_TRUE(p->points.empty());
