@@ -2,8 +2,8 @@
 // LidarModel::Render, and single rays (Scene::RayCast, Scene::RayFan), on two
 // scenes:
 //  - "town": a few dozen objects (ground, 8 buildings, 8 trees, 6 poles,
-//    4 pedestrians, 5 F450 targets 10-22 m away), the bar of the simulator
-//    issue: "a 20k-ray frame with a few dozen objects in a few milliseconds";
+//    4 pedestrians, 5 F450 targets 10-22 m away), for the simulator's bar:
+//    "a 20k-ray frame with a few dozen objects in a few milliseconds";
 //  - "courtyard": the scene of sim::MakeBenchmarkFrame (walls all round, so
 //    nearly every beam returns), rebuilt here so that only Render is timed;
 //    it is checked point for point against MakeBenchmarkFrame before any

@@ -1,8 +1,8 @@
 // uavtrack_load: drives N concurrent perception sessions, each streaming
 // 10 Hz Mid-360-sized scans from a simulated log over its own Process
 // stream, and reports throughput, CPU per scan, latency from a scan sent to
-// its frame received, lost frames and memory (issue 5's load bars; figures
-// in bench/README.md).
+// its frame received, lost frames and memory (the service's load bars;
+// figures in bench/README.md).
 //
 // Each session is what a real client is: its own channel (one TCP
 // connection), one bidirectional Process stream, a writer that sends on an

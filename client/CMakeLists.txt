@@ -1,4 +1,4 @@
-# The client programs (issue 6): thin programs over lib/client and the
+# The client programs: thin programs over lib/client and the
 # generated stubs. Each binary is named after its file.
 add_library(uavtrack_client_programs
   client_flags.cc
@@ -16,7 +16,7 @@ foreach(program uavtrack_replay uavtrack_session uavtrack_ground_station)
   target_link_libraries(client_${program} PRIVATE uavtrack_client_programs uavtrack_cli uavtrack_report uavtrack_warnings)
 endforeach()
 
-# --- The Livox Mid-360 bridge (issue 6): its logic in a library the tests drive ---
+# --- The Livox Mid-360 bridge: its logic in a library the tests drive ---
 add_library(uavtrack_livox_bridge livox_bridge.cc)
 target_include_directories(uavtrack_livox_bridge PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(uavtrack_livox_bridge

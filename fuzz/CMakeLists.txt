@@ -1,4 +1,4 @@
-# libFuzzer targets (issue 5), one per input surface the service exposes:
+# libFuzzer targets, one per input surface the service exposes:
 #   scan_decoder    lib/wire's DecodeScan / EncodeScan
 #   config_loader   lib/config's ParseProto into Detector/TrackerConfig, then
 #                   the libraries' resolution and validation

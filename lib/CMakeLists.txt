@@ -149,7 +149,7 @@ uavtrack_library(uavtrack_wire
   SOURCES wire/scan_codec.cc wire/frame_codec.cc
   DEPS uavtrack_core uavtrack_session uavtrack_service_proto absl::status absl::statusor absl::strings)
 
-# What the client programs share (issue 6): channels, session tickets.
+# What the client programs share: channels, session tickets.
 # The standard health messages (grpc.health.v1) by their field numbers, for
 # health checks through the generic stub (lib/client/health.proto says why).
 add_library(uavtrack_client_health_proto client/health.proto)
@@ -167,7 +167,7 @@ uavtrack_library(uavtrack_client
   DEPS uavtrack_service_proto uavtrack_client_health_proto gRPC::grpc++ absl::status absl::statusor
        absl::strings absl::time)
 
-# --- lib/livox: the Livox Mid-360's UDP packets, frames, control command and pose sources (issue 6) ---
+# --- lib/livox: the Livox Mid-360's UDP packets, frames, control command and pose sources ---
 uavtrack_library(uavtrack_livox
   SOURCES
     livox/crc.cc

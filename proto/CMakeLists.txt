@@ -14,7 +14,7 @@ protobuf_generate(
   PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR}
 )
 
-# The service contract (issue 5): messages and the gRPC stubs.
+# The service contract: messages and the gRPC stubs.
 add_library(uavtrack_service_proto uavtrack/v1/perception_service.proto)
 target_link_libraries(uavtrack_service_proto PUBLIC uavtrack_proto gRPC::grpc++ protobuf::libprotobuf)
 target_include_directories(uavtrack_service_proto PUBLIC ${CMAKE_CURRENT_BINARY_DIR})

@@ -1,4 +1,4 @@
-# The gRPC service (issue 5): a thin layer over lib/session, hosted with
+# The gRPC service: a thin layer over lib/session, hosted with
 # health, reflection, TLS and graceful shutdown by PerceptionServer.
 add_library(uavtrack_service
   frame_broadcaster.cc

@@ -187,7 +187,7 @@ target_compile_definitions(deploy_test PRIVATE
   UAVTRACK_SERVER_BIN="$<TARGET_FILE:server_uavtrack_server>"
   UAVTRACK_HEALTH_CHECK_BIN="$<TARGET_FILE:client_uavtrack_health_check>")
 
-# --- tests/livox and tests/client/livox_*: the Mid-360 bridge (issue 6) ---
+# --- tests/livox and tests/client/livox_*: the Mid-360 bridge ---
 uavtrack_test(livox_test
   SOURCES
     livox/packet_test.cc

@@ -1,8 +1,8 @@
 // Measurement-level simulation: what the detector would hand the tracker
 // (3D positions in G, missed detections, clutter), without rendering LiDAR
 // scans. The tracker's tests and benchmarks use it where the question is
-// about association and filtering, not about the detector; issue-level
-// experiments use the full LiDAR simulator instead.
+// about association and filtering, not about the detector; the end-to-end
+// experiments (lib/experiment) use the full LiDAR simulator instead.
 //
 // Target paths are analytic (closed-form position and velocity at any time),
 // so the truth is exact at every frame time. Everything is deterministic from

@@ -37,7 +37,7 @@ constexpr double kDt = 0.1;
 
 double MaxAbs(const Eigen::MatrixXd& m) { return m.cwiseAbs().maxCoeff(); }
 
-// The issue's realistic parameters: R = 0.15^2 I, q = {0.3, 1.5, 5.0},
+// Realistic parameters for a small UAV: R = 0.15^2 I, q = {0.3, 1.5, 5.0},
 // Pi with 0.95 on the diagonal and the rest split equally.
 ImmParameters RealisticParameters() {
   ImmParameters p;
@@ -669,8 +669,8 @@ constexpr uint64_t kImmNeesSeed = 4242;
 // steps on average. So the N K samples of a run are strongly correlated and
 // the chi2(6 N K) interval, which assumes N K independent chi2(6) samples,
 // is several times narrower than the real scatter of the time average. This
-// test states the number against that interval (the issue's check, kept
-// strict in DISABLED_TimeAveragedNeesInsideChiSquareInterval below) and
+// test states the number against that interval (the strict check is kept
+// in DISABLED_TimeAveragedNeesInsideChiSquareInterval below) and
 // asserts what a consistent filter must satisfy without the independence
 // assumption: the mean NEES is 6 within the 95 % confidence interval of the
 // run averages, which are independent across runs.
@@ -705,7 +705,7 @@ TEST(ImmConsistencyTest, TimeAveragedNeesOnAJumpMarkovTarget) {
   }
 }
 
-// The issue's strict check. Known to fail (6.16 against [5.904, 6.096] with
+// The strict chi-square check. Known to fail (6.16 against [5.904, 6.096] with
 // this seed; 6.09 +- 0.04 over 1000 runs): see the comment above.
 TEST(ImmConsistencyTest, DISABLED_TimeAveragedNeesInsideChiSquareInterval) {
   const ImmNees nees = ImmNeesMonteCarlo(kImmNeesRuns, kImmNeesSteps, kImmNeesSeed);
@@ -851,7 +851,7 @@ ManoeuvreResponse RunManoeuvre(uint64_t seed, bool print) {
   return out;
 }
 
-// The issue asks for q_high to dominate "within a few steps (say <= 5)".
+// The bar: q_high should dominate "within a few steps (say <= 5)".
 // From rest, 4 m/s^2 moves the target 0.02 n^2 m in n steps: 0.18 m after 3
 // steps and 0.5 m after 5, against a 0.15 m measurement sigma per axis, so
 // by step 5 only two or three measurements say anything, and the Markov

@@ -375,7 +375,7 @@ TEST(KalmanConsistencyTest, NeesOfAMatchedFilterIsChiSquare) {
   // Binomial(100, 0.05); about 6 % over 200 seeds, as neighbouring steps are
   // correlated).
   EXPECT_LE(outside, 10);
-  // The over-time check. Caveat: the N K samples are chi2(6) each but
+  // The chi-square check of the time average. Caveat: the N K samples are chi2(6) each but
   // correlated in time within a run (the estimation error persists over the
   // filter's time constant), so their sum is not chi2(6 N K): the real
   // scatter of this average is about twice what the interval assumes (the

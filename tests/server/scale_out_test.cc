@@ -232,7 +232,7 @@ TEST(ScaleOutTest, ABadAdvertiseAddressIsAnErrorBeforeAnythingListens) {
   EXPECT_THAT(child.Stderr(), HasSubstr("advertise_address"));
 }
 
-// The scenario: a session made on replica A, its client sent to
+// Scale-out end to end: a session made on replica A, its client sent to
 // replica B (as a load-balanced Service name would), told by B where the
 // session lives, and following that to A, where a ground station gets the
 // frame of the scan it streams.
