@@ -11,7 +11,7 @@ namespace uavtrack::client {
 
 // --server, --tls_ca, --tls_cert, --tls_key, --tls_server_name; with a
 // ticket that names the replica owning its session, that replica instead of
-// --server (several replicas: server/README.md).
+// --server (several replicas: docs/service.md).
 ConnectionOptions ConnectionFromFlags(const SessionTicket* ticket = nullptr);
 
 // --preset or --detector_config, --tracker_config, --expected_sensors: the

@@ -2,8 +2,8 @@
 // UDP (or replays a recorded packet file), cuts them into 100 ms frames,
 // takes each frame's ego pose from a TUM file, a fixed pose or a live UDP
 // feed, and pushes the scans to a session of uavtrack_server with
-// PublishScans. The logic is client/livox_bridge.h; client/README.md has
-// the flags and formats.
+// PublishScans. The logic is client/livox_bridge.h; docs/clients.md has
+// the flags, docs/formats.md the formats.
 #include <pthread.h>
 
 #include <atomic>

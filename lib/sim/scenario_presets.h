@@ -3,7 +3,7 @@
 // four two-UAV tracking scenarios (Sec. IV-B). The paper's tracking runs
 // used Gazebo and give only each scenario's purpose and length; the geometry
 // here is ours, chosen to meet that purpose, and the measured facts
-// (separations, ranges, gaps, returns) are in README.md.
+// (separations, ranges, gaps, returns) are in docs/experiments.md.
 //
 // Common to sc1-sc4: an observer hovering 12 m up with the paper's inverted
 // Mid-360 and landing gear (sc4: cruising slowly back and forth), two F450
