@@ -8,7 +8,7 @@
 //     Tracker::Create takes it;
 //   - ToText of either (what `--show_config` prints and a user copies into a
 //     file) parses back into the same message, which is again valid.
-// Errors must be InvalidArgument (NotFound for an unknown preset). A broken
+// Errors must be InvalidArgument (an unknown preset too). A broken
 // property is __builtin_trap(): libFuzzer saves the input.
 #include <cmath>
 #include <cstddef>
@@ -52,8 +52,7 @@ void CheckDetector(absl::string_view text, config::ProtoFormat format) {
   const absl::StatusOr<detect::DetectorConfig> resolved = detect::ResolveDetectorConfig(overrides);
   if (!resolved.ok()) {
     const absl::StatusCode code = resolved.status().code();
-    Require(code == absl::StatusCode::kInvalidArgument || code == absl::StatusCode::kNotFound,
-            "detector: resolve error neither InvalidArgument nor NotFound");
+    Require(code == absl::StatusCode::kInvalidArgument, "detector: resolve error not InvalidArgument");
     return;
   }
   Require(detect::ValidateDetectorConfig(*resolved).ok(), "detector: resolved config does not validate");

@@ -143,7 +143,7 @@ absl::StatusOr<DetectorConfig> DetectorPreset(absl::string_view name) {
   for (const RegimePreset& row : kRegimePresets) {
     if (name == row.name) return RegimeConfig(row);
   }
-  return absl::NotFoundError(absl::StrCat("preset = \"", name, "\": unknown; known presets: ",
+  return absl::InvalidArgumentError(absl::StrCat("preset = \"", name, "\": unknown; known presets: ",
                                           absl::StrJoin(DetectorPresetNames(), ", ")));
 }
 

@@ -28,8 +28,9 @@ const std::vector<std::string>& DetectorPresetNames();
 
 // The preset with the paper's eps0, minPts, voxel size, r_ref = 10 m and
 // Layer-3 flag; the values the paper leaves open keep the proto defaults.
-// SM and SM_L3 are described in detector_config.cc. NotFound for an
-// unknown name, listing the known ones.
+// SM and SM_L3 are described in detector_config.cc. InvalidArgument for
+// an unknown name, listing the known ones (NotFound is the service's "no
+// such session").
 absl::StatusOr<DetectorConfig> DetectorPreset(absl::string_view name);
 
 // OK when every field is in range; otherwise InvalidArgument naming the first

@@ -11,6 +11,13 @@
 #include <string>
 
 #include "absl/strings/match.h"
+#include "absl/strings/str_format.h"
+#include "client/scan_source.h"
+#include "lib/client/service_client.h"
+#include "lib/io/recorded_log.h"
+#include "lib/io/track_file.h"
+#include "lib/wire/frame_codec.h"
+#include "lib/wire/scan_codec.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "lib/livox/packet_file.h"
@@ -110,6 +117,115 @@ TEST(ClientsEndToEndTest, TheServiceTracksALogAsUavtrackTrackDoesWithTheDefaultP
   const std::string replay_csv = Slurp(dir + "/replay.csv");
   EXPECT_GT(std::count(replay_csv.begin(), replay_csv.end(), '\n'), 50);  // tracks after the warm-up
   EXPECT_EQ(Slurp(dir + "/track.csv"), replay_csv);
+  server.Signal(SIGTERM);
+  EXPECT_EQ(server.Wait(), 0);
+}
+
+// The ego poses of a log, parsed here from the TUM lines ("t x y z qx qy qz
+// qw") with strtod, not by lib/io: what a client in another language sends.
+std::vector<Pose> RawPoses(const std::string& path) {
+  std::vector<Pose> poses;
+  std::ifstream in(path);
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream fields(line);
+    std::string v[8];
+    for (std::string& f : v) fields >> f;
+    Pose pose;
+    pose.position = {std::strtod(v[1].c_str(), nullptr), std::strtod(v[2].c_str(), nullptr),
+                     std::strtod(v[3].c_str(), nullptr)};
+    pose.orientation = Eigen::Quaterniond(std::strtod(v[7].c_str(), nullptr), std::strtod(v[4].c_str(), nullptr),
+                                          std::strtod(v[5].c_str(), nullptr), std::strtod(v[6].c_str(), nullptr));
+    poses.push_back(pose);
+  }
+  return poses;
+}
+
+// Rewrites a log's poses with every quaternion scaled by `scale` (within
+// the 1e-3 tolerance), exactly: 17 significant digits.
+void ScaleQuaternions(const std::string& path, double scale) {
+  std::vector<std::string> lines;
+  std::ifstream in(path);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  in.close();
+  std::ofstream out(path, std::ios::trunc);
+  for (const std::string& line : lines) {
+    if (line.empty() || line[0] == '#') {
+      out << line << "\n";
+      continue;
+    }
+    std::istringstream fields(line);
+    std::string v[8];
+    for (std::string& f : v) fields >> f;
+    out << v[0];
+    for (int i = 1; i < 8; ++i) {
+      const double x = std::strtod(v[i].c_str(), nullptr) * (i >= 4 ? scale : 1.0);
+      out << " " << absl::StrFormat("%.17g", x);
+    }
+    out << "\n";
+  }
+}
+
+// A client that sends each scan with its pose as the file has it (not
+// normalised) gets the tracks uavtrack_track writes for the same log, bit
+// for bit: the pose is normalised once, by the detector, on both paths.
+TEST(ClientsEndToEndTest, PosesThatAreNotExactlyUnitGiveTheToolsTracksThroughTheService) {
+  const std::string dir = ::testing::TempDir() + "/uavtrack_e2e_pose_" + std::to_string(getpid());
+  sim::PresetOptions preset;
+  preset.num_scans = 80;
+  auto scenario = sim::Scenario::Create(*sim::MakeScenarioPreset("sc4-moderate", preset), 3);
+  ASSERT_TRUE(scenario.ok());
+  ASSERT_TRUE(sim::RecordScenario(*scenario, dir + "/log", /*overwrite=*/true).ok());
+  ScaleQuaternions(dir + "/log/" + io::kPosesFile, 1.0 + 4e-4);
+  const std::vector<Pose> poses = RawPoses(dir + "/log/" + io::kPosesFile);
+  absl::StatusOr<std::unique_ptr<client::ScanSource>> log = client::OpenRecordedLog(dir + "/log");
+  ASSERT_TRUE(log.ok()) << log.status();
+  ASSERT_EQ((*log)->size(), poses.size());
+  ASSERT_NEAR(poses[0].orientation.norm(), 1.0 + 4e-4, 1e-9);
+  {
+    std::ofstream(dir + "/jpda.txtpb") << "association: ASSOCIATION_JPDA\n";
+  }
+
+  testing_util::ChildProcess server({UAVTRACK_SERVER_BIN, "--address=127.0.0.1:0", "--shutdown_grace=1s"});
+  const std::string address = ServedAddress(server);
+  ASSERT_FALSE(address.empty());
+  auto stub = v1::PerceptionService::NewStub(grpc::CreateChannel(address, grpc::InsecureChannelCredentials()));
+  for (const std::string detector : {"S1", "B"}) {
+    SCOPED_TRACE(detector);
+    v1::SessionConfig config;
+    config.mutable_detector()->set_preset(detector);
+    config.mutable_tracker()->set_association(v1::ASSOCIATION_JPDA);
+    absl::StatusOr<client::SessionTicket> ticket = client::CreateSession(*stub, config);
+    ASSERT_TRUE(ticket.ok()) << ticket.status();
+    grpc::ClientContext context;
+    client::Authorize(context, *ticket);
+    auto stream = stub->Process(&context);
+    v1::ProcessRequest request;
+    request.mutable_session()->set_session_id(ticket->session_id);
+    ASSERT_TRUE(stream->Write(request));
+    std::vector<TrackEstimate> tracks;
+    v1::TrackFrame frame;
+    for (size_t i = 0; i < poses.size(); ++i) {
+      absl::StatusOr<client::PosedScan> scan = (*log)->Read(i);
+      ASSERT_TRUE(scan.ok()) << scan.status();
+      *request.mutable_scan() = wire::EncodeScan(scan->scan, poses[i]);
+      ASSERT_TRUE(stream->Write(request));
+      ASSERT_TRUE(stream->Read(&frame));  // one sensor: each scan's frame at once
+      for (const TrackEstimate& t : wire::DecodeTracks(frame)) tracks.push_back(t);
+    }
+    stream->WritesDone();
+    EXPECT_FALSE(stream->Read(&frame));
+    ASSERT_TRUE(stream->Finish().ok());
+    ASSERT_TRUE(io::WriteTrackFile(dir + "/service.csv", tracks).ok());
+
+    const auto tracked = testing_util::RunCommand(std::string(UAVTRACK_TRACK_BIN) + " --log " + dir + "/log --preset " +
+                                                  detector + " --tracker_config " + dir + "/jpda.txtpb --out " + dir +
+                                                  "/track.csv");
+    ASSERT_EQ(tracked.exit_code, 0) << tracked.output;
+    const std::string service_csv = Slurp(dir + "/service.csv");
+    EXPECT_GT(std::count(service_csv.begin(), service_csv.end(), '\n'), 20);  // tracks were compared
+    EXPECT_EQ(Slurp(dir + "/track.csv"), service_csv);
+  }
   server.Signal(SIGTERM);
   EXPECT_EQ(server.Wait(), 0);
 }

@@ -83,7 +83,7 @@ TEST(DetectorPresetTest, TheSparseRegimePresets) {
 
 TEST(DetectorPresetTest, UnknownPresetListsTheKnownOnes) {
   auto c = DetectorPreset("XL");
-  EXPECT_EQ(c.status().code(), absl::StatusCode::kNotFound);
+  EXPECT_EQ(c.status().code(), absl::StatusCode::kInvalidArgument);
   EXPECT_THAT(c.status().message(), HasSubstr("preset"));
   EXPECT_THAT(c.status().message(), HasSubstr("MR"));
 }
@@ -181,7 +181,7 @@ TEST(LoadDetectorConfigTest, OutOfRangeValuesInAFileNameFileAndField) {
 
 TEST(LoadDetectorConfigTest, UnknownPresetInAFile) {
   auto c = LoadDetectorConfig(WriteTemp("p.txtpb", "preset: \"ZZ\"\n"));
-  EXPECT_EQ(c.status().code(), absl::StatusCode::kNotFound);
+  EXPECT_EQ(c.status().code(), absl::StatusCode::kInvalidArgument);
   EXPECT_THAT(c.status().message(), HasSubstr("ZZ"));
 }
 

@@ -13,11 +13,13 @@
 #include "gtest/gtest.h"
 #include "lib/client/health.h"
 #include "lib/client/raw_call.h"
+#include "lib/client/service_client.h"
 #include "lib/detect/detector.h"
 #include "lib/io/recorded_log.h"
 #include "lib/sim/scenario_log.h"
 #include "lib/track/tracker.h"
 #include "lib/wire/scan_codec.h"
+#include "lib/wire/service_metadata.h"
 #include "server/standard_services.pb.h"  // generated from tests/server/standard_services.proto
 #include "tests/server/test_server.h"
 #include "tests/testing/child_process.h"
@@ -527,6 +529,8 @@ TEST_P(HeldScansTest, AreProcessedAndPublishedWhenTheSessionEnds) {
   const grpc::Status ended = subscriber.Finish();
   EXPECT_EQ(ended.error_code(), shutdown ? grpc::StatusCode::UNAVAILABLE : grpc::StatusCode::CANCELLED);
   EXPECT_THAT(ended.error_message(), HasSubstr(shutdown ? "shutting down" : "session closed"));
+  // Only a session's end says so in the trailing metadata.
+  EXPECT_EQ(client::SessionEndedReason(ended, subscriber.context), shutdown ? "" : wire::kSessionClosed);
   ending.join();
 }
 
@@ -635,6 +639,7 @@ TEST(SessionRegistryTest, ExpiresOnlySessionsUnusedForTheTimeoutAndWithoutStream
   // Its subscribers and producers learn why.
   EXPECT_EQ((*idle)->broadcaster().Subscribe().status().code(), absl::StatusCode::kCancelled);
   EXPECT_THAT((*idle)->ended().message(), HasSubstr("expired"));
+  EXPECT_EQ(SessionEndedReason((*idle)->ended()), wire::kSessionExpired);
 }
 
 TEST(SessionRegistryTest, RefusesNewSessionsOnceShuttingDown) {

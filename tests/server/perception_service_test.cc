@@ -4,6 +4,7 @@
 #include "server/perception_service_impl.h"
 
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -12,6 +13,7 @@
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "lib/client/service_client.h"
 #include "lib/detect/detector_config.h"
 #include "lib/session/perception_session.h"
 #include "lib/sim/scenario_presets.h"
@@ -81,6 +83,70 @@ TEST_F(PerceptionServiceTest, ProcessGivesTheLibrarysTracksBitForBit) {
   ASSERT_TRUE(stream->WritesDone());
   EXPECT_TRUE(stream->Finish().ok());
   EXPECT_GT(confirmed, 5);  // the comparison compared tracks
+}
+
+// NOT_FOUND means "no such session" and nothing else.
+TEST_F(PerceptionServiceTest, AnUnknownPresetIsAnInvalidArgumentNamingIt) {
+  v1::CreateSessionRequest request;
+  request.mutable_config()->mutable_detector()->set_preset("NoSuchPreset");
+  v1::CreateSessionResponse response;
+  grpc::ClientContext context;
+  const grpc::Status status = stub_->CreateSession(&context, request, &response);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(status.error_message(), HasSubstr("\"NoSuchPreset\""));
+}
+
+TEST_F(PerceptionServiceTest, AReorderWindowPastItsBoundAndADuplicateSensorAreRefused) {
+  for (const bool duplicate : {false, true}) {
+    v1::CreateSessionRequest request;
+    if (duplicate) {
+      request.mutable_config()->add_expected_sensors("left");
+      request.mutable_config()->add_expected_sensors("left");
+    } else {
+      request.mutable_config()->set_reorder_window_ns(std::numeric_limits<int64_t>::max());
+    }
+    v1::CreateSessionResponse response;
+    grpc::ClientContext context;
+    const grpc::Status status = stub_->CreateSession(&context, request, &response);
+    EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+    EXPECT_THAT(status.error_message(), HasSubstr(duplicate ? "named twice" : "reorder_window_ns"));
+  }
+}
+
+// A client that half-closes has sent its last scan: what the session held
+// for a sensor that never came is processed, and comes back on the stream.
+TEST_F(PerceptionServiceTest, AHalfCloseFlushesTheHeldScansOntoThatStream) {
+  v1::CreateSessionRequest create;
+  create.mutable_config()->mutable_detector()->set_preset("A_s");
+  create.mutable_config()->add_expected_sensors("a");
+  create.mutable_config()->add_expected_sensors("b");
+  v1::CreateSessionResponse session;
+  {
+    grpc::ClientContext context;
+    ASSERT_TRUE(stub_->CreateSession(&context, create, &session).ok());
+  }
+  grpc::ClientContext context;
+  Authorize(context, session.access_token());
+  auto stream = stub_->Process(&context);
+  v1::ProcessRequest request;
+  request.mutable_session()->set_session_id(session.session_id());
+  ASSERT_TRUE(stream->Write(request));
+  const std::vector<sim::SimFrame> scans = Scans(2);
+  for (const sim::SimFrame& f : scans) {
+    Scan scan = f.scan;
+    scan.sensor_id = "a";
+    *request.mutable_scan() = wire::EncodeScan(scan, f.sensor_pose);
+    ASSERT_TRUE(stream->Write(request));  // held: b has sent nothing
+  }
+  ASSERT_TRUE(stream->WritesDone());
+  v1::TrackFrame frame;
+  for (const sim::SimFrame& f : scans) {
+    ASSERT_TRUE(stream->Read(&frame));
+    EXPECT_EQ(frame.t_ns(), f.scan.t_ns);
+    EXPECT_EQ(frame.sensor_id(), "a");
+  }
+  EXPECT_FALSE(stream->Read(&frame));
+  EXPECT_TRUE(stream->Finish().ok());
 }
 
 TEST_F(PerceptionServiceTest, WrongTokenUnknownSessionAndBadScansAreRefused) {
@@ -347,6 +413,8 @@ TEST_F(PerceptionServiceTest, SubscribersGetIdenticalFramesAndALateJoinerTheLate
   const grpc::Status end = s2->Finish();
   EXPECT_EQ(end.error_code(), grpc::StatusCode::CANCELLED);
   EXPECT_THAT(end.error_message(), HasSubstr("session closed"));
+  // Machine-readably, so that no client parses the message.
+  EXPECT_EQ(client::SessionEndedReason(end, c2), wire::kSessionClosed);
 }
 
 TEST_F(PerceptionServiceTest, PublishScansFeedsTheSubscribers) {
