@@ -244,14 +244,26 @@ void AppendCross(std::string& path, double x, double y) {
                         Px(x - h), Px(y + h), Px(x + h), Px(y - h));
 }
 
-}  // namespace
+// The legend's columns of rows right of the plot.
+struct LegendLayout {
+  double width = 0.0;  // 0 without a legend
+  int64_t rows = 1;    // per column
+  double column_width = 0.0;
+};
 
-std::string PaletteColour(int64_t index) {
-  // C++'s % keeps the dividend's sign; fold negatives into [0, size).
-  return kPalette[static_cast<size_t>((index % kPaletteSize + kPaletteSize) % kPaletteSize)];
-}
+// Everything the drawing needs: the plot area, its ticks and the legend's
+// columns.
+struct Layout {
+  Frame frame;
+  double x_step, y_step;
+  std::vector<double> x_ticks, y_ticks;
+  LegendLayout legend;
 
-absl::StatusOr<std::string> RenderXyPlotSvg(const XyPlot& plot, const SvgOptions& options) {
+  double right() const { return frame.left + frame.width; }
+  double bottom() const { return frame.top + frame.height; }
+};
+
+absl::Status CheckSvgOptions(const SvgOptions& options) {
   if (options.width_px <= 0 || options.height_px <= 0) {
     return absl::InvalidArgumentError(absl::StrFormat(
         "width_px = %d, height_px = %d: both must be > 0", options.width_px, options.height_px));
@@ -260,38 +272,36 @@ absl::StatusOr<std::string> RenderXyPlotSvg(const XyPlot& plot, const SvgOptions
     return absl::InvalidArgumentError(absl::StrFormat(
         "padding_fraction = %g: must be a finite number >= 0", options.padding_fraction));
   }
-  Box data;
-  bool empty = true;
-  if (absl::Status s = DataBox(plot, data, empty); !s.ok()) return s;
-  const Box view = ViewBox(data, empty, options.padding_fraction);
-  const double view_w = view.x_hi - view.x_lo;
-  const double view_h = view.y_hi - view.y_lo;
-  if (!std::isfinite(view_w) || !std::isfinite(view_h)) {
-    return absl::InvalidArgumentError(
-        "the plot's extent is not finite: coordinates or padding_fraction too large");
-  }
+  return absl::OkStatus();
+}
 
-  // Layout: title band on top, tick labels and axis labels left and below,
-  // the legend in columns to the right so that it never hides data.
+// As many rows per column as the plot's height holds, as many columns as the
+// entries need.
+LegendLayout LayOutLegend(const std::vector<LegendEntry>& legend, double plot_h, double image_w) {
+  LegendLayout layout;
+  if (legend.empty()) return layout;
+  double widest = 0.0;
+  for (const LegendEntry& e : legend) widest = std::max(widest, TextWidthPx(e.label));
+  layout.rows = std::max<int64_t>(1, static_cast<int64_t>(plot_h / kLegendRowPx));
+  const int64_t columns = (static_cast<int64_t>(legend.size()) + layout.rows - 1) / layout.rows;
+  layout.column_width = kLegendSamplePx + 6.0 + widest + 12.0;
+  // Capped so that many long labels cannot squeeze the plot to nothing;
+  // beyond the cap the legend is clipped at the image's edge.
+  layout.width = std::min(0.5 * image_w, static_cast<double>(columns) * layout.column_width);
+  return layout;
+}
+
+// Title band on top, tick labels and axis labels left and below, the legend
+// in columns to the right so that it never hides data.
+Layout LayOut(const XyPlot& plot, const Box& view, const SvgOptions& options,
+              const std::vector<LegendEntry>& legend) {
   const double width = options.width_px;
   const double height = options.height_px;
   const double top = plot.title.empty() ? kEdgePx : kTitleBandPx;
   const double plot_h = std::max(1.0, height - top - kBottomPx);
-  const std::vector<LegendEntry> legend = Legend(plot);
-  double legend_w = 0.0;
-  int64_t legend_rows = 1;
-  double legend_col_w = 0.0;
-  if (!legend.empty()) {
-    double widest = 0.0;
-    for (const LegendEntry& e : legend) widest = std::max(widest, TextWidthPx(e.label));
-    legend_rows = std::max<int64_t>(1, static_cast<int64_t>(plot_h / kLegendRowPx));
-    const int64_t columns = (static_cast<int64_t>(legend.size()) + legend_rows - 1) / legend_rows;
-    legend_col_w = kLegendSamplePx + 6.0 + widest + 12.0;
-    // Capped so that many long labels cannot squeeze the plot to nothing;
-    // beyond the cap the legend is clipped at the image's edge.
-    legend_w = std::min(0.5 * width, static_cast<double>(columns) * legend_col_w);
-  }
-  const double right = legend.empty() ? kEdgePx + 8.0 : kLegendGapPx + legend_w;
+  Layout layout;
+  layout.legend = LayOutLegend(legend, plot_h, width);
+  const double right = legend.empty() ? kEdgePx + 8.0 : kLegendGapPx + layout.legend.width;
 
   // The left margin holds the y tick labels, which depend on the scale, which
   // depends on the margin: start from the narrowest margin and widen it to
@@ -310,19 +320,20 @@ absl::StatusOr<std::string> RenderXyPlotSvg(const XyPlot& plot, const SvgOptions
     left = needed;
     frame = frame_with_left(left);
   }
-  const double y_step = y_step_of(frame);
-  const std::vector<double> y_ticks = Ticks(frame.y_lo(), frame.y_hi, y_step);
+  layout.frame = frame;
+  layout.y_step = y_step_of(frame);
+  layout.y_ticks = Ticks(frame.y_lo(), frame.y_hi, layout.y_step);
   // x labels sit side by side: coarsen the step until the widest fits
   // between two ticks (a coarser step never needs longer labels).
   const double x_range = frame.width / frame.scale;
   double x_step = TickStep(x_range, frame.scale, 0.0);
-  x_step = TickStep(x_range, frame.scale,
-                    WidestLabelPx(Ticks(frame.x_lo, frame.x_hi(), x_step), x_step) + kCharPx);
-  const std::vector<double> x_ticks = Ticks(frame.x_lo, frame.x_hi(), x_step);
+  layout.x_step = TickStep(x_range, frame.scale,
+                           WidestLabelPx(Ticks(frame.x_lo, frame.x_hi(), x_step), x_step) + kCharPx);
+  layout.x_ticks = Ticks(frame.x_lo, frame.x_hi(), layout.x_step);
+  return layout;
+}
 
-  const double plot_right = frame.left + frame.width;
-  const double plot_bottom = frame.top + frame.height;
-  std::string out;
+void AppendDocumentStart(std::string& out, const XyPlot& plot, const SvgOptions& options) {
   absl::StrAppendFormat(&out, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
   absl::StrAppendFormat(&out,
                         "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"%d\" "
@@ -332,80 +343,91 @@ absl::StatusOr<std::string> RenderXyPlotSvg(const XyPlot& plot, const SvgOptions
   if (!plot.title.empty()) absl::StrAppendFormat(&out, "<title>%s</title>\n", EscapeXml(plot.title));
   absl::StrAppendFormat(&out, "<rect width=\"%d\" height=\"%d\" fill=\"#ffffff\"/>\n", options.width_px,
                         options.height_px);
+}
 
-  // Grid, then the frame over it.
+// Grid, then the frame over it.
+void AppendGridAndFrame(std::string& out, const Layout& layout) {
+  const Frame& frame = layout.frame;
   absl::StrAppendFormat(&out, "<g class=\"grid\" stroke=\"#e5e5e5\" stroke-width=\"1\">\n");
-  for (double t : x_ticks) {
+  for (double t : layout.x_ticks) {
     const std::string x = Px(frame.X(t));
     absl::StrAppendFormat(&out, "<line x1=\"%s\" y1=\"%s\" x2=\"%s\" y2=\"%s\"/>\n", x, Px(frame.top), x,
-                          Px(plot_bottom));
+                          Px(layout.bottom()));
   }
-  for (double t : y_ticks) {
+  for (double t : layout.y_ticks) {
     const std::string y = Px(frame.Y(t));
     absl::StrAppendFormat(&out, "<line x1=\"%s\" y1=\"%s\" x2=\"%s\" y2=\"%s\"/>\n", Px(frame.left), y,
-                          Px(plot_right), y);
+                          Px(layout.right()), y);
   }
   absl::StrAppendFormat(&out, "</g>\n");
   absl::StrAppendFormat(&out,
                         "<rect x=\"%s\" y=\"%s\" width=\"%s\" height=\"%s\" fill=\"none\" "
                         "stroke=\"#333333\" stroke-width=\"1\"/>\n",
                         Px(frame.left), Px(frame.top), Px(frame.width), Px(frame.height));
+}
 
-  // Tick labels and axis labels. dy = 0.35em centres a label on its y.
+// Tick labels, axis labels and the title. dy = 0.35em centres a label on its
+// y.
+void AppendLabels(std::string& out, const Layout& layout, const std::string& title, double image_w) {
+  const Frame& frame = layout.frame;
   absl::StrAppendFormat(&out, "<g class=\"x-ticks\" text-anchor=\"middle\" fill=\"#333333\">\n");
-  for (double t : x_ticks) {
+  for (double t : layout.x_ticks) {
     absl::StrAppendFormat(&out, "<text x=\"%s\" y=\"%s\">%s</text>\n", Px(frame.X(t)),
-                          Px(plot_bottom + kTickGapPx + kFontPx), TickLabel(t, x_step));
+                          Px(layout.bottom() + kTickGapPx + kFontPx), TickLabel(t, layout.x_step));
   }
   absl::StrAppendFormat(&out, "</g>\n");
   absl::StrAppendFormat(&out, "<g class=\"y-ticks\" text-anchor=\"end\" fill=\"#333333\">\n");
-  for (double t : y_ticks) {
+  for (double t : layout.y_ticks) {
     absl::StrAppendFormat(&out, "<text x=\"%s\" y=\"%s\" dy=\"0.35em\">%s</text>\n",
-                          Px(frame.left - kTickGapPx), Px(frame.Y(t)), TickLabel(t, y_step));
+                          Px(frame.left - kTickGapPx), Px(frame.Y(t)), TickLabel(t, layout.y_step));
   }
   absl::StrAppendFormat(&out, "</g>\n");
   const double mid_x = frame.left + 0.5 * frame.width;
   const double mid_y = frame.top + 0.5 * frame.height;
   absl::StrAppendFormat(&out, "<text x=\"%s\" y=\"%s\" text-anchor=\"middle\">x (m)</text>\n", Px(mid_x),
-                        Px(plot_bottom + kBottomPx - 8.0));
+                        Px(layout.bottom() + kBottomPx - 8.0));
   absl::StrAppendFormat(&out,
                         "<text x=\"%s\" y=\"%s\" text-anchor=\"middle\" transform=\"rotate(-90 %s %s)\">"
                         "y (m)</text>\n",
                         Px(kYLabelPx), Px(mid_y), Px(kYLabelPx), Px(mid_y));
-  if (!plot.title.empty()) {
+  if (!title.empty()) {
     absl::StrAppendFormat(&out,
                           "<text x=\"%s\" y=\"%s\" text-anchor=\"middle\" font-size=\"14\" "
                           "font-weight=\"bold\">%s</text>\n",
-                          Px(0.5 * width), Px(kTitleBandPx - 12.0), EscapeXml(plot.title));
+                          Px(0.5 * image_w), Px(kTitleBandPx - 12.0), EscapeXml(title));
   }
+}
 
-  // The data. Consecutive points on the same 0.01 px are written once: a
-  // dormant track repeats its frozen position for many rows.
+// One series. Consecutive points on the same 0.01 px are written once: a
+// dormant track repeats its frozen position for many rows.
+void AppendSeries(std::string& out, const XySeries& s, const Frame& frame) {
+  std::vector<std::pair<std::string, std::string>> pixels;
+  for (const Eigen::Vector2d& p : s.points) {
+    std::pair<std::string, std::string> px(Px(frame.X(p.x())), Px(frame.Y(p.y())));
+    if (pixels.empty() || px != pixels.back()) pixels.push_back(std::move(px));
+  }
+  if (pixels.empty()) return;
+  if (pixels.size() == 1) {
+    // A polyline of one point draws nothing. Truth (dashed) as a ring,
+    // tracks as a dot, as their lines would differ.
+    const bool dashed = s.style == LineStyle::kDashed;
+    const std::string colour = EscapeXml(s.colour);
+    absl::StrAppendFormat(&out, "<circle cx=\"%s\" cy=\"%s\" r=\"%s\" fill=\"%s\" stroke=\"%s\"/>\n",
+                          pixels[0].first, pixels[0].second, Px(kPointRadiusPx), dashed ? "none" : colour,
+                          colour);
+    return;
+  }
+  std::string points;
+  for (const auto& [x, y] : pixels) absl::StrAppend(&points, points.empty() ? "" : " ", x, ",", y);
+  absl::StrAppendFormat(&out, "<polyline points=\"%s\"%s/>\n", points, StrokeAttributes(s.colour, s.style));
+}
+
+// The series, then the markers over them.
+void AppendData(std::string& out, const XyPlot& plot, const Frame& frame) {
   absl::StrAppendFormat(&out,
                         "<g class=\"series\" fill=\"none\" stroke-width=\"1.5\" stroke-linejoin=\"round\" "
                         "stroke-linecap=\"round\">\n");
-  for (const XySeries& s : plot.series) {
-    std::vector<std::pair<std::string, std::string>> pixels;
-    for (const Eigen::Vector2d& p : s.points) {
-      std::pair<std::string, std::string> px(Px(frame.X(p.x())), Px(frame.Y(p.y())));
-      if (pixels.empty() || px != pixels.back()) pixels.push_back(std::move(px));
-    }
-    if (pixels.empty()) continue;
-    if (pixels.size() == 1) {
-      // A polyline of one point draws nothing. Truth (dashed) as a ring,
-      // tracks as a dot, as their lines would differ.
-      const bool dashed = s.style == LineStyle::kDashed;
-      const std::string colour = EscapeXml(s.colour);
-      absl::StrAppendFormat(&out, "<circle cx=\"%s\" cy=\"%s\" r=\"%s\" fill=\"%s\" stroke=\"%s\"/>\n",
-                            pixels[0].first, pixels[0].second, Px(kPointRadiusPx),
-                            dashed ? "none" : colour, colour);
-      continue;
-    }
-    std::string points;
-    for (const auto& [x, y] : pixels) absl::StrAppend(&points, points.empty() ? "" : " ", x, ",", y);
-    absl::StrAppendFormat(&out, "<polyline points=\"%s\"%s/>\n", points,
-                          StrokeAttributes(s.colour, s.style));
-  }
+  for (const XySeries& s : plot.series) AppendSeries(out, s, frame);
   absl::StrAppendFormat(&out, "</g>\n");
   if (!plot.markers.empty()) {
     std::string path;
@@ -413,29 +435,57 @@ absl::StatusOr<std::string> RenderXyPlotSvg(const XyPlot& plot, const SvgOptions
     absl::StrAppendFormat(&out, "<path class=\"markers\" d=\"%s\" fill=\"none\" stroke=\"#000000\" "
                                 "stroke-width=\"1.5\"/>\n", path);
   }
+}
 
-  // Legend: columns of rows right of the plot, top-aligned with it.
-  if (!legend.empty()) {
-    absl::StrAppendFormat(&out, "<g class=\"legend\" fill=\"none\" stroke-width=\"1.5\">\n");
-    for (size_t i = 0; i < legend.size(); ++i) {
-      const LegendEntry& e = legend[i];
-      const int64_t column = static_cast<int64_t>(i) / legend_rows;
-      const int64_t row = static_cast<int64_t>(i) % legend_rows;
-      const double x = plot_right + kLegendGapPx + static_cast<double>(column) * legend_col_w;
-      const double y = frame.top + (static_cast<double>(row) + 0.5) * kLegendRowPx;
-      if (e.is_marker) {
-        std::string path;
-        AppendCross(path, x + 0.5 * kLegendSamplePx, y);
-        absl::StrAppendFormat(&out, "<path d=\"%s\" stroke=\"#000000\"/>\n", path);
-      } else {
-        absl::StrAppendFormat(&out, "<line x1=\"%s\" y1=\"%s\" x2=\"%s\" y2=\"%s\"%s/>\n", Px(x), Px(y),
-                              Px(x + kLegendSamplePx), Px(y), StrokeAttributes(e.colour, e.style));
-      }
-      absl::StrAppendFormat(&out, "<text x=\"%s\" y=\"%s\" dy=\"0.35em\" fill=\"#000000\">%s</text>\n",
-                            Px(x + kLegendSamplePx + 6.0), Px(y), EscapeXml(e.label));
+// Legend: columns of rows right of the plot, top-aligned with it.
+void AppendLegend(std::string& out, const std::vector<LegendEntry>& legend, const Layout& layout) {
+  if (legend.empty()) return;
+  absl::StrAppendFormat(&out, "<g class=\"legend\" fill=\"none\" stroke-width=\"1.5\">\n");
+  for (size_t i = 0; i < legend.size(); ++i) {
+    const LegendEntry& e = legend[i];
+    const int64_t column = static_cast<int64_t>(i) / layout.legend.rows;
+    const int64_t row = static_cast<int64_t>(i) % layout.legend.rows;
+    const double x = layout.right() + kLegendGapPx + static_cast<double>(column) * layout.legend.column_width;
+    const double y = layout.frame.top + (static_cast<double>(row) + 0.5) * kLegendRowPx;
+    if (e.is_marker) {
+      std::string path;
+      AppendCross(path, x + 0.5 * kLegendSamplePx, y);
+      absl::StrAppendFormat(&out, "<path d=\"%s\" stroke=\"#000000\"/>\n", path);
+    } else {
+      absl::StrAppendFormat(&out, "<line x1=\"%s\" y1=\"%s\" x2=\"%s\" y2=\"%s\"%s/>\n", Px(x), Px(y),
+                            Px(x + kLegendSamplePx), Px(y), StrokeAttributes(e.colour, e.style));
     }
-    absl::StrAppendFormat(&out, "</g>\n");
+    absl::StrAppendFormat(&out, "<text x=\"%s\" y=\"%s\" dy=\"0.35em\" fill=\"#000000\">%s</text>\n",
+                          Px(x + kLegendSamplePx + 6.0), Px(y), EscapeXml(e.label));
   }
+  absl::StrAppendFormat(&out, "</g>\n");
+}
+
+}  // namespace
+
+std::string PaletteColour(int64_t index) {
+  // C++'s % keeps the dividend's sign; fold negatives into [0, size).
+  return kPalette[static_cast<size_t>((index % kPaletteSize + kPaletteSize) % kPaletteSize)];
+}
+
+absl::StatusOr<std::string> RenderXyPlotSvg(const XyPlot& plot, const SvgOptions& options) {
+  if (absl::Status s = CheckSvgOptions(options); !s.ok()) return s;
+  Box data;
+  bool empty = true;
+  if (absl::Status s = DataBox(plot, data, empty); !s.ok()) return s;
+  const Box view = ViewBox(data, empty, options.padding_fraction);
+  if (!std::isfinite(view.x_hi - view.x_lo) || !std::isfinite(view.y_hi - view.y_lo)) {
+    return absl::InvalidArgumentError(
+        "the plot's extent is not finite: coordinates or padding_fraction too large");
+  }
+  const std::vector<LegendEntry> legend = Legend(plot);
+  const Layout layout = LayOut(plot, view, options, legend);
+  std::string out;
+  AppendDocumentStart(out, plot, options);
+  AppendGridAndFrame(out, layout);
+  AppendLabels(out, layout, plot.title, options.width_px);
+  AppendData(out, plot, layout.frame);
+  AppendLegend(out, legend, layout);
   absl::StrAppendFormat(&out, "</svg>\n");
   return out;
 }
