@@ -60,27 +60,11 @@ absl::Status CheckRows(const std::vector<Row>& rows, absl::string_view kind, IdO
   return absl::OkStatus();
 }
 
-}  // namespace
-
-absl::StatusOr<MotMetrics> EvaluateMot(const std::vector<TargetTruth>& truth,
-                                       const std::vector<TrackEstimate>& tracks,
-                                       const MotOptions& options) {
-  const double threshold = options.threshold_m;
-  if (!std::isfinite(threshold) || !(threshold > 0.0)) {
-    return absl::InvalidArgumentError(
-        absl::StrFormat("threshold_m = %g: must be a finite number > 0", threshold));
-  }
-  if (absl::Status s = CheckRows(truth, "target", [](const TargetTruth& r) { return r.target_id; });
-      !s.ok()) {
-    return s;
-  }
-  if (absl::Status s = CheckRows(tracks, "track", [](const TrackEstimate& r) { return r.track_id; });
-      !s.ok()) {
-    return s;
-  }
-
-  // Every truth time is a frame, counted rows or not: the truth lists the
-  // scans that were evaluated, even those in which nothing counts.
+// The frames' rows, grouped by time and sorted by id. Every truth time is a
+// frame, counted rows or not: the truth lists the scans that were evaluated,
+// even those in which nothing counts.
+std::map<int64_t, Frame> GroupFrames(const std::vector<TargetTruth>& truth,
+                                     const std::vector<TrackEstimate>& tracks, const MotOptions& options) {
   std::map<int64_t, Frame> frames;
   for (const TargetTruth& r : truth) {
     Frame& f = frames[r.t_ns];
@@ -89,115 +73,148 @@ absl::StatusOr<MotMetrics> EvaluateMot(const std::vector<TargetTruth>& truth,
   for (const TrackEstimate& r : tracks) {
     if (CountsTrack(r, options)) frames[r.t_ns].tracks.push_back(&r);
   }
+  for (auto& [t_ns, frame] : frames) {
+    std::sort(frame.truth.begin(), frame.truth.end(),
+              [](const TargetTruth* a, const TargetTruth* b) { return a->target_id < b->target_id; });
+    std::sort(frame.tracks.begin(), frame.tracks.end(),
+              [](const TrackEstimate* a, const TrackEstimate* b) { return a->track_id < b->track_id; });
+  }
+  return frames;
+}
 
-  MotMetrics m;
-  m.frames = static_cast<int64_t>(frames.size());
-  double distance_sum = 0.0, squared_sum = 0.0;
+// What the frames add up to: the CLEAR MOT counts and sums, what each target
+// did so far, and the overlaps the identity metrics need.
+struct Accumulator {
+  MotMetrics metrics;
+  double distance_sum = 0.0;
+  double squared_sum = 0.0;
   int64_t track_rows = 0;
   std::map<int64_t, int64_t> last_track;  // target -> the track it was last matched to, ever
   std::map<int64_t, TargetTally> tallies;
   // (target, track) -> frames in which both are present and within the
   // threshold: the IDTP each pair would bring if the mapping paired them.
   std::map<std::pair<int64_t, int64_t>, int64_t> overlap;
+};
 
-  for (auto& [t_ns, frame] : frames) {
-    std::sort(frame.truth.begin(), frame.truth.end(),
-              [](const TargetTruth* a, const TargetTruth* b) { return a->target_id < b->target_id; });
-    std::sort(frame.tracks.begin(), frame.tracks.end(),
-              [](const TrackEstimate* a, const TrackEstimate* b) { return a->track_id < b->track_id; });
-    const int n = static_cast<int>(frame.truth.size());
-    const int k = static_cast<int>(frame.tracks.size());
-    Eigen::MatrixXd distance(n, k);
-    for (int i = 0; i < n; ++i) {
-      for (int j = 0; j < k; ++j) {
-        distance(i, j) = (frame.truth[i]->position - frame.tracks[j]->position).norm();
-        if (distance(i, j) <= threshold) {
-          ++overlap[{frame.truth[i]->target_id, frame.tracks[j]->track_id}];
-        }
-      }
-    }
+// One frame's matching: track_of[i] is the index of target i's track,
+// target_of[j] that of track j's target, or assign::kUnassigned.
+struct FrameMatching {
+  std::vector<int> track_of, target_of;
+};
 
-    std::vector<int> track_of(n, assign::kUnassigned), target_of(k, assign::kUnassigned);
-    // 1. Keep each target's last correspondence (from whichever earlier
-    // frame it was made in) while it holds: its track is present, not yet
-    // taken and within the threshold. As py-motmetrics does, a miss, an
-    // occlusion or a frame without the target in between does not break it.
-    for (int i = 0; i < n; ++i) {
-      const auto kept = last_track.find(frame.truth[i]->target_id);
-      if (kept == last_track.end()) continue;
-      const auto it = std::lower_bound(
-          frame.tracks.begin(), frame.tracks.end(), kept->second,
-          [](const TrackEstimate* t, int64_t id) { return t->track_id < id; });
-      if (it == frame.tracks.end() || (*it)->track_id != kept->second) continue;
-      const int j = static_cast<int>(it - frame.tracks.begin());
-      if (distance(i, j) > threshold || target_of[j] != assign::kUnassigned) continue;
-      track_of[i] = j;
-      target_of[j] = i;
-    }
-    // 2. Match the rest: most pairs within the threshold, then least distance.
-    std::vector<int> rows, cols;
-    for (int i = 0; i < n; ++i) {
-      if (track_of[i] == assign::kUnassigned) rows.push_back(i);
-    }
+// Target-to-track distances of one frame, counting the pairs within the
+// threshold into `overlap`.
+Eigen::MatrixXd FrameDistances(const Frame& frame, double threshold,
+                               std::map<std::pair<int64_t, int64_t>, int64_t>& overlap) {
+  const int n = static_cast<int>(frame.truth.size());
+  const int k = static_cast<int>(frame.tracks.size());
+  Eigen::MatrixXd distance(n, k);
+  for (int i = 0; i < n; ++i) {
     for (int j = 0; j < k; ++j) {
-      if (target_of[j] == assign::kUnassigned) cols.push_back(j);
-    }
-    if (!rows.empty() && !cols.empty()) {
-      Eigen::MatrixXd cost(rows.size(), cols.size());
-      for (size_t r = 0; r < rows.size(); ++r) {
-        for (size_t c = 0; c < cols.size(); ++c) {
-          const double d = distance(rows[r], cols[c]);
-          cost(r, c) = d <= threshold ? d : std::numeric_limits<double>::infinity();
-        }
-      }
-      const assign::Assignment a = assign::SolveAssignment(cost);
-      for (size_t r = 0; r < rows.size(); ++r) {
-        if (a.col_of_row[r] == assign::kUnassigned) continue;
-        track_of[rows[r]] = cols[a.col_of_row[r]];
-        target_of[cols[a.col_of_row[r]]] = rows[r];
+      distance(i, j) = (frame.truth[i]->position - frame.tracks[j]->position).norm();
+      if (distance(i, j) <= threshold) {
+        ++overlap[{frame.truth[i]->target_id, frame.tracks[j]->track_id}];
       }
     }
-
-    // 3. Score the frame.
-    int64_t matched_here = 0;
-    for (int i = 0; i < n; ++i) {
-      const int64_t target = frame.truth[i]->target_id;
-      TargetTally& tally = tallies[target];
-      ++tally.present;
-      if (track_of[i] == assign::kUnassigned) {
-        ++m.misses;
-        if (tally.ever_matched) tally.unmatched_since_match = true;
-        continue;
-      }
-      const int64_t track = frame.tracks[track_of[i]]->track_id;
-      const double d = distance(i, track_of[i]);
-      ++matched_here;
-      ++tally.matched;
-      distance_sum += d;
-      squared_sum += d * d;
-      if (tally.unmatched_since_match) ++m.fragmentations;
-      tally.unmatched_since_match = false;
-      tally.ever_matched = true;
-      const auto last = last_track.find(target);
-      if (last != last_track.end() && last->second != track) ++m.id_switches;
-      last_track[target] = track;
-    }
-    m.gt += n;
-    m.matches += matched_here;
-    m.false_positives += k - matched_here;
-    track_rows += k;
   }
+  return distance;
+}
 
+// Keeps each target's last correspondence (from whichever earlier frame it
+// was made in) while it holds: its track is present, not yet taken and within
+// the threshold. As py-motmetrics does, a miss, an occlusion or a frame
+// without the target in between does not break it.
+void KeepCorrespondences(const Frame& frame, const Eigen::MatrixXd& distance, double threshold,
+                         const std::map<int64_t, int64_t>& last_track, FrameMatching& matching) {
+  for (int i = 0; i < static_cast<int>(frame.truth.size()); ++i) {
+    const auto kept = last_track.find(frame.truth[i]->target_id);
+    if (kept == last_track.end()) continue;
+    const auto it = std::lower_bound(
+        frame.tracks.begin(), frame.tracks.end(), kept->second,
+        [](const TrackEstimate* t, int64_t id) { return t->track_id < id; });
+    if (it == frame.tracks.end() || (*it)->track_id != kept->second) continue;
+    const int j = static_cast<int>(it - frame.tracks.begin());
+    if (distance(i, j) > threshold || matching.target_of[j] != assign::kUnassigned) continue;
+    matching.track_of[i] = j;
+    matching.target_of[j] = i;
+  }
+}
+
+// Matches the targets and tracks still free: most pairs within the
+// threshold, then least distance.
+void MatchTheRest(const Eigen::MatrixXd& distance, double threshold, FrameMatching& matching) {
+  std::vector<int> rows, cols;
+  for (int i = 0; i < static_cast<int>(matching.track_of.size()); ++i) {
+    if (matching.track_of[i] == assign::kUnassigned) rows.push_back(i);
+  }
+  for (int j = 0; j < static_cast<int>(matching.target_of.size()); ++j) {
+    if (matching.target_of[j] == assign::kUnassigned) cols.push_back(j);
+  }
+  if (rows.empty() || cols.empty()) return;
+  Eigen::MatrixXd cost(rows.size(), cols.size());
+  for (size_t r = 0; r < rows.size(); ++r) {
+    for (size_t c = 0; c < cols.size(); ++c) {
+      const double d = distance(rows[r], cols[c]);
+      cost(r, c) = d <= threshold ? d : std::numeric_limits<double>::infinity();
+    }
+  }
+  const assign::Assignment a = assign::SolveAssignment(cost);
+  for (size_t r = 0; r < rows.size(); ++r) {
+    if (a.col_of_row[r] == assign::kUnassigned) continue;
+    matching.track_of[rows[r]] = cols[a.col_of_row[r]];
+    matching.target_of[cols[a.col_of_row[r]]] = rows[r];
+  }
+}
+
+// Adds the frame's matches, misses, false positives, switches and
+// fragmentations, and records each matched target's track.
+void ScoreFrame(const Frame& frame, const Eigen::MatrixXd& distance, const FrameMatching& matching,
+                Accumulator& acc) {
+  MotMetrics& m = acc.metrics;
+  const int64_t n = static_cast<int64_t>(frame.truth.size());
+  const int64_t k = static_cast<int64_t>(frame.tracks.size());
+  int64_t matched_here = 0;
+  for (int i = 0; i < n; ++i) {
+    const int64_t target = frame.truth[i]->target_id;
+    TargetTally& tally = acc.tallies[target];
+    ++tally.present;
+    if (matching.track_of[i] == assign::kUnassigned) {
+      ++m.misses;
+      if (tally.ever_matched) tally.unmatched_since_match = true;
+      continue;
+    }
+    const int64_t track = frame.tracks[matching.track_of[i]]->track_id;
+    const double d = distance(i, matching.track_of[i]);
+    ++matched_here;
+    ++tally.matched;
+    acc.distance_sum += d;
+    acc.squared_sum += d * d;
+    if (tally.unmatched_since_match) ++m.fragmentations;
+    tally.unmatched_since_match = false;
+    tally.ever_matched = true;
+    const auto last = acc.last_track.find(target);
+    if (last != acc.last_track.end() && last->second != track) ++m.id_switches;
+    acc.last_track[target] = track;
+  }
+  m.gt += n;
+  m.matches += matched_here;
+  m.false_positives += k - matched_here;
+  acc.track_rows += k;
+}
+
+// MOTA, MOTP, RMSE and the MT/PT/ML counts from the frames' sums.
+void FinishClearMot(Accumulator& acc) {
+  MotMetrics& m = acc.metrics;
   if (m.gt > 0) {
     m.mota = 1.0 - static_cast<double>(m.misses + m.false_positives + m.id_switches) /
                        static_cast<double>(m.gt);
   }
   if (m.matches > 0) {
-    m.motp_m = distance_sum / static_cast<double>(m.matches);
-    m.rmse_m = std::sqrt(squared_sum / static_cast<double>(m.matches));
+    m.motp_m = acc.distance_sum / static_cast<double>(m.matches);
+    m.rmse_m = std::sqrt(acc.squared_sum / static_cast<double>(m.matches));
   }
-  m.targets = static_cast<int64_t>(tallies.size());
-  for (const auto& [target, tally] : tallies) {
+  m.targets = static_cast<int64_t>(acc.tallies.size());
+  for (const auto& [target, tally] : acc.tallies) {
     // Integer comparisons, so that exactly 80 % and 20 % fall on the side the
     // definitions put them (py-motmetrics: MT >= 80 %, ML < 20 %).
     if (5 * tally.matched >= 4 * tally.present) {
@@ -208,14 +225,17 @@ absl::StatusOr<MotMetrics> EvaluateMot(const std::vector<TargetTruth>& truth,
       ++m.partly_tracked;
     }
   }
+}
 
-  // The identity mapping. Only ids in some overlapping pair can add to IDTP;
-  // the others stay unmapped at no loss. Every pair gets the finite cost
-  // -overlap, zero overlap included: the solver maximises the number of pairs
-  // before it minimises cost, so forbidding zero-overlap pairs (+inf) would
-  // let a mapping with more pairs but less overlap win. With all pairs
-  // allowed, a full-size mapping costs nothing extra and the least cost is the
-  // greatest total overlap.
+// The identity mapping. Only ids in some overlapping pair can add to IDTP;
+// the others stay unmapped at no loss. Every pair gets the finite cost
+// -overlap, zero overlap included: the solver maximises the number of pairs
+// before it minimises cost, so forbidding zero-overlap pairs (+inf) would
+// let a mapping with more pairs but less overlap win. With all pairs
+// allowed, a full-size mapping costs nothing extra and the least cost is the
+// greatest total overlap.
+void AddIdentityMetrics(const std::map<std::pair<int64_t, int64_t>, int64_t>& overlap, int64_t track_rows,
+                        MotMetrics& m) {
   std::map<int64_t, int> target_index, track_index;
   for (const auto& [pair, frames_within] : overlap) {
     target_index.emplace(pair.first, 0);
@@ -240,7 +260,41 @@ absl::StatusOr<MotMetrics> EvaluateMot(const std::vector<TargetTruth>& truth,
   if (m.gt + track_rows > 0) {
     m.idf1 = 2.0 * static_cast<double>(m.idtp) / static_cast<double>(2 * m.idtp + m.idfp + m.idfn);
   }
-  return m;
+}
+
+}  // namespace
+
+absl::StatusOr<MotMetrics> EvaluateMot(const std::vector<TargetTruth>& truth,
+                                       const std::vector<TrackEstimate>& tracks,
+                                       const MotOptions& options) {
+  const double threshold = options.threshold_m;
+  if (!std::isfinite(threshold) || !(threshold > 0.0)) {
+    return absl::InvalidArgumentError(
+        absl::StrFormat("threshold_m = %g: must be a finite number > 0", threshold));
+  }
+  if (absl::Status s = CheckRows(truth, "target", [](const TargetTruth& r) { return r.target_id; });
+      !s.ok()) {
+    return s;
+  }
+  if (absl::Status s = CheckRows(tracks, "track", [](const TrackEstimate& r) { return r.track_id; });
+      !s.ok()) {
+    return s;
+  }
+
+  const std::map<int64_t, Frame> frames = GroupFrames(truth, tracks, options);
+  Accumulator acc;
+  acc.metrics.frames = static_cast<int64_t>(frames.size());
+  for (const auto& [t_ns, frame] : frames) {
+    const Eigen::MatrixXd distance = FrameDistances(frame, threshold, acc.overlap);
+    FrameMatching matching{std::vector<int>(frame.truth.size(), assign::kUnassigned),
+                           std::vector<int>(frame.tracks.size(), assign::kUnassigned)};
+    KeepCorrespondences(frame, distance, threshold, acc.last_track, matching);
+    MatchTheRest(distance, threshold, matching);
+    ScoreFrame(frame, distance, matching, acc);
+  }
+  FinishClearMot(acc);
+  AddIdentityMetrics(acc.overlap, acc.track_rows, acc.metrics);
+  return acc.metrics;
 }
 
 std::string FormatMotMetrics(const MotMetrics& m) {
