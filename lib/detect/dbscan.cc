@@ -57,72 +57,39 @@ void Union(std::vector<int>& parent, int a, int b) {
   parent[b] = a;
 }
 
-}  // namespace
-
-double AdaptiveEps(const v1::ClusteringConfig& config, double range) {
-  return config.eps0() + config.alpha() * std::max(range - config.r_ref(), 0.0);
-}
-
-template <typename Radius>
-void DbscanClusterer::Cluster(absl::Span<const Eigen::Vector3f> points, double max_eps,
-                              int min_pts, Radius radius) {
-  Clustering& result = result_;
-  const int n = static_cast<int>(points.size());
-  result.label.assign(n, kNoise);
-  result.member.clear();
-  result.offset.assign(1, 0);
-  // No points, or no radius: no neighbours, all noise (and no grid).
-  if (n == 0 || !(max_eps > 0.0) || !std::isfinite(max_eps)) {
-    grid_.Clear();
-    return;
-  }
-
-  // Cells a little wider than the largest eps: the margin covers float
-  // rounding in the distance test, which can call a pair neighbours when
-  // its true distance exceeds eps by ~1e-7 eps. Neighbours then lie in the
-  // same or adjacent cells.
-  PointGrid& grid = grid_;
-  grid.Assign(points, max_eps * (1.0 + 1e-5));
-  grid.BuildNeighbourRanges(1);
-  if constexpr (std::is_same_v<Radius, PerPointRadius>) {
-    sorted_r2_.resize(n);
-    for (int s = 0; s < n; ++s) sorted_r2_[s] = r2_[grid.original(s)];
-    radius.r2 = sorted_r2_.data();
-  }
-  auto neighbours = [&](int a, int b) {
-    return SquaredDistance(grid.x(a), grid.y(a), grid.z(a), grid.x(b), grid.y(b), grid.z(b)) < radius(a, b);
-  };
+// Core points: at least min_pts neighbours, the point itself included;
+// counting stops at min_pts. The point's own cell goes first: on a surface it
+// usually holds enough neighbours to end the count at once. (A point with a
+// non-positive radius is not its own neighbour.) Indices are sorted positions.
+template <typename Neighbours>
+void MarkCorePoints(const PointGrid& grid, int min_pts, const Neighbours& neighbours,
+                    std::vector<char>& core) {
+  core.assign(grid.num_points(), min_pts <= 1 ? 1 : 0);
+  if (min_pts <= 1) return;
   const int cells = grid.num_cells();
-
-  // Core points: at least min_pts neighbours, the point itself included;
-  // counting stops at min_pts. The point's own cell goes first: on a
-  // surface it usually holds enough neighbours to end the count at once.
-  // (A point with a non-positive radius is not its own neighbour.)
-  std::vector<char>& core = core_;
-  core.assign(n, min_pts <= 1 ? 1 : 0);
-  if (min_pts > 1) {
-    for (int c = 0; c < cells; ++c) {
-      for (int i = grid.cell_begin(c); i < grid.cell_end(c); ++i) {
-        int count = 0;
-        for (int j = grid.cell_begin(c); j < grid.cell_end(c) && count < min_pts; ++j) {
-          count += neighbours(i, j);
-        }
-        for (const PointGrid::CellRange& r : grid.neighbour_ranges(c)) {
-          if (count >= min_pts) break;
-          for (int other = r.begin; other < r.end && count < min_pts; ++other) {
-            if (other == c) continue;
-            for (int j = grid.cell_begin(other); j < grid.cell_end(other) && count < min_pts; ++j) {
-              count += neighbours(i, j);
-            }
+  for (int c = 0; c < cells; ++c) {
+    for (int i = grid.cell_begin(c); i < grid.cell_end(c); ++i) {
+      int count = 0;
+      for (int j = grid.cell_begin(c); j < grid.cell_end(c) && count < min_pts; ++j) {
+        count += neighbours(i, j);
+      }
+      for (const PointGrid::CellRange& r : grid.neighbour_ranges(c)) {
+        if (count >= min_pts) break;
+        for (int other = r.begin; other < r.end && count < min_pts; ++other) {
+          if (other == c) continue;
+          for (int j = grid.cell_begin(other); j < grid.cell_end(other) && count < min_pts; ++j) {
+            count += neighbours(i, j);
           }
         }
-        core[i] = count >= min_pts;
       }
+      core[i] = count >= min_pts;
     }
   }
-  // Per cell: its first core point (-1: none), and whether all its core
-  // points are already one cluster (once true, unions keep it true).
-  std::vector<int>& first_core = first_core_;
+}
+
+// Per cell, its first core point; -1 for a cell without one.
+void FindFirstCores(const PointGrid& grid, const std::vector<char>& core, std::vector<int>& first_core) {
+  const int cells = grid.num_cells();
   first_core.assign(cells, -1);
   for (int c = 0; c < cells; ++c) {
     for (int i = grid.cell_begin(c); i < grid.cell_end(c); ++i) {
@@ -132,17 +99,21 @@ void DbscanClusterer::Cluster(absl::Span<const Eigen::Vector3f> points, double m
       }
     }
   }
+}
 
-  // Core points that are neighbours share a cluster (union-find over sorted
-  // positions). First within each cell, then between neighbouring cells: a
-  // pair of cells whose core points already form one cluster each, the same
-  // one, is skipped without a distance test, and the search between two
-  // such cells stops at the first neighbour pair. On the dense walls of a
-  // scan this visits a small fraction of the neighbour pairs.
-  std::vector<int>& parent = parent_;
-  parent.resize(n);
+// Core points that are neighbours share a cluster (union-find over sorted
+// positions). First within each cell, then between neighbouring cells: a pair
+// of cells whose core points already form one cluster each, the same one, is
+// skipped without a distance test, and the search between two such cells
+// stops at the first neighbour pair. On the dense walls of a scan this visits
+// a small fraction of the neighbour pairs. `whole` marks, per cell, that all
+// its core points are already one cluster (once true, unions keep it true).
+template <typename Neighbours>
+void JoinCorePoints(const PointGrid& grid, const std::vector<char>& core, const std::vector<int>& first_core,
+                    const Neighbours& neighbours, std::vector<int>& parent, std::vector<char>& whole) {
+  const int cells = grid.num_cells();
+  parent.resize(grid.num_points());
   std::iota(parent.begin(), parent.end(), 0);
-  std::vector<char>& whole = whole_;
   whole.assign(cells, 0);
   auto is_whole = [&](int c) {
     if (whole[c]) return true;
@@ -184,11 +155,15 @@ void DbscanClusterer::Cluster(absl::Span<const Eigen::Vector3f> points, double m
       }
     }
   }
+}
 
-  // Border points join their nearest core neighbour (lower input index on a
-  // tie); -1 marks noise. anchor: the core point (sorted position) followed.
-  std::vector<int>& anchor = anchor_;
-  anchor.assign(n, -1);
+// Border points join their nearest core neighbour (lower input index on a
+// tie); -1 marks noise. anchor: the core point (sorted position) followed.
+template <typename Neighbours>
+void AnchorPoints(const PointGrid& grid, const std::vector<char>& core, const std::vector<int>& first_core,
+                  const Neighbours& neighbours, std::vector<int>& anchor) {
+  anchor.assign(grid.num_points(), -1);
+  const int cells = grid.num_cells();
   for (int c = 0; c < cells; ++c) {
     for (int i = grid.cell_begin(c); i < grid.cell_end(c); ++i) {
       if (core[i]) {
@@ -211,32 +186,73 @@ void DbscanClusterer::Cluster(absl::Span<const Eigen::Vector3f> points, double m
       }
     }
   }
+}
 
-  // Number clusters by their lowest input index.
-  std::vector<int>& sorted_position = sorted_position_;
-  sorted_position.resize(n);
-  for (int s = 0; s < n; ++s) sorted_position[grid.original(s)] = s;
-  std::vector<int>& cluster_of_root = cluster_of_root_;
-  cluster_of_root.assign(n, -1);
-  std::vector<int>& size = size_;
-  size.clear();
-  for (int i = 0; i < n; ++i) {
-    const int a = anchor[sorted_position[i]];
-    if (a < 0) continue;
-    int& cluster = cluster_of_root[Find(parent, a)];
-    if (cluster < 0) {
-      cluster = static_cast<int>(size.size());
-      size.push_back(0);
-    }
-    result.label[i] = cluster;
-    ++size[cluster];
+}  // namespace
+
+double AdaptiveEps(const v1::ClusteringConfig& config, double range) {
+  return config.eps0() + config.alpha() * std::max(range - config.r_ref(), 0.0);
+}
+
+template <typename Radius>
+void DbscanClusterer::Cluster(absl::Span<const Eigen::Vector3f> points, double max_eps,
+                              int min_pts, Radius radius) {
+  const int n = static_cast<int>(points.size());
+  result_.label.assign(n, kNoise);
+  result_.member.clear();
+  result_.offset.assign(1, 0);
+  // No points, or no radius: no neighbours, all noise (and no grid).
+  if (n == 0 || !(max_eps > 0.0) || !std::isfinite(max_eps)) {
+    grid_.Clear();
+    return;
   }
-  result.offset.resize(size.size() + 1);
-  for (size_t c = 0; c < size.size(); ++c) result.offset[c + 1] = result.offset[c] + size[c];
-  result.member.resize(result.offset.back());
-  fill_.assign(result.offset.begin(), result.offset.end() - 1);
+
+  // Cells a little wider than the largest eps: the margin covers float
+  // rounding in the distance test, which can call a pair neighbours when
+  // its true distance exceeds eps by ~1e-7 eps. Neighbours then lie in the
+  // same or adjacent cells.
+  const PointGrid& grid = grid_;
+  grid_.Assign(points, max_eps * (1.0 + 1e-5));
+  grid_.BuildNeighbourRanges(1);
+  if constexpr (std::is_same_v<Radius, PerPointRadius>) {
+    sorted_r2_.resize(n);
+    for (int s = 0; s < n; ++s) sorted_r2_[s] = r2_[grid.original(s)];
+    radius.r2 = sorted_r2_.data();
+  }
+  auto neighbours = [&](int a, int b) {
+    return SquaredDistance(grid.x(a), grid.y(a), grid.z(a), grid.x(b), grid.y(b), grid.z(b)) < radius(a, b);
+  };
+  MarkCorePoints(grid, min_pts, neighbours, core_);
+  FindFirstCores(grid, core_, first_core_);
+  JoinCorePoints(grid, core_, first_core_, neighbours, parent_, whole_);
+  AnchorPoints(grid, core_, first_core_, neighbours, anchor_);
+  NumberClusters();
+}
+
+// Numbers the clusters by their lowest input index and lists their members.
+void DbscanClusterer::NumberClusters() {
+  const int n = static_cast<int>(result_.label.size());
+  sorted_position_.resize(n);
+  for (int s = 0; s < n; ++s) sorted_position_[grid_.original(s)] = s;
+  cluster_of_root_.assign(n, -1);
+  size_.clear();
   for (int i = 0; i < n; ++i) {
-    if (result.label[i] != kNoise) result.member[fill_[result.label[i]]++] = i;
+    const int a = anchor_[sorted_position_[i]];
+    if (a < 0) continue;
+    int& cluster = cluster_of_root_[Find(parent_, a)];
+    if (cluster < 0) {
+      cluster = static_cast<int>(size_.size());
+      size_.push_back(0);
+    }
+    result_.label[i] = cluster;
+    ++size_[cluster];
+  }
+  result_.offset.resize(size_.size() + 1);
+  for (size_t c = 0; c < size_.size(); ++c) result_.offset[c + 1] = result_.offset[c] + size_[c];
+  result_.member.resize(result_.offset.back());
+  fill_.assign(result_.offset.begin(), result_.offset.end() - 1);
+  for (int i = 0; i < n; ++i) {
+    if (result_.label[i] != kNoise) result_.member[fill_[result_.label[i]]++] = i;
   }
 }
 

@@ -73,6 +73,7 @@ class DbscanClusterer {
  private:
   template <typename Radius>
   void Cluster(absl::Span<const Eigen::Vector3f> points, double max_eps, int min_pts, Radius radius);
+  void NumberClusters();
 
   Clustering result_;
   PointGrid grid_;
