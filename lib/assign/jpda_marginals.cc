@@ -272,21 +272,25 @@ struct LayerProbabilities {
   std::vector<double> idle;  // per inner label: P(it stays unused), if asked
 };
 
-LayerProbabilities SolveLayers(const Layers& L, bool want_idle) {
-  const int K = L.outer, s = L.inner;
-  auto layer_size = [&](int k) { return std::size_t{1} << L.reach[k]; };
-  LayerProbabilities out;
-  out.take.assign(static_cast<std::size_t>(K) * s, 0.0);
-  out.none.assign(K, 1.0);
-  out.idle.assign(s, 1.0);
-  if (K == 0) return out;
+std::size_t LayerSize(const Layers& L, int k) { return std::size_t{1} << L.reach[k]; }
 
-  // Backward layers g_1..g_K, stored; g_K(S) = product of idle over labels
-  // not in S (all labels are reached by then).
-  std::vector<std::size_t> offset(K + 2, 0);
-  for (int k = 1; k <= K; ++k) offset[k + 1] = offset[k] + layer_size(k);
-  std::vector<double> g(offset[K + 1]);
-  double* g_last = g.data() + offset[K];
+// The backward layers g_1..g_K, one after the other in `values`.
+struct BackwardLayers {
+  std::vector<std::size_t> offset;  // g_k starts at offset[k]
+  std::vector<double> values;
+
+  const double* layer(int k) const { return values.data() + offset[k]; }
+};
+
+// g_K(S) = product of idle over the labels not in S (all labels are reached
+// by then); g_k from g_{k+1} by outer item k taking none or one of its labels.
+BackwardLayers BackwardSweep(const Layers& L) {
+  const int K = L.outer, s = L.inner;
+  BackwardLayers g;
+  g.offset.assign(K + 2, 0);
+  for (int k = 1; k <= K; ++k) g.offset[k + 1] = g.offset[k] + LayerSize(L, k);
+  g.values.resize(g.offset[K + 1]);
+  double* g_last = g.values.data() + g.offset[K];
   g_last[0] = 1.0;
   for (int j = 0; j < L.reach[K]; ++j) {
     const std::size_t half = std::size_t{1} << j;
@@ -296,9 +300,9 @@ LayerProbabilities SolveLayers(const Layers& L, bool want_idle) {
     }
   }
   for (int k = K - 1; k >= 1; --k) {
-    const double* next = g.data() + offset[k + 1];
-    double* cur = g.data() + offset[k];
-    const std::size_t size = layer_size(k);
+    const double* next = g.values.data() + g.offset[k + 1];
+    double* cur = g.values.data() + g.offset[k];
+    const std::size_t size = LayerSize(L, k);
     const double skip = L.skip[k];
     for (std::size_t S = 0; S < size; ++S) cur[S] = skip * next[S];
     ForEachBit(L.adj[k], [&](int j) {
@@ -312,66 +316,93 @@ LayerProbabilities SolveLayers(const Layers& L, bool want_idle) {
     });
     KeepInRange(cur, size);
   }
+  return g;
+}
 
+// Row k of `out` from f_k and g_{k+1}: the events in which outer item k takes
+// none and those in which it takes each of its labels, normalised by their
+// total. take_sum: scratch of one entry per inner label.
+void OuterMarginals(const Layers& L, int k, const std::vector<double>& f, const double* next_g,
+                    std::vector<double>& take_sum, LayerProbabilities& out) {
+  const int s = L.inner;
+  const std::size_t size = LayerSize(L, k);
+  double none = 0.0;
+  for (std::size_t S = 0; S < size; ++S) none += f[S] * next_g[S];
+  none *= L.skip[k];
+  double total = none;
+  ForEachBit(L.adj[k], [&](int j) {
+    const std::size_t bit = std::size_t{1} << j;
+    double sum = 0.0;
+    ForEachBlockWithout(j, L.reach[k], [&](std::size_t lo, std::size_t len) {
+      const double* fs = f.data() + lo;
+      const double* gs = next_g + lo + bit;
+      for (std::size_t t = 0; t < len; ++t) sum += fs[t] * gs[t];
+    });
+    take_sum[j] = sum * L.take[static_cast<std::size_t>(k) * s + j];
+    total += take_sum[j];
+  });
+  out.none[k] = none / total;
+  ForEachBit(L.adj[k], [&](int j) { out.take[static_cast<std::size_t>(k) * s + j] = take_sum[j] / total; });
+}
+
+// f_{k+1} from f_k: outer item k takes none or one of its labels.
+void ForwardStep(const Layers& L, int k, const std::vector<double>& f, std::vector<double>& f_next) {
+  const int s = L.inner;
+  const std::size_t size = LayerSize(L, k);
+  f_next.assign(LayerSize(L, k + 1), 0.0);
+  const double skip = L.skip[k];
+  for (std::size_t S = 0; S < size; ++S) f_next[S] = skip * f[S];
+  ForEachBit(L.adj[k], [&](int j) {
+    const double w = L.take[static_cast<std::size_t>(k) * s + j];
+    const std::size_t bit = std::size_t{1} << j;
+    ForEachBlockWithout(j, L.reach[k], [&](std::size_t lo, std::size_t len) {
+      const double* fs = f.data() + lo;
+      double* fn = f_next.data() + lo + bit;
+      for (std::size_t t = 0; t < len; ++t) fn[t] += w * fs[t];
+    });
+  });
+  KeepInRange(f_next.data(), f_next.size());
+}
+
+// P(inner label j unused) from the complete events f_K(S) g_K(S): sums of
+// positive terms, so small probabilities keep their relative precision (1 -
+// sum of the column would not).
+void IdleMarginals(const Layers& L, const std::vector<double>& f_last, const double* g_last,
+                   LayerProbabilities& out) {
+  const std::size_t size = LayerSize(L, L.outer);
+  std::vector<double> h(size);
+  double total = 0.0;
+  for (std::size_t S = 0; S < size; ++S) {
+    h[S] = f_last[S] * g_last[S];
+    total += h[S];
+  }
+  for (int j = 0; j < L.inner; ++j) {
+    double sum = 0.0;
+    ForEachBlockWithout(j, L.reach[L.outer], [&](std::size_t lo, std::size_t len) {
+      for (std::size_t t = 0; t < len; ++t) sum += h[lo + t];
+    });
+    out.idle[j] = sum / total;
+  }
+}
+
+LayerProbabilities SolveLayers(const Layers& L, bool want_idle) {
+  const int K = L.outer, s = L.inner;
+  LayerProbabilities out;
+  out.take.assign(static_cast<std::size_t>(K) * s, 0.0);
+  out.none.assign(K, 1.0);
+  out.idle.assign(s, 1.0);
+  if (K == 0) return out;
+
+  const BackwardLayers g = BackwardSweep(L);
   // Forward sweep: marginals of outer item k from f_k and g_{k+1}, then f_{k+1}.
   std::vector<double> f(1, 1.0), f_next;
   std::vector<double> take_sum(s);
   for (int k = 0; k < K; ++k) {
-    const double* next_g = g.data() + offset[k + 1];
-    const std::size_t size = layer_size(k);
-    double none = 0.0;
-    for (std::size_t S = 0; S < size; ++S) none += f[S] * next_g[S];
-    none *= L.skip[k];
-    double total = none;
-    ForEachBit(L.adj[k], [&](int j) {
-      const std::size_t bit = std::size_t{1} << j;
-      double sum = 0.0;
-      ForEachBlockWithout(j, L.reach[k], [&](std::size_t lo, std::size_t len) {
-        const double* fs = f.data() + lo;
-        const double* gs = next_g + lo + bit;
-        for (std::size_t t = 0; t < len; ++t) sum += fs[t] * gs[t];
-      });
-      take_sum[j] = sum * L.take[static_cast<std::size_t>(k) * s + j];
-      total += take_sum[j];
-    });
-    out.none[k] = none / total;
-    ForEachBit(L.adj[k], [&](int j) { out.take[static_cast<std::size_t>(k) * s + j] = take_sum[j] / total; });
-
-    f_next.assign(layer_size(k + 1), 0.0);
-    const double skip = L.skip[k];
-    for (std::size_t S = 0; S < size; ++S) f_next[S] = skip * f[S];
-    ForEachBit(L.adj[k], [&](int j) {
-      const double w = L.take[static_cast<std::size_t>(k) * s + j];
-      const std::size_t bit = std::size_t{1} << j;
-      ForEachBlockWithout(j, L.reach[k], [&](std::size_t lo, std::size_t len) {
-        const double* fs = f.data() + lo;
-        double* fn = f_next.data() + lo + bit;
-        for (std::size_t t = 0; t < len; ++t) fn[t] += w * fs[t];
-      });
-    });
-    KeepInRange(f_next.data(), f_next.size());
+    OuterMarginals(L, k, f, g.layer(k + 1), take_sum, out);
+    ForwardStep(L, k, f, f_next);
     std::swap(f, f_next);
   }
-
-  // P(inner label j unused) from the complete events f_K(S) g_K(S): sums of
-  // positive terms, so small probabilities keep their relative precision
-  // (1 - sum of the column would not).
-  if (want_idle) {
-    const std::size_t size = layer_size(K);
-    std::vector<double> h(size);
-    double total = 0.0;
-    for (std::size_t S = 0; S < size; ++S) {
-      h[S] = f[S] * g_last[S];
-      total += h[S];
-    }
-    for (int j = 0; j < s; ++j) {
-      double sum = 0.0;
-      ForEachBlockWithout(j, L.reach[K], [&](std::size_t lo, std::size_t len) {
-        for (std::size_t t = 0; t < len; ++t) sum += h[lo + t];
-      });
-      out.idle[j] = sum / total;
-    }
-  }
+  if (want_idle) IdleMarginals(L, f, g.layer(K), out);
   return out;
 }
 
