@@ -63,15 +63,11 @@ const char* PacketFaultName(PacketFault fault) {
   return "unknown";
 }
 
-absl::StatusOr<DecodedPacket> DecodePacket(absl::Span<const uint8_t> datagram, PacketFault* fault) {
-  if (fault != nullptr) *fault = PacketFault::kNone;
-  const size_t size = datagram.size();
-  const uint8_t* p = datagram.data();
-  if (size < kHeaderSize) {
-    return Fail(PacketFault::kTooShort, fault, absl::StrCat("too short: ", size, " bytes, the header alone is 36"));
-  }
-  DecodedPacket out;
-  PacketHeader& h = out.header;
+namespace {
+
+// The header fields of a datagram of at least kHeaderSize bytes.
+PacketHeader ReadHeader(const uint8_t* p) {
+  PacketHeader h;
   h.version = p[kOffVersion];
   h.length = LoadU16(p + kOffLength);
   h.time_interval = LoadU16(p + kOffTimeInterval);
@@ -82,7 +78,12 @@ absl::StatusOr<DecodedPacket> DecodePacket(absl::Span<const uint8_t> datagram, P
   h.time_type = p[kOffTimeType];
   h.crc32 = LoadU32(p + kOffCrc32);
   h.timestamp_ns = LoadU64(p + kOffTimestamp);
+  return h;
+}
 
+// That the header describes a datagram of `size` bytes: version, length,
+// data type and record count.
+absl::Status CheckHeader(const PacketHeader& h, size_t size, PacketFault* fault) {
   if (h.version != kPacketVersion) {
     return Fail(PacketFault::kWrongVersion, fault,
                 absl::StrCat("wrong version ", int{h.version}, " (the Mid-360's is 0)"));
@@ -110,9 +111,59 @@ absl::StatusOr<DecodedPacket> DecodePacket(absl::Span<const uint8_t> datagram, P
                 absl::StrCat("dot_num ", h.dot_num, " records of data_type ", int{h.data_type}, " are ",
                              size_t{h.dot_num} * record, " bytes, the payload has ", payload));
   }
+  return absl::OkStatus();
+}
+
+// One point record of data_type 1, 2 or 3.
+PacketPoint DecodePoint(uint8_t data_type, const uint8_t* r) {
+  PacketPoint q;
+  switch (data_type) {
+    case 1:  // notes §3.1: i32 mm
+      q.x = static_cast<float>(static_cast<int32_t>(LoadU32(r)) / 1000.0);
+      q.y = static_cast<float>(static_cast<int32_t>(LoadU32(r + 4)) / 1000.0);
+      q.z = static_cast<float>(static_cast<int32_t>(LoadU32(r + 8)) / 1000.0);
+      q.reflectivity = r[12];
+      q.tag = r[13];
+      break;
+    case 2:  // notes §3.2: i16 cm
+      q.x = static_cast<float>(static_cast<int16_t>(LoadU16(r)) / 100.0);
+      q.y = static_cast<float>(static_cast<int16_t>(LoadU16(r + 2)) / 100.0);
+      q.z = static_cast<float>(static_cast<int16_t>(LoadU16(r + 4)) / 100.0);
+      q.reflectivity = r[6];
+      q.tag = r[7];
+      break;
+    default: {  // 3, notes §3.3, the ROS driver's conversion
+      const double range = LoadU32(r) / 1000.0;
+      const double theta = LoadU16(r + 4) / 100.0 * kDegToRad;
+      const double phi = LoadU16(r + 6) / 100.0 * kDegToRad;
+      q.x = static_cast<float>(range * std::sin(theta) * std::cos(phi));
+      q.y = static_cast<float>(range * std::sin(theta) * std::sin(phi));
+      q.z = static_cast<float>(range * std::cos(theta));
+      q.reflectivity = r[8];
+      q.tag = r[9];
+      break;
+    }
+  }
+  return q;
+}
+
+}  // namespace
+
+absl::StatusOr<DecodedPacket> DecodePacket(absl::Span<const uint8_t> datagram, PacketFault* fault) {
+  if (fault != nullptr) *fault = PacketFault::kNone;
+  const size_t size = datagram.size();
+  const uint8_t* p = datagram.data();
+  if (size < kHeaderSize) {
+    return Fail(PacketFault::kTooShort, fault, absl::StrCat("too short: ", size, " bytes, the header alone is 36"));
+  }
+  DecodedPacket out;
+  out.header = ReadHeader(p);
+  const PacketHeader& h = out.header;
+  if (absl::Status s = CheckHeader(h, size, fault); !s.ok()) return s;
   // Notes §2: crc32 covers timestamp + data, bytes 28 .. length-1.
   out.crc_ok = Crc32(datagram.subspan(kOffTimestamp)) == h.crc32;
 
+  const size_t record = RecordSize(h.data_type);
   const uint8_t* r = p + kHeaderSize;
   if (h.data_type == 0) {
     out.imu.resize(h.dot_num);
@@ -125,33 +176,7 @@ absl::StatusOr<DecodedPacket> DecodePacket(absl::Span<const uint8_t> datagram, P
   }
   out.points.resize(h.dot_num);
   for (PacketPoint& q : out.points) {
-    switch (h.data_type) {
-      case 1:  // notes §3.1: i32 mm
-        q.x = static_cast<float>(static_cast<int32_t>(LoadU32(r)) / 1000.0);
-        q.y = static_cast<float>(static_cast<int32_t>(LoadU32(r + 4)) / 1000.0);
-        q.z = static_cast<float>(static_cast<int32_t>(LoadU32(r + 8)) / 1000.0);
-        q.reflectivity = r[12];
-        q.tag = r[13];
-        break;
-      case 2:  // notes §3.2: i16 cm
-        q.x = static_cast<float>(static_cast<int16_t>(LoadU16(r)) / 100.0);
-        q.y = static_cast<float>(static_cast<int16_t>(LoadU16(r + 2)) / 100.0);
-        q.z = static_cast<float>(static_cast<int16_t>(LoadU16(r + 4)) / 100.0);
-        q.reflectivity = r[6];
-        q.tag = r[7];
-        break;
-      default: {  // 3, notes §3.3, the ROS driver's conversion
-        const double range = LoadU32(r) / 1000.0;
-        const double theta = LoadU16(r + 4) / 100.0 * kDegToRad;
-        const double phi = LoadU16(r + 6) / 100.0 * kDegToRad;
-        q.x = static_cast<float>(range * std::sin(theta) * std::cos(phi));
-        q.y = static_cast<float>(range * std::sin(theta) * std::sin(phi));
-        q.z = static_cast<float>(range * std::cos(theta));
-        q.reflectivity = r[8];
-        q.tag = r[9];
-        break;
-      }
-    }
+    q = DecodePoint(h.data_type, r);
     r += record;
   }
   return out;
