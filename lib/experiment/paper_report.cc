@@ -271,10 +271,33 @@ std::string FormatAggregates(const std::vector<ScenarioRun>& runs) {
          "Sc-I, Sc-II, Sc-IV: MOTA 0.588 to 0.585, RMSE 0.651 to 0.663).\n";
 }
 
-std::string FormatFindings(const ScenarioRun& flight, const std::vector<ScenarioRun>& runs) {
-  std::string out;
-  // 1. Layer 3 at min_pts 1-2, from the sweep, where it is the only change
-  //    (Table I's configs differ in eps0, voxel and min_pts as well).
+namespace {
+
+// Across Table I's configurations, as the paper compares them: S1 beside the
+// best config without Layer 3. Empty when either did not run.
+std::string Layer3AcrossConfigs(const ScenarioRun& flight) {
+  const eval::DetectorReplay* s1 = FindDetection(flight, "S1");
+  double best_plain_recall = -1.0;
+  std::string best_plain;
+  for (const char* name : {"O", "A", "B", "C", "D"}) {
+    const eval::DetectorReplay* r = FindDetection(flight, name);
+    if (r != nullptr && r->metrics.recall() > best_plain_recall) {
+      best_plain_recall = r->metrics.recall();
+      best_plain = name;
+    }
+  }
+  if (s1 == nullptr || best_plain.empty()) return "";
+  return absl::StrFormat(
+      " Across Table I's configurations, as the paper compares them (min_pts and eps0 "
+      "differ too): S1 (min_pts 1, Layer 3) recall %.3f at precision %.3f; the best "
+      "without Layer 3, %s, recall %.3f at precision %.3f.",
+      s1->metrics.recall(), s1->metrics.precision(), best_plain, best_plain_recall,
+      FindDetection(flight, best_plain)->metrics.precision());
+}
+
+// Finding 1: Layer 3 at min_pts 1-2, from the sweep, where it is the only
+// change (Table I's configs differ in eps0, voxel and min_pts as well).
+std::string Layer3Finding(const ScenarioRun& flight) {
   std::vector<std::string> pairs;
   bool layer3_holds = true;
   for (const int min_pts : {1, 2}) {
@@ -287,37 +310,20 @@ std::string FormatFindings(const ScenarioRun& flight, const std::vector<Scenario
                                     pairs.empty() ? "At" : "at", min_pts, off->metrics.recall(), on->metrics.recall(),
                                     off->metrics.precision(), on->metrics.precision()));
   }
-  if (pairs.size() == 2) {
-    absl::StrAppendFormat(&out,
-                          "- *Layer 3 raises recall at minPts 1-2 without wrecking precision* (rule, from the "
-                          "sweep, where Layer 3 is the only change: at min_pts 1 and at min_pts 2, a higher "
-                          "recall with Layer 3 than without, at a precision lower by at most 0.05): %s. %s.",
-                          Verdict(layer3_holds), absl::StrJoin(pairs, "; "));
-    // The paper's own comparison, across configurations.
-    const eval::DetectorReplay* s1 = FindDetection(flight, "S1");
-    double best_plain_recall = -1.0;
-    std::string best_plain;
-    for (const char* name : {"O", "A", "B", "C", "D"}) {
-      const eval::DetectorReplay* r = FindDetection(flight, name);
-      if (r != nullptr && r->metrics.recall() > best_plain_recall) {
-        best_plain_recall = r->metrics.recall();
-        best_plain = name;
-      }
-    }
-    if (s1 != nullptr && !best_plain.empty()) {
-      absl::StrAppendFormat(&out,
-                            " Across Table I's configurations, as the paper compares them (min_pts and eps0 "
-                            "differ too): S1 (min_pts 1, Layer 3) recall %.3f at precision %.3f; the best "
-                            "without Layer 3, %s, recall %.3f at precision %.3f.",
-                            s1->metrics.recall(), s1->metrics.precision(), best_plain, best_plain_recall,
-                            FindDetection(flight, best_plain)->metrics.precision());
-    }
-    out += "\n";
-  } else {
-    out += "- *Layer 3 raises recall at minPts 1-2 without wrecking precision*: not evaluated (the min_pts 1 and 2 "
+  if (pairs.size() != 2) {
+    return "- *Layer 3 raises recall at minPts 1-2 without wrecking precision*: not evaluated (the min_pts 1 and 2 "
            "sweep pairs did not run).\n";
   }
-  // 2. B's RMSE.
+  return absl::StrFormat(
+             "- *Layer 3 raises recall at minPts 1-2 without wrecking precision* (rule, from the "
+             "sweep, where Layer 3 is the only change: at min_pts 1 and at min_pts 2, a higher "
+             "recall with Layer 3 than without, at a precision lower by at most 0.05): %s. %s.",
+             Verdict(layer3_holds), absl::StrJoin(pairs, "; ")) +
+         Layer3AcrossConfigs(flight) + "\n";
+}
+
+// Finding 2: B's RMSE against every other Table I config's.
+std::string PermissiveBFinding(const ScenarioRun& flight) {
   const eval::DetectorReplay* b = FindDetection(flight, "B");
   double worst_other = 0.0;
   int others = 0;
@@ -328,38 +334,44 @@ std::string FormatFindings(const ScenarioRun& flight, const std::vector<Scenario
     ++others;
   }
   if (b == nullptr || others == 0) {
-    out += "- *The permissive config B has by far the worst RMSE*: not evaluated (B or the other Table I configs "
+    return "- *The permissive config B has by far the worst RMSE*: not evaluated (B or the other Table I configs "
            "did not run).\n";
-  } else {
-    absl::StrAppendFormat(&out,
-                          "- *The permissive config B has by far the worst RMSE* (rule: B's RMSE > 1.5 x every "
-                          "other config's): %s. B %.3f m, worst other %.3f m (paper: 2.30 m vs <= 0.77 m). Our "
-                          "RMSE is over true positives within the 2 m match distance, so it cannot reach the "
-                          "paper's 2.30 m; B's failure shows here as %d false positives instead.\n",
-                          Verdict(b->metrics.rmse() > 1.5 * worst_other), b->metrics.rmse(), worst_other,
-                          b->metrics.fp);
   }
-  // 3. Identity switches per scenario, summed over the detection configs.
-  if (!runs.empty()) {
-    std::vector<std::string> parts;
-    bool holds = true;
-    for (const ScenarioRun& run : runs) {
-      int64_t hungarian = 0, jpda = 0;
-      for (const TrackingRun& t : run.tracking) {
-        if (t.association == v1::ASSOCIATION_HUNGARIAN) hungarian += t.mot.id_switches;
-        if (t.association == v1::ASSOCIATION_JPDA) jpda += t.mot.id_switches;
-      }
-      const bool separated = run.name == "sc3-separated";
-      holds = holds && (separated ? jpda == hungarian : jpda < hungarian);
-      parts.push_back(absl::StrFormat("%s Hungarian %d, JPDA %d", PaperName(run.name), hungarian, jpda));
+  return absl::StrFormat(
+      "- *The permissive config B has by far the worst RMSE* (rule: B's RMSE > 1.5 x every "
+      "other config's): %s. B %.3f m, worst other %.3f m (paper: 2.30 m vs <= 0.77 m). Our "
+      "RMSE is over true positives within the 2 m match distance, so it cannot reach the "
+      "paper's 2.30 m; B's failure shows here as %d false positives instead.\n",
+      Verdict(b->metrics.rmse() > 1.5 * worst_other), b->metrics.rmse(), worst_other, b->metrics.fp);
+}
+
+// Finding 3: identity switches per scenario, summed over the detection
+// configs. Empty without tracking runs.
+std::string SwitchFinding(const std::vector<ScenarioRun>& runs) {
+  if (runs.empty()) return "";
+  std::vector<std::string> parts;
+  bool holds = true;
+  for (const ScenarioRun& run : runs) {
+    int64_t hungarian = 0, jpda = 0;
+    for (const TrackingRun& t : run.tracking) {
+      if (t.association == v1::ASSOCIATION_HUNGARIAN) hungarian += t.mot.id_switches;
+      if (t.association == v1::ASSOCIATION_JPDA) jpda += t.mot.id_switches;
     }
-    absl::StrAppendFormat(&out,
-                          "- *JPDA has fewer identity switches than Hungarian in Sc-I/II/IV and equal in Sc-III* "
-                          "(rule: sums over the detection configs, strictly fewer in each of Sc-I, II, IV, equal "
-                          "in Sc-III): %s. %s.\n",
-                          Verdict(holds), absl::StrJoin(parts, "; "));
+    const bool separated = run.name == "sc3-separated";
+    holds = holds && (separated ? jpda == hungarian : jpda < hungarian);
+    parts.push_back(absl::StrFormat("%s Hungarian %d, JPDA %d", PaperName(run.name), hungarian, jpda));
   }
-  return out;
+  return absl::StrFormat(
+      "- *JPDA has fewer identity switches than Hungarian in Sc-I/II/IV and equal in Sc-III* "
+      "(rule: sums over the detection configs, strictly fewer in each of Sc-I, II, IV, equal "
+      "in Sc-III): %s. %s.\n",
+      Verdict(holds), absl::StrJoin(parts, "; "));
+}
+
+}  // namespace
+
+std::string FormatFindings(const ScenarioRun& flight, const std::vector<ScenarioRun>& runs) {
+  return Layer3Finding(flight) + PermissiveBFinding(flight) + SwitchFinding(runs);
 }
 
 std::string FormatTrackerComparison(const ScenarioRun& flight, const std::vector<ScenarioRun>& tracking) {
