@@ -270,40 +270,55 @@ absl::Status RunFamilies(const std::string& out, const std::string& command, boo
   return absl::OkStatus();
 }
 
-absl::Status Run(const std::string& command) {
-  const std::string out = absl::GetFlag(FLAGS_out);
-  if (out.empty()) return absl::InvalidArgumentError("--out is empty");
-  const bool quick = absl::GetFlag(FLAGS_quick);
+// --scans, with --quick's default.
+absl::StatusOr<int> ScansFromFlags(bool quick) {
   int scans = absl::GetFlag(FLAGS_scans);
   if (scans < 0) return absl::InvalidArgumentError(absl::StrCat("--scans = ", scans, ": must be >= 0"));
   if (scans == 0 && quick) scans = kQuickScans;
+  return scans;
+}
+
+// --jobs, 0 meaning one per hardware thread.
+absl::StatusOr<int> JobsFromFlags() {
   int jobs = absl::GetFlag(FLAGS_jobs);
   if (jobs < 0) return absl::InvalidArgumentError(absl::StrCat("--jobs = ", jobs, ": must be >= 0"));
   if (jobs == 0) jobs = std::max(1u, std::thread::hardware_concurrency());
+  return jobs;
+}
 
-  UAVTRACK_ASSIGN_OR_RETURN(const track::TrackerConfig tracker, TrackerConfigFromFlags());
-  UAVTRACK_ASSIGN_OR_RETURN(const std::vector<v1::AssociationMethod> associations, AssociationsFromFlags());
-  UAVTRACK_RETURN_IF_ERROR(track::ValidateTrackerConfig(tracker));
+// Job 0 is the flight; jobs 1-4 the tracking scenarios. The longest first
+// would balance two workers better, but the order is the report's.
+std::vector<std::string> ScenarioNames() {
+  std::vector<std::string> names = {"flight"};
+  for (const std::string& name : sim::TrackingScenarioNames()) names.push_back(name);
+  return names;
+}
+
+// What each scenario of `names` runs: its spec, and its log, detectors,
+// associations and tracker; progress to its slot of `progress`.
+struct ScenarioPlan {
+  std::vector<sim::ScenarioSpec> specs;
+  std::vector<experiment::ScenarioRunOptions> options;
+};
+
+absl::StatusOr<ScenarioPlan> PlanScenarios(const std::vector<std::string>& names, const std::string& out, int scans,
+                                           const track::TrackerConfig& tracker,
+                                           const std::vector<v1::AssociationMethod>& associations,
+                                           Progress& progress) {
   UAVTRACK_ASSIGN_OR_RETURN(std::vector<experiment::NamedDetector> flight_detectors, experiment::TableIDetectors());
   UAVTRACK_ASSIGN_OR_RETURN(const std::vector<experiment::NamedDetector> sweep, experiment::MinPtsSweepDetectors());
   flight_detectors.insert(flight_detectors.end(), sweep.begin(), sweep.end());
   UAVTRACK_ASSIGN_OR_RETURN(const std::vector<experiment::NamedDetector> tracking_detectors,
                             experiment::TableIIIDetectors());
-
-  // Job 0 is the flight; jobs 1-4 the tracking scenarios. The longest first
-  // would balance two workers better, but the order is the report's.
-  std::vector<std::string> names = {"flight"};
-  for (const std::string& name : sim::TrackingScenarioNames()) names.push_back(name);
-  std::vector<sim::ScenarioSpec> specs;
-  std::vector<experiment::ScenarioRunOptions> options(names.size());
+  ScenarioPlan plan;
+  plan.options.resize(names.size());
   sim::PresetOptions preset;
   preset.mocap_dir = absl::GetFlag(FLAGS_mocap_dir);
   preset.num_scans = scans;
-  Progress progress(names);
   for (size_t i = 0; i < names.size(); ++i) {
     UAVTRACK_ASSIGN_OR_RETURN(sim::ScenarioSpec spec, sim::MakeScenarioPreset(names[i], preset));
-    specs.push_back(std::move(spec));
-    experiment::ScenarioRunOptions& o = options[i];
+    plan.specs.push_back(std::move(spec));
+    experiment::ScenarioRunOptions& o = plan.options[i];
     o.log_dir = absl::StrCat(out, "/logs/", names[i]);
     o.seed = absl::GetFlag(FLAGS_seed);
     o.detectors = i == 0 ? flight_detectors : tracking_detectors;
@@ -313,10 +328,13 @@ absl::Status Run(const std::string& command) {
       progress.Update(i, phase, done, total);
     };
   }
-  // Before the long part: a results directory that cannot be made fails
-  // now, and the previous run's tables, report, figures, detections and
-  // tracks go, so that they can never be read as describing the logs this
-  // run replaces.
+  return plan;
+}
+
+// Before the long part: a results directory that cannot be made fails now,
+// and the previous run's tables, report, figures, detections and tracks go,
+// so that they can never be read as describing the logs this run replaces.
+absl::Status ClearPreviousResults(const std::string& out) {
   UAVTRACK_RETURN_IF_ERROR(io::CreateDirectories(out + "/logs"));
   for (const char* stale :
        {"report.md", "table1.csv", "table3.csv", "figures", "detections", "tracks", "families.md", "families.csv"}) {
@@ -324,21 +342,28 @@ absl::Status Run(const std::string& command) {
     std::filesystem::remove_all(absl::StrCat(out, "/", stale), ec);
     if (ec) return absl::PermissionDeniedError(absl::StrCat(out, "/", stale, ": cannot remove the previous run's: ", ec.message()));
   }
+  return absl::OkStatus();
+}
 
-  std::vector<absl::StatusOr<experiment::ScenarioRun>> runs(names.size(), absl::UnknownError("not run"));
+// Every scenario of `plan` on `jobs` threads, each taking the next scenario
+// not yet started.
+std::vector<absl::StatusOr<experiment::ScenarioRun>> RunScenarios(const ScenarioPlan& plan, int jobs) {
+  const size_t count = plan.specs.size();
+  std::vector<absl::StatusOr<experiment::ScenarioRun>> runs(count, absl::UnknownError("not run"));
   std::atomic<size_t> next{0};
   auto worker = [&] {
-    for (size_t i = next++; i < names.size(); i = next++) runs[i] = experiment::RunScenario(specs[i], options[i]);
+    for (size_t i = next++; i < count; i = next++) runs[i] = experiment::RunScenario(plan.specs[i], plan.options[i]);
   };
   std::vector<std::thread> threads;
-  for (int j = 0; j < std::min<int>(jobs, static_cast<int>(names.size())); ++j) threads.emplace_back(worker);
+  for (int j = 0; j < std::min<int>(jobs, static_cast<int>(count)); ++j) threads.emplace_back(worker);
   for (std::thread& t : threads) t.join();
-  progress.Done();
+  return runs;
+}
 
-  experiment::ExperimentResults results;
-  results.command = command;
-  results.quick = quick || absl::GetFlag(FLAGS_scans) > 0;
-  results.seed = absl::GetFlag(FLAGS_seed);
+// The runs (the flight first) into `results`, writing each run's detections,
+// tracks and figures on the way.
+absl::Status CollectRuns(const std::string& out, std::vector<absl::StatusOr<experiment::ScenarioRun>> runs,
+                         experiment::ExperimentResults& results) {
   for (const auto& run : runs) {
     if (!run.ok()) return run.status();
   }
@@ -352,11 +377,16 @@ absl::Status Run(const std::string& command) {
     results.figures.push_back(std::move(figures));
     results.tracking.push_back(*std::move(runs[i]));
   }
-  results.seconds = progress.Seconds();
+  return absl::OkStatus();
+}
+
+absl::Status WriteTablesAndReport(const std::string& out, const experiment::ExperimentResults& results) {
   UAVTRACK_RETURN_IF_ERROR(io::WriteTextFileAtomically(out + "/table1.csv", TableICsv(results.flight)));
   UAVTRACK_RETURN_IF_ERROR(io::WriteTextFileAtomically(out + "/table3.csv", TableIIICsv(results.tracking)));
-  UAVTRACK_RETURN_IF_ERROR(io::WriteTextFileAtomically(out + "/report.md", experiment::FormatReport(results)));
+  return io::WriteTextFileAtomically(out + "/report.md", experiment::FormatReport(results));
+}
 
+void PrintTables(const std::string& out, const experiment::ExperimentResults& results) {
   std::printf("== scenarios\n%s\n", experiment::FormatScenarioFacts(results).c_str());
   std::printf("== Table I (flight)\n%s\n", experiment::FormatTableI(results.flight).c_str());
   std::printf("== minPts sweep (flight)\n%s\n", experiment::FormatMinPtsSweep(results.flight).c_str());
@@ -366,6 +396,34 @@ absl::Status Run(const std::string& command) {
   std::printf("== aggregates\n%s\n", experiment::FormatAggregates(results.tracking).c_str());
   std::printf("== findings\n%s\n", experiment::FormatFindings(results.flight, results.tracking).c_str());
   std::printf("report: %s/report.md (%.0f s)\n", out.c_str(), results.seconds);
+}
+
+absl::Status Run(const std::string& command) {
+  const std::string out = absl::GetFlag(FLAGS_out);
+  if (out.empty()) return absl::InvalidArgumentError("--out is empty");
+  const bool quick = absl::GetFlag(FLAGS_quick);
+  UAVTRACK_ASSIGN_OR_RETURN(const int scans, ScansFromFlags(quick));
+  UAVTRACK_ASSIGN_OR_RETURN(const int jobs, JobsFromFlags());
+  UAVTRACK_ASSIGN_OR_RETURN(const track::TrackerConfig tracker, TrackerConfigFromFlags());
+  UAVTRACK_ASSIGN_OR_RETURN(const std::vector<v1::AssociationMethod> associations, AssociationsFromFlags());
+  UAVTRACK_RETURN_IF_ERROR(track::ValidateTrackerConfig(tracker));
+
+  const std::vector<std::string> names = ScenarioNames();
+  Progress progress(names);
+  UAVTRACK_ASSIGN_OR_RETURN(const ScenarioPlan plan,
+                            PlanScenarios(names, out, scans, tracker, associations, progress));
+  UAVTRACK_RETURN_IF_ERROR(ClearPreviousResults(out));
+  std::vector<absl::StatusOr<experiment::ScenarioRun>> runs = RunScenarios(plan, jobs);
+  progress.Done();
+
+  experiment::ExperimentResults results;
+  results.command = command;
+  results.quick = quick || absl::GetFlag(FLAGS_scans) > 0;
+  results.seed = absl::GetFlag(FLAGS_seed);
+  UAVTRACK_RETURN_IF_ERROR(CollectRuns(out, std::move(runs), results));
+  results.seconds = progress.Seconds();
+  UAVTRACK_RETURN_IF_ERROR(WriteTablesAndReport(out, results));
+  PrintTables(out, results);
   if (!absl::GetFlag(FLAGS_families)) return absl::OkStatus();
   return RunFamilies(out, command, quick, scans, jobs, tracker);
 }
