@@ -4,11 +4,14 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <unistd.h>
 #include <vector>
 
 #include "absl/flags/flag.h"
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
@@ -130,87 +133,82 @@ void PrintTable(const std::vector<eval::DetectorReplay>& results) {
   }
 }
 
-int Run() {
-  const std::string log_dir = absl::GetFlag(FLAGS_log);
-  if (log_dir.empty()) {
-    std::fprintf(stderr, "error: --log is required (see --help)\n");
-    return 1;
-  }
-  absl::StatusOr<std::vector<detect::DetectorConfig>> configs = Configs();
-  if (!configs.ok()) {
-    std::fprintf(stderr, "error: %s\n", std::string(configs.status().message()).c_str());
-    return 1;
-  }
+// The replay's match options from --match_distance and --target_radius.
+absl::StatusOr<eval::ReplayOptions> ReplayOptionsFromFlags() {
   eval::ReplayOptions options;
   options.match.max_distance = absl::GetFlag(FLAGS_match_distance);
   options.match.target_radius = absl::GetFlag(FLAGS_target_radius);
   for (const auto& [name, value] : {std::pair{"--match_distance", options.match.max_distance},
                                     std::pair{"--target_radius", options.match.target_radius}}) {
     if (!(value > 0.0) || !std::isfinite(value)) {
-      std::fprintf(stderr, "error: %s = %g: must be a finite number > 0\n", name, value);
-      return 1;
+      return absl::InvalidArgumentError(absl::StrFormat("%s = %g: must be a finite number > 0", name, value));
     }
   }
-  absl::StatusOr<io::RecordedLog> log = io::RecordedLog::Open(log_dir);
-  if (!log.ok()) {
-    std::fprintf(stderr, "error: %s\n", std::string(log.status().message()).c_str());
-    return 1;
-  }
-  std::printf("log %s: %zu scans, ground truth: %s\n", log_dir.c_str(), log->size(),
-              log->has_ground_truth() ? "yes" : "no");
-
   options.sensor_id = absl::GetFlag(FLAGS_sensor_id);
-  const bool tty = isatty(fileno(stderr));
-  if (tty) {
-    options.progress = [](size_t done, size_t all) {
-      if (done % 50 == 0 || done == all) std::fprintf(stderr, "\r  scan %zu/%zu", done, all);
-      if (done == all) std::fprintf(stderr, "\n");
-    };
-  }
-  std::string candidates_csv = "config,t_ns,x,y,z,points,extent_max,range,verdict\n";
-  if (!absl::GetFlag(FLAGS_candidates).empty()) {
-    options.on_output = [&](size_t c, size_t i, const detect::DetectorOutput& out) {
-      for (const detect::Candidate& k : out.candidates) {
-        absl::StrAppendFormat(&candidates_csv, "%s,%d,%.4f,%.4f,%.4f,%d,%.4f,%.3f,%s\n", (*configs)[c].preset(),
-                              log->entry(i).t_ns, k.position_global.x(), k.position_global.y(),
-                              k.position_global.z(), k.shape.count, k.shape.extent.maxCoeff(),
-                              k.shape.centroid.norm(), VerdictName(k.verdict));
-      }
-    };
-  }
-  absl::StatusOr<std::vector<eval::DetectorReplay>> results = eval::ReplayDetectors(*log, *configs, options);
-  if (!results.ok()) {
-    std::fprintf(stderr, "error: %s\n", std::string(results.status().message()).c_str());
-    return 1;
-  }
-  if (!absl::GetFlag(FLAGS_candidates).empty()) {
-    if (absl::Status s = io::WriteTextFileAtomically(absl::GetFlag(FLAGS_candidates), candidates_csv); !s.ok()) {
-      std::fprintf(stderr, "error: %s\n", std::string(s.message()).c_str());
-      return 1;
+  return options;
+}
+
+// Appends every candidate of every scan to `csv`, one row each, for
+// --candidates.
+std::function<void(size_t, size_t, const detect::DetectorOutput&)> CandidateRecorder(
+    const std::vector<detect::DetectorConfig>& configs, const io::RecordedLog& log, std::string& csv) {
+  return [&configs, &log, &csv](size_t c, size_t i, const detect::DetectorOutput& out) {
+    for (const detect::Candidate& k : out.candidates) {
+      absl::StrAppendFormat(&csv, "%s,%d,%.4f,%.4f,%.4f,%d,%.4f,%.3f,%s\n", configs[c].preset(), log.entry(i).t_ns,
+                            k.position_global.x(), k.position_global.y(), k.position_global.z(), k.shape.count,
+                            k.shape.extent.maxCoeff(), k.shape.centroid.norm(), VerdictName(k.verdict));
     }
-  }
-  const bool several = results->size() > 1;
-  for (const eval::DetectorReplay& r : *results) {
+  };
+}
+
+// Each configuration's detections, stage counts and metrics, and its
+// detections file with --out.
+absl::Status ReportResults(const std::vector<eval::DetectorReplay>& results, const io::RecordedLog& log) {
+  const bool several = results.size() > 1;
+  for (const eval::DetectorReplay& r : results) {
     std::printf("\n== preset %s ==\n", r.config.preset().empty() ? "(none)" : r.config.preset().c_str());
     if (absl::GetFlag(FLAGS_show_config)) std::printf("%s", config::ToText(r.config).c_str());
-    PrintDetections(r, log->has_ground_truth(), absl::GetFlag(FLAGS_print));
+    PrintDetections(r, log.has_ground_truth(), absl::GetFlag(FLAGS_print));
     PrintStages(r.totals);
-    if (log->has_ground_truth()) std::printf("%s", eval::FormatDetectionReport(r.metrics).c_str());
+    if (log.has_ground_truth()) std::printf("%s", eval::FormatDetectionReport(r.metrics).c_str());
     if (r.unscored_scans > 0) {
       std::printf("%lld scans have no ground-truth rows and were not scored\n",
                   static_cast<long long>(r.unscored_scans));
     }
     if (!absl::GetFlag(FLAGS_out).empty()) {
       const std::string path = OutPath(absl::GetFlag(FLAGS_out), r.config.preset(), several);
-      if (absl::Status s = io::WriteDetectionFile(path, r.detections); !s.ok()) {
-        std::fprintf(stderr, "error: %s\n", std::string(s.message()).c_str());
-        return 1;
-      }
+      UAVTRACK_RETURN_IF_ERROR(io::WriteDetectionFile(path, r.detections));
       std::printf("detections written to %s\n", path.c_str());
     }
   }
-  if (several && log->has_ground_truth()) PrintTable(*results);
-  return 0;
+  if (several && log.has_ground_truth()) PrintTable(results);
+  return absl::OkStatus();
+}
+
+absl::Status Run() {
+  const std::string log_dir = absl::GetFlag(FLAGS_log);
+  if (log_dir.empty()) return absl::InvalidArgumentError("--log is required (see --help)");
+  UAVTRACK_ASSIGN_OR_RETURN(const std::vector<detect::DetectorConfig> configs, Configs());
+  UAVTRACK_ASSIGN_OR_RETURN(eval::ReplayOptions options, ReplayOptionsFromFlags());
+  UAVTRACK_ASSIGN_OR_RETURN(const io::RecordedLog log, io::RecordedLog::Open(log_dir));
+  std::printf("log %s: %zu scans, ground truth: %s\n", log_dir.c_str(), log.size(),
+              log.has_ground_truth() ? "yes" : "no");
+
+  if (isatty(fileno(stderr))) {
+    options.progress = [](size_t done, size_t all) {
+      if (done % 50 == 0 || done == all) std::fprintf(stderr, "\r  scan %zu/%zu", done, all);
+      if (done == all) std::fprintf(stderr, "\n");
+    };
+  }
+  std::string candidates_csv = "config,t_ns,x,y,z,points,extent_max,range,verdict\n";
+  const std::string candidates_path = absl::GetFlag(FLAGS_candidates);
+  if (!candidates_path.empty()) options.on_output = CandidateRecorder(configs, log, candidates_csv);
+  UAVTRACK_ASSIGN_OR_RETURN(const std::vector<eval::DetectorReplay> results,
+                            eval::ReplayDetectors(log, configs, options));
+  if (!candidates_path.empty()) {
+    UAVTRACK_RETURN_IF_ERROR(io::WriteTextFileAtomically(candidates_path, candidates_csv));
+  }
+  return ReportResults(results, log);
 }
 
 }  // namespace
@@ -218,5 +216,6 @@ int Run() {
 
 int main(int argc, char** argv) {
   uavtrack::cli::ParseCommandLine(argc, argv, uavtrack::kUsage);
-  return uavtrack::Run();
+  if (absl::Status s = uavtrack::Run(); !s.ok()) return uavtrack::cli::ReportError(s);
+  return 0;
 }
