@@ -586,135 +586,198 @@ Snapshot Take(std::vector<std::unique_ptr<LoadSession>>& sessions, int server_pi
   return s;
 }
 
-int Run() {
-  if (absl::Status s = CheckFlags(); !s.ok()) return cli::ReportError(s);
-  const int n = absl::GetFlag(FLAGS_sessions);
-  const std::string detector = absl::GetFlag(FLAGS_detector);
-  const int server_pid = absl::GetFlag(FLAGS_server_pid);
-  const double rate = absl::GetFlag(FLAGS_rate_hz);
-  const nanoseconds period(static_cast<int64_t>(std::llround(1e9 / rate)));
-  const absl::Duration warmup = absl::GetFlag(FLAGS_warmup);
-  const absl::Duration duration = absl::GetFlag(FLAGS_duration);
+// The run's shape, from the flags (checked by CheckFlags).
+struct LoadSettings {
+  int sessions = 0;
+  std::string detector;
+  int server_pid = 0;
+  double rate = 0.0;
+  nanoseconds period{0};
+  absl::Duration warmup, duration;
+};
 
-  // 1. The scans, simulated and encoded once.
+LoadSettings SettingsFromFlags() {
+  LoadSettings s;
+  s.sessions = absl::GetFlag(FLAGS_sessions);
+  s.detector = absl::GetFlag(FLAGS_detector);
+  s.server_pid = absl::GetFlag(FLAGS_server_pid);
+  s.rate = absl::GetFlag(FLAGS_rate_hz);
+  s.period = nanoseconds(static_cast<int64_t>(std::llround(1e9 / s.rate)));
+  s.warmup = absl::GetFlag(FLAGS_warmup);
+  s.duration = absl::GetFlag(FLAGS_duration);
+  return s;
+}
+
+// Phase 1: the scans, simulated and encoded once.
+absl::StatusOr<ScanSet> SimulateScans() {
   const auto sim_begin = Clock::now();
   absl::StatusOr<ScanSet> scans = MakeScans();
-  if (!scans.ok()) return cli::ReportError(scans.status());
+  if (!scans.ok()) return scans.status();
   std::fprintf(stderr, "simulated %zu scans of '%s' in %.1f s: %d-%d points (mean %.0f), %.0f kB per message%s%s\n",
                scans->requests.size(), absl::GetFlag(FLAGS_scenario).c_str(), Ms(Clock::now() - sim_begin) / 1e3,
                scans->min_points, scans->max_points, scans->mean_points, scans->mean_bytes / 1e3,
                scans->has_intensity ? ", with intensity" : "", scans->has_time_offsets ? ", with time offsets" : "");
+  return scans;
+}
 
-  const CodecCost codec = MeasureCodec(*scans);
-
-  // 2. The server: in-process, or the one at --address.
+// Phase 2: the server, in-process (when --address is empty) or the one at
+// --address.
+struct ServerTarget {
   std::unique_ptr<server::PerceptionServer> in_process;
-  std::string target = absl::GetFlag(FLAGS_address);
-  if (target.empty()) {
-    server::ServerOptions options;
-    options.address = "127.0.0.1:0";
-    options.max_sessions = std::max(n, options.max_sessions);
-    if (!absl::GetFlag(FLAGS_server_log)) options.log = [](absl::string_view) {};
-    absl::StatusOr<std::unique_ptr<server::PerceptionServer>> started = server::PerceptionServer::Start(options);
-    if (!started.ok()) return cli::ReportError(started.status());
-    in_process = *std::move(started);
-    target = absl::StrCat("127.0.0.1:", in_process->port());
-  }
+  std::string address;
+};
 
-  // 3. Channels, sessions and their streams.
-  const int num_channels = absl::GetFlag(FLAGS_channels) == 0 ? n : std::min(n, absl::GetFlag(FLAGS_channels));
+absl::StatusOr<ServerTarget> StartOrFindServer(int sessions) {
+  ServerTarget server;
+  server.address = absl::GetFlag(FLAGS_address);
+  if (!server.address.empty()) return server;
+  server::ServerOptions options;
+  options.address = "127.0.0.1:0";
+  options.max_sessions = std::max(sessions, options.max_sessions);
+  if (!absl::GetFlag(FLAGS_server_log)) options.log = [](absl::string_view) {};
+  absl::StatusOr<std::unique_ptr<server::PerceptionServer>> started = server::PerceptionServer::Start(options);
+  if (!started.ok()) return started.status();
+  server.in_process = *std::move(started);
+  server.address = absl::StrCat("127.0.0.1:", server.in_process->port());
+  return server;
+}
+
+// Phase 3: the channels, the sessions and their streams.
+struct Fleet {
   std::vector<std::shared_ptr<grpc::Channel>> channels;
-  for (int c = 0; c < num_channels; ++c) channels.push_back(MakeChannel(target, c));
-  if (!channels[0]->WaitForConnected(std::chrono::system_clock::now() + std::chrono::seconds(5))) {
-    return cli::ReportError(absl::UnavailableError(
-        absl::StrCat("cannot reach a uavtrack_server at ", target, " within 5 s (is it running? --address is host:port)")));
-  }
   std::vector<std::unique_ptr<LoadSession>> sessions;
+};
+
+absl::Status OpenSessions(const std::string& target, const LoadSettings& settings, Fleet& fleet) {
+  const int n = settings.sessions;
+  const int num_channels = absl::GetFlag(FLAGS_channels) == 0 ? n : std::min(n, absl::GetFlag(FLAGS_channels));
+  for (int c = 0; c < num_channels; ++c) fleet.channels.push_back(MakeChannel(target, c));
+  if (!fleet.channels[0]->WaitForConnected(std::chrono::system_clock::now() + std::chrono::seconds(5))) {
+    return absl::UnavailableError(
+        absl::StrCat("cannot reach a uavtrack_server at ", target, " within 5 s (is it running? --address is host:port)"));
+  }
   // On a failed start, the sessions made so far must not linger on a shared
   // server until its idle expiry.
   auto abandon = [&](int index, const absl::Status& s) {
-    for (auto& session : sessions) session->Close();
-    return cli::ReportError(absl::Status(s.code(), absl::StrCat("session ", index, " at ", target, ": ", s.message())));
+    for (auto& session : fleet.sessions) session->Close();
+    return absl::Status(s.code(), absl::StrCat("session ", index, " at ", target, ": ", s.message()));
   };
   for (int i = 0; i < n; ++i) {
-    sessions.push_back(std::make_unique<LoadSession>(i, channels[i % num_channels], i % num_channels));
-    if (absl::Status s = sessions.back()->Create(detector); !s.ok()) return abandon(i, s);
+    fleet.sessions.push_back(std::make_unique<LoadSession>(i, fleet.channels[i % num_channels], i % num_channels));
+    if (absl::Status s = fleet.sessions.back()->Create(settings.detector); !s.ok()) return abandon(i, s);
   }
-  for (auto& session : sessions) {
+  for (auto& session : fleet.sessions) {
     if (absl::Status s = session->Open(); !s.ok()) return abandon(session->index(), s);
   }
+  return absl::OkStatus();
+}
 
-  // 4. The schedule: session i starts i/N of a period after the first.
-  const Clock::time_point t0 = Clock::now() + std::chrono::milliseconds(300);
+// Phase 4: the schedule, session i starting i/N of a period after the first
+// at t0, 300 ms from now.
+Schedule StartSessions(Fleet& fleet, const ScanSet& scans, const LoadSettings& settings,
+                       std::shared_future<void> end_taken, Clock::time_point& t0) {
+  t0 = Clock::now() + std::chrono::milliseconds(300);
   const int64_t t0_ns =
       std::chrono::duration_cast<nanoseconds>((std::chrono::system_clock::now() + std::chrono::milliseconds(300))
                                                   .time_since_epoch())
           .count();
-  std::promise<void> end_taken;
   Schedule schedule;
-  schedule.end_taken = end_taken.get_future().share();
-  schedule.period = period;
-  schedule.measure_begin = t0 + absl::ToChronoNanoseconds(warmup);
-  schedule.stop = schedule.measure_begin + absl::ToChronoNanoseconds(duration);
+  schedule.end_taken = std::move(end_taken);
+  schedule.period = settings.period;
+  schedule.measure_begin = t0 + absl::ToChronoNanoseconds(settings.warmup);
+  schedule.stop = schedule.measure_begin + absl::ToChronoNanoseconds(settings.duration);
+  const int n = settings.sessions;
   for (int i = 0; i < n; ++i) {
-    const nanoseconds offset = period * i / n;
-    sessions[i]->Run(*scans, schedule, t0 + offset, t0_ns + offset.count());
+    const nanoseconds offset = settings.period * i / n;
+    fleet.sessions[i]->Run(scans, schedule, t0 + offset, t0_ns + offset.count());
   }
-  std::fprintf(stderr, "%d sessions on %d channel(s) to %s%s, %.3g Hz each, warm-up %s, measuring %s\n", n,
-               num_channels, target.c_str(), in_process ? " (in-process server)" : "", rate,
-               absl::FormatDuration(warmup).c_str(), absl::FormatDuration(duration).c_str());
+  return schedule;
+}
 
-  // 5. Measure; a progress line every 10 s.
-  const bool progress = absl::GetFlag(FLAGS_progress);
-  auto poll = [&](const char* what, Clock::time_point now, Snapshot* last, Clock::time_point* last_time) {
+// Phase 5's progress: the figures since the previous poll, on stderr with
+// --progress.
+class Poller {
+ public:
+  Poller(std::vector<std::unique_ptr<LoadSession>>& sessions, int server_pid, Clock::time_point t0)
+      : sessions_(sessions), server_pid_(server_pid), t0_(t0), last_(Take(sessions, server_pid)) {}
+
+  void Poll(const char* what, Clock::time_point now) {
     int64_t sent = 0, received = 0;
     std::vector<double> latencies;
-    for (auto& session : sessions) session->Poll(&sent, &received, &latencies);
+    for (auto& session : sessions_) session->Poll(&sent, &received, &latencies);
     std::sort(latencies.begin(), latencies.end());
-    const Snapshot snap = Take(sessions, server_pid);
-    const double wall = std::chrono::duration<double>(now - *last_time).count();
+    const Snapshot snap = Take(sessions_, server_pid_);
+    const double wall = std::chrono::duration<double>(now - last_time_).count();
     std::string server_part;
-    if (server_pid > 0) {
-      server_part = absl::StrFormat(", server cpu %.0f%% rss %.0f MB", 100 * (snap.server_cpu_s - last->server_cpu_s) / wall,
-                                    snap.server_rss_mb);
+    if (server_pid_ > 0) {
+      server_part = absl::StrFormat(", server cpu %.0f%% rss %.0f MB",
+                                    100 * (snap.server_cpu_s - last_.server_cpu_s) / wall, snap.server_rss_mb);
     }
-    if (progress) {
+    if (progress_) {
       const std::string latency_part =
           latencies.empty() ? std::string("no measured frames")
                             : absl::StrFormat("latency p50 %.2f p99 %.2f max %.2f ms", Quantile(latencies, 0.5),
                                               Quantile(latencies, 0.99), latencies.back());
       std::fprintf(stderr, "  %st=%5.0fs sent %" PRId64 " received %" PRId64 " in flight %" PRId64
                    ", last %.0fs: %s, cpu %.0f%% (of one core), rss %.0f MB%s\n",
-                   what, std::chrono::duration<double>(now - t0).count(), sent, received, sent - received, wall,
-                   latency_part.c_str(), 100 * (snap.cpu_s - last->cpu_s) / wall, snap.rss_mb, server_part.c_str());
+                   what, std::chrono::duration<double>(now - t0_).count(), sent, received, sent - received, wall,
+                   latency_part.c_str(), 100 * (snap.cpu_s - last_.cpu_s) / wall, snap.rss_mb, server_part.c_str());
     }
-    *last = snap;
-    *last_time = now;
-  };
-  Snapshot last = Take(sessions, server_pid);
-  Clock::time_point last_time = Clock::now();
+    last_ = snap;
+    last_time_ = now;
+  }
+
+  const Snapshot& last() const { return last_; }
+
+ private:
+  std::vector<std::unique_ptr<LoadSession>>& sessions_;
+  const int server_pid_;
+  const Clock::time_point t0_;
+  const bool progress_ = absl::GetFlag(FLAGS_progress);
+  Snapshot last_;
+  Clock::time_point last_time_ = Clock::now();
+};
+
+// The process figures at the start (after the warm-up) and the end of the
+// measured interval.
+struct Measurement {
+  Snapshot begin, end;
+  long maxrss_begin_kb = 0, maxrss_end_kb = 0;
+};
+
+// Phase 5: measure, with a progress line every 10 s; `end_taken` is set once
+// the end figures are taken.
+Measurement Measure(Fleet& fleet, const Schedule& schedule, Clock::time_point t0, int server_pid,
+                    std::promise<void>& end_taken) {
+  Poller poller(fleet.sessions, server_pid, t0);
   std::this_thread::sleep_until(schedule.measure_begin);
-  poll("warm-up ", Clock::now(), &last, &last_time);
-  const Snapshot begin = last;
-  const long maxrss_begin_kb = MaxRssKb();
+  poller.Poll("warm-up ", Clock::now());
+  Measurement m;
+  m.begin = poller.last();
+  m.maxrss_begin_kb = MaxRssKb();
   for (Clock::time_point next = schedule.measure_begin + std::chrono::seconds(10); next < schedule.stop;
        next += std::chrono::seconds(10)) {
     std::this_thread::sleep_until(next);
-    poll("", Clock::now(), &last, &last_time);
+    poller.Poll("", Clock::now());
   }
   std::this_thread::sleep_until(schedule.stop);
-  const Snapshot end = Take(sessions, server_pid);
-  const long maxrss_end_kb = MaxRssKb();
+  m.end = Take(fleet.sessions, server_pid);
+  m.maxrss_end_kb = MaxRssKb();
   end_taken.set_value();
+  return m;
+}
 
-  // 6. Drain: every sent scan's frame, or cancel after the timeout.
+// Phase 6: every sent scan's frame, or cancel after --drain_timeout; then
+// the streams end and the sessions close. Returns the sessions cancelled.
+int Drain(Fleet& fleet) {
   const Clock::time_point drain_deadline = Clock::now() + absl::ToChronoNanoseconds(absl::GetFlag(FLAGS_drain_timeout));
   int cancelled = 0;
   while (true) {
-    const bool all_done = std::all_of(sessions.begin(), sessions.end(), [](auto& s) { return s->reader_done(); });
+    const bool all_done =
+        std::all_of(fleet.sessions.begin(), fleet.sessions.end(), [](auto& s) { return s->reader_done(); });
     if (all_done) break;
     if (Clock::now() >= drain_deadline) {
-      for (auto& session : sessions) {
+      for (auto& session : fleet.sessions) {
         if (!session->reader_done()) {
           session->Cancel();
           ++cancelled;
@@ -724,119 +787,179 @@ int Run() {
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
-  for (auto& session : sessions) session->Finish();
-  for (auto& session : sessions) session->FetchStatsAndClose();
+  for (auto& session : fleet.sessions) session->Finish();
+  for (auto& session : fleet.sessions) session->FetchStatsAndClose();
+  return cancelled;
+}
 
-  // 7. Report.
+// Phase 7: the sessions' results summed, their samples pooled and sorted.
+struct Totals {
   int64_t sent = 0, received = 0, lost = 0, msent = 0, mreceived = 0, mlost = 0, unexpected = 0, misses = 0,
           mmisses = 0;
   std::vector<double> latency, lateness, write_time, server_p50, server_p99;
   int bad_status = 0, write_failures = 0;
   int64_t server_scans = 0, server_rejected = 0, server_late = 0;
-  std::vector<std::string> csv_rows;
-  for (auto& session : sessions) {
+  std::vector<std::string> csv_rows;  // one per session, for --csv
+};
+
+// A session's --csv row; r.latency_ms sorted.
+std::string CsvRow(const LoadSession& session, const LoadSession::Result& r) {
+  return absl::StrFormat(
+      "%d,%s,%d,%d,%d,%d,%d,%d,%d,%d,%d,%d,%.3f,%.3f,%.3f,%d,%d,%.1f,%.1f,\"%s\"", session.index(), session.id(),
+      session.channel_index(), r.sent, r.received, r.lost, r.measured_sent, r.measured_received, r.measured_lost,
+      r.misses, r.measured_misses, r.unexpected, Quantile(r.latency_ms, 0.5), Quantile(r.latency_ms, 0.99),
+      r.latency_ms.empty() ? 0.0 : r.latency_ms.back(), session.stats().scans(), session.stats().rejected_scans(),
+      session.stats().processing_us_p50(), session.stats().processing_us_p99(),
+      Describe(session.status()) + (session.stats_error().empty() ? "" : "; " + session.stats_error()) +
+          (session.close_error().empty() ? "" : "; " + session.close_error()));
+}
+
+// The first five streams that ended badly are named on stderr.
+Totals AddUp(Fleet& fleet) {
+  Totals t;
+  for (auto& session : fleet.sessions) {
     LoadSession::Result r = session->TakeResult();
-    sent += r.sent;
-    received += r.received;
-    lost += r.lost;
-    msent += r.measured_sent;
-    mreceived += r.measured_received;
-    mlost += r.measured_lost;
-    unexpected += r.unexpected;
-    misses += r.misses;
-    mmisses += r.measured_misses;
+    t.sent += r.sent;
+    t.received += r.received;
+    t.lost += r.lost;
+    t.msent += r.measured_sent;
+    t.mreceived += r.measured_received;
+    t.mlost += r.measured_lost;
+    t.unexpected += r.unexpected;
+    t.misses += r.misses;
+    t.mmisses += r.measured_misses;
     std::sort(r.latency_ms.begin(), r.latency_ms.end());
-    latency.insert(latency.end(), r.latency_ms.begin(), r.latency_ms.end());
-    lateness.insert(lateness.end(), r.lateness_ms.begin(), r.lateness_ms.end());
-    write_time.insert(write_time.end(), r.write_ms.begin(), r.write_ms.end());
-    bad_status += !session->status().ok();
-    write_failures += session->write_failed();
+    t.latency.insert(t.latency.end(), r.latency_ms.begin(), r.latency_ms.end());
+    t.lateness.insert(t.lateness.end(), r.lateness_ms.begin(), r.lateness_ms.end());
+    t.write_time.insert(t.write_time.end(), r.write_ms.begin(), r.write_ms.end());
+    t.bad_status += !session->status().ok();
+    t.write_failures += session->write_failed();
     if (session->stats_error().empty()) {
-      server_p50.push_back(session->stats().processing_us_p50());
-      server_p99.push_back(session->stats().processing_us_p99());
-      server_scans += session->stats().scans();
-      server_rejected += session->stats().rejected_scans();
-      server_late += session->stats().late_scans();
+      t.server_p50.push_back(session->stats().processing_us_p50());
+      t.server_p99.push_back(session->stats().processing_us_p99());
+      t.server_scans += session->stats().scans();
+      t.server_rejected += session->stats().rejected_scans();
+      t.server_late += session->stats().late_scans();
     }
-    csv_rows.push_back(absl::StrFormat(
-        "%d,%s,%d,%d,%d,%d,%d,%d,%d,%d,%d,%d,%.3f,%.3f,%.3f,%d,%d,%.1f,%.1f,\"%s\"", session->index(), session->id(),
-        session->channel_index(), r.sent, r.received, r.lost, r.measured_sent, r.measured_received, r.measured_lost,
-        r.misses, r.measured_misses, r.unexpected, Quantile(r.latency_ms, 0.5), Quantile(r.latency_ms, 0.99),
-        r.latency_ms.empty() ? 0.0 : r.latency_ms.back(), session->stats().scans(), session->stats().rejected_scans(),
-        session->stats().processing_us_p50(), session->stats().processing_us_p99(),
-        Describe(session->status()) + (session->stats_error().empty() ? "" : "; " + session->stats_error()) +
-            (session->close_error().empty() ? "" : "; " + session->close_error())));
-    if (!session->status().ok() && bad_status <= 5) {
+    t.csv_rows.push_back(CsvRow(*session, r));
+    if (!session->status().ok() && t.bad_status <= 5) {
       std::fprintf(stderr, "session %d: stream ended %s\n", session->index(), Describe(session->status()).c_str());
     }
   }
-  std::sort(latency.begin(), latency.end());
-  std::sort(lateness.begin(), lateness.end());
-  std::sort(write_time.begin(), write_time.end());
-  std::sort(server_p50.begin(), server_p50.end());
-  std::sort(server_p99.begin(), server_p99.end());
+  for (std::vector<double>* samples : {&t.latency, &t.lateness, &t.write_time, &t.server_p50, &t.server_p99}) {
+    std::sort(samples->begin(), samples->end());
+  }
+  return t;
+}
 
-  const double measured_s = absl::ToDoubleSeconds(duration);
+// What the report says besides the totals.
+struct RunFacts {
+  const LoadSettings& settings;
+  const ServerTarget& server;
+  int num_channels;
+  const ScanSet& scans;
+  const CodecCost& codec;
+  const Measurement& measurement;
+  int cancelled;
+};
+
+void PrintReport(const RunFacts& f, const Totals& t) {
+  const LoadSettings& s = f.settings;
+  const bool in_process = f.server.in_process != nullptr;
+  const double measured_s = absl::ToDoubleSeconds(s.duration);
+  const Snapshot& begin = f.measurement.begin;
+  const Snapshot& end = f.measurement.end;
   const double cpu = end.cpu_s - begin.cpu_s;
   const double client_cpu = end.client_cpu_s - begin.client_cpu_s;
-  const double measured_scans = static_cast<double>(msent);
+  const double measured_scans = static_cast<double>(t.msent);
   const unsigned cores = std::thread::hardware_concurrency();
 
   std::printf("uavtrack_load: %d sessions x %.3g Hz, %s measured after %s warm-up, %s server at %s, %d channel(s)\n",
-              n, rate, absl::FormatDuration(duration).c_str(), absl::FormatDuration(warmup).c_str(),
-              in_process ? "in-process" : "external", target.c_str(), num_channels);
+              s.sessions, s.rate, absl::FormatDuration(s.duration).c_str(), absl::FormatDuration(s.warmup).c_str(),
+              in_process ? "in-process" : "external", f.server.address.c_str(), f.num_channels);
   std::printf("scans: scenario %s, %zu distinct, %d-%d points (mean %.0f), %.0f kB per message; detector %s\n",
-              absl::GetFlag(FLAGS_scenario).c_str(), scans->requests.size(), scans->min_points, scans->max_points,
-              scans->mean_points, scans->mean_bytes / 1e3, detector.empty() ? "(session default)" : detector.c_str());
+              absl::GetFlag(FLAGS_scenario).c_str(), f.scans.requests.size(), f.scans.min_points, f.scans.max_points,
+              f.scans.mean_points, f.scans.mean_bytes / 1e3,
+              s.detector.empty() ? "(session default)" : s.detector.c_str());
   std::printf("codec per scan, one thread, before the run: protobuf serialize %.0f us, parse %.0f us, "
               "wire::DecodeScan %.0f us\n",
-              codec.serialize_us, codec.parse_us, codec.decode_us);
+              f.codec.serialize_us, f.codec.parse_us, f.codec.decode_us);
   std::printf("sent %" PRId64 " (measured %" PRId64 "), frames received %" PRId64 " (measured %" PRId64
               "), lost %" PRId64 " (measured %" PRId64 "), unexpected frames %" PRId64 "\n",
-              sent, msent, received, mreceived, lost, mlost, unexpected);
-  std::printf("streams: %d not OK, %d write failures, %d cancelled after the drain timeout\n", bad_status,
-              write_failures, cancelled);
+              t.sent, t.msent, t.received, t.mreceived, t.lost, t.mlost, t.unexpected);
+  std::printf("streams: %d not OK, %d write failures, %d cancelled after the drain timeout\n", t.bad_status,
+              t.write_failures, f.cancelled);
   std::printf("send deadlines missed (> %s late): %" PRId64 " (measured %" PRId64
               "); measured send lateness p50 %.3f p99 %.3f max %.3f ms\n",
-              absl::FormatDuration(absl::GetFlag(FLAGS_send_slack)).c_str(), misses, mmisses, Quantile(lateness, 0.5),
-              Quantile(lateness, 0.99), lateness.empty() ? 0.0 : lateness.back());
-  std::printf("time inside Write: p50 %.3f p99 %.3f max %.3f ms\n", Quantile(write_time, 0.5),
-              Quantile(write_time, 0.99), write_time.empty() ? 0.0 : write_time.back());
+              absl::FormatDuration(absl::GetFlag(FLAGS_send_slack)).c_str(), t.misses, t.mmisses,
+              Quantile(t.lateness, 0.5), Quantile(t.lateness, 0.99), t.lateness.empty() ? 0.0 : t.lateness.back());
+  std::printf("time inside Write: p50 %.3f p99 %.3f max %.3f ms\n", Quantile(t.write_time, 0.5),
+              Quantile(t.write_time, 0.99), t.write_time.empty() ? 0.0 : t.write_time.back());
   std::printf("throughput: %.1f scans/s, %.2f Mpoints/s\n", measured_scans / measured_s,
-              measured_scans / measured_s * scans->mean_points / 1e6);
+              measured_scans / measured_s * f.scans.mean_points / 1e6);
   std::printf("latency (scan send start to frame received, %zu frames): p50 %.2f p90 %.2f p99 %.2f max %.2f ms\n",
-              latency.size(), Quantile(latency, 0.5), Quantile(latency, 0.9), Quantile(latency, 0.99),
-              latency.empty() ? 0.0 : latency.back());
+              t.latency.size(), Quantile(t.latency, 0.5), Quantile(t.latency, 0.9), Quantile(t.latency, 0.99),
+              t.latency.empty() ? 0.0 : t.latency.back());
   std::printf("server processing (GetStats, latest <=1024 scans per session, %zu sessions): p50 median %.0f us "
               "[%.0f-%.0f], p99 median %.0f us, max %.0f us; server counted %" PRId64 " scans, %" PRId64
               " rejected, %" PRId64 " late\n",
-              server_p50.size(), Quantile(server_p50, 0.5), server_p50.empty() ? 0.0 : server_p50.front(),
-              server_p50.empty() ? 0.0 : server_p50.back(), Quantile(server_p99, 0.5),
-              server_p99.empty() ? 0.0 : server_p99.back(), server_scans, server_rejected, server_late);
+              t.server_p50.size(), Quantile(t.server_p50, 0.5), t.server_p50.empty() ? 0.0 : t.server_p50.front(),
+              t.server_p50.empty() ? 0.0 : t.server_p50.back(), Quantile(t.server_p99, 0.5),
+              t.server_p99.empty() ? 0.0 : t.server_p99.back(), t.server_scans, t.server_rejected, t.server_late);
   std::printf("cpu (%s, getrusage): %.2f ms per scan, %.0f%% of one core (%u cores)\n",
               in_process ? "whole process: client and server" : "the load tool only",
               measured_scans > 0 ? 1e3 * cpu / measured_scans : 0.0, 100 * cpu / measured_s, cores);
   std::printf("  of which the sessions' writer and reader threads: %.2f ms per scan\n",
               measured_scans > 0 ? 1e3 * client_cpu / measured_scans : 0.0);
-  if (server_pid > 0) {
+  if (s.server_pid > 0) {
     std::printf("server pid %d: cpu %.2f ms per scan, %.0f%% of one core; rss %.1f MB at start, %.1f MB at end\n",
-                server_pid, measured_scans > 0 ? 1e3 * (end.server_cpu_s - begin.server_cpu_s) / measured_scans : 0.0,
+                s.server_pid, measured_scans > 0 ? 1e3 * (end.server_cpu_s - begin.server_cpu_s) / measured_scans : 0.0,
                 100 * (end.server_cpu_s - begin.server_cpu_s) / measured_s, begin.server_rss_mb, end.server_rss_mb);
   }
   std::printf("rss (%s): %.1f MB at start (after warm-up), %.1f MB at end; peak %.1f MB then %.1f MB\n",
               in_process ? "client and server" : "the load tool only", begin.rss_mb, end.rss_mb,
-              maxrss_begin_kb / 1024.0, maxrss_end_kb / 1024.0);
+              f.measurement.maxrss_begin_kb / 1024.0, f.measurement.maxrss_end_kb / 1024.0);
+}
 
+absl::Status WriteCsv(const std::string& path, const std::vector<std::string>& rows) {
+  std::ofstream out(path);
+  out << "session,session_id,channel,sent,received,lost,measured_sent,measured_received,measured_lost,"
+         "send_misses,measured_send_misses,unexpected,latency_p50_ms,latency_p99_ms,latency_max_ms,server_scans,server_rejected,"
+         "server_processing_p50_us,server_processing_p99_us,status\n";
+  for (const std::string& row : rows) out << row << "\n";
+  if (!out) return absl::UnavailableError(absl::StrCat("--csv: cannot write \"", path, "\""));
+  return absl::OkStatus();
+}
+
+absl::Status Run() {
+  if (absl::Status s = CheckFlags(); !s.ok()) return s;
+  const LoadSettings settings = SettingsFromFlags();
+  absl::StatusOr<ScanSet> scans = SimulateScans();
+  if (!scans.ok()) return scans.status();
+  const CodecCost codec = MeasureCodec(*scans);
+  absl::StatusOr<ServerTarget> server = StartOrFindServer(settings.sessions);
+  if (!server.ok()) return server.status();
+  Fleet fleet;
+  if (absl::Status s = OpenSessions(server->address, settings, fleet); !s.ok()) return s;
+
+  std::promise<void> end_taken;
+  Clock::time_point t0;
+  const Schedule schedule = StartSessions(fleet, *scans, settings, end_taken.get_future().share(), t0);
+  const int num_channels = static_cast<int>(fleet.channels.size());
+  std::fprintf(stderr, "%d sessions on %d channel(s) to %s%s, %.3g Hz each, warm-up %s, measuring %s\n",
+               settings.sessions, num_channels, server->address.c_str(),
+               server->in_process ? " (in-process server)" : "", settings.rate,
+               absl::FormatDuration(settings.warmup).c_str(), absl::FormatDuration(settings.duration).c_str());
+  const Measurement measurement = Measure(fleet, schedule, t0, settings.server_pid, end_taken);
+  const int cancelled = Drain(fleet);
+
+  const Totals totals = AddUp(fleet);
+  PrintReport({settings, *server, num_channels, *scans, codec, measurement, cancelled}, totals);
   if (const std::string path = absl::GetFlag(FLAGS_csv); !path.empty()) {
-    std::ofstream out(path);
-    out << "session,session_id,channel,sent,received,lost,measured_sent,measured_received,measured_lost,"
-           "send_misses,measured_send_misses,unexpected,latency_p50_ms,latency_p99_ms,latency_max_ms,server_scans,server_rejected,"
-           "server_processing_p50_us,server_processing_p99_us,status\n";
-    for (const std::string& row : csv_rows) out << row << "\n";
-    if (!out) return cli::ReportError(absl::UnavailableError(absl::StrCat("--csv: cannot write \"", path, "\"")));
+    if (absl::Status s = WriteCsv(path, totals.csv_rows); !s.ok()) return s;
   }
-  if (in_process) in_process->Shutdown();
-  return 0;
+  if (server->in_process) server->in_process->Shutdown();
+  return absl::OkStatus();
 }
 
 }  // namespace
@@ -844,5 +967,6 @@ int Run() {
 
 int main(int argc, char** argv) {
   uavtrack::cli::ParseCommandLine(argc, argv, uavtrack::kUsage);
-  return uavtrack::Run();
+  if (absl::Status s = uavtrack::Run(); !s.ok()) return uavtrack::cli::ReportError(s);
+  return 0;
 }
