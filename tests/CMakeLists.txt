@@ -199,3 +199,7 @@ uavtrack_test(livox_test
 uavtrack_test(livox_bridge_test
   SOURCES client/livox_bridge_test.cc
   DEPS uavtrack_livox_bridge uavtrack_service uavtrack_sim uavtrack_detect)
+
+# --- tests/code: the style guide's limits, checked on the source tree ---
+add_test(NAME function_length
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/code/function_length_test.sh ${PROJECT_SOURCE_DIR})
