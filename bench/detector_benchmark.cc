@@ -28,7 +28,7 @@ using Points = std::vector<Eigen::Vector3f>;
 // The frame and the intermediate clouds of the MR preset, computed once.
 struct Inputs {
   sim::SimFrame frame;
-  detect::DetectorConfig config;
+  v1::DetectorConfig config;
   Points roi;     // after the ROI filter
   Points voxels;  // after the voxel grid
   float eps = 0;
@@ -42,7 +42,7 @@ const Inputs& GetInputs(int observer_height_m) {
   Inputs* in = &(*cache)[observer_height_m];
   {
     in->frame = sim::MakeBenchmarkFrame(1, observer_height_m).value();
-    in->config = detect::ResolveDetectorConfig(detect::DetectorPreset("MR").value()).value();
+    in->config = config::ResolveDetectorConfig(config::DetectorPreset("MR").value()).value();
     const detect::RoiResult roi =
         detect::ApplyRoiFilter(in->config.roi(), in->frame.scan.points, in->frame.sensor_pose.orientation);
     in->roi = roi.points;
@@ -166,7 +166,7 @@ BENCHMARK(BM_ClusterShapesAndLayerOne)->Arg(14)->Arg(10)->ArgName("observer_m")-
 // the map's per-return cost with nearly every return explained.
 void BM_Detector(benchmark::State& state, const char* preset, bool per_point_eps) {
   const Inputs& in = InputsFor(state);
-  detect::DetectorConfig config = detect::DetectorPreset(preset).value();
+  v1::DetectorConfig config = config::DetectorPreset(preset).value();
   if (per_point_eps) config.mutable_clustering()->set_eps_mode(v1::EPS_PER_POINT_RANGE);
   detect::Detector detector = detect::Detector::Create(config).value();
   Scan scan = in.frame.scan;

@@ -46,7 +46,7 @@ const std::vector<sim::PointFrame>& Frames(int targets) {
 
 std::unique_ptr<track::Tracker> WarmTracker(const std::vector<sim::PointFrame>& frames,
                                             v1::AssociationMethod method) {
-  track::TrackerConfig config;
+  v1::TrackerConfig config;
   config.set_association(method);
   config.mutable_jpda()->set_detection_probability(0.7);
   auto tracker = *track::Tracker::Create(config);

@@ -41,7 +41,7 @@
 #include "absl/strings/str_format.h"
 #include "absl/time/time.h"
 #include "lib/cli/command_line.h"
-#include "lib/detect/detector_config.h"
+#include "lib/config/detector_config.h"
 #include "lib/sim/benchmark_frame.h"
 #include "lib/sim/scenario.h"
 #include "lib/sim/scenario_presets.h"
@@ -560,7 +560,7 @@ absl::Status CheckFlags() {
     return absl::InvalidArgumentError("--server_pid needs --address (the in-process server is this process)");
   }
   if (const std::string preset = absl::GetFlag(FLAGS_detector); !preset.empty()) {
-    if (absl::Status s = detect::DetectorPreset(preset).status(); !s.ok()) {
+    if (absl::Status s = config::DetectorPreset(preset).status(); !s.ok()) {
       return absl::InvalidArgumentError(absl::StrCat("--detector: ", s.message()));
     }
   }

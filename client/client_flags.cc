@@ -6,8 +6,8 @@
 #include "absl/flags/flag.h"
 #include "absl/strings/match.h"
 #include "lib/core/status_macros.h"
-#include "lib/detect/detector_config.h"
-#include "lib/track/tracker_config.h"
+#include "lib/config/detector_config.h"
+#include "lib/config/tracker_config.h"
 
 ABSL_FLAG(std::string, server, "127.0.0.1:50051", "host:port of uavtrack_server.");
 ABSL_FLAG(std::string, tls_ca, "", "PEM CA certificate that signed the server's: turns TLS on.");
@@ -15,7 +15,7 @@ ABSL_FLAG(std::string, tls_cert, "", "PEM client certificate, for a server that 
 ABSL_FLAG(std::string, tls_key, "", "PEM private key of --tls_cert.");
 ABSL_FLAG(std::string, tls_server_name, "",
           "Name the server's certificate carries, when it is not --server's host (e.g. dialling an IP).");
-ABSL_FLAG(std::string, preset, uavtrack::detect::kDefaultPreset,
+ABSL_FLAG(std::string, preset, uavtrack::config::kDefaultPreset,
           "Detector preset of a session this program creates (SM SM_L3, or the paper's O A B C D S1 S4 MR A_s "
           "B_s C_s). Ignored with --detector_config.");
 ABSL_FLAG(std::string, detector_config, "", "Detector config file (protobuf text or JSON) of a session created here.");
@@ -45,12 +45,12 @@ absl::StatusOr<v1::SessionConfig> SessionConfigFromFlags() {
   v1::SessionConfig config;
   if (!absl::GetFlag(FLAGS_detector_config).empty()) {
     UAVTRACK_ASSIGN_OR_RETURN(*config.mutable_detector(),
-                              detect::LoadDetectorConfig(absl::GetFlag(FLAGS_detector_config)));
+                              config::LoadDetectorConfig(absl::GetFlag(FLAGS_detector_config)));
   } else {
-    UAVTRACK_ASSIGN_OR_RETURN(*config.mutable_detector(), detect::DetectorPreset(absl::GetFlag(FLAGS_preset)));
+    UAVTRACK_ASSIGN_OR_RETURN(*config.mutable_detector(), config::DetectorPreset(absl::GetFlag(FLAGS_preset)));
   }
   if (!absl::GetFlag(FLAGS_tracker_config).empty()) {
-    UAVTRACK_ASSIGN_OR_RETURN(*config.mutable_tracker(), track::LoadTrackerConfig(absl::GetFlag(FLAGS_tracker_config)));
+    UAVTRACK_ASSIGN_OR_RETURN(*config.mutable_tracker(), config::LoadTrackerConfig(absl::GetFlag(FLAGS_tracker_config)));
   }
   for (const std::string& sensor : absl::GetFlag(FLAGS_expected_sensors)) config.add_expected_sensors(sensor);
   return config;

@@ -8,23 +8,23 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <condition_variable>
 #include <csignal>
 #include <cstdio>
 #include <fstream>
 #include <memory>
-#include <mutex>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "absl/flags/flag.h"
-#include "absl/strings/match.h"
+#include "absl/synchronization/mutex.h"
 #include "absl/strings/str_cat.h"
 #include "absl/time/time.h"
 #include "client/client_flags.h"
 #include "client/track_board.h"
 #include "lib/cli/command_line.h"
+#include "lib/client/session_follower.h"
 #include "lib/io/track_file.h"
 #include "lib/report/xy_plot_svg.h"
 #include "lib/wire/service_metadata.h"
@@ -64,91 +64,60 @@ class GroundStation {
     if (!absl::GetFlag(FLAGS_jsonl).empty()) jsonl_.open(absl::GetFlag(FLAGS_jsonl), std::ios::trunc);
   }
 
-  // Follows the session of one ticket file until it closes or Stop().
+  // Follows the session of one ticket file until it ends or Stop()
+  // (lib/client/session_follower.h has the protocol).
   absl::Status Follow(const std::string& ticket_path) {
-    absl::StatusOr<client::SessionTicket> ticket = client::ReadTicket(ticket_path);
-    if (!ticket.ok()) return ticket.status();
-    // The replica that owns the session (several replicas), else --server.
-    absl::StatusOr<std::shared_ptr<grpc::Channel>> channel =
-        client::OpenChannel(client::ConnectionFromFlags(&*ticket));
-    if (!channel.ok()) return channel.status();
-    std::unique_ptr<v1::PerceptionService::Stub> stub = v1::PerceptionService::NewStub(*channel);
-    auto backoff = std::chrono::milliseconds(500);
-    bool ever_subscribed = false;
-    while (!stopping_) {
-      auto context = std::make_shared<grpc::ClientContext>();
-      client::Authorize(*context, *ticket);
-      Register(context);
+    client::FollowOptions options;
+    options.max_backoff = absl::ToChronoMilliseconds(absl::GetFlag(FLAGS_max_backoff));
+    client::SessionFollower follower(
+        ticket_path, [](const client::SessionTicket& ticket) { return client::ConnectionFromFlags(&ticket); },
+        [this](const std::string& line) { Say(line); }, options);
+    if (absl::Status opened = follower.Open(); !opened.ok()) return opened;
+    Register(&follower);
+    absl::Status result = absl::OkStatus();
+    while (true) {
+      const client::SessionTicket ticket = follower.ticket();
+      grpc::ClientContext context;
+      client::Authorize(context, ticket);
+      if (!Track(&context)) break;  // stopping
       v1::SessionRef ref;
-      ref.set_session_id(ticket->session_id);
-      std::unique_ptr<grpc::ClientReader<v1::TrackFrame>> reader = stub->SubscribeTracks(context.get(), ref);
+      ref.set_session_id(ticket.session_id);
+      std::unique_ptr<grpc::ClientReader<v1::TrackFrame>> reader = follower.stub().SubscribeTracks(&context, ref);
       reader->WaitForInitialMetadata();
-      if (context->GetServerInitialMetadata().count(wire::kSubscribedKey) > 0) {
-        ever_subscribed = true;
-        backoff = std::chrono::milliseconds(500);
-        Announce("subscribed to session " + ticket->session_id);
+      if (context.GetServerInitialMetadata().count(wire::kSubscribedKey) > 0) {
+        follower.Reached();
+        Announce("subscribed to session " + ticket.session_id);
       }
       v1::TrackFrame frame;
-      while (reader->Read(&frame)) Take(ticket->session_id, frame);
+      while (reader->Read(&frame)) Take(ticket.session_id, frame);
       const grpc::Status status = reader->Finish();
-      Unregister(context);
-      if (stopping_) break;
-      // A closed or expired session's streams end with a reason in their
-      // trailing metadata; any other end (gRPC's own CANCELLED when a
-      // shutdown cuts the call) is a server going away, and is retried.
-      if (const std::string ended = client::SessionEndedReason(status, *context); !ended.empty()) {
-        Say(absl::StrCat("session ", ticket->session_id, " ended (", ended, "): ", status.error_message()));
-        return absl::OkStatus();
-      }
-      if ((status.error_code() == grpc::StatusCode::NOT_FOUND ||
-           status.error_code() == grpc::StatusCode::PERMISSION_DENIED) && !ever_subscribed) {
-        return client::FromGrpc(status, "SubscribeTracks " + ticket->session_id);
-      }
-      if (status.error_code() == grpc::StatusCode::NOT_FOUND ||
-          status.error_code() == grpc::StatusCode::PERMISSION_DENIED) {
-        // The server restarted without the session: a new one may be in
-        // the ticket file.
-        absl::StatusOr<client::SessionTicket> again = client::ReadTicket(ticket_path);
-        if (again.ok() && again->session_id != ticket->session_id) {
-          Say(absl::StrCat("following session ", again->session_id, " (new in ", ticket_path, ")"));
-          ticket = again;
-          channel = client::OpenChannel(client::ConnectionFromFlags(&*ticket));
-          if (!channel.ok()) return channel.status();
-          stub = v1::PerceptionService::NewStub(*channel);
-          continue;
-        }
-      }
-      const bool gone = status.error_code() == grpc::StatusCode::NOT_FOUND ||
-                        status.error_code() == grpc::StatusCode::PERMISSION_DENIED;
-      Say(absl::StrCat(gone ? "session " + ticket->session_id + " is gone from the server (" + status.error_message() +
-                                  "); waiting for a new one in " + ticket_path
-                            : "server unavailable for session " + ticket->session_id + " (" + status.error_message() +
-                                  ")",
-                       "; reconnecting in ", backoff.count(), " ms"));
-      std::unique_lock<std::mutex> lock(mutex_);
-      stop_.wait_for(lock, backoff, [this] { return stopping_.load(); });
-      backoff = std::min<std::chrono::milliseconds>(backoff * 2, absl::ToChronoMilliseconds(absl::GetFlag(FLAGS_max_backoff)));
+      Untrack(&context);
+      const client::SessionFollower::Decision next = follower.After(status, context);
+      if (next.next == client::SessionFollower::Next::kRetry) continue;
+      if (next.next == client::SessionFollower::Next::kFail) result = next.error;
+      break;
     }
-    return absl::OkStatus();
+    Unregister(&follower);
+    return result;
   }
 
   // A line on stdout, for scripts that wait for it.
   void Announce(const std::string& line) {
-    std::lock_guard<std::mutex> lock(mutex_);
+    absl::MutexLock lock(&mutex_);
     std::fprintf(stdout, "%s\n", line.c_str());
     std::fflush(stdout);
   }
 
   void Stop() {
+    absl::MutexLock lock(&mutex_);
     stopping_ = true;
-    std::lock_guard<std::mutex> lock(mutex_);
-    for (const auto& context : contexts_) context->TryCancel();
-    stop_.notify_all();
+    for (grpc::ClientContext* context : contexts_) context->TryCancel();
+    for (client::SessionFollower* follower : followers_) follower->Stop();
   }
 
   // Writes the CSV and SVG files; the error of the first that fails.
   absl::Status WriteFiles() {
-    std::lock_guard<std::mutex> lock(mutex_);
+    absl::MutexLock lock(&mutex_);
     const std::vector<std::string> sessions = board_.sessions();
     if (!absl::GetFlag(FLAGS_csv).empty()) {
       for (const std::string& s : sessions) {
@@ -171,35 +140,47 @@ class GroundStation {
   }
 
   void Say(const std::string& line) {
-    std::lock_guard<std::mutex> lock(mutex_);
+    absl::MutexLock lock(&mutex_);
     std::fprintf(stderr, "%s\n", line.c_str());
   }
 
  private:
   void Take(const std::string& session, const v1::TrackFrame& frame) {
-    std::lock_guard<std::mutex> lock(mutex_);
+    absl::MutexLock lock(&mutex_);
     if (!board_.Update(session, frame)) return;
     if (jsonl_.is_open()) jsonl_ << client::TrackBoard::JsonLines(session, frame) << std::flush;
     if (table_) std::fprintf(stdout, "\x1b[H\x1b[2J%s", board_.Table().c_str());
     std::fflush(stdout);
   }
-  void Register(const std::shared_ptr<grpc::ClientContext>& context) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    contexts_.push_back(context);
-    if (stopping_) context->TryCancel();
+  // A follower Stop() stops; false once stopping.
+  void Register(client::SessionFollower* follower) {
+    absl::MutexLock lock(&mutex_);
+    followers_.insert(follower);
+    if (stopping_) follower->Stop();
   }
-  void Unregister(const std::shared_ptr<grpc::ClientContext>& context) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    contexts_.erase(std::remove(contexts_.begin(), contexts_.end(), context), contexts_.end());
+  void Unregister(client::SessionFollower* follower) {
+    absl::MutexLock lock(&mutex_);
+    followers_.erase(follower);
+  }
+  // A call Stop() cancels; false (and not kept) once stopping.
+  bool Track(grpc::ClientContext* context) {
+    absl::MutexLock lock(&mutex_);
+    if (stopping_) return false;
+    contexts_.insert(context);
+    return true;
+  }
+  void Untrack(grpc::ClientContext* context) {
+    absl::MutexLock lock(&mutex_);
+    contexts_.erase(context);
   }
 
   const bool table_;
-  std::mutex mutex_;
-  std::condition_variable stop_;
-  std::atomic<bool> stopping_{false};
-  std::vector<std::shared_ptr<grpc::ClientContext>> contexts_;
-  client::TrackBoard board_;
-  std::ofstream jsonl_;
+  absl::Mutex mutex_;  // the board, the files, stdout and stderr, and what Stop() reaches
+  bool stopping_ ABSL_GUARDED_BY(mutex_) = false;
+  std::set<grpc::ClientContext*> contexts_ ABSL_GUARDED_BY(mutex_);
+  std::set<client::SessionFollower*> followers_ ABSL_GUARDED_BY(mutex_);
+  client::TrackBoard board_ ABSL_GUARDED_BY(mutex_);
+  std::ofstream jsonl_ ABSL_GUARDED_BY(mutex_);
 };
 
 }  // namespace

@@ -19,7 +19,9 @@
 #include "lib/cli/command_line.h"
 #include "client/client_flags.h"
 #include "lib/client/service_client.h"
-#include "lib/detect/detector_config.h"
+#include "lib/client/session_follower.h"
+#include "lib/core/status_macros.h"
+#include "lib/config/detector_config.h"
 
 ABSL_FLAG(std::string, listen, "0.0.0.0:56301",
           "UDP host:port to receive point-cloud packets on (the Mid-360 sends from 56300 to host port 56301).");
@@ -87,11 +89,11 @@ absl::StatusOr<std::unique_ptr<livox::PoseSource>> PoseSourceFromFlags() {
 // session flags) and a channel to the replica that owns it.
 absl::StatusOr<std::pair<client::SessionTicket, std::shared_ptr<grpc::Channel>>> SessionFromFlags() {
   if (!absl::GetFlag(FLAGS_ticket).empty()) {
-    absl::StatusOr<client::SessionTicket> ticket = client::ReadTicket(absl::GetFlag(FLAGS_ticket));
-    if (!ticket.ok()) return ticket.status();
-    absl::StatusOr<std::shared_ptr<grpc::Channel>> channel = client::OpenChannel(client::ConnectionFromFlags(&*ticket));
-    if (!channel.ok()) return channel.status();
-    return std::make_pair(*ticket, *channel);
+    client::SessionFollower follower(
+        absl::GetFlag(FLAGS_ticket), [](const client::SessionTicket& t) { return client::ConnectionFromFlags(&t); },
+        Log);
+    UAVTRACK_RETURN_IF_ERROR(follower.Open());
+    return std::make_pair(follower.ticket(), follower.channel());
   }
   absl::StatusOr<std::shared_ptr<grpc::Channel>> channel = client::OpenChannel(client::ConnectionFromFlags());
   if (!channel.ok()) return channel.status();

@@ -12,6 +12,7 @@
 #include "client/client_flags.h"
 #include "client/log_replay.h"
 #include "lib/cli/command_line.h"
+#include "lib/client/session_follower.h"
 #include "lib/core/status_macros.h"
 #include "lib/io/track_file.h"
 
@@ -52,16 +53,20 @@ int Run() {
 
   client::SessionTicket ticket;
   const bool created = absl::GetFlag(FLAGS_ticket).empty();
+  std::unique_ptr<v1::PerceptionService::Stub> stub;
   if (!created) {
-    absl::StatusOr<client::SessionTicket> read = client::ReadTicket(absl::GetFlag(FLAGS_ticket));
-    if (!read.ok()) return cli::ReportError(read.status());
-    ticket = *read;
+    // The ticket names the replica that owns its session: that is where to go.
+    client::SessionFollower follower(
+        absl::GetFlag(FLAGS_ticket), [](const client::SessionTicket& t) { return client::ConnectionFromFlags(&t); },
+        nullptr);
+    if (absl::Status opened = follower.Open(); !opened.ok()) return cli::ReportError(opened);
+    ticket = follower.ticket();
+    stub = v1::PerceptionService::NewStub(follower.channel());
+  } else {
+    absl::StatusOr<std::shared_ptr<grpc::Channel>> channel = client::OpenChannel(client::ConnectionFromFlags());
+    if (!channel.ok()) return cli::ReportError(channel.status());
+    stub = v1::PerceptionService::NewStub(*channel);
   }
-  // A ticket names the replica that owns its session: that is where to go.
-  absl::StatusOr<std::shared_ptr<grpc::Channel>> channel =
-      client::OpenChannel(client::ConnectionFromFlags(created ? nullptr : &ticket));
-  if (!channel.ok()) return cli::ReportError(channel.status());
-  auto stub = v1::PerceptionService::NewStub(*channel);
   if (created) {
     absl::StatusOr<v1::SessionConfig> config = client::SessionConfigFromFlags();
     if (!config.ok()) return cli::ReportError(config.status());

@@ -1,6 +1,6 @@
-// Fuzzes the config loaders without files: what LoadDetectorConfig and
-// LoadTrackerConfig do after reading one (config::ParseProto, then
-// ResolveDetectorConfig / ValidateTrackerConfig), on the input as protobuf
+// Fuzzes the config loaders without files: what config::LoadDetectorConfig and
+// config::LoadTrackerConfig do after reading one (config::ParseProto, then
+// config::ResolveDetectorConfig / config::ValidateTrackerConfig), on the input as protobuf
 // text format and as JSON, into both messages. A config that passes is then
 // used the way a session uses it, and checked:
 //   - the resolved detector config validates, and Detector::Create takes it;
@@ -19,9 +19,10 @@
 #include "absl/strings/string_view.h"
 #include "lib/config/proto_file.h"
 #include "lib/detect/detector.h"
-#include "lib/detect/detector_config.h"
+#include "lib/config/detector_config.h"
+#include "lib/track/imm_parameters.h"
 #include "lib/track/tracker.h"
-#include "lib/track/tracker_config.h"
+#include "lib/config/tracker_config.h"
 
 namespace uavtrack::fuzz {
 namespace {
@@ -43,38 +44,38 @@ bool SameMessage(const google::protobuf::Message& a, const google::protobuf::Mes
 }
 
 void CheckDetector(absl::string_view text, config::ProtoFormat format) {
-  detect::DetectorConfig overrides;
+  v1::DetectorConfig overrides;
   const absl::Status parsed = config::ParseProto(text, format, &overrides);
   if (!parsed.ok()) {
     Require(parsed.code() == absl::StatusCode::kInvalidArgument, "detector: parse error not InvalidArgument");
     return;
   }
-  const absl::StatusOr<detect::DetectorConfig> resolved = detect::ResolveDetectorConfig(overrides);
+  const absl::StatusOr<v1::DetectorConfig> resolved = config::ResolveDetectorConfig(overrides);
   if (!resolved.ok()) {
     const absl::StatusCode code = resolved.status().code();
     Require(code == absl::StatusCode::kInvalidArgument, "detector: resolve error not InvalidArgument");
     return;
   }
-  Require(detect::ValidateDetectorConfig(*resolved).ok(), "detector: resolved config does not validate");
+  Require(config::ValidateDetectorConfig(*resolved).ok(), "detector: resolved config does not validate");
   Require(detect::Detector::Create(*resolved).ok(), "detector: Create refuses a resolved config");
 
-  detect::DetectorConfig reread;
+  v1::DetectorConfig reread;
   Require(config::ParseProto(config::ToText(*resolved), config::ProtoFormat::kText, &reread).ok(),
           "detector: ToText does not parse back");
   Require(SameMessage(reread, *resolved), "detector: ToText round trip differs");
   // Resolving again is a no-op: the preset's fields are all set already.
-  const absl::StatusOr<detect::DetectorConfig> again = detect::ResolveDetectorConfig(reread);
+  const absl::StatusOr<v1::DetectorConfig> again = config::ResolveDetectorConfig(reread);
   Require(again.ok() && SameMessage(*again, *resolved), "detector: resolving twice differs");
 }
 
 void CheckTracker(absl::string_view text, config::ProtoFormat format) {
-  track::TrackerConfig config;
+  v1::TrackerConfig config;
   const absl::Status parsed = config::ParseProto(text, format, &config);
   if (!parsed.ok()) {
     Require(parsed.code() == absl::StatusCode::kInvalidArgument, "tracker: parse error not InvalidArgument");
     return;
   }
-  const absl::Status valid = track::ValidateTrackerConfig(config);
+  const absl::Status valid = config::ValidateTrackerConfig(config);
   if (!valid.ok()) {
     Require(valid.code() == absl::StatusCode::kInvalidArgument, "tracker: validation error not InvalidArgument");
     return;
@@ -82,16 +83,16 @@ void CheckTracker(absl::string_view text, config::ProtoFormat format) {
   const filter::ImmParameters imm = track::ImmParametersFromConfig(config);
   Require(imm.transition.allFinite() && imm.measurement_noise.allFinite(), "tracker: IMM parameters not finite");
   Require(track::InitialModelProbabilities(config).allFinite(), "tracker: initial model probabilities");
-  const double gate = track::ChiSquare3Quantile(config.gating().gate_probability());
-  const double dormant_gate = track::ChiSquare3Quantile(config.gating().dormant_gate_probability());
+  const double gate = config::ChiSquare3Quantile(config.gating().gate_probability());
+  const double dormant_gate = config::ChiSquare3Quantile(config.gating().dormant_gate_probability());
   Require(std::isfinite(gate) && gate > 0 && std::isfinite(dormant_gate), "tracker: gate not finite");
   Require(track::Tracker::Create(config).ok(), "tracker: Create refuses a valid config");
 
-  track::TrackerConfig reread;
+  v1::TrackerConfig reread;
   Require(config::ParseProto(config::ToText(config), config::ProtoFormat::kText, &reread).ok(),
           "tracker: ToText does not parse back");
   Require(SameMessage(reread, config), "tracker: ToText round trip differs");
-  Require(track::ValidateTrackerConfig(reread).ok(), "tracker: round trip no longer valid");
+  Require(config::ValidateTrackerConfig(reread).ok(), "tracker: round trip no longer valid");
 }
 
 }  // namespace
@@ -108,8 +109,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }
   uavtrack::config::DetectFormat("", text);
   // The association names tools take from flags.
-  if (const auto method = uavtrack::track::ParseAssociationMethod(text); method.ok()) {
-    uavtrack::fuzz::Require(uavtrack::track::AssociationMethodName(*method) == text, "association name round trip");
+  if (const auto method = uavtrack::config::ParseAssociationMethod(text); method.ok()) {
+    uavtrack::fuzz::Require(uavtrack::config::AssociationMethodName(*method) == text, "association name round trip");
   }
   return 0;
 }

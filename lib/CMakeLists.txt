@@ -18,12 +18,11 @@ uavtrack_library(uavtrack_core
   DEPS Eigen3::Eigen absl::status absl::statusor absl::strings absl::span)
 
 uavtrack_library(uavtrack_config
-  SOURCES config/proto_file.cc config/field_checks.cc
-  DEPS protobuf::libprotobuf absl::status absl::strings)
+  SOURCES config/proto_file.cc config/field_checks.cc config/detector_config.cc config/tracker_config.cc
+  DEPS uavtrack_core uavtrack_proto protobuf::libprotobuf absl::status absl::statusor absl::strings)
 
 uavtrack_library(uavtrack_detect
   SOURCES
-    detect/detector_config.cc
     detect/roi_filter.cc
     detect/voxel_downsample.cc
     detect/point_grid.cc
@@ -49,7 +48,7 @@ uavtrack_library(uavtrack_io
     io/detection_file.cc
     io/recorded_log.cc
     io/track_file.cc
-  DEPS uavtrack_core uavtrack_pcl ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES})
+  DEPS uavtrack_core absl::status absl::statusor absl::strings absl::str_format absl::span)
 
 uavtrack_library(uavtrack_assign
   SOURCES assign/hungarian.cc assign/linear_assignment.cc assign/jpda_marginals.cc assign/jpda_star.cc
@@ -115,7 +114,7 @@ uavtrack_library(uavtrack_filter
 # --- lib/track: multi-target tracking (paper Sec. III-C3-4) ---
 uavtrack_library(uavtrack_track
   SOURCES
-    track/tracker_config.cc
+    track/imm_parameters.cc
     track/hypothesis_check.cc
     track/hypothesis_clusters.cc
     track/hypothesiser.cc
@@ -172,9 +171,9 @@ protobuf_generate(
   PROTOC_OUT_DIR ${PROJECT_BINARY_DIR}/generated/lib)
 
 uavtrack_library(uavtrack_client
-  SOURCES client/service_client.cc client/raw_call.cc client/health.cc
+  SOURCES client/service_client.cc client/raw_call.cc client/health.cc client/session_follower.cc
   DEPS uavtrack_wire uavtrack_service_proto uavtrack_client_health_proto gRPC::grpc++ absl::status absl::statusor
-       absl::strings absl::time)
+       absl::strings absl::synchronization absl::time)
 
 # --- lib/livox: the Livox Mid-360's UDP packets, frames, control command and pose sources ---
 uavtrack_library(uavtrack_livox

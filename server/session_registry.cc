@@ -11,7 +11,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "lib/core/status_macros.h"
-#include "lib/detect/detector_config.h"
+#include "lib/config/detector_config.h"
 #include "lib/wire/frame_codec.h"
 #include "lib/wire/service_metadata.h"
 #include "server/session_id.h"
@@ -198,7 +198,7 @@ absl::StatusOr<std::shared_ptr<HostedSession>> SessionRegistry::Create(const v1:
   // as the clients' --preset does; a config given (an empty one too) is
   // resolved as it is.
   v1::DetectorConfig detector = config.detector();
-  if (!config.has_detector()) detector.set_preset(detect::kDefaultPreset);
+  if (!config.has_detector()) detector.set_preset(config::kDefaultPreset);
   UAVTRACK_ASSIGN_OR_RETURN(std::unique_ptr<session::PerceptionSession> made,
                             session::PerceptionSession::Create(detector, config.tracker(), options));
   v1::SessionConfig resolved = config;

@@ -17,12 +17,12 @@ uavtrack_test(core_test
   DEPS uavtrack_core)
 
 uavtrack_test(config_test
-  SOURCES config/proto_file_test.cc config/field_checks_test.cc
+  SOURCES config/proto_file_test.cc config/field_checks_test.cc config/detector_config_test.cc
+          config/tracker_config_test.cc
   DEPS uavtrack_config uavtrack_proto)
 
 uavtrack_test(detect_test
   SOURCES
-    detect/detector_config_test.cc
     detect/roi_filter_test.cc
     detect/voxel_downsample_test.cc
     detect/point_grid_test.cc
@@ -100,7 +100,7 @@ uavtrack_test(io_test
     io/detection_file_test.cc
     io/recorded_log_test.cc
     io/track_file_test.cc
-  DEPS uavtrack_io)
+  DEPS uavtrack_io uavtrack_pcl ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES})
 
 uavtrack_test(filter_test
   SOURCES
@@ -112,7 +112,7 @@ uavtrack_test(filter_test
 
 uavtrack_test(track_test
   SOURCES
-    track/tracker_config_test.cc
+    track/imm_parameters_test.cc
     track/hypothesiser_test.cc
     track/hungarian_associator_test.cc
     track/jpda_associator_test.cc
@@ -165,8 +165,8 @@ target_compile_definitions(server_test PRIVATE UAVTRACK_SERVER_BIN="$<TARGET_FIL
 
 # --- tests/client: the client programs end to end, as separate processes ---
 uavtrack_test(client_test
-  SOURCES client/end_to_end_test.cc client/scan_source_test.cc client/track_board_test.cc
-  DEPS uavtrack_client_programs uavtrack_livox uavtrack_sim uavtrack_testing_server)
+  SOURCES client/end_to_end_test.cc client/scan_source_test.cc client/track_board_test.cc client/session_follower_test.cc
+  DEPS uavtrack_client_programs uavtrack_livox uavtrack_sim uavtrack_service uavtrack_testing_server)
 add_dependencies(client_test server_uavtrack_server client_uavtrack_replay client_uavtrack_session
                  client_uavtrack_ground_station client_uavtrack_livox_bridge tool_uavtrack_track)
 target_compile_definitions(client_test PRIVATE
@@ -178,6 +178,13 @@ target_compile_definitions(client_test PRIVATE
   UAVTRACK_LIVOX_BRIDGE_BIN="$<TARGET_FILE:client_uavtrack_livox_bridge>")
 
 # --- tests/deploy: the entrypoint, the systemd unit's command line and the manifests against the real server ---
+# The clients of a sensor host or a ground station carry no PCL.
+add_test(NAME ClientsLinkNoPcl
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/client/links_no_pcl_test.sh
+                 $<TARGET_FILE:client_uavtrack_ground_station> $<TARGET_FILE:client_uavtrack_replay>
+                 $<TARGET_FILE:client_uavtrack_livox_bridge> $<TARGET_FILE:client_uavtrack_session>
+                 $<TARGET_FILE:client_uavtrack_health_check>)
+
 uavtrack_test(deploy_test
   SOURCES deploy/deploy_test.cc deploy/yaml_subset.cc
   DEPS uavtrack_client uavtrack_detect uavtrack_track uavtrack_testing_server absl::time)

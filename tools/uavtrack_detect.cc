@@ -18,18 +18,18 @@
 #include "lib/cli/command_line.h"
 #include "lib/config/proto_file.h"
 #include "lib/core/status_macros.h"
-#include "lib/detect/detector_config.h"
+#include "lib/config/detector_config.h"
 #include "lib/eval/detector_replay.h"
 #include "lib/io/detection_file.h"
 #include "lib/io/text_file.h"
 
 ABSL_FLAG(std::string, log, "", "Recorded log directory (scans.csv, ego_poses.txt, ...). Required.");
-ABSL_FLAG(std::string, preset, uavtrack::detect::kDefaultPreset,
+ABSL_FLAG(std::string, preset, uavtrack::config::kDefaultPreset,
           "Comma-separated detector presets: SM, SM_L3 (single returns against a learned static-scene model; "
           "SM is the default), O,A,B,C,D,S1,S4,MR (the paper's Table I), A_s,B_s,C_s (Table II), or 'table1' "
           "for all eight of Table I. Ignored when --config is given.");
 ABSL_FLAG(std::string, config, "",
-          "Detector config file (protobuf text or JSON DetectorConfig; may name a preset to start from).");
+          "Detector config file (protobuf text or JSON v1::DetectorConfig; may name a preset to start from).");
 ABSL_FLAG(std::string, out, "",
           "Write each configuration's detections to this CSV (with several presets: one file per "
           "preset, the preset name inserted before .csv). Empty: do not write.");
@@ -52,16 +52,16 @@ constexpr char kUsage[] =
     "and, when the log has ground_truth.csv, TP/FP/FN, precision, recall, F1, Det%, RMSE and\n"
     "the points-per-target histogram. Exit status 0 on success, 1 on any error.";
 
-absl::StatusOr<std::vector<detect::DetectorConfig>> Configs() {
+absl::StatusOr<std::vector<v1::DetectorConfig>> Configs() {
   if (!absl::GetFlag(FLAGS_config).empty()) {
-    UAVTRACK_ASSIGN_OR_RETURN(auto c, detect::LoadDetectorConfig(absl::GetFlag(FLAGS_config)));
-    return std::vector<detect::DetectorConfig>{c};
+    UAVTRACK_ASSIGN_OR_RETURN(auto c, config::LoadDetectorConfig(absl::GetFlag(FLAGS_config)));
+    return std::vector<v1::DetectorConfig>{c};
   }
   std::vector<std::string> names = absl::StrSplit(absl::GetFlag(FLAGS_preset), ',', absl::SkipEmpty());
   if (names.size() == 1 && names[0] == "table1") names = {"O", "A", "B", "C", "D", "S1", "S4", "MR"};
-  std::vector<detect::DetectorConfig> configs;
+  std::vector<v1::DetectorConfig> configs;
   for (const std::string& name : names) {
-    UAVTRACK_ASSIGN_OR_RETURN(auto c, detect::DetectorPreset(name));
+    UAVTRACK_ASSIGN_OR_RETURN(auto c, config::DetectorPreset(name));
     configs.push_back(c);
   }
   if (configs.empty()) return absl::InvalidArgumentError("--preset: no preset named");
@@ -151,7 +151,7 @@ absl::StatusOr<eval::ReplayOptions> ReplayOptionsFromFlags() {
 // Appends every candidate of every scan to `csv`, one row each, for
 // --candidates.
 std::function<void(size_t, size_t, const detect::DetectorOutput&)> CandidateRecorder(
-    const std::vector<detect::DetectorConfig>& configs, const io::RecordedLog& log, std::string& csv) {
+    const std::vector<v1::DetectorConfig>& configs, const io::RecordedLog& log, std::string& csv) {
   return [&configs, &log, &csv](size_t c, size_t i, const detect::DetectorOutput& out) {
     for (const detect::Candidate& k : out.candidates) {
       absl::StrAppendFormat(&csv, "%s,%d,%.4f,%.4f,%.4f,%d,%.4f,%.3f,%s\n", configs[c].preset(), log.entry(i).t_ns,
@@ -188,7 +188,7 @@ absl::Status ReportResults(const std::vector<eval::DetectorReplay>& results, con
 absl::Status Run() {
   const std::string log_dir = absl::GetFlag(FLAGS_log);
   if (log_dir.empty()) return absl::InvalidArgumentError("--log is required (see --help)");
-  UAVTRACK_ASSIGN_OR_RETURN(const std::vector<detect::DetectorConfig> configs, Configs());
+  UAVTRACK_ASSIGN_OR_RETURN(const std::vector<v1::DetectorConfig> configs, Configs());
   UAVTRACK_ASSIGN_OR_RETURN(eval::ReplayOptions options, ReplayOptionsFromFlags());
   UAVTRACK_ASSIGN_OR_RETURN(const io::RecordedLog log, io::RecordedLog::Open(log_dir));
   std::printf("log %s: %zu scans, ground truth: %s\n", log_dir.c_str(), log.size(),

@@ -22,7 +22,7 @@
 #include "absl/strings/str_split.h"
 #include "lib/cli/command_line.h"
 #include "lib/core/status_macros.h"
-#include "lib/detect/detector_config.h"
+#include "lib/config/detector_config.h"
 #include "lib/experiment/family_experiment.h"
 #include "lib/experiment/family_report.h"
 #include "lib/experiment/paper_reference.h"
@@ -33,7 +33,7 @@
 #include "lib/io/track_file.h"
 #include "lib/report/xy_plot_svg.h"
 #include "lib/sim/scenario_presets.h"
-#include "lib/track/tracker_config.h"
+#include "lib/config/tracker_config.h"
 
 ABSL_FLAG(std::string, out, "results/paper",
           "Results directory: report.md, table1.csv, table3.csv, figures/, logs/, detections/, tracks/. Logs "
@@ -60,7 +60,7 @@ ABSL_FLAG(std::string, associations, "hungarian,jpda,jipda,jipda_star",
           "families): the paper's two (M of N) beside JIPDA and JIPDA* (existence). Table III shows the first "
           "two; the comparison section and families.md all of them.");
 ABSL_FLAG(std::string, tracker_config, "",
-          "Tracker config file (protobuf text or JSON TrackerConfig) for every tracking run; its association "
+          "Tracker config file (protobuf text or JSON v1::TrackerConfig) for every tracking run; its association "
           "method is overridden per run. Empty: defaults.");
 
 namespace uavtrack {
@@ -138,7 +138,7 @@ class Progress {
 absl::StatusOr<std::vector<v1::AssociationMethod>> AssociationsFromFlags() {
   std::vector<v1::AssociationMethod> methods;
   for (absl::string_view name : absl::StrSplit(absl::GetFlag(FLAGS_associations), ',', absl::SkipEmpty())) {
-    absl::StatusOr<v1::AssociationMethod> method = track::ParseAssociationMethod(name);
+    absl::StatusOr<v1::AssociationMethod> method = config::ParseAssociationMethod(name);
     if (!method.ok()) return absl::InvalidArgumentError(absl::StrCat("--associations: ", method.status().message()));
     methods.push_back(*method);
   }
@@ -150,9 +150,9 @@ absl::StatusOr<std::vector<v1::AssociationMethod>> AssociationsFromFlags() {
   return methods;
 }
 
-absl::StatusOr<track::TrackerConfig> TrackerConfigFromFlags() {
-  if (absl::GetFlag(FLAGS_tracker_config).empty()) return track::TrackerConfig();
-  return track::LoadTrackerConfig(absl::GetFlag(FLAGS_tracker_config));
+absl::StatusOr<v1::TrackerConfig> TrackerConfigFromFlags() {
+  if (absl::GetFlag(FLAGS_tracker_config).empty()) return v1::TrackerConfig();
+  return config::LoadTrackerConfig(absl::GetFlag(FLAGS_tracker_config));
 }
 
 std::string SafeName(const std::string& name) {
@@ -173,7 +173,7 @@ absl::Status WriteRunFiles(const std::string& out, const experiment::ScenarioRun
     const std::string dir = absl::StrCat(out, "/tracks/", run.name);
     UAVTRACK_RETURN_IF_ERROR(io::CreateDirectories(dir));
     UAVTRACK_RETURN_IF_ERROR(io::WriteTrackFile(
-        absl::StrCat(dir, "/", SafeName(t.detector), "_", track::AssociationMethodName(t.association), ".csv"),
+        absl::StrCat(dir, "/", SafeName(t.detector), "_", config::AssociationMethodName(t.association), ".csv"),
         t.replay.tracks));
   }
   return absl::OkStatus();
@@ -188,7 +188,7 @@ absl::StatusOr<std::vector<std::string>> WriteFigures(const std::string& out, co
   UAVTRACK_RETURN_IF_ERROR(io::CreateDirectories(out + "/figures"));
   for (const experiment::TrackingRun& t : run.tracking) {
     if (t.detector != detector) continue;
-    const std::string association(track::AssociationMethodName(t.association));
+    const std::string association(config::AssociationMethodName(t.association));
     const report::XyPlot plot = report::MakeTrackPlot(
         absl::StrCat(run.name, ": ", detector, " + ", association, " (truth dashed, tracks solid)"), run.truth,
         t.replay.tracks);
@@ -217,7 +217,7 @@ std::string TableIIICsv(const std::vector<experiment::ScenarioRun>& runs) {
     for (const experiment::TrackingRun& t : run.tracking) {
       const eval::MotMetrics& m = t.mot;
       absl::StrAppendFormat(&csv, "%s,%s,%s,%.6f,%.6f,%d,%.6f,%.6f,%d,%d,%d,%d,%d\n", run.name, t.detector,
-                            track::AssociationMethodName(t.association), m.mota, m.rmse_m, m.id_switches, m.motp_m,
+                            config::AssociationMethodName(t.association), m.mota, m.rmse_m, m.id_switches, m.motp_m,
                             m.idf1, m.matches, m.gt, m.false_positives, m.misses, m.fragmentations);
     }
   }
@@ -227,7 +227,7 @@ std::string TableIIICsv(const std::vector<experiment::ScenarioRun>& runs) {
 absl::StatusOr<std::vector<experiment::NamedDetector>> FamilyDetectors() {
   std::vector<experiment::NamedDetector> detectors;
   for (absl::string_view name : absl::StrSplit(absl::GetFlag(FLAGS_family_presets), ',', absl::SkipEmpty())) {
-    absl::StatusOr<detect::DetectorConfig> config = detect::DetectorPreset(name);
+    absl::StatusOr<v1::DetectorConfig> config = config::DetectorPreset(name);
     if (!config.ok()) return absl::InvalidArgumentError(absl::StrCat("--family_presets: ", config.status().message()));
     detectors.push_back({std::string(name), *std::move(config)});
   }
@@ -237,7 +237,7 @@ absl::StatusOr<std::vector<experiment::NamedDetector>> FamilyDetectors() {
 
 // The families' part: families.md and families.csv.
 absl::Status RunFamilies(const std::string& out, const std::string& command, bool quick, int scans, int jobs,
-                         const track::TrackerConfig& tracker) {
+                         const v1::TrackerConfig& tracker) {
   experiment::FamilyExperimentOptions options;
   UAVTRACK_ASSIGN_OR_RETURN(options.tuning_seeds,
                             ParseSeeds("family_tuning_seeds", quick ? kQuickTuningSeeds
@@ -263,7 +263,7 @@ absl::Status RunFamilies(const std::string& out, const std::string& command, boo
   UAVTRACK_ASSIGN_OR_RETURN(const experiment::FamilyExperimentResults results,
                             experiment::RunFamilyExperiment(options));
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const std::string report = experiment::FormatFamilyReport(results, detect::kDefaultPreset, command, seconds);
+  const std::string report = experiment::FormatFamilyReport(results, config::kDefaultPreset, command, seconds);
   UAVTRACK_RETURN_IF_ERROR(io::WriteTextFileAtomically(out + "/families.md", report));
   UAVTRACK_RETURN_IF_ERROR(io::WriteTextFileAtomically(out + "/families.csv", experiment::FamilyRunsCsv(results)));
   std::printf("families report: %s/families.md (%.0f s)\n", out.c_str(), seconds);
@@ -302,7 +302,7 @@ struct ScenarioPlan {
 };
 
 absl::StatusOr<ScenarioPlan> PlanScenarios(const std::vector<std::string>& names, const std::string& out, int scans,
-                                           const track::TrackerConfig& tracker,
+                                           const v1::TrackerConfig& tracker,
                                            const std::vector<v1::AssociationMethod>& associations,
                                            Progress& progress) {
   UAVTRACK_ASSIGN_OR_RETURN(std::vector<experiment::NamedDetector> flight_detectors, experiment::TableIDetectors());
@@ -404,9 +404,9 @@ absl::Status Run(const std::string& command) {
   const bool quick = absl::GetFlag(FLAGS_quick);
   UAVTRACK_ASSIGN_OR_RETURN(const int scans, ScansFromFlags(quick));
   UAVTRACK_ASSIGN_OR_RETURN(const int jobs, JobsFromFlags());
-  UAVTRACK_ASSIGN_OR_RETURN(const track::TrackerConfig tracker, TrackerConfigFromFlags());
+  UAVTRACK_ASSIGN_OR_RETURN(const v1::TrackerConfig tracker, TrackerConfigFromFlags());
   UAVTRACK_ASSIGN_OR_RETURN(const std::vector<v1::AssociationMethod> associations, AssociationsFromFlags());
-  UAVTRACK_RETURN_IF_ERROR(track::ValidateTrackerConfig(tracker));
+  UAVTRACK_RETURN_IF_ERROR(config::ValidateTrackerConfig(tracker));
 
   const std::vector<std::string> names = ScenarioNames();
   Progress progress(names);

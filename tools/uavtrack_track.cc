@@ -12,22 +12,22 @@
 #include "lib/cli/command_line.h"
 #include "lib/config/proto_file.h"
 #include "lib/core/status_macros.h"
-#include "lib/detect/detector_config.h"
+#include "lib/config/detector_config.h"
 #include "lib/eval/detector_replay.h"
 #include "lib/eval/mot_metrics.h"
 #include "lib/eval/tracker_replay.h"
 #include "lib/io/detection_file.h"
 #include "lib/io/track_file.h"
-#include "lib/track/tracker_config.h"
+#include "lib/config/tracker_config.h"
 
 ABSL_FLAG(std::string, log, "", "Recorded log directory (scans.csv, ego_poses.txt, ...). Required.");
-ABSL_FLAG(std::string, preset, uavtrack::detect::kDefaultPreset,
+ABSL_FLAG(std::string, preset, uavtrack::config::kDefaultPreset,
           "Detector preset (see uavtrack_detect --help). Ignored with --detector_config or --detections.");
-ABSL_FLAG(std::string, detector_config, "", "Detector config file (protobuf text or JSON DetectorConfig).");
+ABSL_FLAG(std::string, detector_config, "", "Detector config file (protobuf text or JSON v1::DetectorConfig).");
 ABSL_FLAG(std::string, detections, "",
           "Track these detections (a CSV written by uavtrack_detect --out for this log) instead of running "
           "the detector.");
-ABSL_FLAG(std::string, tracker_config, "", "Tracker config file (protobuf text or JSON TrackerConfig). Empty: defaults.");
+ABSL_FLAG(std::string, tracker_config, "", "Tracker config file (protobuf text or JSON v1::TrackerConfig). Empty: defaults.");
 ABSL_FLAG(std::string, association, "",
           "hungarian, jpda, jipda or jipda_star: overrides the tracker config's association method. Empty: keep it.");
 ABSL_FLAG(std::string, out, "", "Write every step's tracks (all statuses) to this CSV. Empty: do not write.");
@@ -46,14 +46,14 @@ constexpr char kUsage[] =
     "confirmed tracks (MOTA, MOTP, IDSW, ...; see uavtrack_mot --help). Exit status 0 on success,\n"
     "1 on any error.";
 
-absl::StatusOr<track::TrackerConfig> TrackerConfigFromFlags() {
-  track::TrackerConfig config;
+absl::StatusOr<v1::TrackerConfig> TrackerConfigFromFlags() {
+  v1::TrackerConfig config;
   if (!absl::GetFlag(FLAGS_tracker_config).empty()) {
-    UAVTRACK_ASSIGN_OR_RETURN(config, track::LoadTrackerConfig(absl::GetFlag(FLAGS_tracker_config)));
+    UAVTRACK_ASSIGN_OR_RETURN(config, config::LoadTrackerConfig(absl::GetFlag(FLAGS_tracker_config)));
   }
   const std::string method = absl::GetFlag(FLAGS_association);
   if (method.empty()) return config;
-  absl::StatusOr<v1::AssociationMethod> parsed = track::ParseAssociationMethod(method);
+  absl::StatusOr<v1::AssociationMethod> parsed = config::ParseAssociationMethod(method);
   if (!parsed.ok()) return absl::InvalidArgumentError(absl::StrCat("--", parsed.status().message()));
   config.set_association(*parsed);
   return config;
@@ -63,11 +63,11 @@ absl::StatusOr<std::vector<Detection>> DetectionsFromFlags(const io::RecordedLog
   if (!absl::GetFlag(FLAGS_detections).empty()) {
     return io::ReadDetectionFile(absl::GetFlag(FLAGS_detections));
   }
-  detect::DetectorConfig config;
+  v1::DetectorConfig config;
   if (!absl::GetFlag(FLAGS_detector_config).empty()) {
-    UAVTRACK_ASSIGN_OR_RETURN(config, detect::LoadDetectorConfig(absl::GetFlag(FLAGS_detector_config)));
+    UAVTRACK_ASSIGN_OR_RETURN(config, config::LoadDetectorConfig(absl::GetFlag(FLAGS_detector_config)));
   } else {
-    UAVTRACK_ASSIGN_OR_RETURN(config, detect::DetectorPreset(absl::GetFlag(FLAGS_preset)));
+    UAVTRACK_ASSIGN_OR_RETURN(config, config::DetectorPreset(absl::GetFlag(FLAGS_preset)));
   }
   eval::ReplayOptions options;
   if (isatty(fileno(stderr))) {
@@ -87,8 +87,8 @@ absl::Status Run() {
   if (!(threshold > 0.0) || !std::isfinite(threshold)) {
     return absl::InvalidArgumentError("--threshold_m: must be a finite number > 0");
   }
-  UAVTRACK_ASSIGN_OR_RETURN(const track::TrackerConfig config, TrackerConfigFromFlags());
-  UAVTRACK_RETURN_IF_ERROR(track::ValidateTrackerConfig(config));
+  UAVTRACK_ASSIGN_OR_RETURN(const v1::TrackerConfig config, TrackerConfigFromFlags());
+  UAVTRACK_RETURN_IF_ERROR(config::ValidateTrackerConfig(config));
   if (absl::GetFlag(FLAGS_show_config)) std::printf("%s", config::ToText(config).c_str());
   UAVTRACK_ASSIGN_OR_RETURN(const io::RecordedLog log, io::RecordedLog::Open(absl::GetFlag(FLAGS_log)));
   UAVTRACK_ASSIGN_OR_RETURN(const std::vector<Detection> detections, DetectionsFromFlags(log));
@@ -98,7 +98,7 @@ absl::Status Run() {
   const track::TrackerStats& s = replay.stats;
   std::printf("log %s: %zu scans, %zu detections, association %s\n", log.dir().c_str(), log.size(),
               detections.size(),
-              std::string(track::AssociationMethodName(config.association())).c_str());
+              std::string(config::AssociationMethodName(config.association())).c_str());
   std::printf(
       "tracker: %lld tracks started, %lld confirmed, %lld resurrected, %lld deleted; dropped %lld non-finite "
       "detections, %lld past max_tracks; %lld filter failures; JPDA approximated clusters %lld (max error bound %g)\n",

@@ -33,12 +33,12 @@ DetectorStats& DetectorStats::operator+=(const DetectorStats& o) {
   return *this;
 }
 
-absl::StatusOr<Detector> Detector::Create(const DetectorConfig& config) {
-  UAVTRACK_ASSIGN_OR_RETURN(DetectorConfig resolved, ResolveDetectorConfig(config));
+absl::StatusOr<Detector> Detector::Create(const v1::DetectorConfig& config) {
+  UAVTRACK_ASSIGN_OR_RETURN(v1::DetectorConfig resolved, config::ResolveDetectorConfig(config));
   return Detector(std::move(resolved));
 }
 
-Detector::Detector(DetectorConfig config)
+Detector::Detector(v1::DetectorConfig config)
     : config_(std::move(config)),
       // Layer 2 needs the previous scan, Layer 3 the last k.
       history_(std::max(1, config_.consistency().k())),

@@ -19,7 +19,7 @@
 #include "lib/detect/candidate_history.h"
 #include "lib/detect/cluster_shape.h"
 #include "lib/detect/dbscan.h"
-#include "lib/detect/detector_config.h"
+#include "lib/config/detector_config.h"
 #include "lib/detect/range_image_history.h"
 #include "lib/detect/roi_filter.h"
 #include "lib/detect/static_scene_map.h"
@@ -80,7 +80,7 @@ class Detector {
  public:
   // Resolves the preset and validates; InvalidArgument/NotFound naming the
   // offending field otherwise.
-  static absl::StatusOr<Detector> Create(const DetectorConfig& config);
+  static absl::StatusOr<Detector> Create(const v1::DetectorConfig& config);
 
   // Detects UAVs in `scan`, whose ego pose (L in G at scan.t_ns) is `pose`.
   // InvalidArgument, with the detector's state untouched, when: the scan is
@@ -91,12 +91,12 @@ class Detector {
   // detections, the drops counted in the stats.
   absl::StatusOr<DetectorOutput> Process(const Scan& scan, const Pose& pose);
 
-  const DetectorConfig& config() const { return config_; }
+  const v1::DetectorConfig& config() const { return config_; }
   // The static-scene model, when the config enables it.
   const StaticSceneMap* static_map() const { return map_ ? &*map_ : nullptr; }
 
  private:
-  explicit Detector(DetectorConfig config);
+  explicit Detector(v1::DetectorConfig config);
 
   absl::Status CheckInput(const Scan& scan) const;
   // Removes from the ROI's points the returns the static-scene map
@@ -116,7 +116,7 @@ class Detector {
   void Validate(const Scan& scan, const std::vector<Eigen::Vector3f>& voxels, const Clustering& clusters,
                 const Pose& pose, DetectorOutput& out, ScanCandidates& entry) const;
 
-  DetectorConfig config_;
+  v1::DetectorConfig config_;
   CandidateHistory history_;
   std::optional<int64_t> last_t_ns_;
   std::optional<int64_t> first_t_ns_;

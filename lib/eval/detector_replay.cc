@@ -6,7 +6,7 @@
 namespace uavtrack::eval {
 
 absl::StatusOr<std::vector<DetectorReplay>> ReplayDetectors(
-    const io::RecordedLog& log, const std::vector<detect::DetectorConfig>& configs,
+    const io::RecordedLog& log, const std::vector<v1::DetectorConfig>& configs,
     const ReplayOptions& options) {
   std::vector<detect::Detector> detectors;
   std::vector<DetectionEvaluator> evaluators;

@@ -18,7 +18,7 @@ namespace uavtrack::eval {
 
 // One configuration's result over the whole log.
 struct DetectorReplay {
-  detect::DetectorConfig config;  // as resolved
+  v1::DetectorConfig config;  // as resolved
   std::vector<Detection> detections;
   // Per detection (same order): the target it matched, or kNoTarget; all
   // kNoTarget when the log has no ground truth.
@@ -44,7 +44,7 @@ struct ReplayOptions {
 // order. Fails on the first unreadable scan or rejected input, naming the
 // scan and the configuration.
 absl::StatusOr<std::vector<DetectorReplay>> ReplayDetectors(
-    const io::RecordedLog& log, const std::vector<detect::DetectorConfig>& configs,
+    const io::RecordedLog& log, const std::vector<v1::DetectorConfig>& configs,
     const ReplayOptions& options);
 
 }  // namespace uavtrack::eval

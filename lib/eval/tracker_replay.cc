@@ -8,7 +8,7 @@ namespace uavtrack::eval {
 
 absl::StatusOr<TrackerReplay> ReplayTracker(const std::vector<int64_t>& scan_times,
                                             const std::vector<Detection>& detections,
-                                            const track::TrackerConfig& config) {
+                                            const v1::TrackerConfig& config) {
   for (size_t i = 1; i < scan_times.size(); ++i) {
     if (scan_times[i] <= scan_times[i - 1]) {
       return absl::InvalidArgumentError(absl::StrCat("scan ", i, ": time ", scan_times[i],

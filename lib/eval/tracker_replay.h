@@ -27,7 +27,7 @@ struct TrackerReplay {
 // detection at no scan's time; the tracker's own errors name the scan.
 absl::StatusOr<TrackerReplay> ReplayTracker(const std::vector<int64_t>& scan_times,
                                             const std::vector<Detection>& detections,
-                                            const track::TrackerConfig& config);
+                                            const v1::TrackerConfig& config);
 
 }  // namespace uavtrack::eval
 

@@ -15,7 +15,7 @@
 #include "absl/status/statusor.h"
 #include "lib/experiment/family_run.h"
 #include "lib/sim/scenario_family.h"
-#include "lib/track/tracker_config.h"
+#include "lib/config/tracker_config.h"
 
 namespace uavtrack::experiment {
 
@@ -30,7 +30,7 @@ struct FamilyExperimentOptions {
   std::vector<uint64_t> report_seeds;
   bool paper_scenarios = true;             // the paper's five, seed = the first report seed
   std::vector<NamedDetector> detectors;
-  track::TrackerConfig tracker;
+  v1::TrackerConfig tracker;
   // Every detector's detections are tracked with each of these.
   std::vector<v1::AssociationMethod> associations = {v1::ASSOCIATION_HUNGARIAN, v1::ASSOCIATION_JPDA};
   std::string mocap_dir;

@@ -9,7 +9,7 @@
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
 #include "lib/report/markdown_table.h"
-#include "lib/track/tracker_config.h"
+#include "lib/config/tracker_config.h"
 
 namespace uavtrack::experiment {
 namespace {
@@ -77,7 +77,7 @@ std::string Abbreviation(v1::AssociationMethod method) {
     case v1::ASSOCIATION_JIPDA: return "JI";
     case v1::ASSOCIATION_JIPDA_STAR: return "JI*";
   }
-  return std::string(track::AssociationMethodName(method));
+  return std::string(config::AssociationMethodName(method));
 }
 
 std::string DisplayName(v1::AssociationMethod method) {
@@ -87,7 +87,7 @@ std::string DisplayName(v1::AssociationMethod method) {
     case v1::ASSOCIATION_JIPDA: return "JIPDA";
     case v1::ASSOCIATION_JIPDA_STAR: return "JIPDA*";
   }
-  return std::string(track::AssociationMethodName(method));
+  return std::string(config::AssociationMethodName(method));
 }
 
 // Scores per (group, set, detector) of the scenarios `include` accepts,
@@ -278,7 +278,7 @@ std::string HoverLines(const FamilyExperimentResults& results, const std::string
         ++all;
         absl::StrAppendFormat(&out, "  - %s target %d, %.0f s from %.0f s, %s: %d track id(s), covered %.1f%%%s\n",
                               s.run.name, h.hover.target_id, h.hover.duration_s, h.hover.start_s,
-                              track::AssociationMethodName(t.association), h.track_ids, 100.0 * h.covered,
+                              config::AssociationMethodName(t.association), h.track_ids, 100.0 * h.covered,
                               kept ? "" : " (not held)");
       }
     }
@@ -315,7 +315,7 @@ std::string FamilyRunsCsv(const FamilyExperimentResults& results) {
         if (t.detector != d.detector) continue;
         absl::StrAppendFormat(&csv, "%s,%d,%s,%s,%s,%s,%d,%d,%d,%d,%d,%d,%d,%.6f,%.6f,%d,%d,%d,%.4f,%d\n", s.group,
                               s.seed, SetName(s.set), s.run.name, d.detector,
-                              track::AssociationMethodName(t.association), d.metrics.frames, d.metrics.tp,
+                              config::AssociationMethodName(t.association), d.metrics.frames, d.metrics.tp,
                               d.metrics.fp, d.metrics.visible_targets, d.target_scans_with_return, d.early_scans,
                               d.early_false_positives, t.mot.mota, t.mot.idf1, t.mot.id_switches, t.false_tracks,
                               t.confirmed_tracks, s.run.duration_s / 60.0, d.peak_map_bytes);

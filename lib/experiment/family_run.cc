@@ -80,7 +80,7 @@ absl::Status Track(const FamilyRunOptions& options, const std::vector<int64_t>& 
       FamilyTracking tracking;
       tracking.detector = detection.detector;
       tracking.association = method;
-      track::TrackerConfig config = options.tracker;
+      v1::TrackerConfig config = options.tracker;
       config.set_association(method);
       UAVTRACK_ASSIGN_OR_RETURN(const eval::TrackerReplay replay,
                                 eval::ReplayTracker(scan_times, detection.detections, config));

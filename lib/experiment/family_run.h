@@ -20,7 +20,7 @@
 #include "lib/experiment/scenario_run.h"
 #include "lib/sim/scenario.h"
 #include "lib/sim/scenario_stats.h"
-#include "lib/track/tracker_config.h"
+#include "lib/config/tracker_config.h"
 
 namespace uavtrack::experiment {
 
@@ -36,7 +36,7 @@ struct FamilyRunOptions {
   uint64_t noise_seed = 1;  // of the simulated sensor
   std::vector<NamedDetector> detectors;
   std::vector<v1::AssociationMethod> associations;  // empty: detection only
-  track::TrackerConfig tracker;
+  v1::TrackerConfig tracker;
   eval::DetectionMatchOptions match;
   eval::MotOptions mot;
   // False detections are also counted over the scans of the first

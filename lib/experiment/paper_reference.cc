@@ -4,7 +4,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "lib/core/status_macros.h"
-#include "lib/detect/detector_config.h"
+#include "lib/config/detector_config.h"
 #include "lib/sim/scenario_presets.h"
 
 namespace uavtrack::experiment {
@@ -68,7 +68,7 @@ namespace {
 absl::StatusOr<std::vector<NamedDetector>> Presets(const std::vector<std::string>& names) {
   std::vector<NamedDetector> out;
   for (const std::string& name : names) {
-    UAVTRACK_ASSIGN_OR_RETURN(detect::DetectorConfig config, detect::DetectorPreset(name));
+    UAVTRACK_ASSIGN_OR_RETURN(v1::DetectorConfig config, config::DetectorPreset(name));
     out.push_back({name, std::move(config)});
   }
   return out;
@@ -84,7 +84,7 @@ absl::StatusOr<std::vector<NamedDetector>> MinPtsSweepDetectors() {
   std::vector<NamedDetector> out;
   for (int min_pts = 1; min_pts <= 4; ++min_pts) {
     for (const bool layer3 : {true, false}) {
-      UAVTRACK_ASSIGN_OR_RETURN(detect::DetectorConfig config, detect::DetectorPreset("MR"));
+      UAVTRACK_ASSIGN_OR_RETURN(v1::DetectorConfig config, config::DetectorPreset("MR"));
       config.mutable_clustering()->set_min_pts(min_pts);
       config.mutable_consistency()->set_enabled(layer3);
       out.push_back({absl::StrCat("MR min_pts ", min_pts, " L3 ", layer3 ? "on" : "off"), std::move(config)});

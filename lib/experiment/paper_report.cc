@@ -44,7 +44,7 @@ const eval::DetectorReplay* FindDetection(const ScenarioRun& run, const std::str
 
 const TrackingRun* FindTracking(const ScenarioRun& run, const std::string& detector, const std::string& association) {
   for (const TrackingRun& t : run.tracking) {
-    if (t.detector == detector && association == track::AssociationMethodName(t.association)) return &t;
+    if (t.detector == detector && association == config::AssociationMethodName(t.association)) return &t;
   }
   return nullptr;
 }
@@ -91,7 +91,7 @@ Means OurMeans(const std::vector<ScenarioRun>& runs, const std::string& associat
   for (const ScenarioRun& run : runs) {
     if (std::find(scenarios.begin(), scenarios.end(), run.name) == scenarios.end()) continue;
     for (const TrackingRun& t : run.tracking) {
-      if (association != track::AssociationMethodName(t.association)) continue;
+      if (association != config::AssociationMethodName(t.association)) continue;
       means.Add(t.mot.mota, t.mot.rmse_m, static_cast<double>(t.mot.id_switches));
     }
   }
@@ -387,7 +387,7 @@ std::string FormatTrackerComparison(const ScenarioRun& flight, const std::vector
   if (methods.empty()) return "No tracking runs.\n";
   std::vector<std::string> header = {"scenario", "det"};
   for (v1::AssociationMethod m : methods) {
-    const std::string name(track::AssociationMethodName(m));
+    const std::string name(config::AssociationMethodName(m));
     header.insert(header.end(), {name + " MOTA", name + " IDF1", name + " ID"});
   }
   std::vector<std::vector<std::string>> rows;
@@ -399,7 +399,7 @@ std::string FormatTrackerComparison(const ScenarioRun& flight, const std::vector
     for (const std::string& detector : detectors) {
       std::vector<std::string> row = {PaperName(run->name), detector};
       for (v1::AssociationMethod m : methods) {
-        const TrackingRun* t = FindTracking(*run, detector, std::string(track::AssociationMethodName(m)));
+        const TrackingRun* t = FindTracking(*run, detector, std::string(config::AssociationMethodName(m)));
         if (t == nullptr) {
           row.insert(row.end(), {"-", "-", "-"});
         } else {
@@ -429,7 +429,7 @@ std::string FormatTrackerComparison(const ScenarioRun& flight, const std::vector
       }
       parts.push_back(absl::StrFormat("%s %d", PaperName(run.name), switches));
     }
-    absl::StrAppendFormat(&out, "- %s: identity switches %s; mean MOTA %.3f\n", track::AssociationMethodName(m),
+    absl::StrAppendFormat(&out, "- %s: identity switches %s; mean MOTA %.3f\n", config::AssociationMethodName(m),
                           absl::StrJoin(parts, ", "), n > 0 ? mota / n : 0.0);
   }
   return out;

@@ -35,7 +35,7 @@ absl::Status DetectAndTrack(const ScenarioRunOptions& options, ScenarioRun& run)
   replay.match = options.match;
   replay.sensor_id = "mid360-sim";
   replay.progress = [&](size_t done, size_t total) { Report(options, "detect", done, total); };
-  std::vector<detect::DetectorConfig> configs;
+  std::vector<v1::DetectorConfig> configs;
   for (const NamedDetector& detector : options.detectors) {
     run.detector_names.push_back(detector.name);
     configs.push_back(detector.config);
@@ -50,7 +50,7 @@ absl::Status DetectAndTrack(const ScenarioRunOptions& options, ScenarioRun& run)
       TrackingRun tracking;
       tracking.detector = run.detector_names[d];
       tracking.association = method;
-      track::TrackerConfig config = options.tracker;
+      v1::TrackerConfig config = options.tracker;
       config.set_association(method);
       UAVTRACK_ASSIGN_OR_RETURN(tracking.replay, eval::ReplayTracker(scan_times, detector.detections, config));
       UAVTRACK_ASSIGN_OR_RETURN(tracking.mot, eval::EvaluateMot(run.truth, tracking.replay.tracks, options.mot));

@@ -14,13 +14,13 @@
 
 #include "absl/status/statusor.h"
 #include "lib/core/ground_truth.h"
-#include "lib/detect/detector_config.h"
+#include "lib/config/detector_config.h"
 #include "lib/eval/detector_replay.h"
 #include "lib/eval/mot_metrics.h"
 #include "lib/eval/tracker_replay.h"
 #include "lib/sim/scenario.h"
 #include "lib/sim/scenario_stats.h"
-#include "lib/track/tracker_config.h"
+#include "lib/config/tracker_config.h"
 
 namespace uavtrack::experiment {
 
@@ -28,7 +28,7 @@ namespace uavtrack::experiment {
 // "MR min_pts 1 L3 off" in a sweep).
 struct NamedDetector {
   std::string name;
-  detect::DetectorConfig config;
+  v1::DetectorConfig config;
 };
 
 struct ScenarioRunOptions {
@@ -38,7 +38,7 @@ struct ScenarioRunOptions {
   // Tracker runs: each association method over each detector's detections,
   // with `tracker` otherwise. Empty: detection only.
   std::vector<v1::AssociationMethod> associations;
-  track::TrackerConfig tracker;
+  v1::TrackerConfig tracker;
   eval::DetectionMatchOptions match;
   eval::MotOptions mot;
   // Called with a short phase name ("simulate", "detect", "track") and

@@ -10,6 +10,32 @@
 namespace uavtrack::filter {
 namespace {
 
+// Lifts the eigenvalues of the symmetric `matrix` below the floor to it:
+// the rare repair, on a dynamic-size matrix whatever the size (one
+// eigensolver instantiation instead of one per size; the allocation is
+// paid only when a covariance needs repairing).
+absl::Status Repair(Eigen::Ref<Eigen::MatrixXd> matrix, bool* repaired) {
+  // Keep the eigenvectors and every eigenvalue that is large enough, and
+  // lift the others to the floor: the nearest (in Frobenius norm) matrix
+  // whose spectrum respects the floor. The floor is relative as well as
+  // absolute: next to an eigenvalue of 1e8, rounding in V diag V^T alone is
+  // larger than 1e-9.
+  const Eigen::MatrixXd symmetric = matrix;
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(symmetric);
+  const double floor = std::max(
+      kMinCovarianceEigenvalue,
+      16.0 * Eigen::NumTraits<double>::epsilon() * eigen.eigenvalues().cwiseAbs().maxCoeff());
+  if (eigen.eigenvalues().minCoeff() >= floor) return absl::OkStatus();  // marginal LLT
+  const Eigen::VectorXd clamped = eigen.eigenvalues().cwiseMax(floor);
+  const Eigen::MatrixXd rebuilt = eigen.eigenvectors() * clamped.asDiagonal() * eigen.eigenvectors().transpose();
+  matrix = 0.5 * (rebuilt + rebuilt.transpose());
+  if (repaired != nullptr) *repaired = true;
+  if (Eigen::LLT<Eigen::MatrixXd>(Eigen::MatrixXd(matrix)).info() != Eigen::Success) {
+    return absl::InvalidArgumentError("covariance could not be repaired to positive definite");
+  }
+  return absl::OkStatus();
+}
+
 // Conditions a square matrix of type M (fixed-size for the filter's 3x3 and
 // 6x6, so that the hot path allocates nothing; dynamic otherwise).
 template <typename M>
@@ -22,25 +48,7 @@ absl::Status Condition(Eigen::Ref<Eigen::MatrixXd> matrix, bool* repaired) {
   // than an eigen-decomposition, which the common (healthy) case never needs.
   const M shifted = symmetric - kMinCovarianceEigenvalue * M::Identity(symmetric.rows(), symmetric.cols());
   if (Eigen::LLT<M>(shifted).info() == Eigen::Success) return absl::OkStatus();
-
-  // Indefinite or nearly singular: keep the eigenvectors and every eigenvalue
-  // that is large enough, and lift the others to the floor. This is the
-  // nearest (in Frobenius norm) matrix whose spectrum respects the floor.
-  // The floor is relative as well as absolute: next to an eigenvalue of 1e8,
-  // rounding in V diag V^T alone is larger than 1e-9.
-  const Eigen::SelfAdjointEigenSolver<M> eigen(symmetric);
-  const double floor = std::max(
-      kMinCovarianceEigenvalue,
-      16.0 * Eigen::NumTraits<double>::epsilon() * eigen.eigenvalues().cwiseAbs().maxCoeff());
-  if (eigen.eigenvalues().minCoeff() >= floor) return absl::OkStatus();  // marginal LLT
-  const auto clamped = eigen.eigenvalues().cwiseMax(floor).eval();
-  const M rebuilt = eigen.eigenvectors() * clamped.asDiagonal() * eigen.eigenvectors().transpose();
-  matrix = 0.5 * (rebuilt + rebuilt.transpose());
-  if (repaired != nullptr) *repaired = true;
-  if (Eigen::LLT<M>(M(matrix)).info() != Eigen::Success) {
-    return absl::InvalidArgumentError("covariance could not be repaired to positive definite");
-  }
-  return absl::OkStatus();
+  return Repair(matrix, repaired);
 }
 
 }  // namespace

@@ -4,10 +4,6 @@
 #include <filesystem>
 #include <fstream>
 
-#include <pcl/PCLPointCloud2.h>
-#include <pcl/io/lzf.h>
-#include <pcl/io/pcd_io.h>
-
 #include "absl/strings/ascii.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
@@ -16,8 +12,6 @@
 
 namespace uavtrack::io {
 namespace {
-
-using pcl::PCLPointField;
 
 // Written rows copy a LidarPoint as the four float32 fields x y z intensity.
 static_assert(sizeof(LidarPoint) == 4 * sizeof(float));
@@ -146,6 +140,38 @@ bool ParseAsciiValue(absl::string_view text, const PcdField& field, uint8_t* out
   return true;
 }
 
+// LZF decompression (Marc Lehmann's liblzf format, which PCL writes for
+// binary_compressed): a control byte c < 32 copies the next c + 1 bytes; any
+// other is a back reference of length (c >> 5) + 2 (+ the next byte when
+// c >> 5 is 7) at distance ((c & 31) << 8) + the next byte + 1. Returns the
+// bytes written, or 0 for input that does not decode into exactly `out`.
+size_t LzfDecompress(absl::string_view in, uint8_t* out, size_t out_size) {
+  size_t i = 0, o = 0;
+  while (i < in.size()) {
+    const unsigned c = static_cast<uint8_t>(in[i++]);
+    if (c < 32) {
+      const size_t run = c + 1;
+      if (run > in.size() - i || run > out_size - o) return 0;
+      std::memcpy(out + o, in.data() + i, run);
+      i += run;
+      o += run;
+      continue;
+    }
+    size_t length = c >> 5;
+    if (length == 7) {
+      if (i >= in.size()) return 0;
+      length += static_cast<uint8_t>(in[i++]);
+    }
+    length += 2;
+    if (i >= in.size()) return 0;
+    const size_t distance = ((c & 31u) << 8) + static_cast<uint8_t>(in[i++]) + 1;
+    if (distance > o || length > out_size - o) return 0;
+    // Byte by byte: a reference may overlap what it writes (a run).
+    for (size_t k = 0; k < length; ++k, ++o) out[o] = out[o - distance];
+  }
+  return o;
+}
+
 // The points as rows of point_step bytes, whatever the file's encoding.
 absl::StatusOr<std::vector<uint8_t>> DecodeBody(absl::string_view body, const PcdHeader& h) {
   const size_t step = static_cast<size_t>(h.point_step);
@@ -169,8 +195,7 @@ absl::StatusOr<std::vector<uint8_t>> DecodeBody(absl::string_view body, const Pc
       }
       if (compressed > body.size() - 8) return absl::InvalidArgumentError("truncated compressed data");
       std::vector<uint8_t> fields_major(rows_bytes);
-      const unsigned int got = pcl::lzfDecompress(body.data() + 8, compressed, fields_major.data(),
-                                                  static_cast<unsigned int>(rows_bytes));
+      const size_t got = LzfDecompress(body.substr(8, compressed), fields_major.data(), rows_bytes);
       if (got != rows_bytes) return absl::InvalidArgumentError("corrupt compressed data");
       rows.resize(rows_bytes);
       size_t block = 0;
@@ -308,41 +333,26 @@ absl::Status WritePcdFile(const std::string& path, const Scan& scan) {
     return absl::InvalidArgumentError(absl::StrCat(
         path, ": ", scan.time_offset_ns.size(), " time offsets for ", scan.points.size(), " points"));
   }
-  pcl::PCLPointCloud2 cloud;
-  uint32_t offset = 0;
-  auto add_field = [&](const char* name, uint8_t type) {
-    PCLPointField f;
-    f.name = name;
-    f.offset = offset;
-    f.datatype = type;
-    f.count = 1;
-    cloud.fields.push_back(f);
-    offset += 4;
-  };
-  add_field("x", PCLPointField::FLOAT32);
-  add_field("y", PCLPointField::FLOAT32);
-  add_field("z", PCLPointField::FLOAT32);
-  add_field("intensity", PCLPointField::FLOAT32);
-  if (with_offsets) add_field("offset_time", PCLPointField::UINT32);
-  cloud.point_step = offset;
-  cloud.width = static_cast<uint32_t>(scan.points.size());
-  cloud.height = 1;
-  cloud.row_step = cloud.point_step * cloud.width;
-  cloud.is_dense = false;  // points may be NaN; the detector drops and counts them
-  cloud.data.resize(static_cast<size_t>(cloud.row_step));
-  for (size_t i = 0; i < scan.points.size(); ++i) {
-    uint8_t* row = cloud.data.data() + i * cloud.point_step;
-    std::memcpy(row, &scan.points[i], 4 * sizeof(float));
+  // PCL's own header for these fields (pcl::PCDWriter::generateHeader).
+  const size_t n = scan.points.size();
+  std::string bytes = absl::StrCat("# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\n",
+                                   with_offsets ? "FIELDS x y z intensity offset_time\nSIZE 4 4 4 4 4\n"
+                                                  "TYPE F F F F U\nCOUNT 1 1 1 1 1\n"
+                                                : "FIELDS x y z intensity\nSIZE 4 4 4 4\nTYPE F F F F\n"
+                                                  "COUNT 1 1 1 1\n",
+                                   "WIDTH ", n, "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS ", n, "\nDATA binary\n");
+  const size_t step = with_offsets ? 5 * 4 : 4 * 4;
+  const size_t header = bytes.size();
+  bytes.resize(header + n * step);
+  for (size_t i = 0; i < n; ++i) {
+    char* row = bytes.data() + header + i * step;
+    std::memcpy(row, &scan.points[i], 4 * sizeof(float));  // little-endian hosts only, as PCL
     if (with_offsets) std::memcpy(row + 16, &scan.time_offset_ns[i], sizeof(uint32_t));
   }
-  pcl::PCDWriter writer;
-  int result = -1;
-  try {
-    result = writer.writeBinary(path, cloud);
-  } catch (const std::exception& e) {
-    return absl::PermissionDeniedError(absl::StrCat(path, ": cannot write: ", e.what()));
-  }
-  if (result != 0) return absl::PermissionDeniedError(absl::StrCat(path, ": cannot write"));
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  out.close();
+  if (!out) return absl::PermissionDeniedError(absl::StrCat(path, ": cannot write"));
   return absl::OkStatus();
 }
 

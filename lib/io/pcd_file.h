@@ -6,9 +6,11 @@
 // name Livox's driver uses); each with COUNT 1 and any PCD scalar type (the
 // value is converted); other fields are skipped. Written files are binary
 // with x y z intensity as float32 and, when the scan has time offsets,
-// offset_time as uint32, by PCL. Reading is our own, header and body checked
-// value by value: PCL 1.13's reader crashes on malformed headers and reads
-// malformed ascii bodies as zeros.
+// offset_time as uint32, with PCL's header. Both directions are our own,
+// so that the clients that replay logs link no PCL; the tests check them
+// against PCL's reader and writer. Reading checks header and body value by
+// value: PCL 1.13's reader crashes on malformed headers and reads malformed
+// ascii bodies as zeros.
 #ifndef UAVTRACK_IO_PCD_FILE_H_
 #define UAVTRACK_IO_PCD_FILE_H_
 

@@ -10,8 +10,8 @@
 
 namespace uavtrack::session {
 
-absl::StatusOr<std::unique_ptr<PerceptionSession>> PerceptionSession::Create(const detect::DetectorConfig& detector,
-                                                                             const track::TrackerConfig& tracker,
+absl::StatusOr<std::unique_ptr<PerceptionSession>> PerceptionSession::Create(const v1::DetectorConfig& detector,
+                                                                             const v1::TrackerConfig& tracker,
                                                                              const SessionOptions& options) {
   if (options.reorder_window_ns < 0 || options.reorder_window_ns > SessionOptions::kMaxReorderWindowNs) {
     return absl::InvalidArgumentError(absl::StrCat("reorder_window_ns = ", options.reorder_window_ns,
@@ -40,7 +40,7 @@ absl::StatusOr<std::unique_ptr<PerceptionSession>> PerceptionSession::Create(con
     return absl::InvalidArgumentError(
         absl::StrCat("max_points_per_scan = ", options.max_points_per_scan, ": must be >= 1"));
   }
-  UAVTRACK_ASSIGN_OR_RETURN(detect::DetectorConfig resolved, detect::ResolveDetectorConfig(detector));
+  UAVTRACK_ASSIGN_OR_RETURN(v1::DetectorConfig resolved, config::ResolveDetectorConfig(detector));
   // A first detector proves the config usable before any scan arrives.
   UAVTRACK_RETURN_IF_ERROR(detect::Detector::Create(resolved).status());
   UAVTRACK_ASSIGN_OR_RETURN(std::unique_ptr<track::Tracker> made, track::Tracker::Create(tracker));

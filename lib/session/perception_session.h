@@ -22,10 +22,10 @@
 #include "lib/core/scan.h"
 #include "lib/core/track_estimate.h"
 #include "lib/detect/detector.h"
-#include "lib/detect/detector_config.h"
+#include "lib/config/detector_config.h"
 #include "lib/session/reorder_buffer.h"
 #include "lib/track/tracker.h"
-#include "lib/track/tracker_config.h"
+#include "lib/config/tracker_config.h"
 
 namespace uavtrack::session {
 
@@ -80,8 +80,8 @@ class PerceptionSession {
   // naming the field); InvalidArgument for negative or zero options, a
   // reorder window over kMaxReorderWindowNs, more expected sensors than
   // max_sensors_per_session or one named twice.
-  static absl::StatusOr<std::unique_ptr<PerceptionSession>> Create(const detect::DetectorConfig& detector,
-                                                                   const track::TrackerConfig& tracker,
+  static absl::StatusOr<std::unique_ptr<PerceptionSession>> Create(const v1::DetectorConfig& detector,
+                                                                   const v1::TrackerConfig& tracker,
                                                                    const SessionOptions& options = {});
 
   // Accepts one scan (scan.sensor_id names the sensor, empty is a name too)
@@ -104,13 +104,13 @@ class PerceptionSession {
   absl::StatusOr<std::vector<PerceptionFrame>> Flush();
 
   const SessionStats& stats() const { return stats_; }
-  const detect::DetectorConfig& detector_config() const { return detector_config_; }
-  const track::TrackerConfig& tracker_config() const { return tracker_config_; }
+  const v1::DetectorConfig& detector_config() const { return detector_config_; }
+  const v1::TrackerConfig& tracker_config() const { return tracker_config_; }
   const SessionOptions& options() const { return options_; }
 
  private:
-  PerceptionSession(detect::DetectorConfig detector, std::unique_ptr<track::Tracker> tracker,
-                    track::TrackerConfig tracker_config, const SessionOptions& options)
+  PerceptionSession(v1::DetectorConfig detector, std::unique_ptr<track::Tracker> tracker,
+                    v1::TrackerConfig tracker_config, const SessionOptions& options)
       : detector_config_(std::move(detector)),
         tracker_config_(std::move(tracker_config)),
         options_(options),
@@ -122,8 +122,8 @@ class PerceptionSession {
   // Marks the session failed with `what`, and returns the error.
   absl::Status Fail(const std::string& what);
 
-  detect::DetectorConfig detector_config_;
-  track::TrackerConfig tracker_config_;
+  v1::DetectorConfig detector_config_;
+  v1::TrackerConfig tracker_config_;
   SessionOptions options_;
   std::unique_ptr<track::Tracker> tracker_;
   std::map<std::string, detect::Detector> detectors_;

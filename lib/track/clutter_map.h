@@ -30,7 +30,7 @@ namespace uavtrack::track {
 
 class ClutterMap {
  public:
-  // `config` must be valid (ValidateTrackerConfig).
+  // `config` must be valid (config::ValidateTrackerConfig).
   explicit ClutterMap(const v1::JipdaConfig& config);
 
   // lambda at `position` (per m^3 per step) from the steps counted so far.

@@ -9,6 +9,8 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
+#include "lib/track/imm_parameters.h"
+
 namespace uavtrack::track {
 namespace {
 
@@ -25,10 +27,10 @@ double GaussianLogDensity(const Eigen::Vector3d& y, const Eigen::Matrix3d& s_inv
 
 }  // namespace
 
-Hypothesiser::Hypothesiser(const TrackerConfig& config)
+Hypothesiser::Hypothesiser(const v1::TrackerConfig& config)
     : config_(config),
-      gate_(ChiSquare3Quantile(config.gating().gate_probability())),
-      dormant_gate_(ChiSquare3Quantile(config.gating().dormant_gate_probability())),
+      gate_(config::ChiSquare3Quantile(config.gating().gate_probability())),
+      dormant_gate_(config::ChiSquare3Quantile(config.gating().dormant_gate_probability())),
       measurement_noise_(ImmParametersFromConfig(config).measurement_noise) {}
 
 Eigen::Matrix3d Hypothesiser::FloorCovariance(const Eigen::Matrix3d& s, double floor_sigma) {

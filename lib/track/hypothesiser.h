@@ -26,14 +26,14 @@
 #include "lib/filter/imm_filter.h"
 #include "lib/track/hypothesis.h"
 #include "lib/track/track.h"
-#include "lib/track/tracker_config.h"
+#include "lib/config/tracker_config.h"
 
 namespace uavtrack::track {
 
 class Hypothesiser {
  public:
   // `config` must be valid.
-  explicit Hypothesiser(const TrackerConfig& config);
+  explicit Hypothesiser(const v1::TrackerConfig& config);
 
   // Live tracks: tracks[k] predicted to t_ns as predictions[k].
   HypothesisTable Gate(int64_t t_ns, absl::Span<const Track* const> tracks,
@@ -54,7 +54,7 @@ class Hypothesiser {
   static Eigen::Matrix3d FloorCovariance(const Eigen::Matrix3d& s, double floor_sigma);
 
  private:
-  TrackerConfig config_;
+  v1::TrackerConfig config_;
   double gate_;
   double dormant_gate_;
   Eigen::Matrix3d measurement_noise_;

@@ -21,7 +21,7 @@ namespace uavtrack::track {
 
 class RangeDetectionProbability {
  public:
-  // `config` must be valid (ValidateTrackerConfig).
+  // `config` must be valid (config::ValidateTrackerConfig).
   explicit RangeDetectionProbability(const v1::JipdaConfig& config);
 
   // P_D at `range_m` (>= 0; beyond max_range the last bin), clamped to

@@ -1,8 +1,10 @@
 #include "lib/track/track_initiator.h"
 
+#include "lib/track/imm_parameters.h"
+
 namespace uavtrack::track {
 
-TrackInitiator::TrackInitiator(const TrackerConfig& config) : config_(config) {}
+TrackInitiator::TrackInitiator(const v1::TrackerConfig& config) : config_(config) {}
 
 filter::ImmState TrackInitiator::StartState(const Eigen::Vector3d& position) const {
   const double sp = config_.motion().measurement_sigma();

@@ -14,7 +14,7 @@
 #include "lib/core/detection.h"
 #include "lib/filter/gaussian_state.h"
 #include "lib/track/track.h"
-#include "lib/track/tracker_config.h"
+#include "lib/config/tracker_config.h"
 
 namespace uavtrack::track {
 
@@ -26,7 +26,7 @@ struct InitiationResult {
 class TrackInitiator {
  public:
   // `config` must be valid.
-  explicit TrackInitiator(const TrackerConfig& config);
+  explicit TrackInitiator(const v1::TrackerConfig& config);
 
   // Considers `candidates` (indices into `detections`) in order. New tracks
   // get ids *next_id, *next_id + 1, ... and at most `capacity` are started.
@@ -40,7 +40,7 @@ class TrackInitiator {
   filter::ImmState StartState(const Eigen::Vector3d& position) const;
 
  private:
-  TrackerConfig config_;
+  v1::TrackerConfig config_;
 };
 
 }  // namespace uavtrack::track

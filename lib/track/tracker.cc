@@ -6,6 +6,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "lib/core/status_macros.h"
+#include "lib/track/imm_parameters.h"
 #include "lib/track/track_existence.h"
 #include "lib/track/track_lifecycle.h"
 
@@ -61,20 +62,20 @@ absl::Status AsInternal(const absl::Status& status) {
 
 }  // namespace
 
-absl::StatusOr<std::unique_ptr<Tracker>> Tracker::Create(const TrackerConfig& config) {
-  UAVTRACK_RETURN_IF_ERROR(ValidateTrackerConfig(config));
+absl::StatusOr<std::unique_ptr<Tracker>> Tracker::Create(const v1::TrackerConfig& config) {
+  UAVTRACK_RETURN_IF_ERROR(config::ValidateTrackerConfig(config));
   UAVTRACK_RETURN_IF_ERROR(filter::ValidateImmParameters(ImmParametersFromConfig(config)));
   return std::unique_ptr<Tracker>(new Tracker(config));
 }
 
-Tracker::Tracker(const TrackerConfig& config)
+Tracker::Tracker(const v1::TrackerConfig& config)
     : config_(config),
       imm_(ImmParametersFromConfig(config)),
       hypothesiser_(config),
       associator_(MakeDataAssociator(config)),
       resurrector_(config.hungarian()),
       initiator_(config),
-      confident_gate_(ChiSquare3Quantile(config.management().confident_gate_probability())),
+      confident_gate_(config::ChiSquare3Quantile(config.management().confident_gate_probability())),
       by_existence_(config.association() == v1::ASSOCIATION_JIPDA ||
                     config.association() == v1::ASSOCIATION_JIPDA_STAR),
       detection_probability_(config.jipda()),

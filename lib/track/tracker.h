@@ -41,7 +41,7 @@
 #include "lib/track/track.h"
 #include "lib/track/track_initiator.h"
 #include "lib/track/track_lifecycle.h"
-#include "lib/track/tracker_config.h"
+#include "lib/config/tracker_config.h"
 
 namespace uavtrack::track {
 
@@ -65,8 +65,8 @@ struct TrackerStats {
 
 class Tracker {
  public:
-  // InvalidArgument for an invalid config (ValidateTrackerConfig).
-  static absl::StatusOr<std::unique_ptr<Tracker>> Create(const TrackerConfig& config);
+  // InvalidArgument for an invalid config (config::ValidateTrackerConfig).
+  static absl::StatusOr<std::unique_ptr<Tracker>> Create(const v1::TrackerConfig& config);
 
   // Advances to t_ns with that step's detections (their position_global;
   // their own t_ns is not used) and returns every live track (tentative,
@@ -81,7 +81,7 @@ class Tracker {
                                                   absl::Span<const Detection> detections);
 
   const TrackerStats& stats() const { return stats_; }
-  const TrackerConfig& config() const { return config_; }
+  const v1::TrackerConfig& config() const { return config_; }
   // What JIPDA has learned (unused, at their priors, for the others).
   const RangeDetectionProbability& detection_probability() const { return detection_probability_; }
   const ClutterMap& clutter_map() const { return clutter_map_; }
@@ -91,7 +91,7 @@ class Tracker {
   // as it was; Commit makes it the tracker's state.
   struct StepWork;
 
-  explicit Tracker(const TrackerConfig& config);
+  explicit Tracker(const v1::TrackerConfig& config);
 
   absl::Status CheckStep(int64_t t_ns, size_t detections) const;
   void Expire(StepWork& work) const;
@@ -107,7 +107,7 @@ class Tracker {
 
   TrackEstimate Estimate(const Track& track, int64_t t_ns) const;
 
-  TrackerConfig config_;
+  v1::TrackerConfig config_;
   filter::ImmParameters imm_;
   Hypothesiser hypothesiser_;
   std::unique_ptr<DataAssociator> associator_;

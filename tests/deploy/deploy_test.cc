@@ -33,8 +33,8 @@
 #include "absl/time/time.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "lib/detect/detector_config.h"
-#include "lib/track/tracker_config.h"
+#include "lib/config/detector_config.h"
+#include "lib/config/tracker_config.h"
 #include "tests/deploy/yaml_subset.h"
 #include "tests/testing/child_process.h"
 #include "tests/testing/test_certificates.h"
@@ -628,10 +628,10 @@ TEST(ManifestTest, ConfigMapHoldsADetectorAndATrackerConfigThatLoad) {
   ASSERT_NE(data->Get("tracker.textproto"), nullptr);
   std::ofstream(dir + "/detector.textproto") << data->Get("detector.textproto")->scalar;
   std::ofstream(dir + "/tracker.textproto") << data->Get("tracker.textproto")->scalar;
-  absl::StatusOr<detect::DetectorConfig> detector = detect::LoadDetectorConfig(dir + "/detector.textproto");
+  absl::StatusOr<v1::DetectorConfig> detector = config::LoadDetectorConfig(dir + "/detector.textproto");
   ASSERT_TRUE(detector.ok()) << detector.status();
   EXPECT_EQ(detector->preset(), "S1");
-  absl::StatusOr<track::TrackerConfig> tracker = track::LoadTrackerConfig(dir + "/tracker.textproto");
+  absl::StatusOr<v1::TrackerConfig> tracker = config::LoadTrackerConfig(dir + "/tracker.textproto");
   ASSERT_TRUE(tracker.ok()) << tracker.status();
   EXPECT_EQ(tracker->association(), v1::ASSOCIATION_JPDA);
 }

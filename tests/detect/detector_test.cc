@@ -36,8 +36,8 @@ Pose At(double x, double y, double z) {
   return p;
 }
 
-Detector MakeDetector(const std::string& preset, void (*tweak)(DetectorConfig*) = nullptr) {
-  DetectorConfig c;
+Detector MakeDetector(const std::string& preset, void (*tweak)(v1::DetectorConfig*) = nullptr) {
+  v1::DetectorConfig c;
   c.set_preset(preset);
   if (tweak) tweak(&c);
   auto d = Detector::Create(c);
@@ -113,7 +113,7 @@ TEST(DetectorTest, ConsistencyLayerNeedsMOfTheLastKScans) {
 }
 
 TEST(DetectorTest, IsolatedReturnsDoNotSurviveTheConsistencyLayer) {
-  DetectorConfig c;
+  v1::DetectorConfig c;
   c.set_preset("S1");  // min_pts 1: every isolated return is a cluster
   auto d = Detector::Create(c);
   ASSERT_TRUE(d.ok());
@@ -207,8 +207,8 @@ TEST(DetectorTest, ARejectedScanLeavesTheStateUntouched) {
   // Two detectors see the same good scans; one also gets a rejected scan of
   // every kind in between. Their outputs must stay identical (Layers 2 and 3
   // remember, and so does the last accepted time).
-  Detector clean = MakeDetector("MR", [](DetectorConfig* c) { c->set_max_points(5000); });
-  Detector bothered = MakeDetector("MR", [](DetectorConfig* c) { c->set_max_points(5000); });
+  Detector clean = MakeDetector("MR", [](v1::DetectorConfig* c) { c->set_max_points(5000); });
+  Detector bothered = MakeDetector("MR", [](v1::DetectorConfig* c) { c->set_max_points(5000); });
   Pose bad = At(0, 0, 0);
   bad.orientation = Eigen::Quaterniond(0, 0, 0, 0);
   for (int k = 0; k < 6; ++k) {
@@ -238,7 +238,7 @@ TEST(DetectorTest, ARejectedScanLeavesTheStateUntouched) {
 }
 
 TEST(DetectorTest, CreateRejectsInvalidConfigs) {
-  DetectorConfig c;
+  v1::DetectorConfig c;
   c.mutable_clustering()->set_voxel_size(-1);
   auto d = Detector::Create(c);
   EXPECT_EQ(d.status().code(), absl::StatusCode::kInvalidArgument);
@@ -246,7 +246,7 @@ TEST(DetectorTest, CreateRejectsInvalidConfigs) {
 }
 
 TEST(DetectorTest, PerPointEpsModeRuns) {
-  Detector d = MakeDetector("C", [](DetectorConfig* c) {
+  Detector d = MakeDetector("C", [](v1::DetectorConfig* c) {
     c->mutable_clustering()->set_eps_mode(v1::EPS_PER_POINT_RANGE);
   });
   auto out = d.Process(MakeScan(kScanNs, {25, 3, 2}), At(0, 0, 30));
@@ -282,7 +282,7 @@ TEST(DetectorTest, EveryClusterIsReportedWithItsVerdict) {
   ASSERT_EQ(out->detections.size(), 1u);
   EXPECT_NEAR(out->detections[0].position_sensor.x(), 15.1, 0.03);
   // Without the clearance check (the paper's Layer 1), the fragment passes.
-  Detector paper = MakeDetector("O", [](DetectorConfig* c) { c->mutable_geometry()->set_clearance(0); });
+  Detector paper = MakeDetector("O", [](v1::DetectorConfig* c) { c->mutable_geometry()->set_clearance(0); });
   EXPECT_EQ(paper.Process(s, At(0, 0, 30))->detections.size(), 2u);
 }
 
@@ -329,7 +329,7 @@ int CountVerdict(const DetectorOutput& out, Verdict verdict) {
 }
 
 TEST(DetectorTest, WithTheStaticSceneModelASingleReturnInFreeAirIsADetectionAfterTheWarmUp) {
-  Detector d = MakeDetector(kDefaultPreset);
+  Detector d = MakeDetector(config::kDefaultPreset);
   std::mt19937_64 rng(11);
   const Pose pose = At(0, 0, 0);
   int warmup = 0;
@@ -356,7 +356,7 @@ TEST(DetectorTest, WithTheStaticSceneModelASingleReturnInFreeAirIsADetectionAfte
 }
 
 TEST(DetectorTest, WithTheStaticSceneModelWhatStandsOnTheGroundIsNotADetection) {
-  Detector d = MakeDetector(kDefaultPreset);
+  Detector d = MakeDetector(config::kDefaultPreset);
   std::mt19937_64 rng(12);
   int grounded = 0, detections = 0;
   for (int k = 1; k <= 80; ++k) {
@@ -373,7 +373,7 @@ TEST(DetectorTest, WithTheStaticSceneModelWhatStandsOnTheGroundIsNotADetection) 
 }
 
 TEST(DetectorTest, WithTheStaticSceneModelStructureJustUncoveredIsHidden) {
-  Detector d = MakeDetector(kDefaultPreset);
+  Detector d = MakeDetector(config::kDefaultPreset);
   std::mt19937_64 rng(13);
   std::uniform_real_distribution<float> u(0.0f, 1.0f);
   int hidden = 0, accepted_behind = 0, accepted_open = 0;

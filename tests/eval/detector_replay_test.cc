@@ -48,8 +48,8 @@ TEST(DetectorReplayTest, EqualsADirectDetectorRunOnTheSameScans) {
   ASSERT_THAT(log, IsOk());
   ReplayOptions options;
   options.sensor_id = "mid360-sim";
-  std::vector<detect::DetectorConfig> configs = {detect::DetectorPreset("S1").value(),
-                                                 detect::DetectorPreset("O").value()};
+  std::vector<v1::DetectorConfig> configs = {config::DetectorPreset("S1").value(),
+                                                 config::DetectorPreset("O").value()};
   auto replay = ReplayDetectors(*log, configs, options);
   ASSERT_THAT(replay, IsOk());
   ASSERT_EQ(replay->size(), 2u);
@@ -84,7 +84,7 @@ TEST(DetectorReplayTest, MetricsAccountForEveryVisibleTargetAndDetection) {
     EXPECT_EQ(all, 60u);
     progress.push_back(done);
   };
-  auto replay = ReplayDetectors(*log, {detect::DetectorPreset("S1").value()}, options);
+  auto replay = ReplayDetectors(*log, {config::DetectorPreset("S1").value()}, options);
   ASSERT_THAT(replay, IsOk());
   const DetectorReplay& r = (*replay)[0];
   int64_t visible = 0;
@@ -118,7 +118,7 @@ TEST(DetectorReplayTest, ScansWithoutTruthRowsAreNotScored) {
   auto full = io::RecordedLog::Open(flight.log_dir);
   ASSERT_THAT(half, IsOk());
   ASSERT_THAT(full, IsOk());
-  const auto s1 = std::vector<detect::DetectorConfig>{detect::DetectorPreset("S1").value()};
+  const auto s1 = std::vector<v1::DetectorConfig>{config::DetectorPreset("S1").value()};
   const DetectorReplay h = ReplayDetectors(*half, s1, {}).value()[0];
   const DetectorReplay f = ReplayDetectors(*full, s1, {}).value()[0];
   EXPECT_EQ(h.unscored_scans, 30);
@@ -140,7 +140,7 @@ TEST(DetectorReplayTest, AnInvalidConfigFailsBeforeAnyScanIsRead) {
   const ShortFlight& flight = Flight();
   auto log = io::RecordedLog::Open(flight.log_dir);
   ASSERT_THAT(log, IsOk());
-  detect::DetectorConfig bad;
+  v1::DetectorConfig bad;
   bad.mutable_clustering()->set_eps0(-1);
   EXPECT_THAT(ReplayDetectors(*log, {bad}, {}),
               testing_util::StatusIs(absl::StatusCode::kInvalidArgument, "clustering.eps0"));

@@ -25,7 +25,7 @@ TEST(TrackerReplayTest, OneStepPerScanIncludingEmptyOnes) {
   const std::vector<int64_t> scans = {0, 100, 200, 300};
   // Scan 200 has no detection: a miss, not a skipped step.
   const std::vector<Detection> detections = {At(0, 10), At(100, 10), At(300, 10)};
-  absl::StatusOr<TrackerReplay> replay = ReplayTracker(scans, detections, track::TrackerConfig());
+  absl::StatusOr<TrackerReplay> replay = ReplayTracker(scans, detections, v1::TrackerConfig());
   ASSERT_THAT(replay, IsOk());
   ASSERT_EQ(replay->tracks.size(), 4u);
   EXPECT_EQ(replay->tracks[2].t_ns, 200);
@@ -35,7 +35,7 @@ TEST(TrackerReplayTest, OneStepPerScanIncludingEmptyOnes) {
   EXPECT_EQ(replay->stats.steps, 4);
 
   // The same as stepping a tracker by hand.
-  auto tracker = *track::Tracker::Create(track::TrackerConfig());
+  auto tracker = *track::Tracker::Create(v1::TrackerConfig());
   std::vector<TrackEstimate> manual;
   for (int64_t t : scans) {
     std::vector<Detection> now;
@@ -53,7 +53,7 @@ TEST(TrackerReplayTest, OneStepPerScanIncludingEmptyOnes) {
 }
 
 TEST(TrackerReplayTest, RejectsMisalignedInput) {
-  const track::TrackerConfig config;
+  const v1::TrackerConfig config;
   EXPECT_THAT(ReplayTracker({0, 100, 100}, {}, config),
               StatusIs(StatusCode::kInvalidArgument, "scan 2"));
   EXPECT_THAT(ReplayTracker({0, 100}, {At(50, 1)}, config),
@@ -62,7 +62,7 @@ TEST(TrackerReplayTest, RejectsMisalignedInput) {
               StatusIs(StatusCode::kInvalidArgument, "detection 1: time 0 ns is out of time order"));
   EXPECT_THAT(ReplayTracker({0, 100}, {At(200, 1)}, config),
               StatusIs(StatusCode::kInvalidArgument, "after the last scan"));
-  track::TrackerConfig bad;
+  v1::TrackerConfig bad;
   bad.mutable_motion()->set_q_low(0);
   EXPECT_THAT(ReplayTracker({0}, {}, bad), StatusIs(StatusCode::kInvalidArgument, "q_low"));
 }

@@ -3,7 +3,7 @@
 #include <string>
 
 #include "gtest/gtest.h"
-#include "lib/detect/detector_config.h"
+#include "lib/config/detector_config.h"
 #include "lib/sim/scenario_family.h"
 #include "lib/sim/target_path.h"
 
@@ -27,7 +27,7 @@ TEST(FamilyRunTest, ATargetHoveringForSixtySecondsKeepsOneTrackThroughout) {
 
   FamilyRunOptions options;
   options.noise_seed = 3;
-  options.detectors = {{"SM", detect::DetectorPreset(detect::kDefaultPreset).value()}};
+  options.detectors = {{"SM", config::DetectorPreset(config::kDefaultPreset).value()}};
   options.associations = {v1::ASSOCIATION_HUNGARIAN, v1::ASSOCIATION_JPDA};
   const HoverInterval hover{spec.targets[0].id, 30.0, 60.0};
   options.hovers = {hover};

@@ -26,7 +26,7 @@
 #include "absl/strings/strip.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "lib/detect/detector_config.h"
+#include "lib/config/detector_config.h"
 #include "tests/testing/status_matchers.h"
 
 namespace uavtrack::experiment {
@@ -382,10 +382,10 @@ std::vector<std::string> Names(const std::vector<NamedDetector>& detectors) {
   return names;
 }
 
-detect::DetectorConfig Preset(const std::string& name) {
-  absl::StatusOr<detect::DetectorConfig> config = detect::DetectorPreset(name);
+v1::DetectorConfig Preset(const std::string& name) {
+  absl::StatusOr<v1::DetectorConfig> config = config::DetectorPreset(name);
   EXPECT_THAT(config, IsOk()) << name;
-  return config.ok() ? *config : detect::DetectorConfig();
+  return config.ok() ? *config : v1::DetectorConfig();
 }
 
 TEST(PaperReferenceTest, TableIDetectorsAreTheEightPresetsInOrder) {
@@ -408,7 +408,7 @@ TEST(PaperReferenceTest, MinPtsSweepIsMrWithMinPtsAndLayer3Varied) {
   EXPECT_THAT(Names(*detectors),
               ElementsAre("MR min_pts 1 L3 on", "MR min_pts 1 L3 off", "MR min_pts 2 L3 on", "MR min_pts 2 L3 off",
                           "MR min_pts 3 L3 on", "MR min_pts 3 L3 off", "MR min_pts 4 L3 on", "MR min_pts 4 L3 off"));
-  const detect::DetectorConfig mr = Preset("MR");
+  const v1::DetectorConfig mr = Preset("MR");
   ASSERT_TRUE(mr.consistency().enabled());
   ASSERT_EQ(mr.clustering().min_pts(), 2);
   for (size_t i = 0; i < detectors->size(); ++i) {
@@ -416,9 +416,9 @@ TEST(PaperReferenceTest, MinPtsSweepIsMrWithMinPtsAndLayer3Varied) {
     SCOPED_TRACE(d.name);
     EXPECT_EQ(d.config.clustering().min_pts(), static_cast<int>(i / 2) + 1);
     EXPECT_EQ(d.config.consistency().enabled(), i % 2 == 0);
-    EXPECT_THAT(detect::ValidateDetectorConfig(d.config), IsOk());
+    EXPECT_THAT(config::ValidateDetectorConfig(d.config), IsOk());
     // Nothing else differs from MR.
-    detect::DetectorConfig rest = d.config;
+    v1::DetectorConfig rest = d.config;
     rest.mutable_clustering()->set_min_pts(mr.clustering().min_pts());
     rest.mutable_consistency()->set_enabled(mr.consistency().enabled());
     EXPECT_EQ(rest.DebugString(), mr.DebugString());

@@ -68,7 +68,7 @@ TEST(ScenarioRunTest, ShortScenarioRunsEndToEnd) {
     EXPECT_EQ(t.mot.gt, 2 * kScans);
     EXPECT_EQ(t.mot.frames, kScans);
     // The tracker follows at least one target for a good part of 6 s.
-    EXPECT_GT(t.mot.matches, kScans / 2) << t.detector << " " << track::AssociationMethodName(t.association);
+    EXPECT_GT(t.mot.matches, kScans / 2) << t.detector << " " << config::AssociationMethodName(t.association);
     EXPECT_GT(t.mot.mota, 0.0);
     EXPECT_FALSE(t.replay.tracks.empty());
   }

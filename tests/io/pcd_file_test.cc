@@ -1,8 +1,8 @@
 #include "lib/io/pcd_file.h"
 
 #include <cmath>
-#include <fstream>
 #include <cstring>
+#include <fstream>
 #include <limits>
 #include <random>
 
@@ -134,6 +134,57 @@ TEST(PcdFileTest, ReadsAllThreeEncodings) {
     EXPECT_NEAR(read.points[10].x, expected.points[10].x, 1e-6) << path;
     EXPECT_EQ(read.time_offset_ns, expected.time_offset_ns) << path;
   }
+}
+
+// The writer is our own: PCL reads what it writes, field for field and bit
+// for bit.
+TEST(PcdFileTest, PclReadsTheWrittenFileBitForBit) {
+  const std::string dir = testing_util::MakeTempDir();
+  for (const bool offsets : {false, true}) {
+    const Scan scan = SampleScan(offsets);
+    const std::string path = dir + (offsets ? "/with.pcd" : "/without.pcd");
+    ASSERT_TRUE(WritePcdFile(path, scan).ok());
+    pcl::PCLPointCloud2 cloud;
+    ASSERT_EQ(pcl::PCDReader().read(path, cloud), 0);
+    ASSERT_EQ(cloud.width * cloud.height, scan.points.size());
+    ASSERT_EQ(cloud.fields.size(), offsets ? 5u : 4u);
+    for (size_t i = 0; i < scan.points.size(); ++i) {
+      const uint8_t* row = cloud.data.data() + i * cloud.point_step;
+      EXPECT_EQ(std::memcmp(row + cloud.fields[0].offset, &scan.points[i].x, 4), 0) << i;
+      EXPECT_EQ(std::memcmp(row + cloud.fields[1].offset, &scan.points[i].y, 4), 0) << i;
+      EXPECT_EQ(std::memcmp(row + cloud.fields[2].offset, &scan.points[i].z, 4), 0) << i;
+      EXPECT_EQ(std::memcmp(row + cloud.fields[3].offset, &scan.points[i].intensity, 4), 0) << i;
+      if (offsets) EXPECT_EQ(std::memcmp(row + cloud.fields[4].offset, &scan.time_offset_ns[i], 4), 0) << i;
+    }
+  }
+}
+
+// The LZF decoder against PCL's encoder, on data with long runs and
+// repeats (back references of every length and distance) and on noise.
+TEST(PcdFileTest, ReadsWhatPclCompressesBitForBit) {
+  const std::string dir = testing_util::MakeTempDir();
+  Scan scan;
+  uint32_t state = 12345;
+  for (int i = 0; i < 20000; ++i) {
+    state = state * 1664525u + 1013904223u;
+    LidarPoint p;
+    p.x = (i / 700) % 2 == 0 ? 1.5f : static_cast<float>(state >> 8) * 1e-4f;  // runs, then noise
+    p.y = static_cast<float>(i % 37);
+    p.z = static_cast<float>((state >> 4) % 5);
+    p.intensity = static_cast<float>(i % 300);
+    scan.points.push_back(p);
+    scan.time_offset_ns.push_back(static_cast<uint32_t>(i / 10));
+  }
+  const std::string binary = dir + "/b.pcd", compressed = dir + "/c.pcd";
+  ASSERT_TRUE(WritePcdFile(binary, scan).ok());
+  pcl::PCLPointCloud2 cloud;
+  ASSERT_EQ(pcl::PCDReader().read(binary, cloud), 0);
+  ASSERT_EQ(pcl::PCDWriter().writeBinaryCompressed(compressed, cloud), 0);
+  Scan read;
+  ASSERT_TRUE(ReadPcdFile(compressed, &read).ok());
+  ASSERT_EQ(read.points.size(), scan.points.size());
+  EXPECT_EQ(std::memcmp(read.points.data(), scan.points.data(), scan.points.size() * sizeof(LidarPoint)), 0);
+  EXPECT_EQ(read.time_offset_ns, scan.time_offset_ns);
 }
 
 TEST(PcdFileTest, DamagedFilesGiveErrorsNotCrashes) {

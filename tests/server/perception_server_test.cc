@@ -204,7 +204,7 @@ std::vector<v1::TrackFrame> ProcessAll(v1::PerceptionService::Stub& stub, const 
 
 // The library's frames for the same scans.
 std::vector<PerceptionFrame> DirectRun(const std::string& preset, const std::vector<v1::ScanMessage>& scans) {
-  auto direct = session::PerceptionSession::Create(*detect::DetectorPreset(preset), track::TrackerConfig());
+  auto direct = session::PerceptionSession::Create(*config::DetectorPreset(preset), v1::TrackerConfig());
   EXPECT_TRUE(direct.ok());
   std::vector<PerceptionFrame> frames;
   for (const v1::ScanMessage& scan : scans) {
@@ -554,8 +554,8 @@ TEST(PerceptionServerTest, TracksEqualADirectDetectorAndTrackerRunOverARecordedL
   TestServer server;
   ASSERT_NE(server.server(), nullptr);
   const v1::CreateSessionResponse session = server.Create("C_s");
-  auto detector = detect::Detector::Create(*detect::ResolveDetectorConfig(*detect::DetectorPreset("C_s")));
-  auto tracker = track::Tracker::Create(track::TrackerConfig());
+  auto detector = detect::Detector::Create(*config::ResolveDetectorConfig(*config::DetectorPreset("C_s")));
+  auto tracker = track::Tracker::Create(v1::TrackerConfig());
   ASSERT_TRUE(detector.ok() && tracker.ok());
 
   std::vector<v1::ScanMessage> scans;
@@ -658,7 +658,7 @@ TEST(PerceptionServerTest, TwoSensorsOnTwoStreamsAreMergedInTimeOrder) {
   TestServer server;
   ASSERT_NE(server.server(), nullptr);
   v1::CreateSessionRequest create;
-  *create.mutable_config()->mutable_detector() = *detect::DetectorPreset("A_s");
+  *create.mutable_config()->mutable_detector() = *config::DetectorPreset("A_s");
   create.mutable_config()->add_expected_sensors("a");
   create.mutable_config()->add_expected_sensors("b");
   v1::CreateSessionResponse session;
@@ -680,7 +680,7 @@ TEST(PerceptionServerTest, TwoSensorsOnTwoStreamsAreMergedInTimeOrder) {
   }
   session::SessionOptions options;
   options.expected_sensors = {"a", "b"};
-  auto direct = session::PerceptionSession::Create(*detect::DetectorPreset("A_s"), track::TrackerConfig(), options);
+  auto direct = session::PerceptionSession::Create(*config::DetectorPreset("A_s"), v1::TrackerConfig(), options);
   ASSERT_TRUE(direct.ok());
 
   Publisher a(server.stub(), session), b(server.stub(), session);

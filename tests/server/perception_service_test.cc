@@ -14,7 +14,7 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "lib/client/service_client.h"
-#include "lib/detect/detector_config.h"
+#include "lib/config/detector_config.h"
 #include "lib/session/perception_session.h"
 #include "lib/sim/scenario_presets.h"
 #include "lib/wire/frame_codec.h"
@@ -54,7 +54,7 @@ std::vector<sim::SimFrame> Scans(int n) { return SimulatedScans(n); }
 TEST_F(PerceptionServiceTest, ProcessGivesTheLibrarysTracksBitForBit) {
   const v1::CreateSessionResponse created = Create();
   const std::vector<sim::SimFrame> scans = Scans(25);
-  auto direct = session::PerceptionSession::Create(*detect::DetectorPreset("A_s"), track::TrackerConfig());
+  auto direct = session::PerceptionSession::Create(*config::DetectorPreset("A_s"), v1::TrackerConfig());
   ASSERT_TRUE(direct.ok());
 
   grpc::ClientContext context;
@@ -212,7 +212,7 @@ TEST_F(PerceptionServiceTest, RefusedScansNameTheFieldAndLeaveTheSessionAsItWas)
   bad.push_back({"time going back", next, "not later than the previous scan"});
   bad.back().scan.set_t_ns(good[1].t_ns());
 
-  auto direct = session::PerceptionSession::Create(*detect::DetectorPreset("A_s"), track::TrackerConfig());
+  auto direct = session::PerceptionSession::Create(*config::DetectorPreset("A_s"), v1::TrackerConfig());
   ASSERT_TRUE(direct.ok());
   const auto send = [&](const v1::ScanMessage& scan, v1::TrackFrame* frame) {
     grpc::ClientContext context;
@@ -277,7 +277,7 @@ TEST_F(PerceptionServiceTest, SessionsAreLimitedAndClosed) {
 
 TEST_F(PerceptionServiceTest, ABadConfigIsInvalidArgumentNamingTheField) {
   v1::CreateSessionRequest request;
-  *request.mutable_config()->mutable_detector() = *detect::DetectorPreset("A_s");
+  *request.mutable_config()->mutable_detector() = *config::DetectorPreset("A_s");
   request.mutable_config()->mutable_detector()->mutable_clustering()->set_voxel_size(-1);
   v1::CreateSessionResponse response;
   grpc::ClientContext context;

@@ -199,9 +199,9 @@ v1::CreateSessionResponse AsResponse(const client::SessionTicket& ticket) {
   return response;
 }
 
-v1::SessionConfig DetectorConfig() {
+v1::SessionConfig SessionOfPresetA() {
   v1::SessionConfig config;
-  *config.mutable_detector() = *detect::DetectorPreset("A_s");
+  *config.mutable_detector() = *config::DetectorPreset("A_s");
   return config;
 }
 
@@ -212,10 +212,10 @@ TEST(ScaleOutTest, TheEnvironmentSetsTheAdvertisedAddressUnlessTheFlagDoes) {
                std::string(kAdvertiseAddressEnv) + "=" + from_environment);
   ASSERT_TRUE(environment_only.serving());
   ASSERT_TRUE(both.serving());
-  absl::StatusOr<client::SessionTicket> ticket = client::CreateSession(environment_only.stub(), DetectorConfig());
+  absl::StatusOr<client::SessionTicket> ticket = client::CreateSession(environment_only.stub(), SessionOfPresetA());
   ASSERT_TRUE(ticket.ok()) << ticket.status();
   EXPECT_EQ(ticket->owner_address, from_environment);
-  ticket = client::CreateSession(both.stub(), DetectorConfig());
+  ticket = client::CreateSession(both.stub(), SessionOfPresetA());
   ASSERT_TRUE(ticket.ok()) << ticket.status();
   EXPECT_EQ(ticket->owner_address, "uavtrack-1.uavtrack.perception.svc.cluster.local:50051");
 }
@@ -240,7 +240,7 @@ TEST(ScaleOutTest, AClientSentToTheWrongReplicaFollowsTheOwnerItNames) {
   ASSERT_TRUE(b.serving());
   ASSERT_NE(a.address(), b.address());
 
-  absl::StatusOr<client::SessionTicket> ticket = client::CreateSession(a.stub(), DetectorConfig());
+  absl::StatusOr<client::SessionTicket> ticket = client::CreateSession(a.stub(), SessionOfPresetA());
   ASSERT_TRUE(ticket.ok()) << ticket.status();
   EXPECT_EQ(ticket->owner_address, a.address());
   EXPECT_THAT(ticket->session_id, EndsWith("@" + a.address()));

@@ -15,7 +15,7 @@
 
 #include "absl/strings/match.h"
 #include "gtest/gtest.h"
-#include "lib/detect/detector_config.h"
+#include "lib/config/detector_config.h"
 #include "lib/session/perception_session.h"
 #include "lib/sim/scenario_presets.h"
 #include "lib/wire/frame_codec.h"
@@ -52,7 +52,7 @@ class TestServer {
 
   v1::CreateSessionResponse Create(const std::string& preset = "A_s") {
     v1::CreateSessionRequest request;
-    *request.mutable_config()->mutable_detector() = *detect::DetectorPreset(preset);
+    *request.mutable_config()->mutable_detector() = *config::DetectorPreset(preset);
     v1::CreateSessionResponse response;
     grpc::ClientContext context;
     const grpc::Status status = stub_->CreateSession(&context, request, &response);

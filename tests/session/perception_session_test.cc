@@ -41,7 +41,7 @@ const std::vector<sim::SimFrame>& LongFrames() {
   return *frames;
 }
 
-detect::DetectorConfig Preset(const std::string& name) { return *detect::DetectorPreset(name); }
+v1::DetectorConfig Preset(const std::string& name) { return *config::DetectorPreset(name); }
 
 void ExpectSameTracks(const std::vector<TrackEstimate>& a, const std::vector<TrackEstimate>& b) {
   ASSERT_EQ(a.size(), b.size());
@@ -57,10 +57,10 @@ void ExpectSameTracks(const std::vector<TrackEstimate>& a, const std::vector<Tra
 // No logic lives only in the session: its frames are the detector's and the
 // tracker's own outputs, bit for bit.
 TEST(PerceptionSessionTest, OneSensorGivesExactlyTheLibrariesOutputScanByScan) {
-  auto session = PerceptionSession::Create(Preset("A_s"), track::TrackerConfig());
+  auto session = PerceptionSession::Create(Preset("A_s"), v1::TrackerConfig());
   ASSERT_TRUE(session.ok()) << session.status();
-  auto detector = detect::Detector::Create(*detect::ResolveDetectorConfig(Preset("A_s")));
-  auto tracker = track::Tracker::Create(track::TrackerConfig());
+  auto detector = detect::Detector::Create(*config::ResolveDetectorConfig(Preset("A_s")));
+  auto tracker = track::Tracker::Create(v1::TrackerConfig());
   ASSERT_TRUE(detector.ok() && tracker.ok());
   int64_t detections = 0, confirmed = 0;
   for (const sim::SimFrame& f : Frames()) {
@@ -96,10 +96,10 @@ TEST(PerceptionSessionTest, OneSensorGivesExactlyTheLibrariesOutputScanByScan) {
 // preset gives the libraries' outputs bit for bit, and the same scans give
 // the same frames in a second session.
 TEST(PerceptionSessionTest, WithTheStaticSceneModelTwoRunsAndTheLibrariesAgreeBitForBit) {
-  auto first = PerceptionSession::Create(Preset(detect::kDefaultPreset), track::TrackerConfig());
-  auto second = PerceptionSession::Create(Preset(detect::kDefaultPreset), track::TrackerConfig());
-  auto detector = detect::Detector::Create(*detect::ResolveDetectorConfig(Preset(detect::kDefaultPreset)));
-  auto tracker = track::Tracker::Create(track::TrackerConfig());
+  auto first = PerceptionSession::Create(Preset(config::kDefaultPreset), v1::TrackerConfig());
+  auto second = PerceptionSession::Create(Preset(config::kDefaultPreset), v1::TrackerConfig());
+  auto detector = detect::Detector::Create(*config::ResolveDetectorConfig(Preset(config::kDefaultPreset)));
+  auto tracker = track::Tracker::Create(v1::TrackerConfig());
   ASSERT_TRUE(first.ok() && second.ok() && detector.ok() && tracker.ok());
   ASSERT_NE(detector->static_map(), nullptr);
   int64_t detections = 0, confirmed = 0;
@@ -132,7 +132,7 @@ TEST(PerceptionSessionTest, WithTheStaticSceneModelTwoRunsAndTheLibrariesAgreeBi
 TEST(PerceptionSessionTest, TwoSensorsAtOneInstantShareATrackerStep) {
   SessionOptions options;
   options.expected_sensors = {"uav-a", "uav-b"};
-  auto session = PerceptionSession::Create(Preset("B_s"), track::TrackerConfig(), options);
+  auto session = PerceptionSession::Create(Preset("B_s"), v1::TrackerConfig(), options);
   ASSERT_TRUE(session.ok());
   for (size_t k = 0; k < 10; ++k) {
     Scan a = Frames()[k].scan;
@@ -156,8 +156,8 @@ TEST(PerceptionSessionTest, TwoSensorsAtOneInstantShareATrackerStep) {
 }
 
 TEST(PerceptionSessionTest, RejectedScansChangeNothing) {
-  auto clean = PerceptionSession::Create(Preset("A_s"), track::TrackerConfig());
-  auto noisy = PerceptionSession::Create(Preset("A_s"), track::TrackerConfig());
+  auto clean = PerceptionSession::Create(Preset("A_s"), v1::TrackerConfig());
+  auto noisy = PerceptionSession::Create(Preset("A_s"), v1::TrackerConfig());
   ASSERT_TRUE(clean.ok() && noisy.ok());
   for (size_t k = 0; k < 20; ++k) {
     const sim::SimFrame& f = Frames()[k];
@@ -192,7 +192,7 @@ TEST(PerceptionSessionTest, LimitsAreResourceExhausted) {
   SessionOptions options;
   options.max_sensors_per_session = 1;
   options.max_points_per_scan = 100;
-  auto session = PerceptionSession::Create(Preset("A_s"), track::TrackerConfig(), options);
+  auto session = PerceptionSession::Create(Preset("A_s"), v1::TrackerConfig(), options);
   ASSERT_TRUE(session.ok());
   Scan small;
   small.t_ns = 1;
@@ -214,7 +214,7 @@ TEST(PerceptionSessionTest, LateScansAreOutOfRangeAndFlushEmptiesTheWindow) {
   SessionOptions options;
   options.reorder_window_ns = 200'000'000;
   options.expected_sensors = {"a", "b"};
-  auto session = PerceptionSession::Create(Preset("A_s"), track::TrackerConfig(), options);
+  auto session = PerceptionSession::Create(Preset("A_s"), v1::TrackerConfig(), options);
   ASSERT_TRUE(session.ok());
   auto scan = [](const std::string& sensor, int64_t t_ns) {
     Scan s;
@@ -240,8 +240,8 @@ TEST(PerceptionSessionTest, LateScansAreOutOfRangeAndFlushEmptiesTheWindow) {
 // The session hands the detector the pose it was given: normalising the
 // quaternion once more would change the bits of a direct run's output.
 TEST(PerceptionSessionTest, ASlightlyNonUnitPoseGivesTheDetectorsOwnOutput) {
-  auto session = PerceptionSession::Create(Preset("B_s"), track::TrackerConfig());
-  auto detector = detect::Detector::Create(*detect::ResolveDetectorConfig(Preset("B_s")));
+  auto session = PerceptionSession::Create(Preset("B_s"), v1::TrackerConfig());
+  auto detector = detect::Detector::Create(*config::ResolveDetectorConfig(Preset("B_s")));
   ASSERT_TRUE(session.ok() && detector.ok());
   int64_t compared = 0;
   for (size_t k = 0; k < 20; ++k) {
@@ -263,8 +263,8 @@ TEST(PerceptionSessionTest, ASlightlyNonUnitPoseGivesTheDetectorsOwnOutput) {
 TEST(PerceptionSessionTest, OneInstantsDetectionsOfAllSensorsAreTrackedTogether) {
   SessionOptions options;
   options.expected_sensors = {"a", "b"};
-  auto session = PerceptionSession::Create(Preset("B_s"), track::TrackerConfig(), options);
-  auto tracker = track::Tracker::Create(track::TrackerConfig());
+  auto session = PerceptionSession::Create(Preset("B_s"), v1::TrackerConfig(), options);
+  auto tracker = track::Tracker::Create(v1::TrackerConfig());
   ASSERT_TRUE(session.ok() && tracker.ok());
   for (size_t k = 0; k < 15; ++k) {
     // Sensor b sees scan k + 20 of the recording, from its pose: other
@@ -290,7 +290,7 @@ TEST(PerceptionSessionTest, OneInstantsDetectionsOfAllSensorsAreTrackedTogether)
 TEST(PerceptionSessionTest, WithExpectedSensorsAScanFromAnotherIdIsRefusedNamingIt) {
   SessionOptions options;
   options.expected_sensors = {"a", "b"};
-  auto session = PerceptionSession::Create(Preset("A_s"), track::TrackerConfig(), options);
+  auto session = PerceptionSession::Create(Preset("A_s"), v1::TrackerConfig(), options);
   ASSERT_TRUE(session.ok());
   Scan scan;
   scan.sensor_id = "a";
@@ -306,7 +306,7 @@ TEST(PerceptionSessionTest, WithExpectedSensorsAScanFromAnotherIdIsRefusedNaming
 TEST(PerceptionSessionTest, WithoutExpectedSensorsTheSensorLimitHolds) {
   SessionOptions options;
   options.max_sensors_per_session = 2;
-  auto session = PerceptionSession::Create(Preset("A_s"), track::TrackerConfig(), options);
+  auto session = PerceptionSession::Create(Preset("A_s"), v1::TrackerConfig(), options);
   ASSERT_TRUE(session.ok());
   Scan scan;
   for (const char* id : {"a", "b"}) {
@@ -322,32 +322,32 @@ TEST(PerceptionSessionTest, WithoutExpectedSensorsTheSensorLimitHolds) {
 TEST(PerceptionSessionTest, RefusesAReorderWindowPastItsBoundAndASensorExpectedTwice) {
   SessionOptions options;
   options.reorder_window_ns = std::numeric_limits<int64_t>::max();
-  EXPECT_THAT(PerceptionSession::Create(Preset("A_s"), track::TrackerConfig(), options).status(),
+  EXPECT_THAT(PerceptionSession::Create(Preset("A_s"), v1::TrackerConfig(), options).status(),
               StatusIs(absl::StatusCode::kInvalidArgument, "reorder_window_ns"));
   options.reorder_window_ns = SessionOptions::kMaxReorderWindowNs;
-  EXPECT_TRUE(PerceptionSession::Create(Preset("A_s"), track::TrackerConfig(), options).ok());
+  EXPECT_TRUE(PerceptionSession::Create(Preset("A_s"), v1::TrackerConfig(), options).ok());
   options.reorder_window_ns = SessionOptions::kMaxReorderWindowNs + 1;
-  EXPECT_FALSE(PerceptionSession::Create(Preset("A_s"), track::TrackerConfig(), options).ok());
+  EXPECT_FALSE(PerceptionSession::Create(Preset("A_s"), v1::TrackerConfig(), options).ok());
   options.reorder_window_ns = 0;
   options.expected_sensors = {"left", "right", "left"};
-  EXPECT_THAT(PerceptionSession::Create(Preset("A_s"), track::TrackerConfig(), options).status(),
+  EXPECT_THAT(PerceptionSession::Create(Preset("A_s"), v1::TrackerConfig(), options).status(),
               StatusIs(absl::StatusCode::kInvalidArgument, "\"left\" is named twice"));
 }
 
 // The refusal names the limit the user would have to raise.
 TEST(PerceptionSessionTest, APointsRefusalNamesTheLimitThatApplies) {
-  detect::DetectorConfig small = Preset("A_s");
+  v1::DetectorConfig small = Preset("A_s");
   small.set_max_points(10);
   SessionOptions options;
   options.max_points_per_scan = 100;
-  auto session = PerceptionSession::Create(small, track::TrackerConfig(), options);
+  auto session = PerceptionSession::Create(small, v1::TrackerConfig(), options);
   ASSERT_TRUE(session.ok());
   Scan scan;
   scan.points.resize(11);
   EXPECT_THAT((*session)->Submit(scan, Pose()),
               StatusIs(absl::StatusCode::kResourceExhausted, "detector.max_points = 10"));
   small.set_max_points(1000);
-  session = PerceptionSession::Create(small, track::TrackerConfig(), options);
+  session = PerceptionSession::Create(small, v1::TrackerConfig(), options);
   ASSERT_TRUE(session.ok());
   scan.points.resize(101);
   EXPECT_THAT((*session)->Submit(scan, Pose()),
@@ -355,9 +355,9 @@ TEST(PerceptionSessionTest, APointsRefusalNamesTheLimitThatApplies) {
 }
 
 TEST(PerceptionSessionTest, WhatWouldFailPastTheBufferIsRefusedBeforeIt) {
-  detect::DetectorConfig small = Preset("A_s");
+  v1::DetectorConfig small = Preset("A_s");
   small.set_max_points(10);
-  auto session = PerceptionSession::Create(small, track::TrackerConfig());
+  auto session = PerceptionSession::Create(small, v1::TrackerConfig());
   ASSERT_TRUE(session.ok());
   Scan scan;
   scan.sensor_id = "a";
@@ -376,7 +376,7 @@ TEST(PerceptionSessionTest, WhatWouldFailPastTheBufferIsRefusedBeforeIt) {
 // accepted scan: the step takes the first ones, the frames still report all,
 // and the rest are counted.
 TEST(PerceptionSessionTest, DetectionsBeyondTheTrackersLimitAreReportedAndCountedNotTracked) {
-  track::TrackerConfig tracker;
+  v1::TrackerConfig tracker;
   tracker.set_max_detections_per_step(1);
   auto session = PerceptionSession::Create(Preset("S1"), tracker);
   ASSERT_TRUE(session.ok());
@@ -403,21 +403,21 @@ TEST(PerceptionSessionTest, DetectionsBeyondTheTrackersLimitAreReportedAndCounte
 }
 
 TEST(PerceptionSessionTest, BadConfigsAndOptionsAreRejectedAtCreation) {
-  detect::DetectorConfig bad_detector = Preset("A_s");
+  v1::DetectorConfig bad_detector = Preset("A_s");
   bad_detector.mutable_clustering()->set_voxel_size(-1.0);
-  EXPECT_THAT(PerceptionSession::Create(bad_detector, track::TrackerConfig()),
+  EXPECT_THAT(PerceptionSession::Create(bad_detector, v1::TrackerConfig()),
               StatusIs(absl::StatusCode::kInvalidArgument, "clustering.voxel_size"));
-  track::TrackerConfig bad_tracker;
+  v1::TrackerConfig bad_tracker;
   bad_tracker.mutable_management()->set_dormant_after(0.0);
   EXPECT_THAT(PerceptionSession::Create(Preset("A_s"), bad_tracker),
               StatusIs(absl::StatusCode::kInvalidArgument, "management.dormant_after"));
   SessionOptions options;
   options.reorder_window_ns = -1;
-  EXPECT_THAT(PerceptionSession::Create(Preset("A_s"), track::TrackerConfig(), options),
+  EXPECT_THAT(PerceptionSession::Create(Preset("A_s"), v1::TrackerConfig(), options),
               StatusIs(absl::StatusCode::kInvalidArgument, "reorder_window_ns"));
   options = SessionOptions();
   options.max_held_points = -1;
-  EXPECT_THAT(PerceptionSession::Create(Preset("A_s"), track::TrackerConfig(), options),
+  EXPECT_THAT(PerceptionSession::Create(Preset("A_s"), v1::TrackerConfig(), options),
               StatusIs(absl::StatusCode::kInvalidArgument, "max_held_points"));
 }
 

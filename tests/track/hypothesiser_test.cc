@@ -6,6 +6,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "gtest/gtest.h"
+#include "lib/track/imm_parameters.h"
 #include "lib/track/track_initiator.h"
 
 namespace uavtrack::track {
@@ -20,7 +21,7 @@ struct Fixture {
   filter::ImmPrediction prediction;
 };
 
-Fixture MakeTrack(const TrackerConfig& config, const Eigen::Vector3d& position,
+Fixture MakeTrack(const v1::TrackerConfig& config, const Eigen::Vector3d& position,
                   const Eigen::Vector3d& velocity, double sigma, double dt_s) {
   Fixture f;
   filter::GaussianState s;
@@ -50,7 +51,7 @@ TEST(HypothesiserTest, FloorRaisesOnlySmallEigenvalues) {
 }
 
 TEST(HypothesiserTest, GatesOnMahalanobisDistance) {
-  TrackerConfig config;
+  v1::TrackerConfig config;
   config.mutable_gating()->set_min_innovation_sigma(0.0);
   const Hypothesiser hypothesiser(config);
   const Fixture f = MakeTrack(config, Eigen::Vector3d(10, 0, 10), Eigen::Vector3d::Zero(), 0.2, 0.0);
@@ -75,7 +76,7 @@ TEST(HypothesiserTest, TheFloorKeepsAWellTrackedTargetsGateOpen) {
   // A track updated many times: position sigma 1 cm, so S ~ R = 0.15^2. A
   // detection 0.6 m off (a manoeuvre) lies at d = 4 sigma: outside the
   // 0.99 gate (3.37 sigma) without the floor, inside with a 0.25 m floor.
-  TrackerConfig config;
+  v1::TrackerConfig config;
   config.mutable_motion()->set_measurement_sigma(0.15);
   const Fixture f = MakeTrack(config, Eigen::Vector3d(10, 0, 10), Eigen::Vector3d::Zero(), 0.01, 0.0);
   const std::vector<Eigen::Vector3d> z = {Eigen::Vector3d(10.6, 0, 10)};
@@ -87,7 +88,7 @@ TEST(HypothesiserTest, TheFloorKeepsAWellTrackedTargetsGateOpen) {
 }
 
 TEST(HypothesiserTest, AnchorDistanceAndVelocityMismatch) {
-  TrackerConfig config;
+  v1::TrackerConfig config;
   const Hypothesiser hypothesiser(config);
   Fixture f = MakeTrack(config, Eigen::Vector3d(10, 0, 10), Eigen::Vector3d(1, 0, 0), 0.2, 0.5);
   f.track.anchor_position = Eigen::Vector3d(9.5, 0, 10);
@@ -117,7 +118,7 @@ void KnowVelocity(Track& track, const Eigen::Vector3d& velocity) {
 }
 
 TEST(HypothesiserTest, DormantGateGrowsWithTimeAndIsCapped) {
-  TrackerConfig config;
+  v1::TrackerConfig config;
   config.mutable_gating()->set_dormant_spread_speed(0.5);
   config.mutable_gating()->set_max_dormant_distance(8.0);
   const Hypothesiser hypothesiser(config);
@@ -150,7 +151,7 @@ TEST(HypothesiserTest, DormantGateGrowsWithTimeAndIsCapped) {
 }
 
 TEST(HypothesiserTest, DormantGateAlsoLooksWhereTheTargetWouldHaveFlownOn) {
-  TrackerConfig config;
+  v1::TrackerConfig config;
   // A slow spread (0.4 m after 4 s, 0.8 m after 8 s) keeps the two centres'
   // gates apart.
   config.mutable_gating()->set_dormant_spread_speed(0.1);

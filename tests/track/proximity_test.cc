@@ -13,7 +13,7 @@
 #include "lib/eval/mot_metrics.h"
 #include "lib/sim/point_targets.h"
 #include "lib/track/tracker.h"
-#include "lib/track/tracker_config.h"
+#include "lib/config/tracker_config.h"
 #include "tests/testing/status_matchers.h"
 
 namespace uavtrack::track {
@@ -83,7 +83,7 @@ struct Outcome {
 };
 
 Outcome RunPair(v1::AssociationMethod method, uint64_t seed) {
-  TrackerConfig config;
+  v1::TrackerConfig config;
   config.set_association(method);
   absl::StatusOr<std::unique_ptr<Tracker>> tracker = Tracker::Create(config);
   EXPECT_THAT(tracker, IsOk());
@@ -126,7 +126,7 @@ TEST(ProximityTest, TwoCloseTargetsKeepTwoTracksAndTheirIdentities) {
       coalesced[k] += o.coalesced_steps;
       mota[k] += o.mot.mota / kSeeds;
     }
-    std::cout << AssociationMethodName(methods[k]) << ": identity switches " << switches[k] << ", coalesced steps "
+    std::cout << config::AssociationMethodName(methods[k]) << ": identity switches " << switches[k] << ", coalesced steps "
               << coalesced[k] << ", mean MOTA " << mota[k] << " (" << kSeeds << " runs of 80 s)\n";
   }
   // JIPDA* prunes the permutations that pull two tracks onto the mean of

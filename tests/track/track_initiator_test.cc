@@ -21,7 +21,7 @@ std::vector<int> All(size_t n) {
 }
 
 TEST(TrackInitiatorTest, StartsTentativeTracksWithFreshIds) {
-  TrackInitiator initiator{TrackerConfig()};
+  TrackInitiator initiator{v1::TrackerConfig()};
   const std::vector<Detection> d = {At(0, 0, 10), At(5, 0, 10)};
   int64_t next_id = 7;
   InitiationResult r = initiator.Initiate(123, d, All(d.size()), {}, 100, &next_id);
@@ -47,7 +47,7 @@ TEST(TrackInitiatorTest, StartsTentativeTracksWithFreshIds) {
 }
 
 TEST(TrackInitiatorTest, NoDuplicateNearExistingTracksOrEachOther) {
-  TrackInitiator initiator{TrackerConfig()};  // 1.5 m separation
+  TrackInitiator initiator{v1::TrackerConfig()};  // 1.5 m separation
   // Two returns of one target 0.3 m apart, one beside an existing track, one
   // alone.
   const std::vector<Detection> d = {At(0, 0, 10), At(0.3, 0, 10), At(10, 1.0, 10), At(20, 0, 10)};
@@ -60,7 +60,7 @@ TEST(TrackInitiatorTest, NoDuplicateNearExistingTracksOrEachOther) {
 }
 
 TEST(TrackInitiatorTest, OnlyCandidatesWithEnoughPointsAndWithinCapacity) {
-  TrackerConfig config;
+  v1::TrackerConfig config;
   config.mutable_management()->set_min_initiation_points(2);
   TrackInitiator initiator(config);
   const std::vector<Detection> d = {At(0, 0, 10, 1), At(5, 0, 10, 2), At(10, 0, 10, 3),

@@ -29,7 +29,7 @@ Detection At(const Eigen::Vector3d& p) {
   return d;
 }
 
-std::unique_ptr<Tracker> MakeTracker(const TrackerConfig& config = TrackerConfig()) {
+std::unique_ptr<Tracker> MakeTracker(const v1::TrackerConfig& config = v1::TrackerConfig()) {
   absl::StatusOr<std::unique_ptr<Tracker>> tracker = Tracker::Create(config);
   EXPECT_THAT(tracker, IsOk());
   return std::move(tracker).value();
@@ -37,8 +37,8 @@ std::unique_ptr<Tracker> MakeTracker(const TrackerConfig& config = TrackerConfig
 
 // The life-cycle tests below are timed for dormancy after 1 s (the default
 // is 3 s): quicker to step through, and the rules are the same.
-TrackerConfig DormantAfterOneSecond() {
-  TrackerConfig config;
+v1::TrackerConfig DormantAfterOneSecond() {
+  v1::TrackerConfig config;
   config.mutable_management()->set_dormant_after(1.0);
   return config;
 }
@@ -83,7 +83,7 @@ std::vector<sim::PointFrame> SimulateStraightTarget(const Eigen::Vector3d& start
 }
 
 TEST(TrackerTest, RejectsAnInvalidConfig) {
-  TrackerConfig config;
+  v1::TrackerConfig config;
   config.mutable_motion()->set_q_low(-1.0);
   EXPECT_THAT(Tracker::Create(config), StatusIs(StatusCode::kInvalidArgument, "motion.q_low"));
 }
@@ -131,7 +131,7 @@ TEST(TrackerTest, TimeGoingBackIsRejectedAndChangesNothing) {
 }
 
 TEST(TrackerTest, TooManyDetectionsAreRefusedAndChangeNothing) {
-  TrackerConfig config;
+  v1::TrackerConfig config;
   config.set_max_detections_per_step(3);
   auto tracker = MakeTracker(config);
   MustStep(*tracker, 0, {At(Eigen::Vector3d(10, 0, 10))});
@@ -274,7 +274,7 @@ TEST(TrackerTest, ATargetThatFliesOnBehindAnObstacleKeepsItsIdentity) {
   // Without that centre (horizon 0) it is a new track.
   const auto frames = SimulateStraightTarget(Eigen::Vector3d(-8, 5, 12), Eigen::Vector3d(2, 0, 0), 0.05, 90, 7);
   for (const double horizon : {5.0, 0.0}) {
-    TrackerConfig config;
+    v1::TrackerConfig config;
     config.mutable_gating()->set_dormant_extrapolation_horizon(horizon);
     auto tracker = MakeTracker(config);
     for (int k = 0; k < 20; ++k) MustStep(*tracker, frames[k].t_ns, frames[k].detections);
@@ -326,7 +326,7 @@ TEST(TrackerTest, TwoReturnsOfOneTargetStartOneTrack) {
 }
 
 TEST(TrackerTest, ThousandsOfDetectionsInOneFrameAreHandled) {
-  TrackerConfig config;
+  v1::TrackerConfig config;
   config.mutable_management()->set_max_tracks(500);
   auto tracker = MakeTracker(config);
   std::mt19937_64 rng(3);
@@ -346,7 +346,7 @@ TEST(TrackerTest, DeterministicAndIndependentAcrossThreads) {
   const auto frames = Simulate(sim::SeparatedTargets(6, 8.0, 1.5, 4), sensor, 120, 9);
   for (v1::AssociationMethod method : {v1::ASSOCIATION_HUNGARIAN, v1::ASSOCIATION_JPDA, v1::ASSOCIATION_JIPDA,
                                        v1::ASSOCIATION_JIPDA_STAR}) {
-    TrackerConfig config;
+    v1::TrackerConfig config;
     config.set_association(method);
     auto reference_tracker = MakeTracker(config);
     const auto reference = RunTracker(*reference_tracker, frames);
@@ -373,8 +373,8 @@ TEST(TrackerTest, DeterministicAndIndependentAcrossThreads) {
   }
 }
 
-TrackerConfig Jipda() {
-  TrackerConfig config;
+v1::TrackerConfig Jipda() {
+  v1::TrackerConfig config;
   config.set_association(v1::ASSOCIATION_JIPDA_STAR);
   return config;
 }
@@ -446,7 +446,7 @@ eval::MotMetrics CrossingRun(v1::AssociationMethod method, uint64_t seed) {
   sensor.detection_probability = 0.7;  // 1.4 detections per scan on average
   sensor.noise_sigma_m = 0.15;
   const auto frames = Simulate(sim::CrossingPair(6.0, 8.0, 1.0), sensor, 320, seed);
-  TrackerConfig config;
+  v1::TrackerConfig config;
   config.set_association(method);
   config.mutable_jpda()->set_detection_probability(0.7);
   auto tracker = MakeTracker(config);

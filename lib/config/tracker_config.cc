@@ -1,4 +1,4 @@
-#include "lib/track/tracker_config.h"
+#include "lib/config/tracker_config.h"
 
 #include <cmath>
 
@@ -7,12 +7,8 @@
 #include "lib/config/proto_file.h"
 #include "lib/core/status_macros.h"
 
-namespace uavtrack::track {
+namespace uavtrack::config {
 namespace {
-
-using config::CheckAbove;
-using config::CheckInRange;
-using config::CheckIntInRange;
 
 // Row sums of a stochastic matrix may differ from 1 by rounding in a file
 // written by hand with a few decimals, but not by more.
@@ -201,7 +197,7 @@ absl::Status ValidateTrackerConfig(const TrackerConfig& c) {
 
 absl::StatusOr<TrackerConfig> LoadTrackerConfig(const std::string& path) {
   TrackerConfig config;
-  UAVTRACK_RETURN_IF_ERROR(config::ReadProtoFile(path, &config));
+  UAVTRACK_RETURN_IF_ERROR(ReadProtoFile(path, &config));
   absl::Status valid = ValidateTrackerConfig(config);
   if (!valid.ok()) {
     return absl::Status(valid.code(), absl::StrCat(path, ": ", valid.message()));
@@ -217,29 +213,6 @@ double ChiSquare3Quantile(double probability) {
     (ChiSquare3Cdf(mid) < probability ? lo : hi) = mid;
   }
   return 0.5 * (lo + hi);
-}
-
-filter::ImmParameters ImmParametersFromConfig(const TrackerConfig& config) {
-  const v1::MotionConfig& m = config.motion();
-  filter::ImmParameters p;
-  p.q = {m.q_low(), m.q_med(), m.q_high()};
-  if (m.transition_size() == 9) {
-    for (int i = 0; i < 3; ++i) {
-      for (int j = 0; j < 3; ++j) p.transition(i, j) = m.transition(3 * i + j);
-    }
-  } else {
-    const double stay = m.model_stay_probability();
-    p.transition.setConstant((1.0 - stay) / 2.0);
-    p.transition.diagonal().setConstant(stay);
-  }
-  p.measurement_noise = Eigen::Matrix3d::Identity() * (m.measurement_sigma() * m.measurement_sigma());
-  return p;
-}
-
-Eigen::Vector3d InitialModelProbabilities(const TrackerConfig& config) {
-  const auto& values = config.motion().initial_model_probabilities();
-  if (values.size() == 3) return Eigen::Vector3d(values[0], values[1], values[2]);
-  return Eigen::Vector3d::Constant(1.0 / 3.0);
 }
 
 absl::string_view AssociationMethodName(v1::AssociationMethod method) {
@@ -261,4 +234,4 @@ absl::StatusOr<v1::AssociationMethod> ParseAssociationMethod(absl::string_view n
       absl::StrCat("association \"", name, "\": must be hungarian, jpda, jipda or jipda_star"));
 }
 
-}  // namespace uavtrack::track
+}  // namespace uavtrack::config

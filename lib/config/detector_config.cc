@@ -1,4 +1,4 @@
-#include "lib/detect/detector_config.h"
+#include "lib/config/detector_config.h"
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
@@ -6,7 +6,7 @@
 #include "lib/config/proto_file.h"
 #include "lib/core/status_macros.h"
 
-namespace uavtrack::detect {
+namespace uavtrack::config {
 namespace {
 
 using config::CheckAbove;
@@ -207,4 +207,4 @@ absl::StatusOr<DetectorConfig> LoadDetectorConfig(const std::string& path) {
   return resolved;
 }
 
-}  // namespace uavtrack::detect
+}  // namespace uavtrack::config

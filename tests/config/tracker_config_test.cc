@@ -1,4 +1,4 @@
-#include "lib/track/tracker_config.h"
+#include "lib/config/tracker_config.h"
 
 #include <fstream>
 #include <string>
@@ -8,7 +8,7 @@
 #include "tests/testing/status_matchers.h"
 #include "tests/testing/temp_dir.h"
 
-namespace uavtrack::track {
+namespace uavtrack::config {
 namespace {
 
 using ::absl::StatusCode;
@@ -26,31 +26,6 @@ TEST(TrackerConfigTest, ChiSquareQuantileMatchesTables) {
   EXPECT_NEAR(ChiSquare3Quantile(0.95), 7.814728, 1e-5);
   EXPECT_NEAR(ChiSquare3Quantile(0.99), 11.344867, 1e-5);
   EXPECT_NEAR(ChiSquare3Quantile(0.9999), 21.107513, 1e-4);
-}
-
-TEST(TrackerConfigTest, DefaultTransitionIsStochasticWithTheStayProbability) {
-  const filter::ImmParameters p = ImmParametersFromConfig(TrackerConfig());
-  for (int i = 0; i < 3; ++i) {
-    EXPECT_NEAR(p.transition.row(i).sum(), 1.0, 1e-15);
-    EXPECT_DOUBLE_EQ(p.transition(i, i), 0.95);
-  }
-  EXPECT_NEAR(p.transition(0, 2), 0.025, 1e-15);
-  EXPECT_DOUBLE_EQ(p.q[0], 0.3);
-  EXPECT_DOUBLE_EQ(p.q[2], 5.0);
-  EXPECT_DOUBLE_EQ(p.measurement_noise(1, 1), 0.15 * 0.15);
-  EXPECT_DOUBLE_EQ(p.measurement_noise(0, 1), 0.0);
-}
-
-TEST(TrackerConfigTest, ExplicitTransitionAndInitialProbabilitiesAreUsed) {
-  TrackerConfig c;
-  for (double v : {0.8, 0.1, 0.1, 0.2, 0.7, 0.1, 0.0, 0.5, 0.5}) c.mutable_motion()->add_transition(v);
-  for (double v : {0.5, 0.3, 0.2}) c.mutable_motion()->add_initial_model_probabilities(v);
-  ASSERT_THAT(ValidateTrackerConfig(c), IsOk());
-  const filter::ImmParameters p = ImmParametersFromConfig(c);
-  EXPECT_DOUBLE_EQ(p.transition(1, 0), 0.2);
-  EXPECT_DOUBLE_EQ(p.transition(2, 2), 0.5);
-  EXPECT_EQ(InitialModelProbabilities(c), Eigen::Vector3d(0.5, 0.3, 0.2));
-  EXPECT_EQ(InitialModelProbabilities(TrackerConfig()), Eigen::Vector3d::Constant(1.0 / 3.0));
 }
 
 TEST(TrackerConfigTest, RejectsNonPositiveNoise) {
@@ -153,4 +128,4 @@ TEST(TrackerConfigTest, LoadsTextAndNamesTheFileOnError) {
 }
 
 }  // namespace
-}  // namespace uavtrack::track
+}  // namespace uavtrack::config

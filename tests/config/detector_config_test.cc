@@ -1,4 +1,4 @@
-#include "lib/detect/detector_config.h"
+#include "lib/config/detector_config.h"
 
 #include <cstdio>
 #include <fstream>
@@ -7,7 +7,7 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 
-namespace uavtrack::detect {
+namespace uavtrack::config {
 namespace {
 
 using ::testing::HasSubstr;
@@ -192,4 +192,4 @@ TEST(LoadDetectorConfigTest, MissingFileIsNotFound) {
 }
 
 }  // namespace
-}  // namespace uavtrack::detect
+}  // namespace uavtrack::config

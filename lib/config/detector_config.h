@@ -1,8 +1,8 @@
 // The detector's configuration: named presets (the paper's Tables I and II),
 // validation, and loading from files. The message itself is defined in
 // proto/uavtrack/v1/detector_config.proto, where each default is explained.
-#ifndef UAVTRACK_DETECT_DETECTOR_CONFIG_H_
-#define UAVTRACK_DETECT_DETECTOR_CONFIG_H_
+#ifndef UAVTRACK_CONFIG_DETECTOR_CONFIG_H_
+#define UAVTRACK_CONFIG_DETECTOR_CONFIG_H_
 
 #include <string>
 #include <vector>
@@ -12,7 +12,7 @@
 #include "absl/strings/string_view.h"
 #include "uavtrack/v1/detector_config.pb.h"
 
-namespace uavtrack::detect {
+namespace uavtrack::config {
 
 using ::uavtrack::v1::DetectorConfig;
 
@@ -45,6 +45,6 @@ absl::StatusOr<DetectorConfig> ResolveDetectorConfig(const DetectorConfig& overr
 // ResolveDetectorConfig of a protobuf text or JSON file; errors name the file.
 absl::StatusOr<DetectorConfig> LoadDetectorConfig(const std::string& path);
 
-}  // namespace uavtrack::detect
+}  // namespace uavtrack::config
 
-#endif  // UAVTRACK_DETECT_DETECTOR_CONFIG_H_
+#endif  // UAVTRACK_CONFIG_DETECTOR_CONFIG_H_

@@ -1,21 +1,18 @@
-// The tracker's configuration: validation, loading from files, and the
-// quantities derived from it (gate thresholds, the IMM's parameters). The
-// message is defined in proto/uavtrack/v1/tracker_config.proto, where each
-// default is explained.
-#ifndef UAVTRACK_TRACK_TRACKER_CONFIG_H_
-#define UAVTRACK_TRACK_TRACKER_CONFIG_H_
+// The tracker's configuration: validation, loading from files, association
+// names and the chi-square gate quantile. The message is defined in
+// proto/uavtrack/v1/tracker_config.proto, where each default is explained;
+// the IMM's parameters derived from it are lib/track/imm_parameters.h.
+#ifndef UAVTRACK_CONFIG_TRACKER_CONFIG_H_
+#define UAVTRACK_CONFIG_TRACKER_CONFIG_H_
 
 #include <string>
-
-#include <Eigen/Core>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
-#include "lib/filter/imm_filter.h"
 #include "uavtrack/v1/tracker_config.pb.h"
 
-namespace uavtrack::track {
+namespace uavtrack::config {
 
 using ::uavtrack::v1::TrackerConfig;
 
@@ -28,7 +25,7 @@ absl::Status ValidateTrackerConfig(const TrackerConfig& config);
 // validated; errors name the file.
 absl::StatusOr<TrackerConfig> LoadTrackerConfig(const std::string& path);
 
-// "hungarian" or "jpda": the names tools, files and reports use ("unknown"
+// "hungarian", "jpda", "jipda" or "jipda_star": the names tools, files and reports use ("unknown"
 // for a value outside the enum).
 absl::string_view AssociationMethodName(v1::AssociationMethod method);
 // The inverse; InvalidArgument naming the accepted names.
@@ -39,11 +36,6 @@ absl::StatusOr<v1::AssociationMethod> ParseAssociationMethod(absl::string_view n
 // hypothesis. `probability` in (0, 1).
 double ChiSquare3Quantile(double probability);
 
-// Pi, q and R of a valid config.
-filter::ImmParameters ImmParametersFromConfig(const TrackerConfig& config);
-// mu of a new track.
-Eigen::Vector3d InitialModelProbabilities(const TrackerConfig& config);
+}  // namespace uavtrack::config
 
-}  // namespace uavtrack::track
-
-#endif  // UAVTRACK_TRACK_TRACKER_CONFIG_H_
+#endif  // UAVTRACK_CONFIG_TRACKER_CONFIG_H_
