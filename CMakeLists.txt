@@ -45,6 +45,14 @@ target_compile_options(uavtrack_warnings INTERFACE -Wall -Wextra)
 if(UAVTRACK_WERROR)
   target_compile_options(uavtrack_warnings INTERFACE -Werror)
 endif()
+# Clang's thread-safety analysis checks the ABSL_GUARDED_BY / ABSL_*_LOCKS_*
+# annotations (absl::Mutex is annotated; std::mutex is not). A finding is
+# an error in every clang build (the fuzz build too), UAVTRACK_WERROR or
+# not: -Werror=thread-safety covers the whole group (-attributes,
+# -analysis, -precise, -reference).
+if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  target_compile_options(uavtrack_warnings INTERFACE -Wthread-safety -Werror=thread-safety)
+endif()
 
 find_package(Threads REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

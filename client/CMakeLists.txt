@@ -20,7 +20,7 @@ endforeach()
 add_library(uavtrack_livox_bridge livox_bridge.cc)
 target_include_directories(uavtrack_livox_bridge PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(uavtrack_livox_bridge
-  PUBLIC uavtrack_livox uavtrack_client uavtrack_wire gRPC::grpc++
+  PUBLIC uavtrack_livox uavtrack_client uavtrack_wire gRPC::grpc++ absl::synchronization absl::time
   PRIVATE uavtrack_warnings)
 add_executable(client_uavtrack_livox_bridge uavtrack_livox_bridge.cc)
 set_target_properties(client_uavtrack_livox_bridge PROPERTIES OUTPUT_NAME uavtrack_livox_bridge)

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include "absl/strings/str_cat.h"
+#include "absl/time/time.h"
 #include "lib/wire/scan_codec.h"
 
 namespace uavtrack::client {
@@ -96,11 +97,8 @@ void LivoxBridge::HandleDatagram(absl::Span<const uint8_t> datagram) {
   std::vector<Scan> scans;
   assembler_.AddDatagram(datagram, &scans);
   Send(scans);
-  {
-    std::lock_guard<std::mutex> lock(handled_mutex_);
-    ++handled_;
-  }
-  handled_cv_.notify_all();
+  absl::MutexLock lock(&handled_mutex_);  // releasing it wakes WaitForDatagrams
+  ++handled_;
 }
 
 void LivoxBridge::Send(std::vector<Scan>& scans) {
@@ -150,8 +148,14 @@ absl::Status LivoxBridge::Finish() {
 }
 
 bool LivoxBridge::WaitForDatagrams(int64_t n, std::chrono::milliseconds timeout) {
-  std::unique_lock<std::mutex> lock(handled_mutex_);
-  return handled_cv_.wait_for(lock, timeout, [&] { return handled_ >= n; });
+  const auto handled = [this, n]() ABSL_EXCLUSIVE_LOCKS_REQUIRED(handled_mutex_) { return handled_ >= n; };
+  absl::MutexLock lock(&handled_mutex_);
+  return handled_mutex_.AwaitWithTimeout(absl::Condition(&handled), absl::FromChrono(timeout));
+}
+
+int64_t LivoxBridge::datagrams_handled() const {
+  absl::MutexLock lock(&handled_mutex_);
+  return handled_;
 }
 
 std::string LivoxBridge::FormatStats() const {

@@ -9,18 +9,18 @@
 
 #include <atomic>
 #include <chrono>
-#include <condition_variable>
 #include <cstdint>
 #include <functional>
 #include <memory>
-#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include <grpcpp/grpcpp.h>
 
+#include "absl/base/thread_annotations.h"
 #include "absl/status/status.h"
+#include "absl/synchronization/mutex.h"
 #include "absl/types/span.h"
 #include "lib/client/service_client.h"
 #include "lib/core/pose.h"
@@ -96,7 +96,7 @@ class LivoxBridge {
                                                              livox::PacketFileWriter* recorder = nullptr);
 
   // One datagram as received.
-  void HandleDatagram(absl::Span<const uint8_t> datagram);
+  void HandleDatagram(absl::Span<const uint8_t> datagram) ABSL_LOCKS_EXCLUDED(handled_mutex_);
 
   // Receives on `socket` until `stop` is set or max_frames frames are done.
   // Errors only for a failing socket.
@@ -114,13 +114,13 @@ class LivoxBridge {
 
   // Thread-safe: for a test sending datagrams to wait until the bridge has
   // taken them (a real event, not a sleep); false after `timeout`.
-  bool WaitForDatagrams(int64_t n, std::chrono::milliseconds timeout);
+  bool WaitForDatagrams(int64_t n, std::chrono::milliseconds timeout) ABSL_LOCKS_EXCLUDED(handled_mutex_);
 
   // Copies of the counters (not thread-safe against a running RunUdp
   // except datagrams_handled).
   const livox::AssemblerCounters& assembler_counters() const { return assembler_.counters(); }
   const BridgeCounters& counters() const { return counters_; }
-  int64_t datagrams_handled() const { return handled_; }
+  int64_t datagrams_handled() const ABSL_LOCKS_EXCLUDED(handled_mutex_);
 
   // Every counter on one line.
   std::string FormatStats() const;
@@ -149,9 +149,9 @@ class LivoxBridge {
   int64_t frames_assembled_ = 0;
   bool recorder_failed_ = false;
 
-  std::mutex handled_mutex_;
-  std::condition_variable handled_cv_;
-  std::atomic<int64_t> handled_{0};
+  // Only the count of datagrams handled is shared with other threads.
+  mutable absl::Mutex handled_mutex_;
+  int64_t handled_ ABSL_GUARDED_BY(handled_mutex_) = 0;
 };
 
 // The optional active mode (MID360_PROTOCOL.md §1.2, §6): sends the sensor

@@ -142,7 +142,7 @@ if(NOT UAVTRACK_SERVICE_ONLY)
 uavtrack_library(uavtrack_experiment
   SOURCES experiment/scenario_run.cc experiment/family_run.cc experiment/family_experiment.cc experiment/family_report.cc experiment/paper_reference.cc experiment/paper_report.cc
   DEPS uavtrack_sim uavtrack_eval uavtrack_detect uavtrack_track uavtrack_io uavtrack_report
-       absl::status absl::statusor absl::strings absl::str_format)
+       absl::status absl::statusor absl::strings absl::str_format absl::synchronization)
 endif()
 
 # --- lib/session: a perception session (detectors per sensor, one tracker), what the service hosts ---
@@ -187,4 +187,4 @@ uavtrack_library(uavtrack_livox
     livox/udp_socket.cc
     livox/pose_source.cc
   DEPS uavtrack_core uavtrack_io Threads::Threads absl::status absl::statusor absl::strings
-       absl::str_format absl::span)
+       absl::str_format absl::span absl::synchronization absl::time)

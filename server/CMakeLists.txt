@@ -9,7 +9,7 @@ add_library(uavtrack_service
   session_registry.cc)
 target_include_directories(uavtrack_service PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(uavtrack_service
-  PUBLIC uavtrack_session uavtrack_wire uavtrack_service_proto gRPC::grpc++ absl::time
+  PUBLIC uavtrack_session uavtrack_wire uavtrack_service_proto gRPC::grpc++ absl::synchronization absl::time
   PRIVATE gRPC::grpc++_reflection uavtrack_warnings)
 
 add_executable(server_uavtrack_server main.cc)

@@ -3,12 +3,19 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "absl/time/clock.h"
+#include "absl/time/time.h"
 
 namespace uavtrack::server {
 
 std::optional<v1::TrackFrame> Subscription::Next(std::chrono::steady_clock::time_point deadline) {
-  std::unique_lock<std::mutex> lock(mutex_);
-  ready_.wait_until(lock, deadline, [this] { return !queue_.empty() || closed_; });
+  // absl::Mutex waits for an absl::Time: the same deadline, as what is left
+  // of it from now.
+  const absl::Time until = absl::Now() + absl::FromChrono(deadline - std::chrono::steady_clock::now());
+  absl::MutexLock lock(&mutex_);
+  // Push and Close change what ReadyLocked reads under mutex_: the Mutex
+  // re-evaluates it when they release it, no notification needed.
+  mutex_.AwaitWithDeadline(absl::Condition(this, &Subscription::ReadyLocked), until);
   if (queue_.empty()) return std::nullopt;
   v1::TrackFrame frame = std::move(queue_.front());
   queue_.pop_front();
@@ -18,49 +25,43 @@ std::optional<v1::TrackFrame> Subscription::Next(std::chrono::steady_clock::time
 }
 
 bool Subscription::closed() const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  absl::MutexLock lock(&mutex_);
   return closed_;
 }
 
 absl::Status Subscription::status() const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  absl::MutexLock lock(&mutex_);
   return why_closed_;
 }
 
 bool Subscription::Push(const v1::TrackFrame& frame) {
+  absl::MutexLock lock(&mutex_);
+  if (closed_) return false;
   bool dropped = false;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (closed_) return false;
-    if (queue_.size() >= capacity_) {
-      queue_.pop_front();
-      ++dropped_;
-      dropped = true;
-    }
-    queue_.push_back(frame);
+  if (queue_.size() >= capacity_) {
+    queue_.pop_front();
+    ++dropped_;
+    dropped = true;
   }
-  ready_.notify_one();
+  queue_.push_back(frame);
   return dropped;
 }
 
 void Subscription::Close(absl::Status why) {
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    closed_ = true;
-    why_closed_ = std::move(why);
-  }
-  ready_.notify_all();
+  absl::MutexLock lock(&mutex_);
+  closed_ = true;
+  why_closed_ = std::move(why);
 }
 
 void FrameBroadcaster::Publish(const v1::TrackFrame& frame) {
-  std::lock_guard<std::mutex> lock(mutex_);
+  absl::MutexLock lock(&mutex_);
   latest_ = frame;
   for (const std::shared_ptr<Subscription>& s : subscribers_) dropped_total_ += s->Push(frame);
 }
 
 absl::StatusOr<std::shared_ptr<Subscription>> FrameBroadcaster::Subscribe() {
   std::shared_ptr<Subscription> s(new Subscription(capacity_));
-  std::lock_guard<std::mutex> lock(mutex_);
+  absl::MutexLock lock(&mutex_);
   if (!closed_.ok()) return closed_;
   if (subscribers_.size() >= max_subscribers_) {
     return absl::ResourceExhaustedError(absl::StrCat("the session already has ", subscribers_.size(),
@@ -72,25 +73,25 @@ absl::StatusOr<std::shared_ptr<Subscription>> FrameBroadcaster::Subscribe() {
 }
 
 void FrameBroadcaster::Unsubscribe(const std::shared_ptr<Subscription>& subscription) {
-  std::lock_guard<std::mutex> lock(mutex_);
+  absl::MutexLock lock(&mutex_);
   subscribers_.erase(subscription);
   subscription->Close(absl::OkStatus());
 }
 
 void FrameBroadcaster::CloseAll(absl::Status why) {
-  std::lock_guard<std::mutex> lock(mutex_);
+  absl::MutexLock lock(&mutex_);
   closed_ = why.ok() ? absl::CancelledError("closed") : why;
   for (const std::shared_ptr<Subscription>& s : subscribers_) s->Close(closed_);
   subscribers_.clear();
 }
 
 size_t FrameBroadcaster::subscribers() const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  absl::MutexLock lock(&mutex_);
   return subscribers_.size();
 }
 
 int64_t FrameBroadcaster::frames_dropped() const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  absl::MutexLock lock(&mutex_);
   return dropped_total_;
 }
 

@@ -7,16 +7,16 @@
 #define UAVTRACK_SERVER_FRAME_BROADCASTER_H_
 
 #include <chrono>
-#include <condition_variable>
 #include <cstdint>
 #include <deque>
 #include <memory>
-#include <mutex>
 #include <optional>
 #include <set>
 
+#include "absl/base/thread_annotations.h"
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "absl/synchronization/mutex.h"
 #include "uavtrack/v1/perception_service.pb.h"
 
 namespace uavtrack::server {
@@ -27,26 +27,27 @@ class Subscription {
  public:
   // The next frame, its dropped_before set to the frames lost before it;
   // nothing if none came by `deadline` or the subscription was closed.
-  std::optional<v1::TrackFrame> Next(std::chrono::steady_clock::time_point deadline);
-  bool closed() const;
+  std::optional<v1::TrackFrame> Next(std::chrono::steady_clock::time_point deadline) ABSL_LOCKS_EXCLUDED(mutex_);
+  bool closed() const ABSL_LOCKS_EXCLUDED(mutex_);
   // Why the subscription was closed (OK while open, or when the subscriber
   // left on its own).
-  absl::Status status() const;
+  absl::Status status() const ABSL_LOCKS_EXCLUDED(mutex_);
 
  private:
   friend class FrameBroadcaster;
   explicit Subscription(size_t capacity) : capacity_(capacity) {}
   // True when the queue was full and its oldest frame was dropped.
-  bool Push(const v1::TrackFrame& frame);
-  void Close(absl::Status why);
+  bool Push(const v1::TrackFrame& frame) ABSL_LOCKS_EXCLUDED(mutex_);
+  void Close(absl::Status why) ABSL_LOCKS_EXCLUDED(mutex_);
+  // What Next waits for: a frame to hand out, or the end.
+  bool ReadyLocked() const ABSL_SHARED_LOCKS_REQUIRED(mutex_) { return !queue_.empty() || closed_; }
 
   const size_t capacity_;
-  mutable std::mutex mutex_;
-  std::condition_variable ready_;
-  std::deque<v1::TrackFrame> queue_;
-  int64_t dropped_ = 0;  // since the last frame handed out
-  bool closed_ = false;
-  absl::Status why_closed_;
+  mutable absl::Mutex mutex_;
+  std::deque<v1::TrackFrame> queue_ ABSL_GUARDED_BY(mutex_);
+  int64_t dropped_ ABSL_GUARDED_BY(mutex_) = 0;  // since the last frame handed out
+  bool closed_ ABSL_GUARDED_BY(mutex_) = false;
+  absl::Status why_closed_ ABSL_GUARDED_BY(mutex_);
 };
 
 class FrameBroadcaster {
@@ -57,27 +58,30 @@ class FrameBroadcaster {
       : capacity_(capacity < 1 ? 1 : capacity), max_subscribers_(max_subscribers) {}
 
   // To every subscriber; kept as the latest frame for those joining later.
-  void Publish(const v1::TrackFrame& frame);
+  void Publish(const v1::TrackFrame& frame) ABSL_LOCKS_EXCLUDED(mutex_);
 
   // A new subscriber, its queue starting with the latest frame if any.
   // ResourceExhausted past max_subscribers; after CloseAll, its status.
-  absl::StatusOr<std::shared_ptr<Subscription>> Subscribe();
-  void Unsubscribe(const std::shared_ptr<Subscription>& subscription);
+  absl::StatusOr<std::shared_ptr<Subscription>> Subscribe() ABSL_LOCKS_EXCLUDED(mutex_);
+  void Unsubscribe(const std::shared_ptr<Subscription>& subscription) ABSL_LOCKS_EXCLUDED(mutex_);
   // Ends every subscription with `why` (the session closes, expires or the
   // server shuts down) and refuses new ones with it.
-  void CloseAll(absl::Status why);
+  void CloseAll(absl::Status why) ABSL_LOCKS_EXCLUDED(mutex_);
 
-  size_t subscribers() const;
-  int64_t frames_dropped() const;  // over all subscribers, ever
+  size_t subscribers() const ABSL_LOCKS_EXCLUDED(mutex_);
+  int64_t frames_dropped() const ABSL_LOCKS_EXCLUDED(mutex_);  // over all subscribers, ever
 
  private:
   const size_t capacity_;
   const size_t max_subscribers_;
-  mutable std::mutex mutex_;
-  absl::Status closed_;  // OK until CloseAll
-  std::set<std::shared_ptr<Subscription>> subscribers_;
-  std::optional<v1::TrackFrame> latest_;
-  int64_t dropped_total_ = 0;
+  // Taken before a subscription's own mutex (Publish, Subscribe,
+  // Unsubscribe and CloseAll push to or close subscriptions under it),
+  // never after.
+  mutable absl::Mutex mutex_;
+  absl::Status closed_ ABSL_GUARDED_BY(mutex_);  // OK until CloseAll
+  std::set<std::shared_ptr<Subscription>> subscribers_ ABSL_GUARDED_BY(mutex_);
+  std::optional<v1::TrackFrame> latest_ ABSL_GUARDED_BY(mutex_);
+  int64_t dropped_total_ ABSL_GUARDED_BY(mutex_) = 0;
 };
 
 }  // namespace uavtrack::server

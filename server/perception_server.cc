@@ -11,6 +11,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
+#include "absl/time/time.h"
 #include "server/session_id.h"
 
 namespace uavtrack::server {
@@ -106,11 +107,14 @@ void PerceptionServer::ExpireIdleSessions() {
   // that much past its timeout.
   const auto period = std::clamp<std::chrono::nanoseconds>(idle / 10, std::chrono::milliseconds(10),
                                                            std::chrono::seconds(1));
-  std::unique_lock<std::mutex> lock(mutex_);
-  while (!stop_.wait_for(lock, period, [this] { return state_ != State::kServing; })) {
-    lock.unlock();
+  const absl::Duration wait = absl::FromChrono(period);
+  while (true) {
+    {
+      // Shutdown's change of state_ wakes the wait when it releases mutex_.
+      absl::MutexLock lock(&mutex_);
+      if (mutex_.AwaitWithTimeout(absl::Condition(this, &PerceptionServer::StoppingLocked), wait)) return;
+    }
     service_->registry().ExpireIdle(std::chrono::steady_clock::now(), idle);
-    lock.lock();
   }
 }
 
@@ -118,15 +122,14 @@ void PerceptionServer::Log(absl::string_view line) { service_->registry().Log(li
 
 void PerceptionServer::Shutdown() {
   {
-    std::unique_lock<std::mutex> lock(mutex_);
+    absl::MutexLock lock(&mutex_);
     if (state_ != State::kServing) {
       // Another caller is shutting down: return when it is done.
-      stop_.wait(lock, [this] { return state_ == State::kStopped; });
+      mutex_.Await(absl::Condition(this, &PerceptionServer::StoppedLocked));
       return;
     }
-    state_ = State::kStopping;
+    state_ = State::kStopping;  // the expirer sees it once mutex_ is released
   }
-  stop_.notify_all();
   if (expirer_.joinable()) expirer_.join();
   Log(absl::StrCat("shutting down: ", service_->registry().List().size(), " sessions open"));
   server_->GetHealthCheckService()->SetServingStatus(false);
@@ -134,11 +137,8 @@ void PerceptionServer::Shutdown() {
   server_->Shutdown(std::chrono::system_clock::now() + absl::ToChronoNanoseconds(options_.shutdown_grace));
   server_->Wait();
   Log("shut down");
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    state_ = State::kStopped;
-  }
-  stop_.notify_all();
+  absl::MutexLock lock(&mutex_);
+  state_ = State::kStopped;  // a second caller's Await returns once mutex_ is released
 }
 
 PerceptionServer::~PerceptionServer() {

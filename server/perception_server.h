@@ -6,15 +6,15 @@
 #ifndef UAVTRACK_SERVER_PERCEPTION_SERVER_H_
 #define UAVTRACK_SERVER_PERCEPTION_SERVER_H_
 
-#include <condition_variable>
 #include <memory>
-#include <mutex>
 #include <string>
 #include <thread>
 
 #include <grpcpp/grpcpp.h>
 
+#include "absl/base/thread_annotations.h"
 #include "absl/status/statusor.h"
+#include "absl/synchronization/mutex.h"
 #include "server/perception_service_impl.h"
 #include "server/server_options.h"
 
@@ -44,7 +44,7 @@ class PerceptionServer {
   // refused with UNAVAILABLE; streams still open after shutdown_grace are
   // cancelled; then it returns. Idempotent: a second caller returns when
   // the first is done.
-  void Shutdown();
+  void Shutdown() ABSL_LOCKS_EXCLUDED(mutex_);
 
   // A line in the server's event log.
   void Log(absl::string_view line);
@@ -54,7 +54,7 @@ class PerceptionServer {
  private:
   PerceptionServer(const ServerOptions& options);
   // Closes idle sessions until Shutdown.
-  void ExpireIdleSessions();
+  void ExpireIdleSessions() ABSL_LOCKS_EXCLUDED(mutex_);
 
   const ServerOptions options_;
   std::unique_ptr<PerceptionServiceImpl> service_;
@@ -63,9 +63,12 @@ class PerceptionServer {
   std::string advertise_address_;
 
   enum class State { kServing, kStopping, kStopped };
-  std::mutex mutex_;
-  std::condition_variable stop_;
-  State state_ = State::kServing;
+  // What the expirer and a second Shutdown wait for (absl::Condition).
+  bool StoppingLocked() const ABSL_SHARED_LOCKS_REQUIRED(mutex_) { return state_ != State::kServing; }
+  bool StoppedLocked() const ABSL_SHARED_LOCKS_REQUIRED(mutex_) { return state_ == State::kStopped; }
+
+  absl::Mutex mutex_;
+  State state_ ABSL_GUARDED_BY(mutex_) = State::kServing;
   std::thread expirer_;
 };
 

@@ -159,7 +159,8 @@ protobuf_generate(
   PROTOC_OUT_DIR ${PROJECT_BINARY_DIR}/tests)
 uavtrack_test(server_test
   SOURCES server/perception_service_test.cc server/perception_server_test.cc server/scale_out_test.cc
-  DEPS uavtrack_service uavtrack_client uavtrack_sim uavtrack_testing_server uavtrack_standard_services_proto)
+  DEPS uavtrack_service uavtrack_client uavtrack_sim uavtrack_testing_server uavtrack_standard_services_proto
+       absl::synchronization absl::time)
 add_dependencies(server_test server_uavtrack_server)
 target_compile_definitions(server_test PRIVATE UAVTRACK_SERVER_BIN="$<TARGET_FILE:server_uavtrack_server>")
 
@@ -198,4 +199,4 @@ uavtrack_test(livox_test
   DEPS uavtrack_livox uavtrack_io)
 uavtrack_test(livox_bridge_test
   SOURCES client/livox_bridge_test.cc
-  DEPS uavtrack_livox_bridge uavtrack_service uavtrack_sim uavtrack_detect)
+  DEPS uavtrack_livox_bridge uavtrack_service uavtrack_sim uavtrack_detect absl::synchronization absl::time)

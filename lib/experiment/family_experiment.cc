@@ -2,12 +2,12 @@
 
 #include <algorithm>
 #include <atomic>
-#include <mutex>
 #include <thread>
 #include <utility>
 
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
+#include "absl/synchronization/mutex.h"
 #include "lib/core/status_macros.h"
 #include "lib/sim/scenario_presets.h"
 
@@ -92,13 +92,13 @@ absl::StatusOr<FamilyExperimentResults> RunFamilyExperiment(const FamilyExperime
   std::vector<absl::StatusOr<FamilyScenarioResult>> done(jobs.size(), absl::UnknownError("not run"));
   std::atomic<size_t> next{0};
   std::atomic<size_t> finished{0};
-  std::mutex progress_mutex;
+  absl::Mutex progress_mutex;  // one progress call at a time; guards no data
   auto worker = [&] {
     for (size_t i = next++; i < jobs.size(); i = next++) {
       done[i] = RunJob(jobs[i], options);
       const size_t count = ++finished;
       if (options.progress) {
-        std::lock_guard<std::mutex> lock(progress_mutex);
+        absl::MutexLock lock(&progress_mutex);
         options.progress(count, jobs.size());
       }
     }

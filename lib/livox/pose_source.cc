@@ -7,6 +7,7 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
+#include "absl/time/time.h"
 #include "lib/core/status_macros.h"
 #include "lib/io/tum_file.h"
 
@@ -94,7 +95,7 @@ absl::StatusOr<StampedPose> ParsePoseLine(absl::string_view line) {
 
 absl::Status LivePoseFeed::Add(const StampedPose& pose) {
   const absl::Status valid = CheckPose(pose.pose);
-  std::lock_guard<std::mutex> lock(mutex_);
+  absl::MutexLock lock(&mutex_);
   if (!valid.ok()) {
     ++rejected_;
     return valid;
@@ -123,7 +124,7 @@ void LivePoseFeed::AddDatagram(absl::string_view text) {
 }
 
 absl::StatusOr<Pose> LivePoseFeed::At(int64_t t_ns) {
-  std::lock_guard<std::mutex> lock(mutex_);
+  absl::MutexLock lock(&mutex_);
   if (poses_.empty()) return absl::UnavailableError("no pose received yet");
   const StampedPose& newest = poses_.back();
   if (t_ns >= newest.t_ns) {
@@ -170,17 +171,22 @@ void UdpPoseReceiver::Run() {
     if (!got.ok() || !got->has_value()) continue;
     const std::vector<uint8_t>& bytes = **got;
     feed_.AddDatagram(absl::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
-    {
-      std::lock_guard<std::mutex> lock(datagrams_mutex_);
-      ++datagrams_;  // after the poses are in: a test waiting on it sees them
-    }
-    datagrams_cv_.notify_all();
+    // After the poses are in: a test waiting on it sees them. Releasing
+    // the mutex wakes WaitForDatagrams.
+    absl::MutexLock lock(&datagrams_mutex_);
+    ++datagrams_;
   }
 }
 
+int64_t UdpPoseReceiver::datagrams() const {
+  absl::MutexLock lock(&datagrams_mutex_);
+  return datagrams_;
+}
+
 bool UdpPoseReceiver::WaitForDatagrams(int64_t n, std::chrono::milliseconds timeout) {
-  std::unique_lock<std::mutex> lock(datagrams_mutex_);
-  return datagrams_cv_.wait_for(lock, timeout, [&] { return datagrams_ >= n; });
+  const auto taken = [this, n]() ABSL_EXCLUSIVE_LOCKS_REQUIRED(datagrams_mutex_) { return datagrams_ >= n; };
+  absl::MutexLock lock(&datagrams_mutex_);
+  return datagrams_mutex_.AwaitWithTimeout(absl::Condition(&taken), absl::FromChrono(timeout));
 }
 
 }  // namespace uavtrack::livox

@@ -9,17 +9,17 @@
 
 #include <atomic>
 #include <chrono>
-#include <condition_variable>
 #include <cstdint>
 #include <deque>
 #include <memory>
-#include <mutex>
 #include <string>
 #include <thread>
 
+#include "absl/base/thread_annotations.h"
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
+#include "absl/synchronization/mutex.h"
 #include "lib/core/pose.h"
 #include "lib/core/trajectory.h"
 #include "lib/livox/udp_socket.h"
@@ -69,21 +69,21 @@ class LivePoseFeed : public PoseSource {
   explicit LivePoseFeed(int64_t max_gap_ns = Trajectory::kDefaultMaxGapNs, size_t capacity = 4096)
       : max_gap_ns_(max_gap_ns), capacity_(capacity) {}
 
-  absl::Status Add(const StampedPose& pose);
-  absl::StatusOr<Pose> At(int64_t t_ns) override;
+  absl::Status Add(const StampedPose& pose) ABSL_LOCKS_EXCLUDED(mutex_);
+  absl::StatusOr<Pose> At(int64_t t_ns) override ABSL_LOCKS_EXCLUDED(mutex_);
 
   int64_t accepted() const { return accepted_; }
   int64_t rejected() const { return rejected_; }
 
   // Adds the poses of one datagram: one or more lines. Counts malformed or
   // refused lines as rejected.
-  void AddDatagram(absl::string_view text);
+  void AddDatagram(absl::string_view text) ABSL_LOCKS_EXCLUDED(mutex_);
 
  private:
   const int64_t max_gap_ns_;
   const size_t capacity_;
-  std::mutex mutex_;
-  std::deque<StampedPose> poses_;
+  absl::Mutex mutex_;
+  std::deque<StampedPose> poses_ ABSL_GUARDED_BY(mutex_);
   std::atomic<int64_t> accepted_{0};
   std::atomic<int64_t> rejected_{0};
 };
@@ -100,10 +100,10 @@ class UdpPoseReceiver : public PoseSource {
   absl::StatusOr<Pose> At(int64_t t_ns) override { return feed_.At(t_ns); }
   int port() const { return port_; }
   const LivePoseFeed& feed() const { return feed_; }
-  int64_t datagrams() const { return datagrams_; }
+  int64_t datagrams() const ABSL_LOCKS_EXCLUDED(datagrams_mutex_);
   // For tests: waits until n datagrams have been taken (their poses are
   // then in the feed); false after `timeout`, a hang guard.
-  bool WaitForDatagrams(int64_t n, std::chrono::milliseconds timeout);
+  bool WaitForDatagrams(int64_t n, std::chrono::milliseconds timeout) ABSL_LOCKS_EXCLUDED(datagrams_mutex_);
 
  private:
   UdpPoseReceiver(UdpSocket socket, int64_t max_gap_ns);
@@ -113,9 +113,8 @@ class UdpPoseReceiver : public PoseSource {
   int port_;
   LivePoseFeed feed_;
   std::atomic<bool> stop_{false};
-  std::mutex datagrams_mutex_;
-  std::condition_variable datagrams_cv_;
-  std::atomic<int64_t> datagrams_{0};
+  mutable absl::Mutex datagrams_mutex_;
+  int64_t datagrams_ ABSL_GUARDED_BY(datagrams_mutex_) = 0;
   std::thread thread_;
 };
 

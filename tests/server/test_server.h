@@ -5,15 +5,16 @@
 #define UAVTRACK_TESTS_SERVER_TEST_SERVER_H_
 
 #include <chrono>
-#include <condition_variable>
 #include <memory>
-#include <mutex>
 #include <string>
 #include <vector>
 
 #include <grpcpp/grpcpp.h>
 
+#include "absl/base/thread_annotations.h"
 #include "absl/strings/match.h"
+#include "absl/synchronization/mutex.h"
+#include "absl/time/time.h"
 #include "gtest/gtest.h"
 #include "lib/detect/detector_config.h"
 #include "lib/session/perception_session.h"
@@ -31,11 +32,8 @@ class TestServer {
   explicit TestServer(ServerOptions options = {}) {
     options.address = "127.0.0.1:0";
     options.log = [this](absl::string_view line) {
-      {
-        std::lock_guard<std::mutex> lock(log_mutex_);
-        log_.emplace_back(line);
-      }
-      logged_.notify_all();
+      absl::MutexLock lock(&log_mutex_);  // releasing it wakes WaitForLog
+      log_.emplace_back(line);
     };
     absl::StatusOr<std::unique_ptr<PerceptionServer>> server = PerceptionServer::Start(options);
     EXPECT_TRUE(server.ok()) << server.status();
@@ -76,25 +74,26 @@ class TestServer {
     return stats;
   }
 
-  std::vector<std::string> Log() {
-    std::lock_guard<std::mutex> lock(log_mutex_);
+  std::vector<std::string> Log() ABSL_LOCKS_EXCLUDED(log_mutex_) {
+    absl::MutexLock lock(&log_mutex_);
     return log_;
   }
   // Waits until `count` log lines contain `text`; false if they did not
   // within `timeout` (a bound against hangs, not a timing assertion).
-  bool WaitForLog(const std::string& text, int count = 1, std::chrono::seconds timeout = std::chrono::seconds(30)) {
-    std::unique_lock<std::mutex> lock(log_mutex_);
-    return logged_.wait_for(lock, timeout, [&] {
+  bool WaitForLog(const std::string& text, int count = 1, std::chrono::seconds timeout = std::chrono::seconds(30))
+      ABSL_LOCKS_EXCLUDED(log_mutex_) {
+    const auto logged = [&]() ABSL_EXCLUSIVE_LOCKS_REQUIRED(log_mutex_) {
       int seen = 0;
       for (const std::string& line : log_) seen += absl::StrContains(line, text);
       return seen >= count;
-    });
+    };
+    absl::MutexLock lock(&log_mutex_);
+    return log_mutex_.AwaitWithTimeout(absl::Condition(&logged), absl::FromChrono(timeout));
   }
 
  private:
-  std::mutex log_mutex_;
-  std::condition_variable logged_;
-  std::vector<std::string> log_;
+  absl::Mutex log_mutex_;
+  std::vector<std::string> log_ ABSL_GUARDED_BY(log_mutex_);
   std::unique_ptr<PerceptionServer> server_;
   std::shared_ptr<grpc::Channel> channel_;
   std::unique_ptr<v1::PerceptionService::Stub> stub_;
