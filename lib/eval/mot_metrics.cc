@@ -90,6 +90,8 @@ struct Accumulator {
   double squared_sum = 0.0;
   int64_t track_rows = 0;
   std::map<int64_t, int64_t> last_track;  // target -> the track it was last matched to, ever
+  // M(t-1): target -> track for the pairs matched in the previous frame.
+  std::map<int64_t, int64_t> previous_mapping;
   std::map<int64_t, TargetTally> tallies;
   // (target, track) -> frames in which both are present and within the
   // threshold: the IDTP each pair would bring if the mapping paired them.
@@ -120,21 +122,23 @@ Eigen::MatrixXd FrameDistances(const Frame& frame, double threshold,
   return distance;
 }
 
-// Keeps each target's last correspondence (from whichever earlier frame it
-// was made in) while it holds: its track is present, not yet taken and within
-// the threshold. As py-motmetrics does, a miss, an occlusion or a frame
-// without the target in between does not break it.
+// Keeps the pairs of the previous frame's mapping M(t-1) that are still
+// valid: the track is present and within the threshold (Bernardin &
+// Stiefelhagen 2008, the mapping procedure's first step). Only M(t-1) is
+// carried over: a target unmatched in the previous frame (missed, or absent)
+// is matched afresh with the other free targets and tracks. M(t-1) is one to
+// one, so no two targets claim one track.
 void KeepCorrespondences(const Frame& frame, const Eigen::MatrixXd& distance, double threshold,
-                         const std::map<int64_t, int64_t>& last_track, FrameMatching& matching) {
+                         const std::map<int64_t, int64_t>& previous_mapping, FrameMatching& matching) {
   for (int i = 0; i < static_cast<int>(frame.truth.size()); ++i) {
-    const auto kept = last_track.find(frame.truth[i]->target_id);
-    if (kept == last_track.end()) continue;
+    const auto kept = previous_mapping.find(frame.truth[i]->target_id);
+    if (kept == previous_mapping.end()) continue;
     const auto it = std::lower_bound(
         frame.tracks.begin(), frame.tracks.end(), kept->second,
         [](const TrackEstimate* t, int64_t id) { return t->track_id < id; });
     if (it == frame.tracks.end() || (*it)->track_id != kept->second) continue;
     const int j = static_cast<int>(it - frame.tracks.begin());
-    if (distance(i, j) > threshold || matching.target_of[j] != assign::kUnassigned) continue;
+    if (distance(i, j) > threshold) continue;
     matching.track_of[i] = j;
     matching.target_of[j] = i;
   }
@@ -167,12 +171,17 @@ void MatchTheRest(const Eigen::MatrixXd& distance, double threshold, FrameMatchi
 }
 
 // Adds the frame's matches, misses, false positives, switches and
-// fragmentations, and records each matched target's track.
+// fragmentations, and records each matched target's track: the frame's
+// mapping, which the next frame carries over, and the last track ever, which
+// a switch is counted against: a mismatch is a target matched to a track
+// other than its last one, however many frames ago (as py-motmetrics counts
+// them).
 void ScoreFrame(const Frame& frame, const Eigen::MatrixXd& distance, const FrameMatching& matching,
                 Accumulator& acc) {
   MotMetrics& m = acc.metrics;
   const int64_t n = static_cast<int64_t>(frame.truth.size());
   const int64_t k = static_cast<int64_t>(frame.tracks.size());
+  acc.previous_mapping.clear();
   int64_t matched_here = 0;
   for (int i = 0; i < n; ++i) {
     const int64_t target = frame.truth[i]->target_id;
@@ -195,6 +204,7 @@ void ScoreFrame(const Frame& frame, const Eigen::MatrixXd& distance, const Frame
     const auto last = acc.last_track.find(target);
     if (last != acc.last_track.end() && last->second != track) ++m.id_switches;
     acc.last_track[target] = track;
+    acc.previous_mapping[target] = track;
   }
   m.gt += n;
   m.matches += matched_here;
@@ -288,7 +298,7 @@ absl::StatusOr<MotMetrics> EvaluateMot(const std::vector<TargetTruth>& truth,
     const Eigen::MatrixXd distance = FrameDistances(frame, threshold, acc.overlap);
     FrameMatching matching{std::vector<int>(frame.truth.size(), assign::kUnassigned),
                            std::vector<int>(frame.tracks.size(), assign::kUnassigned)};
-    KeepCorrespondences(frame, distance, threshold, acc.last_track, matching);
+    KeepCorrespondences(frame, distance, threshold, acc.previous_mapping, matching);
     MatchTheRest(distance, threshold, matching);
     ScoreFrame(frame, distance, matching, acc);
   }

@@ -5,11 +5,12 @@
 //
 // Frames are the distinct times of the ground truth and the tracks. In each
 // frame a target and a track may correspond when their distance is at most
-// threshold_m. Each target's last correspondence (made in whichever earlier
-// frame) is kept while its track is present and within the threshold, even
-// when another track has come closer, and across frames where the target
-// was missed or absent (as py-motmetrics does): CLEAR MOT rewards a tracker
-// for holding on to a target, not for the nearest guess.
+// threshold_m. The correspondences of the previous frame's mapping M(t-1)
+// are kept while the track is present and within the threshold, even when
+// another track has come closer: CLEAR MOT rewards a tracker for holding on
+// to a target, not for the nearest guess. Only M(t-1) is carried over: a
+// target missed or absent in the previous frame has no correspondence to
+// keep (Bernardin & Stiefelhagen's mapping procedure; py-motmetrics agrees).
 // The remaining targets and tracks are matched by an assignment that has the
 // most pairs and, among those, the least total distance (lib/assign). A
 // target matched to a track other than the one it was last matched to (in

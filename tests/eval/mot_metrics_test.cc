@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <random>
 #include <vector>
 
@@ -307,21 +308,182 @@ TEST(MotMetricsTest, MostlyTrackedPartlyTrackedMostlyLost) {
   ExpectIdentity(m, 20, 0, 30, 4.0 / 7.0);
 }
 
-TEST(MotMetricsTest, ACorrespondenceSurvivesAMissedFrame) {
-  // Target 1 at x = 0 in frames 1-3. Track 1 sits 1.5 m from it in frames 1
-  // and 3 (absent in frame 2: a miss); in frame 3 track 2 appears 0.1 m
-  // from it. The last correspondence (1 -> track 1) still holds in frame 3,
-  // so it is kept although track 2 is nearer: no identity switch, track 2 a
-  // false positive. GT 3, matches 2, FN 1, FP 1, IDSW 0: MOTA = 1 - 2/3;
-  // the miss between two matches is one fragmentation.
-  const std::vector<TargetTruth> truth = {T(1, 1, 0), T(2, 1, 0), T(3, 1, 0)};
-  std::vector<TrackEstimate> tracks = {H(1, 1, 1.5), H(3, 1, 1.5), H(3, 2, 0.1)};
-  MotMetrics m = Evaluate(truth, tracks);
-  EXPECT_EQ(m.id_switches, 0);
-  EXPECT_EQ(m.matches, 2);
-  EXPECT_EQ(m.false_positives, 1);
-  EXPECT_NEAR(m.mota, 1.0 - 2.0 / 3.0, kEps);
-  EXPECT_EQ(m.fragmentations, 1);
+TEST(MotMetricsTest, AMissedTargetIsMatchedAfreshAndSwitchesToTheNearerTrack) {
+  // One target at x = 0 in frames 1-3; track A (id 1) and track B (id 2).
+  // Frame 1: A at 1.5 m, the only track: matched, M(1) = {target-A}.
+  // Frame 2: A at 3.0 m, beyond the 2 m threshold: the pair is not valid,
+  //   the target is missed (FN 1) and A is a false positive (FP 1); M(2) is
+  //   empty.
+  // Frame 3: A at 1.5 m, B at 0.5 m. Nothing is carried over from M(2), so
+  //   the target is matched afresh, to the nearer B (0.5 < 1.5); A is an FP.
+  //   The target's last track ever was A: an identity switch.
+  // GT 3, matches 2, FN 1, FP 2, IDSW 1: MOTA = 1 - (1 + 2 + 1)/3 = -1/3.
+  // (Keeping the target's last pair A across the miss would give IDSW 0 and
+  // MOTA 1 - 3/3 = 0.) The miss between two matches is a fragmentation.
+  // MOTP = (1.5 + 0.5) / 2 = 1. Overlaps (target, A) 2 (frames 1, 3),
+  // (target, B) 1: IDTP 2, IDFN = 3 - 2 = 1, IDFP = 4 rows - 2 = 2,
+  // IDF1 = 4 / (4 + 2 + 1) = 4/7.
+  const MotMetrics m = Evaluate({T(1, 1, 0), T(2, 1, 0), T(3, 1, 0)},
+                                {H(1, 1, 1.5), H(2, 1, 3.0), H(3, 1, 1.5), H(3, 2, 0.5)});
+  ExpectClear(m, {3, 3, 2, 2, 1, 1, 1});
+  EXPECT_NEAR(m.mota, -1.0 / 3.0, kEps);
+  EXPECT_NEAR(m.motp_m, 1.0, kEps);
+  ExpectIdentity(m, 2, 2, 1, 4.0 / 7.0);
+}
+
+TEST(MotMetricsTest, ACorrespondenceDoesNotSurviveAFrameWithoutItsTrack) {
+  // As above, but track A is absent in frame 2 (and B at 0.1 m in frame 3):
+  // frame 2 is a miss with no false positive, M(2) is empty, and frame 3
+  // matches afresh, to B: IDSW 1, A an FP. GT 3, matches 2, FN 1, FP 1,
+  // IDSW 1: MOTA = 1 - 3/3 = 0; one fragmentation.
+  const MotMetrics m = Evaluate({T(1, 1, 0), T(2, 1, 0), T(3, 1, 0)}, {H(1, 1, 1.5), H(3, 1, 1.5), H(3, 2, 0.1)});
+  ExpectClear(m, {3, 3, 2, 1, 1, 1, 1});
+  EXPECT_NEAR(m.mota, 0.0, kEps);
+}
+
+TEST(MotMetricsTest, ACorrespondenceIsNotCarriedAcrossAFrameWithoutTheTarget) {
+  // Target 1 at 0 is matched to track 1 (1.5 m) in frame 1, absent from
+  // frame 2 (the frame exists through target 2 and track 20 at 100 m), and
+  // back in frame 3 with track 1 at 1.5 m and track 2 at 0.2 m. M(2) holds
+  // only 2-20, so target 1 is matched afresh, to track 2: IDSW 1, track 1 an
+  // FP. GT 5, matches 5, FP 1, FN 0: MOTA = 1 - 2/5 = 0.6. No fragmentation:
+  // frame 2 is not one of target 1's frames.
+  const MotMetrics m = Evaluate({T(1, 1, 0), T(1, 2, 100), T(2, 2, 100), T(3, 1, 0), T(3, 2, 100)},
+                                {H(1, 1, 1.5), H(1, 20, 100), H(2, 20, 100), H(3, 1, 1.5), H(3, 2, 0.2), H(3, 20, 100)});
+  ExpectClear(m, {3, 5, 5, 1, 0, 1, 0});
+  EXPECT_NEAR(m.mota, 0.6, kEps);
+}
+
+// CLEAR MOT straight from the definition, by brute force and independent of
+// lib/assign: per frame, the valid pairs of M(t-1) are kept; then every
+// matching of the free targets and free tracks within the threshold is
+// tried, and one with the most pairs and, among those, the least total
+// distance is taken. A switch is a match to a track other than the target's
+// last one ever.
+struct ReferenceClear {
+  int64_t matches = 0, fp = 0, fn = 0, idsw = 0;
+  double distance_sum = 0.0;
+};
+
+struct Point {
+  int64_t id;
+  double x, y;
+};
+
+double Distance(const Point& a, const Point& b) { return std::hypot(a.x - b.x, a.y - b.y); }
+
+// Tries every matching of the free targets to the unused tracks within the
+// threshold and keeps one with the most pairs, then the least distance.
+struct BruteForceMatching {
+  const std::vector<Point>& targets;
+  const std::vector<Point>& tracks;
+  const std::vector<int>& free_targets;
+  double threshold;
+  std::vector<bool> used;  // tracks taken
+  std::vector<int> current, best;  // per target: its track's index, or -1
+  int best_pairs = -1;
+  double best_distance = 0.0;
+
+  void Search(size_t k, int pairs, double distance) {
+    if (k == free_targets.size()) {
+      if (pairs > best_pairs || (pairs == best_pairs && distance < best_distance)) {
+        best_pairs = pairs;
+        best_distance = distance;
+        best = current;
+      }
+      return;
+    }
+    const int i = free_targets[k];
+    Search(k + 1, pairs, distance);  // target i left unmatched
+    for (size_t j = 0; j < tracks.size(); ++j) {
+      const double d = Distance(targets[i], tracks[j]);
+      if (used[j] || d > threshold) continue;
+      used[j] = true;
+      current[i] = static_cast<int>(j);
+      Search(k + 1, pairs + 1, distance + d);
+      current[i] = -1;
+      used[j] = false;
+    }
+  }
+};
+
+ReferenceClear ReferenceClearMot(const std::vector<std::vector<Point>>& truth_frames,
+                                 const std::vector<std::vector<Point>>& track_frames, double threshold) {
+  ReferenceClear r;
+  std::map<int64_t, int64_t> previous, last_ever;
+  for (size_t t = 0; t < truth_frames.size(); ++t) {
+    const std::vector<Point>& targets = truth_frames[t];
+    const std::vector<Point>& tracks = track_frames[t];
+    std::vector<int> track_of(targets.size(), -1);
+    std::vector<bool> used(tracks.size(), false);
+    std::vector<int> free_targets;
+    for (size_t i = 0; i < targets.size(); ++i) {
+      const auto kept = previous.find(targets[i].id);
+      for (size_t j = 0; kept != previous.end() && j < tracks.size(); ++j) {
+        if (tracks[j].id == kept->second && Distance(targets[i], tracks[j]) <= threshold) {
+          track_of[i] = static_cast<int>(j);
+          used[j] = true;
+        }
+      }
+      if (track_of[i] < 0) free_targets.push_back(static_cast<int>(i));
+    }
+    BruteForceMatching matching{targets, tracks, free_targets, threshold, used, track_of, track_of};
+    matching.Search(0, 0, 0.0);
+    const std::vector<int>& best = matching.best;
+    previous.clear();
+    r.fp += static_cast<int64_t>(tracks.size());  // every track, less those matched below
+    for (size_t i = 0; i < targets.size(); ++i) {
+      if (best[i] < 0) {
+        ++r.fn;
+        continue;
+      }
+      const Point& track = tracks[best[i]];
+      ++r.matches;
+      --r.fp;
+      r.distance_sum += Distance(targets[i], track);
+      const auto last = last_ever.find(targets[i].id);
+      if (last != last_ever.end() && last->second != track.id) ++r.idsw;
+      last_ever[targets[i].id] = track.id;
+      previous[targets[i].id] = track.id;
+    }
+  }
+  return r;
+}
+
+TEST(MotMetricsTest, RandomSequencesAgreeWithABruteForceReference) {
+  // 300 sequences of 12 frames: up to 3 targets and 4 tracks per frame, each
+  // present with probability 0.8, scattered over 5 m x 5 m so that pairs
+  // compete, tracks break off and return, and ids change hands. Positions
+  // are continuous, so equal-distance ties do not occur.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> coordinate(0.0, 5.0);
+  std::bernoulli_distribution present(0.8);
+  for (int sequence = 0; sequence < 300; ++sequence) {
+    std::vector<TargetTruth> truth;
+    std::vector<TrackEstimate> tracks;
+    std::vector<std::vector<Point>> truth_frames(12), track_frames(12);
+    for (int t = 0; t < 12; ++t) {
+      for (int64_t id = 1; id <= 3; ++id) {
+        if (!present(rng)) continue;
+        truth_frames[t].push_back({id, coordinate(rng), coordinate(rng)});
+        truth.push_back(T(t, id, truth_frames[t].back().x, truth_frames[t].back().y));
+      }
+      for (int64_t id = 11; id <= 14; ++id) {
+        if (!present(rng)) continue;
+        track_frames[t].push_back({id, coordinate(rng), coordinate(rng)});
+        tracks.push_back(H(t, id, track_frames[t].back().x, track_frames[t].back().y));
+      }
+    }
+    const ReferenceClear want = ReferenceClearMot(truth_frames, track_frames, 2.0);
+    const MotMetrics got = Evaluate(truth, tracks);
+    EXPECT_EQ(got.matches, want.matches) << "sequence " << sequence;
+    EXPECT_EQ(got.false_positives, want.fp) << "sequence " << sequence;
+    EXPECT_EQ(got.misses, want.fn) << "sequence " << sequence;
+    EXPECT_EQ(got.id_switches, want.idsw) << "sequence " << sequence;
+    if (want.matches > 0) {
+      EXPECT_NEAR(got.motp_m, want.distance_sum / static_cast<double>(want.matches), 1e-12) << "sequence " << sequence;
+    }
+  }
 }
 
 TEST(MotMetricsTest, TrackStatusFiltering) {
