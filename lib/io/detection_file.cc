@@ -4,7 +4,6 @@
 
 #include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
-#include "absl/strings/str_format.h"
 #include "absl/strings/str_split.h"
 #include "lib/io/text_file.h"
 
@@ -15,12 +14,10 @@ absl::StatusOr<std::string> FormatDetectionRow(const Detection& d) {
     return absl::InvalidArgumentError(
         absl::StrCat("sensor id '", d.sensor_id, "' holds a comma, quote or line break"));
   }
-  // Nine significant digits round-trip a float and keep mm in 1e5 m.
-  return absl::StrFormat("%d,%s,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%.9g,%.9g,%.9g,%.9g", d.t_ns,
-                         d.sensor_id, d.position_global.x(), d.position_global.y(),
-                         d.position_global.z(), d.position_sensor.x(), d.position_sensor.y(),
-                         d.position_sensor.z(), d.point_count, d.extent.x(), d.extent.y(),
-                         d.extent.z(), d.range);
+  const Eigen::Vector3d& g = d.position_global;
+  const Eigen::Vector3d& l = d.position_sensor;
+  return absl::StrCat(d.t_ns, ",", d.sensor_id, ",", FormatDoubles({g.x(), g.y(), g.z(), l.x(), l.y(), l.z()}, ","),
+                      ",", d.point_count, ",", FormatDoubles({d.extent.x(), d.extent.y(), d.extent.z(), d.range}, ","));
 }
 
 absl::Status WriteDetectionFile(const std::string& path, const std::vector<Detection>& detections) {

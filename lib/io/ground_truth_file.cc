@@ -6,7 +6,6 @@
 
 #include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
-#include "absl/strings/str_format.h"
 #include "absl/strings/str_split.h"
 #include "lib/io/text_file.h"
 
@@ -87,8 +86,8 @@ absl::StatusOr<std::vector<TargetTruth>> ReadGroundTruthFile(const std::string& 
 }
 
 std::string FormatGroundTruthRow(const TargetTruth& r) {
-  return absl::StrFormat("%d,%d,%.6f,%.6f,%.6f,%d", r.t_ns, r.target_id, r.position.x(), r.position.y(),
-                         r.position.z(), r.visible ? 1 : 0);
+  return absl::StrCat(r.t_ns, ",", r.target_id, ",", FormatDoubles({r.position.x(), r.position.y(), r.position.z()}, ","),
+                      ",", r.visible ? 1 : 0);
 }
 
 absl::Status WriteGroundTruthFile(const std::string& path, const std::vector<TargetTruth>& rows) {

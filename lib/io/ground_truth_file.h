@@ -40,7 +40,8 @@ absl::Status CheckScanTruth(absl::Span<const TargetTruth> rows);
 
 absl::Status WriteGroundTruthFile(const std::string& path, const std::vector<TargetTruth>& rows);
 
-// One row as written, without the newline.
+// One row as written, without the newline; positions as FormatDouble writes
+// them (they read back bit for bit).
 std::string FormatGroundTruthRow(const TargetTruth& row);
 
 }  // namespace uavtrack::io

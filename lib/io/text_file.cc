@@ -1,16 +1,17 @@
 #include "lib/io/text_file.h"
 
-#include <filesystem>
-
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <filesystem>
 #include <sstream>
 
 #include "absl/strings/ascii.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
 
 namespace uavtrack::io {
 
@@ -96,6 +97,17 @@ absl::StatusOr<double> ParseDouble(absl::string_view field_name, absl::string_vi
     return absl::InvalidArgumentError(absl::StrCat(field_name, ": not a number: '", text, "'"));
   }
   return value;
+}
+
+std::string FormatDouble(double value) {
+  // 24 characters hold the longest shortest form, "-2.2250738585072014e-308".
+  char buffer[32];
+  const std::to_chars_result result = std::to_chars(buffer, buffer + sizeof(buffer), value);
+  return std::string(buffer, result.ptr);
+}
+
+std::string FormatDoubles(absl::Span<const double> values, absl::string_view separator) {
+  return absl::StrJoin(values, separator, [](std::string* out, double v) { out->append(FormatDouble(v)); });
 }
 
 absl::StatusOr<int64_t> ParseSecondsAsNs(absl::string_view field_name, absl::string_view text) {

@@ -10,6 +10,7 @@
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
+#include "absl/types/span.h"
 
 namespace uavtrack::io {
 
@@ -48,6 +49,16 @@ absl::Status LineError(absl::string_view path, int line, absl::string_view messa
 // Field parsers; the error names the field and quotes the text.
 absl::StatusOr<int64_t> ParseInt64(absl::string_view field_name, absl::string_view text);
 absl::StatusOr<double> ParseDouble(absl::string_view field_name, absl::string_view text);
+
+// The shortest text that ParseDouble reads back as exactly `value`, every
+// bit (std::to_chars' shortest round-trip form: "0.1", "0.30000000000000004",
+// "1e+300", "5e-324", "-0"). What every file writer here uses for a double,
+// so that a file read back gives the numbers that were written: re-reading
+// rounded detections, say, would change what a tracker does with them.
+std::string FormatDouble(double value);
+
+// FormatDouble of each value, joined by `separator`.
+std::string FormatDoubles(absl::Span<const double> values, absl::string_view separator);
 
 // Seconds written as a decimal ("1700000000.100000000") to nanoseconds,
 // exactly: a double holds UNIX time only to ~0.2 us. Accepts a sign and up to

@@ -6,7 +6,6 @@
 
 #include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
-#include "absl/strings/str_format.h"
 #include "absl/strings/str_split.h"
 #include "lib/io/text_file.h"
 
@@ -39,12 +38,10 @@ absl::Status CheckNextRow(const TrackEstimate* previous, const TrackEstimate& ro
 }  // namespace
 
 std::string FormatTrackRow(const TrackEstimate& r) {
-  // Ten decimals: a rounding error of at most 5e-11 m, well inside the 1e-9 m
-  // promised, for any position a LiDAR can see; fixed point keeps the columns
-  // readable by a person.
-  return absl::StrFormat("%d,%d,%.10f,%.10f,%.10f,%.10f,%.10f,%.10f,%s", r.t_ns, r.track_id,
-                         r.position.x(), r.position.y(), r.position.z(), r.velocity.x(),
-                         r.velocity.y(), r.velocity.z(), TrackStatusName(r.status));
+  const Eigen::Vector3d& p = r.position;
+  const Eigen::Vector3d& v = r.velocity;
+  return absl::StrCat(r.t_ns, ",", r.track_id, ",", FormatDoubles({p.x(), p.y(), p.z(), v.x(), v.y(), v.z()}, ","),
+                      ",", TrackStatusName(r.status));
 }
 
 absl::Status WriteTrackFile(const std::string& path, const std::vector<TrackEstimate>& rows) {

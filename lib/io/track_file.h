@@ -35,8 +35,8 @@ absl::StatusOr<std::vector<TrackEstimate>> ReadTrackFile(const std::string& path
 // every file written reads back; nothing is written then.
 absl::Status WriteTrackFile(const std::string& path, const std::vector<TrackEstimate>& rows);
 
-// One row as written, without the newline; positions and velocities with
-// enough digits to read back within 1e-9 m.
+// One row as written, without the newline; positions and velocities as
+// FormatDouble writes them (they read back bit for bit).
 std::string FormatTrackRow(const TrackEstimate& row);
 
 }  // namespace uavtrack::io

@@ -1,7 +1,6 @@
 #include "lib/io/tum_file.h"
 
 #include "absl/strings/str_cat.h"
-#include "absl/strings/str_format.h"
 #include "absl/strings/str_split.h"
 #include "lib/io/text_file.h"
 
@@ -46,8 +45,8 @@ absl::StatusOr<std::vector<StampedPose>> ReadTumFile(const std::string& path) {
 std::string FormatTumLine(const StampedPose& p) {
   const Eigen::Vector3d& t = p.pose.position;
   const Eigen::Quaterniond& q = p.pose.orientation;
-  return absl::StrFormat("%s %.9f %.9f %.9f %.9f %.9f %.9f %.9f", FormatNsAsSeconds(p.t_ns), t.x(),
-                         t.y(), t.z(), q.x(), q.y(), q.z(), q.w());
+  return absl::StrCat(FormatNsAsSeconds(p.t_ns), " ",
+                      FormatDoubles({t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w()}, " "));
 }
 
 absl::Status WriteTumFile(const std::string& path, const std::vector<StampedPose>& poses) {

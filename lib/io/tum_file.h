@@ -19,7 +19,8 @@ namespace uavtrack::io {
 // the previous line's.
 absl::StatusOr<std::vector<StampedPose>> ReadTumFile(const std::string& path);
 
-// Nine decimals for time (exact nanoseconds), position and quaternion.
+// Time with nine decimals (exact nanoseconds); position and quaternion as
+// FormatDouble writes them (they read back bit for bit).
 absl::Status WriteTumFile(const std::string& path, const std::vector<StampedPose>& poses);
 
 // One pose as a TUM line, without the newline.

@@ -5,6 +5,7 @@
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "tests/testing/double_bits.h"
 #include "tests/testing/temp_dir.h"
 
 namespace uavtrack::io {
@@ -88,6 +89,23 @@ TEST(GroundTruthFileTest, ReadsThePlainMotFormatAsAllVisible) {
     auto result = ReadGroundTruthFile(bad);
     EXPECT_EQ(result.status().code(), absl::StatusCode::kInvalidArgument) << text;
     EXPECT_THAT(result.status().message(), HasSubstr(bad + message)) << text;
+  }
+}
+
+TEST(GroundTruthFileTest, RoundTripsEveryBit) {
+  using testing_util::Bits;
+  const std::vector<double> v = testing_util::AwkwardDoubles(3000, 4);
+  std::vector<TargetTruth> rows;
+  for (size_t i = 0; i + 3 <= v.size(); i += 3) {
+    rows.push_back({static_cast<int64_t>(i), 1, {v[i], v[i + 1], v[i + 2]}, i % 2 == 0});
+  }
+  const std::string path = testing_util::MakeTempDir() + "/gt.csv";
+  ASSERT_TRUE(WriteGroundTruthFile(path, rows).ok());
+  auto back = ReadGroundTruthFile(path);
+  ASSERT_TRUE(back.ok()) << back.status();
+  ASSERT_EQ(back->size(), rows.size());
+  for (size_t r = 0; r < rows.size(); ++r) {
+    for (int k = 0; k < 3; ++k) ASSERT_EQ(Bits((*back)[r].position[k]), Bits(rows[r].position[k])) << "row " << r;
   }
 }
 

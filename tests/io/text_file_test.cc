@@ -1,13 +1,39 @@
 #include "lib/io/text_file.h"
 
+#include <limits>
+#include <string>
+
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "tests/testing/double_bits.h"
 #include "tests/testing/temp_dir.h"
 
 namespace uavtrack::io {
 namespace {
 
 using ::testing::HasSubstr;
+using testing_util::AwkwardDoubles;
+using testing_util::Bits;
+
+TEST(FormatDoubleTest, ReadsBackBitForBit) {
+  for (const double v : AwkwardDoubles(100000, 1)) {
+    const std::string text = FormatDouble(v);
+    absl::StatusOr<double> back = ParseDouble("v", text);
+    ASSERT_TRUE(back.ok()) << text << ": " << back.status();
+    ASSERT_EQ(Bits(*back), Bits(v)) << text;
+  }
+}
+
+TEST(FormatDoubleTest, WritesTheShortestText) {
+  EXPECT_EQ(FormatDouble(0.1), "0.1");
+  EXPECT_EQ(FormatDouble(0.1 + 0.2), "0.30000000000000004");
+  EXPECT_EQ(FormatDouble(-2.0), "-2");
+  EXPECT_EQ(FormatDouble(-0.0), "-0");
+  EXPECT_EQ(FormatDouble(1e300), "1e+300");
+  EXPECT_EQ(FormatDouble(std::numeric_limits<double>::denorm_min()), "5e-324");
+  EXPECT_EQ(FormatDoubles({1.5, -0.25, 3.0}, ","), "1.5,-0.25,3");
+  EXPECT_EQ(FormatDoubles({}, ","), "");
+}
 
 TEST(DataLinesTest, SkipsBlankAndCommentLinesAndKeepsNumbers) {
   const auto lines = DataLines("a,b\r\n\n# comment\n  \nc,d\n  # indented comment\ne");

@@ -9,6 +9,7 @@
 #include "gtest/gtest.h"
 #include "lib/io/text_file.h"
 #include "tests/testing/status_matchers.h"
+#include "tests/testing/double_bits.h"
 #include "tests/testing/temp_dir.h"
 
 namespace uavtrack::io {
@@ -66,7 +67,7 @@ TEST(TrackFileTest, RoundTripsWithinOneNanometre) {
 
 TEST(TrackFileTest, FormatsARowAPersonCanRead) {
   EXPECT_EQ(FormatTrackRow(Track(5, 3, {1.5, -2, 0}, {0, 0.25, 0}, TrackStatus::kDormant)),
-            "5,3,1.5000000000,-2.0000000000,0.0000000000,0.0000000000,0.2500000000,0.0000000000,dormant");
+            "5,3,1.5,-2,0,0,0.25,0,dormant");
 }
 
 TEST(TrackFileTest, ReadsCommentsBlankLinesAndSpaces) {
@@ -134,6 +135,27 @@ TEST(TrackFileTest, WriterRefusesRowsTheReaderWouldRefuse) {
     const std::string path = dir + "/bad.csv";
     EXPECT_THAT(WriteTrackFile(path, rows), StatusIs(absl::StatusCode::kInvalidArgument, path + ": " + message));
     EXPECT_FALSE(ReadTextFile(path).ok()) << "nothing is written";
+  }
+}
+
+TEST(TrackFileTest, RoundTripsEveryBit) {
+  using testing_util::Bits;
+  const std::vector<double> v = testing_util::AwkwardDoubles(3000, 3);
+  std::vector<TrackEstimate> rows;
+  for (size_t i = 0; i + 6 <= v.size(); i += 6) {
+    rows.push_back(Track(static_cast<int64_t>(i), 1, {v[i], v[i + 1], v[i + 2]}, {v[i + 3], v[i + 4], v[i + 5]},
+                         TrackStatus::kConfirmed));
+  }
+  const std::string path = testing_util::MakeTempDir() + "/tracks.csv";
+  ASSERT_TRUE(WriteTrackFile(path, rows).ok());
+  auto back = ReadTrackFile(path);
+  ASSERT_TRUE(back.ok()) << back.status();
+  ASSERT_EQ(back->size(), rows.size());
+  for (size_t r = 0; r < rows.size(); ++r) {
+    for (int k = 0; k < 3; ++k) {
+      ASSERT_EQ(Bits((*back)[r].position[k]), Bits(rows[r].position[k])) << "row " << r;
+      ASSERT_EQ(Bits((*back)[r].velocity[k]), Bits(rows[r].velocity[k])) << "row " << r;
+    }
   }
 }
 

@@ -4,6 +4,7 @@
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "tests/testing/double_bits.h"
 #include "tests/testing/temp_dir.h"
 
 namespace uavtrack::io {
@@ -63,6 +64,33 @@ TEST(TumFileTest, ErrorsNameFileAndLine) {
     EXPECT_THAT(p.status().message(), HasSubstr(path + c.message)) << c.text;
   }
   EXPECT_EQ(ReadTumFile("/nonexistent/poses.txt").status().code(), absl::StatusCode::kNotFound);
+}
+
+// Positions read back to the last bit. The quaternion is read back within
+// rounding only: the reader normalises it (ValidatePose).
+TEST(TumFileTest, PositionsRoundTripEveryBit) {
+  using testing_util::Bits;
+  const std::vector<double> v = testing_util::AwkwardDoubles(3000, 5);
+  std::vector<StampedPose> poses;
+  for (size_t i = 0; i + 3 <= v.size(); i += 3) {
+    StampedPose p;
+    p.t_ns = 1700000000000000000 + static_cast<int64_t>(i);
+    p.pose.position = {v[i], v[i + 1], v[i + 2]};
+    p.pose.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(1e-3 * i, Eigen::Vector3d(1, 2, 3).normalized()));
+    poses.push_back(p);
+  }
+  const std::string path = testing_util::MakeTempDir() + "/p.txt";
+  ASSERT_TRUE(WriteTumFile(path, poses).ok());
+  auto back = ReadTumFile(path);
+  ASSERT_TRUE(back.ok()) << back.status();
+  ASSERT_EQ(back->size(), poses.size());
+  for (size_t r = 0; r < poses.size(); ++r) {
+    EXPECT_EQ((*back)[r].t_ns, poses[r].t_ns);
+    for (int k = 0; k < 3; ++k) {
+      ASSERT_EQ(Bits((*back)[r].pose.position[k]), Bits(poses[r].pose.position[k])) << "row " << r;
+    }
+    EXPECT_LT((*back)[r].pose.orientation.angularDistance(poses[r].pose.orientation), 1e-12) << "row " << r;
+  }
 }
 
 }  // namespace
