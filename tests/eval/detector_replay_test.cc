@@ -2,7 +2,10 @@
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "lib/eval/tracker_replay.h"
+#include "lib/io/detection_file.h"
 #include "lib/sim/flight_scenario.h"
+#include "tests/testing/double_bits.h"
 #include "tests/testing/status_matchers.h"
 #include "tests/testing/temp_dir.h"
 
@@ -144,6 +147,57 @@ TEST(DetectorReplayTest, AnInvalidConfigFailsBeforeAnyScanIsRead) {
   bad.mutable_clustering()->set_eps0(-1);
   EXPECT_THAT(ReplayDetectors(*log, {bad}, {}),
               testing_util::StatusIs(absl::StatusCode::kInvalidArgument, "clustering.eps0"));
+}
+
+// Every field of two track estimates, the doubles to the last bit.
+void ExpectSameTrack(const TrackEstimate& a, const TrackEstimate& b, size_t row) {
+  using testing_util::Bits;
+  EXPECT_EQ(a.track_id, b.track_id) << "row " << row;
+  EXPECT_EQ(a.status, b.status) << "row " << row;
+  EXPECT_EQ(a.t_ns, b.t_ns) << "row " << row;
+  EXPECT_EQ(a.hits, b.hits) << "row " << row;
+  EXPECT_EQ(a.misses, b.misses) << "row " << row;
+  EXPECT_EQ(Bits(a.time_since_update_s), Bits(b.time_since_update_s)) << "row " << row;
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(Bits(a.position[k]), Bits(b.position[k])) << "row " << row << " position " << k;
+    EXPECT_EQ(Bits(a.velocity[k]), Bits(b.velocity[k])) << "row " << row << " velocity " << k;
+    EXPECT_EQ(Bits(a.model_probabilities[k]), Bits(b.model_probabilities[k])) << "row " << row << " mu " << k;
+  }
+  for (int k = 0; k < 36; ++k) {
+    EXPECT_EQ(Bits(a.covariance(k)), Bits(b.covariance(k))) << "row " << row << " covariance " << k;
+  }
+}
+
+// uavtrack_detect --out, then uavtrack_track --detections, against
+// uavtrack_track detecting in memory: the detections CSV keeps every bit, so
+// every association gives the very same tracks from the file.
+TEST(DetectorReplayTest, TrackingFromTheDetectionsFileEqualsTrackingFromMemory) {
+  const ShortFlight& flight = Flight();
+  auto log = io::RecordedLog::Open(flight.log_dir);
+  ASSERT_THAT(log, IsOk());
+  auto replay = ReplayDetectors(*log, {detect::DetectorPreset("S1").value()}, {});
+  ASSERT_THAT(replay, IsOk());
+  const std::vector<Detection>& detections = (*replay)[0].detections;
+  ASSERT_FALSE(detections.empty());
+  const std::string path = testing_util::MakeTempDir() + "/detections.csv";
+  ASSERT_THAT(io::WriteDetectionFile(path, detections), IsOk());
+  auto read = io::ReadDetectionFile(path);
+  ASSERT_THAT(read, IsOk());
+  for (const v1::AssociationMethod method : {v1::ASSOCIATION_HUNGARIAN, v1::ASSOCIATION_JPDA,
+                                             v1::ASSOCIATION_JIPDA, v1::ASSOCIATION_JIPDA_STAR}) {
+    SCOPED_TRACE(track::AssociationMethodName(method));
+    track::TrackerConfig config;
+    config.set_association(method);
+    auto from_memory = ReplayTracker(log->ScanTimes(), detections, config);
+    auto from_file = ReplayTracker(log->ScanTimes(), *read, config);
+    ASSERT_THAT(from_memory, IsOk());
+    ASSERT_THAT(from_file, IsOk());
+    ASSERT_FALSE(from_memory->tracks.empty());
+    ASSERT_EQ(from_file->tracks.size(), from_memory->tracks.size());
+    for (size_t i = 0; i < from_memory->tracks.size(); ++i) {
+      ExpectSameTrack(from_file->tracks[i], from_memory->tracks[i], i);
+    }
+  }
 }
 
 }  // namespace

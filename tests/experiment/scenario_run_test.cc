@@ -80,8 +80,8 @@ TEST(ScenarioRunTest, ShortScenarioRunsEndToEnd) {
 }
 
 // The recorded log reads back as simulated: the same points bit for bit (PCD
-// float32), the same times, the poses to the TUM file's 1e-9 and the truth
-// to the CSV's 1e-6.
+// float32), the same times and truth, and the poses within rounding (the
+// reader normalises the quaternion).
 TEST(ScenarioRunTest, TheLogWrittenReadsBackIdentically) {
   const std::string dir = testing_util::MakeTempDir() + "/sc4";
   ScenarioRunOptions options = Options(dir);
@@ -116,7 +116,7 @@ TEST(ScenarioRunTest, TheLogWrittenReadsBackIdentically) {
       EXPECT_EQ(truth[t].t_ns, frame->truth[t].t_ns);
       EXPECT_EQ(truth[t].target_id, frame->truth[t].target_id);
       EXPECT_EQ(truth[t].visible, frame->truth[t].visible);
-      EXPECT_LT((truth[t].position - frame->truth[t].position).norm(), 1e-5);
+      EXPECT_EQ(truth[t].position, frame->truth[t].position);
     }
   }
 }

@@ -54,7 +54,7 @@ TEST(TrackToolTest, SimulateDetectTrackEndToEnd) {
   ASSERT_EQ(detected.exit_code, 0) << detected.output;
 
   // From the detections file, then with the detector run inside: the same
-  // tracks (the file stores positions to 0.1 um, hence the tolerance).
+  // tracks, to the last bit (the detections file keeps every bit).
   const auto from_file = RunCommand(kTrack + " --log " + log + " --detections " + dir +
                                     "/det.csv --association hungarian --out " + dir + "/a.csv");
   ASSERT_EQ(from_file.exit_code, 0) << from_file.output;
@@ -77,8 +77,10 @@ TEST(TrackToolTest, SimulateDetectTrackEndToEnd) {
     EXPECT_EQ(a.t_ns, b.t_ns);
     EXPECT_EQ(a.track_id, b.track_id);
     EXPECT_EQ(a.status, b.status);
-    EXPECT_LT((a.position - b.position).norm(), 1e-5);
+    EXPECT_EQ(a.position, b.position);
+    EXPECT_EQ(a.velocity, b.velocity);
   }
+  EXPECT_EQ(*io::ReadTextFile(dir + "/a.csv"), *io::ReadTextFile(dir + "/b.csv"));
 
   // The tracks file is what uavtrack_mot reads.
   const std::string mot_bin = UAVTRACK_MOT_BIN;
