@@ -25,7 +25,6 @@
 #include <fstream>
 #include <future>
 #include <memory>
-#include <mutex>
 #include <string>
 #include <thread>
 #include <unordered_map>
@@ -39,6 +38,7 @@
 #include "absl/status/statusor.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "absl/synchronization/mutex.h"
 #include "absl/time/time.h"
 #include "lib/cli/command_line.h"
 #include "lib/config/detector_config.h"
@@ -393,7 +393,7 @@ class LoadSession {
     std::vector<double> write_ms;     // measured scans, time inside Write
   };
   Result TakeResult() {
-    std::lock_guard<std::mutex> lock(mutex_);
+    absl::MutexLock lock(&mutex_);
     Result r;
     r.sent = sent_;
     r.received = received_;
@@ -414,7 +414,7 @@ class LoadSession {
 
   // Progress: counters and the latencies recorded since the previous call.
   void Poll(int64_t* sent, int64_t* received, std::vector<double>* new_latencies) {
-    std::lock_guard<std::mutex> lock(mutex_);
+    absl::MutexLock lock(&mutex_);
     *sent += sent_;
     *received += received_;
     new_latencies->insert(new_latencies->end(), latency_ms_.begin() + polled_, latency_ms_.end());
@@ -457,7 +457,7 @@ class LoadSession {
       const Clock::time_point now = Clock::now();
       const bool measured = deadline >= schedule.measure_begin;
       {
-        std::lock_guard<std::mutex> lock(mutex_);
+        absl::MutexLock lock(&mutex_);
         // Late sends are sent anyway, with their scheduled t_ns, and
         // counted: a behind writer must show, not catch up silently.
         if (now - deadline > slack_) {
@@ -468,13 +468,13 @@ class LoadSession {
         pending_[t_ns] = Pending{now, measured};
       }
       if (!stream_->Write(request)) {
-        std::lock_guard<std::mutex> lock(mutex_);
+        absl::MutexLock lock(&mutex_);
         pending_.erase(t_ns);  // never sent
         write_failed_ = true;
         break;
       }
       const Clock::time_point written = Clock::now();
-      std::lock_guard<std::mutex> lock(mutex_);
+      absl::MutexLock lock(&mutex_);
       ++sent_;
       measured_sent_ += measured;
       // How long Write held the writer: long when gRPC's flow control or a
@@ -489,7 +489,7 @@ class LoadSession {
     v1::TrackFrame frame;
     while (stream_->Read(&frame)) {
       const Clock::time_point now = Clock::now();
-      std::lock_guard<std::mutex> lock(mutex_);
+      absl::MutexLock lock(&mutex_);
       const auto it = pending_.find(frame.t_ns());
       if (it == pending_.end()) {
         ++unexpected_;
@@ -519,12 +519,15 @@ class LoadSession {
   v1::SessionStatsMessage stats_;
   std::string stats_error_, close_error_;
 
-  std::mutex mutex_;  // everything below
-  std::unordered_map<int64_t, Pending> pending_;
-  int64_t sent_ = 0, received_ = 0, measured_sent_ = 0, measured_received_ = 0;
-  int64_t unexpected_ = 0, misses_ = 0, measured_misses_ = 0;
-  std::vector<double> latency_ms_, lateness_ms_, write_ms_;
-  size_t polled_ = 0;
+  absl::Mutex mutex_;
+  std::unordered_map<int64_t, Pending> pending_ ABSL_GUARDED_BY(mutex_);
+  int64_t sent_ ABSL_GUARDED_BY(mutex_) = 0, received_ ABSL_GUARDED_BY(mutex_) = 0;
+  int64_t measured_sent_ ABSL_GUARDED_BY(mutex_) = 0, measured_received_ ABSL_GUARDED_BY(mutex_) = 0;
+  int64_t unexpected_ ABSL_GUARDED_BY(mutex_) = 0, misses_ ABSL_GUARDED_BY(mutex_) = 0;
+  int64_t measured_misses_ ABSL_GUARDED_BY(mutex_) = 0;
+  std::vector<double> latency_ms_ ABSL_GUARDED_BY(mutex_), lateness_ms_ ABSL_GUARDED_BY(mutex_),
+      write_ms_ ABSL_GUARDED_BY(mutex_);
+  size_t polled_ ABSL_GUARDED_BY(mutex_) = 0;
 };
 
 std::string Describe(const grpc::Status& status) {

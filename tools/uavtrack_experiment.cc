@@ -8,7 +8,6 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <mutex>
 #include <string>
 #include <thread>
 #include <unistd.h>
@@ -20,6 +19,7 @@
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
+#include "absl/synchronization/mutex.h"
 #include "lib/cli/command_line.h"
 #include "lib/core/status_macros.h"
 #include "lib/config/detector_config.h"
@@ -104,7 +104,7 @@ class Progress {
 
   void Update(size_t slot, const std::string& phase, size_t done, size_t total) {
     const int percent = total ? static_cast<int>(100 * done / total) : 100;
-    std::lock_guard<std::mutex> lock(mutex_);
+    absl::MutexLock lock(&mutex_);
     std::string state = absl::StrFormat("%s %d%%", phase, percent);
     // Without a terminal, one line per phase completed; with one, a line
     // redrawn every 10 %.
@@ -128,10 +128,10 @@ class Progress {
   }
 
  private:
-  std::vector<std::string> names_;
-  std::vector<std::string> state_;
-  bool tty_;
-  std::mutex mutex_;
+  const std::vector<std::string> names_;
+  absl::Mutex mutex_;  // one line at a time on stderr
+  std::vector<std::string> state_ ABSL_GUARDED_BY(mutex_);
+  const bool tty_;
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
 

@@ -175,7 +175,7 @@ TEST(DetectorReplayTest, TrackingFromTheDetectionsFileEqualsTrackingFromMemory) 
   const ShortFlight& flight = Flight();
   auto log = io::RecordedLog::Open(flight.log_dir);
   ASSERT_THAT(log, IsOk());
-  auto replay = ReplayDetectors(*log, {detect::DetectorPreset("S1").value()}, {});
+  auto replay = ReplayDetectors(*log, {config::DetectorPreset("S1").value()}, {});
   ASSERT_THAT(replay, IsOk());
   const std::vector<Detection>& detections = (*replay)[0].detections;
   ASSERT_FALSE(detections.empty());
@@ -185,8 +185,8 @@ TEST(DetectorReplayTest, TrackingFromTheDetectionsFileEqualsTrackingFromMemory) 
   ASSERT_THAT(read, IsOk());
   for (const v1::AssociationMethod method : {v1::ASSOCIATION_HUNGARIAN, v1::ASSOCIATION_JPDA,
                                              v1::ASSOCIATION_JIPDA, v1::ASSOCIATION_JIPDA_STAR}) {
-    SCOPED_TRACE(track::AssociationMethodName(method));
-    track::TrackerConfig config;
+    SCOPED_TRACE(config::AssociationMethodName(method));
+    v1::TrackerConfig config;
     config.set_association(method);
     auto from_memory = ReplayTracker(log->ScanTimes(), detections, config);
     auto from_file = ReplayTracker(log->ScanTimes(), *read, config);
