@@ -6,6 +6,13 @@ function(uavtrack_test name)
   add_executable(${name} ${ARG_SOURCES})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gmock GTest::gtest_main uavtrack_warnings)
+  # The code under test is the libraries', built as the build type says; a
+  # test body is mostly assertions and gtest/Eigen templates, which -O3
+  # makes slow to compile and barely faster to run (same IEEE results: no
+  # fast-math, no FMA contraction in ISO C++ mode).
+  if(CMAKE_BUILD_TYPE MATCHES "^(Release|RelWithDebInfo)$")
+    target_compile_options(${name} PRIVATE -O1)
+  endif()
   gtest_discover_tests(${name}
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
     PROPERTIES ENVIRONMENT "UAVTRACK_SOURCE_DIR=${PROJECT_SOURCE_DIR}"

@@ -154,7 +154,9 @@ TEST(PcdFileTest, PclReadsTheWrittenFileBitForBit) {
       EXPECT_EQ(std::memcmp(row + cloud.fields[1].offset, &scan.points[i].y, 4), 0) << i;
       EXPECT_EQ(std::memcmp(row + cloud.fields[2].offset, &scan.points[i].z, 4), 0) << i;
       EXPECT_EQ(std::memcmp(row + cloud.fields[3].offset, &scan.points[i].intensity, 4), 0) << i;
-      if (offsets) EXPECT_EQ(std::memcmp(row + cloud.fields[4].offset, &scan.time_offset_ns[i], 4), 0) << i;
+      if (offsets) {
+        EXPECT_EQ(std::memcmp(row + cloud.fields[4].offset, &scan.time_offset_ns[i], 4), 0) << i;
+      }
     }
   }
 }
