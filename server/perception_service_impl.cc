@@ -62,12 +62,16 @@ class OpenStream {
   const std::string kind_;
 };
 
+// What a stream cut by the shutdown's deadline ends with in the event log
+// (the client itself sees gRPC's CANCELLED, without kSessionEndedKey).
+constexpr char kShuttingDown[] = "the server is shutting down";
+
 // How a producer stream ended when its reads ran out: the client closed
 // its side (OK), it left or its message was over the size limit
 // (CANCELLED), or the server cut it at the end of its shutdown grace.
 grpc::Status StreamEnd(grpc::ServerContext& context, bool shutting_down) {
   if (!context.IsCancelled()) return grpc::Status::OK;
-  if (shutting_down) return grpc::Status(grpc::StatusCode::UNAVAILABLE, "the server is shutting down");
+  if (shutting_down) return grpc::Status(grpc::StatusCode::UNAVAILABLE, kShuttingDown);
   return grpc::Status(grpc::StatusCode::CANCELLED, "the client left");
 }
 
@@ -191,7 +195,7 @@ grpc::Status PerceptionServiceImpl::SubscribeTracks(grpc::ServerContext* context
     if ((*subscription)->closed()) return open.End(*context, (*subscription)->status());
   }
   broadcaster.Unsubscribe(*subscription);
-  if (shutting_down_) return open.End(grpc::Status(grpc::StatusCode::UNAVAILABLE, "the server is shutting down"));
+  if (shutting_down_) return open.End(grpc::Status(grpc::StatusCode::UNAVAILABLE, kShuttingDown));
   return open.End(grpc::Status(grpc::StatusCode::CANCELLED, "the subscriber left"));
 }
 
