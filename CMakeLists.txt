@@ -39,6 +39,17 @@ if(UAVTRACK_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# Unity builds: the files of one library (or one test binary) include the same
+# protobuf, gRPC, Eigen and gtest headers and instantiate the same templates;
+# compiled as one translation unit they are parsed and instantiated once. This
+# halves the CPU time of a full build (docs/performance.md). OFF compiles file
+# by file, which is what checks that every file includes what it uses.
+option(UAVTRACK_UNITY_BUILD "Compile each library and test binary as one translation unit" ON)
+function(uavtrack_unity_build target)
+  set_target_properties(${target} PROPERTIES UNITY_BUILD ${UAVTRACK_UNITY_BUILD}
+                                             UNITY_BUILD_MODE BATCH UNITY_BUILD_BATCH_SIZE 0)
+endfunction()
+
 # Warnings apply to our own targets only (system headers stay quiet).
 add_library(uavtrack_warnings INTERFACE)
 target_compile_options(uavtrack_warnings INTERFACE -Wall -Wextra)

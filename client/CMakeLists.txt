@@ -9,6 +9,7 @@ target_include_directories(uavtrack_client_programs PUBLIC ${PROJECT_SOURCE_DIR}
 target_link_libraries(uavtrack_client_programs
   PUBLIC uavtrack_client uavtrack_wire uavtrack_io uavtrack_config absl::flags
   PRIVATE uavtrack_warnings)
+uavtrack_unity_build(uavtrack_client_programs)
 
 foreach(program uavtrack_replay uavtrack_session uavtrack_ground_station)
   add_executable(client_${program} ${program}.cc)

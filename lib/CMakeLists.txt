@@ -11,6 +11,7 @@ function(uavtrack_library name)
   add_library(${name} ${ARG_SOURCES})
   target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR})
   target_link_libraries(${name} PUBLIC ${ARG_DEPS} PRIVATE uavtrack_warnings)
+  uavtrack_unity_build(${name})
 endfunction()
 
 uavtrack_library(uavtrack_core

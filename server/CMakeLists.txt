@@ -11,6 +11,7 @@ target_include_directories(uavtrack_service PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(uavtrack_service
   PUBLIC uavtrack_session uavtrack_wire uavtrack_service_proto gRPC::grpc++ absl::synchronization absl::time
   PRIVATE gRPC::grpc++_reflection uavtrack_warnings)
+uavtrack_unity_build(uavtrack_service)
 
 add_executable(server_uavtrack_server main.cc)
 set_target_properties(server_uavtrack_server PROPERTIES OUTPUT_NAME uavtrack_server)

@@ -6,6 +6,7 @@ function(uavtrack_test name)
   add_executable(${name} ${ARG_SOURCES})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gmock GTest::gtest_main uavtrack_warnings)
+  uavtrack_unity_build(${name})
   # The code under test is the libraries', built as the build type says; a
   # test body is mostly assertions and gtest/Eigen templates, which -O3
   # makes slow to compile and barely faster to run (same IEEE results: no

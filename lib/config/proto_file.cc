@@ -10,6 +10,7 @@
 #include "google/protobuf/io/tokenizer.h"
 #include "google/protobuf/text_format.h"
 #include "google/protobuf/util/json_util.h"
+#include "lib/core/status_prefix.h"
 
 namespace uavtrack::config {
 namespace {
@@ -70,11 +71,7 @@ absl::Status ReadProtoFile(const std::string& path,
   std::stringstream buffer;
   buffer << in.rdbuf();
   const std::string text = buffer.str();
-  absl::Status status = ParseProto(text, DetectFormat(path, text), message);
-  if (!status.ok()) {
-    return absl::Status(status.code(), absl::StrCat(path, ": ", status.message()));
-  }
-  return absl::OkStatus();
+  return WithPrefix(path, ParseProto(text, DetectFormat(path, text), message));
 }
 
 std::string ToText(const google::protobuf::Message& message) {

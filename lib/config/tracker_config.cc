@@ -6,6 +6,7 @@
 #include "lib/config/field_checks.h"
 #include "lib/config/proto_file.h"
 #include "lib/core/status_macros.h"
+#include "lib/core/status_prefix.h"
 
 namespace uavtrack::config {
 namespace {
@@ -198,10 +199,7 @@ absl::Status ValidateTrackerConfig(const TrackerConfig& c) {
 absl::StatusOr<TrackerConfig> LoadTrackerConfig(const std::string& path) {
   TrackerConfig config;
   UAVTRACK_RETURN_IF_ERROR(ReadProtoFile(path, &config));
-  absl::Status valid = ValidateTrackerConfig(config);
-  if (!valid.ok()) {
-    return absl::Status(valid.code(), absl::StrCat(path, ": ", valid.message()));
-  }
+  UAVTRACK_RETURN_IF_ERROR(WithPrefix(path, ValidateTrackerConfig(config)));
   return config;
 }
 

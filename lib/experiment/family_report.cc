@@ -8,8 +8,8 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
-#include "lib/report/markdown_table.h"
 #include "lib/config/tracker_config.h"
+#include "lib/report/markdown_table.h"
 
 namespace uavtrack::experiment {
 namespace {
@@ -215,7 +215,7 @@ const FamilyScore* Find(const std::vector<FamilyScore>& scores, const std::strin
   return nullptr;
 }
 
-std::string Verdict(bool met) { return met ? "**met**" : "**not met**"; }
+std::string BarVerdict(bool met) { return met ? "**met**" : "**not met**"; }
 
 // The detection bars: per family, on the report seeds.
 std::string DetectionBars(const std::vector<FamilyScore>& scores, const std::string& detector) {
@@ -223,9 +223,9 @@ std::string DetectionBars(const std::vector<FamilyScore>& scores, const std::str
   for (const FamilyScore& s : scores) {
     if (s.set != SeedSet::kReport || s.detector != detector || s.group == kPaperScenarioGroup) continue;
     absl::StrAppendFormat(&out, "- %s: precision %.3f (bar %.2f) %s; recall %.3f of the ceiling (bar %.2f) %s\n",
-                          s.group, s.precision(), kMinPrecision, Verdict(s.precision() >= kMinPrecision),
+                          s.group, s.precision(), kMinPrecision, BarVerdict(s.precision() >= kMinPrecision),
                           s.recall_of_ceiling(), kMinRecallOfCeiling,
-                          Verdict(s.recall_of_ceiling() >= kMinRecallOfCeiling));
+                          BarVerdict(s.recall_of_ceiling() >= kMinRecallOfCeiling));
   }
   return out;
 }
@@ -253,11 +253,11 @@ std::string TrackingBars(const std::vector<FamilyScore>& scores, const std::vect
                           "- %s: mean MOTA %.3f %s, mean IDF1 %.3f %s (bars %.2f); lowest family MOTA %.3f (%s), "
                           "lowest family IDF1 %.3f (bar %.2f) %s; %.2f confirmed false tracks per sensor-minute "
                           "(bar %.1f) %s\n",
-                          name, t.mota, Verdict(t.mota >= kMinMeanTracking), t.idf1,
-                          Verdict(t.idf1 >= kMinMeanTracking), kMinMeanTracking, worst_mota, worst_family, worst_idf1,
-                          kMinFamilyTracking, Verdict(worst_mota >= kMinFamilyTracking && worst_idf1 >= kMinFamilyTracking),
+                          name, t.mota, BarVerdict(t.mota >= kMinMeanTracking), t.idf1,
+                          BarVerdict(t.idf1 >= kMinMeanTracking), kMinMeanTracking, worst_mota, worst_family, worst_idf1,
+                          kMinFamilyTracking, BarVerdict(worst_mota >= kMinFamilyTracking && worst_idf1 >= kMinFamilyTracking),
                           t.false_tracks_per_minute(), kMaxFalseTracksPerMinute,
-                          Verdict(t.false_tracks_per_minute() <= kMaxFalseTracksPerMinute));
+                          BarVerdict(t.false_tracks_per_minute() <= kMaxFalseTracksPerMinute));
   }
   return out;
 }
@@ -284,7 +284,7 @@ std::string HoverLines(const FamilyExperimentResults& results, const std::string
     }
   }
   return absl::StrFormat("- hovers of %.0f s or more held by one track id over %.0f%% of their scans: %d of %d %s\n",
-                         kLongHoverS, 100.0 * kHoverCovered, held, all, Verdict(all > 0 && held == all)) +
+                         kLongHoverS, 100.0 * kHoverCovered, held, all, BarVerdict(all > 0 && held == all)) +
          out;
 }
 }  // namespace

@@ -8,15 +8,12 @@
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
 #include "lib/core/status_macros.h"
+#include "lib/core/status_prefix.h"
 #include "lib/detect/detector.h"
 #include "lib/eval/tracker_replay.h"
 
 namespace uavtrack::experiment {
 namespace {
-
-absl::Status Prefixed(const std::string& name, const absl::Status& status) {
-  return absl::Status(status.code(), absl::StrCat(name, ": ", status.message()));
-}
 
 // The detectors of a run with their scorers, fed one frame at a time.
 struct LiveDetector {
@@ -167,13 +164,13 @@ absl::StatusOr<FamilyRun> RunFamilyScenario(sim::ScenarioSpec spec, const Family
   std::vector<int64_t> scan_times;
   std::vector<TargetTruth> truth;
   if (absl::Status s = SimulateAndDetect(std::move(spec), options, run, scan_times, truth); !s.ok()) {
-    return Prefixed(run.name, s);
+    return WithPrefix(run.name, s);
   }
   if (scan_times.size() >= 2) {
     run.duration_s = static_cast<double>(scan_times.back() - scan_times.front()) * 1e-9 +
                      static_cast<double>(scan_times[1] - scan_times[0]) * 1e-9;
   }
-  if (absl::Status s = Track(options, scan_times, truth, run); !s.ok()) return Prefixed(run.name, s);
+  if (absl::Status s = Track(options, scan_times, truth, run); !s.ok()) return WithPrefix(run.name, s);
   return run;
 }
 

@@ -116,7 +116,7 @@ const std::vector<std::string>& WithoutSeparated() {
   return *names;
 }
 
-std::string Verdict(bool holds) { return holds ? "**holds**" : "**does not hold**"; }
+std::string FindingVerdict(bool holds) { return holds ? "**holds**" : "**does not hold**"; }
 
 }  // namespace
 
@@ -318,7 +318,7 @@ std::string Layer3Finding(const ScenarioRun& flight) {
              "- *Layer 3 raises recall at minPts 1-2 without wrecking precision* (rule, from the "
              "sweep, where Layer 3 is the only change: at min_pts 1 and at min_pts 2, a higher "
              "recall with Layer 3 than without, at a precision lower by at most 0.05): %s. %s.",
-             Verdict(layer3_holds), absl::StrJoin(pairs, "; ")) +
+             FindingVerdict(layer3_holds), absl::StrJoin(pairs, "; ")) +
          Layer3AcrossConfigs(flight) + "\n";
 }
 
@@ -342,7 +342,7 @@ std::string PermissiveBFinding(const ScenarioRun& flight) {
       "other config's): %s. B %.3f m, worst other %.3f m (paper: 2.30 m vs <= 0.77 m). Our "
       "RMSE is over true positives within the 2 m match distance, so it cannot reach the "
       "paper's 2.30 m; B's failure shows here as %d false positives instead.\n",
-      Verdict(b->metrics.rmse() > 1.5 * worst_other), b->metrics.rmse(), worst_other, b->metrics.fp);
+      FindingVerdict(b->metrics.rmse() > 1.5 * worst_other), b->metrics.rmse(), worst_other, b->metrics.fp);
 }
 
 // Finding 3: identity switches per scenario, summed over the detection
@@ -365,7 +365,7 @@ std::string SwitchFinding(const std::vector<ScenarioRun>& runs) {
       "- *JPDA has fewer identity switches than Hungarian in Sc-I/II/IV and equal in Sc-III* "
       "(rule: sums over the detection configs, strictly fewer in each of Sc-I, II, IV, equal "
       "in Sc-III): %s. %s.\n",
-      Verdict(holds), absl::StrJoin(parts, "; "));
+      FindingVerdict(holds), absl::StrJoin(parts, "; "));
 }
 
 }  // namespace

@@ -5,15 +5,12 @@
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
 #include "lib/core/status_macros.h"
+#include "lib/core/status_prefix.h"
 #include "lib/io/recorded_log.h"
 #include "lib/sim/scenario_log.h"
 
 namespace uavtrack::experiment {
 namespace {
-
-absl::Status Prefixed(const std::string& name, const absl::Status& status) {
-  return absl::Status(status.code(), absl::StrCat(name, ": ", status.message()));
-}
 
 void Report(const ScenarioRunOptions& options, const std::string& phase, size_t done, size_t total) {
   if (options.progress) options.progress(phase, done, total);
@@ -67,9 +64,9 @@ absl::StatusOr<ScenarioRun> RunScenario(sim::ScenarioSpec spec, const ScenarioRu
   ScenarioRun run;
   run.name = spec.name;
   run.num_scans = spec.num_scans;
-  if (options.log_dir.empty()) return Prefixed(run.name, absl::InvalidArgumentError("log_dir is empty"));
-  if (absl::Status s = Simulate(std::move(spec), options, run); !s.ok()) return Prefixed(run.name, s);
-  if (absl::Status s = DetectAndTrack(options, run); !s.ok()) return Prefixed(run.name, s);
+  if (options.log_dir.empty()) return WithPrefix(run.name, absl::InvalidArgumentError("log_dir is empty"));
+  if (absl::Status s = Simulate(std::move(spec), options, run); !s.ok()) return WithPrefix(run.name, s);
+  if (absl::Status s = DetectAndTrack(options, run); !s.ok()) return WithPrefix(run.name, s);
   return run;
 }
 

@@ -2,6 +2,8 @@
 
 #include <arpa/inet.h>
 
+#include <algorithm>
+
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "lib/livox/byte_order.h"
@@ -11,15 +13,15 @@ namespace uavtrack::livox {
 namespace {
 
 // Header offsets, docs/livox-mid360.md §6.1.
-constexpr size_t kOffSof = 0;
-constexpr size_t kOffVersion = 1;
-constexpr size_t kOffLength = 2;
-constexpr size_t kOffSeq = 4;
-constexpr size_t kOffCmdId = 8;
-constexpr size_t kOffCmdType = 10;
-constexpr size_t kOffSenderType = 11;
-constexpr size_t kOffCrc16 = 18;
-constexpr size_t kOffCrc32 = 20;
+constexpr size_t kCmdOffSof = 0;
+constexpr size_t kCmdOffVersion = 1;
+constexpr size_t kCmdOffLength = 2;
+constexpr size_t kCmdOffSeq = 4;
+constexpr size_t kCmdOffCmdId = 8;
+constexpr size_t kCmdOffCmdType = 10;
+constexpr size_t kCmdOffSenderType = 11;
+constexpr size_t kCmdOffCrc16 = 18;
+constexpr size_t kCmdOffCrc32 = 20;
 
 const char* ReturnCodeName(uint8_t code) {
   switch (code) {
@@ -39,18 +41,18 @@ const char* ReturnCodeName(uint8_t code) {
 }  // namespace
 
 std::vector<uint8_t> EncodeControlFrame(const ControlFrame& frame) {
-  std::vector<uint8_t> out(kControlHeaderSize, 0);
-  out[kOffSof] = kControlSof;
-  out[kOffVersion] = 0;
-  StoreLe(&out[kOffLength], kControlHeaderSize + frame.data.size(), 2);
-  StoreLe(&out[kOffSeq], frame.seq_num, 4);
-  StoreLe(&out[kOffCmdId], frame.cmd_id, 2);
-  out[kOffCmdType] = frame.cmd_type;
-  out[kOffSenderType] = frame.sender_type;
-  StoreLe(&out[kOffCrc16], Crc16CcittFalse(absl::MakeConstSpan(out).subspan(0, kOffCrc16)), 2);
+  std::vector<uint8_t> out(kControlHeaderSize + frame.data.size(), 0);
+  out[kCmdOffSof] = kControlSof;
+  out[kCmdOffVersion] = 0;
+  StoreLe(&out[kCmdOffLength], kControlHeaderSize + frame.data.size(), 2);
+  StoreLe(&out[kCmdOffSeq], frame.seq_num, 4);
+  StoreLe(&out[kCmdOffCmdId], frame.cmd_id, 2);
+  out[kCmdOffCmdType] = frame.cmd_type;
+  out[kCmdOffSenderType] = frame.sender_type;
+  StoreLe(&out[kCmdOffCrc16], Crc16CcittFalse(absl::MakeConstSpan(out).subspan(0, kCmdOffCrc16)), 2);
   // docs/livox-mid360.md §6.1: crc32 is 0 when the data length is 0.
-  StoreLe(&out[kOffCrc32], frame.data.empty() ? 0 : Crc32(frame.data), 4);
-  out.insert(out.end(), frame.data.begin(), frame.data.end());
+  StoreLe(&out[kCmdOffCrc32], frame.data.empty() ? 0 : Crc32(frame.data), 4);
+  std::copy(frame.data.begin(), frame.data.end(), out.begin() + kControlHeaderSize);
   return out;
 }
 
@@ -58,25 +60,25 @@ absl::StatusOr<ControlFrame> DecodeControlFrame(absl::Span<const uint8_t> d) {
   if (d.size() < kControlHeaderSize) {
     return absl::InvalidArgumentError(absl::StrCat("control frame: ", d.size(), " bytes, the header is 24"));
   }
-  if (d[kOffSof] != kControlSof) return absl::InvalidArgumentError("control frame: sof is not 0xAA");
-  if (d[kOffVersion] != 0) return absl::InvalidArgumentError("control frame: version is not 0");
-  const uint16_t length = LoadU16(&d[kOffLength]);
+  if (d[kCmdOffSof] != kControlSof) return absl::InvalidArgumentError("control frame: sof is not 0xAA");
+  if (d[kCmdOffVersion] != 0) return absl::InvalidArgumentError("control frame: version is not 0");
+  const uint16_t length = LoadU16(&d[kCmdOffLength]);
   if (length != d.size()) {
     return absl::InvalidArgumentError(
         absl::StrCat("control frame: length field ", length, " but ", d.size(), " bytes"));
   }
-  if (LoadU16(&d[kOffCrc16]) != Crc16CcittFalse(d.subspan(0, kOffCrc16))) {
+  if (LoadU16(&d[kCmdOffCrc16]) != Crc16CcittFalse(d.subspan(0, kCmdOffCrc16))) {
     return absl::InvalidArgumentError("control frame: header CRC-16 mismatch");
   }
   const absl::Span<const uint8_t> data = d.subspan(kControlHeaderSize);
-  if (LoadU32(&d[kOffCrc32]) != (data.empty() ? 0 : Crc32(data))) {
+  if (LoadU32(&d[kCmdOffCrc32]) != (data.empty() ? 0 : Crc32(data))) {
     return absl::InvalidArgumentError("control frame: data CRC-32 mismatch");
   }
   ControlFrame frame;
-  frame.seq_num = LoadU32(&d[kOffSeq]);
-  frame.cmd_id = LoadU16(&d[kOffCmdId]);
-  frame.cmd_type = d[kOffCmdType];
-  frame.sender_type = d[kOffSenderType];
+  frame.seq_num = LoadU32(&d[kCmdOffSeq]);
+  frame.cmd_id = LoadU16(&d[kCmdOffCmdId]);
+  frame.cmd_type = d[kCmdOffCmdType];
+  frame.sender_type = d[kCmdOffSenderType];
   frame.data.assign(data.begin(), data.end());
   return frame;
 }

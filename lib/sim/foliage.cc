@@ -15,8 +15,6 @@
 namespace uavtrack::sim {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
 // Every clump is listed in the cells its bounding box touches once widened
 // by this much, far beyond the rounding of the grid walk (about 1e-15 m):
 // a hit on a cell wall is listed on both sides.
@@ -82,8 +80,8 @@ std::shared_ptr<const LeafClumps::Grid> LeafClumps::BuildGrid(const std::vector<
   g.slack_m = slack_m;
   // Each clump's reach: its radius, the slack it may move by, the widening.
   auto reach = [&](const Sphere& s) { return s.radius + slack_m + kWidenM; };
-  g.lo = Eigen::Vector3d::Constant(kInf);
-  g.hi = Eigen::Vector3d::Constant(-kInf);
+  g.lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  g.hi = Eigen::Vector3d::Constant(-std::numeric_limits<double>::infinity());
   for (const Sphere& s : clumps) {
     g.rest_centers.push_back(s.center);
     g.lo = g.lo.cwiseMin(s.center - Eigen::Vector3d::Constant(reach(s)));
@@ -151,8 +149,8 @@ std::optional<double> LeafClumps::Intersect(const Ray& ray, double t_min, double
     cell[a] = CellIndex(start[a], g.lo[a], g.cell[a], g.dims[a]);
     step[a] = d > 0.0 ? 1 : -1;
     if (d == 0.0) {
-      next[a] = kInf;
-      delta[a] = kInf;
+      next[a] = std::numeric_limits<double>::infinity();
+      delta[a] = std::numeric_limits<double>::infinity();
       continue;
     }
     const double wall = g.lo[a] + (cell[a] + (d > 0.0 ? 1 : 0)) * g.cell[a];

@@ -9,12 +9,12 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
+#include "lib/core/time.h"
 #include "lib/track/imm_parameters.h"
 
 namespace uavtrack::track {
 namespace {
 
-constexpr double kNsPerS = 1e9;
 // Below this the anchor and the detection are from (nearly) the same time
 // and no velocity can be read from them.
 constexpr double kMinAnchorAgeS = 1e-3;
@@ -60,7 +60,7 @@ HypothesisTable Hypothesiser::Gate(int64_t t_ns, absl::Span<const Track* const> 
     // of the far-away detections before the quadratic form.
     const double reject_beyond = gate_ * s.trace();
     const Eigen::Vector3d velocity = prediction.fused.mean.tail<3>();
-    const double anchor_age_s = static_cast<double>(t_ns - track.anchor_t_ns) / kNsPerS;
+    const double anchor_age_s = SecondsSince(track.anchor_t_ns, t_ns);
     for (int j = 0; j < table.detections; ++j) {
       const Eigen::Vector3d y = detections[j] - z_hat;
       if (y.squaredNorm() > reject_beyond) continue;
@@ -92,7 +92,7 @@ HypothesisTable Hypothesiser::GateDormant(int64_t t_ns, absl::Span<const Track* 
   for (int i = 0; i < table.tracks; ++i) {
     const Track& track = *tracks[i];
     const filter::GaussianState last = filter::FuseImm(track.state);
-    const double since_s = static_cast<double>(t_ns - track.last_hit_ns) / kNsPerS;
+    const double since_s = SecondsSince(track.last_hit_ns, t_ns);
     const double spread = config_.gating().dormant_spread_speed() * since_s;
     const Eigen::Matrix3d spread_noise = measurement_noise_ + Eigen::Matrix3d::Identity() * (spread * spread);
     // Two centres: where the target would be had it stopped, and had it

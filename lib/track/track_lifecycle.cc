@@ -1,9 +1,9 @@
 #include "lib/track/track_lifecycle.h"
 
+#include "lib/core/time.h"
+
 namespace uavtrack::track {
 namespace {
-
-constexpr double kNsPerS = 1e9;
 
 // A resurrected track that was not confirmed again: dormant as before.
 void ReturnToDormancy(Track& track) {
@@ -31,7 +31,7 @@ void RecordStep(Track& track, bool hit, int64_t t_ns) {
 }
 
 LifecycleDecision ApplyTimeouts(Track& track, int64_t t_ns, const v1::ManagementConfig& config) {
-  const double since_hit_s = static_cast<double>(t_ns - track.last_hit_ns) / kNsPerS;
+  const double since_hit_s = SecondsSince(track.last_hit_ns, t_ns);
   if (track.status == TrackStatus::kTentative && since_hit_s >= config.dormant_after()) {
     if (!track.on_probation) return LifecycleDecision::kDelete;
     ReturnToDormancy(track);
@@ -45,7 +45,7 @@ LifecycleDecision ApplyTimeouts(Track& track, int64_t t_ns, const v1::Management
 
 LifecycleDecision ApplyDormantTimeout(const Track& track, int64_t t_ns, const v1::ManagementConfig& config) {
   if (track.status != TrackStatus::kDormant) return LifecycleDecision::kKeep;
-  const double since_s = static_cast<double>(t_ns - track.last_hit_ns) / kNsPerS;
+  const double since_s = SecondsSince(track.last_hit_ns, t_ns);
   return since_s >= config.delete_after() ? LifecycleDecision::kDelete : LifecycleDecision::kKeep;
 }
 

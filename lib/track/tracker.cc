@@ -6,6 +6,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "lib/core/status_macros.h"
+#include "lib/core/time.h"
 #include "lib/track/imm_parameters.h"
 #include "lib/track/track_existence.h"
 #include "lib/track/track_lifecycle.h"
@@ -13,7 +14,6 @@
 namespace uavtrack::track {
 namespace {
 
-constexpr double kNsPerS = 1e9;
 // Visible existence is kept below 1 (see UpdateTrack).
 constexpr double kMaxVisibleExistence = 1.0 - 1e-9;
 
@@ -93,7 +93,7 @@ TrackEstimate Tracker::Estimate(const Track& track, int64_t t_ns) const {
   for (int m = 0; m < filter::kImmModels; ++m) e.model_probabilities[m] = track.state.probabilities(m);
   e.hits = track.hits;
   e.misses = track.misses;
-  e.time_since_update_s = static_cast<double>(t_ns - track.last_hit_ns) / kNsPerS;
+  e.time_since_update_s = SecondsSince(track.last_hit_ns, t_ns);
   return e;
 }
 
@@ -385,7 +385,7 @@ absl::StatusOr<std::vector<TrackEstimate>> Tracker::Step(int64_t t_ns, absl::Spa
   UAVTRACK_RETURN_IF_ERROR(CheckStep(t_ns, detections.size()));
   StepWork work;
   work.t_ns = t_ns;
-  work.dt_s = started_ ? static_cast<double>(t_ns - last_t_ns_) / kNsPerS : 0.0;
+  work.dt_s = started_ ? SecondsSince(last_t_ns_, t_ns) : 0.0;
   work.stats = stats_;
   work.next_id = next_id_;
   work.detections = detections;

@@ -1,22 +1,17 @@
 #include "lib/config/detector_config.h"
 
 #include <cstdio>
-#include <fstream>
 #include <string>
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "tests/testing/temp_dir.h"
 
 namespace uavtrack::config {
 namespace {
 
 using ::testing::HasSubstr;
-
-std::string WriteTemp(const std::string& name, const std::string& text) {
-  const std::string path = testing::TempDir() + "/" + name;
-  std::ofstream(path) << text;
-  return path;
-}
+using testing_util::WriteTempFile;
 
 struct PaperRow {
   const char* name;
@@ -136,7 +131,7 @@ TEST(ResolveDetectorConfigTest, SetFieldsOverrideThePreset) {
 }
 
 TEST(LoadDetectorConfigTest, ReadsTextFormat) {
-  const std::string path = WriteTemp("mr.txtpb",
+  const std::string path = WriteTempFile("mr.txtpb",
                                      "# Max Recall, a little wider\n"
                                      "preset: \"MR\"\n"
                                      "clustering { eps0: 0.9 eps_mode: EPS_PER_POINT_RANGE }\n"
@@ -151,7 +146,7 @@ TEST(LoadDetectorConfigTest, ReadsTextFormat) {
 }
 
 TEST(LoadDetectorConfigTest, ReadsJson) {
-  const std::string path = WriteTemp(
+  const std::string path = WriteTempFile(
       "s4.json", R"({"preset": "S4", "geometry": {"nMax": 20}, "jump": {"v_max": 8}})");
   auto c = LoadDetectorConfig(path);
   ASSERT_TRUE(c.ok()) << c.status();
@@ -161,26 +156,26 @@ TEST(LoadDetectorConfigTest, ReadsJson) {
 }
 
 TEST(LoadDetectorConfigTest, UnknownFieldsAreRejectedByName) {
-  auto text = LoadDetectorConfig(WriteTemp("typo.txtpb", "clustering { epsilon0: 0.5 }\n"));
+  auto text = LoadDetectorConfig(WriteTempFile("typo.txtpb", "clustering { epsilon0: 0.5 }\n"));
   EXPECT_EQ(text.status().code(), absl::StatusCode::kInvalidArgument);
   EXPECT_THAT(text.status().message(), HasSubstr("epsilon0"));
   EXPECT_THAT(text.status().message(), HasSubstr("typo.txtpb"));
   EXPECT_THAT(text.status().message(), HasSubstr("1:"));  // line number
 
-  auto json = LoadDetectorConfig(WriteTemp("typo.json", R"({"clustering": {"epsilon0": 0.5}})"));
+  auto json = LoadDetectorConfig(WriteTempFile("typo.json", R"({"clustering": {"epsilon0": 0.5}})"));
   EXPECT_EQ(json.status().code(), absl::StatusCode::kInvalidArgument);
   EXPECT_THAT(json.status().message(), HasSubstr("epsilon0"));
 }
 
 TEST(LoadDetectorConfigTest, OutOfRangeValuesInAFileNameFileAndField) {
-  auto c = LoadDetectorConfig(WriteTemp("bad.txtpb", "clustering { voxel_size: -0.1 }\n"));
+  auto c = LoadDetectorConfig(WriteTempFile("bad.txtpb", "clustering { voxel_size: -0.1 }\n"));
   EXPECT_EQ(c.status().code(), absl::StatusCode::kInvalidArgument);
   EXPECT_THAT(c.status().message(), HasSubstr("bad.txtpb"));
   EXPECT_THAT(c.status().message(), HasSubstr("clustering.voxel_size = -0.1"));
 }
 
 TEST(LoadDetectorConfigTest, UnknownPresetInAFile) {
-  auto c = LoadDetectorConfig(WriteTemp("p.txtpb", "preset: \"ZZ\"\n"));
+  auto c = LoadDetectorConfig(WriteTempFile("p.txtpb", "preset: \"ZZ\"\n"));
   EXPECT_EQ(c.status().code(), absl::StatusCode::kInvalidArgument);
   EXPECT_THAT(c.status().message(), HasSubstr("ZZ"));
 }

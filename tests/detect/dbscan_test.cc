@@ -94,7 +94,7 @@ void ExpectSamePartitionOf(const std::vector<int>& expected, const Clustering& a
 }
 
 // Clumps of points (like targets and clutter) plus uniform background.
-Points RandomCloud(uint32_t seed, int n, float extent) {
+Points RandomClumpedCloud(uint32_t seed, int n, float extent) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<float> uniform(-extent, extent);
   std::normal_distribution<float> clump(0.0f, 0.3f);
@@ -181,7 +181,7 @@ TEST(DbscanTest, ClustersAreNumberedByTheirLowestIndex) {
 
 TEST(DbscanTest, MatchesBruteForceOnRandomClouds) {
   for (uint32_t seed = 1; seed <= 40; ++seed) {
-    const Points p = RandomCloud(seed, 400, 6.0f);
+    const Points p = RandomClumpedCloud(seed, 400, 6.0f);
     const float eps = 0.2f + 0.05f * static_cast<float>(seed % 10);
     const int min_pts = 1 + static_cast<int>(seed % 5);
     SCOPED_TRACE(testing::Message() << "seed " << seed << " eps " << eps << " min_pts " << min_pts);
@@ -192,7 +192,7 @@ TEST(DbscanTest, MatchesBruteForceOnRandomClouds) {
 
 TEST(DbscanTest, PerPointEpsMatchesBruteForce) {
   for (uint32_t seed = 1; seed <= 30; ++seed) {
-    const Points p = RandomCloud(seed, 300, 8.0f);
+    const Points p = RandomClumpedCloud(seed, 300, 8.0f);
     std::vector<float> eps(p.size());
     for (size_t i = 0; i < p.size(); ++i) eps[i] = 0.2f + 0.05f * p[i].norm();
     const int min_pts = 1 + static_cast<int>(seed % 4);
@@ -202,13 +202,13 @@ TEST(DbscanTest, PerPointEpsMatchesBruteForce) {
 }
 
 TEST(DbscanTest, PerPointEpsWithEqualRadiiIsPlainDbscan) {
-  const Points p = RandomCloud(7, 500, 5.0f);
+  const Points p = RandomClumpedCloud(7, 500, 5.0f);
   const std::vector<float> eps(p.size(), 0.45f);
   EXPECT_EQ(PartitionOf(DbscanPerPointEps(p, eps, 3)), PartitionOf(Dbscan(p, 0.45f, 3)));
 }
 
 TEST(DbscanTest, ResultDoesNotDependOnInputOrder) {
-  const Points p = RandomCloud(11, 600, 5.0f);
+  const Points p = RandomClumpedCloud(11, 600, 5.0f);
   std::vector<int> perm(p.size());
   std::iota(perm.begin(), perm.end(), 0);
   std::shuffle(perm.begin(), perm.end(), std::mt19937(3));
@@ -242,7 +242,7 @@ TEST(DbscanTest, NoPositiveRadiusMeansAllNoiseWithoutHanging) {
 
 TEST(DbscanTest, AClustererReusedOnAnEmptyCloudForgetsItsGrid) {
   DbscanClusterer clusterer;
-  clusterer.Run(RandomCloud(3, 100, 2.0f), 0.5f, 2);
+  clusterer.Run(RandomClumpedCloud(3, 100, 2.0f), 0.5f, 2);
   EXPECT_GT(clusterer.grid().num_points(), 0);
   EXPECT_EQ(clusterer.Run({}, 0.5f, 2).num_clusters(), 0);
   EXPECT_EQ(clusterer.grid().num_points(), 0);
@@ -257,7 +257,7 @@ TEST(DbscanTest, HandlesAHugeExtentWithATinyRadius) {
 
 TEST(DbscanTest, MinPtsOneEqualsPclEuclideanClusterExtraction) {
   for (uint32_t seed = 1; seed <= 25; ++seed) {
-    const Points p = RandomCloud(seed, 2000, 10.0f);
+    const Points p = RandomClumpedCloud(seed, 2000, 10.0f);
     const float eps = 0.1f + 0.04f * static_cast<float>(seed % 15);
     SCOPED_TRACE(testing::Message() << "seed " << seed << " eps " << eps);
     EXPECT_EQ(PartitionOf(Dbscan(p, eps, 1)), PclEuclideanClusters(p, eps));

@@ -8,13 +8,14 @@
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "tests/testing/test_constants.h"
 
 namespace uavtrack::detect {
 namespace {
 
 using ::testing::HasSubstr;
 
-constexpr int64_t kScanNs = 100'000'000;  // 10 Hz
+using testing_util::kScanNs;
 
 // A scan with a two-point target at `target` (sensor frame), a wall of 400
 // points 12 m away, and ground 15 m below.

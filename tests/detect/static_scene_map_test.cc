@@ -8,13 +8,14 @@
 #include "gtest/gtest.h"
 #include "lib/core/pose.h"
 #include "lib/detect/range_image.h"
+#include "tests/testing/test_constants.h"
 
 namespace uavtrack::detect {
 namespace {
 
 using CellState = StaticSceneMap::CellState;
 
-constexpr int64_t kScanNs = 100'000'000;  // 10 Hz
+using testing_util::kScanNs;
 constexpr double kRMax = 40.0;
 
 Pose At(const Eigen::Vector3d& position) {

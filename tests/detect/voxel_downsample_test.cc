@@ -30,7 +30,7 @@ void ExpectSameClouds(const Points& a, const Points& b) {
   }
 }
 
-Points RandomCloud(uint32_t seed, int n, float extent) {
+Points UniformRandomCloud(uint32_t seed, int n, float extent) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<float> u(-extent, extent);
   Points p;
@@ -47,7 +47,7 @@ TEST(VoxelDownsampleTest, ReplacesEachVoxelByTheCentroidOfItsPoints) {
 }
 
 TEST(VoxelDownsampleTest, EqualsPclVoxelGridWhenPclCanIndexTheCloud) {
-  const Points p = RandomCloud(5, 5000, 3.0f);
+  const Points p = UniformRandomCloud(5, 5000, 3.0f);
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
   for (const auto& q : p) cloud->push_back(pcl::PointXYZ(q.x(), q.y(), q.z()));
   pcl::VoxelGrid<pcl::PointXYZ> grid;
@@ -66,7 +66,7 @@ TEST(VoxelDownsampleTest, EqualsPclVoxelGridWhenPclCanIndexTheCloud) {
 TEST(VoxelDownsampleTest, SplittingIntoBlocksGivesTheSameVoxels) {
   // Small blocks (4 voxels a side) cut the cloud into hundreds of pieces,
   // with negative coordinates on both sides of the origin.
-  const Points p = RandomCloud(9, 8000, 2.0f);
+  const Points p = UniformRandomCloud(9, 8000, 2.0f);
   auto whole = VoxelDownsample(p, 0.1);
   auto blocked = VoxelDownsampleInBlocks(p, 0.1, 4);
   ASSERT_TRUE(whole.ok() && blocked.ok());

@@ -17,11 +17,11 @@
 #include "absl/strings/strip.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "tests/testing/markdown_cells.h"
 #include "lib/eval/detection_metrics.h"
 #include "lib/eval/detector_replay.h"
 #include "lib/eval/mot_metrics.h"
 #include "lib/experiment/scenario_run.h"
+#include "tests/testing/markdown_cells.h"
 
 namespace uavtrack::experiment {
 namespace {
@@ -78,7 +78,7 @@ std::string LineWith(const std::string& text, absl::string_view needle) {
 
 // --- Hand-made runs ----------------------------------------------------------
 
-eval::DetectorReplay Detection(int64_t tp, int64_t fp, int64_t fn, double rmse = 0.0, int64_t visible_frames = 0,
+eval::DetectorReplay DetectorResult(int64_t tp, int64_t fp, int64_t fn, double rmse = 0.0, int64_t visible_frames = 0,
                                int64_t detected_frames = 0) {
   eval::DetectorReplay replay;
   replay.metrics.tp = tp;
@@ -146,15 +146,15 @@ ScenarioRun Switches(const std::string& name, const std::vector<int64_t>& hungar
 // --- Table I -----------------------------------------------------------------
 
 TEST(FormatTableITest, OursBesideThePapersForEachConfigFoundInTheirOrder) {
-  eval::DetectorReplay mr = Detection(10, 2, 5, 0.5, 20, 8);
+  eval::DetectorReplay mr = DetectorResult(10, 2, 5, 0.5, 20, 8);
   mr.metrics.visible_targets = 4;
   mr.metrics.returns_histogram = {{1, 3}, {2, 1}};
   // MR first, a sweep entry and an unknown name: the table follows the
   // paper's order and has only the paper's configs.
   const ScenarioRun flight = Flight({{"MR", mr},
-                                     {"MR min_pts 1 L3 on", Detection(1, 1, 1)},
-                                     {"O", Detection(3, 0, 12, 0.25, 20, 3)},
-                                     {"X", Detection(7, 7, 7)}});
+                                     {"MR min_pts 1 L3 on", DetectorResult(1, 1, 1)},
+                                     {"O", DetectorResult(3, 0, 12, 0.25, 20, 3)},
+                                     {"X", DetectorResult(7, 7, 7)}});
   const std::string text = FormatTableI(flight);
   const std::vector<Row> rows = TableLines(text);
   ASSERT_THAT(rows, SizeIs(3)) << text;
@@ -172,7 +172,7 @@ TEST(FormatTableITest, OursBesideThePapersForEachConfigFoundInTheirOrder) {
 }
 
 TEST(FormatTableITest, NoPaperConfigNoRowsAndNoDetectionNoHistogram) {
-  const std::vector<Row> rows = TableLines(FormatTableI(Flight({{"X", Detection(1, 0, 0)}})));
+  const std::vector<Row> rows = TableLines(FormatTableI(Flight({{"X", DetectorResult(1, 0, 0)}})));
   EXPECT_THAT(rows, SizeIs(1));  // the header only
   const std::string empty = FormatTableI(Flight({}));
   EXPECT_THAT(TableLines(empty), SizeIs(1));
@@ -180,9 +180,9 @@ TEST(FormatTableITest, NoPaperConfigNoRowsAndNoDetectionNoHistogram) {
 }
 
 TEST(FormatMinPtsSweepTest, OnlyTheSweepRows) {
-  const ScenarioRun flight = Flight({{"MR", Detection(9, 9, 9)},
-                                     {"MR min_pts 1 L3 on", Detection(4, 1, 6, 0.2, 10, 4)},
-                                     {"MR min_pts 1 L3 off", Detection(6, 6, 4, 0.3, 10, 5)}});
+  const ScenarioRun flight = Flight({{"MR", DetectorResult(9, 9, 9)},
+                                     {"MR min_pts 1 L3 on", DetectorResult(4, 1, 6, 0.2, 10, 4)},
+                                     {"MR min_pts 1 L3 off", DetectorResult(6, 6, 4, 0.3, 10, 5)}});
   const std::vector<Row> rows = TableLines(FormatMinPtsSweep(flight));
   ASSERT_THAT(rows, SizeIs(3));
   EXPECT_THAT(rows[1], ElementsAre("MR min_pts 1 L3 on", "4", "1", "0.800", "0.400", "0.533", "40.0", "0.200"));
@@ -301,14 +301,14 @@ constexpr const char* kDoesNotHold = "**does not hold**";
 // Recall O 0.05, A 0.03, C 0.04, D 0.10 (the best without Layer 3), S1 0.30,
 // MR 0.80 at precision 80/90; RMSE B 1.8 m, the others at most 0.5 m.
 std::vector<std::pair<std::string, eval::DetectorReplay>> FlightDetectors() {
-  return {{"O", Detection(5, 0, 95, 0.3)},     {"A", Detection(3, 0, 97, 0.2)},
-          {"B", Detection(20, 50, 80, 1.8)},   {"C", Detection(4, 0, 96, 0.4)},
-          {"D", Detection(10, 1, 90, 0.5)},    {"S1", Detection(30, 10, 70, 0.45)},
-          {"MR", Detection(80, 10, 20, 0.35)},
+  return {{"O", DetectorResult(5, 0, 95, 0.3)},     {"A", DetectorResult(3, 0, 97, 0.2)},
+          {"B", DetectorResult(20, 50, 80, 1.8)},   {"C", DetectorResult(4, 0, 96, 0.4)},
+          {"D", DetectorResult(10, 1, 90, 0.5)},    {"S1", DetectorResult(30, 10, 70, 0.45)},
+          {"MR", DetectorResult(80, 10, 20, 0.35)},
           // The sweep: recall 0.5 -> 0.6 and precision 0.5 -> 0.8 at min_pts 1;
           // recall 0.3 -> 0.4, precision 0.6 -> 0.889 at min_pts 2.
-          {"MR min_pts 1 L3 on", Detection(60, 15, 40)}, {"MR min_pts 1 L3 off", Detection(50, 50, 50)},
-          {"MR min_pts 2 L3 on", Detection(40, 5, 60)},  {"MR min_pts 2 L3 off", Detection(30, 20, 70)}};
+          {"MR min_pts 1 L3 on", DetectorResult(60, 15, 40)}, {"MR min_pts 1 L3 off", DetectorResult(50, 50, 50)},
+          {"MR min_pts 2 L3 on", DetectorResult(40, 5, 60)},  {"MR min_pts 2 L3 off", DetectorResult(30, 20, 70)}};
 }
 
 ScenarioRun FlightWith(const std::string& name, const eval::DetectorReplay& replay) {
@@ -364,19 +364,19 @@ TEST(FormatFindingsTest, Layer3FindingHoldsAndFlips) {
 
   // Layer 3 costing recall at min_pts 2 (0.3 -> 0.25): does not hold.
   const std::string costs =
-      LineWith(FormatFindings(FlightWith("MR min_pts 2 L3 on", Detection(25, 1, 75)), none), kLayer3);
+      LineWith(FormatFindings(FlightWith("MR min_pts 2 L3 on", DetectorResult(25, 1, 75)), none), kLayer3);
   EXPECT_THAT(costs, HasSubstr(kDoesNotHold));
   // Equal recall is not a rise either.
   const std::string equal =
-      LineWith(FormatFindings(FlightWith("MR min_pts 1 L3 on", Detection(50, 10, 50)), none), kLayer3);
+      LineWith(FormatFindings(FlightWith("MR min_pts 1 L3 on", DetectorResult(50, 10, 50)), none), kLayer3);
   EXPECT_THAT(equal, HasSubstr(kDoesNotHold));
   // Recall up but precision down by more than 0.05 (0.5 -> 0.4): wrecked.
   const std::string wrecked =
-      LineWith(FormatFindings(FlightWith("MR min_pts 1 L3 on", Detection(60, 90, 40)), none), kLayer3);
+      LineWith(FormatFindings(FlightWith("MR min_pts 1 L3 on", DetectorResult(60, 90, 40)), none), kLayer3);
   EXPECT_THAT(wrecked, HasSubstr(kDoesNotHold));
   // Precision down by exactly the 0.05 allowed (0.5 -> 0.45 is within it).
   const std::string within =
-      LineWith(FormatFindings(FlightWith("MR min_pts 1 L3 on", Detection(54, 66, 46)), none), kLayer3);
+      LineWith(FormatFindings(FlightWith("MR min_pts 1 L3 on", DetectorResult(54, 66, 46)), none), kLayer3);
   EXPECT_THAT(within, HasSubstr(kHolds));
 }
 
@@ -395,16 +395,16 @@ TEST(FormatFindingsTest, PermissiveBFindingHoldsAndFlips) {
   EXPECT_THAT(holds, HasSubstr("50 false positives"));
 
   // 0.74 m is not above 1.5 x 0.5 m.
-  const std::string close = LineWith(FormatFindings(FlightWith("B", Detection(20, 50, 80, 0.74)), {}), kPermissive);
+  const std::string close = LineWith(FormatFindings(FlightWith("B", DetectorResult(20, 50, 80, 0.74)), {}), kPermissive);
   EXPECT_THAT(close, HasSubstr(kDoesNotHold));
   // Just above.
-  const std::string above = LineWith(FormatFindings(FlightWith("B", Detection(20, 50, 80, 0.76)), {}), kPermissive);
+  const std::string above = LineWith(FormatFindings(FlightWith("B", DetectorResult(20, 50, 80, 0.76)), {}), kPermissive);
   EXPECT_THAT(above, HasSubstr(kHolds));
   // Without B, no such finding.
-  EXPECT_THAT(FormatFindings(Flight({{"MR", Detection(1, 1, 1)}}), {}),
+  EXPECT_THAT(FormatFindings(Flight({{"MR", DetectorResult(1, 1, 1)}}), {}),
               HasSubstr("worst RMSE*: not evaluated"));
   // B alone, nothing to compare it with: not "holds" by default.
-  EXPECT_THAT(FormatFindings(Flight({{"B", Detection(20, 50, 80, 1.8)}}), {}),
+  EXPECT_THAT(FormatFindings(Flight({{"B", DetectorResult(20, 50, 80, 1.8)}}), {}),
               HasSubstr("worst RMSE*: not evaluated"));
 }
 

@@ -109,6 +109,9 @@ inline Matrix6d RandomCovariance(std::mt19937_64& rng, double scale, double floo
   return scale * a * a.transpose() + floor * Matrix6d::Identity();
 }
 
+// The largest absolute entry: the distance the exactness tests bound.
+inline double MaxAbs(const Eigen::MatrixXd& m) { return m.cwiseAbs().maxCoeff(); }
+
 }  // namespace uavtrack::filter::filter_testing
 
 #endif  // UAVTRACK_TESTS_FILTER_FILTER_TEST_UTIL_H_

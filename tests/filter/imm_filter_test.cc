@@ -24,6 +24,7 @@ namespace {
 using filter_testing::AverageNeesInterval;
 using filter_testing::GaussianDensity;
 using filter_testing::Interval;
+using filter_testing::MaxAbs;
 using filter_testing::Nees;
 using filter_testing::RandomCovariance;
 using filter_testing::SampleGaussian;
@@ -34,8 +35,6 @@ using testing_util::IsOk;
 using testing_util::StatusIs;
 
 constexpr double kDt = 0.1;
-
-double MaxAbs(const Eigen::MatrixXd& m) { return m.cwiseAbs().maxCoeff(); }
 
 // Realistic parameters for a small UAV: R = 0.15^2 I, q = {0.3, 1.5, 5.0},
 // Pi with 0.95 on the diagonal and the rest split equally.

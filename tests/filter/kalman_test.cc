@@ -22,6 +22,7 @@ using filter_testing::AverageNeesInterval;
 using filter_testing::ChiSquareQuantile;
 using filter_testing::Interval;
 using filter_testing::kNormalQuantile975;
+using filter_testing::MaxAbs;
 using filter_testing::Nees;
 using filter_testing::RandomCovariance;
 using filter_testing::SampleGaussian;
@@ -34,8 +35,6 @@ using testing_util::StatusIs;
 constexpr double kPi = 3.14159265358979323846;
 
 const Eigen::Matrix3d kR = 0.15 * 0.15 * Eigen::Matrix3d::Identity();
-
-double MaxAbs(const Eigen::MatrixXd& m) { return m.cwiseAbs().maxCoeff(); }
 
 GaussianState SomePredictedState() {
   GaussianState s;

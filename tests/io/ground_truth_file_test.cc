@@ -1,6 +1,5 @@
 #include "lib/io/ground_truth_file.h"
 
-#include <fstream>
 #include <utility>
 
 #include "gmock/gmock.h"
@@ -12,12 +11,7 @@ namespace uavtrack::io {
 namespace {
 
 using ::testing::HasSubstr;
-
-std::string Write(const std::string& text) {
-  const std::string path = testing_util::MakeTempDir() + "/ground_truth.csv";
-  std::ofstream(path) << text;
-  return path;
-}
+using testing_util::WriteTempFile;
 
 TEST(GroundTruthFileTest, RoundTrips) {
   std::vector<TargetTruth> rows = {{100, 1, {1.5, -2.25, 10}, true},
@@ -52,7 +46,7 @@ TEST(GroundTruthFileTest, ErrorsNameFileAndLine) {
       {h + "1,1,0,0,inf,1\n", ":2: position is not finite"},
   };
   for (const Case& c : cases) {
-    const std::string path = Write(c.text);
+    const std::string path = WriteTempFile("ground_truth.csv", c.text);
     auto rows = ReadGroundTruthFile(path);
     EXPECT_EQ(rows.status().code(), absl::StatusCode::kInvalidArgument) << c.text;
     EXPECT_THAT(rows.status().message(), HasSubstr(path + c.message)) << c.text;
@@ -63,7 +57,7 @@ TEST(GroundTruthFileTest, ReadsThePlainMotFormatAsAllVisible) {
   // The five-column MOT truth has no visible column: each row is a target the
   // metrics count, so each reads as visible.
   const std::string path =
-      Write("# from a simulation\nt_ns,target_id,x,y,z\n100,1,1.5,-2,3\n100,2,0,0,0\n200,1,1.6,-2,3\n");
+      WriteTempFile("ground_truth.csv", "# from a simulation\nt_ns,target_id,x,y,z\n100,1,1.5,-2,3\n100,2,0,0,0\n200,1,1.6,-2,3\n");
   auto rows = ReadGroundTruthFile(path);
   ASSERT_TRUE(rows.ok()) << rows.status();
   ASSERT_EQ(rows->size(), 3u);
@@ -85,7 +79,7 @@ TEST(GroundTruthFileTest, ReadsThePlainMotFormatAsAllVisible) {
       {"t_ns,target_id,x,y\n", ":1: expected the header 't_ns,target_id,x,y,z,visible' or 't_ns,target_id,x,y,z'"},
   };
   for (const auto& [text, message] : errors) {
-    const std::string bad = Write(text);
+    const std::string bad = WriteTempFile("ground_truth.csv", text);
     auto result = ReadGroundTruthFile(bad);
     EXPECT_EQ(result.status().code(), absl::StatusCode::kInvalidArgument) << text;
     EXPECT_THAT(result.status().message(), HasSubstr(bad + message)) << text;

@@ -1,28 +1,22 @@
 #include "lib/io/track_file.h"
 
 #include <cmath>
-#include <fstream>
 #include <limits>
 #include <utility>
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "lib/io/text_file.h"
-#include "tests/testing/status_matchers.h"
 #include "tests/testing/double_bits.h"
+#include "tests/testing/status_matchers.h"
 #include "tests/testing/temp_dir.h"
 
 namespace uavtrack::io {
 namespace {
 
 using ::testing::HasSubstr;
+using testing_util::WriteTempFile;
 using testing_util::StatusIs;
-
-std::string Write(const std::string& text) {
-  const std::string path = testing_util::MakeTempDir() + "/tracks.csv";
-  std::ofstream(path) << text;
-  return path;
-}
 
 TrackEstimate Track(int64_t t_ns, int64_t id, Eigen::Vector3d p, Eigen::Vector3d v, TrackStatus status) {
   TrackEstimate t;
@@ -71,7 +65,7 @@ TEST(TrackFileTest, FormatsARowAPersonCanRead) {
 }
 
 TEST(TrackFileTest, ReadsCommentsBlankLinesAndSpaces) {
-  const std::string path = Write(
+  const std::string path = WriteTempFile("tracks.csv", 
       "# tracker output\n"
       "t_ns,track_id,x,y,z,vx,vy,vz,status\r\n"
       "\n"
@@ -84,7 +78,7 @@ TEST(TrackFileTest, ReadsCommentsBlankLinesAndSpaces) {
 }
 
 TEST(TrackFileTest, EmptyBodyIsNoTracks) {
-  auto rows = ReadTrackFile(Write("t_ns,track_id,x,y,z,vx,vy,vz,status\n"));
+  auto rows = ReadTrackFile(WriteTempFile("tracks.csv", "t_ns,track_id,x,y,z,vx,vy,vz,status\n"));
   ASSERT_TRUE(rows.ok()) << rows.status();
   EXPECT_TRUE(rows->empty());
 }
@@ -109,12 +103,12 @@ TEST(TrackFileTest, ErrorsNameFileAndLine) {
       {h + ok + "1,1,5,0,0,0,0,0,dormant\n", ":3: track 1 appears twice at t_ns 1"},
   };
   for (const auto& [text, message] : cases) {
-    const std::string path = Write(text);
+    const std::string path = WriteTempFile("tracks.csv", text);
     auto rows = ReadTrackFile(path);
     EXPECT_THAT(rows, StatusIs(absl::StatusCode::kInvalidArgument, path + message)) << text;
   }
   // The same id at the next time is a new row, not a duplicate.
-  EXPECT_TRUE(ReadTrackFile(Write(h + ok + "2,1,0,0,0,0,0,0,confirmed\n")).ok());
+  EXPECT_TRUE(ReadTrackFile(WriteTempFile("tracks.csv", h + ok + "2,1,0,0,0,0,0,0,confirmed\n")).ok());
 }
 
 TEST(TrackFileTest, MissingFileIsNotFoundAndNamesIt) {

@@ -1,7 +1,5 @@
 #include "lib/io/tum_file.h"
 
-#include <fstream>
-
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/testing/double_bits.h"
@@ -11,12 +9,7 @@ namespace uavtrack::io {
 namespace {
 
 using ::testing::HasSubstr;
-
-std::string Write(const std::string& text) {
-  const std::string path = testing_util::MakeTempDir() + "/poses.txt";
-  std::ofstream(path) << text;
-  return path;
-}
+using testing_util::WriteTempFile;
 
 TEST(TumFileTest, RoundTrips) {
   std::vector<StampedPose> poses(3);
@@ -38,7 +31,7 @@ TEST(TumFileTest, RoundTrips) {
 }
 
 TEST(TumFileTest, ReadsCommentsAndTabs) {
-  auto p = ReadTumFile(Write("# header\n0.5\t1 2 3  0 0 0 1\n\n1.0 1 2 3 0 0 0.7071068 0.7071068\n"));
+  auto p = ReadTumFile(WriteTempFile("poses.txt", "# header\n0.5\t1 2 3  0 0 0 1\n\n1.0 1 2 3 0 0 0.7071068 0.7071068\n"));
   ASSERT_TRUE(p.ok()) << p.status();
   ASSERT_EQ(p->size(), 2u);
   EXPECT_EQ((*p)[0].t_ns, 500000000);
@@ -58,7 +51,7 @@ TEST(TumFileTest, ErrorsNameFileAndLine) {
       {"0 nan 2 3 0 0 0 1\n", ":1: pose position is not finite"},
   };
   for (const Case& c : cases) {
-    const std::string path = Write(c.text);
+    const std::string path = WriteTempFile("poses.txt", c.text);
     auto p = ReadTumFile(path);
     EXPECT_EQ(p.status().code(), absl::StatusCode::kInvalidArgument) << c.text;
     EXPECT_THAT(p.status().message(), HasSubstr(path + c.message)) << c.text;

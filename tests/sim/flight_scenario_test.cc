@@ -12,7 +12,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-FlightOptions Options(uint64_t seed = 1) {
+FlightOptions TestFlightOptions(uint64_t seed = 1) {
   FlightOptions options;
   options.seed = seed;
   options.mocap_path = MocapPath("holybro_track_1.csv");
@@ -23,7 +23,7 @@ FlightOptions Options(uint64_t seed = 1) {
 const std::vector<SimFrame>& Flight() {
   static const std::vector<SimFrame>* const frames = [] {
     auto* out = new std::vector<SimFrame>;
-    auto scenario = CreateFlightScenario(Options());
+    auto scenario = CreateFlightScenario(TestFlightOptions());
     EXPECT_TRUE(scenario.ok()) << scenario.status();
     if (!scenario.ok()) return out;
     for (int k = 0; k < scenario->num_scans(); ++k) {
@@ -126,7 +126,7 @@ TEST(FlightScenarioTest, AVisibleTargetGivesOnlyOneOrTwoReturnsPerScan) {
 TEST(FlightScenarioTest, TheTargetFliesTheRecordedMotion) {
   const std::vector<SimFrame>& flight = Flight();
   ASSERT_EQ(flight.size(), 776u);
-  const auto recorded = MocapTrack::Load(Options().mocap_path);
+  const auto recorded = MocapTrack::Load(TestFlightOptions().mocap_path);
   ASSERT_TRUE(recorded.ok());
   const int64_t start = recorded->start_ns();
   const int64_t duration = recorded->end_ns() - start;
@@ -144,9 +144,9 @@ TEST(FlightScenarioTest, TheTargetFliesTheRecordedMotion) {
 }
 
 TEST(FlightScenarioTest, SameSeedSameScansOtherSeedOtherNoise) {
-  auto a = CreateFlightScenario(Options(1));
-  auto b = CreateFlightScenario(Options(1));
-  auto c = CreateFlightScenario(Options(2));
+  auto a = CreateFlightScenario(TestFlightOptions(1));
+  auto b = CreateFlightScenario(TestFlightOptions(1));
+  auto c = CreateFlightScenario(TestFlightOptions(2));
   ASSERT_TRUE(a.ok() && b.ok() && c.ok());
   for (int k = 0; k < 3; ++k) {
     const SimFrame fa = *a->Next();
@@ -167,7 +167,7 @@ TEST(FlightScenarioTest, SameSeedSameScansOtherSeedOtherNoise) {
 }
 
 TEST(FlightScenarioTest, StopsAfterItsScans) {
-  FlightOptions options = Options();
+  FlightOptions options = TestFlightOptions();
   options.num_scans = 2;
   auto scenario = CreateFlightScenario(options);
   ASSERT_TRUE(scenario.ok());
@@ -177,13 +177,13 @@ TEST(FlightScenarioTest, StopsAfterItsScans) {
 }
 
 TEST(FlightScenarioTest, RejectsBadOptions) {
-  FlightOptions none = Options();
+  FlightOptions none = TestFlightOptions();
   none.num_scans = 0;
   EXPECT_THAT(CreateFlightScenario(none).status().message(), HasSubstr("num_scans = 0"));
-  FlightOptions no_path = Options();
+  FlightOptions no_path = TestFlightOptions();
   no_path.mocap_path.clear();
   EXPECT_THAT(CreateFlightScenario(no_path).status().message(), HasSubstr("mocap_path"));
-  FlightOptions missing = Options();
+  FlightOptions missing = TestFlightOptions();
   missing.mocap_path = "/nonexistent/track.csv";
   EXPECT_EQ(CreateFlightScenario(missing).status().code(), absl::StatusCode::kNotFound);
 }

@@ -9,6 +9,7 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/sim/mocap_data.h"
+#include "tests/testing/eigen_expect.h"
 #include "tests/testing/status_matchers.h"
 #include "tests/testing/temp_dir.h"
 
@@ -18,6 +19,7 @@ namespace {
 using ::testing::HasSubstr;
 using testing_util::IsOk;
 using testing_util::StatusIs;
+using testing_util::ExpectVectorNear;
 
 constexpr int64_t kMaxInt64 = std::numeric_limits<int64_t>::max();
 constexpr int64_t kMinInt64 = std::numeric_limits<int64_t>::min();
@@ -27,10 +29,6 @@ std::string WriteFile(const std::string& name, const std::string& content) {
   const std::string path = testing_util::MakeTempDir() + "/" + name;
   std::ofstream(path) << content;
   return path;
-}
-
-void ExpectNear(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  EXPECT_LT((a - b).norm(), 1e-9) << a.transpose() << " vs " << b.transpose();
 }
 
 // Times 0, 100, 300 ns; the repeated row and the comment are skipped.
@@ -53,44 +51,44 @@ TEST(MocapTrackTest, DropsARepeatedTimeKeepingTheFirstRow) {
   EXPECT_EQ(track.num_samples(), 3);
   EXPECT_EQ(track.start_ns(), 0);
   EXPECT_EQ(track.end_ns(), 300);
-  ExpectNear(*track.PositionAt(100), {1, 2, 3});
+  ExpectVectorNear(*track.PositionAt(100), {1, 2, 3}, 1e-9);
 }
 
 TEST(MocapTrackTest, InterpolatesLinearly) {
   const MocapTrack track = Small();
-  ExpectNear(*track.PositionAt(0), {0, 0, 0});
-  ExpectNear(*track.PositionAt(50), {0.5, 1, 1.5});
-  ExpectNear(*track.PositionAt(100), {1, 2, 3});
-  ExpectNear(*track.PositionAt(200), {2, 1, 1.5});
-  ExpectNear(*track.PositionAt(300), {3, 0, 0});
+  ExpectVectorNear(*track.PositionAt(0), {0, 0, 0}, 1e-9);
+  ExpectVectorNear(*track.PositionAt(50), {0.5, 1, 1.5}, 1e-9);
+  ExpectVectorNear(*track.PositionAt(100), {1, 2, 3}, 1e-9);
+  ExpectVectorNear(*track.PositionAt(200), {2, 1, 1.5}, 1e-9);
+  ExpectVectorNear(*track.PositionAt(300), {3, 0, 0}, 1e-9);
   EXPECT_EQ(track.PositionAt(-1).status().code(), absl::StatusCode::kOutOfRange);
   EXPECT_EQ(track.PositionAt(301).status().code(), absl::StatusCode::kOutOfRange);
 }
 
 TEST(MocapTrackTest, MirroredPlaysBackAndForth) {
   const MocapTrack track = Small();
-  ExpectNear(track.PositionAtMirrored(150), *track.PositionAt(150));
-  ExpectNear(track.PositionAtMirrored(400), *track.PositionAt(200));
-  ExpectNear(track.PositionAtMirrored(600), *track.PositionAt(0));
-  ExpectNear(track.PositionAtMirrored(650), *track.PositionAt(50));
-  ExpectNear(track.PositionAtMirrored(-50), *track.PositionAt(50));
-  ExpectNear(track.PositionAtMirrored(-400), *track.PositionAt(200));
+  ExpectVectorNear(track.PositionAtMirrored(150), *track.PositionAt(150), 1e-9);
+  ExpectVectorNear(track.PositionAtMirrored(400), *track.PositionAt(200), 1e-9);
+  ExpectVectorNear(track.PositionAtMirrored(600), *track.PositionAt(0), 1e-9);
+  ExpectVectorNear(track.PositionAtMirrored(650), *track.PositionAt(50), 1e-9);
+  ExpectVectorNear(track.PositionAtMirrored(-50), *track.PositionAt(50), 1e-9);
+  ExpectVectorNear(track.PositionAtMirrored(-400), *track.PositionAt(200), 1e-9);
 }
 
 TEST(MocapTrackTest, MirroredIsExactAtTheEndsOfTheInt64Range) {
   // The period is 600 ns. From a track starting at 0: int64 max is 7 ns into
   // a period, int64 min 592 ns (8 ns before the end of one).
   const MocapTrack track = Small();
-  ExpectNear(track.PositionAtMirrored(kMaxInt64), *track.PositionAt(7));
-  ExpectNear(track.PositionAtMirrored(kMinInt64), *track.PositionAt(8));
+  ExpectVectorNear(track.PositionAtMirrored(kMaxInt64), *track.PositionAt(7), 1e-9);
+  ExpectVectorNear(track.PositionAtMirrored(kMinInt64), *track.PositionAt(8), 1e-9);
   // From a track starting at the recording's 1.69e18 ns, t - start would
   // overflow for int64 min; the answer is 144 ns into a period (and 159 ns
   // for int64 max), by exact arithmetic.
   const int64_t start = 1690467244314818248;
   const auto late = track.StartingAt(start, Eigen::Vector3d::Zero());
   ASSERT_THAT(late, IsOk());
-  ExpectNear(late->PositionAtMirrored(kMinInt64), *track.PositionAt(144));
-  ExpectNear(late->PositionAtMirrored(kMaxInt64), *track.PositionAt(159));
+  ExpectVectorNear(late->PositionAtMirrored(kMinInt64), *track.PositionAt(144), 1e-9);
+  ExpectVectorNear(late->PositionAtMirrored(kMaxInt64), *track.PositionAt(159), 1e-9);
 }
 
 TEST(MocapTrackTest, StartingAtMovesInTimeAndSpace) {
@@ -98,7 +96,7 @@ TEST(MocapTrackTest, StartingAtMovesInTimeAndSpace) {
   ASSERT_THAT(moved, IsOk());
   EXPECT_EQ(moved->start_ns(), 1000);
   EXPECT_EQ(moved->end_ns(), 1300);
-  ExpectNear(*moved->PositionAt(1050), {10.5, 1, 0.5});
+  ExpectVectorNear(*moved->PositionAt(1050), {10.5, 1, 0.5}, 1e-9);
   const auto earlier = Small().StartingAt(kMinInt64, Eigen::Vector3d::Zero());
   ASSERT_THAT(earlier, IsOk());
   EXPECT_EQ(earlier->end_ns(), kMinInt64 + 300);
@@ -115,8 +113,8 @@ TEST(MocapTrackTest, LoadsTheRecordedFlight) {
   EXPECT_EQ(track->num_samples(), 6427);
   EXPECT_EQ(track->start_ns(), 1690467244314818248);
   EXPECT_NEAR((track->end_ns() - track->start_ns()) * 1e-9, 68.92, 0.01);
-  ExpectNear(*track->PositionAt(track->start_ns()),
-             {3.3115930557250977, 13.163529396057129, 0.2013048678636551});
+  ExpectVectorNear(*track->PositionAt(track->start_ns()),
+             {3.3115930557250977, 13.163529396057129, 0.2013048678636551}, 1e-9);
 }
 
 TEST(MocapTrackTest, AcceptsCrlfAndBlankLines) {
@@ -167,7 +165,7 @@ TEST(MocapTrackTest, ASpanBeyond2To61NanosecondsIsAnError) {
   const auto track = MocapTrack::Load(fits);
   ASSERT_THAT(track, IsOk());
   // The 2^62 ns period still fits int64.
-  ExpectNear(track->PositionAtMirrored(track->end_ns() + max_span / 4), {0.75, 0.75, 0.75});
+  ExpectVectorNear(track->PositionAtMirrored(track->end_ns() + max_span / 4), {0.75, 0.75, 0.75}, 1e-9);
 
   ExpectLoadError(absl::StrCat("t_ns,x,y,z\n", -max_span / 2, ",0,0,0\n", max_span / 2 + 1,
                                ",1,1,1\n"),

@@ -9,6 +9,7 @@
 #include "absl/status/status.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "tests/testing/eigen_expect.h"
 #include "tests/testing/status_matchers.h"
 
 namespace uavtrack::sim {
@@ -16,14 +17,9 @@ namespace {
 
 using testing_util::IsOk;
 using testing_util::StatusIs;
+using testing_util::ExpectVectorNear;
 
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
-
-void ExpectVectorNear(const Eigen::Vector3d& actual, const Eigen::Vector3d& expected,
-                      double tolerance) {
-  EXPECT_LE((actual - expected).norm(), tolerance)
-      << "actual " << actual.transpose() << ", expected " << expected.transpose();
-}
 
 PointTarget SegmentTarget(int64_t id, const SegmentPath& path) {
   PointTarget target;

@@ -10,8 +10,8 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "lib/sim/mid360_pattern.h"
-#include "lib/sim/scene.h"
 #include "lib/sim/scenario_stats.h"
+#include "lib/sim/scene.h"
 #include "lib/sim/sensor_mount.h"
 #include "tests/testing/status_matchers.h"
 
@@ -24,7 +24,7 @@ using testing_util::StatusIs;
 
 constexpr int kSeeds = 50;
 
-FamilyOptions Options(int num_scans = 0) {
+FamilyOptions TestFamilyOptions(int num_scans = 0) {
   FamilyOptions options;
   options.mocap_dir = UAVTRACK_SIM_MOCAP_DIR;
   options.num_scans = num_scans;
@@ -32,7 +32,7 @@ FamilyOptions Options(int num_scans = 0) {
 }
 
 FamilyScenario Draw(const std::string& family, uint64_t seed) {
-  absl::StatusOr<FamilyScenario> drawn = DrawFamilyScenario(family, seed, Options());
+  absl::StatusOr<FamilyScenario> drawn = DrawFamilyScenario(family, seed, TestFamilyOptions());
   EXPECT_TRUE(drawn.ok()) << family << " seed " << seed << ": " << drawn.status();
   return drawn.ok() ? *std::move(drawn) : FamilyScenario{};
 }
@@ -49,11 +49,11 @@ double DistanceToBox(const Eigen::Vector3d& p, const Box& box) {
 TEST(ScenarioFamilyTest, NamesAndErrors) {
   EXPECT_THAT(ScenarioFamilyNames(), ElementsAre("urban", "park", "patrol", "mast"));
   for (const std::string& name : ScenarioFamilyNames()) EXPECT_FALSE(DescribeScenarioFamily(name).empty());
-  EXPECT_THAT(MakeFamilyScenario("desert", 1, Options()),
+  EXPECT_THAT(MakeFamilyScenario("desert", 1, TestFamilyOptions()),
               StatusIs(absl::StatusCode::kNotFound, "known families: urban, park, patrol, mast"));
-  EXPECT_THAT(MakeFamilyScenario("urban", 1, Options(-1)), StatusIs(absl::StatusCode::kInvalidArgument, "num_scans"));
+  EXPECT_THAT(MakeFamilyScenario("urban", 1, TestFamilyOptions(-1)), StatusIs(absl::StatusCode::kInvalidArgument, "num_scans"));
   // A draw that replays a recorded flight needs the recordings.
-  FamilyOptions no_data = Options();
+  FamilyOptions no_data = TestFamilyOptions();
   no_data.mocap_dir = "/nonexistent";
   int not_found = 0;
   for (uint64_t seed = 1; seed <= 10; ++seed) {
@@ -69,7 +69,7 @@ TEST(ScenarioFamilyTest, NamesLengthAndPrefix) {
   EXPECT_THAT(full.spec.description, ::testing::StartsWith("inverted Mid-360 hovering"));
   EXPECT_EQ(full.spec.description.find('\n'), std::string::npos);
   // A prefix is the same draw.
-  absl::StatusOr<ScenarioSpec> prefix = MakeFamilyScenario("urban", 7, Options(30));
+  absl::StatusOr<ScenarioSpec> prefix = MakeFamilyScenario("urban", 7, TestFamilyOptions(30));
   ASSERT_TRUE(prefix.ok());
   EXPECT_EQ(prefix->num_scans, 30);
   EXPECT_EQ(prefix->description, full.spec.description);
@@ -128,9 +128,9 @@ void ExpectSameSpec(const ScenarioSpec& a, const ScenarioSpec& b) {
 TEST(ScenarioFamilyTest, SameSeedSameScenarioOtherSeedOtherScenario) {
   for (const std::string& family : ScenarioFamilyNames()) {
     SCOPED_TRACE(family);
-    absl::StatusOr<ScenarioSpec> a = MakeFamilyScenario(family, 11, Options(3));
-    absl::StatusOr<ScenarioSpec> b = MakeFamilyScenario(family, 11, Options(3));
-    absl::StatusOr<ScenarioSpec> c = MakeFamilyScenario(family, 12, Options(3));
+    absl::StatusOr<ScenarioSpec> a = MakeFamilyScenario(family, 11, TestFamilyOptions(3));
+    absl::StatusOr<ScenarioSpec> b = MakeFamilyScenario(family, 11, TestFamilyOptions(3));
+    absl::StatusOr<ScenarioSpec> c = MakeFamilyScenario(family, 12, TestFamilyOptions(3));
     ASSERT_TRUE(a.ok() && b.ok() && c.ok());
     ExpectSameSpec(*a, *b);
     EXPECT_NE(a->description, c->description);
@@ -362,7 +362,7 @@ TEST(ScenarioFamilyTest, EveryDrawnParameterIsInItsRange) {
 // small give a return in only some scans.
 TEST(ScenarioFamilyTest, EveryFamilyRenders) {
   for (const std::string& family : ScenarioFamilyNames()) {
-    absl::StatusOr<ScenarioSpec> spec = MakeFamilyScenario(family, 3, Options(20));
+    absl::StatusOr<ScenarioSpec> spec = MakeFamilyScenario(family, 3, TestFamilyOptions(20));
     ASSERT_TRUE(spec.ok()) << spec.status();
     absl::StatusOr<Scenario> scenario = Scenario::Create(*spec, 3);
     ASSERT_TRUE(scenario.ok()) << scenario.status();

@@ -13,7 +13,7 @@ namespace {
 using ::testing::ElementsAre;
 using testing_util::StatusIs;
 
-PresetOptions Options(int num_scans = 0) {
+PresetOptions TestPresetOptions(int num_scans = 0) {
   PresetOptions options;
   options.mocap_dir = UAVTRACK_SIM_MOCAP_DIR;
   options.num_scans = num_scans;
@@ -26,24 +26,24 @@ TEST(ScenarioPresetsTest, NamesAndLengthsAreThePapers) {
   EXPECT_THAT(TrackingScenarioNames(), ElementsAre("sc1-occlusion", "sc2-crossings", "sc3-separated", "sc4-moderate"));
   const std::vector<int> lengths = {776, 968, 1708, 832, 1305};
   for (size_t i = 0; i < lengths.size(); ++i) {
-    auto spec = MakeScenarioPreset(ScenarioPresetNames()[i], Options());
+    auto spec = MakeScenarioPreset(ScenarioPresetNames()[i], TestPresetOptions());
     ASSERT_TRUE(spec.ok()) << spec.status();
     EXPECT_EQ(spec->name, ScenarioPresetNames()[i]);
     EXPECT_EQ(spec->num_scans, lengths[i]);
     EXPECT_FALSE(spec->description.empty());
     EXPECT_EQ(spec->targets.size(), i == 0 ? 1u : 2u);
     EXPECT_TRUE(spec->mount.inverted);  // the paper's mounting everywhere
-    auto prefix = MakeScenarioPreset(ScenarioPresetNames()[i], Options(20));
+    auto prefix = MakeScenarioPreset(ScenarioPresetNames()[i], TestPresetOptions(20));
     ASSERT_TRUE(prefix.ok());
     EXPECT_EQ(prefix->num_scans, 20);
   }
 }
 
 TEST(ScenarioPresetsTest, RejectsUnknownNamesAndBadLengths) {
-  EXPECT_THAT(MakeScenarioPreset("sc5", Options()),
+  EXPECT_THAT(MakeScenarioPreset("sc5", TestPresetOptions()),
               StatusIs(absl::StatusCode::kNotFound, "known scenarios: flight, sc1-occlusion"));
-  EXPECT_THAT(MakeScenarioPreset("flight", Options(-1)), StatusIs(absl::StatusCode::kInvalidArgument, "num_scans"));
-  PresetOptions no_data = Options();
+  EXPECT_THAT(MakeScenarioPreset("flight", TestPresetOptions(-1)), StatusIs(absl::StatusCode::kInvalidArgument, "num_scans"));
+  PresetOptions no_data = TestPresetOptions();
   no_data.mocap_dir = "/nonexistent";
   EXPECT_EQ(MakeScenarioPreset("sc3-separated", no_data).status().code(), absl::StatusCode::kNotFound);
 }
@@ -58,7 +58,7 @@ struct Geometry {
 
 Geometry Measure(const std::string& name) {
   Geometry g;
-  auto spec = MakeScenarioPreset(name, Options());
+  auto spec = MakeScenarioPreset(name, TestPresetOptions());
   EXPECT_TRUE(spec.ok()) << spec.status();
   if (!spec.ok()) return g;
   for (int k = 0; k < spec->num_scans; ++k) {
@@ -97,7 +97,7 @@ TEST(ScenarioPresetsTest, CrossingsStayWithinThreeMetresAndSeparatedBeyondFive) 
 // Rendering: a prefix of sc1-occlusion long enough for one pass behind the
 // tower by each target shows a visibility gap of 3-5 s.
 TEST(ScenarioPresetsTest, OcclusionGivesDetectionGapsOfThreeToFiveSeconds) {
-  auto spec = MakeScenarioPreset("sc1-occlusion", Options(260));
+  auto spec = MakeScenarioPreset("sc1-occlusion", TestPresetOptions(260));
   ASSERT_TRUE(spec.ok());
   auto scenario = Scenario::Create(*spec, 1);
   ASSERT_TRUE(scenario.ok());

@@ -8,6 +8,7 @@
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "tests/sim/test_targets.h"
 
 namespace uavtrack::sim {
 namespace {
@@ -15,12 +16,6 @@ namespace {
 using ::testing::HasSubstr;
 
 constexpr double kFar = 100.0;
-
-QuadrotorModel F450() { return *MakeQuadrotor(1.0); }
-
-Target MakeTarget(int64_t id, const Eigen::Vector3d& position, double yaw = 0.0) {
-  return Target{id, F450(), position, yaw};
-}
 
 Ray Along(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction) {
   return Ray{origin, direction.normalized()};
@@ -52,7 +47,7 @@ TEST(SceneTest, RangeLimits) {
 TEST(SceneTest, TargetHitsAreLabelledWithTheTarget) {
   const auto scene =
       Scene::Create({Box{{20, 0, 0}, {1, 5, 5}, Eigen::Quaterniond::Identity(), 0.5}},
-                    {MakeTarget(7, {50, 50, 50}), MakeTarget(3, {10, 0, 0})});
+                    {QuadrotorAt(7, {50, 50, 50}), QuadrotorAt(3, {10, 0, 0})});
   ASSERT_TRUE(scene.ok());
   const auto hit = scene->RayCast(Along({0, 0, 0}, {1, 0, 0}), 0.0, kFar);
   ASSERT_TRUE(hit.has_value());
@@ -73,8 +68,8 @@ TEST(SceneTest, YawTurnsTheTarget) {
   const double d = 0.225 / std::sqrt(2.0);
   const Ray onto_diagonal = Along({10 + d, d, 5}, {0, 0, -1});
   const Ray onto_x_axis = Along({10.225, 0, 5}, {0, 0, -1});
-  const auto straight = Scene::Create({}, {MakeTarget(1, {10, 0, 0}, 0.0)});
-  const auto turned = Scene::Create({}, {MakeTarget(1, {10, 0, 0}, M_PI / 4)});
+  const auto straight = Scene::Create({}, {QuadrotorAt(1, {10, 0, 0}, 0.0)});
+  const auto turned = Scene::Create({}, {QuadrotorAt(1, {10, 0, 0}, M_PI / 4)});
   ASSERT_TRUE(straight.ok() && turned.ok());
   EXPECT_NEAR(straight->RayCast(onto_diagonal, 0, kFar)->range, 5 - 0.035, 1e-9);
   EXPECT_FALSE(straight->RayCast(onto_x_axis, 0, kFar).has_value());
@@ -121,7 +116,7 @@ TEST(SceneTest, PruningNeverChangesTheAnswer) {
   }
   std::vector<Target> targets;
   for (int i = 0; i < 6; ++i)
-    targets.push_back(MakeTarget(i, middle + random_vector(6), 3 * u(rng)));
+    targets.push_back(QuadrotorAt(i, middle + random_vector(6), 3 * u(rng)));
   const auto scene = Scene::Create(shapes, targets);
   ASSERT_TRUE(scene.ok());
 
@@ -170,7 +165,7 @@ TEST(SceneTest, AFanAnswersExactlyAsRayCast) {
     shapes.push_back(Sphere{Eigen::Vector3d(0, 0, 4) + random_vector(15), 1.5 + u(rng), 0.15});
   }
   std::vector<Target> targets;
-  for (int i = 0; i < 8; ++i) targets.push_back(MakeTarget(i, Eigen::Vector3d(3, 0, 8) + random_vector(1.5), u(rng)));
+  for (int i = 0; i < 8; ++i) targets.push_back(QuadrotorAt(i, Eigen::Vector3d(3, 0, 8) + random_vector(1.5), u(rng)));
   const auto scene = Scene::Create(shapes, targets);
   ASSERT_TRUE(scene.ok()) << scene.status();
 
@@ -209,13 +204,13 @@ TEST(SceneTest, RejectsBadContentNamingIt) {
   EXPECT_THAT(Scene::Create({Sphere{}, Sphere{{0, 0, 0}, 0.0, 0.5}}, {}).status().message(),
               HasSubstr("static shape 1: sphere radius"));
   EXPECT_THAT(
-      Scene::Create({}, {MakeTarget(4, {0, 0, 0}), MakeTarget(4, {1, 0, 0})}).status().message(),
+      Scene::Create({}, {QuadrotorAt(4, {0, 0, 0}), QuadrotorAt(4, {1, 0, 0})}).status().message(),
       HasSubstr("target 1 (id 4): repeated id"));
-  Target flat = MakeTarget(5, {0, 0, 0});
+  Target flat = QuadrotorAt(5, {0, 0, 0});
   flat.model.parts.push_back(HorizontalPlane{});
   EXPECT_THAT(Scene::Create({}, {flat}).status().message(),
               HasSubstr("target 0 (id 5) part 7: a target part must be bounded"));
-  EXPECT_THAT(Scene::Create({}, {MakeTarget(6, {std::numeric_limits<double>::infinity(), 0, 0})})
+  EXPECT_THAT(Scene::Create({}, {QuadrotorAt(6, {std::numeric_limits<double>::infinity(), 0, 0})})
                   .status()
                   .message(),
               HasSubstr("must be finite"));

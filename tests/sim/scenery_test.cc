@@ -4,11 +4,12 @@
 
 #include "gtest/gtest.h"
 #include "lib/sim/triangle_wave.h"
+#include "tests/testing/test_constants.h"
 
 namespace uavtrack::sim {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
+using testing_util::kInf;
 
 // Straight down from 100 m: the height of the shape's top at (x, y).
 double TopAt(const Shape& shape, double x, double y) {

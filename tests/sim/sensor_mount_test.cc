@@ -3,9 +3,12 @@
 #include <cmath>
 
 #include "gtest/gtest.h"
+#include "tests/testing/eigen_expect.h"
 
 namespace uavtrack::sim {
 namespace {
+
+using testing_util::ExpectVectorNear;
 
 Pose Body() {
   Pose body;
@@ -14,30 +17,26 @@ Pose Body() {
   return body;
 }
 
-void ExpectNear(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  EXPECT_LT((a - b).norm(), 1e-12) << a.transpose() << " vs " << b.transpose();
-}
-
 TEST(SensorMountTest, UprightAtTheOriginIsTheBodyPose) {
   const Pose sensor = SensorPose(Body(), SensorMount{});
-  ExpectNear(sensor.position, Body().position);
+  ExpectVectorNear(sensor.position, Body().position);
   EXPECT_TRUE(sensor.orientation.isApprox(Body().orientation, 1e-12));
 }
 
 TEST(SensorMountTest, OffsetIsInTheBodyFrame) {
   // The body faces +y, so 1 m forward is +y in G.
   const Pose sensor = SensorPose(Body(), SensorMount{Eigen::Vector3d(1, 0, -0.5), false});
-  ExpectNear(sensor.position, Eigen::Vector3d(1, 3, 2.5));
+  ExpectVectorNear(sensor.position, Eigen::Vector3d(1, 3, 2.5));
 }
 
 TEST(SensorMountTest, InvertedTurnsTheSensorOverAboutItsX) {
   const Pose body = Body();
   const Pose sensor = SensorPose(body, SensorMount{Eigen::Vector3d::Zero(), true});
-  ExpectNear(sensor.orientation * Eigen::Vector3d::UnitX(),
+  ExpectVectorNear(sensor.orientation * Eigen::Vector3d::UnitX(),
              body.orientation * Eigen::Vector3d::UnitX());
-  ExpectNear(sensor.orientation * Eigen::Vector3d::UnitY(),
+  ExpectVectorNear(sensor.orientation * Eigen::Vector3d::UnitY(),
              -(body.orientation * Eigen::Vector3d::UnitY()));
-  ExpectNear(sensor.orientation * Eigen::Vector3d::UnitZ(), Eigen::Vector3d(0, 0, -1));
+  ExpectVectorNear(sensor.orientation * Eigen::Vector3d::UnitZ(), Eigen::Vector3d(0, 0, -1));
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include "gtest/gtest.h"
 #include "lib/sim/scene.h"
 #include "tests/testing/status_matchers.h"
+#include "tests/testing/test_constants.h"
 
 namespace uavtrack::sim {
 namespace {
@@ -15,7 +16,7 @@ namespace {
 using testing_util::IsOk;
 using testing_util::StatusIs;
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
+using testing_util::kInf;
 
 // Within core/pose.h's 1e-3 of unit length, but not unit.
 constexpr double kSlightlyLong = 1.0009;

@@ -7,6 +7,7 @@
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "tests/testing/test_constants.h"
 
 namespace uavtrack::sim {
 namespace {
@@ -14,7 +15,7 @@ namespace {
 using ::testing::DoubleNear;
 using ::testing::Optional;
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
+using testing_util::kInf;
 constexpr double kTol = 1e-9;
 
 Ray MakeRay(const Eigen::Vector3d& origin, const Eigen::Vector3d& toward) {

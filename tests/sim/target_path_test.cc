@@ -5,29 +5,28 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/sim/mocap_data.h"
+#include "tests/testing/eigen_expect.h"
 
 namespace uavtrack::sim {
 namespace {
 
-void ExpectNear(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double tol = 1e-12) {
-  EXPECT_LT((a - b).norm(), tol) << a.transpose() << " vs " << b.transpose();
-}
+using testing_util::ExpectVectorNear;
 
 TEST(TargetPathTest, FixedPathStaysPut) {
   const TargetPath path = FixedPath({1, 2, 3});
-  ExpectNear(path(0.0), {1, 2, 3});
-  ExpectNear(path(1e4), {1, 2, 3});
+  ExpectVectorNear(path(0.0), {1, 2, 3});
+  ExpectVectorNear(path(1e4), {1, 2, 3});
 }
 
 TEST(TargetPathTest, PatrolGoesOutAndBackSlowingToTurn) {
   // 10 m at a mean 2 m/s: a 10 s round trip.
   const TargetPath path = PatrolPath({0, 0, 5}, {10, 0, 5}, 2.0);
-  ExpectNear(path(0.0), {0, 0, 5});
-  ExpectNear(path(2.5), {5, 0, 5});
-  ExpectNear(path(5.0), {10, 0, 5});
-  ExpectNear(path(7.5), {5, 0, 5});
-  ExpectNear(path(10.0), {0, 0, 5}, 1e-12);
-  ExpectNear(path(12.5), {5, 0, 5}, 1e-12);
+  ExpectVectorNear(path(0.0), {0, 0, 5});
+  ExpectVectorNear(path(2.5), {5, 0, 5});
+  ExpectVectorNear(path(5.0), {10, 0, 5});
+  ExpectVectorNear(path(7.5), {5, 0, 5});
+  ExpectVectorNear(path(10.0), {0, 0, 5}, 1e-12);
+  ExpectVectorNear(path(12.5), {5, 0, 5}, 1e-12);
   auto speed = [&](double t) { return (path(t + 1e-4) - path(t - 1e-4)).norm() / 2e-4; };
   // Peak speed mid-segment, pi / 2 times the mean; at rest at the ends.
   EXPECT_NEAR(speed(2.5), M_PI, 1e-6);
@@ -45,21 +44,21 @@ TEST(TargetPathTest, PatrolGoesOutAndBackSlowingToTurn) {
 
 TEST(TargetPathTest, PatrolStartsPartWayHeadingToTheFarEnd) {
   const TargetPath path = PatrolPath({0, 0, 0}, {0, 10, 0}, 1.0, 0.3);
-  ExpectNear(path(0.0), {0, 3, 0}, 1e-12);
+  ExpectVectorNear(path(0.0), {0, 3, 0}, 1e-12);
   EXPECT_GT(path(0.5).y(), 3.0);  // heading towards `to`
   const TargetPath at_far_end = PatrolPath({0, 0, 0}, {0, 10, 0}, 1.0, 1.0);
-  ExpectNear(at_far_end(0.0), {0, 10, 0}, 1e-12);
+  ExpectVectorNear(at_far_end(0.0), {0, 10, 0}, 1e-12);
 }
 
 TEST(TargetPathTest, CircleHasItsRadiusPeriodAndDirection) {
   const Eigen::Vector3d centre(1, -2, 8);
   const TargetPath ccw = CirclePath(centre, 4.0, 20.0);
   const TargetPath cw = CirclePath(centre, 4.0, -20.0, M_PI / 2);
-  ExpectNear(ccw(0.0), centre + Eigen::Vector3d(4, 0, 0));
-  ExpectNear(ccw(5.0), centre + Eigen::Vector3d(0, 4, 0));  // a quarter turn counter-clockwise
-  ExpectNear(ccw(20.0), ccw(0.0), 1e-9);
-  ExpectNear(cw(0.0), centre + Eigen::Vector3d(0, 4, 0));
-  ExpectNear(cw(5.0), centre + Eigen::Vector3d(4, 0, 0), 1e-9);  // clockwise
+  ExpectVectorNear(ccw(0.0), centre + Eigen::Vector3d(4, 0, 0));
+  ExpectVectorNear(ccw(5.0), centre + Eigen::Vector3d(0, 4, 0));  // a quarter turn counter-clockwise
+  ExpectVectorNear(ccw(20.0), ccw(0.0), 1e-9);
+  ExpectVectorNear(cw(0.0), centre + Eigen::Vector3d(0, 4, 0));
+  ExpectVectorNear(cw(5.0), centre + Eigen::Vector3d(4, 0, 0), 1e-9);  // clockwise
   for (double t = 0.0; t < 40.0; t += 1.3) {
     EXPECT_NEAR((ccw(t) - centre).norm(), 4.0, 1e-12);
     EXPECT_EQ(ccw(t).z(), 8.0);
@@ -69,10 +68,10 @@ TEST(TargetPathTest, CircleHasItsRadiusPeriodAndDirection) {
 TEST(TargetPathTest, FigureEightCrossesItsCentreTwicePerPeriod) {
   const Eigen::Vector3d centre(0, 9, 8);
   const TargetPath path = FigureEightPath(centre, 9.0, 6.0, 40.0);
-  ExpectNear(path(0.0), centre);
-  ExpectNear(path(20.0), centre, 1e-9);
-  ExpectNear(path(10.0), centre + Eigen::Vector3d(9, 0, 0), 1e-9);   // far end of one lobe
-  ExpectNear(path(30.0), centre + Eigen::Vector3d(-9, 0, 0), 1e-9);  // of the other
+  ExpectVectorNear(path(0.0), centre);
+  ExpectVectorNear(path(20.0), centre, 1e-9);
+  ExpectVectorNear(path(10.0), centre + Eigen::Vector3d(9, 0, 0), 1e-9);   // far end of one lobe
+  ExpectVectorNear(path(30.0), centre + Eigen::Vector3d(-9, 0, 0), 1e-9);  // of the other
   // Gerono: y = (b / 2) sin(2 w t), widest at an eighth of the period.
   EXPECT_NEAR(path(5.0).y() - centre.y(), 3.0, 1e-9);
   double widest = 0.0;
@@ -90,7 +89,7 @@ TEST(TargetPathTest, OppositeOscillationsAroundOnePathCrossEveryHalfPeriod) {
   EXPECT_NEAR((a(6.0) - b(6.0)).norm(), 2.6, 1e-12);
   EXPECT_LT(a(6.0).y(), b(6.0).y());                  // ... on swapped sides
   EXPECT_NEAR((a(9.0) - b(9.0)).norm(), 0.0, 1e-12);
-  ExpectNear(a(4.0) + b(4.0), 2.0 * line(4.0));       // symmetric about the line
+  ExpectVectorNear(a(4.0) + b(4.0), 2.0 * line(4.0));       // symmetric about the line
 }
 
 TEST(TargetPathTest, RecordedPathReplaysTheFlightDisplacedAndShifted) {
@@ -100,17 +99,17 @@ TEST(TargetPathTest, RecordedPathReplaysTheFlightDisplacedAndShifted) {
   const TargetPath path = RecordedPath(*track, offset, 12.0);
   for (const double t : {0.0, 0.1, 7.35, 40.0}) {
     const int64_t at = track->start_ns() + static_cast<int64_t>(std::llround((t + 12.0) * 1e9));
-    ExpectNear(path(t), *track->PositionAt(at) + offset, 1e-9);
+    ExpectVectorNear(path(t), *track->PositionAt(at) + offset, 1e-9);
   }
   // Past the recording's end it plays backwards, continuously.
   const double end_s = (track->end_ns() - track->start_ns()) * 1e-9 - 12.0;
   EXPECT_LT((path(end_s + 0.01) - path(end_s - 0.01)).norm(), 0.05);
-  ExpectNear(path(end_s + 3.0), path(end_s - 3.0), 1e-6);
+  ExpectVectorNear(path(end_s + 3.0), path(end_s - 3.0), 1e-6);
 }
 
 TEST(TargetPathTest, TurnedRotatesAboutZThenMoves) {
   const TargetPath path = Turned(FixedPath({1, 0, 2}), M_PI / 2, {10, 20, 30});
-  ExpectNear(path(0.0), {10, 21, 32});
+  ExpectVectorNear(path(0.0), {10, 21, 32});
   const TargetPath circle = Turned(CirclePath({0, 0, 0}, 2.0, 10.0), 0.3, {5, 5, 5});
   for (const double t : {0.0, 1.7, 6.2}) EXPECT_NEAR((circle(t) - Eigen::Vector3d(5, 5, 5)).norm(), 2.0, 1e-12);
 }
@@ -122,10 +121,10 @@ TEST(TargetPathTest, AHoverPausesThePathSmoothlyAndResumesWhereItStopped) {
   const TargetPath path = WithHover(line, 10.0, 20.0, jitter);
   // Before the slow-down it is the path; after the speed-up, the path
   // 20 + kHoverRampS seconds late.
-  ExpectNear(path(5.0), line(5.0));
-  ExpectNear(path(10.0 - kHoverRampS), line(10.0 - kHoverRampS));
-  ExpectNear(path(32.0 + 0.5), line(32.0 + 0.5 - 20.0 - kHoverRampS), 1e-12);
-  ExpectNear(path(70.0), line(70.0 - 22.0), 1e-12);
+  ExpectVectorNear(path(5.0), line(5.0));
+  ExpectVectorNear(path(10.0 - kHoverRampS), line(10.0 - kHoverRampS));
+  ExpectVectorNear(path(32.0 + 0.5), line(32.0 + 0.5 - 20.0 - kHoverRampS), 1e-12);
+  ExpectVectorNear(path(70.0), line(70.0 - 22.0), 1e-12);
   // During the hover: within the jitter of the point where the clock stopped.
   const Eigen::Vector3d point = line(10.0 - kHoverRampS / 2);
   double largest = 0.0;
@@ -137,8 +136,8 @@ TEST(TargetPathTest, AHoverPausesThePathSmoothlyAndResumesWhereItStopped) {
     largest = std::max(largest, off.norm());
   }
   EXPECT_GT(largest, 0.02);  // it does jitter
-  ExpectNear(path(10.0), point);
-  ExpectNear(path(30.0), point, 1e-12);
+  ExpectVectorNear(path(10.0), point);
+  ExpectVectorNear(path(30.0), point, 1e-12);
   // Position and velocity continuous everywhere: no step between 10 ms
   // samples beyond what the path's own speed (at most pi / 2 * 2 m/s) and
   // the jitter give, and no jump in speed.

@@ -6,9 +6,10 @@
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "tests/sim/test_poses.h"
 #include "lib/sim/mid360_pattern.h"
 #include "lib/sim/sensor_mount.h"
+#include "tests/sim/test_poses.h"
+#include "tests/sim/test_targets.h"
 #include "tests/testing/status_matchers.h"
 
 namespace uavtrack::sim {
@@ -19,10 +20,6 @@ using testing_util::StatusIs;
 
 constexpr double kMinRange = 0.1;
 constexpr double kRange = 40.0;
-
-Target MakeTarget(int64_t id, const Eigen::Vector3d& position) {
-  return Target{id, *MakeQuadrotor(1.0), position, 0.0};
-}
 
 Box Wall(double x) { return Box{{x, 0, 0}, {0.2, 5, 5}, Eigen::Quaterniond::Identity(), 0.5}; }
 
@@ -50,34 +47,34 @@ Eigen::Vector3d AlongL(const Pose& sensor, double elevation_deg, double azimuth_
 }
 
 TEST(VisibilityTest, AClearTargetInTheFieldOfViewIsVisible) {
-  EXPECT_TRUE(FirstVisible({}, {MakeTarget(1, {10, 0, 0})}));
+  EXPECT_TRUE(FirstVisible({}, {QuadrotorAt(1, {10, 0, 0})}));
   // Anything behind the target does not matter.
-  EXPECT_TRUE(FirstVisible({Wall(15)}, {MakeTarget(1, {10, 0, 0})}));
+  EXPECT_TRUE(FirstVisible({Wall(15)}, {QuadrotorAt(1, {10, 0, 0})}));
 }
 
 TEST(VisibilityTest, SceneryOrAnotherTargetInBetweenHidesIt) {
-  EXPECT_FALSE(FirstVisible({Wall(5)}, {MakeTarget(1, {10, 0, 0})}));
-  EXPECT_FALSE(FirstVisible({}, {MakeTarget(1, {10, 0, 0}), MakeTarget(2, {5, 0, 0})}));
+  EXPECT_FALSE(FirstVisible({Wall(5)}, {QuadrotorAt(1, {10, 0, 0})}));
+  EXPECT_FALSE(FirstVisible({}, {QuadrotorAt(1, {10, 0, 0}), QuadrotorAt(2, {5, 0, 0})}));
   // The other target beside the line of sight does not.
-  EXPECT_TRUE(FirstVisible({}, {MakeTarget(1, {10, 0, 0}), MakeTarget(2, {5, 1, 0})}));
+  EXPECT_TRUE(FirstVisible({}, {QuadrotorAt(1, {10, 0, 0}), QuadrotorAt(2, {5, 1, 0})}));
 }
 
 TEST(VisibilityTest, OutsideTheElevationBandOrRangeItIsNot) {
   // Elevations atan(z / 10): -5.7 and 50.2 degrees in, -8.5 and 53.5 out.
-  EXPECT_TRUE(FirstVisible({}, {MakeTarget(1, {10, 0, -1})}));
-  EXPECT_TRUE(FirstVisible({}, {MakeTarget(1, {0, 10, 12})}));
-  EXPECT_FALSE(FirstVisible({}, {MakeTarget(1, {10, 0, -1.5})}));
-  EXPECT_FALSE(FirstVisible({}, {MakeTarget(1, {-10, 0, 13.5})}));
-  EXPECT_TRUE(FirstVisible({}, {MakeTarget(1, {24, 0, 0})}, Pose(), 25.0));
-  EXPECT_FALSE(FirstVisible({}, {MakeTarget(1, {26, 0, 0})}, Pose(), 25.0));
+  EXPECT_TRUE(FirstVisible({}, {QuadrotorAt(1, {10, 0, -1})}));
+  EXPECT_TRUE(FirstVisible({}, {QuadrotorAt(1, {0, 10, 12})}));
+  EXPECT_FALSE(FirstVisible({}, {QuadrotorAt(1, {10, 0, -1.5})}));
+  EXPECT_FALSE(FirstVisible({}, {QuadrotorAt(1, {-10, 0, 13.5})}));
+  EXPECT_TRUE(FirstVisible({}, {QuadrotorAt(1, {24, 0, 0})}, Pose(), 25.0));
+  EXPECT_FALSE(FirstVisible({}, {QuadrotorAt(1, {26, 0, 0})}, Pose(), 25.0));
 }
 
 TEST(VisibilityTest, InsideTheBlindZoneItIsNot) {
   // At the sensor itself the direction to the target is undefined; at 5 cm
   // the sensor cannot range it.
-  EXPECT_FALSE(FirstVisible({}, {MakeTarget(1, {0, 0, 0})}));
-  EXPECT_FALSE(FirstVisible({}, {MakeTarget(1, {0.05, 0, 0})}));
-  EXPECT_TRUE(FirstVisible({}, {MakeTarget(1, {0.5, 0, 0})}));
+  EXPECT_FALSE(FirstVisible({}, {QuadrotorAt(1, {0, 0, 0})}));
+  EXPECT_FALSE(FirstVisible({}, {QuadrotorAt(1, {0.05, 0, 0})}));
+  EXPECT_TRUE(FirstVisible({}, {QuadrotorAt(1, {0.5, 0, 0})}));
 }
 
 TEST(VisibilityTest, TheInvertedSensorSeesBelowNotAbove) {
@@ -86,11 +83,11 @@ TEST(VisibilityTest, TheInvertedSensorSeesBelowNotAbove) {
   const Pose inverted = SensorPose(body, SensorMount{Eigen::Vector3d::Zero(), true});
   const Pose upright = SensorPose(body, SensorMount{Eigen::Vector3d::Zero(), false});
   // 30 degrees below the horizon.
-  const Target below = MakeTarget(1, {10, 0, 14 - 10 * std::tan(M_PI / 6)});
+  const Target below = QuadrotorAt(1, {10, 0, 14 - 10 * std::tan(M_PI / 6)});
   EXPECT_TRUE(FirstVisible({}, {below}, inverted));
   EXPECT_FALSE(FirstVisible({}, {below}, upright));
   // 30 degrees above.
-  const Target above = MakeTarget(1, {10, 0, 14 + 10 * std::tan(M_PI / 6)});
+  const Target above = QuadrotorAt(1, {10, 0, 14 + 10 * std::tan(M_PI / 6)});
   EXPECT_FALSE(FirstVisible({}, {above}, inverted));
   EXPECT_TRUE(FirstVisible({}, {above}, upright));
 }
@@ -100,19 +97,19 @@ TEST(VisibilityTest, TheFieldOfViewTurnsWithTheSensor) {
   // rotation the first two would be judged at L elevations of 59.9 and -29.8
   // degrees (out of the band), the last two at 25.7 and 3.3 (in it).
   const Pose sensor = YawedAndPitched();
-  EXPECT_TRUE(FirstVisible({}, {MakeTarget(1, AlongL(sensor, 40, 90, 10))}, sensor));
-  EXPECT_TRUE(FirstVisible({}, {MakeTarget(1, AlongL(sensor, -5, 0, 10))}, sensor));
-  EXPECT_FALSE(FirstVisible({}, {MakeTarget(1, AlongL(sensor, 60, 0, 10))}, sensor));
-  EXPECT_FALSE(FirstVisible({}, {MakeTarget(1, AlongL(sensor, -30, 90, 10))}, sensor));
+  EXPECT_TRUE(FirstVisible({}, {QuadrotorAt(1, AlongL(sensor, 40, 90, 10))}, sensor));
+  EXPECT_TRUE(FirstVisible({}, {QuadrotorAt(1, AlongL(sensor, -5, 0, 10))}, sensor));
+  EXPECT_FALSE(FirstVisible({}, {QuadrotorAt(1, AlongL(sensor, 60, 0, 10))}, sensor));
+  EXPECT_FALSE(FirstVisible({}, {QuadrotorAt(1, AlongL(sensor, -30, 90, 10))}, sensor));
   // And the line of sight starts at the sensor's position: a wall across it
   // hides the first.
   const Eigen::Vector3d halfway = AlongL(sensor, 40, 90, 5);
   const Box across{halfway, {0.5, 0.5, 0.5}, Eigen::Quaterniond::Identity(), 0.5};
-  EXPECT_FALSE(FirstVisible({across}, {MakeTarget(1, AlongL(sensor, 40, 90, 10))}, sensor));
+  EXPECT_FALSE(FirstVisible({across}, {QuadrotorAt(1, AlongL(sensor, 40, 90, 10))}, sensor));
 }
 
 TEST(VisibilityTest, RejectsABadPoseOrRange) {
-  const auto scene = Scene::Create({}, {MakeTarget(1, {10, 0, 0})});
+  const auto scene = Scene::Create({}, {QuadrotorAt(1, {10, 0, 0})});
   ASSERT_THAT(scene, IsOk());
   const Target& target = scene->targets().front();
   Pose stretched;

@@ -5,6 +5,7 @@
 
 #include <stdlib.h>
 
+#include <fstream>
 #include <string>
 
 #include "gtest/gtest.h"
@@ -16,6 +17,13 @@ inline std::string MakeTempDir() {
   const char* dir = mkdtemp(pattern.data());
   EXPECT_NE(dir, nullptr);
   return pattern;
+}
+
+// Writes text to a file of that name in a fresh directory; returns its path.
+inline std::string WriteTempFile(const std::string& name, const std::string& text) {
+  const std::string path = MakeTempDir() + "/" + name;
+  std::ofstream(path) << text;
+  return path;
 }
 
 }  // namespace uavtrack::testing_util

@@ -27,7 +27,8 @@ std::string Read(const std::string& path) {
 
 TEST(ExperimentToolTest, AShortRunWritesTheTablesFiguresLogsAndReport) {
   const std::string out = testing_util::MakeTempDir() + "/paper";
-  const auto result = RunCommand(kExperiment + " --scans 40 --jobs 2 --out " + out + " 2>&1");
+  // --quick: the families on one tuning and two report seeds, not 5 and 25.
+  const auto result = RunCommand(kExperiment + " --quick --scans 40 --jobs 2 --out " + out + " 2>&1");
   ASSERT_EQ(result.exit_code, 0) << result.output;
   EXPECT_THAT(result.output, HasSubstr("== Table I (flight)"));
   EXPECT_THAT(result.output, HasSubstr("== Table III (ours)"));
@@ -62,6 +63,10 @@ TEST(ExperimentToolTest, AShortRunWritesTheTablesFiguresLogsAndReport) {
     EXPECT_TRUE(std::filesystem::exists(out + "/detections/" + scenario + "/B_s.csv"));
   }
   EXPECT_TRUE(std::filesystem::exists(out + "/logs/flight/scans.csv"));
+  const std::string families = Read(out + "/families.md");
+  for (const char* section : {"## Bars (default detector", "## Detection, tuning seeds", "## Tracking, report seeds"}) {
+    EXPECT_THAT(families, HasSubstr(section));
+  }
 }
 
 TEST(ExperimentToolTest, HelpAndBadFlags) {

@@ -8,11 +8,12 @@
 #include "gtest/gtest.h"
 #include "lib/track/imm_parameters.h"
 #include "lib/track/track_initiator.h"
+#include "tests/testing/test_constants.h"
 
 namespace uavtrack::track {
 namespace {
 
-constexpr int64_t kStepNs = 100'000'000;
+using testing_util::kScanNs;
 
 // A track at `position` with velocity `velocity`, its covariance `sigma`^2
 // per position axis and 0.01 per velocity axis, predicted over `dt`.
@@ -97,13 +98,13 @@ TEST(HypothesiserTest, AnchorDistanceAndVelocityMismatch) {
   // 2 m/s where the track says 1 m/s.
   const std::vector<Eigen::Vector3d> z = {Eigen::Vector3d(10.5, 0, 10)};
   const Track* tracks[] = {&f.track};
-  const HypothesisTable table = hypothesiser.Gate(5 * kStepNs, tracks, {&f.prediction, 1}, z);
+  const HypothesisTable table = hypothesiser.Gate(5 * kScanNs, tracks, {&f.prediction, 1}, z);
   ASSERT_EQ(table.gated.size(), 1u);
   EXPECT_NEAR(table.gated[0].anchor_distance, 1.0, 1e-12);
   EXPECT_NEAR(table.gated[0].velocity_mismatch, 1.0, 1e-9);
   // An anchor from this very step gives no velocity.
-  f.track.anchor_t_ns = 5 * kStepNs;
-  EXPECT_EQ(hypothesiser.Gate(5 * kStepNs, tracks, {&f.prediction, 1}, z).gated[0].velocity_mismatch, 0.0);
+  f.track.anchor_t_ns = 5 * kScanNs;
+  EXPECT_EQ(hypothesiser.Gate(5 * kScanNs, tracks, {&f.prediction, 1}, z).gated[0].velocity_mismatch, 0.0);
 }
 
 // A dormant track's state as a confirmed track leaves it: its velocity known
@@ -132,19 +133,19 @@ TEST(HypothesiserTest, DormantGateGrowsWithTimeAndIsCapped) {
   const std::vector<int> candidates = {0, 1, 2};
   // After 1 s the spread is 0.5 m: 3 m away is ~5.8 sigma, outside the
   // 0.9999 gate (4.6 sigma); 0.1 m away is inside.
-  HypothesisTable early = hypothesiser.GateDormant(10 * kStepNs, tracks, z, candidates);
+  HypothesisTable early = hypothesiser.GateDormant(10 * kScanNs, tracks, z, candidates);
   ASSERT_EQ(early.gated.size(), 1u);
   EXPECT_EQ(early.gated[0].detection, 2);
   EXPECT_DOUBLE_EQ(early.gate_probability[0], 0.9999);
   // After 4 s the spread is 2 m: 3 m is inside; 9 m is beyond the cap
   // whatever the gate says.
-  HypothesisTable late = hypothesiser.GateDormant(40 * kStepNs, tracks, z, candidates);
+  HypothesisTable late = hypothesiser.GateDormant(40 * kScanNs, tracks, z, candidates);
   ASSERT_EQ(late.gated.size(), 2u);
   EXPECT_EQ(late.gated[0].detection, 0);
   EXPECT_NEAR(late.gated[0].anchor_distance, 3.0, 1e-12);
   EXPECT_EQ(late.gated[1].detection, 2);
   // Candidate indices map table columns to detections.
-  HypothesisTable subset = hypothesiser.GateDormant(40 * kStepNs, tracks, z, std::vector<int>{2});
+  HypothesisTable subset = hypothesiser.GateDormant(40 * kScanNs, tracks, z, std::vector<int>{2});
   ASSERT_EQ(subset.gated.size(), 1u);
   EXPECT_EQ(subset.gated[0].detection, 0);
   EXPECT_EQ(subset.detections, 1);
@@ -167,7 +168,7 @@ TEST(HypothesiserTest, DormantGateAlsoLooksWhereTheTargetWouldHaveFlownOn) {
   // back, where it would not; and where it was lost.
   const std::vector<Eigen::Vector3d> z = {Eigen::Vector3d(8.3, 0, 10), Eigen::Vector3d(-8.3, 0, 10),
                                           Eigen::Vector3d(0.2, 0, 10)};
-  HypothesisTable table = hypothesiser.GateDormant(40 * kStepNs, tracks, z, std::vector<int>{0, 1, 2});
+  HypothesisTable table = hypothesiser.GateDormant(40 * kScanNs, tracks, z, std::vector<int>{0, 1, 2});
   ASSERT_EQ(table.gated.size(), 2u);
   EXPECT_EQ(table.gated[0].detection, 0);
   EXPECT_NEAR(table.gated[0].anchor_distance, 0.3, 1e-9);  // from the flown-on centre
@@ -176,7 +177,7 @@ TEST(HypothesiserTest, DormantGateAlsoLooksWhereTheTargetWouldHaveFlownOn) {
   // The flown-on centre stops at the horizon: after 8 s it is 8 m on (the
   // 10 m of 5 s at 2 m/s, capped at max_dormant_distance), not 16.
   const std::vector<Eigen::Vector3d> late = {Eigen::Vector3d(8, 0, 10), Eigen::Vector3d(16, 0, 10)};
-  table = hypothesiser.GateDormant(80 * kStepNs, tracks, late, std::vector<int>{0, 1});
+  table = hypothesiser.GateDormant(80 * kScanNs, tracks, late, std::vector<int>{0, 1});
   ASSERT_EQ(table.gated.size(), 1u);
   EXPECT_EQ(table.gated[0].detection, 0);
   EXPECT_NEAR(table.gated[0].anchor_distance, 0.0, 1e-9);
@@ -184,14 +185,14 @@ TEST(HypothesiserTest, DormantGateAlsoLooksWhereTheTargetWouldHaveFlownOn) {
   // (4 m) takes in a detection 4 m beside the flown-on centre that the
   // 0.1 m/s gate (0.6 m with spread and noise, 2.8 m at 0.9999) does not.
   const std::vector<Eigen::Vector3d> beside = {Eigen::Vector3d(8, 4, 10)};
-  EXPECT_TRUE(hypothesiser.GateDormant(40 * kStepNs, tracks, beside, std::vector<int>{0}).gated.empty());
+  EXPECT_TRUE(hypothesiser.GateDormant(40 * kScanNs, tracks, beside, std::vector<int>{0}).gated.empty());
   for (filter::GaussianState& model : track.state.models) {
     model.covariance.bottomRightCorner<3, 3>() = Eigen::Matrix3d::Identity();
   }
-  EXPECT_EQ(hypothesiser.GateDormant(40 * kStepNs, tracks, beside, std::vector<int>{0}).gated.size(), 1u);
+  EXPECT_EQ(hypothesiser.GateDormant(40 * kScanNs, tracks, beside, std::vector<int>{0}).gated.size(), 1u);
   // A horizon of 0: the last position only.
   config.mutable_gating()->set_dormant_extrapolation_horizon(0.0);
-  EXPECT_TRUE(Hypothesiser(config).GateDormant(40 * kStepNs, tracks, z, std::vector<int>{0}).gated.empty());
+  EXPECT_TRUE(Hypothesiser(config).GateDormant(40 * kScanNs, tracks, z, std::vector<int>{0}).gated.empty());
 }
 
 }  // namespace

@@ -7,20 +7,13 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/testing/status_matchers.h"
+#include "tests/track/hypothesis_builders.h"
 
 namespace uavtrack::track {
 namespace {
 
 using testing_util::IsOk;
-
-Hypothesis Pair(int track, int detection, double log_likelihood) {
-  Hypothesis h;
-  h.track = track;
-  h.detection = detection;
-  h.log_likelihood = log_likelihood;
-  h.mahalanobis_squared = 1.0;
-  return h;
-}
+using track_testing::Pair;
 
 TEST(JpdaAssociatorTest, WeightsAreDetectionLikelihoodRatiosAndMissesArePdPg) {
   v1::JpdaConfig config;

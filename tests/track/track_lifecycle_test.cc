@@ -3,11 +3,12 @@
 #include <cstdint>
 
 #include "gtest/gtest.h"
+#include "tests/testing/test_constants.h"
 
 namespace uavtrack::track {
 namespace {
 
-constexpr int64_t kStepNs = 100'000'000;  // 10 Hz
+using testing_util::kScanNs;
 
 Track NewTrack() {
   Track t;
@@ -23,7 +24,7 @@ Track NewTrack() {
 // at which it was deleted, or -1.
 int RunSteps(Track& track, const std::vector<bool>& hits, const v1::ManagementConfig& config) {
   for (size_t k = 0; k < hits.size(); ++k) {
-    const int64_t t = static_cast<int64_t>(k + 1) * kStepNs;
+    const int64_t t = static_cast<int64_t>(k + 1) * kScanNs;
     RecordStep(track, hits[k], t);
     if (AdvanceLifecycle(track, t, config) == LifecycleDecision::kDelete) return static_cast<int>(k + 1);
   }
@@ -73,14 +74,14 @@ TEST(TrackLifecycleTest, ConfirmedGoesDormantThenIsDeleted) {
   EXPECT_EQ(track.status, TrackStatus::kConfirmed);
   EXPECT_EQ(track.misses, 9);
   // The tenth: 1.0 s, dormant.
-  RecordStep(track, false, 10 * kStepNs);
-  EXPECT_EQ(AdvanceLifecycle(track, 10 * kStepNs, config), LifecycleDecision::kKeep);
+  RecordStep(track, false, 10 * kScanNs);
+  EXPECT_EQ(AdvanceLifecycle(track, 10 * kScanNs, config), LifecycleDecision::kKeep);
   EXPECT_EQ(track.status, TrackStatus::kDormant);
   // Deleted at 3.0 s.
-  RecordStep(track, false, 29 * kStepNs);
-  EXPECT_EQ(AdvanceLifecycle(track, 29 * kStepNs, config), LifecycleDecision::kKeep);
-  RecordStep(track, false, 30 * kStepNs);
-  EXPECT_EQ(AdvanceLifecycle(track, 30 * kStepNs, config), LifecycleDecision::kDelete);
+  RecordStep(track, false, 29 * kScanNs);
+  EXPECT_EQ(AdvanceLifecycle(track, 29 * kScanNs, config), LifecycleDecision::kKeep);
+  RecordStep(track, false, 30 * kScanNs);
+  EXPECT_EQ(AdvanceLifecycle(track, 30 * kScanNs, config), LifecycleDecision::kDelete);
 }
 
 TEST(TrackLifecycleTest, AHitResetsTheMissesAndTheClock) {
@@ -88,11 +89,11 @@ TEST(TrackLifecycleTest, AHitResetsTheMissesAndTheClock) {
   Track track = NewTrack();
   track.status = TrackStatus::kConfirmed;
   EXPECT_EQ(RunSteps(track, std::vector<bool>(8, false), config), -1);
-  RecordStep(track, true, 9 * kStepNs);
+  RecordStep(track, true, 9 * kScanNs);
   EXPECT_EQ(track.misses, 0);
-  EXPECT_EQ(track.last_hit_ns, 9 * kStepNs);
-  RecordStep(track, false, 18 * kStepNs);
-  EXPECT_EQ(AdvanceLifecycle(track, 18 * kStepNs, config), LifecycleDecision::kKeep);
+  EXPECT_EQ(track.last_hit_ns, 9 * kScanNs);
+  RecordStep(track, false, 18 * kScanNs);
+  EXPECT_EQ(AdvanceLifecycle(track, 18 * kScanNs, config), LifecycleDecision::kKeep);
   EXPECT_EQ(track.status, TrackStatus::kConfirmed);  // 0.9 s since the hit
 }
 
@@ -102,8 +103,8 @@ TEST(TrackLifecycleTest, EqualDormantAndDeleteTimesDelete) {
   config.set_delete_after(2.0);
   Track track = NewTrack();
   track.status = TrackStatus::kConfirmed;
-  RecordStep(track, false, 20 * kStepNs);
-  EXPECT_EQ(AdvanceLifecycle(track, 20 * kStepNs, config), LifecycleDecision::kDelete);
+  RecordStep(track, false, 20 * kScanNs);
+  EXPECT_EQ(AdvanceLifecycle(track, 20 * kScanNs, config), LifecycleDecision::kDelete);
 }
 
 TEST(TrackLifecycleTest, TimeoutsAfterAGapBetweenScans) {
@@ -120,7 +121,7 @@ TEST(TrackLifecycleTest, TimeoutsAfterAGapBetweenScans) {
   Track stale = NewTrack();
   EXPECT_EQ(ApplyTimeouts(stale, 1'000'000'000LL, config), LifecycleDecision::kDelete);
   Track fresh = NewTrack();
-  EXPECT_EQ(ApplyTimeouts(fresh, 9 * kStepNs, config), LifecycleDecision::kKeep);
+  EXPECT_EQ(ApplyTimeouts(fresh, 9 * kScanNs, config), LifecycleDecision::kKeep);
   EXPECT_EQ(fresh.status, TrackStatus::kTentative);
 }
 
@@ -132,7 +133,7 @@ TEST(TrackLifecycleTest, AResurrectedTrackIsOnProbation) {
   track.state.models[0].mean(0) = 5.0;
   filter::ImmState restarted;
   restarted.models[0].mean(0) = 7.0;
-  const int64_t t0 = 30 * kStepNs;
+  const int64_t t0 = 30 * kScanNs;
   Resurrect(track, restarted);
   EXPECT_EQ(track.status, TrackStatus::kTentative);
   EXPECT_TRUE(track.on_probation);
@@ -142,8 +143,8 @@ TEST(TrackLifecycleTest, AResurrectedTrackIsOnProbation) {
   // Three misses: confirmation is out of reach, so it is dormant again, as
   // it was before (state and last hit), and not deleted.
   for (int k = 1; k <= 3; ++k) {
-    RecordStep(track, false, t0 + k * kStepNs);
-    EXPECT_EQ(AdvanceLifecycle(track, t0 + k * kStepNs, config), LifecycleDecision::kKeep);
+    RecordStep(track, false, t0 + k * kScanNs);
+    EXPECT_EQ(AdvanceLifecycle(track, t0 + k * kScanNs, config), LifecycleDecision::kKeep);
   }
   EXPECT_EQ(track.status, TrackStatus::kDormant);
   EXPECT_FALSE(track.on_probation);
@@ -152,8 +153,8 @@ TEST(TrackLifecycleTest, AResurrectedTrackIsOnProbation) {
 
   // Found again and hit twice more: confirmed, probation over.
   Resurrect(track, restarted);
-  for (int k = 0; k < 3; ++k) RecordStep(track, true, t0 + (10 + k) * kStepNs);
-  EXPECT_EQ(AdvanceLifecycle(track, t0 + 12 * kStepNs, config), LifecycleDecision::kKeep);
+  for (int k = 0; k < 3; ++k) RecordStep(track, true, t0 + (10 + k) * kScanNs);
+  EXPECT_EQ(AdvanceLifecycle(track, t0 + 12 * kScanNs, config), LifecycleDecision::kKeep);
   EXPECT_EQ(track.status, TrackStatus::kConfirmed);
   EXPECT_FALSE(track.on_probation);
 }

@@ -12,6 +12,7 @@
 #include "lib/eval/mot_metrics.h"
 #include "lib/sim/point_targets.h"
 #include "tests/testing/status_matchers.h"
+#include "tests/testing/test_constants.h"
 
 namespace uavtrack::track {
 namespace {
@@ -20,7 +21,7 @@ using ::absl::StatusCode;
 using testing_util::IsOk;
 using testing_util::StatusIs;
 
-constexpr int64_t kStepNs = 100'000'000;  // 10 Hz
+using testing_util::kScanNs;
 
 Detection At(const Eigen::Vector3d& p) {
   Detection d;
@@ -118,12 +119,12 @@ TEST(TrackerTest, TimeGoingBackIsRejectedAndChangesNothing) {
   auto a = MakeTracker();
   auto b = MakeTracker();
   const std::vector<Detection> d = {At(Eigen::Vector3d(10, 0, 10))};
-  MustStep(*a, 10 * kStepNs, d);
-  MustStep(*b, 10 * kStepNs, d);
-  EXPECT_THAT(a->Step(9 * kStepNs, d), StatusIs(StatusCode::kInvalidArgument, "before the previous"));
+  MustStep(*a, 10 * kScanNs, d);
+  MustStep(*b, 10 * kScanNs, d);
+  EXPECT_THAT(a->Step(9 * kScanNs, d), StatusIs(StatusCode::kInvalidArgument, "before the previous"));
   // The same instant again is allowed (two sensors' scans of one time).
-  const auto same_a = MustStep(*a, 10 * kStepNs, d);
-  const auto same_b = MustStep(*b, 10 * kStepNs, d);
+  const auto same_a = MustStep(*a, 10 * kScanNs, d);
+  const auto same_b = MustStep(*b, 10 * kScanNs, d);
   ASSERT_EQ(same_a.size(), same_b.size());
   EXPECT_EQ(same_a[0].position, same_b[0].position);
   EXPECT_EQ(same_a[0].hits, same_b[0].hits);
@@ -136,10 +137,10 @@ TEST(TrackerTest, TooManyDetectionsAreRefusedAndChangeNothing) {
   auto tracker = MakeTracker(config);
   MustStep(*tracker, 0, {At(Eigen::Vector3d(10, 0, 10))});
   std::vector<Detection> many(4, At(Eigen::Vector3d(0, 0, 10)));
-  EXPECT_THAT(tracker->Step(kStepNs, many),
+  EXPECT_THAT(tracker->Step(kScanNs, many),
               StatusIs(StatusCode::kResourceExhausted, "max_detections_per_step = 3"));
   EXPECT_EQ(tracker->stats().steps, 1);
-  const auto out = MustStep(*tracker, kStepNs, {At(Eigen::Vector3d(10, 0, 10))});
+  const auto out = MustStep(*tracker, kScanNs, {At(Eigen::Vector3d(10, 0, 10))});
   ASSERT_EQ(out.size(), 1u);
   EXPECT_EQ(out[0].hits, 2);
 }
@@ -159,22 +160,22 @@ TEST(TrackerTest, NonFiniteDetectionsAreDroppedAndCounted) {
 TEST(TrackerTest, EmptyFramesTakeATrackThroughDormancyToDeletion) {
   auto tracker = MakeTracker(DormantAfterOneSecond());  // dormant after 1 s, deleted after 10 s
   const Eigen::Vector3d p(10, 0, 10);
-  for (int k = 0; k < 5; ++k) MustStep(*tracker, k * kStepNs, {At(p)});
+  for (int k = 0; k < 5; ++k) MustStep(*tracker, k * kScanNs, {At(p)});
   std::vector<TrackEstimate> out;
-  for (int k = 5; k <= 14; ++k) out = MustStep(*tracker, k * kStepNs, {});
+  for (int k = 5; k <= 14; ++k) out = MustStep(*tracker, k * kScanNs, {});
   ASSERT_EQ(out.size(), 1u);
   EXPECT_EQ(out[0].status, TrackStatus::kDormant);  // 1.0 s since the hit at 0.4 s
   EXPECT_NEAR(out[0].time_since_update_s, 1.0, 1e-12);
   EXPECT_EQ(out[0].misses, 10);
   // Frozen at its last known position.
   EXPECT_LT((out[0].position - p).norm(), 0.05);
-  for (int k = 15; k < 104; ++k) out = MustStep(*tracker, k * kStepNs, {});
+  for (int k = 15; k < 104; ++k) out = MustStep(*tracker, k * kScanNs, {});
   ASSERT_EQ(out.size(), 1u);
-  out = MustStep(*tracker, 104 * kStepNs, {});
+  out = MustStep(*tracker, 104 * kScanNs, {});
   EXPECT_TRUE(out.empty());
   EXPECT_EQ(tracker->stats().tracks_deleted, 1);
   // A new target there later gets a new id: ids are never reused.
-  out = MustStep(*tracker, 105 * kStepNs, {At(p)});
+  out = MustStep(*tracker, 105 * kScanNs, {At(p)});
   ASSERT_EQ(out.size(), 1u);
   EXPECT_EQ(out[0].track_id, 2);
 }
@@ -182,15 +183,15 @@ TEST(TrackerTest, EmptyFramesTakeATrackThroughDormancyToDeletion) {
 TEST(TrackerTest, ADormantTrackIsResurrectedWithItsId) {
   auto tracker = MakeTracker();
   const Eigen::Vector3d p(10, 0, 10);
-  for (int k = 0; k < 5; ++k) MustStep(*tracker, k * kStepNs, {At(p)});
+  for (int k = 0; k < 5; ++k) MustStep(*tracker, k * kScanNs, {At(p)});
   // A 4 s occlusion (as in the paper's Sc-I), then the target reappears
   // 1 m from where it was lost.
   std::vector<TrackEstimate> out;
-  for (int k = 5; k < 45; ++k) out = MustStep(*tracker, k * kStepNs, {});
+  for (int k = 5; k < 45; ++k) out = MustStep(*tracker, k * kScanNs, {});
   ASSERT_EQ(out.size(), 1u);
   ASSERT_EQ(out[0].status, TrackStatus::kDormant);
   const Eigen::Vector3d q = p + Eigen::Vector3d(1, 0, 0);
-  out = MustStep(*tracker, 45 * kStepNs, {At(q)});
+  out = MustStep(*tracker, 45 * kScanNs, {At(q)});
   ASSERT_EQ(out.size(), 1u);
   EXPECT_EQ(out[0].track_id, 1);
   // On probation: tentative until 3 of 5 hits confirm it again.
@@ -198,8 +199,8 @@ TEST(TrackerTest, ADormantTrackIsResurrectedWithItsId) {
   EXPECT_EQ(out[0].time_since_update_s, 0.0);
   EXPECT_EQ(out[0].misses, 0);
   EXPECT_EQ(out[0].position, q);
-  MustStep(*tracker, 46 * kStepNs, {At(q)});
-  out = MustStep(*tracker, 47 * kStepNs, {At(q)});
+  MustStep(*tracker, 46 * kScanNs, {At(q)});
+  out = MustStep(*tracker, 47 * kScanNs, {At(q)});
   ASSERT_EQ(out.size(), 1u);
   EXPECT_EQ(out[0].track_id, 1);
   EXPECT_EQ(out[0].status, TrackStatus::kConfirmed);
@@ -210,12 +211,12 @@ TEST(TrackerTest, ADormantTrackIsResurrectedWithItsId) {
 TEST(TrackerTest, OneClutterDetectionDoesNotKeepALostTrackAlive) {
   auto tracker = MakeTracker(DormantAfterOneSecond());  // dormant after 1 s, deleted after 10 s
   const Eigen::Vector3d p(10, 0, 10);
-  for (int k = 0; k < 5; ++k) MustStep(*tracker, k * kStepNs, {At(p)});  // last hit 0.4 s
+  for (int k = 0; k < 5; ++k) MustStep(*tracker, k * kScanNs, {At(p)});  // last hit 0.4 s
   std::vector<TrackEstimate> out;
   // Every 2 s a single clutter return 1 m from where the target was lost.
   for (int k = 5; k <= 104; ++k) {
     const bool clutter = k % 20 == 0;
-    out = MustStep(*tracker, k * kStepNs, clutter ? std::vector<Detection>{At(p + Eigen::Vector3d(0, 1, 0))}
+    out = MustStep(*tracker, k * kScanNs, clutter ? std::vector<Detection>{At(p + Eigen::Vector3d(0, 1, 0))}
                                                   : std::vector<Detection>{});
     // Dormant from 1.4 s (1 s after the last hit); after that, clutter must
     // never make it a confirmed track again.
@@ -233,18 +234,18 @@ TEST(TrackerTest, OneClutterDetectionDoesNotKeepALostTrackAlive) {
 TEST(TrackerTest, AGapBetweenScansExpiresTracksBeforeAssociation) {
   auto tracker = MakeTracker();
   const Eigen::Vector3d p(10, 0, 10);
-  for (int k = 0; k < 5; ++k) MustStep(*tracker, k * kStepNs, {At(p)});
+  for (int k = 0; k < 5; ++k) MustStep(*tracker, k * kScanNs, {At(p)});
   // 12 s later (past delete_after), a detection 5 m away: the old track is
   // gone rather than dragged there.
-  auto out = MustStep(*tracker, 124 * kStepNs, {At(p + Eigen::Vector3d(5, 0, 0))});
+  auto out = MustStep(*tracker, 124 * kScanNs, {At(p + Eigen::Vector3d(5, 0, 0))});
   ASSERT_EQ(out.size(), 1u);
   EXPECT_EQ(out[0].track_id, 2);
   EXPECT_EQ(out[0].status, TrackStatus::kTentative);
   // 3 s later (dormant, not deleted): a detection 20 m away, beyond the 8 m
   // dormant cap, starts a new track and leaves the dormant one in place.
   auto t2 = MakeTracker();
-  for (int k = 0; k < 5; ++k) MustStep(*t2, k * kStepNs, {At(p)});
-  out = MustStep(*t2, 34 * kStepNs, {At(p + Eigen::Vector3d(20, 0, 0))});
+  for (int k = 0; k < 5; ++k) MustStep(*t2, k * kScanNs, {At(p)});
+  out = MustStep(*t2, 34 * kScanNs, {At(p + Eigen::Vector3d(20, 0, 0))});
   ASSERT_EQ(out.size(), 2u);
   EXPECT_EQ(out[0].track_id, 1);
   EXPECT_EQ(out[0].status, TrackStatus::kDormant);
@@ -309,10 +310,10 @@ TEST(TrackerTest, TimesWhoseDifferencesWouldOverflowAreRejected) {
 TEST(TrackerTest, ADetectionFarFromADormantTrackStartsANewOne) {
   auto tracker = MakeTracker(DormantAfterOneSecond());
   const Eigen::Vector3d p(10, 0, 10);
-  for (int k = 0; k < 5; ++k) MustStep(*tracker, k * kStepNs, {At(p)});
-  for (int k = 5; k < 20; ++k) MustStep(*tracker, k * kStepNs, {});
+  for (int k = 0; k < 5; ++k) MustStep(*tracker, k * kScanNs, {At(p)});
+  for (int k = 5; k < 20; ++k) MustStep(*tracker, k * kScanNs, {});
   // 1.5 s dormant: spread 0.75 m; 6 m away is far outside the dormant gate.
-  const auto out = MustStep(*tracker, 20 * kStepNs, {At(p + Eigen::Vector3d(0, 6, 0))});
+  const auto out = MustStep(*tracker, 20 * kScanNs, {At(p + Eigen::Vector3d(0, 6, 0))});
   ASSERT_EQ(out.size(), 2u);
   EXPECT_EQ(out[0].status, TrackStatus::kDormant);
   EXPECT_EQ(out[1].track_id, 2);
@@ -336,7 +337,7 @@ TEST(TrackerTest, ThousandsOfDetectionsInOneFrameAreHandled) {
   auto out = MustStep(*tracker, 0, d);
   EXPECT_EQ(out.size(), 500u);
   EXPECT_GT(tracker->stats().dropped_by_track_limit, 0);
-  out = MustStep(*tracker, kStepNs, d);
+  out = MustStep(*tracker, kScanNs, d);
   EXPECT_LE(out.size(), 500u);
 }
 
