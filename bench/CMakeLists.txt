@@ -14,6 +14,10 @@ target_include_directories(tracker_benchmark PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(tracker_benchmark PRIVATE
   uavtrack_track uavtrack_sim benchmark::benchmark uavtrack_warnings)
 
+add_executable(io_benchmark io_benchmark.cc)
+target_include_directories(io_benchmark PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(io_benchmark PRIVATE uavtrack_io benchmark::benchmark uavtrack_warnings)
+
 add_executable(sim_benchmark sim_benchmark.cc)
 target_include_directories(sim_benchmark PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(sim_benchmark PRIVATE uavtrack_sim benchmark::benchmark uavtrack_warnings)

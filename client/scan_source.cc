@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <utility>
+#include <variant>
 #include <vector>
 
 #include "absl/strings/match.h"
@@ -37,9 +38,11 @@ struct PcdFile {
   std::string path;
 };
 
+// The scans of a PCD directory with their poses: interpolated in a
+// trajectory, or one fixed pose (a static sensor).
 class PcdDirectorySource final : public ScanSource {
  public:
-  PcdDirectorySource(std::vector<PcdFile> files, Trajectory poses)
+  PcdDirectorySource(std::vector<PcdFile> files, std::variant<Trajectory, Pose> poses)
       : files_(std::move(files)), poses_(std::move(poses)) {}
   size_t size() const override { return files_.size(); }
   int64_t TimeNs(size_t i) const override { return files_[i].t_ns; }
@@ -47,7 +50,11 @@ class PcdDirectorySource final : public ScanSource {
     PosedScan out;
     UAVTRACK_RETURN_IF_ERROR(io::ReadPcdFile(files_[i].path, &out.scan));
     out.scan.t_ns = files_[i].t_ns;
-    absl::StatusOr<Pose> pose = poses_.At(files_[i].t_ns);
+    if (const Pose* fixed = std::get_if<Pose>(&poses_)) {
+      out.pose = *fixed;
+      return out;
+    }
+    absl::StatusOr<Pose> pose = std::get<Trajectory>(poses_).At(files_[i].t_ns);
     if (!pose.ok()) return absl::InvalidArgumentError(absl::StrCat(files_[i].path, ": ", pose.status().message()));
     out.pose = *pose;
     return out;
@@ -55,7 +62,7 @@ class PcdDirectorySource final : public ScanSource {
 
  private:
   std::vector<PcdFile> files_;
-  Trajectory poses_;
+  std::variant<Trajectory, Pose> poses_;
 };
 
 // "<t_ns>" or "<seconds>.<fraction>" (up to 9 digits) -> ns.
@@ -70,14 +77,8 @@ bool ParseTimeName(const std::string& stem, int64_t* t_ns) {
   return true;
 }
 
-}  // namespace
-
-absl::StatusOr<std::unique_ptr<ScanSource>> OpenRecordedLog(const std::string& dir) {
-  UAVTRACK_ASSIGN_OR_RETURN(io::RecordedLog log, io::RecordedLog::Open(dir));
-  return std::unique_ptr<ScanSource>(new RecordedLogSource(std::move(log)));
-}
-
-absl::StatusOr<std::unique_ptr<ScanSource>> OpenPcdDirectory(const std::string& pcd_dir, const std::string& tum_path) {
+// Every "*.pcd" file of `pcd_dir` in time order; see OpenPcdDirectory.
+absl::StatusOr<std::vector<PcdFile>> ListPcdFiles(const std::string& pcd_dir) {
   std::error_code error;
   std::filesystem::directory_iterator it(pcd_dir, error);
   if (error) return absl::NotFoundError(absl::StrCat(pcd_dir, ": ", error.message()));
@@ -101,6 +102,19 @@ absl::StatusOr<std::unique_ptr<ScanSource>> OpenPcdDirectory(const std::string& 
           absl::StrCat(files[i].path, " and ", files[i - 1].path, ": two scans at one time"));
     }
   }
+  return files;
+}
+
+}  // namespace
+
+absl::StatusOr<std::unique_ptr<ScanSource>> OpenRecordedLog(const std::string& dir) {
+  UAVTRACK_ASSIGN_OR_RETURN(io::RecordedLog log, io::RecordedLog::Open(dir));
+  return std::unique_ptr<ScanSource>(new RecordedLogSource(std::move(log)));
+}
+
+absl::StatusOr<std::unique_ptr<ScanSource>> OpenPcdDirectory(const std::string& pcd_dir, const std::string& tum_path) {
+  UAVTRACK_ASSIGN_OR_RETURN(std::vector<PcdFile> files, ListPcdFiles(pcd_dir));
+  if (tum_path.empty()) return absl::InvalidArgumentError(absl::StrCat(pcd_dir, ": no pose file given"));
   UAVTRACK_ASSIGN_OR_RETURN(std::vector<StampedPose> poses, io::ReadTumFile(tum_path));
   absl::StatusOr<Trajectory> trajectory = Trajectory::Create(std::move(poses));
   if (!trajectory.ok()) return absl::InvalidArgumentError(absl::StrCat(tum_path, ": ", trajectory.status().message()));
@@ -111,6 +125,12 @@ absl::StatusOr<std::unique_ptr<ScanSource>> OpenPcdDirectory(const std::string& 
     }
   }
   return std::unique_ptr<ScanSource>(new PcdDirectorySource(std::move(files), *std::move(trajectory)));
+}
+
+absl::StatusOr<std::unique_ptr<ScanSource>> OpenPcdDirectory(const std::string& pcd_dir, const Pose& fixed_pose) {
+  UAVTRACK_RETURN_IF_ERROR(CheckPose(fixed_pose));
+  UAVTRACK_ASSIGN_OR_RETURN(std::vector<PcdFile> files, ListPcdFiles(pcd_dir));
+  return std::unique_ptr<ScanSource>(new PcdDirectorySource(std::move(files), fixed_pose));
 }
 
 }  // namespace uavtrack::client

@@ -38,6 +38,10 @@ absl::StatusOr<std::unique_ptr<ScanSource>> OpenRecordedLog(const std::string& d
 // no time, two files at one time, or a time outside the poses.
 absl::StatusOr<std::unique_ptr<ScanSource>> OpenPcdDirectory(const std::string& pcd_dir, const std::string& tum_path);
 
+// The same files with one pose for every scan: a static sensor, which needs
+// no pose file.
+absl::StatusOr<std::unique_ptr<ScanSource>> OpenPcdDirectory(const std::string& pcd_dir, const Pose& fixed_pose);
+
 }  // namespace uavtrack::client
 
 #endif  // UAVTRACK_CLIENT_SCAN_SOURCE_H_

@@ -22,6 +22,7 @@
 #include "lib/client/session_follower.h"
 #include "lib/core/status_macros.h"
 #include "lib/config/detector_config.h"
+#include "lib/io/tum_file.h"
 
 ABSL_FLAG(std::string, listen, "0.0.0.0:56301",
           "UDP host:port to receive point-cloud packets on (the Mid-360 sends from 56300 to host port 56301).");
@@ -34,9 +35,12 @@ ABSL_FLAG(std::string, ticket_out, "",
           "Without --ticket, a session is created; its ticket is written here (mode 0600) for subscribers.");
 ABSL_FLAG(std::string, sensor_id, "mid360", "Sensor id of the scans (one detector per id in a session).");
 ABSL_FLAG(std::string, pose_tum, "", "TUM pose file (t_s tx ty tz qx qy qz qw), interpolated at each scan's time.");
+ABSL_FLAG(std::string, fixed_pose, "",
+          "Fixed pose \"x y z qx qy qz qw\" of the sensor in the global frame (metres; the quaternion w last, "
+          "as in TUM files; spaces or commas). Default when no pose flag is given: identity.");
 ABSL_FLAG(std::string, pose, "",
-          "Fixed pose \"x,y,z,qw,qx,qy,qz\" of the sensor in the global frame. Default when no pose flag is "
-          "given: identity.");
+          "Deprecated, use --fixed_pose: a fixed pose \"x,y,z,qw,qx,qy,qz\" with the quaternion w FIRST. "
+          "Still accepted, with a warning.");
 ABSL_FLAG(std::string, pose_udp, "",
           "UDP host:port receiving live pose lines \"t_ns x y z qw qx qy qz\" (client/README.md).");
 ABSL_FLAG(int, frame_ms, 100, "Frame length, ms: frames are cut at whole multiples of it of the packet timestamps.");
@@ -53,7 +57,7 @@ namespace {
 
 constexpr char kUsage[] =
     "uavtrack_livox_bridge [--listen 0.0.0.0:56301 | --replay_packets FILE] [--server host:port]\n"
-    "    [--ticket FILE | --ticket_out FILE] [--pose_tum FILE | --pose x,y,z,qw,qx,qy,qz | --pose_udp host:port]\n\n"
+    "    [--ticket FILE | --ticket_out FILE] [--pose_tum FILE | --fixed_pose \"x y z qx qy qz qw\" | --pose_udp host:port]\n\n"
     "Receives a Livox Mid-360's point-cloud packets (data types 1, 2 and 3; IMU packets are skipped), cuts\n"
     "them into frames by their timestamps, and pushes each frame with its ego pose to a uavtrack_server\n"
     "session (PublishScans; the stream is reopened when it ends). Malformed, truncated, wrong-version,\n"
@@ -62,12 +66,30 @@ constexpr char kUsage[] =
 
 void Log(const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); }
 
+// --fixed_pose, or the deprecated w-first --pose; identity without either.
+absl::StatusOr<Pose> FixedPoseFromFlags() {
+  const std::string fixed = absl::GetFlag(FLAGS_fixed_pose);
+  const std::string legacy = absl::GetFlag(FLAGS_pose);
+  if (!fixed.empty()) {
+    absl::StatusOr<Pose> pose = io::ParseTumPose(fixed);
+    if (!pose.ok()) return absl::InvalidArgumentError(absl::StrCat("--fixed_pose: ", pose.status().message()));
+    return pose;
+  }
+  if (legacy.empty()) return Pose{};
+  Log("warning: --pose is deprecated and will be removed: its quaternion is w first (x,y,z,qw,qx,qy,qz). "
+      "Use --fixed_pose \"x y z qx qy qz qw\", w last as in TUM files.");
+  return livox::ParsePoseFlag(legacy);
+}
+
 absl::StatusOr<std::unique_ptr<livox::PoseSource>> PoseSourceFromFlags() {
   const std::string tum = absl::GetFlag(FLAGS_pose_tum);
-  const std::string fixed = absl::GetFlag(FLAGS_pose);
+  const bool fixed = !absl::GetFlag(FLAGS_fixed_pose).empty() || !absl::GetFlag(FLAGS_pose).empty();
   const std::string udp = absl::GetFlag(FLAGS_pose_udp);
-  if (!tum.empty() + !fixed.empty() + !udp.empty() > 1) {
-    return absl::InvalidArgumentError("give at most one of --pose_tum, --pose and --pose_udp");
+  if (!absl::GetFlag(FLAGS_fixed_pose).empty() && !absl::GetFlag(FLAGS_pose).empty()) {
+    return absl::InvalidArgumentError("give --fixed_pose or the deprecated --pose, not both");
+  }
+  if (!tum.empty() + fixed + !udp.empty() > 1) {
+    return absl::InvalidArgumentError("give at most one of --pose_tum, --fixed_pose and --pose_udp");
   }
   if (!tum.empty()) return livox::MakeTumPoseSource(tum);
   if (!udp.empty()) {
@@ -76,12 +98,7 @@ absl::StatusOr<std::unique_ptr<livox::PoseSource>> PoseSourceFromFlags() {
     Log(absl::StrCat("pose feed on UDP port ", (*receiver)->port()));
     return std::unique_ptr<livox::PoseSource>(std::move(*receiver));
   }
-  Pose pose;
-  if (!fixed.empty()) {
-    absl::StatusOr<Pose> parsed = livox::ParsePoseFlag(fixed);
-    if (!parsed.ok()) return parsed.status();
-    pose = *parsed;
-  }
+  UAVTRACK_ASSIGN_OR_RETURN(const Pose pose, FixedPoseFromFlags());
   return livox::MakeFixedPoseSource(pose);
 }
 

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "absl/flags/flag.h"
+#include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "client/client_flags.h"
 #include "client/log_replay.h"
@@ -15,11 +16,15 @@
 #include "lib/client/session_follower.h"
 #include "lib/core/status_macros.h"
 #include "lib/io/track_file.h"
+#include "lib/io/tum_file.h"
 
 ABSL_FLAG(std::string, log, "", "Recorded log directory (scans.csv, scans/, ego poses). One of --log or --pcd_dir.");
 ABSL_FLAG(std::string, pcd_dir, "",
-          "Directory of <t_ns>.pcd or <seconds>.<fraction>.pcd files, with --poses.");
+          "Directory of <t_ns>.pcd or <seconds>.<fraction>.pcd files, with --poses or --fixed_pose.");
 ABSL_FLAG(std::string, poses, "", "TUM pose file (t x y z qx qy qz qw) for --pcd_dir, interpolated at each scan.");
+ABSL_FLAG(std::string, fixed_pose, "",
+          "For --pcd_dir from a static sensor: its one pose \"x y z qx qy qz qw\" in the global frame (metres; "
+          "the quaternion w last, as in TUM files). Instead of --poses.");
 ABSL_FLAG(double, speed, 1.0, "1: the recorded pace; 4: four times faster; 0: as fast as the server answers.");
 ABSL_FLAG(std::string, ticket, "",
           "Ticket file of an existing session (uavtrack_session create). Empty: create a session here.");
@@ -31,11 +36,30 @@ ABSL_FLAG(std::string, tracks_out, "", "Write every frame's tracks (all statuses
 namespace {
 
 constexpr char kUsage[] =
-    "uavtrack_replay --log DIR | --pcd_dir DIR --poses FILE.tum [--speed 1] [--server 127.0.0.1:50051]\n"
+    "uavtrack_replay --log DIR | --pcd_dir DIR (--poses FILE.tum | --fixed_pose \"x y z qx qy qz qw\")\n"
+    "                [--speed 1] [--server 127.0.0.1:50051]\n"
     "                [--ticket FILE | --preset S1 ...] [--tracks_out tracks.csv]\n\n"
     "Streams recorded scans with their ego poses to a session through one Process stream and collects the\n"
     "track frames. Shows a progress bar (scans/s, ETA) on a terminal, nothing otherwise. Exit 0 when every\n"
     "scan was sent and answered, 1 on a usage or input error or a refusal by the server (its status printed).";
+
+// --log, or --pcd_dir with --poses or --fixed_pose.
+absl::StatusOr<std::unique_ptr<uavtrack::client::ScanSource>> OpenSource() {
+  using namespace uavtrack;
+  if (!absl::GetFlag(FLAGS_log).empty()) return client::OpenRecordedLog(absl::GetFlag(FLAGS_log));
+  const std::string dir = absl::GetFlag(FLAGS_pcd_dir);
+  const std::string tum = absl::GetFlag(FLAGS_poses);
+  const std::string fixed = absl::GetFlag(FLAGS_fixed_pose);
+  if (tum.empty() == fixed.empty()) {
+    return absl::InvalidArgumentError(
+        "--pcd_dir needs one of --poses FILE.tum (a moving sensor) or --fixed_pose \"x y z qx qy qz qw\" "
+        "(a static one)");
+  }
+  if (!tum.empty()) return client::OpenPcdDirectory(dir, tum);
+  absl::StatusOr<Pose> pose = io::ParseTumPose(fixed);
+  if (!pose.ok()) return absl::InvalidArgumentError(absl::StrCat("--fixed_pose: ", pose.status().message()));
+  return client::OpenPcdDirectory(dir, *pose);
+}
 
 int Run() {
   using namespace uavtrack;
@@ -43,10 +67,7 @@ int Run() {
   if (!absl::GetFlag(FLAGS_log).empty() == !absl::GetFlag(FLAGS_pcd_dir).empty()) {
     return cli::ReportError(absl::InvalidArgumentError("give one of --log or --pcd_dir"));
   }
-  absl::StatusOr<std::unique_ptr<client::ScanSource>> opened =
-      !absl::GetFlag(FLAGS_log).empty()
-          ? client::OpenRecordedLog(absl::GetFlag(FLAGS_log))
-          : client::OpenPcdDirectory(absl::GetFlag(FLAGS_pcd_dir), absl::GetFlag(FLAGS_poses));
+  absl::StatusOr<std::unique_ptr<client::ScanSource>> opened = OpenSource();
   if (!opened.ok()) return cli::ReportError(opened.status());
   source = *std::move(opened);
   if (absl::GetFlag(FLAGS_speed) < 0) return cli::ReportError(absl::InvalidArgumentError("--speed must be >= 0"));

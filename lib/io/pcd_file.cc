@@ -173,19 +173,20 @@ size_t LzfDecompress(absl::string_view in, uint8_t* out, size_t out_size) {
 }
 
 // The points as rows of point_step bytes, whatever the file's encoding.
-absl::StatusOr<std::vector<uint8_t>> DecodeBody(absl::string_view body, const PcdHeader& h) {
+// The points as rows of point_step bytes: a view of `body` itself when it
+// is binary (no copy), else decoded into `storage`.
+absl::StatusOr<const uint8_t*> DecodeBody(absl::string_view body, const PcdHeader& h, std::vector<uint8_t>* storage) {
   const size_t step = static_cast<size_t>(h.point_step);
   const size_t rows_bytes = static_cast<size_t>(h.points) * step;
-  std::vector<uint8_t> rows;
+  std::vector<uint8_t>& rows = *storage;
   switch (h.encoding) {
     case Encoding::kBinary:
       if (body.size() < rows_bytes) return absl::InvalidArgumentError("truncated point data");
-      rows.assign(body.begin(), body.begin() + rows_bytes);
-      return rows;
+      return reinterpret_cast<const uint8_t*>(body.data());
     case Encoding::kBinaryCompressed: {
       // uint32 compressed size, uint32 uncompressed size, then LZF data
       // holding each field's values for all points, field after field.
-      if (h.points == 0) return rows;
+      if (h.points == 0) return rows.data();
       if (body.size() < 8) return absl::InvalidArgumentError("truncated compressed data");
       uint32_t compressed = 0, uncompressed = 0;
       std::memcpy(&compressed, body.data(), 4);
@@ -206,7 +207,7 @@ absl::StatusOr<std::vector<uint8_t>> DecodeBody(absl::string_view body, const Pc
         }
         block += bytes * static_cast<size_t>(h.points);
       }
-      return rows;
+      return rows.data();
     }
     case Encoding::kAscii: {
       // Every value takes at least two bytes (a digit and a separator).
@@ -238,7 +239,7 @@ absl::StatusOr<std::vector<uint8_t>> DecodeBody(absl::string_view body, const Pc
         ++point;
       }
       if (point != h.points) return absl::InvalidArgumentError("truncated point data");
-      return rows;
+      return rows.data();
     }
   }
   return absl::InternalError("unknown encoding");
@@ -275,6 +276,10 @@ double ReadAs(const PcdField& f, const uint8_t* p) {
   }
 }
 
+bool IsFloat32At(const PcdField* f, int offset) {
+  return f != nullptr && f->type == 'F' && f->size == 4 && f->count == 1 && f->offset == offset;
+}
+
 }  // namespace
 
 absl::Status ReadPcdFile(const std::string& path, Scan* scan) {
@@ -300,21 +305,31 @@ absl::Status ReadPcdFile(const std::string& path, Scan* scan) {
       return absl::InvalidArgumentError(absl::StrCat(path, ": field '", f->name, "' must have COUNT 1"));
     }
   }
-  absl::StatusOr<std::vector<uint8_t>> rows =
-      DecodeBody(absl::string_view(*bytes).substr(header->body_offset), *header);
+  std::vector<uint8_t> storage;
+  absl::StatusOr<const uint8_t*> rows =
+      DecodeBody(absl::string_view(*bytes).substr(header->body_offset), *header, &storage);
   if (!rows.ok()) return bad(rows.status());
 
   const size_t n = static_cast<size_t>(header->points);
   scan->points.resize(n);
   scan->time_offset_ns.clear();
   if (offset != nullptr) scan->time_offset_ns.resize(n);
+  // The layout this project writes, x y z intensity as float32 side by side
+  // from offset 0, is a LidarPoint: copied as it is (the same values
+  // ReadAs gives, a float32 being exact as a double and back).
+  const bool as_lidar_points = IsFloat32At(axis[0], 0) && IsFloat32At(axis[1], 4) && IsFloat32At(axis[2], 8) &&
+                               IsFloat32At(intensity, 12);
   for (size_t i = 0; i < n; ++i) {
-    const uint8_t* row = rows->data() + i * header->point_step;
+    const uint8_t* row = *rows + i * header->point_step;
     LidarPoint& p = scan->points[i];
-    p.x = static_cast<float>(ReadAs(*axis[0], row + axis[0]->offset));
-    p.y = static_cast<float>(ReadAs(*axis[1], row + axis[1]->offset));
-    p.z = static_cast<float>(ReadAs(*axis[2], row + axis[2]->offset));
-    p.intensity = intensity ? static_cast<float>(ReadAs(*intensity, row + intensity->offset)) : 0.0f;
+    if (as_lidar_points) {
+      std::memcpy(&p, row, sizeof(LidarPoint));
+    } else {
+      p.x = static_cast<float>(ReadAs(*axis[0], row + axis[0]->offset));
+      p.y = static_cast<float>(ReadAs(*axis[1], row + axis[1]->offset));
+      p.z = static_cast<float>(ReadAs(*axis[2], row + axis[2]->offset));
+      p.intensity = intensity ? static_cast<float>(ReadAs(*intensity, row + intensity->offset)) : 0.0f;
+    }
     if (offset != nullptr) {
       const double t = ReadAs(*offset, row + offset->offset);
       if (!(t >= 0.0 && t <= 4294967295.0)) {

@@ -5,7 +5,6 @@
 #include <cstdio>
 #include <fstream>
 #include <filesystem>
-#include <sstream>
 
 #include "absl/strings/ascii.h"
 #include "absl/strings/numbers.h"
@@ -18,10 +17,25 @@ namespace uavtrack::io {
 absl::StatusOr<std::string> ReadTextFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return absl::NotFoundError(absl::StrCat(path, ": cannot open"));
-  std::stringstream buffer;
-  buffer << in.rdbuf();
+  // One allocation of the file's size and one read into it: a stringstream
+  // grows by doubling and copies again on str(), which for a 400 kB scan file
+  // was most of its reading time (bench/io_benchmark.cc).
+  std::string text;
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in ? static_cast<std::streamoff>(in.tellg()) : -1;
+  in.clear();  // a pipe cannot seek: read it from where it is
+  in.seekg(0, std::ios::beg);
+  in.clear();
+  if (size > 0) {
+    text.resize(static_cast<size_t>(size));
+    in.read(text.data(), size);
+    if (in.gcount() != size) return absl::DataLossError(absl::StrCat(path, ": read error"));
+  }
+  // A pipe, or a file that grew since tellg: read the rest too.
+  char rest[4096];
+  while (in.read(rest, sizeof(rest)) || in.gcount() > 0) text.append(rest, static_cast<size_t>(in.gcount()));
   if (in.bad()) return absl::DataLossError(absl::StrCat(path, ": read error"));
-  return buffer.str();
+  return text;
 }
 
 absl::Status CreateDirectories(const std::string& dir) {

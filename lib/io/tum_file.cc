@@ -2,15 +2,38 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
+#include "absl/types/span.h"
+#include "lib/core/status_macros.h"
 #include "lib/io/text_file.h"
 
 namespace uavtrack::io {
+
+namespace {
+
+constexpr const char* kFieldNames[] = {"t_s", "tx", "ty", "tz", "qx", "qy", "qz", "qw"};
+
+// The seven numbers after the time: tx ty tz qx qy qz qw.
+absl::StatusOr<Pose> PoseFromFields(absl::Span<const absl::string_view> fields) {
+  double v[7];
+  for (int i = 0; i < 7; ++i) {
+    absl::StatusOr<double> d = ParseDouble(kFieldNames[i + 1], fields[i]);
+    if (!d.ok()) return d.status();
+    v[i] = *d;
+  }
+  Pose pose;
+  pose.position = Eigen::Vector3d(v[0], v[1], v[2]);
+  pose.orientation = Eigen::Quaterniond(v[6], v[3], v[4], v[5]);  // (w, x, y, z)
+  // Checked, not normalised: core/pose.h says where that happens.
+  UAVTRACK_RETURN_IF_ERROR(CheckPose(pose));
+  return pose;
+}
+
+}  // namespace
 
 absl::StatusOr<std::vector<StampedPose>> ReadTumFile(const std::string& path) {
   absl::StatusOr<std::string> text = ReadTextFile(path);
   if (!text.ok()) return text.status();
   std::vector<StampedPose> poses;
-  static constexpr const char* kNames[] = {"t_s", "tx", "ty", "tz", "qx", "qy", "qz", "qw"};
   for (const TextLine& line : DataLines(*text)) {
     const std::vector<absl::string_view> fields =
         absl::StrSplit(line.text, absl::ByAnyChar(" \t"), absl::SkipEmpty());
@@ -19,19 +42,12 @@ absl::StatusOr<std::vector<StampedPose>> ReadTumFile(const std::string& path) {
                        absl::StrCat("expected 8 fields (t_s tx ty tz qx qy qz qw), got ", fields.size()));
     }
     StampedPose p;
-    absl::StatusOr<int64_t> t = ParseSecondsAsNs(kNames[0], fields[0]);
+    absl::StatusOr<int64_t> t = ParseSecondsAsNs(kFieldNames[0], fields[0]);
     if (!t.ok()) return LineError(path, line.number, t.status().message());
     p.t_ns = *t;
-    double v[7];
-    for (int i = 0; i < 7; ++i) {
-      absl::StatusOr<double> d = ParseDouble(kNames[i + 1], fields[i + 1]);
-      if (!d.ok()) return LineError(path, line.number, d.status().message());
-      v[i] = *d;
-    }
-    p.pose.position = Eigen::Vector3d(v[0], v[1], v[2]);
-    p.pose.orientation = Eigen::Quaterniond(v[6], v[3], v[4], v[5]);  // (w, x, y, z)
-    // Checked, not normalised: core/pose.h says where that happens.
-    if (absl::Status valid = CheckPose(p.pose); !valid.ok()) return LineError(path, line.number, valid.message());
+    absl::StatusOr<Pose> pose = PoseFromFields(absl::MakeConstSpan(fields).subspan(1));
+    if (!pose.ok()) return LineError(path, line.number, pose.status().message());
+    p.pose = *pose;
     if (!poses.empty() && p.t_ns <= poses.back().t_ns) {
       return LineError(path, line.number,
                        absl::StrCat("time ", fields[0], " s is not after the previous pose's"));
@@ -39,6 +55,17 @@ absl::StatusOr<std::vector<StampedPose>> ReadTumFile(const std::string& path) {
     poses.push_back(p);
   }
   return poses;
+}
+
+absl::StatusOr<Pose> ParseTumPose(absl::string_view text) {
+  const std::vector<absl::string_view> fields = absl::StrSplit(text, absl::ByAnyChar(" \t,"), absl::SkipEmpty());
+  if (fields.size() != 7) {
+    return absl::InvalidArgumentError(absl::StrCat("pose \"", text, "\": expected 7 numbers \"x y z qx qy qz qw\" ",
+                                                   "(the quaternion w last, as in TUM files), got ", fields.size()));
+  }
+  absl::StatusOr<Pose> pose = PoseFromFields(fields);
+  if (!pose.ok()) return absl::InvalidArgumentError(absl::StrCat("pose \"", text, "\": ", pose.status().message()));
+  return pose;
 }
 
 std::string FormatTumLine(const StampedPose& p) {

@@ -10,6 +10,7 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
 #include "lib/core/trajectory.h"
 
 namespace uavtrack::io {
@@ -22,6 +23,12 @@ absl::StatusOr<std::vector<StampedPose>> ReadTumFile(const std::string& path);
 // Time with nine decimals (exact nanoseconds); position and quaternion as
 // FormatDouble writes them (they read back bit for bit).
 absl::Status WriteTumFile(const std::string& path, const std::vector<StampedPose>& poses);
+
+// A pose as the seven numbers after a TUM line's time, "tx ty tz qx qy qz qw"
+// (separated by spaces, tabs or commas; the quaternion x y z w, w last as in
+// every pose of every program): what --fixed_pose takes. Checked, not
+// normalised (core/pose.h). InvalidArgument naming the field that is wrong.
+absl::StatusOr<Pose> ParseTumPose(absl::string_view text);
 
 // One pose as a TUM line, without the newline.
 std::string FormatTumLine(const StampedPose& pose);

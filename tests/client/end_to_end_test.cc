@@ -376,7 +376,7 @@ TEST(ClientsEndToEndTest, TheLivoxBridgeReplaysARecordedPacketStreamIntoASession
   ASSERT_TRUE(station.ReadLine().has_value()) << station.Stderr();
 
   const auto bridged = testing_util::RunCommand(std::string(UAVTRACK_LIVOX_BRIDGE_BIN) + " --ticket " + ticket +
-                                                " --replay_packets " + dir + "/packets.bin --pose 0,0,10,1,0,0,0");
+                                                " --replay_packets " + dir + "/packets.bin --fixed_pose '0 0 10 0 0 0 1'");
   EXPECT_EQ(bridged.exit_code, 0) << bridged.output;
   // The last frame is sent when the file ends: all three.
   EXPECT_THAT(bridged.output, HasSubstr("frames_sent 3"));
@@ -397,6 +397,9 @@ TEST(ClientsEndToEndTest, ClientsExplainBadUse) {
   const auto no_log = testing_util::RunCommand(std::string(UAVTRACK_REPLAY_BIN));
   EXPECT_EQ(no_log.exit_code, 1);
   EXPECT_THAT(no_log.output, HasSubstr("--log or --pcd_dir"));
+  const auto no_poses = testing_util::RunCommand(std::string(UAVTRACK_REPLAY_BIN) + " --pcd_dir /tmp");
+  EXPECT_EQ(no_poses.exit_code, 1);
+  EXPECT_THAT(no_poses.output, HasSubstr("--pcd_dir needs one of --poses FILE.tum (a moving sensor) or --fixed_pose"));
   const auto no_ticket = testing_util::RunCommand(std::string(UAVTRACK_GROUND_STATION_BIN));
   EXPECT_EQ(no_ticket.exit_code, 1);
   EXPECT_THAT(no_ticket.output, HasSubstr("--ticket is required"));
@@ -405,6 +408,30 @@ TEST(ClientsEndToEndTest, ClientsExplainBadUse) {
                                                 " --server 127.0.0.1:1 --list");
   EXPECT_EQ(refused.exit_code, 1);
   EXPECT_THAT(refused.output, HasSubstr("ListSessions"));
+}
+
+// One quaternion order on every pose flag: --fixed_pose is TUM's x y z qx qy qz
+// qw; the old w-first --pose still works for now, with a warning.
+TEST(ClientsEndToEndTest, FixedPosesAreTumOrderAndTheOldFlagWarns) {
+  const std::string bridge = std::string(UAVTRACK_LIVOX_BRIDGE_BIN) + " --ticket /nonexistent/ticket";
+  const auto short_pose = testing_util::RunCommand(bridge + " --fixed_pose 1,2,3");
+  EXPECT_EQ(short_pose.exit_code, 1);
+  EXPECT_THAT(short_pose.output, HasSubstr("--fixed_pose: pose \"1,2,3\": expected 7 numbers \"x y z qx qy qz qw\""));
+  const auto not_unit = testing_util::RunCommand(bridge + " --fixed_pose '0 0 10 1 0 0 0.5'");
+  EXPECT_EQ(not_unit.exit_code, 1);
+  EXPECT_THAT(not_unit.output, HasSubstr("--fixed_pose"));
+  const auto both = testing_util::RunCommand(bridge + " --fixed_pose '0 0 10 0 0 0 1' --pose 0,0,10,1,0,0,0");
+  EXPECT_EQ(both.exit_code, 1);
+  EXPECT_THAT(both.output, HasSubstr("not both"));
+  // Parsed, warned about, then the missing ticket stops it.
+  const auto legacy = testing_util::RunCommand(bridge + " --pose 0,0,10,1,0,0,0");
+  EXPECT_EQ(legacy.exit_code, 1);
+  EXPECT_THAT(legacy.output, HasSubstr("warning: --pose is deprecated"));
+  EXPECT_THAT(legacy.output, HasSubstr("/nonexistent/ticket"));
+  const auto current = testing_util::RunCommand(bridge + " --fixed_pose '0 0 10 0 0 0 1'");
+  EXPECT_EQ(current.exit_code, 1);
+  EXPECT_THAT(current.output, ::testing::Not(HasSubstr("warning")));
+  EXPECT_THAT(current.output, HasSubstr("/nonexistent/ticket"));
 }
 
 }  // namespace

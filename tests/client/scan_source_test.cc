@@ -85,6 +85,30 @@ TEST(ScanSourceTest, APcdDirectoryWithTumPosesGivesScansInTimeOrderWithInterpola
   }
 }
 
+// A static sensor: every scan gets the one pose given, and no pose file is
+// needed.
+TEST(ScanSourceTest, APcdDirectoryWithAFixedPoseGivesThatPoseToEveryScan) {
+  const std::string dir = FreshDir("fixed");
+  const std::vector<sim::SimFrame> frames = Frames(3);
+  for (const sim::SimFrame& frame : {frames[2], frames[0], frames[1]}) {
+    ASSERT_TRUE(io::WritePcdFile(dir + "/" + std::to_string(frame.scan.t_ns) + ".pcd", frame.scan).ok());
+  }
+  const Pose mast = *io::ParseTumPose("1 2 12 0 0 0.7071067811865476 0.7071067811865476");
+  absl::StatusOr<std::unique_ptr<ScanSource>> source = OpenPcdDirectory(dir, mast);
+  ASSERT_TRUE(source.ok()) << source.status();
+  ASSERT_EQ((*source)->size(), 3u);
+  for (size_t i = 0; i < 3; ++i) {
+    absl::StatusOr<PosedScan> scan = (*source)->Read(i);
+    ASSERT_TRUE(scan.ok()) << scan.status();
+    EXPECT_EQ(scan->scan.t_ns, frames[i].scan.t_ns);
+    EXPECT_EQ(scan->pose.position, mast.position);
+    EXPECT_EQ(scan->pose.orientation.coeffs(), mast.orientation.coeffs());
+  }
+  Pose not_unit = mast;
+  not_unit.orientation.coeffs() *= 2.0;
+  EXPECT_THAT(OpenPcdDirectory(dir, not_unit).status(), StatusIs(absl::StatusCode::kInvalidArgument, "unit"));
+}
+
 TEST(ScanSourceTest, BadPcdDirectoriesAreRefusedNamingTheFile) {
   const std::string dir = FreshDir("bad");
   const std::vector<sim::SimFrame> frames = Frames(1);

@@ -3,12 +3,14 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/testing/double_bits.h"
+#include "tests/testing/status_matchers.h"
 #include "tests/testing/temp_dir.h"
 
 namespace uavtrack::io {
 namespace {
 
 using ::testing::HasSubstr;
+using testing_util::StatusIs;
 using testing_util::WriteTempFile;
 
 TEST(TumFileTest, RoundTrips) {
@@ -84,6 +86,24 @@ TEST(TumFileTest, PositionsRoundTripEveryBit) {
     }
     EXPECT_LT((*back)[r].pose.orientation.angularDistance(poses[r].pose.orientation), 1e-12) << "row " << r;
   }
+}
+
+// --fixed_pose's text: TUM's order, w last. "0 0 0 0 0 0 1" is the identity;
+// read w first, "1 0 0 0" would be a half turn about x.
+TEST(TumFileTest, ParseTumPoseTakesTheQuaternionWLast) {
+  absl::StatusOr<Pose> identity = ParseTumPose("1.5 -2 10 0 0 0 1");
+  ASSERT_TRUE(identity.ok()) << identity.status();
+  EXPECT_EQ(identity->position, Eigen::Vector3d(1.5, -2, 10));
+  EXPECT_EQ(identity->orientation.w(), 1.0);
+  EXPECT_EQ(identity->orientation.vec(), Eigen::Vector3d::Zero());
+  absl::StatusOr<Pose> roll = ParseTumPose("0,0,0, 1,0,0,0");  // commas too: x = 1, w = 0
+  ASSERT_TRUE(roll.ok()) << roll.status();
+  EXPECT_EQ(roll->orientation.x(), 1.0);
+  EXPECT_EQ(roll->orientation.w(), 0.0);
+  EXPECT_THAT(ParseTumPose("0 0 0 0 0 1").status(),
+              StatusIs(absl::StatusCode::kInvalidArgument, "expected 7 numbers \"x y z qx qy qz qw\""));
+  EXPECT_THAT(ParseTumPose("0 0 0 0 0 0 one").status(), StatusIs(absl::StatusCode::kInvalidArgument, "qw"));
+  EXPECT_THAT(ParseTumPose("0 0 0 0 0 0 2").status(), StatusIs(absl::StatusCode::kInvalidArgument, "unit"));
 }
 
 }  // namespace
