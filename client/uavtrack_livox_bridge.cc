@@ -41,8 +41,12 @@ ABSL_FLAG(std::string, fixed_pose, "",
 ABSL_FLAG(std::string, pose, "",
           "Deprecated, use --fixed_pose: a fixed pose \"x,y,z,qw,qx,qy,qz\" with the quaternion w FIRST. "
           "Still accepted, with a warning.");
+ABSL_FLAG(std::string, pose_feed, "",
+          "UDP host:port receiving live pose lines \"t_ns x y z qx qy qz qw\" (the quaternion w last, as in TUM "
+          "files; docs/formats.md).");
 ABSL_FLAG(std::string, pose_udp, "",
-          "UDP host:port receiving live pose lines \"t_ns x y z qw qx qy qz\" (client/README.md).");
+          "Deprecated, use --pose_feed: the same feed with lines \"t_ns x y z qw qx qy qz\", the quaternion w "
+          "FIRST. Still accepted, with a warning.");
 ABSL_FLAG(int, frame_ms, 100, "Frame length, ms: frames are cut at whole multiples of it of the packet timestamps.");
 ABSL_FLAG(std::string, control_sensor_ip, "",
           "Send the sensor at this IP (port 56100) the command that sets its point-cloud destination to this "
@@ -57,7 +61,7 @@ namespace {
 
 constexpr char kUsage[] =
     "uavtrack_livox_bridge [--listen 0.0.0.0:56301 | --replay_packets FILE] [--server host:port]\n"
-    "    [--ticket FILE | --ticket_out FILE] [--pose_tum FILE | --fixed_pose \"x y z qx qy qz qw\" | --pose_udp host:port]\n\n"
+    "    [--ticket FILE | --ticket_out FILE] [--pose_tum FILE | --fixed_pose \"x y z qx qy qz qw\" | --pose_feed host:port]\n\n"
     "Receives a Livox Mid-360's point-cloud packets (data types 1, 2 and 3; IMU packets are skipped), cuts\n"
     "them into frames by their timestamps, and pushes each frame with its ego pose to a uavtrack_server\n"
     "session (PublishScans; the stream is reopened when it ends). Malformed, truncated, wrong-version,\n"
@@ -81,23 +85,36 @@ absl::StatusOr<Pose> FixedPoseFromFlags() {
   return livox::ParsePoseFlag(legacy);
 }
 
+// --pose_feed, or the deprecated w-first --pose_udp.
+absl::StatusOr<std::unique_ptr<livox::PoseSource>> PoseFeedFromFlags() {
+  const bool legacy = absl::GetFlag(FLAGS_pose_feed).empty();
+  if (legacy) {
+    Log("warning: --pose_udp is deprecated and will be removed: its lines put the quaternion w first "
+        "(t_ns x y z qw qx qy qz). Use --pose_feed, whose lines are t_ns x y z qx qy qz qw, w last as in TUM files.");
+  }
+  const std::string address = legacy ? absl::GetFlag(FLAGS_pose_udp) : absl::GetFlag(FLAGS_pose_feed);
+  UAVTRACK_ASSIGN_OR_RETURN(
+      std::unique_ptr<livox::UdpPoseReceiver> receiver,
+      livox::UdpPoseReceiver::Start(address, legacy ? livox::QuaternionOrder::kWFirst : livox::QuaternionOrder::kWLast));
+  Log(absl::StrCat("pose feed on UDP port ", receiver->port()));
+  return std::unique_ptr<livox::PoseSource>(std::move(receiver));
+}
+
 absl::StatusOr<std::unique_ptr<livox::PoseSource>> PoseSourceFromFlags() {
   const std::string tum = absl::GetFlag(FLAGS_pose_tum);
   const bool fixed = !absl::GetFlag(FLAGS_fixed_pose).empty() || !absl::GetFlag(FLAGS_pose).empty();
-  const std::string udp = absl::GetFlag(FLAGS_pose_udp);
+  const bool feed = !absl::GetFlag(FLAGS_pose_feed).empty() || !absl::GetFlag(FLAGS_pose_udp).empty();
   if (!absl::GetFlag(FLAGS_fixed_pose).empty() && !absl::GetFlag(FLAGS_pose).empty()) {
     return absl::InvalidArgumentError("give --fixed_pose or the deprecated --pose, not both");
   }
-  if (!tum.empty() + fixed + !udp.empty() > 1) {
-    return absl::InvalidArgumentError("give at most one of --pose_tum, --fixed_pose and --pose_udp");
+  if (!absl::GetFlag(FLAGS_pose_feed).empty() && !absl::GetFlag(FLAGS_pose_udp).empty()) {
+    return absl::InvalidArgumentError("give --pose_feed or the deprecated --pose_udp, not both");
+  }
+  if (!tum.empty() + fixed + feed > 1) {
+    return absl::InvalidArgumentError("give at most one of --pose_tum, --fixed_pose and --pose_feed");
   }
   if (!tum.empty()) return livox::MakeTumPoseSource(tum);
-  if (!udp.empty()) {
-    absl::StatusOr<std::unique_ptr<livox::UdpPoseReceiver>> receiver = livox::UdpPoseReceiver::Start(udp);
-    if (!receiver.ok()) return receiver.status();
-    Log(absl::StrCat("pose feed on UDP port ", (*receiver)->port()));
-    return std::unique_ptr<livox::PoseSource>(std::move(*receiver));
-  }
+  if (feed) return PoseFeedFromFlags();
   UAVTRACK_ASSIGN_OR_RETURN(const Pose pose, FixedPoseFromFlags());
   return livox::MakeFixedPoseSource(pose);
 }

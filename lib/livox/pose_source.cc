@@ -32,8 +32,9 @@ class TrajectoryPoseSource : public PoseSource {
   Trajectory trajectory_;
 };
 
-// x y z qw qx qy qz, already split.
-absl::StatusOr<Pose> PoseFromFields(const std::vector<absl::string_view>& f, size_t first) {
+// x y z and the quaternion w first (the deprecated --pose, --pose_udp) or
+// last (TUM's order), already split.
+absl::StatusOr<Pose> PoseFromFields(const std::vector<absl::string_view>& f, size_t first, QuaternionOrder order) {
   double v[7];
   for (int k = 0; k < 7; ++k) {
     if (!absl::SimpleAtod(f[first + k], &v[k])) {
@@ -42,7 +43,8 @@ absl::StatusOr<Pose> PoseFromFields(const std::vector<absl::string_view>& f, siz
   }
   Pose pose;
   pose.position = Eigen::Vector3d(v[0], v[1], v[2]);
-  pose.orientation = Eigen::Quaterniond(v[3], v[4], v[5], v[6]);
+  pose.orientation = order == QuaternionOrder::kWFirst ? Eigen::Quaterniond(v[3], v[4], v[5], v[6])
+                                                       : Eigen::Quaterniond(v[6], v[3], v[4], v[5]);
   UAVTRACK_RETURN_IF_ERROR(CheckPose(pose));  // sent as given: core/pose.h
   return pose;
 }
@@ -72,22 +74,24 @@ absl::StatusOr<Pose> ParsePoseFlag(absl::string_view text) {
   }
   std::vector<absl::string_view> stripped;
   for (absl::string_view s : f) stripped.push_back(absl::StripAsciiWhitespace(s));
-  return PoseFromFields(stripped, 0);
+  return PoseFromFields(stripped, 0, QuaternionOrder::kWFirst);
 }
 
-absl::StatusOr<StampedPose> ParsePoseLine(absl::string_view line) {
+absl::StatusOr<StampedPose> ParsePoseLine(absl::string_view line, QuaternionOrder order) {
   line = absl::StripAsciiWhitespace(line);
   if (line.empty() || line[0] == '#') return absl::NotFoundError("not a pose line");
   const std::vector<absl::string_view> f = absl::StrSplit(line, absl::ByAnyChar(" \t"), absl::SkipEmpty());
   if (f.size() != 8) {
     return absl::InvalidArgumentError(
-        absl::StrCat("pose line \"", line, "\": expected 8 fields \"t_ns x y z qw qx qy qz\", got ", f.size()));
+        absl::StrCat("pose line \"", line, "\": expected 8 fields \"",
+                     order == QuaternionOrder::kWFirst ? "t_ns x y z qw qx qy qz" : "t_ns x y z qx qy qz qw",
+                     "\", got ", f.size()));
   }
   StampedPose out;
   if (!absl::SimpleAtoi(f[0], &out.t_ns)) {
     return absl::InvalidArgumentError(absl::StrCat("pose line: t_ns \"", f[0], "\" is not an integer"));
   }
-  absl::StatusOr<Pose> pose = PoseFromFields(f, 1);
+  absl::StatusOr<Pose> pose = PoseFromFields(f, 1, order);
   if (!pose.ok()) return pose.status();
   out.pose = *pose;
   return out;
@@ -113,7 +117,7 @@ absl::Status LivePoseFeed::Add(const StampedPose& pose) {
 
 void LivePoseFeed::AddDatagram(absl::string_view text) {
   for (absl::string_view line : absl::StrSplit(text, '\n')) {
-    absl::StatusOr<StampedPose> pose = ParsePoseLine(line);
+    absl::StatusOr<StampedPose> pose = ParsePoseLine(line, order_);
     if (absl::IsNotFound(pose.status())) continue;  // blank or comment
     if (!pose.ok()) {
       ++rejected_;
@@ -148,14 +152,14 @@ absl::StatusOr<Pose> LivePoseFeed::At(int64_t t_ns) {
 }
 
 absl::StatusOr<std::unique_ptr<UdpPoseReceiver>> UdpPoseReceiver::Start(const std::string& address,
-                                                                        int64_t max_gap_ns) {
+                                                                        QuaternionOrder order, int64_t max_gap_ns) {
   absl::StatusOr<UdpSocket> socket = UdpSocket::Bind(address);
   if (!socket.ok()) return socket.status();
-  return std::unique_ptr<UdpPoseReceiver>(new UdpPoseReceiver(*std::move(socket), max_gap_ns));
+  return std::unique_ptr<UdpPoseReceiver>(new UdpPoseReceiver(*std::move(socket), order, max_gap_ns));
 }
 
-UdpPoseReceiver::UdpPoseReceiver(UdpSocket socket, int64_t max_gap_ns)
-    : socket_(std::move(socket)), port_(socket_.port()), feed_(max_gap_ns) {
+UdpPoseReceiver::UdpPoseReceiver(UdpSocket socket, QuaternionOrder order, int64_t max_gap_ns)
+    : socket_(std::move(socket)), port_(socket_.port()), feed_(order, max_gap_ns) {
   thread_ = std::thread([this] { Run(); });
 }
 

@@ -48,11 +48,16 @@ std::unique_ptr<PoseSource> MakeTrajectoryPoseSource(Trajectory trajectory);
 // ValidatePose checks it). InvalidArgument naming what is wrong.
 absl::StatusOr<Pose> ParsePoseFlag(absl::string_view text);
 
-// One line of the live feed: "t_ns x y z qw qx qy qz", fields separated by
-// spaces or tabs, t_ns an integer in ns, the rest decimal numbers, the
-// quaternion w first and unit. Empty lines and lines starting with '#' are
-// not poses (NotFound); anything else malformed is InvalidArgument.
-absl::StatusOr<StampedPose> ParsePoseLine(absl::string_view line);
+// Where a live feed's lines put the quaternion's w: last, as TUM files and
+// --fixed_pose do ("t_ns x y z qx qy qz qw", the bridge's --pose_feed), or
+// first ("t_ns x y z qw qx qy qz", the deprecated --pose_udp).
+enum class QuaternionOrder { kWLast, kWFirst };
+
+// One line of the live feed: t_ns then the pose, fields separated by spaces
+// or tabs, t_ns an integer in ns, the rest decimal numbers, the quaternion
+// unit and in `order`. Empty lines and lines starting with '#' are not
+// poses (NotFound); anything else malformed is InvalidArgument.
+absl::StatusOr<StampedPose> ParsePoseLine(absl::string_view line, QuaternionOrder order);
 
 // The latest poses of a live feed, thread-safe. At(t):
 //  - between two held poses at most max_gap_ns apart: interpolated (as the
@@ -66,8 +71,9 @@ absl::StatusOr<StampedPose> ParsePoseLine(absl::string_view line);
 // counted; at most `capacity` poses are kept, the oldest dropped.
 class LivePoseFeed : public PoseSource {
  public:
-  explicit LivePoseFeed(int64_t max_gap_ns = Trajectory::kDefaultMaxGapNs, size_t capacity = 4096)
-      : max_gap_ns_(max_gap_ns), capacity_(capacity) {}
+  explicit LivePoseFeed(QuaternionOrder order, int64_t max_gap_ns = Trajectory::kDefaultMaxGapNs,
+                        size_t capacity = 4096)
+      : order_(order), max_gap_ns_(max_gap_ns), capacity_(capacity) {}
 
   absl::Status Add(const StampedPose& pose) ABSL_LOCKS_EXCLUDED(mutex_);
   absl::StatusOr<Pose> At(int64_t t_ns) override ABSL_LOCKS_EXCLUDED(mutex_);
@@ -80,6 +86,7 @@ class LivePoseFeed : public PoseSource {
   void AddDatagram(absl::string_view text) ABSL_LOCKS_EXCLUDED(mutex_);
 
  private:
+  const QuaternionOrder order_;
   const int64_t max_gap_ns_;
   const size_t capacity_;
   absl::Mutex mutex_;
@@ -92,8 +99,8 @@ class LivePoseFeed : public PoseSource {
 // destruction.
 class UdpPoseReceiver : public PoseSource {
  public:
-  // Binds `address` (host:port).
-  static absl::StatusOr<std::unique_ptr<UdpPoseReceiver>> Start(const std::string& address,
+  // Binds `address` (host:port); lines are read in `order`.
+  static absl::StatusOr<std::unique_ptr<UdpPoseReceiver>> Start(const std::string& address, QuaternionOrder order,
                                                                 int64_t max_gap_ns = Trajectory::kDefaultMaxGapNs);
   ~UdpPoseReceiver() override;
 
@@ -106,7 +113,7 @@ class UdpPoseReceiver : public PoseSource {
   bool WaitForDatagrams(int64_t n, std::chrono::milliseconds timeout) ABSL_LOCKS_EXCLUDED(datagrams_mutex_);
 
  private:
-  UdpPoseReceiver(UdpSocket socket, int64_t max_gap_ns);
+  UdpPoseReceiver(UdpSocket socket, QuaternionOrder order, int64_t max_gap_ns);
   void Run();
 
   UdpSocket socket_;

@@ -410,8 +410,9 @@ TEST(ClientsEndToEndTest, ClientsExplainBadUse) {
   EXPECT_THAT(refused.output, HasSubstr("ListSessions"));
 }
 
-// One quaternion order on every pose flag: --fixed_pose is TUM's x y z qx qy qz
-// qw; the old w-first --pose still works for now, with a warning.
+// One quaternion order on every pose flag: --fixed_pose and --pose_feed are
+// TUM's, w last; the old w-first --pose and --pose_udp still work for now,
+// with a warning.
 TEST(ClientsEndToEndTest, FixedPosesAreTumOrderAndTheOldFlagWarns) {
   const std::string bridge = std::string(UAVTRACK_LIVOX_BRIDGE_BIN) + " --ticket /nonexistent/ticket";
   const auto short_pose = testing_util::RunCommand(bridge + " --fixed_pose 1,2,3");
@@ -432,6 +433,16 @@ TEST(ClientsEndToEndTest, FixedPosesAreTumOrderAndTheOldFlagWarns) {
   EXPECT_EQ(current.exit_code, 1);
   EXPECT_THAT(current.output, ::testing::Not(HasSubstr("warning")));
   EXPECT_THAT(current.output, HasSubstr("/nonexistent/ticket"));
+  // The live feed likewise: --pose_feed lines are w last, --pose_udp's w first.
+  const auto legacy_feed = testing_util::RunCommand(bridge + " --pose_udp 127.0.0.1:0");
+  EXPECT_EQ(legacy_feed.exit_code, 1);
+  EXPECT_THAT(legacy_feed.output, HasSubstr("warning: --pose_udp is deprecated"));
+  const auto feed = testing_util::RunCommand(bridge + " --pose_feed 127.0.0.1:0");
+  EXPECT_EQ(feed.exit_code, 1);
+  EXPECT_THAT(feed.output, HasSubstr("pose feed on UDP port"));
+  EXPECT_THAT(feed.output, ::testing::Not(HasSubstr("warning")));
+  const auto two_feeds = testing_util::RunCommand(bridge + " --pose_feed 127.0.0.1:0 --pose_udp 127.0.0.1:0");
+  EXPECT_THAT(two_feeds.output, HasSubstr("not both"));
 }
 
 }  // namespace

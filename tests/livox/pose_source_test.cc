@@ -1,8 +1,10 @@
 #include "lib/livox/pose_source.h"
 
+#include <cmath>
 #include <fstream>
 #include <string>
 
+#include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "lib/io/tum_file.h"
 #include "tests/testing/temp_dir.h"
@@ -28,15 +30,34 @@ TEST(PoseSourceTest, ParsesThePoseFlag) {
 }
 
 TEST(PoseSourceTest, ParsesFeedLines) {
-  absl::StatusOr<StampedPose> p = ParsePoseLine("  1500000000 1.5 -2 3\t1 0 0 0\r");
-  ASSERT_TRUE(p.ok()) << p.status();
-  EXPECT_EQ(p->t_ns, 1'500'000'000);
-  EXPECT_EQ(p->pose.position, Eigen::Vector3d(1.5, -2, 3));
-  EXPECT_EQ(ParsePoseLine("# comment").status().code(), absl::StatusCode::kNotFound);
-  EXPECT_EQ(ParsePoseLine("").status().code(), absl::StatusCode::kNotFound);
-  EXPECT_EQ(ParsePoseLine("1.5 0 0 0 1 0 0 0").status().code(), absl::StatusCode::kInvalidArgument);  // t not ns
-  EXPECT_EQ(ParsePoseLine("1 0 0 0 1 0 0").status().code(), absl::StatusCode::kInvalidArgument);
-  EXPECT_EQ(ParsePoseLine("1 0 0 nan 1 0 0 0").status().code(), absl::StatusCode::kInvalidArgument);
+  for (const QuaternionOrder order : {QuaternionOrder::kWLast, QuaternionOrder::kWFirst}) {
+    absl::StatusOr<StampedPose> p = ParsePoseLine("  1500000000 1.5 -2 3\t1 0 0 0\r", order);
+    ASSERT_TRUE(p.ok()) << p.status();
+    EXPECT_EQ(p->t_ns, 1'500'000'000);
+    EXPECT_EQ(p->pose.position, Eigen::Vector3d(1.5, -2, 3));
+    EXPECT_EQ(ParsePoseLine("# comment", order).status().code(), absl::StatusCode::kNotFound);
+    EXPECT_EQ(ParsePoseLine("", order).status().code(), absl::StatusCode::kNotFound);
+    EXPECT_EQ(ParsePoseLine("1.5 0 0 0 1 0 0 0", order).status().code(), absl::StatusCode::kInvalidArgument);  // t
+    EXPECT_EQ(ParsePoseLine("1 0 0 0 1 0 0", order).status().code(), absl::StatusCode::kInvalidArgument);
+    EXPECT_EQ(ParsePoseLine("1 0 0 nan 1 0 0 0", order).status().code(), absl::StatusCode::kInvalidArgument);
+  }
+}
+
+// The same rotation, a quarter turn about z, in both orders; and "1 0 0 0"
+// is the identity only w first (w last it is a half turn about x).
+TEST(PoseSourceTest, FeedLinesReadTheQuaternionInTheGivenOrder) {
+  const std::string w_last = "7 0 0 0 0 0 0.7071067811865476 0.7071067811865476";
+  const std::string w_first = "7 0 0 0 0.7071067811865476 0 0 0.7071067811865476";
+  const Eigen::Quaterniond quarter(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()));
+  EXPECT_TRUE(ParsePoseLine(w_last, QuaternionOrder::kWLast)->pose.orientation.isApprox(quarter, 1e-15));
+  EXPECT_TRUE(ParsePoseLine(w_first, QuaternionOrder::kWFirst)->pose.orientation.isApprox(quarter, 1e-15));
+  const Eigen::Quaterniond one_first = ParsePoseLine("7 0 0 0 1 0 0 0", QuaternionOrder::kWFirst)->pose.orientation;
+  const Eigen::Quaterniond one_last = ParsePoseLine("7 0 0 0 1 0 0 0", QuaternionOrder::kWLast)->pose.orientation;
+  EXPECT_EQ(one_first.w(), 1.0);
+  EXPECT_EQ(one_last.x(), 1.0);
+  EXPECT_EQ(one_last.w(), 0.0);
+  EXPECT_THAT(std::string(ParsePoseLine("7 0 0", QuaternionOrder::kWLast).status().message()),
+              ::testing::HasSubstr("t_ns x y z qx qy qz qw"));
 }
 
 TEST(PoseSourceTest, FixedIsFixed) {
@@ -59,7 +80,7 @@ TEST(PoseSourceTest, TumFileIsInterpolated) {
 }
 
 TEST(PoseSourceTest, LiveFeedInterpolatesHoldsTheNewestAndRefusesStalePoses) {
-  LivePoseFeed feed(/*max_gap_ns=*/500'000'000, /*capacity=*/3);
+  LivePoseFeed feed(QuaternionOrder::kWFirst, /*max_gap_ns=*/500'000'000, /*capacity=*/3);
   EXPECT_EQ(feed.At(0).status().code(), absl::StatusCode::kUnavailable);
   feed.AddDatagram("1000000000 0 0 2 1 0 0 0\n# comment\n\n1400000000 10 0 2 1 0 0 0\n");
   EXPECT_EQ(feed.accepted(), 2);
@@ -79,19 +100,20 @@ TEST(PoseSourceTest, LiveFeedInterpolatesHoldsTheNewestAndRefusesStalePoses) {
 }
 
 TEST(PoseSourceTest, UdpFeedOverLoopback) {
-  absl::StatusOr<std::unique_ptr<UdpPoseReceiver>> receiver = UdpPoseReceiver::Start("127.0.0.1:0");
+  absl::StatusOr<std::unique_ptr<UdpPoseReceiver>> receiver = UdpPoseReceiver::Start("127.0.0.1:0", QuaternionOrder::kWLast);
   ASSERT_TRUE(receiver.ok()) << receiver.status();
   absl::StatusOr<UdpSocket> sender = UdpSocket::Bind("127.0.0.1:0");
   ASSERT_TRUE(sender.ok());
   absl::StatusOr<sockaddr_in> to = ParseHostPort("127.0.0.1:" + std::to_string((*receiver)->port()));
   ASSERT_TRUE(to.ok());
-  const std::string text = "1000000000 1 2 3 1 0 0 0\n";
+  const std::string text = "1000000000 1 2 3 0 0 0 1\n";
   ASSERT_TRUE(sender->SendTo(absl::MakeConstSpan(reinterpret_cast<const uint8_t*>(text.data()), text.size()), *to).ok());
   // The timeout is a hang guard only.
   ASSERT_TRUE((*receiver)->WaitForDatagrams(1, std::chrono::seconds(30)));
   absl::StatusOr<Pose> p = (*receiver)->At(1'000'000'000);
   ASSERT_TRUE(p.ok()) << p.status();
   EXPECT_EQ(p->position, Eigen::Vector3d(1, 2, 3));
+  EXPECT_EQ(p->orientation.w(), 1.0);
 }
 
 }  // namespace
