@@ -70,6 +70,9 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(absl REQUIRED CONFIG)
 find_package(Protobuf REQUIRED)
 find_package(gRPC REQUIRED CONFIG)
+# libpcap reads packet captures of the Mid-360's UDP stream (lib/livox).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(PCAP REQUIRED IMPORTED_TARGET libpcap)
 # Only the PCL components the detector, its I/O and its reference tests use.
 find_package(PCL 1.12 REQUIRED COMPONENTS common filters io search kdtree segmentation)
 

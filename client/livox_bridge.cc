@@ -6,6 +6,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/time/time.h"
+#include "lib/livox/pcap_file.h"
 #include "lib/wire/scan_codec.h"
 
 namespace uavtrack::client {
@@ -132,12 +133,21 @@ absl::Status LivoxBridge::RunUdp(livox::UdpSocket& socket, const std::atomic<boo
 }
 
 absl::Status LivoxBridge::Replay(const std::string& path, const std::atomic<bool>& stop) {
-  const absl::Status status = livox::ReadPacketFile(path, [&](absl::Span<const uint8_t> d) {
+  auto each = [&](absl::Span<const uint8_t> d) {
     if (stop || done()) return absl::CancelledError("stopped");
     HandleDatagram(d);
     return absl::OkStatus();
-  });
-  return absl::IsCancelled(status) ? absl::OkStatus() : status;
+  };
+  if (!livox::IsPacketCapture(path)) {
+    const absl::Status status = livox::ReadPacketFile(path, each);
+    return absl::IsCancelled(status) ? absl::OkStatus() : status;
+  }
+  const absl::StatusOr<livox::CaptureCounts> counts = livox::ReadCaptureUdpPayloads(path, each);
+  if (!counts.ok()) return absl::IsCancelled(counts.status()) ? absl::OkStatus() : counts.status();
+  Log(absl::StrCat(path, ": ", counts->packets, " packets captured, ", counts->udp_datagrams,
+                   " UDP datagrams replayed; skipped: ", counts->skipped, " other packets, ", counts->fragments,
+                   " IP fragments, ", counts->truncated, " cut by the snapshot length"));
+  return absl::OkStatus();
 }
 
 absl::Status LivoxBridge::Finish() {

@@ -102,8 +102,9 @@ class LivoxBridge {
   // Errors only for a failing socket.
   absl::Status RunUdp(livox::UdpSocket& socket, const std::atomic<bool>& stop);
 
-  // Every datagram of a recorded packet file (packet_file.h), as fast as
-  // the sink takes the scans, until its end, `stop` or max_frames.
+  // Every datagram of a recorded packet file (packet_file.h) or every UDP
+  // payload of a packet capture (pcap_file.h; told apart by content), as
+  // fast as the sink takes the scans, until its end, `stop` or max_frames.
   absl::Status Replay(const std::string& path, const std::atomic<bool>& stop);
 
   // Emits and sends the frame in progress (unless max_frames is reached)

@@ -182,9 +182,10 @@ uavtrack_library(uavtrack_livox
     livox/crc.cc
     livox/packet.cc
     livox/packet_file.cc
+    livox/pcap_file.cc
     livox/frame_assembler.cc
     livox/control.cc
     livox/udp_socket.cc
     livox/pose_source.cc
-  DEPS uavtrack_core uavtrack_io Threads::Threads absl::status absl::statusor absl::strings
+  DEPS uavtrack_core uavtrack_io Threads::Threads PkgConfig::PCAP absl::status absl::statusor absl::strings
        absl::str_format absl::span absl::synchronization absl::time)

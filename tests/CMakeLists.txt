@@ -211,10 +211,12 @@ uavtrack_test(livox_test
     livox/control_test.cc
     livox/pose_source_test.cc
     livox/packet_file_test.cc
+    livox/pcap_file_test.cc
   DEPS uavtrack_livox uavtrack_io)
 uavtrack_test(livox_bridge_test
   SOURCES client/livox_bridge_test.cc
-  DEPS uavtrack_livox_bridge uavtrack_service uavtrack_sim uavtrack_detect absl::synchronization absl::time)
+  DEPS uavtrack_livox_bridge uavtrack_service uavtrack_sim uavtrack_detect uavtrack_testing_server
+       absl::synchronization absl::time)
 
 # --- tests/code: the style guide's limits, checked on the source tree ---
 add_test(NAME function_length

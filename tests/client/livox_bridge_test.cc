@@ -1,19 +1,25 @@
 // The bridge without a process: packets over loopback UDP, a recorded
-// packet file, the control command against a fake sensor, and end to end
+// packet file, a tcpdump capture, the control command against a fake sensor, and end to end
 // with the real server: the bridge's scans give the same frames as the same
 // points sent directly with Process.
 #include "client/livox_bridge.h"
 
 #include <atomic>
+#include <cstdlib>
+#include <filesystem>
+#include <optional>
+#include <string>
 #include <thread>
 #include <vector>
 
 #include "google/protobuf/util/message_differencer.h"
 #include "gtest/gtest.h"
 #include "lib/livox/packet_file.h"
+#include "lib/livox/pcap_file.h"
 #include "lib/wire/scan_codec.h"
 #include "tests/livox/packet_builder.h"
 #include "tests/server/test_server.h"
+#include "tests/testing/child_process.h"
 #include "tests/testing/temp_dir.h"
 
 namespace uavtrack::client {
@@ -201,6 +207,64 @@ TEST(LivoxBridgeTest, ARecordedPacketFileGivesTheSameScans) {
   ASSERT_EQ(sink.published.size(), 3u);
   for (size_t i = 0; i < 3; ++i) ExpectSameScan(sink.published[i].scan, stream.expected[i]);
   ExpectStreamCounters(**bridge);
+}
+
+// The stream as tcpdump records it on loopback (an independent writer of
+// the pcap format): ReadCaptureUdpPayloads gives back every datagram byte
+// for byte, and the bridge the same scans as from the packet file. Needs
+// tcpdump (scripts/setup) and the right to capture (root or CAP_NET_RAW);
+// skipped otherwise, saying why. With UAVTRACK_CAPTURE_FIXTURE_DIR set it
+// also writes the capture and its packet file there: that is how
+// tests/livox/fixtures/stream.{pcap,pkts} were made.
+TEST(LivoxBridgeTest, ATcpdumpCaptureOfTheStreamGivesTheSameScans) {
+  const Stream stream = MakeStream();
+  absl::StatusOr<livox::UdpSocket> receiver = livox::UdpSocket::Bind("127.0.0.1:0");
+  ASSERT_TRUE(receiver.ok()) << receiver.status();
+  const std::string dir = testing_util::MakeTempDir();
+  const std::string capture = dir + "/stream.pcap";
+  const std::string port = std::to_string(receiver->port());
+  testing_util::ChildProcess tcpdump(
+      {"/bin/sh", "-c",
+       "exec tcpdump -i lo -n -U -c " + std::to_string(stream.datagrams.size()) + " -w " + capture +
+           " udp and dst port " + port + " 2>&1"});
+  // tcpdump says "listening on lo" once its capture is live.
+  const std::optional<std::string> ready = tcpdump.ReadLine();
+  if (!ready || ready->find("listening on") == std::string::npos) {
+    GTEST_SKIP() << "tcpdump cannot capture on lo here: " << ready.value_or("(no output)");
+  }
+  absl::StatusOr<livox::UdpSocket> sender = livox::UdpSocket::Bind("127.0.0.1:0");
+  ASSERT_TRUE(sender.ok());
+  absl::StatusOr<sockaddr_in> to = livox::ParseHostPort("127.0.0.1:" + port);
+  ASSERT_TRUE(to.ok());
+  for (const std::vector<uint8_t>& d : stream.datagrams) ASSERT_TRUE(sender->SendTo(d, *to).ok());
+  ASSERT_EQ(tcpdump.Wait(), 0);  // -c: it exits once it has them all
+
+  std::vector<std::vector<uint8_t>> captured;
+  absl::StatusOr<livox::CaptureCounts> counts =
+      livox::ReadCaptureUdpPayloads(capture, [&](absl::Span<const uint8_t> d) {
+        captured.emplace_back(d.begin(), d.end());
+        return absl::OkStatus();
+      });
+  ASSERT_TRUE(counts.ok()) << counts.status();
+  EXPECT_EQ(captured, stream.datagrams);
+  EXPECT_EQ(counts->udp_datagrams, static_cast<int64_t>(stream.datagrams.size()));
+
+  VectorSink sink;
+  std::unique_ptr<livox::PoseSource> poses = livox::MakeFixedPoseSource(Pose());
+  absl::StatusOr<std::unique_ptr<LivoxBridge>> bridge = LivoxBridge::Create(Options(), poses.get(), &sink);
+  ASSERT_TRUE(bridge.ok());
+  std::atomic<bool> stop{false};
+  ASSERT_TRUE((*bridge)->Replay(capture, stop).ok());
+  ASSERT_TRUE((*bridge)->Finish().ok());
+  ASSERT_EQ(sink.published.size(), 3u);
+  for (size_t i = 0; i < 3; ++i) ExpectSameScan(sink.published[i].scan, stream.expected[i]);
+  ExpectStreamCounters(**bridge);
+
+  if (const char* out = std::getenv("UAVTRACK_CAPTURE_FIXTURE_DIR")) {
+    std::filesystem::copy_file(capture, std::string(out) + "/stream.pcap",
+                               std::filesystem::copy_options::overwrite_existing);
+    ASSERT_TRUE(livox::WritePacketFile(std::string(out) + "/stream.pkts", stream.datagrams).ok());
+  }
 }
 
 TEST(LivoxBridgeTest, MaxFramesStopsAndFramesWithoutAPoseAreNotSent) {
