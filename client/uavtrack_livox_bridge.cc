@@ -62,7 +62,8 @@ namespace {
 
 constexpr char kUsage[] =
     "uavtrack_livox_bridge [--listen 0.0.0.0:56301 | --replay_packets FILE] [--server host:port]\n"
-    "    [--ticket FILE | --ticket_out FILE] [--pose_tum FILE | --fixed_pose \"x y z qx qy qz qw\" | --pose_feed host:port]\n\n"
+    "    [--ticket FILE | --ticket_out FILE]\n"
+    "    [--pose_tum FILE | --fixed_pose \"x y z qx qy qz qw\" | --pose_feed host:port]\n\n"
     "Receives a Livox Mid-360's point-cloud packets (data types 1, 2 and 3; IMU packets are skipped), cuts\n"
     "them into frames by their timestamps, and pushes each frame with its ego pose to a uavtrack_server\n"
     "session (PublishScans; the stream is reopened when it ends). Malformed, truncated, wrong-version,\n"
@@ -94,9 +95,9 @@ absl::StatusOr<std::unique_ptr<livox::PoseSource>> PoseFeedFromFlags() {
         "(t_ns x y z qw qx qy qz). Use --pose_feed, whose lines are t_ns x y z qx qy qz qw, w last as in TUM files.");
   }
   const std::string address = legacy ? absl::GetFlag(FLAGS_pose_udp) : absl::GetFlag(FLAGS_pose_feed);
-  UAVTRACK_ASSIGN_OR_RETURN(
-      std::unique_ptr<livox::UdpPoseReceiver> receiver,
-      livox::UdpPoseReceiver::Start(address, legacy ? livox::QuaternionOrder::kWFirst : livox::QuaternionOrder::kWLast));
+  const livox::QuaternionOrder order = legacy ? livox::QuaternionOrder::kWFirst : livox::QuaternionOrder::kWLast;
+  UAVTRACK_ASSIGN_OR_RETURN(std::unique_ptr<livox::UdpPoseReceiver> receiver,
+                            livox::UdpPoseReceiver::Start(address, order));
   Log(absl::StrCat("pose feed on UDP port ", receiver->port()));
   return std::unique_ptr<livox::PoseSource>(std::move(receiver));
 }

@@ -33,9 +33,11 @@ std::optional<size_t> Ipv4Offset(int link, const uint8_t* frame, size_t size) {
   switch (link) {
     case DLT_EN10MB: {
       size_t type_at = 12;
-      while (size >= type_at + 2 && (Be16(frame + type_at) == kEtherTypeVlan || Be16(frame + type_at) == kEtherTypeQinQ)) {
-        type_at += 4;  // an 802.1Q / 802.1ad tag before the EtherType
-      }
+      auto tagged = [&] {
+        const uint16_t type = Be16(frame + type_at);
+        return type == kEtherTypeVlan || type == kEtherTypeQinQ;
+      };
+      while (size >= type_at + 2 && tagged()) type_at += 4;  // an 802.1Q / 802.1ad tag before the EtherType
       if (size < type_at + 2 || Be16(frame + type_at) != kEtherTypeIpv4) return std::nullopt;
       return type_at + 2;
     }

@@ -73,7 +73,8 @@ TEST(PcapFileTest, WhatIsNoCaptureIsRefusedNamingTheFile) {
   const std::string text = WriteTempFile("notes.pcap", "not a capture at all\n");
   std::vector<std::vector<uint8_t>> got;
   EXPECT_FALSE(IsPacketCapture(text));
-  EXPECT_THAT(Read(text, &got).status(), StatusIs(absl::StatusCode::kInvalidArgument, "notes.pcap: not a packet capture"));
+  EXPECT_THAT(Read(text, &got).status(),
+              StatusIs(absl::StatusCode::kInvalidArgument, "notes.pcap: not a packet capture"));
   EXPECT_THAT(Read(text + ".missing", &got).status(), StatusIs(absl::StatusCode::kNotFound, "cannot open"));
   // A link type the reader does not take apart (IEEE 802.11, 105).
   absl::StatusOr<std::string> bytes = io::ReadTextFile(kFixtures + "stream.pcap");
