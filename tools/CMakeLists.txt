@@ -10,7 +10,7 @@ endfunction()
 
 uavtrack_tool(uavtrack_detect
   SOURCES uavtrack_detect.cc
-  DEPS uavtrack_eval uavtrack_io uavtrack_detect uavtrack_config)
+  DEPS uavtrack_eval uavtrack_io uavtrack_livox uavtrack_detect uavtrack_config)
 
 uavtrack_tool(uavtrack_simulate
   SOURCES uavtrack_simulate.cc
@@ -23,7 +23,7 @@ uavtrack_tool(uavtrack_mot
 
 uavtrack_tool(uavtrack_track
   SOURCES uavtrack_track.cc
-  DEPS uavtrack_track uavtrack_eval uavtrack_io uavtrack_detect uavtrack_config)
+  DEPS uavtrack_track uavtrack_eval uavtrack_io uavtrack_livox uavtrack_detect uavtrack_config)
 
 uavtrack_tool(uavtrack_experiment
   SOURCES uavtrack_experiment.cc

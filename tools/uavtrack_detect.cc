@@ -22,8 +22,14 @@
 #include "lib/eval/detector_replay.h"
 #include "lib/io/detection_file.h"
 #include "lib/io/text_file.h"
+#include "lib/livox/capture_log.h"
 
-ABSL_FLAG(std::string, log, "", "Recorded log directory (scans.csv, ego_poses.txt, ...). Required.");
+ABSL_FLAG(std::string, log, "",
+          "Required. A recorded log directory (scans.csv, ego_poses.txt, ...), or a Mid-360 recording: a pcap / "
+          "pcapng capture of its UDP stream or the bridge's packet file, with --poses or --fixed_pose.");
+ABSL_FLAG(std::string, poses, "", "For a Mid-360 recording: TUM pose file (t x y z qx qy qz qw), interpolated.");
+ABSL_FLAG(std::string, fixed_pose, "",
+          "For a Mid-360 recording from a static sensor: its pose \"x y z qx qy qz qw\" (w last, as TUM).");
 ABSL_FLAG(std::string, preset, uavtrack::config::kDefaultPreset,
           "Comma-separated detector presets: SM, SM_L3 (single returns against a learned static-scene model; "
           "SM is the default), O,A,B,C,D,S1,S4,MR (the paper's Table I), A_s,B_s,C_s (Table II), or 'table1' "
@@ -151,10 +157,10 @@ absl::StatusOr<eval::ReplayOptions> ReplayOptionsFromFlags() {
 // Appends every candidate of every scan to `csv`, one row each, for
 // --candidates.
 std::function<void(size_t, size_t, const detect::DetectorOutput&)> CandidateRecorder(
-    const std::vector<v1::DetectorConfig>& configs, const io::RecordedLog& log, std::string& csv) {
+    const std::vector<v1::DetectorConfig>& configs, const io::ScanLog& log, std::string& csv) {
   return [&configs, &log, &csv](size_t c, size_t i, const detect::DetectorOutput& out) {
     for (const detect::Candidate& k : out.candidates) {
-      absl::StrAppendFormat(&csv, "%s,%d,%.4f,%.4f,%.4f,%d,%.4f,%.3f,%s\n", configs[c].preset(), log.entry(i).t_ns,
+      absl::StrAppendFormat(&csv, "%s,%d,%.4f,%.4f,%.4f,%d,%.4f,%.3f,%s\n", configs[c].preset(), log.TimeNs(i),
                             k.position_global.x(), k.position_global.y(), k.position_global.z(), k.shape.count,
                             k.shape.extent.maxCoeff(), k.shape.centroid.norm(), VerdictName(k.verdict));
     }
@@ -163,7 +169,7 @@ std::function<void(size_t, size_t, const detect::DetectorOutput&)> CandidateReco
 
 // Each configuration's detections, stage counts and metrics, and its
 // detections file with --out.
-absl::Status ReportResults(const std::vector<eval::DetectorReplay>& results, const io::RecordedLog& log) {
+absl::Status ReportResults(const std::vector<eval::DetectorReplay>& results, const io::ScanLog& log) {
   const bool several = results.size() > 1;
   for (const eval::DetectorReplay& r : results) {
     std::printf("\n== preset %s ==\n", r.config.preset().empty() ? "(none)" : r.config.preset().c_str());
@@ -190,7 +196,10 @@ absl::Status Run() {
   if (log_dir.empty()) return absl::InvalidArgumentError("--log is required (see --help)");
   UAVTRACK_ASSIGN_OR_RETURN(const std::vector<v1::DetectorConfig> configs, Configs());
   UAVTRACK_ASSIGN_OR_RETURN(eval::ReplayOptions options, ReplayOptionsFromFlags());
-  UAVTRACK_ASSIGN_OR_RETURN(const io::RecordedLog log, io::RecordedLog::Open(log_dir));
+  UAVTRACK_ASSIGN_OR_RETURN(const livox::LogInputOptions input,
+                            livox::LogInputOptionsFromFlags(absl::GetFlag(FLAGS_poses), absl::GetFlag(FLAGS_fixed_pose)));
+  UAVTRACK_ASSIGN_OR_RETURN(const std::unique_ptr<io::ScanLog> opened, livox::OpenScanLog(log_dir, input));
+  const io::ScanLog& log = *opened;
   std::printf("log %s: %zu scans, ground truth: %s\n", log_dir.c_str(), log.size(),
               log.has_ground_truth() ? "yes" : "no");
 

@@ -6,7 +6,7 @@
 namespace uavtrack::eval {
 
 absl::StatusOr<std::vector<DetectorReplay>> ReplayDetectors(
-    const io::RecordedLog& log, const std::vector<v1::DetectorConfig>& configs,
+    const io::ScanLog& log, const std::vector<v1::DetectorConfig>& configs,
     const ReplayOptions& options) {
   std::vector<detect::Detector> detectors;
   std::vector<DetectionEvaluator> evaluators;
@@ -30,7 +30,7 @@ absl::StatusOr<std::vector<DetectorReplay>> ReplayDetectors(
       absl::StatusOr<detect::DetectorOutput> out = detectors[c].Process(scan, pose);
       if (!out.ok()) {
         return absl::Status(out.status().code(),
-                            absl::StrCat("scan ", log.entry(i).index, " (", log.entry(i).file,
+                            absl::StrCat(log.path(), ": scan ", i, " (t_ns ", log.TimeNs(i),
                                          "), preset '", results[c].config.preset(),
                                          "': ", out.status().message()));
       }

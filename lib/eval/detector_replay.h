@@ -12,7 +12,7 @@
 #include "lib/core/detection.h"
 #include "lib/detect/detector.h"
 #include "lib/eval/detection_metrics.h"
-#include "lib/io/recorded_log.h"
+#include "lib/io/scan_log.h"
 
 namespace uavtrack::eval {
 
@@ -44,7 +44,7 @@ struct ReplayOptions {
 // order. Fails on the first unreadable scan or rejected input, naming the
 // scan and the configuration.
 absl::StatusOr<std::vector<DetectorReplay>> ReplayDetectors(
-    const io::RecordedLog& log, const std::vector<v1::DetectorConfig>& configs,
+    const io::ScanLog& log, const std::vector<v1::DetectorConfig>& configs,
     const ReplayOptions& options);
 
 }  // namespace uavtrack::eval

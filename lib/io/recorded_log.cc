@@ -108,13 +108,6 @@ absl::StatusOr<Scan> RecordedLog::ReadScan(size_t i) const {
   return scan;
 }
 
-std::vector<int64_t> RecordedLog::ScanTimes() const {
-  std::vector<int64_t> times;
-  times.reserve(scans_.size());
-  for (const ScanEntry& entry : scans_) times.push_back(entry.t_ns);
-  return times;
-}
-
 absl::Span<const TargetTruth> RecordedLog::TruthAt(size_t i) const {
   const auto [begin, end] = truth_range_[i];
   return absl::MakeConstSpan(truth_).subspan(begin, end - begin);

@@ -24,6 +24,7 @@
 #include "lib/core/pose.h"
 #include "lib/core/scan.h"
 #include "lib/core/trajectory.h"
+#include "lib/io/scan_log.h"
 
 namespace uavtrack::io {
 
@@ -39,7 +40,7 @@ struct ScanEntry {
   int line = 0;      // its line in scans.csv, for error messages
 };
 
-class RecordedLog {
+class RecordedLog final : public ScanLog {
  public:
   // Reads and checks the whole index up front, so that a broken log fails
   // here and not halfway through a run: every row of scans.csv, that each
@@ -48,24 +49,24 @@ class RecordedLog {
   static absl::StatusOr<RecordedLog> Open(const std::string& dir);
 
   const std::string& dir() const { return dir_; }
-  size_t size() const { return scans_.size(); }
+  const std::string& path() const override { return dir_; }
+  size_t size() const override { return scans_.size(); }
   const ScanEntry& entry(size_t i) const { return scans_[i]; }
+  int64_t TimeNs(size_t i) const override { return scans_[i].t_ns; }
 
   // The scan's points (from its PCD file) and t_ns; sensor_id is left empty
   // (a log holds one sensor; the caller names it).
-  absl::StatusOr<Scan> ReadScan(size_t i) const;
-  const Pose& PoseAt(size_t i) const { return poses_[i]; }
+  absl::StatusOr<Scan> ReadScan(size_t i) const override;
+  const Pose& PoseAt(size_t i) const override { return poses_[i]; }
 
-  bool has_ground_truth() const { return has_ground_truth_; }
+  bool has_ground_truth() const override { return has_ground_truth_; }
   // The ground-truth rows of scan i: empty without ground truth, and for a
   // scan the file has no rows for (scorers skip such scans, see
   // eval::DetectorReplay::unscored_scans).
-  absl::Span<const TargetTruth> TruthAt(size_t i) const;
+  absl::Span<const TargetTruth> TruthAt(size_t i) const override;
 
-  // Every scan's t_ns, in order: the steps of a tracker replay.
-  std::vector<int64_t> ScanTimes() const;
   // Every ground-truth row, in scan order: what tracks are scored against.
-  const std::vector<TargetTruth>& AllTruth() const { return truth_; }
+  const std::vector<TargetTruth>& AllTruth() const override { return truth_; }
 
  private:
   RecordedLog() = default;

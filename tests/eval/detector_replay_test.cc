@@ -4,6 +4,7 @@
 #include "gtest/gtest.h"
 #include "lib/eval/tracker_replay.h"
 #include "lib/io/detection_file.h"
+#include "lib/io/recorded_log.h"
 #include "lib/sim/flight_scenario.h"
 #include "tests/testing/double_bits.h"
 #include "tests/testing/status_matchers.h"

@@ -8,6 +8,7 @@
 #include "gtest/gtest.h"
 #include "lib/io/recorded_log.h"
 #include "lib/io/text_file.h"
+#include "tests/testing/file_text.h"
 #include "tests/testing/run_command.h"
 #include "tests/testing/temp_dir.h"
 
@@ -15,15 +16,10 @@ namespace uavtrack {
 namespace {
 
 using ::testing::HasSubstr;
+using testing_util::FileText;
 using testing_util::RunCommand;
 
 const std::string kExperiment = UAVTRACK_EXPERIMENT_BIN;
-
-std::string Read(const std::string& path) {
-  auto text = io::ReadTextFile(path);
-  EXPECT_TRUE(text.ok()) << path << ": " << text.status();
-  return text.ok() ? *text : "";
-}
 
 TEST(ExperimentToolTest, AShortRunWritesTheTablesFiguresLogsAndReport) {
   const std::string out = testing_util::MakeTempDir() + "/paper";
@@ -34,7 +30,7 @@ TEST(ExperimentToolTest, AShortRunWritesTheTablesFiguresLogsAndReport) {
   EXPECT_THAT(result.output, HasSubstr("== Table III (ours)"));
   EXPECT_THAT(result.output, HasSubstr("sc4-moderate track 100%"));  // the progress line
 
-  const std::string report = Read(out + "/report.md");
+  const std::string report = FileText(out + "/report.md");
   for (const char* section : {"## Table I", "### minPts sweep", "## Table III", "### The paper's Table III",
                               "### Aggregates", "## The paper's findings, checked", "## XY trajectories",
                               "## Why our numbers differ", "quick mode",
@@ -43,15 +39,15 @@ TEST(ExperimentToolTest, AShortRunWritesTheTablesFiguresLogsAndReport) {
   }
   // 3 detectors x 4 associations (--associations' default) x 4 scenarios,
   // plus the header.
-  const std::vector<std::string> table3 = absl::StrSplit(Read(out + "/table3.csv"), '\n', absl::SkipEmpty());
+  const std::vector<std::string> table3 = absl::StrSplit(FileText(out + "/table3.csv"), '\n', absl::SkipEmpty());
   EXPECT_EQ(table3.size(), 49u);
   // Table I's 8 configurations and the 8 of the sweep.
-  const std::vector<std::string> table1 = absl::StrSplit(Read(out + "/table1.csv"), '\n', absl::SkipEmpty());
+  const std::vector<std::string> table1 = absl::StrSplit(FileText(out + "/table1.csv"), '\n', absl::SkipEmpty());
   EXPECT_EQ(table1.size(), 17u);
   for (const char* scenario : {"sc1-occlusion", "sc2-crossings", "sc3-separated", "sc4-moderate"}) {
     for (const char* association : {"hungarian", "jpda", "jipda", "jipda_star"}) {
       const std::string figure = std::string("figures/") + scenario + "_" + association + ".svg";
-      EXPECT_THAT(Read(out + "/" + figure), HasSubstr("</svg>"));
+      EXPECT_THAT(FileText(out + "/" + figure), HasSubstr("</svg>"));
       EXPECT_THAT(report, HasSubstr("](" + figure + ")"));
       EXPECT_TRUE(std::filesystem::exists(out + "/tracks/" + scenario + "/A_s_" + association + ".csv"));
     }
@@ -63,7 +59,7 @@ TEST(ExperimentToolTest, AShortRunWritesTheTablesFiguresLogsAndReport) {
     EXPECT_TRUE(std::filesystem::exists(out + "/detections/" + scenario + "/B_s.csv"));
   }
   EXPECT_TRUE(std::filesystem::exists(out + "/logs/flight/scans.csv"));
-  const std::string families = Read(out + "/families.md");
+  const std::string families = FileText(out + "/families.md");
   for (const char* section : {"## Bars (default detector", "## Detection, tuning seeds", "## Tracking, report seeds"}) {
     EXPECT_THAT(families, HasSubstr(section));
   }

@@ -1,0 +1,51 @@
+// A Mid-360 recording as a ScanLog (lib/io/scan_log.h), so that the offline
+// tools read it with the same --log as a recorded log directory: a packet
+// capture (pcap / pcapng, pcap_file.h) or the bridge's packet file
+// (packet_file.h), its datagrams cut into frames by the same FrameAssembler
+// as the bridge's live packets. The poses come from the caller: one fixed
+// pose (a static sensor) or a trajectory interpolated at each frame's time.
+// A recording has no ground truth.
+#ifndef UAVTRACK_LIVOX_CAPTURE_LOG_H_
+#define UAVTRACK_LIVOX_CAPTURE_LOG_H_
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "absl/status/statusor.h"
+#include "lib/core/pose.h"
+#include "lib/core/trajectory.h"
+#include "lib/io/scan_log.h"
+#include "lib/livox/frame_assembler.h"
+
+namespace uavtrack::livox {
+
+struct LogInputOptions {
+  // For recordings, which carry no poses: exactly one of these.
+  std::optional<Pose> fixed_pose;
+  std::string tum_poses;  // a TUM file, interpolated at each frame's t_ns
+  AssemblerOptions assembler;
+};
+
+// From the tools' --poses and --fixed_pose texts ("x y z qx qy qz qw",
+// io::ParseTumPose); either may be empty. InvalidArgument naming the flag.
+absl::StatusOr<LogInputOptions> LogInputOptionsFromFlags(const std::string& tum_poses,
+                                                         const std::string& fixed_pose);
+
+// Whether `path` is a Mid-360 recording this reads (a capture or a packet
+// file), told by content; false for a directory.
+bool IsMid360Recording(const std::string& path);
+
+// Every frame of the recording, in memory. InvalidArgument when neither or
+// both pose options are given, or a frame has no pose in the TUM file
+// (naming the frame's time); the reader's errors otherwise.
+absl::StatusOr<std::unique_ptr<io::ScanLog>> OpenMid360Recording(const std::string& path,
+                                                                 const LogInputOptions& options);
+
+// --log PATH of the offline tools: a recorded log directory, or a Mid-360
+// recording (with the poses in `options`).
+absl::StatusOr<std::unique_ptr<io::ScanLog>> OpenScanLog(const std::string& path, const LogInputOptions& options);
+
+}  // namespace uavtrack::livox
+
+#endif  // UAVTRACK_LIVOX_CAPTURE_LOG_H_
