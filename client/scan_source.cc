@@ -13,24 +13,25 @@
 #include "lib/core/status_macros.h"
 #include "lib/core/trajectory.h"
 #include "lib/io/pcd_file.h"
-#include "lib/io/recorded_log.h"
 #include "lib/io/tum_file.h"
+#include "lib/livox/capture_log.h"
 
 namespace uavtrack::client {
 namespace {
 
-class RecordedLogSource final : public ScanSource {
+// A log the tools read (a recorded log directory or a Mid-360 recording).
+class ScanLogSource final : public ScanSource {
  public:
-  explicit RecordedLogSource(io::RecordedLog log) : log_(std::move(log)) {}
-  size_t size() const override { return log_.size(); }
-  int64_t TimeNs(size_t i) const override { return log_.entry(i).t_ns; }
+  explicit ScanLogSource(std::unique_ptr<io::ScanLog> log) : log_(std::move(log)) {}
+  size_t size() const override { return log_->size(); }
+  int64_t TimeNs(size_t i) const override { return log_->TimeNs(i); }
   absl::StatusOr<PosedScan> Read(size_t i) const override {
-    UAVTRACK_ASSIGN_OR_RETURN(Scan scan, log_.ReadScan(i));
-    return PosedScan{std::move(scan), log_.PoseAt(i)};
+    UAVTRACK_ASSIGN_OR_RETURN(Scan scan, log_->ReadScan(i));
+    return PosedScan{std::move(scan), log_->PoseAt(i)};
   }
 
  private:
-  io::RecordedLog log_;
+  std::unique_ptr<io::ScanLog> log_;
 };
 
 struct PcdFile {
@@ -107,9 +108,13 @@ absl::StatusOr<std::vector<PcdFile>> ListPcdFiles(const std::string& pcd_dir) {
 
 }  // namespace
 
+absl::StatusOr<std::unique_ptr<ScanSource>> OpenLog(const std::string& path, const livox::LogInputOptions& options) {
+  UAVTRACK_ASSIGN_OR_RETURN(std::unique_ptr<io::ScanLog> log, livox::OpenScanLog(path, options));
+  return std::unique_ptr<ScanSource>(new ScanLogSource(std::move(log)));
+}
+
 absl::StatusOr<std::unique_ptr<ScanSource>> OpenRecordedLog(const std::string& dir) {
-  UAVTRACK_ASSIGN_OR_RETURN(io::RecordedLog log, io::RecordedLog::Open(dir));
-  return std::unique_ptr<ScanSource>(new RecordedLogSource(std::move(log)));
+  return OpenLog(dir, livox::LogInputOptions{});
 }
 
 absl::StatusOr<std::unique_ptr<ScanSource>> OpenPcdDirectory(const std::string& pcd_dir, const std::string& tum_path) {

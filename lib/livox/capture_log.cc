@@ -122,6 +122,10 @@ absl::StatusOr<std::unique_ptr<io::ScanLog>> OpenMid360Recording(const std::stri
 
 absl::StatusOr<std::unique_ptr<io::ScanLog>> OpenScanLog(const std::string& path, const LogInputOptions& options) {
   if (IsMid360Recording(path)) return OpenMid360Recording(path, options);
+  if (options.fixed_pose || !options.tum_poses.empty()) {
+    return absl::InvalidArgumentError(absl::StrCat(path, ": a recorded log holds its own ego poses: --poses and "
+                                                   "--fixed_pose are for Mid-360 recordings"));
+  }
   UAVTRACK_ASSIGN_OR_RETURN(io::RecordedLog log, io::RecordedLog::Open(path));
   return std::unique_ptr<io::ScanLog>(new io::RecordedLog(std::move(log)));
 }

@@ -42,8 +42,9 @@ bool IsMid360Recording(const std::string& path);
 absl::StatusOr<std::unique_ptr<io::ScanLog>> OpenMid360Recording(const std::string& path,
                                                                  const LogInputOptions& options);
 
-// --log PATH of the offline tools: a recorded log directory, or a Mid-360
-// recording (with the poses in `options`).
+// --log PATH of the offline tools and the replay: a recorded log directory
+// (InvalidArgument when `options` gives poses too: it has its own), or a
+// Mid-360 recording (with the poses in `options`).
 absl::StatusOr<std::unique_ptr<io::ScanLog>> OpenScanLog(const std::string& path, const LogInputOptions& options);
 
 }  // namespace uavtrack::livox

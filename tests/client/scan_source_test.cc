@@ -109,6 +109,40 @@ TEST(ScanSourceTest, APcdDirectoryWithAFixedPoseGivesThatPoseToEveryScan) {
   EXPECT_THAT(OpenPcdDirectory(dir, not_unit).status(), StatusIs(absl::StatusCode::kInvalidArgument, "unit"));
 }
 
+// --log of the replay takes a Mid-360 recording as the tools do: the
+// frames of the capture with the pose given; a log directory with a pose
+// flag is refused (it has its own).
+TEST(ScanSourceTest, ARecordingGivesItsFramesWithTheGivenPose) {
+  livox::LogInputOptions options;
+  options.fixed_pose = *io::ParseTumPose("1 2 12 0 0 0 1");
+  absl::StatusOr<std::unique_ptr<ScanSource>> source = OpenLog("tests/livox/fixtures/stream.pcap", options);
+  ASSERT_TRUE(source.ok()) << source.status();
+  absl::StatusOr<std::unique_ptr<io::ScanLog>> frames =
+      livox::OpenMid360Recording("tests/livox/fixtures/stream.pkts", options);
+  ASSERT_TRUE(frames.ok()) << frames.status();
+  ASSERT_EQ((*source)->size(), 3u);
+  ASSERT_EQ((*frames)->size(), 3u);
+  for (size_t i = 0; i < 3; ++i) {
+    absl::StatusOr<PosedScan> scan = (*source)->Read(i);
+    ASSERT_TRUE(scan.ok()) << scan.status();
+    const Scan want = *(*frames)->ReadScan(i);
+    EXPECT_EQ(scan->scan.t_ns, want.t_ns);
+    ASSERT_EQ(scan->scan.points.size(), want.points.size());
+    EXPECT_EQ(scan->scan.points.back().x, want.points.back().x);
+    EXPECT_EQ(scan->scan.time_offset_ns, want.time_offset_ns);
+    EXPECT_EQ(scan->pose.position, Eigen::Vector3d(1, 2, 12));
+  }
+  const std::string dir = FreshDir("recorded");
+  sim::PresetOptions preset;
+  preset.num_scans = 2;
+  auto scenario = sim::Scenario::Create(*sim::MakeScenarioPreset("sc4-moderate", preset), 1);
+  ASSERT_TRUE(sim::RecordScenario(*scenario, dir + "/log", /*overwrite=*/true).ok());
+  EXPECT_THAT(OpenLog(dir + "/log", options).status(),
+              StatusIs(absl::StatusCode::kInvalidArgument, "a recorded log holds its own ego poses"));
+  EXPECT_THAT(OpenLog("tests/livox/fixtures/stream.pcap", livox::LogInputOptions{}).status(),
+              StatusIs(absl::StatusCode::kInvalidArgument, "a recording holds no poses"));
+}
+
 TEST(ScanSourceTest, BadPcdDirectoriesAreRefusedNamingTheFile) {
   const std::string dir = FreshDir("bad");
   const std::vector<sim::SimFrame> frames = Frames(1);
