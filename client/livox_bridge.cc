@@ -64,8 +64,9 @@ absl::Status PublishScansSink::Publish(const Scan& scan, const Pose& pose) {
 }
 
 absl::Status PublishScansSink::Close() {
+  const bool open = writer_ != nullptr;  // Close may come twice: report the stream once
   const absl::Status status = FinishStream();
-  if (status.ok() && log_ && streams_opened_ > 0) {
+  if (status.ok() && log_ && open) {
     log_(absl::StrCat("PublishScans: server accepted ", response_.scans_accepted(), " scans on the last stream"));
   }
   return status;

@@ -381,6 +381,11 @@ TEST(ClientsEndToEndTest, TheLivoxBridgeReplaysARecordedPacketStreamIntoASession
   // The last frame is sent when the file ends: all three.
   EXPECT_THAT(bridged.output, HasSubstr("frames_sent 3"));
   EXPECT_THAT(bridged.output, ::testing::Not(HasSubstr("warning")));  // the stream ended OK
+  // The closing report comes once, however often the sink is closed.
+  const std::string report = "scans on the last stream";
+  const size_t first = bridged.output.find(report);
+  EXPECT_NE(first, std::string::npos);
+  EXPECT_EQ(bridged.output.find(report, first + 1), std::string::npos) << bridged.output;
   ASSERT_EQ(testing_util::RunCommand(std::string(UAVTRACK_SESSION_BIN) + " --close " + ticket).exit_code, 0);
   EXPECT_EQ(station.Wait(), 0) << station.Stderr();
   server.Signal(SIGTERM);
