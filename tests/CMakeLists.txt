@@ -61,13 +61,14 @@ uavtrack_test(tools_test
           tools/recording_input_test.cc
   DEPS uavtrack_io uavtrack_livox)
 add_dependencies(tools_test tool_uavtrack_detect tool_uavtrack_simulate tool_uavtrack_mot
-                 tool_uavtrack_track tool_uavtrack_experiment)
+                 tool_uavtrack_track tool_uavtrack_experiment tool_uavtrack_inspect)
 target_compile_definitions(tools_test PRIVATE
   UAVTRACK_DETECT_BIN="$<TARGET_FILE:tool_uavtrack_detect>"
   UAVTRACK_SIMULATE_BIN="$<TARGET_FILE:tool_uavtrack_simulate>"
   UAVTRACK_MOT_BIN="$<TARGET_FILE:tool_uavtrack_mot>"
   UAVTRACK_TRACK_BIN="$<TARGET_FILE:tool_uavtrack_track>"
-  UAVTRACK_EXPERIMENT_BIN="$<TARGET_FILE:tool_uavtrack_experiment>")
+  UAVTRACK_EXPERIMENT_BIN="$<TARGET_FILE:tool_uavtrack_experiment>"
+  UAVTRACK_INSPECT_BIN="$<TARGET_FILE:tool_uavtrack_inspect>")
 
 # --- tests/sim ---
 uavtrack_test(sim_test

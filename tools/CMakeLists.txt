@@ -17,6 +17,10 @@ uavtrack_tool(uavtrack_simulate
   DEPS uavtrack_sim uavtrack_io)
 target_compile_definitions(tool_uavtrack_simulate PRIVATE UAVTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+uavtrack_tool(uavtrack_inspect
+  SOURCES uavtrack_inspect.cc
+  DEPS uavtrack_io uavtrack_livox)
+
 uavtrack_tool(uavtrack_mot
   SOURCES uavtrack_mot.cc
   DEPS uavtrack_eval uavtrack_io)

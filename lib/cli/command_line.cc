@@ -29,7 +29,7 @@ std::string HelpText(absl::string_view usage) {
   return out;
 }
 
-void ParseCommandLine(int argc, char** argv, absl::string_view usage) {
+std::vector<std::string> ParseCommandLineWithArguments(int argc, char** argv, absl::string_view usage) {
   for (int i = 1; i < argc; ++i) {
     const absl::string_view arg = argv[i];
     if (arg == "--") break;
@@ -40,8 +40,13 @@ void ParseCommandLine(int argc, char** argv, absl::string_view usage) {
   }
   absl::SetProgramUsageMessage(usage);
   const std::vector<char*> rest = absl::ParseCommandLine(argc, argv);
-  if (rest.size() > 1) {
-    std::fprintf(stderr, "error: unexpected argument '%s' (see --help)\n", rest[1]);
+  return std::vector<std::string>(rest.begin() + 1, rest.end());
+}
+
+void ParseCommandLine(int argc, char** argv, absl::string_view usage) {
+  const std::vector<std::string> rest = ParseCommandLineWithArguments(argc, argv, usage);
+  if (!rest.empty()) {
+    std::fprintf(stderr, "error: unexpected argument '%s' (see --help)\n", rest[0].c_str());
     std::exit(1);
   }
 }

@@ -22,6 +22,10 @@ std::string HelpText(absl::string_view usage);
 // only when every flag parsed.
 void ParseCommandLine(int argc, char** argv, absl::string_view usage);
 
+// The same for a program that takes arguments besides flags: returns them
+// (everything that is not a flag, and everything after "--").
+std::vector<std::string> ParseCommandLineWithArguments(int argc, char** argv, absl::string_view usage);
+
 // Prints "error: <message>" to stderr and returns 1, the exit status of
 // every tool on a usage or input error.
 int ReportError(const absl::Status& status);

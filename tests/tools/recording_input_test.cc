@@ -86,5 +86,28 @@ TEST(RecordingInputTest, ARecordingWithoutPosesIsRefusedNamingBothFlags) {
   EXPECT_THAT(bad.output, HasSubstr("--fixed_pose: pose \"0 0 10\": expected 7 numbers"));
 }
 
+// uavtrack_inspect tells each input by its content and says what reads it.
+TEST(InspectToolTest, SaysWhatEachInputIsAndWhatReadsIt) {
+  const std::string inspect = UAVTRACK_INSPECT_BIN;
+  const std::string log = testing_util::MakeTempDir() + "/log";
+  ASSERT_EQ(RunCommand(std::string(UAVTRACK_SIMULATE_BIN) + " --out " + log + " --scans 5").exit_code, 0);
+  const auto r = RunCommand(inspect + " " + log + " " + kFixtures + "stream.pcap " + kFixtures + "stream.pkts");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("format: recorded log directory"));
+  EXPECT_THAT(r.output, HasSubstr("5 scans, first at t_ns"));
+  EXPECT_THAT(r.output, HasSubstr("read with: uavtrack_track --log " + log));
+  EXPECT_THAT(r.output, HasSubstr("format: packet capture (pcap / pcapng) of Mid-360 UDP"));
+  EXPECT_THAT(r.output, HasSubstr("packets: 18 captured, 18 UDP datagrams"));
+  EXPECT_THAT(r.output, HasSubstr("format: Livox packet file"));
+  EXPECT_THAT(r.output, HasSubstr("3 frames, first at t_ns 3000000000, over 0.200 s (10.00 Hz)"));
+  EXPECT_THAT(r.output, HasSubstr("--fixed_pose"));
+  const auto bad = RunCommand(inspect + " " + kFixtures + "make_capture_variants.py /nonexistent");
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_THAT(bad.output, HasSubstr("make_capture_variants.py: not an input uavtrack reads"));
+  EXPECT_THAT(bad.output, HasSubstr("/nonexistent: no such file"));
+  EXPECT_EQ(RunCommand(inspect).exit_code, 1);
+  EXPECT_THAT(RunCommand(inspect + " --help").output, HasSubstr("uavtrack_inspect PATH"));
+}
+
 }  // namespace
 }  // namespace uavtrack
