@@ -26,8 +26,8 @@ ABSL_FLAG(std::string, pcd_dir, "",
 ABSL_FLAG(std::string, poses, "",
           "TUM pose file (t x y z qx qy qz qw) for --pcd_dir or a recording, interpolated at each scan.");
 ABSL_FLAG(std::string, fixed_pose, "",
-          "For --pcd_dir or a recording from a static sensor: its one pose \"x y z qx qy qz qw\" in the global frame (metres; "
-          "the quaternion w last, as in TUM files). Instead of --poses.");
+          "For --pcd_dir or a recording from a static sensor: its one pose \"x y z qx qy qz qw\" in the global "
+          "frame (metres; the quaternion w last, as in TUM files). Instead of --poses.");
 ABSL_FLAG(double, speed, 1.0, "1: the recorded pace; 4: four times faster; 0: as fast as the server answers.");
 ABSL_FLAG(std::string, ticket, "",
           "Ticket file of an existing session (uavtrack_session create). Empty: create a session here.");

@@ -33,7 +33,9 @@ std::string Span(const std::vector<int64_t>& times, const char* what) {
   if (times.empty()) return absl::StrCat("0 ", what);
   const double span = SecondsSince(times.front(), times.back());
   std::string out = absl::StrFormat("%zu %s, first at t_ns %d", times.size(), what, times.front());
-  if (times.size() > 1) absl::StrAppendFormat(&out, ", over %.3f s (%.2f Hz)", span, static_cast<double>(times.size() - 1) / span);
+  if (times.size() > 1) {
+    absl::StrAppendFormat(&out, ", over %.3f s (%.2f Hz)", span, static_cast<double>(times.size() - 1) / span);
+  }
   return out;
 }
 
@@ -77,7 +79,10 @@ absl::Status InspectRecording(const std::string& path) {
     points += f.points.size();
   }
   absl::PrintF("  %s, as the bridge cuts them (100 ms)\n", Span(times, "frames").c_str());
-  if (!frames.empty()) absl::PrintF("  points per frame: %.1f on average\n", static_cast<double>(points) / static_cast<double>(frames.size()));
+  if (!frames.empty()) {
+    absl::PrintF("  points per frame: %.1f on average\n",
+                 static_cast<double>(points) / static_cast<double>(frames.size()));
+  }
   absl::PrintF("  decoder: %s\n", livox::FormatCounters(assembler.counters()).c_str());
   absl::PrintF("  poses: none in the file; ground truth: none\n");
   absl::PrintF("  read with: uavtrack_track --log %s --fixed_pose \"x y z qx qy qz qw\" (or --poses FILE.tum)\n",
