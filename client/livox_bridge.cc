@@ -6,7 +6,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/time/time.h"
-#include "lib/livox/pcap_file.h"
+#include "lib/livox/capture_log.h"
 #include "lib/wire/scan_codec.h"
 
 namespace uavtrack::client {
@@ -139,15 +139,9 @@ absl::Status LivoxBridge::Replay(const std::string& path, const std::atomic<bool
     HandleDatagram(d);
     return absl::OkStatus();
   };
-  if (!livox::IsPacketCapture(path)) {
-    const absl::Status status = livox::ReadPacketFile(path, each);
-    return absl::IsCancelled(status) ? absl::OkStatus() : status;
-  }
-  const absl::StatusOr<livox::CaptureCounts> counts = livox::ReadCaptureUdpPayloads(path, each);
-  if (!counts.ok()) return absl::IsCancelled(counts.status()) ? absl::OkStatus() : counts.status();
-  Log(absl::StrCat(path, ": ", counts->packets, " packets captured, ", counts->udp_datagrams,
-                   " UDP datagrams replayed; skipped: ", counts->skipped, " other packets, ", counts->fragments,
-                   " IP fragments, ", counts->truncated, " cut by the snapshot length"));
+  const absl::StatusOr<std::optional<livox::CaptureCounts>> capture = livox::ReadMid360Datagrams(path, each);
+  if (!capture.ok()) return absl::IsCancelled(capture.status()) ? absl::OkStatus() : capture.status();
+  if (*capture) Log(absl::StrCat(path, ": ", livox::FormatCaptureCounts(**capture)));
   return absl::OkStatus();
 }
 

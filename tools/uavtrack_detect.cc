@@ -22,14 +22,8 @@
 #include "lib/eval/detector_replay.h"
 #include "lib/io/detection_file.h"
 #include "lib/io/text_file.h"
-#include "lib/livox/capture_log.h"
+#include "tools/log_input_flags.h"
 
-ABSL_FLAG(std::string, log, "",
-          "Required. A recorded log directory (scans.csv, ego_poses.txt, ...), or a Mid-360 recording: a pcap / "
-          "pcapng capture of its UDP stream or the bridge's packet file, with --poses or --fixed_pose.");
-ABSL_FLAG(std::string, poses, "", "For a Mid-360 recording: TUM pose file (t x y z qx qy qz qw), interpolated.");
-ABSL_FLAG(std::string, fixed_pose, "",
-          "For a Mid-360 recording from a static sensor: its pose \"x y z qx qy qz qw\" (w last, as TUM).");
 ABSL_FLAG(std::string, preset, uavtrack::config::kDefaultPreset,
           "Comma-separated detector presets: SM, SM_L3 (single returns against a learned static-scene model; "
           "SM is the default), O,A,B,C,D,S1,S4,MR (the paper's Table I), A_s,B_s,C_s (Table II), or 'table1' "
@@ -196,9 +190,7 @@ absl::Status Run() {
   if (log_dir.empty()) return absl::InvalidArgumentError("--log is required (see --help)");
   UAVTRACK_ASSIGN_OR_RETURN(const std::vector<v1::DetectorConfig> configs, Configs());
   UAVTRACK_ASSIGN_OR_RETURN(eval::ReplayOptions options, ReplayOptionsFromFlags());
-  UAVTRACK_ASSIGN_OR_RETURN(const livox::LogInputOptions input,
-                            livox::LogInputOptionsFromFlags(absl::GetFlag(FLAGS_poses), absl::GetFlag(FLAGS_fixed_pose)));
-  UAVTRACK_ASSIGN_OR_RETURN(const std::unique_ptr<io::ScanLog> opened, livox::OpenScanLog(log_dir, input));
+  UAVTRACK_ASSIGN_OR_RETURN(const std::unique_ptr<io::ScanLog> opened, tools::OpenLogFromFlags());
   const io::ScanLog& log = *opened;
   std::printf("log %s: %zu scans, ground truth: %s\n", log_dir.c_str(), log.size(),
               log.has_ground_truth() ? "yes" : "no");

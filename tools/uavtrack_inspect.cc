@@ -8,15 +8,12 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "absl/strings/str_split.h"
 #include "lib/cli/command_line.h"
 #include "lib/core/status_macros.h"
 #include "lib/core/time.h"
 #include "lib/io/recorded_log.h"
-#include "lib/io/text_file.h"
 #include "lib/livox/capture_log.h"
-#include "lib/livox/frame_assembler.h"
-#include "lib/livox/packet_file.h"
-#include "lib/livox/pcap_file.h"
 
 namespace uavtrack {
 namespace {
@@ -27,6 +24,23 @@ constexpr char kUsage[] =
     "a pcap / pcapng capture of a Mid-360's UDP stream, or the bridge's packet file. Prints its scans or\n"
     "frames, time span and rate, points per scan, whether it holds poses and ground truth, and the command\n"
     "that reads it. Exit 0 when every PATH could be read, 1 otherwise (the error names the file).";
+
+// Prints "  text", wrapped at spaces to fit 80 columns, continuation lines
+// indented further.
+void Say(const std::string& text) {
+  constexpr size_t kWidth = 79;
+  std::string line = "  ";
+  for (absl::string_view word : absl::StrSplit(text, ' ', absl::SkipEmpty())) {
+    if (line.size() > 6 && line.size() + 1 + word.size() > kWidth) {
+      absl::PrintF("%s\n", line);
+      line = "      ";
+    } else if (line.size() > 2 && line != "      ") {
+      line += ' ';
+    }
+    absl::StrAppend(&line, word);
+  }
+  absl::PrintF("%s\n", line);
+}
 
 // "N scans over S s (R Hz), first at T0 ns" from scan times in order.
 std::string Span(const std::vector<int64_t>& times, const char* what) {
@@ -41,52 +55,43 @@ std::string Span(const std::vector<int64_t>& times, const char* what) {
 
 absl::Status InspectLogDirectory(const std::string& path) {
   UAVTRACK_ASSIGN_OR_RETURN(const io::RecordedLog log, io::RecordedLog::Open(path));
-  absl::PrintF("%s\n  format: recorded log directory (docs/formats.md#recorded-log)\n", path.c_str());
-  absl::PrintF("  %s\n", Span(log.ScanTimes(), "scans").c_str());
+  absl::PrintF("%s\n", path);
+  Say("format: recorded log directory (docs/formats.md#recorded-log)");
+  Say(Span(log.ScanTimes(), "scans"));
   if (log.size() > 0) {
     UAVTRACK_ASSIGN_OR_RETURN(const Scan first, log.ReadScan(0));
-    absl::PrintF("  points in the first scan: %zu%s\n", first.points.size(),
-                first.time_offset_ns.empty() ? "" : ", with per-point times");
+    Say(absl::StrCat("points in the first scan: ", first.points.size(),
+                     first.time_offset_ns.empty() ? "" : ", with per-point times"));
   }
-  absl::PrintF("  poses: %s, one per scan\n", io::kPosesFile);
-  absl::PrintF("  ground truth: %s\n", log.has_ground_truth() ? absl::StrCat(log.AllTruth().size(), " rows") : "none");
-  absl::PrintF("  read with: uavtrack_track --log %s (or uavtrack_detect, uavtrack_replay)\n", path.c_str());
+  Say(absl::StrCat("poses: ", io::kPosesFile, ", one per scan"));
+  Say(absl::StrCat("ground truth: ", log.has_ground_truth() ? absl::StrCat(log.AllTruth().size(), " rows") : "none"));
+  Say(absl::StrCat("read with: uavtrack_track --log ", path, " (or uavtrack_detect, uavtrack_replay)"));
   return absl::OkStatus();
 }
 
 absl::Status InspectRecording(const std::string& path) {
-  UAVTRACK_ASSIGN_OR_RETURN(livox::FrameAssembler assembler, livox::FrameAssembler::Create({}));
-  std::vector<Scan> frames;
-  auto each = [&](absl::Span<const uint8_t> d) {
-    assembler.AddDatagram(d, &frames);
-    return absl::OkStatus();
-  };
-  absl::PrintF("%s\n", path.c_str());
-  if (livox::IsPacketCapture(path)) {
-    UAVTRACK_ASSIGN_OR_RETURN(const livox::CaptureCounts c, livox::ReadCaptureUdpPayloads(path, each));
-    absl::PrintF("  format: packet capture (pcap / pcapng) of Mid-360 UDP (docs/formats.md#packet-captures)\n");
-    absl::PrintF("  packets: %d captured, %d UDP datagrams; skipped %d other, %d IP fragments, %d cut short\n",
-                c.packets, c.udp_datagrams, c.skipped, c.fragments, c.truncated);
+  UAVTRACK_ASSIGN_OR_RETURN(const livox::AssembledRecording recording, livox::AssembleMid360Recording(path, {}));
+  absl::PrintF("%s\n", path);
+  if (recording.capture) {
+    Say("format: packet capture (pcap / pcapng) of Mid-360 UDP (docs/formats.md#packet-captures)");
+    Say(livox::FormatCaptureCounts(*recording.capture));
   } else {
-    UAVTRACK_RETURN_IF_ERROR(livox::ReadPacketFile(path, each));
-    absl::PrintF("  format: Livox packet file (docs/formats.md#livox-packet-file)\n");
+    Say("format: Livox packet file (docs/formats.md#livox-packet-file)");
   }
-  assembler.Flush(&frames);
   std::vector<int64_t> times;
   size_t points = 0;
-  for (const Scan& f : frames) {
+  for (const Scan& f : recording.frames) {
     times.push_back(f.t_ns);
     points += f.points.size();
   }
-  absl::PrintF("  %s, as the bridge cuts them (100 ms)\n", Span(times, "frames").c_str());
-  if (!frames.empty()) {
-    absl::PrintF("  points per frame: %.1f on average\n",
-                 static_cast<double>(points) / static_cast<double>(frames.size()));
+  Say(absl::StrCat(Span(times, "frames"), ", as the bridge cuts them (100 ms)"));
+  if (!recording.frames.empty()) {
+    Say(absl::StrFormat("points per frame: %.1f on average",
+                        static_cast<double>(points) / static_cast<double>(recording.frames.size())));
   }
-  absl::PrintF("  decoder: %s\n", livox::FormatCounters(assembler.counters()).c_str());
-  absl::PrintF("  poses: none in the file; ground truth: none\n");
-  absl::PrintF("  read with: uavtrack_track --log %s --fixed_pose \"x y z qx qy qz qw\" (or --poses FILE.tum)\n",
-              path.c_str());
+  Say(absl::StrCat("decoder: ", livox::FormatCounters(recording.counters)));
+  Say("poses: none in the file; ground truth: none");
+  Say(absl::StrCat("read with: uavtrack_track --log ", path, " --fixed_pose \"x y z qx qy qz qw\" (or --poses FILE.tum)"));
   return absl::OkStatus();
 }
 

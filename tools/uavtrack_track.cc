@@ -18,15 +18,9 @@
 #include "lib/eval/tracker_replay.h"
 #include "lib/io/detection_file.h"
 #include "lib/io/track_file.h"
-#include "lib/livox/capture_log.h"
+#include "tools/log_input_flags.h"
 #include "lib/config/tracker_config.h"
 
-ABSL_FLAG(std::string, log, "",
-          "Required. A recorded log directory (scans.csv, ego_poses.txt, ...), or a Mid-360 recording: a pcap / "
-          "pcapng capture of its UDP stream or the bridge's packet file, with --poses or --fixed_pose.");
-ABSL_FLAG(std::string, poses, "", "For a Mid-360 recording: TUM pose file (t x y z qx qy qz qw), interpolated.");
-ABSL_FLAG(std::string, fixed_pose, "",
-          "For a Mid-360 recording from a static sensor: its pose \"x y z qx qy qz qw\" (w last, as TUM).");
 ABSL_FLAG(std::string, preset, uavtrack::config::kDefaultPreset,
           "Detector preset (see uavtrack_detect --help). Ignored with --detector_config or --detections.");
 ABSL_FLAG(std::string, detector_config, "", "Detector config file (protobuf text or JSON v1::DetectorConfig).");
@@ -96,10 +90,7 @@ absl::Status Run() {
   UAVTRACK_ASSIGN_OR_RETURN(const v1::TrackerConfig config, TrackerConfigFromFlags());
   UAVTRACK_RETURN_IF_ERROR(config::ValidateTrackerConfig(config));
   if (absl::GetFlag(FLAGS_show_config)) std::printf("%s", config::ToText(config).c_str());
-  UAVTRACK_ASSIGN_OR_RETURN(const livox::LogInputOptions input,
-                            livox::LogInputOptionsFromFlags(absl::GetFlag(FLAGS_poses), absl::GetFlag(FLAGS_fixed_pose)));
-  UAVTRACK_ASSIGN_OR_RETURN(const std::unique_ptr<io::ScanLog> opened,
-                            livox::OpenScanLog(absl::GetFlag(FLAGS_log), input));
+  UAVTRACK_ASSIGN_OR_RETURN(const std::unique_ptr<io::ScanLog> opened, tools::OpenLogFromFlags());
   const io::ScanLog& log = *opened;
   UAVTRACK_ASSIGN_OR_RETURN(const std::vector<Detection> detections, DetectionsFromFlags(log));
 

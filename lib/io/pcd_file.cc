@@ -172,9 +172,9 @@ size_t LzfDecompress(absl::string_view in, uint8_t* out, size_t out_size) {
   return o;
 }
 
-// The points as rows of point_step bytes, whatever the file's encoding.
-// The points as rows of point_step bytes: a view of `body` itself when it
-// is binary (no copy), else decoded into `storage`.
+// The points as rows of point_step bytes, whatever the file's encoding: a
+// view of `body` itself when it is binary (no copy), else decoded into
+// `storage`.
 absl::StatusOr<const uint8_t*> DecodeBody(absl::string_view body, const PcdHeader& h, std::vector<uint8_t>* storage) {
   const size_t step = static_cast<size_t>(h.point_step);
   const size_t rows_bytes = static_cast<size_t>(h.points) * step;

@@ -7,13 +7,14 @@
 #include "lib/io/text_file.h"
 
 namespace uavtrack::io {
-
 namespace {
 
 constexpr const char* kFieldNames[] = {"t_s", "tx", "ty", "tz", "qx", "qy", "qz", "qw"};
 
-// The seven numbers after the time: tx ty tz qx qy qz qw.
-absl::StatusOr<Pose> PoseFromFields(absl::Span<const absl::string_view> fields) {
+}  // namespace
+
+absl::StatusOr<Pose> PoseFromTumFields(absl::Span<const absl::string_view> fields) {
+  if (fields.size() != 7) return absl::InvalidArgumentError(absl::StrCat("expected 7 pose fields, got ", fields.size()));
   double v[7];
   for (int i = 0; i < 7; ++i) {
     absl::StatusOr<double> d = ParseDouble(kFieldNames[i + 1], fields[i]);
@@ -27,8 +28,6 @@ absl::StatusOr<Pose> PoseFromFields(absl::Span<const absl::string_view> fields) 
   UAVTRACK_RETURN_IF_ERROR(CheckPose(pose));
   return pose;
 }
-
-}  // namespace
 
 absl::StatusOr<std::vector<StampedPose>> ReadTumFile(const std::string& path) {
   absl::StatusOr<std::string> text = ReadTextFile(path);
@@ -45,7 +44,7 @@ absl::StatusOr<std::vector<StampedPose>> ReadTumFile(const std::string& path) {
     absl::StatusOr<int64_t> t = ParseSecondsAsNs(kFieldNames[0], fields[0]);
     if (!t.ok()) return LineError(path, line.number, t.status().message());
     p.t_ns = *t;
-    absl::StatusOr<Pose> pose = PoseFromFields(absl::MakeConstSpan(fields).subspan(1));
+    absl::StatusOr<Pose> pose = PoseFromTumFields(absl::MakeConstSpan(fields).subspan(1));
     if (!pose.ok()) return LineError(path, line.number, pose.status().message());
     p.pose = *pose;
     if (!poses.empty() && p.t_ns <= poses.back().t_ns) {
@@ -63,7 +62,7 @@ absl::StatusOr<Pose> ParseTumPose(absl::string_view text) {
     return absl::InvalidArgumentError(absl::StrCat("pose \"", text, "\": expected 7 numbers \"x y z qx qy qz qw\" ",
                                                    "(the quaternion w last, as in TUM files), got ", fields.size()));
   }
-  absl::StatusOr<Pose> pose = PoseFromFields(fields);
+  absl::StatusOr<Pose> pose = PoseFromTumFields(fields);
   if (!pose.ok()) return absl::InvalidArgumentError(absl::StrCat("pose \"", text, "\": ", pose.status().message()));
   return pose;
 }

@@ -11,6 +11,7 @@
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
+#include "absl/types/span.h"
 #include "lib/core/trajectory.h"
 
 namespace uavtrack::io {
@@ -29,6 +30,10 @@ absl::Status WriteTumFile(const std::string& path, const std::vector<StampedPose
 // every pose of every program): what --fixed_pose takes. Checked, not
 // normalised (core/pose.h). InvalidArgument naming the field that is wrong.
 absl::StatusOr<Pose> ParseTumPose(absl::string_view text);
+
+// The same from the seven fields already split (tx ty tz qx qy qz qw): what
+// ReadTumFile, ParseTumPose and the bridge's pose feeds share.
+absl::StatusOr<Pose> PoseFromTumFields(absl::Span<const absl::string_view> fields);
 
 // One pose as a TUM line, without the newline.
 std::string FormatTumLine(const StampedPose& pose);

@@ -41,24 +41,6 @@ class Mid360Recording final : public io::ScanLog {
   std::vector<TargetTruth> no_truth_;
 };
 
-// The frames of every datagram in the file, as the bridge cuts them.
-absl::StatusOr<std::vector<Scan>> AssembleFrames(const std::string& path, const AssemblerOptions& options) {
-  UAVTRACK_ASSIGN_OR_RETURN(FrameAssembler assembler, FrameAssembler::Create(options));
-  std::vector<Scan> scans;
-  auto each = [&](absl::Span<const uint8_t> datagram) {
-    assembler.AddDatagram(datagram, &scans);
-    return absl::OkStatus();
-  };
-  if (IsPacketCapture(path)) {
-    UAVTRACK_RETURN_IF_ERROR(ReadCaptureUdpPayloads(path, each).status());
-  } else {
-    UAVTRACK_RETURN_IF_ERROR(ReadPacketFile(path, each));
-  }
-  assembler.Flush(&scans);
-  if (scans.empty()) return absl::InvalidArgumentError(absl::StrCat(path, ": no Mid-360 point frames in it"));
-  return scans;
-}
-
 absl::StatusOr<std::vector<Pose>> PosesOf(const std::string& path, const std::vector<Scan>& scans,
                                           const LogInputOptions& options) {
   if (options.fixed_pose.has_value() == !options.tum_poses.empty()) {
@@ -85,6 +67,28 @@ absl::StatusOr<std::vector<Pose>> PosesOf(const std::string& path, const std::ve
 }
 
 }  // namespace
+
+absl::StatusOr<std::optional<CaptureCounts>> ReadMid360Datagrams(
+    const std::string& path, const std::function<absl::Status(absl::Span<const uint8_t>)>& each) {
+  if (IsPacketCapture(path)) {
+    UAVTRACK_ASSIGN_OR_RETURN(const CaptureCounts counts, ReadCaptureUdpPayloads(path, each));
+    return std::optional<CaptureCounts>(counts);
+  }
+  UAVTRACK_RETURN_IF_ERROR(ReadPacketFile(path, each));
+  return std::optional<CaptureCounts>();
+}
+
+absl::StatusOr<AssembledRecording> AssembleMid360Recording(const std::string& path, const AssemblerOptions& options) {
+  UAVTRACK_ASSIGN_OR_RETURN(FrameAssembler assembler, FrameAssembler::Create(options));
+  AssembledRecording out;
+  UAVTRACK_ASSIGN_OR_RETURN(out.capture, ReadMid360Datagrams(path, [&](absl::Span<const uint8_t> datagram) {
+                              assembler.AddDatagram(datagram, &out.frames);
+                              return absl::OkStatus();
+                            }));
+  assembler.Flush(&out.frames);
+  out.counters = assembler.counters();
+  return out;
+}
 
 absl::StatusOr<LogInputOptions> LogInputOptionsFromFlags(const std::string& tum_poses,
                                                          const std::string& fixed_pose) {
@@ -115,9 +119,10 @@ bool IsMid360Recording(const std::string& path) {
 
 absl::StatusOr<std::unique_ptr<io::ScanLog>> OpenMid360Recording(const std::string& path,
                                                                  const LogInputOptions& options) {
-  UAVTRACK_ASSIGN_OR_RETURN(std::vector<Scan> scans, AssembleFrames(path, options.assembler));
-  UAVTRACK_ASSIGN_OR_RETURN(std::vector<Pose> poses, PosesOf(path, scans, options));
-  return std::unique_ptr<io::ScanLog>(new Mid360Recording(path, std::move(scans), std::move(poses)));
+  UAVTRACK_ASSIGN_OR_RETURN(AssembledRecording recording, AssembleMid360Recording(path, options.assembler));
+  if (recording.frames.empty()) return absl::InvalidArgumentError(absl::StrCat(path, ": no Mid-360 point frames in it"));
+  UAVTRACK_ASSIGN_OR_RETURN(std::vector<Pose> poses, PosesOf(path, recording.frames, options));
+  return std::unique_ptr<io::ScanLog>(new Mid360Recording(path, std::move(recording.frames), std::move(poses)));
 }
 
 absl::StatusOr<std::unique_ptr<io::ScanLog>> OpenScanLog(const std::string& path, const LogInputOptions& options) {

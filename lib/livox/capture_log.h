@@ -8,15 +8,19 @@
 #ifndef UAVTRACK_LIVOX_CAPTURE_LOG_H_
 #define UAVTRACK_LIVOX_CAPTURE_LOG_H_
 
+#include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "absl/status/statusor.h"
 #include "lib/core/pose.h"
 #include "lib/core/trajectory.h"
 #include "lib/io/scan_log.h"
 #include "lib/livox/frame_assembler.h"
+#include "lib/livox/pcap_file.h"
 
 namespace uavtrack::livox {
 
@@ -26,6 +30,22 @@ struct LogInputOptions {
   std::string tum_poses;  // a TUM file, interpolated at each frame's t_ns
   AssemblerOptions assembler;
 };
+
+// Calls `each` with every datagram of a Mid-360 recording, a capture's UDP
+// payloads or a packet file's records (told apart by content), in order;
+// stops early with the status `each` returns. The capture's counts for a
+// capture, nullopt for a packet file.
+absl::StatusOr<std::optional<CaptureCounts>> ReadMid360Datagrams(
+    const std::string& path, const std::function<absl::Status(absl::Span<const uint8_t>)>& each);
+
+// A recording's frames, cut as the bridge cuts them, with what the
+// assembler counted and, for a capture, the capture's counts.
+struct AssembledRecording {
+  std::vector<Scan> frames;
+  AssemblerCounters counters;
+  std::optional<CaptureCounts> capture;
+};
+absl::StatusOr<AssembledRecording> AssembleMid360Recording(const std::string& path, const AssemblerOptions& options);
 
 // From the tools' --poses and --fixed_pose texts ("x y z qx qy qz qw",
 // io::ParseTumPose); either may be empty. InvalidArgument naming the flag.

@@ -92,6 +92,11 @@ Packet UdpPayload(int link, const pcap_pkthdr& header, const uint8_t* frame, abs
 
 }  // namespace
 
+std::string FormatCaptureCounts(const CaptureCounts& c) {
+  return absl::StrCat("packets: ", c.packets, " captured, ", c.udp_datagrams, " UDP datagrams; skipped: ", c.skipped,
+                      " other, ", c.fragments, " IP fragments, ", c.truncated, " cut by the snapshot length");
+}
+
 bool IsPacketCapture(const std::string& path) {
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (f == nullptr) return false;

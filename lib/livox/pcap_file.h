@@ -36,6 +36,10 @@ struct CaptureCounts {
   int64_t truncated = 0;       // cut by the snapshot length
 };
 
+// "packets: 18 captured, 18 UDP datagrams; skipped: 0 other, 0 IP
+// fragments, 0 cut by the snapshot length".
+std::string FormatCaptureCounts(const CaptureCounts& counts);
+
 // Calls `each` with the payload of every IPv4 UDP datagram, in file order;
 // stops early with the status `each` returns. NotFound for a file that
 // cannot be opened; InvalidArgument for one that is no capture or has a

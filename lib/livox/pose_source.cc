@@ -33,19 +33,13 @@ class TrajectoryPoseSource : public PoseSource {
 };
 
 // x y z and the quaternion w first (the deprecated --pose, --pose_udp) or
-// last (TUM's order), already split.
+// last (TUM's order), already split: parsed as TUM's fields, w moved last.
+// Checked, not normalised (sent as given: core/pose.h).
 absl::StatusOr<Pose> PoseFromFields(const std::vector<absl::string_view>& f, size_t first, QuaternionOrder order) {
-  double v[7];
-  for (int k = 0; k < 7; ++k) {
-    if (!absl::SimpleAtod(f[first + k], &v[k])) {
-      return absl::InvalidArgumentError(absl::StrCat("pose: \"", f[first + k], "\" is not a number"));
-    }
-  }
-  Pose pose;
-  pose.position = Eigen::Vector3d(v[0], v[1], v[2]);
-  pose.orientation = order == QuaternionOrder::kWFirst ? Eigen::Quaterniond(v[3], v[4], v[5], v[6])
-                                                       : Eigen::Quaterniond(v[6], v[3], v[4], v[5]);
-  UAVTRACK_RETURN_IF_ERROR(CheckPose(pose));  // sent as given: core/pose.h
+  std::vector<absl::string_view> tum(f.begin() + first, f.begin() + first + 7);
+  if (order == QuaternionOrder::kWFirst) std::rotate(tum.begin() + 3, tum.begin() + 4, tum.end());
+  absl::StatusOr<Pose> pose = io::PoseFromTumFields(tum);
+  if (!pose.ok()) return absl::InvalidArgumentError(absl::StrCat("pose: ", pose.status().message()));
   return pose;
 }
 

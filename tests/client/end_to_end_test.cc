@@ -419,35 +419,36 @@ TEST(ClientsEndToEndTest, ClientsExplainBadUse) {
 // TUM's, w last; the old w-first --pose and --pose_udp still work for now,
 // with a warning.
 TEST(ClientsEndToEndTest, FixedPosesAreTumOrderAndTheOldFlagWarns) {
-  const std::string bridge = std::string(UAVTRACK_LIVOX_BRIDGE_BIN) + " --ticket /nonexistent/ticket";
-  const auto short_pose = testing_util::RunCommand(bridge + " --fixed_pose 1,2,3");
-  EXPECT_EQ(short_pose.exit_code, 1);
-  EXPECT_THAT(short_pose.output, HasSubstr("--fixed_pose: pose \"1,2,3\": expected 7 numbers \"x y z qx qy qz qw\""));
-  const auto not_unit = testing_util::RunCommand(bridge + " --fixed_pose '0 0 10 1 0 0 0.5'");
-  EXPECT_EQ(not_unit.exit_code, 1);
-  EXPECT_THAT(not_unit.output, HasSubstr("--fixed_pose"));
-  const auto both = testing_util::RunCommand(bridge + " --fixed_pose '0 0 10 0 0 0 1' --pose 0,0,10,1,0,0,0");
-  EXPECT_EQ(both.exit_code, 1);
-  EXPECT_THAT(both.output, HasSubstr("not both"));
-  // Parsed, warned about, then the missing ticket stops it.
-  const auto legacy = testing_util::RunCommand(bridge + " --pose 0,0,10,1,0,0,0");
-  EXPECT_EQ(legacy.exit_code, 1);
-  EXPECT_THAT(legacy.output, HasSubstr("warning: --pose is deprecated"));
-  EXPECT_THAT(legacy.output, HasSubstr("/nonexistent/ticket"));
-  const auto current = testing_util::RunCommand(bridge + " --fixed_pose '0 0 10 0 0 0 1'");
-  EXPECT_EQ(current.exit_code, 1);
-  EXPECT_THAT(current.output, ::testing::Not(HasSubstr("warning")));
-  EXPECT_THAT(current.output, HasSubstr("/nonexistent/ticket"));
-  // The live feed likewise: --pose_feed lines are w last, --pose_udp's w first.
-  const auto legacy_feed = testing_util::RunCommand(bridge + " --pose_udp 127.0.0.1:0");
-  EXPECT_EQ(legacy_feed.exit_code, 1);
-  EXPECT_THAT(legacy_feed.output, HasSubstr("warning: --pose_udp is deprecated"));
-  const auto feed = testing_util::RunCommand(bridge + " --pose_feed 127.0.0.1:0");
-  EXPECT_EQ(feed.exit_code, 1);
-  EXPECT_THAT(feed.output, HasSubstr("pose feed on UDP port"));
-  EXPECT_THAT(feed.output, ::testing::Not(HasSubstr("warning")));
-  const auto two_feeds = testing_util::RunCommand(bridge + " --pose_feed 127.0.0.1:0 --pose_udp 127.0.0.1:0");
-  EXPECT_THAT(two_feeds.output, HasSubstr("not both"));
+  // Each run stops with exit 1: at a bad flag, or at the missing ticket once
+  // the poses are parsed. `warning` is "" when there must be none.
+  struct Case {
+    std::string flags;
+    std::string says;
+    std::string warning;
+  };
+  const std::vector<Case> cases = {
+      {"--fixed_pose 1,2,3", "--fixed_pose: pose \"1,2,3\": expected 7 numbers \"x y z qx qy qz qw\"", ""},
+      {"--fixed_pose '0 0 10 1 0 0 0.5'", "--fixed_pose", ""},
+      {"--fixed_pose '0 0 10 0 0 0 1' --pose 0,0,10,1,0,0,0", "not both", ""},
+      {"--pose 0,0,10,1,0,0,0", "/nonexistent/ticket", "warning: --pose is deprecated"},
+      {"--fixed_pose '0 0 10 0 0 0 1'", "/nonexistent/ticket", ""},
+      // The live feed likewise: --pose_feed lines are w last, --pose_udp's w first.
+      {"--pose_udp 127.0.0.1:0", "/nonexistent/ticket", "warning: --pose_udp is deprecated"},
+      {"--pose_feed 127.0.0.1:0", "pose feed on UDP port", ""},
+      {"--pose_feed 127.0.0.1:0 --pose_udp 127.0.0.1:0", "not both", ""},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.flags);
+    const auto r = testing_util::RunCommand(std::string(UAVTRACK_LIVOX_BRIDGE_BIN) + " --ticket /nonexistent/ticket " +
+                                            c.flags);
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_THAT(r.output, HasSubstr(c.says));
+    if (c.warning.empty()) {
+      EXPECT_THAT(r.output, ::testing::Not(HasSubstr("warning")));
+    } else {
+      EXPECT_THAT(r.output, HasSubstr(c.warning));
+    }
+  }
 }
 
 }  // namespace
