@@ -73,6 +73,11 @@ find_package(gRPC REQUIRED CONFIG)
 # libpcap reads packet captures of the Mid-360's UDP stream (lib/livox).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(PCAP REQUIRED IMPORTED_TARGET libpcap)
+# MCAP chunks are zstd- or lz4-compressed (lib/mcap); a ROS 2 bag keeps its
+# messages in sqlite3 (lib/rosbag).
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
+pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
 # Only the PCL components the detector, its I/O and its reference tests use.
 find_package(PCL 1.12 REQUIRED COMPONENTS common filters io search kdtree segmentation)
 

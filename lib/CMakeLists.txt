@@ -190,3 +190,20 @@ uavtrack_library(uavtrack_livox
     livox/pose_source.cc
   DEPS uavtrack_core uavtrack_io Threads::Threads PkgConfig::PCAP absl::status absl::statusor absl::strings
        absl::str_format absl::span absl::synchronization absl::time)
+
+# --- lib/mcap: MCAP files (mcap.dev specification), read and written without an MCAP library ---
+uavtrack_library(uavtrack_mcap
+  SOURCES mcap/mcap_reader.cc mcap/mcap_writer.cc
+  DEPS uavtrack_core PkgConfig::ZSTD PkgConfig::LZ4 absl::status absl::statusor absl::strings absl::str_format
+       absl::span)
+
+# --- lib/rosmsg: ROS 1 and ROS 2 (CDR) messages decoded from their definitions ---
+uavtrack_library(uavtrack_rosmsg
+  SOURCES rosmsg/message_schema.cc rosmsg/builtin_definitions.cc rosmsg/decode.cc
+  DEPS uavtrack_core Eigen3::Eigen absl::status absl::statusor absl::strings absl::str_format absl::span)
+
+# --- lib/rosbag: ROS 1 bags, ROS 2 bags (sqlite3, MCAP) and MCAP files as scan logs ---
+uavtrack_library(uavtrack_rosbag
+  SOURCES rosbag/mcap_store.cc rosbag/ros1_store.cc rosbag/ros2_bag.cc rosbag/sqlite_store.cc rosbag/bag_log.cc
+  DEPS uavtrack_core uavtrack_io uavtrack_mcap uavtrack_rosmsg PkgConfig::SQLITE3 absl::status absl::statusor
+       absl::strings absl::str_format absl::span absl::synchronization)

@@ -220,6 +220,17 @@ uavtrack_test(livox_bridge_test
   DEPS uavtrack_livox_bridge uavtrack_service uavtrack_sim uavtrack_detect uavtrack_testing_server
        absl::synchronization absl::time)
 
+# --- tests/mcap, tests/rosmsg, tests/rosbag: recordings of ROS messages ---
+uavtrack_test(mcap_test
+  SOURCES mcap/mcap_reader_test.cc mcap/mcap_writer_test.cc
+  DEPS uavtrack_mcap)
+uavtrack_test(rosmsg_test
+  SOURCES rosmsg/message_schema_test.cc rosmsg/decode_test.cc
+  DEPS uavtrack_rosmsg)
+uavtrack_test(rosbag_test
+  SOURCES rosbag/mcap_store_test.cc rosbag/ros1_store_test.cc rosbag/ros2_bag_test.cc rosbag/bag_log_test.cc
+  DEPS uavtrack_rosbag uavtrack_io)
+
 # --- tests/code: the style guide's limits, checked on the source tree ---
 add_test(NAME function_length
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/code/function_length_test.sh ${PROJECT_SOURCE_DIR})
