@@ -15,7 +15,7 @@ function(uavtrack_library name)
 endfunction()
 
 uavtrack_library(uavtrack_core
-  SOURCES core/pose.cc core/trajectory.cc core/track_estimate.cc
+  SOURCES core/pose.cc core/trajectory.cc core/track_estimate.cc core/crc32.cc
   DEPS Eigen3::Eigen absl::status absl::statusor absl::strings absl::span)
 
 uavtrack_library(uavtrack_config

@@ -21,7 +21,7 @@ function(uavtrack_test name)
 endfunction()
 
 uavtrack_test(core_test
-  SOURCES core/pose_test.cc core/trajectory_test.cc
+  SOURCES core/pose_test.cc core/trajectory_test.cc core/crc32_test.cc
   DEPS uavtrack_core)
 
 uavtrack_test(config_test

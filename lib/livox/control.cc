@@ -6,6 +6,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "lib/core/crc32.h"
 #include "lib/livox/byte_order.h"
 #include "lib/livox/crc.h"
 

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
+#include "lib/core/crc32.h"
 #include "lib/livox/byte_order.h"
 #include "lib/livox/crc.h"
 

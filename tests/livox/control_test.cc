@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "gtest/gtest.h"
+#include "lib/core/crc32.h"
 #include "lib/livox/crc.h"
 
 namespace uavtrack::livox {

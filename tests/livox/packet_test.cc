@@ -6,6 +6,7 @@
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "lib/core/crc32.h"
 #include "lib/livox/crc.h"
 
 namespace uavtrack::livox {
