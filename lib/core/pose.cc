@@ -40,4 +40,11 @@ Pose InterpolatePose(const Pose& a, const Pose& b, double w) {
   return out;
 }
 
+Pose ComposePoses(const Pose& b_in_a, const Pose& c_in_b) {
+  Pose c_in_a;
+  c_in_a.position = b_in_a.ToGlobal(c_in_b.position);
+  c_in_a.orientation = b_in_a.orientation * c_in_b.orientation;
+  return c_in_a;
+}
+
 }  // namespace uavtrack

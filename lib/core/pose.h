@@ -39,6 +39,10 @@ absl::StatusOr<Pose> ValidatePose(const Pose& pose);
 // orientation.
 Pose InterpolatePose(const Pose& a, const Pose& b, double w);
 
+// Frame C in A from C in B and B in A: a transform chain (tf's parent ->
+// child links, a sensor's extrinsic on a vehicle's pose) read left to right.
+Pose ComposePoses(const Pose& b_in_a, const Pose& c_in_b);
+
 }  // namespace uavtrack
 
 #endif  // UAVTRACK_CORE_POSE_H_
