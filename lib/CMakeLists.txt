@@ -183,6 +183,7 @@ uavtrack_library(uavtrack_livox
     livox/packet.cc
     livox/packet_file.cc
     livox/pcap_file.cc
+    livox/lvx2_file.cc
     livox/capture_log.cc
     livox/frame_assembler.cc
     livox/control.cc

@@ -214,6 +214,7 @@ uavtrack_test(livox_test
     livox/pose_source_test.cc
     livox/packet_file_test.cc
     livox/pcap_file_test.cc
+    livox/lvx2_file_test.cc
   DEPS uavtrack_livox uavtrack_io)
 uavtrack_test(livox_bridge_test
   SOURCES client/livox_bridge_test.cc

@@ -69,10 +69,16 @@ absl::StatusOr<std::vector<Pose>> PosesOf(const std::string& path, const std::ve
 }  // namespace
 
 absl::StatusOr<std::optional<CaptureCounts>> ReadMid360Datagrams(
-    const std::string& path, const std::function<absl::Status(absl::Span<const uint8_t>)>& each) {
+    const std::string& path, const std::function<absl::Status(absl::Span<const uint8_t>)>& each,
+    std::optional<Lvx2Counts>* lvx2) {
   if (IsPacketCapture(path)) {
     UAVTRACK_ASSIGN_OR_RETURN(const CaptureCounts counts, ReadCaptureUdpPayloads(path, each));
     return std::optional<CaptureCounts>(counts);
+  }
+  if (IsLvx2File(path)) {
+    UAVTRACK_ASSIGN_OR_RETURN(const Lvx2Counts counts, ReadLvx2Datagrams(path, each));
+    if (lvx2 != nullptr) *lvx2 = counts;
+    return std::optional<CaptureCounts>();
   }
   UAVTRACK_RETURN_IF_ERROR(ReadPacketFile(path, each));
   return std::optional<CaptureCounts>();
@@ -84,7 +90,7 @@ absl::StatusOr<AssembledRecording> AssembleMid360Recording(const std::string& pa
   UAVTRACK_ASSIGN_OR_RETURN(out.capture, ReadMid360Datagrams(path, [&](absl::Span<const uint8_t> datagram) {
                               assembler.AddDatagram(datagram, &out.frames);
                               return absl::OkStatus();
-                            }));
+                            }, &out.lvx2));
   assembler.Flush(&out.frames);
   out.counters = assembler.counters();
   return out;
@@ -105,7 +111,7 @@ absl::StatusOr<LogInputOptions> LogInputOptionsFromFlags(const std::string& tum_
 bool IsMid360Recording(const std::string& path) {
   std::error_code error;
   if (!std::filesystem::is_regular_file(path, error)) return false;
-  if (IsPacketCapture(path)) return true;
+  if (IsPacketCapture(path) || IsLvx2File(path)) return true;
   // A packet file has no header: its first record's u32 length, then a
   // data packet whose first byte, the version, is 0 (docs/livox-mid360.md §2).
   std::FILE* f = std::fopen(path.c_str(), "rb");
