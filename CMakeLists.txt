@@ -78,6 +78,29 @@ pkg_check_modules(PCAP REQUIRED IMPORTED_TARGET libpcap)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
 pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
+# ROS 1 bags are read with Debian's librosbag-dev (lib/rosbag/ros1_store.cc).
+# Its rosbag_storage.pc requires a pluginlib.pc that Debian does not ship,
+# and rosbag/bag.h includes pluginlib (for bag encryption), whose headers
+# and those of its dependencies sit one directory down (/usr/include/NAME/
+# NAME/): all found by name here, into one target.
+pkg_check_modules(ROSCPP_SERIALIZATION REQUIRED IMPORTED_TARGET roscpp_serialization)
+pkg_check_modules(CONSOLE_BRIDGE REQUIRED IMPORTED_TARGET console_bridge)
+pkg_check_modules(TINYXML2 REQUIRED IMPORTED_TARGET tinyxml2)
+find_path(ROSBAG_STORAGE_INCLUDE_DIR rosbag/bag.h REQUIRED)
+add_library(uavtrack_rosbag_storage INTERFACE)
+target_include_directories(uavtrack_rosbag_storage SYSTEM INTERFACE ${ROSBAG_STORAGE_INCLUDE_DIR})
+foreach(header pluginlib/class_loader.hpp class_loader/class_loader.hpp rcpputils/shared_library.hpp
+               rcutils/logging_macros.h ament_index_cpp/get_resource.hpp)
+  get_filename_component(part ${header} DIRECTORY)
+  find_path(ROSBAG_${part}_INCLUDE_DIR ${header} PATH_SUFFIXES ${part} REQUIRED)
+  target_include_directories(uavtrack_rosbag_storage SYSTEM INTERFACE ${ROSBAG_${part}_INCLUDE_DIR})
+endforeach()
+foreach(lib rosbag_storage class_loader rcpputils rcutils ament_index_cpp)
+  find_library(ROSBAG_${lib}_LIBRARY ${lib} REQUIRED)
+  target_link_libraries(uavtrack_rosbag_storage INTERFACE ${ROSBAG_${lib}_LIBRARY})
+endforeach()
+target_link_libraries(uavtrack_rosbag_storage INTERFACE
+  PkgConfig::ROSCPP_SERIALIZATION PkgConfig::CONSOLE_BRIDGE PkgConfig::TINYXML2)
 # Only the PCL components the detector, its I/O and its reference tests use.
 find_package(PCL 1.12 REQUIRED COMPONENTS common filters io search kdtree segmentation)
 

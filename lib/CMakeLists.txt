@@ -206,5 +206,5 @@ uavtrack_library(uavtrack_rosmsg
 # --- lib/rosbag: ROS 1 bags, ROS 2 bags (sqlite3, MCAP) and MCAP files as scan logs ---
 uavtrack_library(uavtrack_rosbag
   SOURCES rosbag/mcap_store.cc rosbag/ros1_store.cc rosbag/ros2_bag.cc rosbag/sqlite_store.cc rosbag/bag_log.cc
-  DEPS uavtrack_core uavtrack_io uavtrack_mcap uavtrack_rosmsg PkgConfig::SQLITE3 absl::status absl::statusor
+  DEPS uavtrack_core uavtrack_io uavtrack_mcap uavtrack_rosmsg PkgConfig::SQLITE3 uavtrack_rosbag_storage absl::status absl::statusor
        absl::strings absl::str_format absl::span absl::synchronization)
