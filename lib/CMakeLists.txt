@@ -198,6 +198,12 @@ uavtrack_library(uavtrack_mcap
   DEPS uavtrack_core PkgConfig::ZSTD PkgConfig::LZ4 absl::status absl::statusor absl::strings absl::str_format
        absl::span)
 
+# --- lib/viz: runs as MCAP files of Foxglove's well-known schemas, for Foxglove Studio (no PCL: clients link it) ---
+uavtrack_library(uavtrack_viz
+  SOURCES viz/descriptor_set.cc viz/scene_messages.cc viz/run_recorder.cc
+  DEPS uavtrack_core uavtrack_mcap uavtrack_foxglove_proto protobuf::libprotobuf Eigen3::Eigen absl::status
+       absl::statusor absl::strings absl::str_format)
+
 # --- lib/rosmsg: ROS 1 and ROS 2 (CDR) messages decoded from their definitions ---
 uavtrack_library(uavtrack_rosmsg
   SOURCES rosmsg/message_schema.cc rosmsg/builtin_definitions.cc rosmsg/decode.cc

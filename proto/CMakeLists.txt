@@ -32,3 +32,21 @@ protobuf_generate(
   IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
   PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR}
 )
+
+# Foxglove's well-known schemas (foxglove/*.proto, written from
+# docs.foxglove.dev), the messages of the MCAP files lib/viz writes for
+# Foxglove Studio.
+add_library(uavtrack_foxglove_proto
+  foxglove/ArrowPrimitive.proto foxglove/Color.proto foxglove/CubePrimitive.proto foxglove/FrameTransform.proto
+  foxglove/KeyValuePair.proto foxglove/LinePrimitive.proto foxglove/PackedElementField.proto foxglove/Point3.proto
+  foxglove/PointCloud.proto foxglove/Pose.proto foxglove/Quaternion.proto foxglove/SceneEntity.proto
+  foxglove/SceneEntityDeletion.proto foxglove/SceneUpdate.proto foxglove/SpherePrimitive.proto
+  foxglove/TextPrimitive.proto foxglove/Vector3.proto)
+target_link_libraries(uavtrack_foxglove_proto PUBLIC protobuf::libprotobuf)
+target_include_directories(uavtrack_foxglove_proto PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
+protobuf_generate(
+  TARGET uavtrack_foxglove_proto
+  LANGUAGE cpp
+  IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
+  PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR}
+)
