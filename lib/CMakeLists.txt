@@ -194,9 +194,10 @@ uavtrack_library(uavtrack_livox
 
 # --- lib/mcap: MCAP files (mcap.dev specification), read and written without an MCAP library ---
 uavtrack_library(uavtrack_mcap
-  SOURCES mcap/mcap_reader.cc mcap/mcap_writer.cc
+  SOURCES mcap/mcap_reader.cc mcap/mcap_records.cc mcap/mcap_chunk.cc mcap/mcap_source.cc mcap/mcap_scan.cc
+          mcap/mcap_messages.cc mcap/mcap_writer.cc
   DEPS uavtrack_core PkgConfig::ZSTD PkgConfig::LZ4 absl::status absl::statusor absl::strings absl::str_format
-       absl::span)
+       absl::span absl::synchronization)
 
 # --- lib/viz: runs as MCAP files of Foxglove's well-known schemas, for Foxglove Studio (no PCL: clients link it) ---
 uavtrack_library(uavtrack_viz
