@@ -75,6 +75,9 @@ absl::Status InspectRecording(const std::string& path) {
   if (recording.capture) {
     Say("format: packet capture (pcap / pcapng) of Mid-360 UDP (docs/formats.md#packet-captures)");
     Say(livox::FormatCaptureCounts(*recording.capture));
+  } else if (recording.lvx2) {
+    Say("format: LVX2 recording (Livox Viewer 2), its first Mid-360 (docs/formats.md#lvx2-recordings)");
+    Say(livox::FormatLvx2Counts(*recording.lvx2));
   } else {
     Say("format: Livox packet file (docs/formats.md#livox-packet-file)");
   }

@@ -62,7 +62,7 @@ TEST(RecordingInputTest, ACaptureAndAPacketFileGiveTheToolsWhatTheirLogDirectory
   const std::string candidates = FileText(out + "/dir.csv");
   const std::string tracks = FileText(out + "/dir_tracks.csv");
   EXPECT_EQ(std::count(candidates.begin(), candidates.end(), '\n'), 4);  // the header and three clusters
-  for (const char* name : {"stream.pcap", "stream_vlan.pcapng", "stream.pkts"}) {
+  for (const char* name : {"stream.pcap", "stream_vlan.pcapng", "stream.pkts", "stream.lvx2"}) {
     SCOPED_TRACE(name);
     const std::string input = " --log " + kFixtures + name + " --fixed_pose '" + kPose + "'";
     const auto detect = RunCommand(std::string(UAVTRACK_DETECT_BIN) + input + detect_flags + out + "/rec.csv");
