@@ -207,7 +207,7 @@ uavtrack_library(uavtrack_viz
 
 # --- lib/rosmsg: ROS 1 and ROS 2 (CDR) messages decoded from their definitions ---
 uavtrack_library(uavtrack_rosmsg
-  SOURCES rosmsg/message_schema.cc rosmsg/builtin_definitions.cc rosmsg/decode.cc
+  SOURCES rosmsg/message_schema.cc rosmsg/builtin_definitions.cc rosmsg/message_reader.cc rosmsg/decode.cc
   DEPS uavtrack_core Eigen3::Eigen absl::status absl::statusor absl::strings absl::str_format absl::span)
 
 # --- lib/rosbag: ROS 1 bags, ROS 2 bags (sqlite3, MCAP) and MCAP files as scan logs ---
