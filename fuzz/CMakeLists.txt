@@ -11,7 +11,9 @@
 # CMakeLists.txt) each is also a libFuzzer binary <name>_fuzzer, with a 30 s
 # run as a test. fuzz/README.md has the details and the figures.
 
-set(UAVTRACK_FUZZ_TARGETS scan_decoder config_loader process_stream livox_packet)
+# (lvx2_file: lib/livox's LVX2 reader, a whole file from memory.)
+set(UAVTRACK_FUZZ_TARGETS scan_decoder config_loader process_stream livox_packet lvx2_file)
+set(uavtrack_fuzz_deps_lvx2_file uavtrack_livox)
 set(uavtrack_fuzz_deps_scan_decoder uavtrack_wire)
 set(uavtrack_fuzz_deps_config_loader uavtrack_config uavtrack_detect uavtrack_track)
 set(uavtrack_fuzz_deps_process_stream uavtrack_service uavtrack_wire uavtrack_service_proto)
