@@ -29,7 +29,7 @@ class ChunkWindow {
  public:
   ChunkWindow(const ByteSource& source, absl::string_view file) : source_(source), file_(file) {}
 
-  absl::StatusOr<absl::Span<const uint8_t>> Records(uint64_t chunk_offset) {
+  absl::StatusOr<absl::Span<const uint8_t>> Records(uint64_t chunk_offset, absl::string_view topic) {
     ++clock_;
     for (DecompressedChunk& c : kept_) {
       if (c.offset == chunk_offset) {
@@ -42,8 +42,8 @@ class ChunkWindow {
       return a.last_used < b.last_used;
     });
     slot.offset = 0;
-    UAVTRACK_ASSIGN_OR_RETURN(const ChunkAt chunk, ReadChunkHeader(source_, file_, chunk_offset));
-    UAVTRACK_RETURN_IF_ERROR(ReadChunkRecords(source_, file_, chunk, compressed_, slot.records));
+    UAVTRACK_ASSIGN_OR_RETURN(const ChunkAt chunk, ReadChunkHeader(source_, file_, chunk_offset, topic));
+    UAVTRACK_RETURN_IF_ERROR(ReadChunkRecords(source_, file_, chunk, compressed_, slot.records, topic));
     slot.offset = chunk_offset;
     slot.last_used = clock_;
     return absl::MakeConstSpan(slot.records);
@@ -94,13 +94,12 @@ absl::Status McapReader::ForEachMessage(absl::Span<const uint16_t> channel_ids, 
       if (!read.ok()) return absl::Status(read.code(), absl::StrCat(read.message(), " (topic ", TopicOf(e.channel_id), ")"));
       m = {h.channel_id, h.sequence, h.log_time, h.publish_time, unchunked, e.location};
     } else {
-      absl::StatusOr<absl::Span<const uint8_t>> records = window.Records(e.location.chunk_offset);
-      absl::StatusOr<MessageView> in = records.ok() ? MessageIn(*records, e.location.record_offset) : records.status();
+      absl::StatusOr<absl::Span<const uint8_t>> records = window.Records(e.location.chunk_offset, TopicOf(e.channel_id));
+      if (!records.ok()) return records.status();
+      absl::StatusOr<MessageView> in = MessageIn(*records, e.location.record_offset);
       if (!in.ok()) {
-        return records.ok() ? RecordError(name_, static_cast<uint8_t>(Opcode::kChunk), e.location.chunk_offset,
-                                          in.status(), TopicOf(e.channel_id))
-                            : absl::Status(in.status().code(), absl::StrCat(in.status().message(), " (topic ",
-                                                                            TopicOf(e.channel_id), ")"));
+        return RecordError(name_, static_cast<uint8_t>(Opcode::kChunk), e.location.chunk_offset, in.status(),
+                           TopicOf(e.channel_id));
       }
       m = *in;
       m.location = e.location;

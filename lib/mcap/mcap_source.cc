@@ -117,11 +117,13 @@ absl::StatusOr<RecordPrefix> RecordPrefixIn(absl::Span<const uint8_t> records, u
   return p;
 }
 
-absl::StatusOr<ChunkAt> ReadChunkHeader(const ByteSource& source, absl::string_view file, uint64_t chunk_offset) {
+absl::StatusOr<ChunkAt> ReadChunkHeader(const ByteSource& source, absl::string_view file, uint64_t chunk_offset,
+                                        absl::string_view topic) {
   constexpr uint8_t kChunk = static_cast<uint8_t>(Opcode::kChunk);
   UAVTRACK_ASSIGN_OR_RETURN(const RecordPrefix p, ReadRecordPrefix(source, file, chunk_offset, source.size()));
   if (p.opcode != kChunk) {
-    return RecordError(file, p.opcode, chunk_offset, absl::InvalidArgumentError("expected a Chunk record here"));
+    return RecordError(file, p.opcode, chunk_offset, absl::InvalidArgumentError("expected a Chunk record here"),
+                       topic);
   }
   // The compression name's length sits at byte 28 of the content.
   std::vector<uint8_t> prefix(static_cast<size_t>(std::min<uint64_t>(p.length, kChunkFixedHeaderSize)));
@@ -132,7 +134,7 @@ absl::StatusOr<ChunkAt> ReadChunkHeader(const ByteSource& source, absl::string_v
     UAVTRACK_RETURN_IF_ERROR(source.ReadAt(p.content_offset, prefix.size(), prefix.data()));
   }
   absl::StatusOr<ChunkHeader> header = ParseChunkHeader(prefix, p.length);
-  if (!header.ok()) return RecordError(file, kChunk, chunk_offset, header.status());
+  if (!header.ok()) return RecordError(file, kChunk, chunk_offset, header.status(), topic);
   ChunkAt chunk{chunk_offset, *std::move(header), 0};
   chunk.records_offset = p.content_offset + chunk.header.records_start;
   return chunk;
@@ -141,39 +143,41 @@ absl::StatusOr<ChunkAt> ReadChunkHeader(const ByteSource& source, absl::string_v
 namespace {
 
 absl::Status CheckChunkCrc(absl::string_view file, uint64_t chunk_offset, const ChunkHeader& header,
-                           absl::Span<const uint8_t> records) {
+                           absl::Span<const uint8_t> records, absl::string_view topic) {
   if (header.uncompressed_crc == 0) return absl::OkStatus();  // MCAP spec, Chunk: 0 means not computed
   const uint32_t crc = Crc32(records);
   if (crc == header.uncompressed_crc) return absl::OkStatus();
   return RecordError(file, static_cast<uint8_t>(Opcode::kChunk), chunk_offset,
                      absl::DataLossError(absl::StrFormat(
                          "the CRC-32 of the uncompressed records is 0x%08X, uncompressed_crc says 0x%08X", crc,
-                         header.uncompressed_crc)));
+                         header.uncompressed_crc)),
+                     topic);
 }
 
 }  // namespace
 
 absl::Status InflateChunk(absl::string_view file, uint64_t chunk_offset, const ChunkHeader& header,
-                          absl::Span<const uint8_t> stored, std::vector<uint8_t>& records) {
+                          absl::Span<const uint8_t> stored, std::vector<uint8_t>& records, absl::string_view topic) {
   absl::Status inflated = DecompressChunk(header.compression, stored, header.uncompressed_size, records);
-  if (!inflated.ok()) return RecordError(file, static_cast<uint8_t>(Opcode::kChunk), chunk_offset, inflated);
-  return CheckChunkCrc(file, chunk_offset, header, records);
+  if (!inflated.ok()) return RecordError(file, static_cast<uint8_t>(Opcode::kChunk), chunk_offset, inflated, topic);
+  return CheckChunkCrc(file, chunk_offset, header, records, topic);
 }
 
 absl::Status ReadChunkRecords(const ByteSource& source, absl::string_view file, const ChunkAt& chunk,
-                              std::vector<uint8_t>& compressed, std::vector<uint8_t>& records) {
+                              std::vector<uint8_t>& compressed, std::vector<uint8_t>& records,
+                              absl::string_view topic) {
   const ChunkHeader& h = chunk.header;
   // Sizes first, so that a hostile uncompressed_size allocates nothing.
   absl::Status sizes = CheckChunkSizes(h.compression, h.records_size, h.uncompressed_size);
-  if (!sizes.ok()) return RecordError(file, static_cast<uint8_t>(Opcode::kChunk), chunk.offset, sizes);
+  if (!sizes.ok()) return RecordError(file, static_cast<uint8_t>(Opcode::kChunk), chunk.offset, sizes, topic);
   if (h.compression.empty()) {
     records.resize(static_cast<size_t>(h.records_size));
     UAVTRACK_RETURN_IF_ERROR(source.ReadAt(chunk.records_offset, records.size(), records.data()));
-    return CheckChunkCrc(file, chunk.offset, h, records);
+    return CheckChunkCrc(file, chunk.offset, h, records, topic);
   }
   compressed.resize(static_cast<size_t>(h.records_size));
   UAVTRACK_RETURN_IF_ERROR(source.ReadAt(chunk.records_offset, compressed.size(), compressed.data()));
-  return InflateChunk(file, chunk.offset, h, compressed, records);
+  return InflateChunk(file, chunk.offset, h, compressed, records, topic);
 }
 
 absl::StatusOr<MessageView> MessageIn(absl::Span<const uint8_t> records, uint64_t offset) {

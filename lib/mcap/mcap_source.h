@@ -66,17 +66,21 @@ struct ChunkAt {
   ChunkHeader header;
   uint64_t records_offset = 0;  // file offset of the (compressed) records
 };
-absl::StatusOr<ChunkAt> ReadChunkHeader(const ByteSource& source, absl::string_view file, uint64_t chunk_offset);
+// `topic`, when known, goes into the errors.
+absl::StatusOr<ChunkAt> ReadChunkHeader(const ByteSource& source, absl::string_view file, uint64_t chunk_offset,
+                                        absl::string_view topic = {});
 
 // A chunk's stored (compressed) records decompressed into `records` and
 // checked against uncompressed_crc when it is non-zero.
 absl::Status InflateChunk(absl::string_view file, uint64_t chunk_offset, const ChunkHeader& header,
-                          absl::Span<const uint8_t> stored, std::vector<uint8_t>& records);
+                          absl::Span<const uint8_t> stored, std::vector<uint8_t>& records,
+                          absl::string_view topic = {});
 
 // The same, reading the stored records from the file; `compressed` is
 // scratch space.
 absl::Status ReadChunkRecords(const ByteSource& source, absl::string_view file, const ChunkAt& chunk,
-                              std::vector<uint8_t>& compressed, std::vector<uint8_t>& records);
+                              std::vector<uint8_t>& compressed, std::vector<uint8_t>& records,
+                              absl::string_view topic = {});
 
 // The Message record at `offset` in uncompressed chunk records; the view's
 // data points into `records`. Errors without the file (the caller adds it).
