@@ -165,6 +165,11 @@ TEST(Lvx2FileTest, TheFirstMid360IsReadByDefaultAndOthersByTheirLidarId) {
     absl::StatusOr<DecodedPacket> base = DecodePacket(single[i]);
     ASSERT_THAT(moved, IsOk());
     ASSERT_THAT(base, IsOk());
+    EXPECT_EQ(moved->header.time_type, 1);
+    EXPECT_EQ(moved->header.frame_cnt, 7 + i);
+    EXPECT_EQ(moved->header.udp_cnt, base->header.udp_cnt);
+    EXPECT_EQ(moved->header.timestamp_ns, base->header.timestamp_ns);
+    EXPECT_TRUE(moved->crc_ok);
     ASSERT_EQ(moved->points.size(), base->points.size());
     for (size_t k = 0; k < base->points.size(); ++k) {
       EXPECT_NEAR(moved->points[k].x, base->points[k].x + 1.0f, 1e-4) << i << " " << k;
