@@ -47,7 +47,8 @@ class MessageWalker {
   absl::Status Align(uint32_t alignment, const WalkPath* path);
   absl::Status Skip(uint64_t bytes, const WalkPath* path, absl::string_view what);
   absl::StatusOr<uint32_t> ReadCount(const WalkPath* path, absl::string_view what);
-  absl::Status Error(const WalkPath* path, absl::string_view what) const;
+  absl::Status Error(const WalkPath* path, absl::string_view what) const { return ErrorAt(path, what, pos_); }
+  absl::Status ErrorAt(const WalkPath* path, absl::string_view what, size_t at) const;
   size_t remaining() const { return bytes_.body.size() - pos_; }
 
   const MessageSchema& schema_;
@@ -56,9 +57,10 @@ class MessageWalker {
   size_t pos_ = 0;
 };
 
-absl::Status MessageWalker::Error(const WalkPath* path, absl::string_view what) const {
+// `at` is where the value in question starts (after its count or length).
+absl::Status MessageWalker::ErrorAt(const WalkPath* path, absl::string_view what, size_t at) const {
   return absl::InvalidArgumentError(absl::StrCat(schema_.root().type, ": field ", PathText(path), ": ", what,
-                                                 " at byte ", pos_ + bytes_.header_size, " of ",
+                                                 " at byte ", at + bytes_.header_size, " of ",
                                                  bytes_.body.size() + bytes_.header_size));
 }
 
@@ -189,7 +191,7 @@ absl::Status MessageWalker::WalkField(const FieldSchema& field, const WalkPath* 
   if (field.array == ArrayKind::kSequence) {
     UAVTRACK_ASSIGN_OR_RETURN(count, ReadCount(path, "sequence count"));
     if (field.sequence_bound != 0 && count > field.sequence_bound) {
-      return Error(path, absl::StrCat(count, " elements over the bound ", field.sequence_bound));
+      return ErrorAt(path, absl::StrCat("a count of ", count, " over the bound ", field.sequence_bound), pos_ - 4);
     }
   }
   return WalkArray(field, count, path, out);
