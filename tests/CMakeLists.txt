@@ -225,6 +225,10 @@ uavtrack_test(livox_bridge_test
 uavtrack_test(mcap_test
   SOURCES mcap/mcap_reader_test.cc mcap/mcap_writer_test.cc
   DEPS uavtrack_mcap)
+# --- tests/viz: runs as MCAP for Foxglove Studio, read back by tests/mcap/mcap_test_parser.h ---
+uavtrack_test(viz_test
+  SOURCES viz/scene_messages_test.cc viz/run_recorder_test.cc
+  DEPS uavtrack_viz)
 uavtrack_test(rosmsg_test
   SOURCES rosmsg/message_schema_test.cc rosmsg/decode_test.cc
   DEPS uavtrack_rosmsg)

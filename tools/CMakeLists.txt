@@ -32,7 +32,7 @@ uavtrack_tool(uavtrack_mot
 
 uavtrack_tool(uavtrack_track
   SOURCES uavtrack_track.cc
-  DEPS uavtrack_track uavtrack_eval uavtrack_io uavtrack_tool_log_input uavtrack_detect uavtrack_config)
+  DEPS uavtrack_track uavtrack_eval uavtrack_io uavtrack_tool_log_input uavtrack_detect uavtrack_config uavtrack_viz)
 
 uavtrack_tool(uavtrack_experiment
   SOURCES uavtrack_experiment.cc

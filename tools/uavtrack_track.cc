@@ -1,6 +1,8 @@
 // uavtrack_track: runs the detector and the multi-UAV tracker over a
 // recorded log (or the tracker over a detections CSV of that log), writes
-// the tracks CSV and, when the log has ground truth, prints the MOT metrics.
+// the tracks CSV and, when the log has ground truth, prints the MOT metrics;
+// --mcap records the run (points, detections, tracks, poses) for Foxglove
+// Studio.
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -18,6 +20,7 @@
 #include "lib/eval/tracker_replay.h"
 #include "lib/io/detection_file.h"
 #include "lib/io/track_file.h"
+#include "lib/viz/run_recorder.h"
 #include "tools/log_input_flags.h"
 #include "lib/config/tracker_config.h"
 
@@ -31,6 +34,10 @@ ABSL_FLAG(std::string, tracker_config, "", "Tracker config file (protobuf text o
 ABSL_FLAG(std::string, association, "",
           "hungarian, jpda, jipda or jipda_star: overrides the tracker config's association method. Empty: keep it.");
 ABSL_FLAG(std::string, out, "", "Write every step's tracks (all statuses) to this CSV. Empty: do not write.");
+ABSL_FLAG(std::string, mcap, "",
+          "Write the run as an MCAP file for Foxglove Studio: each scan's points, detections, tracks "
+          "(3-sigma ellipsoids, status, velocity) and ego pose (/uavtrack/points, /uavtrack/detections, "
+          "/uavtrack/tracks, /tf). Empty: do not write.");
 ABSL_FLAG(double, threshold_m, 2.0, "MOT metrics: a track within this distance (m) of a target matches it.");
 ABSL_FLAG(bool, show_config, false, "Print the resolved tracker configuration in protobuf text format.");
 
@@ -39,7 +46,7 @@ namespace {
 
 constexpr char kUsage[] =
     "uavtrack_track --log DIR [--preset SM | --detector_config FILE | --detections FILE]\n"
-    "               [--tracker_config FILE] [--association NAME] [--out tracks.csv]\n\n"
+    "               [--tracker_config FILE] [--association NAME] [--out tracks.csv] [--mcap run.mcap]\n\n"
     "Tracks small UAVs through a recorded Mid-360 log: the detector, then the IMM tracker\n"
     "with Hungarian, JPDA, JIPDA or JIPDA* association and tentative/confirmed/dormant tracks. Prints\n"
     "the tracker's counters and, when the log has ground_truth.csv, the CLEAR MOT metrics of the\n"
@@ -81,6 +88,33 @@ absl::StatusOr<std::vector<Detection>> DetectionsFromFlags(const io::ScanLog& lo
   return std::move(replays[0].detections);
 }
 
+// Each scan as a frame: its points, pose, detections and the tracks after
+// its step (`detections` and `tracks` are in scan order).
+absl::Status WriteMcap(const io::ScanLog& log, const std::vector<Detection>& detections,
+                       const std::vector<TrackEstimate>& tracks, const std::string& path) {
+  UAVTRACK_ASSIGN_OR_RETURN(std::unique_ptr<viz::RunRecorder> recorder, viz::RunRecorder::Open(path));
+  size_t next_detection = 0;
+  size_t next_track = 0;
+  for (size_t i = 0; i < log.size(); ++i) {
+    UAVTRACK_ASSIGN_OR_RETURN(const Scan scan, log.ReadScan(i));
+    UAVTRACK_RETURN_IF_ERROR(recorder->WriteScan(scan));
+    PerceptionFrame frame;
+    frame.t_ns = scan.t_ns;
+    frame.sensor_pose = log.PoseAt(i);
+    for (; next_detection < detections.size() && detections[next_detection].t_ns == frame.t_ns; ++next_detection) {
+      frame.detections.push_back(detections[next_detection]);
+    }
+    for (; next_track < tracks.size() && tracks[next_track].t_ns == frame.t_ns; ++next_track) {
+      frame.tracks.push_back(tracks[next_track]);
+    }
+    UAVTRACK_RETURN_IF_ERROR(recorder->WriteFrame(frame));
+  }
+  UAVTRACK_RETURN_IF_ERROR(recorder->Close());
+  std::printf("MCAP written to %s: %zu scans, %llu messages\n", path.c_str(), log.size(),
+              static_cast<unsigned long long>(recorder->counts().messages));
+  return absl::OkStatus();
+}
+
 absl::Status Run() {
   if (absl::GetFlag(FLAGS_log).empty()) return absl::InvalidArgumentError("--log is required (see --help)");
   const double threshold = absl::GetFlag(FLAGS_threshold_m);
@@ -115,6 +149,9 @@ absl::Status Run() {
   if (!absl::GetFlag(FLAGS_out).empty()) {
     UAVTRACK_RETURN_IF_ERROR(io::WriteTrackFile(absl::GetFlag(FLAGS_out), replay.tracks));
     std::printf("tracks written to %s\n", absl::GetFlag(FLAGS_out).c_str());
+  }
+  if (!absl::GetFlag(FLAGS_mcap).empty()) {
+    UAVTRACK_RETURN_IF_ERROR(WriteMcap(log, detections, replay.tracks, absl::GetFlag(FLAGS_mcap)));
   }
   if (log.has_ground_truth()) {
     eval::MotOptions options;

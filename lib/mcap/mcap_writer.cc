@@ -173,7 +173,9 @@ absl::Status McapWriter::WriteMessage(uint16_t channel_id, uint64_t log_time_ns,
   ++counts_.messages;
   summary_->message_start = std::min(summary_->message_start, log_time_ns);
   summary_->message_end = std::max(summary_->message_end, log_time_ns);
-  if (chunk_->records.size() >= options_.chunk_size) return WriteChunk();
+  const bool spans_enough =
+      options_.chunk_span_ns > 0 && chunk_->end_time - chunk_->start_time >= options_.chunk_span_ns;
+  if (chunk_->records.size() >= options_.chunk_size || spans_enough) return WriteChunk();
   return absl::OkStatus();
 }
 

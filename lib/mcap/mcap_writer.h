@@ -35,6 +35,10 @@ struct WriterOptions {
   // A chunk is closed once its uncompressed records reach this many bytes
   // (one message larger than this is a chunk by itself).
   uint64_t chunk_size = 1 << 20;
+  // Also closed once its messages span this much log time (0: no limit):
+  // a slow stream (a ground station's tracks) then reaches the disk at
+  // least this often, which bounds what a crash loses.
+  uint64_t chunk_span_ns = 0;
   ChunkCompression compression = ChunkCompression::kNone;
 };
 

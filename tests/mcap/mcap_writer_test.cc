@@ -8,6 +8,7 @@
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "lib/mcap/mcap_reader.h"
 #include "tests/mcap/mcap_test_parser.h"
 #include "tests/testing/status_matchers.h"
 #include "tests/testing/temp_dir.h"
@@ -150,6 +151,24 @@ TEST(McapWriterTest, ChunkTimesAndIndexesHoldMessagesOutOfTimeOrder) {
   EXPECT_EQ(parsed->chunks[0].end_time, 50u);
 }
 
+TEST(McapWriterTest, AChunkClosesOnceItsMessagesSpanTheLimit) {
+  const std::string path = testing_util::MakeTempDir() + "/span.mcap";
+  WriterOptions options;
+  options.chunk_span_ns = 100;
+  auto writer = McapWriter::Open(path, options);
+  ASSERT_THAT(writer, IsOk());
+  const uint16_t channel = *(*writer)->AddChannel(0, "/t", "");
+  // 0 50 100 | 150 200 250 | 300: closed at 100 and at 250.
+  for (uint64_t t = 0; t <= 300; t += 50) ASSERT_THAT((*writer)->WriteMessage(channel, t, t, "x"), IsOk());
+  EXPECT_EQ((*writer)->counts().chunks, 2u);
+  ASSERT_THAT((*writer)->Close(), IsOk());
+  const absl::StatusOr<mcap_test::ParsedMcap> parsed = mcap_test::ParseMcap(WriterTestBytes(path));
+  ASSERT_THAT(parsed, IsOk());
+  ASSERT_EQ(parsed->chunks.size(), 3u);
+  EXPECT_EQ(parsed->chunks[1].start_time, 150u);
+  EXPECT_EQ(parsed->chunks[1].end_time, 250u);
+}
+
 TEST(McapWriterTest, AFileWithoutMessagesIsComplete) {
   const std::string path = testing_util::MakeTempDir() + "/empty.mcap";
   auto writer = McapWriter::Open(path);
@@ -187,6 +206,58 @@ TEST(McapWriterTest, AnUnclosedFileHoldsEveryFinishedChunk) {
       mcap_test::ParseMcap(on_disk.substr(0, parsed->chunks.back().offset + 20), nullptr, true);
   ASSERT_THAT(cut, IsOk());
   EXPECT_EQ(cut->chunks.size(), finished - 1);
+}
+
+// The project's own reader (mcap_reader.h) opens what the writer wrote from
+// its summary, without damage, with every schema, channel and message.
+TEST(McapWriterTest, OurReaderReadsTheFileFromItsSummary) {
+  for (const ChunkCompression compression : {ChunkCompression::kNone, ChunkCompression::kZstd}) {
+    const std::string path = testing_util::MakeTempDir() + "/back.mcap";
+    WriterOptions options;
+    options.chunk_size = 150;
+    options.compression = compression;
+    auto writer = McapWriter::Open(path, options);
+    ASSERT_THAT(writer, IsOk());
+    WriteWriterTestRun(**writer, 24);
+    ASSERT_THAT((*writer)->Close(), IsOk());
+    const absl::StatusOr<std::unique_ptr<McapReader>> reader = McapReader::Open(path);
+    ASSERT_THAT(reader, IsOk());
+    EXPECT_THAT((*reader)->damage(), IsOk());
+    EXPECT_TRUE((*reader)->indexed_from_summary());
+    ASSERT_EQ((*reader)->schemas().size(), 2u);
+    EXPECT_EQ((*reader)->schemas()[1].name, "test.B");
+    ASSERT_EQ((*reader)->channels().size(), 3u);
+    EXPECT_EQ((*reader)->channels()[0].metadata.at("k"), "v");
+    EXPECT_EQ((*reader)->StatsOf(1).message_count, 8u);
+    EXPECT_EQ((*reader)->StatsOf(3).last_log_time, 1000u + 10 * 23);
+    std::vector<std::string> payloads;
+    ASSERT_THAT((*reader)->ForEachMessage({1, 2, 3}, [&](const MessageView& m) {
+      payloads.emplace_back(m.data.begin(), m.data.end());
+      return absl::OkStatus();
+    }), IsOk());
+    ASSERT_EQ(payloads.size(), 24u);
+    for (int i = 0; i < 24; ++i) EXPECT_EQ(payloads[i], "payload-" + std::to_string(i));
+  }
+}
+
+// A writer that died: our reader opens the file, says it is damaged, and
+// gives the messages of every finished chunk.
+TEST(McapWriterTest, OurReaderReadsAnUnclosedFileUpToItsLastChunk) {
+  const std::string path = testing_util::MakeTempDir() + "/open.mcap";
+  WriterOptions options;
+  options.chunk_size = 100;
+  auto writer = McapWriter::Open(path, options);
+  ASSERT_THAT(writer, IsOk());
+  WriteWriterTestRun(**writer, 20);
+  const absl::StatusOr<mcap_test::ParsedMcap> parsed = mcap_test::ParseMcap(WriterTestBytes(path), nullptr, true);
+  ASSERT_THAT(parsed, IsOk());
+  const absl::StatusOr<std::unique_ptr<McapReader>> reader = McapReader::Open(path);
+  ASSERT_THAT(reader, IsOk());
+  EXPECT_FALSE((*reader)->damage().ok());
+  uint64_t read = 0;
+  for (uint16_t channel = 1; channel <= 3; ++channel) read += (*reader)->StatsOf(channel).message_count;
+  EXPECT_EQ(read, parsed->messages.size());
+  EXPECT_GT(read, 0u);
 }
 
 TEST(McapWriterTest, RefusesUnknownIdsWritesAfterCloseAndUnwritablePaths) {
