@@ -40,7 +40,7 @@ constexpr size_t kMaxPointBytes = std::numeric_limits<uint16_t>::max() - kHeader
 using Lvx2Each = std::function<absl::Status(absl::Span<const uint8_t>)>;
 
 // The file's bytes, in memory or read from disk piece by piece (a recording
-// runs to gigabytes; a frame is about 150 kB).
+// runs to gigabytes): one header or one package's points at a time.
 class Lvx2Source {
  public:
   virtual ~Lvx2Source() = default;
@@ -153,9 +153,11 @@ std::vector<uint8_t> Lvx2PackageDatagram(const uint8_t* package, absl::Span<cons
   return d;
 }
 
-// One package at byte `offset`: skipped and counted, or rebuilt and handed on.
-absl::Status TakeLvx2Package(const uint8_t* package, absl::Span<const uint8_t> points, uint64_t offset,
-                             const std::string& name, const Lvx2Each& each, Lvx2Counts* counts) {
+// One package at byte `offset`, its header already read: skipped and
+// counted, or its points read, checked and handed on as a datagram. Points
+// of a skipped package are never read.
+absl::Status TakeLvx2Package(Lvx2Source& source, const uint8_t* package, uint64_t offset, const std::string& name,
+                             const Lvx2Each& each, Lvx2Counts* counts) {
   ++counts->packages;
   if (LoadU32(package + kPkgLidarId) != counts->lidar_id) {
     ++counts->other_devices;
@@ -172,37 +174,41 @@ absl::Status TakeLvx2Package(const uint8_t* package, absl::Span<const uint8_t> p
     return absl::OkStatus();
   }
   const size_t record = RecordSize(data_type);
-  if (points.size() % record != 0) {
-    return absl::DataLossError(absl::StrCat(name, ": package at byte ", offset, ": ", points.size(),
+  const uint32_t length = LoadU32(package + kPkgLength);
+  if (length % record != 0) {
+    return absl::DataLossError(absl::StrCat(name, ": package at byte ", offset, ": ", length,
                                             " bytes of points are not a whole number of ", record, "-byte points"));
   }
-  if (points.size() > kMaxPointBytes) {
-    return absl::DataLossError(absl::StrCat(name, ": package at byte ", offset, ": ", points.size() / record,
+  if (length > kMaxPointBytes) {
+    return absl::DataLossError(absl::StrCat(name, ": package at byte ", offset, ": ", length / record,
                                             " points, more than one Mid-360 datagram holds"));
   }
+  absl::StatusOr<absl::Span<const uint8_t>> points = source.At(offset + kPackageHeaderSize, length);
+  if (!points.ok()) return points.status();
   ++counts->datagrams;
-  return each(Lvx2PackageDatagram(package, points, record));
+  return each(Lvx2PackageDatagram(package, *points, record));
 }
 
-// The packages of the frame whose body, after its header, lies at `offset`.
-absl::Status ReadLvx2Packages(absl::Span<const uint8_t> body, uint64_t offset, const std::string& name,
+// The packages between `begin` (just after a frame header) and `end` (the
+// next frame), read one at a time: a frame's size is whatever its header
+// says, so it is never read whole.
+absl::Status ReadLvx2Packages(Lvx2Source& source, uint64_t begin, uint64_t end, const std::string& name,
                               const Lvx2Each& each, Lvx2Counts* counts) {
-  const uint64_t end = offset + body.size();
-  size_t at = 0;
-  while (at < body.size()) {
-    const uint64_t here = offset + at;
-    if (body.size() - at < kPackageHeaderSize) {
-      return absl::DataLossError(absl::StrCat(name, ": package header at byte ", here,
+  for (uint64_t at = begin; at < end;) {
+    if (end - at < kPackageHeaderSize) {
+      return absl::DataLossError(absl::StrCat(name, ": package header at byte ", at,
                                               " cut short by its frame's end at byte ", end));
     }
-    const uint8_t* package = body.data() + at;
+    absl::StatusOr<absl::Span<const uint8_t>> read = source.At(at, kPackageHeaderSize);
+    if (!read.ok()) return read.status();
+    uint8_t package[kPackageHeaderSize];  // a copy: the next read reuses the source's buffer
+    std::memcpy(package, read->data(), kPackageHeaderSize);
     const uint32_t length = LoadU32(package + kPkgLength);
-    if (length > body.size() - at - kPackageHeaderSize) {
-      return absl::DataLossError(absl::StrCat(name, ": package at byte ", here, ": ", length,
+    if (length > end - at - kPackageHeaderSize) {
+      return absl::DataLossError(absl::StrCat(name, ": package at byte ", at, ": ", length,
                                               " bytes of points run past its frame's end at byte ", end));
     }
-    const absl::Span<const uint8_t> points = body.subspan(at + kPackageHeaderSize, length);
-    if (absl::Status s = TakeLvx2Package(package, points, here, name, each, counts); !s.ok()) return s;
+    if (absl::Status s = TakeLvx2Package(source, package, at, name, each, counts); !s.ok()) return s;
     at += kPackageHeaderSize + length;
   }
   return absl::OkStatus();
@@ -228,11 +234,8 @@ absl::Status ReadLvx2Frame(Lvx2Source& source, uint64_t offset, const std::strin
                                             static_cast<int64_t>(*next), " is outside the frame's end and the file's (",
                                             offset + kFrameHeaderSize, " .. ", size, ")"));
   }
-  absl::StatusOr<absl::Span<const uint8_t>> body =
-      source.At(offset + kFrameHeaderSize, static_cast<size_t>(*next - offset - kFrameHeaderSize));
-  if (!body.ok()) return body.status();
   ++counts->frames;
-  return ReadLvx2Packages(*body, offset + kFrameHeaderSize, name, each, counts);
+  return ReadLvx2Packages(source, offset + kFrameHeaderSize, *next, name, each, counts);
 }
 
 absl::StatusOr<Lvx2Counts> ReadLvx2Source(Lvx2Source& source, const std::string& name, const Lvx2Each& each,
