@@ -59,7 +59,8 @@ target_compile_definitions(eval_test PRIVATE UAVTRACK_MOCAP_DIR="${PROJECT_SOURC
 uavtrack_test(tools_test
   SOURCES tools/tools_test.cc tools/mot_tool_test.cc tools/track_tool_test.cc tools/experiment_tool_test.cc
           tools/recording_input_test.cc tools/lvx2_inspect_test.cc
-  DEPS uavtrack_io uavtrack_livox)
+          tools/mcap_output_test.cc
+  DEPS uavtrack_io uavtrack_livox uavtrack_viz)
 add_dependencies(tools_test tool_uavtrack_detect tool_uavtrack_simulate tool_uavtrack_mot
                  tool_uavtrack_track tool_uavtrack_experiment tool_uavtrack_inspect)
 target_compile_definitions(tools_test PRIVATE
@@ -234,6 +235,7 @@ uavtrack_test(rosmsg_test
   DEPS uavtrack_rosmsg)
 uavtrack_test(rosbag_test
   SOURCES rosbag/mcap_store_test.cc rosbag/ros1_store_test.cc rosbag/ros2_bag_test.cc rosbag/bag_log_test.cc
+          rosbag/topic_roles_test.cc rosbag/tf_tree_test.cc
   DEPS uavtrack_rosbag uavtrack_io)
 
 # --- tests/code: the style guide's limits, checked on the source tree ---
