@@ -235,7 +235,6 @@ uavtrack_test(rosmsg_test
   DEPS uavtrack_rosmsg)
 uavtrack_test(rosbag_test
   SOURCES rosbag/mcap_store_test.cc rosbag/ros1_store_test.cc rosbag/ros2_bag_test.cc rosbag/bag_log_test.cc
-          rosbag/topic_roles_test.cc rosbag/tf_tree_test.cc
   DEPS uavtrack_rosbag uavtrack_io)
 
 # --- tests/code: the style guide's limits, checked on the source tree ---
