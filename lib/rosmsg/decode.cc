@@ -65,46 +65,72 @@ absl::StatusOr<StampAndFrame> ReadHeader(const MessageRef& message) {
 
 enum class TimeUnit { kNone, kOffsetNs, kOffsetSeconds, kAbsoluteNs };
 
-// Collects one offset per point while every one fits a Scan's offsets.
-class TimeOffsets {
+// A point's time field value as nanoseconds after the stamp `t_ns`; -1
+// when it is no offset a Scan can hold (before the stamp, 2^32 ns or more
+// after it, not finite).
+int64_t OffsetNs(TimeUnit unit, double value, int64_t t_ns) {
+  const double ns = unit == TimeUnit::kOffsetSeconds ? value * 1e9 : value;
+  // Beyond +-2^62 no conversion to int64 is defined, and no offset fits.
+  if (!(std::abs(ns) < 0x1p62)) return -1;
+  int64_t offset = static_cast<int64_t>(ns < 0 ? ns - 0.5 : ns + 0.5);  // rounded, without a libm call
+  if (unit == TimeUnit::kAbsoluteNs) {
+    if (__builtin_sub_overflow(offset, t_ns, &offset)) return -1;
+    // A float64 of ~1.7e18 ns holds multiples of 256 ns: the first point
+    // may round to just before the stamp it equals.
+    if (offset < 0 && offset >= -1000) offset = 0;
+  }
+  return offset <= int64_t{std::numeric_limits<uint32_t>::max()} ? offset : -1;
+}
+
+// The point buffers of a decode: points written by index (no per-point
+// push_back), offsets kept while every one is valid. A point is checked
+// before it is stored: reading back a point just stored field by field
+// stalls on store forwarding.
+class PointSink {
  public:
-  TimeOffsets(TimeUnit unit, int64_t t_ns, size_t points) : unit_(unit), t_ns_(t_ns) {
-    if (unit != TimeUnit::kNone) offsets_.reserve(points);
+  PointSink(Scan* scan, size_t capacity, bool timed) : scan_(scan), timed_(timed) {
+    scan->points.resize(capacity);
+    if (timed) offsets_.resize(capacity);
   }
-  void Add(double value) {
-    if (!valid()) return;
-    const double ns = unit_ == TimeUnit::kOffsetSeconds ? value * 1e9 : value;
-    // Beyond +-2^62 no conversion to int64 is defined, and no offset fits.
-    if (!(std::abs(ns) < 0x1p62)) return AddNs(-1);
-    int64_t offset = std::llround(ns);
-    if (unit_ == TimeUnit::kAbsoluteNs) {
-      // A float64 of ~1.7e18 ns holds multiples of 256 ns: the first point
-      // may round to just before the stamp it equals.
-      offset -= t_ns_;
-      if (offset < 0 && offset >= -1000) offset = 0;
-    }
-    AddNs(offset);
+  // Keeps `p` when finite, with its time offset (-1: none valid).
+  void Add(const LidarPoint& p, int64_t offset_ns) {
+    if (!Finite(p.x, p.y, p.z, p.intensity)) return;
+    scan_->points[kept_] = p;
+    KeepOffset(offset_ns);
   }
-  void AddNs(int64_t offset) {
-    if (offset < 0 || offset > int64_t{std::numeric_limits<uint32_t>::max()}) {
-      unit_ = TimeUnit::kNone;
-      offsets_.clear();
-      return;
-    }
-    offsets_.push_back(static_cast<uint32_t>(offset));
+  // The same for 16 bytes laid out as a LidarPoint, copied as they are.
+  void AddRaw(const uint8_t* point, int64_t offset_ns) {
+    float v[4];
+    std::memcpy(v, point, sizeof v);
+    if (!Finite(v[0], v[1], v[2], v[3])) return;
+    std::memcpy(&scan_->points[kept_], point, sizeof(LidarPoint));
+    KeepOffset(offset_ns);
   }
-  bool valid() const { return unit_ != TimeUnit::kNone; }
-  std::vector<uint32_t> Take() && { return valid() ? std::move(offsets_) : std::vector<uint32_t>(); }
+  bool timed() const { return timed_; }
+  void Finish() {
+    scan_->points.resize(kept_);
+    if (!timed_) return;
+    offsets_.resize(kept_);
+    scan_->time_offset_ns = std::move(offsets_);
+  }
 
  private:
-  TimeUnit unit_;
-  int64_t t_ns_;
+  void KeepOffset(int64_t offset_ns) {
+    if (timed_ && offset_ns < 0) timed_ = false;
+    if (timed_) offsets_[kept_] = static_cast<uint32_t>(offset_ns);
+    ++kept_;
+  }
+  // NaN compares false: no separate isnan.
+  static bool Finite(float x, float y, float z, float intensity) {
+    constexpr float kMax = std::numeric_limits<float>::max();
+    return (std::abs(x) <= kMax) & (std::abs(y) <= kMax) & (std::abs(z) <= kMax) & (std::abs(intensity) <= kMax);
+  }
+
+  Scan* scan_;
+  bool timed_;
+  size_t kept_ = 0;
   std::vector<uint32_t> offsets_;
 };
-
-bool Finite(const LidarPoint& p) {
-  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z) && std::isfinite(p.intensity);
-}
 
 // --- sensor_msgs/PointCloud2 ----------------------------------------------
 
@@ -225,6 +251,15 @@ bool IsLidarPointPrefix(const CloudLayout& c) {
          float32_at(c.intensity, 12);
 }
 
+// A double beyond float's range converts to an infinity (dropped as
+// non-finite), not to the undefined behaviour of a plain conversion.
+float NarrowToFloat(double value) {
+  constexpr double kMax = std::numeric_limits<float>::max();
+  if (value > kMax) return std::numeric_limits<float>::infinity();
+  if (value < -kMax) return -std::numeric_limits<float>::infinity();
+  return static_cast<float>(value);  // NaN stays NaN
+}
+
 float LoadFloat(const PointChannel& channel, const uint8_t* point, bool big_endian) {
   if (!channel.present) return 0.0f;
   if (channel.type == FieldType::kFloat32 && !big_endian) {
@@ -232,7 +267,12 @@ float LoadFloat(const PointChannel& channel, const uint8_t* point, bool big_endi
     std::memcpy(&value, point + channel.offset, sizeof value);
     return value;
   }
-  return static_cast<float>(LoadNumber(channel.type, point + channel.offset, big_endian));
+  if (channel.type == FieldType::kFloat64 && !big_endian) {
+    double value;
+    std::memcpy(&value, point + channel.offset, sizeof value);
+    return NarrowToFloat(value);
+  }
+  return NarrowToFloat(LoadNumber(channel.type, point + channel.offset, big_endian));
 }
 
 double LoadTime(const PointChannel& channel, const uint8_t* point, bool big_endian) {
@@ -241,30 +281,55 @@ double LoadTime(const PointChannel& channel, const uint8_t* point, bool big_endi
     std::memcpy(&value, point + channel.offset, sizeof value);
     return value;
   }
+  if (channel.type == FieldType::kFloat64 && !big_endian) {
+    double value;
+    std::memcpy(&value, point + channel.offset, sizeof value);
+    return value;
+  }
   return LoadNumber(channel.type, point + channel.offset, big_endian);
 }
 
-void ConvertCloud(const CloudLayout& cloud, Scan* scan) {
-  const size_t points = size_t{cloud.width} * cloud.height;
-  scan->points.reserve(points);
-  TimeOffsets times(cloud.time.present ? cloud.time_unit : TimeUnit::kNone, scan->t_ns, points);
-  const bool prefix = IsLidarPointPrefix(cloud);
+// The per-point loop, compiled once per layout kind and time unit so that
+// neither costs a branch per point.
+template <bool kLidarPointPrefix, TimeUnit kUnit>
+void ConvertPoints(const CloudLayout& cloud, int64_t t_ns, PointSink* sink) {
+  const bool swap = cloud.big_endian;
   for (uint32_t row = 0; row < cloud.height; ++row) {
     const uint8_t* point = cloud.data.data + size_t{row} * cloud.row_step;
     for (uint32_t column = 0; column < cloud.width; ++column, point += cloud.point_step) {
-      LidarPoint p;
-      if (prefix) {
-        std::memcpy(&p, point, sizeof p);
-      } else {
-        p = {LoadFloat(cloud.x, point, cloud.big_endian), LoadFloat(cloud.y, point, cloud.big_endian),
-             LoadFloat(cloud.z, point, cloud.big_endian), LoadFloat(cloud.intensity, point, cloud.big_endian)};
+      int64_t offset_ns = 0;
+      if constexpr (kUnit != TimeUnit::kNone) {
+        if (sink->timed()) offset_ns = OffsetNs(kUnit, LoadTime(cloud.time, point, swap), t_ns);
       }
-      if (!Finite(p)) continue;
-      scan->points.push_back(p);
-      if (times.valid()) times.Add(LoadTime(cloud.time, point, cloud.big_endian));
+      if constexpr (kLidarPointPrefix) {
+        sink->AddRaw(point, offset_ns);
+      } else {
+        sink->Add({LoadFloat(cloud.x, point, swap), LoadFloat(cloud.y, point, swap), LoadFloat(cloud.z, point, swap),
+                   LoadFloat(cloud.intensity, point, swap)},
+                  offset_ns);
+      }
     }
   }
-  scan->time_offset_ns = std::move(times).Take();
+}
+
+template <bool kLidarPointPrefix>
+void ConvertPointsTimed(const CloudLayout& cloud, int64_t t_ns, PointSink* sink) {
+  switch (cloud.time.present ? cloud.time_unit : TimeUnit::kNone) {
+    case TimeUnit::kNone: return ConvertPoints<kLidarPointPrefix, TimeUnit::kNone>(cloud, t_ns, sink);
+    case TimeUnit::kOffsetNs: return ConvertPoints<kLidarPointPrefix, TimeUnit::kOffsetNs>(cloud, t_ns, sink);
+    case TimeUnit::kOffsetSeconds: return ConvertPoints<kLidarPointPrefix, TimeUnit::kOffsetSeconds>(cloud, t_ns, sink);
+    case TimeUnit::kAbsoluteNs: return ConvertPoints<kLidarPointPrefix, TimeUnit::kAbsoluteNs>(cloud, t_ns, sink);
+  }
+}
+
+void ConvertCloud(const CloudLayout& cloud, Scan* scan) {
+  PointSink sink(scan, size_t{cloud.width} * cloud.height, cloud.time.present);
+  if (IsLidarPointPrefix(cloud)) {
+    ConvertPointsTimed<true>(cloud, scan->t_ns, &sink);
+  } else {
+    ConvertPointsTimed<false>(cloud, scan->t_ns, &sink);
+  }
+  sink.Finish();
 }
 
 absl::StatusOr<PointsMessage> DecodePointCloud2(const MessageRef& root) {
@@ -299,56 +364,62 @@ absl::StatusOr<CustomPointFields> FindCustomPointFields(const MessageSchema& sch
   return out;
 }
 
-// One layout per start phase (offset mod 8): CDR pads an element by where it
-// starts; ROS 1 packs them.
+// Where the five fields read lie in an element, and where the next element
+// starts.
+struct CustomPointOffsets {
+  uint32_t offset_time = 0, x = 0, y = 0, z = 0, reflectivity = 0, stride = 0;
+};
+
+// One layout per start phase (offset mod 8), computed up front: CDR pads an
+// element by where it starts; ROS 1 packs them (one layout, phase ignored).
 class CustomPointReader {
  public:
   CustomPointReader(const MessageSchema& schema, int element, const CustomPointFields& fields, bool big_endian)
-      : schema_(schema), element_(element), fields_(fields), big_endian_(big_endian) {
-    const MessageDefinition& definition = schema.message(element);
-    auto type = [&](int index) { return definition.fields[static_cast<size_t>(index)].type; };
+      : definition_(schema.message(element)), fields_(fields), big_endian_(big_endian),
+        phase_mask_(schema.encoding() == Encoding::kCdr ? 7 : 0) {
+    auto type = [&](int index) { return definition_.fields[static_cast<size_t>(index)].type; };
     fast_ = !big_endian && type(fields.x) == FieldType::kFloat32 && type(fields.y) == FieldType::kFloat32 &&
             type(fields.z) == FieldType::kFloat32 && type(fields.offset_time) == FieldType::kUint32 &&
             type(fields.reflectivity) == FieldType::kUint8;
-  }
-
-  const FixedLayout& LayoutAt(uint64_t offset) {
-    const size_t phase = offset % 8;
-    if (layouts_[phase].field_offsets.empty()) {
-      layouts_[phase] = LayoutFixedMessage(schema_, element_, static_cast<uint32_t>(phase));
+    for (uint32_t phase = 0; phase <= phase_mask_; ++phase) {
+      const FixedLayout layout = LayoutFixedMessage(schema, element, phase);
+      const auto at = [&](int field) { return layout.field_offsets[static_cast<size_t>(field)]; };
+      offsets_[phase] = {at(fields.offset_time), at(fields.x), at(fields.y), at(fields.z), at(fields.reflectivity),
+                         layout.stride};
     }
-    return layouts_[phase];
   }
 
-  // One point and its offset_time, from the element starting at `element`.
-  void Read(const FixedLayout& layout, const uint8_t* element, LidarPoint* p, double* offset_time) const {
-    const auto at = [&](int field) { return element + layout.field_offsets[static_cast<size_t>(field)]; };
+  // One point and its offset_time from the element at body offset `at`;
+  // returns the next element's offset.
+  uint64_t Read(const uint8_t* body, uint64_t at, LidarPoint* p, double* offset_time) const {
+    const CustomPointOffsets& o = offsets_[at & phase_mask_];
+    const uint8_t* element = body + at;
     if (fast_) {
       uint32_t offset;
-      std::memcpy(&p->x, at(fields_.x), 4);
-      std::memcpy(&p->y, at(fields_.y), 4);
-      std::memcpy(&p->z, at(fields_.z), 4);
-      p->intensity = *at(fields_.reflectivity);
-      std::memcpy(&offset, at(fields_.offset_time), 4);
+      std::memcpy(&p->x, element + o.x, 4);
+      std::memcpy(&p->y, element + o.y, 4);
+      std::memcpy(&p->z, element + o.z, 4);
+      p->intensity = element[o.reflectivity];
+      std::memcpy(&offset, element + o.offset_time, 4);
       *offset_time = offset;
-      return;
+      return at + o.stride;
     }
-    const MessageDefinition& definition = schema_.message(element_);
-    const auto load = [&](int field) {
-      return LoadNumber(definition.fields[static_cast<size_t>(field)].type, at(field), big_endian_);
+    const auto load = [&](int field, uint32_t offset) {
+      return LoadNumber(definition_.fields[static_cast<size_t>(field)].type, element + offset, big_endian_);
     };
-    *p = {static_cast<float>(load(fields_.x)), static_cast<float>(load(fields_.y)),
-          static_cast<float>(load(fields_.z)), static_cast<float>(load(fields_.reflectivity))};
-    *offset_time = load(fields_.offset_time);
+    *p = {NarrowToFloat(load(fields_.x, o.x)), NarrowToFloat(load(fields_.y, o.y)), NarrowToFloat(load(fields_.z, o.z)),
+          NarrowToFloat(load(fields_.reflectivity, o.reflectivity))};
+    *offset_time = load(fields_.offset_time, o.offset_time);
+    return at + o.stride;
   }
 
  private:
-  const MessageSchema& schema_;
-  int element_;
+  const MessageDefinition& definition_;
   CustomPointFields fields_;
   bool big_endian_;
+  uint32_t phase_mask_;
   bool fast_ = false;
-  FixedLayout layouts_[8];
+  CustomPointOffsets offsets_[8];
 };
 
 absl::StatusOr<PointsMessage> DecodeCustomMsg(const MessageSchema& schema, const MessageBytes& bytes,
@@ -362,7 +433,6 @@ absl::StatusOr<PointsMessage> DecodeCustomMsg(const MessageSchema& schema, const
   UAVTRACK_ASSIGN_OR_RETURN(const CustomPointFields fields, FindCustomPointFields(schema, points.message));
   CustomPointReader reader(schema, points.message, fields, bytes.big_endian);
   // offset_time counts from timebase; a Scan's offsets from the stamp.
-  TimeOffsets times(TimeUnit::kOffsetNs, 0, points.count);
   // timebase - stamp in int64 (no float rounding of ~1.7e18 ns), then a
   // double, exact below 2^53; an overflow or larger difference is NaN, which
   // no offset fits.
@@ -370,19 +440,15 @@ absl::StatusOr<PointsMessage> DecodeCustomMsg(const MessageSchema& schema, const
   const bool base_fits = !__builtin_sub_overflow(timebase, out.scan.t_ns, &base_ns) &&
                          base_ns < (int64_t{1} << 53) && base_ns > -(int64_t{1} << 53);
   const double base = base_fits ? static_cast<double>(base_ns) : std::numeric_limits<double>::quiet_NaN();
-  out.scan.points.reserve(points.count);
+  PointSink sink(&out.scan, points.count, true);
   uint64_t at = points.offset;  // the walk checked that every element fits
   for (uint32_t i = 0; i < points.count; ++i) {
-    const FixedLayout& layout = reader.LayoutAt(at);
     LidarPoint p;
     double offset_time = 0.0;
-    reader.Read(layout, bytes.body.data() + at, &p, &offset_time);
-    at += layout.stride;
-    if (!Finite(p)) continue;
-    out.scan.points.push_back(p);
-    if (times.valid()) times.Add(base + offset_time);
+    at = reader.Read(bytes.body.data(), at, &p, &offset_time);
+    sink.Add(p, sink.timed() ? OffsetNs(TimeUnit::kOffsetNs, base + offset_time, 0) : 0);
   }
-  out.scan.time_offset_ns = std::move(times).Take();
+  sink.Finish();
   return out;
 }
 
