@@ -18,6 +18,19 @@ add_executable(io_benchmark io_benchmark.cc)
 target_include_directories(io_benchmark PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(io_benchmark PRIVATE uavtrack_io benchmark::benchmark uavtrack_warnings)
 
+add_executable(rosbag_benchmark rosbag_benchmark.cc)
+target_include_directories(rosbag_benchmark PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(rosbag_benchmark PRIVATE uavtrack_rosbag uavtrack_io benchmark::benchmark uavtrack_warnings)
+target_compile_definitions(rosbag_benchmark PRIVATE UAVTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(rosmsg_benchmark rosmsg_benchmark.cc)
+target_include_directories(rosmsg_benchmark PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(rosmsg_benchmark PRIVATE uavtrack_rosmsg benchmark::benchmark uavtrack_warnings)
+
+add_executable(mcap_benchmark mcap_benchmark.cc)
+target_include_directories(mcap_benchmark PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(mcap_benchmark PRIVATE uavtrack_mcap benchmark::benchmark uavtrack_warnings)
+
 add_executable(sim_benchmark sim_benchmark.cc)
 target_include_directories(sim_benchmark PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(sim_benchmark PRIVATE uavtrack_sim benchmark::benchmark uavtrack_warnings)
