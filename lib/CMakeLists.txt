@@ -212,6 +212,16 @@ uavtrack_library(uavtrack_rosmsg
 
 # --- lib/rosbag: ROS 1 bags, ROS 2 bags (sqlite3, MCAP) and MCAP files as scan logs ---
 uavtrack_library(uavtrack_rosbag
-  SOURCES rosbag/mcap_store.cc rosbag/ros1_store.cc rosbag/ros2_bag.cc rosbag/sqlite_store.cc rosbag/bag_log.cc
+  SOURCES rosbag/mcap_store.cc rosbag/ros1_store.cc rosbag/ros2_bag.cc rosbag/sqlite_store.cc rosbag/open_store.cc
+          rosbag/topic_roles.cc rosbag/tf_tree.cc rosbag/bag_log.cc
   DEPS uavtrack_core uavtrack_io uavtrack_mcap uavtrack_rosmsg PkgConfig::SQLITE3 uavtrack_rosbag_storage absl::status absl::statusor
-       absl::strings absl::str_format absl::span absl::synchronization)
+       absl::strings absl::str_format absl::span absl::synchronization absl::flat_hash_map)
+
+# --- lib/input: --log PATH told apart by content (log directory, Mid-360 recording, ROS recording) ---
+uavtrack_library(uavtrack_input
+  SOURCES input/open_log.cc
+  DEPS uavtrack_io uavtrack_livox uavtrack_rosbag absl::status absl::statusor absl::strings)
+# The programs' --log flags, defined once for the tools and the replay.
+uavtrack_library(uavtrack_input_flags
+  SOURCES input/log_flags.cc
+  DEPS uavtrack_input uavtrack_io absl::flags absl::status absl::statusor absl::strings)

@@ -178,6 +178,7 @@ target_compile_definitions(server_test PRIVATE UAVTRACK_SERVER_BIN="$<TARGET_FIL
 # --- tests/client: the client programs end to end, as separate processes ---
 uavtrack_test(client_test
   SOURCES client/end_to_end_test.cc client/scan_source_test.cc client/track_board_test.cc client/session_follower_test.cc
+          client/ground_station_mcap_test.cc
   DEPS uavtrack_client_programs uavtrack_livox uavtrack_sim uavtrack_service uavtrack_testing_server)
 add_dependencies(client_test server_uavtrack_server client_uavtrack_replay client_uavtrack_session
                  client_uavtrack_ground_station client_uavtrack_livox_bridge tool_uavtrack_track)
@@ -235,6 +236,7 @@ uavtrack_test(rosmsg_test
   DEPS uavtrack_rosmsg)
 uavtrack_test(rosbag_test
   SOURCES rosbag/mcap_store_test.cc rosbag/ros1_store_test.cc rosbag/ros2_bag_test.cc rosbag/bag_log_test.cc
+          rosbag/topic_roles_test.cc rosbag/tf_tree_test.cc
   DEPS uavtrack_rosbag uavtrack_io)
 
 # --- tests/code: the style guide's limits, checked on the source tree ---

@@ -51,5 +51,25 @@ TEST(InterpolatePoseTest, LinearPositionAndSlerpOrientation) {
               0.0, 1e-12);
 }
 
+TEST(ComposePosesTest, AgreesWithTheProductOfHomogeneousMatrices) {
+  Pose b_in_a;
+  b_in_a.position = {1, -2, 0.5};
+  b_in_a.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()));
+  Pose c_in_b;
+  c_in_b.position = {0.3, 0.1, -4};
+  c_in_b.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(-1.2, Eigen::Vector3d(0, 1, 1).normalized()));
+  auto matrix = [](const Pose& p) {
+    Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+    m.topLeftCorner<3, 3>() = p.orientation.toRotationMatrix();
+    m.topRightCorner<3, 1>() = p.position;
+    return m;
+  };
+  const Eigen::Matrix4d expected = matrix(b_in_a) * matrix(c_in_b);
+  EXPECT_TRUE(matrix(ComposePoses(b_in_a, c_in_b)).isApprox(expected, 1e-12));
+  // A point of C lands where the two steps put it.
+  const Eigen::Vector3d p_c(2, 3, 4);
+  EXPECT_TRUE(ComposePoses(b_in_a, c_in_b).ToGlobal(p_c).isApprox(b_in_a.ToGlobal(c_in_b.ToGlobal(p_c)), 1e-12));
+}
+
 }  // namespace
 }  // namespace uavtrack
