@@ -144,6 +144,10 @@ absl::StatusOr<std::unique_ptr<SqliteFile>> OpenSqliteFile(const std::string& pa
   const int opened = sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY | SQLITE_OPEN_FULLMUTEX, nullptr);
   file->db.reset(db);
   if (opened != SQLITE_OK) return SqliteError(path, db);
+  // A 400 kB scan spans a hundred overflow pages; read through a memory map
+  // they are copied, not read one pread(2) each (sqlite.org, "Memory-Mapped
+  // I/O"). Where mmap is unavailable sqlite3 ignores the pragma.
+  sqlite3_exec(db, "PRAGMA mmap_size = 1099511627776", nullptr, nullptr, nullptr);
   UAVTRACK_ASSIGN_OR_RETURN(const std::set<std::string> tables, SqliteTables(*file));
   if (tables.count("topics") == 0 || tables.count("messages") == 0) {
     return absl::InvalidArgumentError(absl::StrCat(path, ": no topics and messages tables: not a rosbag2 sqlite3 file"));
