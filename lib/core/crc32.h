@@ -2,8 +2,9 @@
 // poly 0x04C11DB7 reflected as 0xEDB88320, init and xorout 0xFFFFFFFF,
 // check value 0xCBF43926 for "123456789"). One implementation for the
 // formats that use it: the Livox protocol (lib/livox/crc.h) and MCAP, which
-// checks one on every chunk it decompresses, so it is table-driven
-// (slicing-by-8: eight bytes per step) rather than bitwise.
+// checks one on every chunk it decompresses (a 320 kB LiDAR scan), so it is
+// fast: carry-less multiplication folding (PCLMULQDQ) on x86-64 CPUs that
+// have it, else slicing-by-8 tables (eight bytes per step).
 #ifndef UAVTRACK_CORE_CRC32_H_
 #define UAVTRACK_CORE_CRC32_H_
 

@@ -21,8 +21,17 @@ struct Lz4ContextFree {
   void operator()(LZ4F_dctx* context) const { LZ4F_freeDecompressionContext(context); }
 };
 
+struct ZstdContextFree {
+  void operator()(ZSTD_DCtx* context) const { ZSTD_freeDCtx(context); }
+};
+
 absl::Status DecompressZstd(absl::Span<const uint8_t> compressed, std::vector<uint8_t>& out) {
-  const size_t written = ZSTD_decompress(out.data(), out.size(), compressed.data(), compressed.size());
+  // One context per thread, reused: ZSTD_decompress would create and free
+  // one (and its window) for every chunk.
+  thread_local const std::unique_ptr<ZSTD_DCtx, ZstdContextFree> context(ZSTD_createDCtx());
+  if (context == nullptr) return absl::ResourceExhaustedError("zstd: cannot create a decompression context");
+  const size_t written =
+      ZSTD_decompressDCtx(context.get(), out.data(), out.size(), compressed.data(), compressed.size());
   if (ZSTD_isError(written)) return absl::DataLossError(absl::StrCat("zstd: ", ZSTD_getErrorName(written)));
   if (written != out.size()) {
     return absl::DataLossError(

@@ -45,6 +45,21 @@ TEST(Crc32Test, MatchesTheBitwiseDefinitionForEveryLengthAndAlignment) {
   }
 }
 
+// Long enough for the folding path's 64-byte loop, at every alignment and
+// every length modulo 16 near the end.
+TEST(Crc32Test, MatchesTheBitwiseDefinitionOnLongBuffers) {
+  std::mt19937 rng(64);
+  std::vector<uint8_t> data(40'000);
+  for (uint8_t& b : data) b = static_cast<uint8_t>(rng());
+  const auto all = absl::MakeConstSpan(data);
+  for (size_t start = 0; start < 16; ++start) {
+    for (size_t cut = 0; cut < 17; ++cut) {
+      const auto piece = all.subspan(start, all.size() - start - cut * 97);
+      ASSERT_EQ(Crc32(piece), BitwiseCrc32(piece)) << "start " << start << " cut " << cut;
+    }
+  }
+}
+
 TEST(Crc32Test, UpdatingPieceByPieceEqualsTheWhole) {
   const std::string text = "MCAP checks a CRC-32 over every chunk it decompresses";
   const auto bytes = BytesOf(text);
