@@ -3,11 +3,12 @@
 add_library(uavtrack_client_programs
   client_flags.cc
   log_replay.cc
+  mcap_recording.cc
   scan_source.cc
   track_board.cc)
 target_include_directories(uavtrack_client_programs PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(uavtrack_client_programs
-  PUBLIC uavtrack_client uavtrack_wire uavtrack_io uavtrack_livox uavtrack_config absl::flags
+  PUBLIC uavtrack_client uavtrack_wire uavtrack_io uavtrack_livox uavtrack_config uavtrack_viz absl::flags
   PRIVATE uavtrack_warnings)
 uavtrack_unity_build(uavtrack_client_programs)
 

@@ -1,7 +1,8 @@
 // uavtrack_ground_station: subscribes to the tracks of one or more sessions
 // of uavtrack_server, shows them in a live table on a terminal, writes them
 // as CSV and JSON lines, draws an SVG map of their history on exit (or on
-// SIGUSR1), and reconnects with back-off when the server goes away.
+// SIGUSR1), records them as MCAP for Foxglove Studio, and reconnects with
+// back-off when the server goes away.
 #include <pthread.h>
 #include <unistd.h>
 
@@ -22,6 +23,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/time/time.h"
 #include "client/client_flags.h"
+#include "client/mcap_recording.h"
 #include "client/track_board.h"
 #include "lib/cli/command_line.h"
 #include "lib/client/session_follower.h"
@@ -37,6 +39,10 @@ ABSL_FLAG(std::string, csv, "",
           "the session id before the extension.");
 ABSL_FLAG(std::string, jsonl, "", "Write one JSON object per track per frame to this file.");
 ABSL_FLAG(std::string, svg, "", "Draw the tracks' history (confirmed) as an SVG map here on exit and on SIGUSR1.");
+ABSL_FLAG(std::string, mcap, "",
+          "Record the frames as MCAP for Foxglove Studio: detections, tracks (3-sigma ellipsoids, status, "
+          "velocity) and the sensor pose on /uavtrack/detections, /uavtrack/tracks and /tf, written as they "
+          "come and closed on exit; with several sessions, one file each, the session id before the extension.");
 ABSL_FLAG(std::string, table, "auto", "Live table of tracks refreshed in place: auto (on a terminal), on, off.");
 ABSL_FLAG(absl::Duration, max_backoff, absl::Seconds(10), "Longest wait between reconnection attempts.");
 
@@ -46,7 +52,7 @@ using namespace uavtrack;
 
 constexpr char kUsage[] =
     "uavtrack_ground_station --ticket FILE[,FILE...] [--server 127.0.0.1:50051] [--csv tracks.csv]\n"
-    "                        [--jsonl tracks.jsonl] [--svg map.svg]\n\n"
+    "                        [--jsonl tracks.jsonl] [--svg map.svg] [--mcap run.mcap]\n\n"
     "Follows the tracks of sessions of uavtrack_server. Prints \"subscribed to session ID\" once it misses\n"
     "no frame of it; ends when every session was closed (exit 0), on SIGINT/SIGTERM (exit 0, files\n"
     "written), or on a ticket the server refuses at the start (exit 1). Reconnects with back-off (0.5 s,\n"
@@ -60,7 +66,7 @@ std::string PathFor(const std::string& path, const std::string& session, bool se
 
 class GroundStation {
  public:
-  explicit GroundStation(bool table) : table_(table) {
+  GroundStation(bool table, bool several) : table_(table), several_(several) {
     if (!absl::GetFlag(FLAGS_jsonl).empty()) jsonl_.open(absl::GetFlag(FLAGS_jsonl), std::ios::trunc);
   }
 
@@ -144,11 +150,25 @@ class GroundStation {
     std::fprintf(stderr, "%s\n", line.c_str());
   }
 
+  // Finishes the MCAP files; the first error of a recording.
+  absl::Status CloseMcap() {
+    absl::MutexLock lock(&mutex_);
+    return mcap_.CloseAll();
+  }
+
  private:
   void Take(const std::string& session, const v1::TrackFrame& frame) {
     absl::MutexLock lock(&mutex_);
     if (!board_.Update(session, frame)) return;
     if (jsonl_.is_open()) jsonl_ << client::TrackBoard::JsonLines(session, frame) << std::flush;
+    if (!absl::GetFlag(FLAGS_mcap).empty()) {
+      // Several tickets: one file per session, as --csv. One ticket: one
+      // file, which a replacing session continues.
+      const std::string path = PathFor(absl::GetFlag(FLAGS_mcap), session, several_);
+      if (absl::Status s = mcap_.Record(path, frame); !s.ok() && mcap_errors_.insert(path).second) {
+        std::fprintf(stderr, "error: %s\n", std::string(s.message()).c_str());
+      }
+    }
     if (table_) std::fprintf(stdout, "\x1b[H\x1b[2J%s", board_.Table().c_str());
     std::fflush(stdout);
   }
@@ -175,12 +195,15 @@ class GroundStation {
   }
 
   const bool table_;
+  const bool several_;  // sessions of several tickets: a file per session
   absl::Mutex mutex_;  // the board, the files, stdout and stderr, and what Stop() reaches
   bool stopping_ ABSL_GUARDED_BY(mutex_) = false;
   std::set<grpc::ClientContext*> contexts_ ABSL_GUARDED_BY(mutex_);
   std::set<client::SessionFollower*> followers_ ABSL_GUARDED_BY(mutex_);
   client::TrackBoard board_ ABSL_GUARDED_BY(mutex_);
   std::ofstream jsonl_ ABSL_GUARDED_BY(mutex_);
+  client::McapRecordings mcap_ ABSL_GUARDED_BY(mutex_);
+  std::set<std::string> mcap_errors_ ABSL_GUARDED_BY(mutex_);  // paths whose error was said
 };
 
 }  // namespace
@@ -198,7 +221,7 @@ int main(int argc, char** argv) {
   for (int s : {SIGINT, SIGTERM, SIGUSR1}) sigaddset(&signals, s);
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);  // taken by sigwait below
 
-  GroundStation station(table == "on" || (table == "auto" && isatty(STDOUT_FILENO)));
+  GroundStation station(table == "on" || (table == "auto" && isatty(STDOUT_FILENO)), tickets.size() > 1);
 
   std::vector<absl::Status> results(tickets.size());
   std::vector<std::thread> followers;
@@ -221,6 +244,7 @@ int main(int argc, char** argv) {
   station.Stop();
   for (std::thread& t : followers) t.join();
   absl::Status written = station.WriteFiles();
+  if (absl::Status recorded = station.CloseMcap(); written.ok()) written = recorded;
   for (const absl::Status& r : results) {
     if (!r.ok()) return cli::ReportError(r);
   }
