@@ -1,5 +1,6 @@
 #include "lib/mcap/mcap_writer.h"
 
+#include <unistd.h>
 #include <zstd.h>
 
 #include <fstream>
@@ -270,6 +271,16 @@ TEST(McapWriterTest, RefusesUnknownIdsWritesAfterCloseAndUnwritablePaths) {
   EXPECT_THAT((*writer)->WriteMessage(1, 0, 0, "x"), StatusIs(absl::StatusCode::kFailedPrecondition, "e.mcap"));
   EXPECT_THAT(McapWriter::Open(dir + "/no/such/dir/f.mcap"),
               StatusIs(absl::StatusCode::kNotFound, "no/such/dir/f.mcap"));
+}
+
+// A disk that fills up (Linux's /dev/full refuses every write with ENOSPC):
+// the error comes back from the call that reaches the disk and names it.
+TEST(McapWriterTest, AWriteErrorNamesTheFile) {
+  if (access("/dev/full", W_OK) != 0) GTEST_SKIP() << "no /dev/full";
+  auto writer = McapWriter::Open("/dev/full");
+  ASSERT_THAT(writer, IsOk());  // buffered so far
+  EXPECT_THAT((*writer)->AddSchema("s", "protobuf", ""), StatusIs(absl::StatusCode::kResourceExhausted, "/dev/full"));
+  EXPECT_THAT((*writer)->Close(), StatusIs(absl::StatusCode::kResourceExhausted, "/dev/full"));
 }
 
 }  // namespace
