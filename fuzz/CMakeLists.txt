@@ -12,9 +12,10 @@
 # run as a test. fuzz/README.md has the details and the figures.
 
 # (lvx2_file: lib/livox's LVX2 reader, a whole file from memory.)
-set(UAVTRACK_FUZZ_TARGETS scan_decoder config_loader process_stream livox_packet lvx2_file ros1_bag
+set(UAVTRACK_FUZZ_TARGETS scan_decoder config_loader process_stream livox_packet lvx2_file ros1_bag ros2_cdr
     mcap_reader)
 set(uavtrack_fuzz_deps_mcap_reader uavtrack_mcap)
+set(uavtrack_fuzz_deps_ros2_cdr uavtrack_rosmsg)
 set(uavtrack_fuzz_deps_ros1_bag uavtrack_rosbag)
 set(uavtrack_fuzz_deps_lvx2_file uavtrack_livox)
 set(uavtrack_fuzz_deps_scan_decoder uavtrack_wire)

@@ -123,7 +123,7 @@ class PointSink {
   // NaN compares false: no separate isnan.
   static bool Finite(float x, float y, float z, float intensity) {
     constexpr float kMax = std::numeric_limits<float>::max();
-    return (std::abs(x) <= kMax) & (std::abs(y) <= kMax) & (std::abs(z) <= kMax) & (std::abs(intensity) <= kMax);
+    return std::abs(x) <= kMax && std::abs(y) <= kMax && std::abs(z) <= kMax && std::abs(intensity) <= kMax;
   }
 
   Scan* scan_;
@@ -225,17 +225,18 @@ absl::StatusOr<CloudLayout> ReadCloudLayout(const MessageRef& root) {
   cloud.height = static_cast<uint32_t>(height), cloud.width = static_cast<uint32_t>(width);
   cloud.point_step = static_cast<uint32_t>(point_step), cloud.row_step = static_cast<uint32_t>(row_step);
   cloud.big_endian = big_endian != 0;
-  // uint32 products fit int64: no overflow.
-  if (width * point_step > row_step) {
+  // Products of two uint32 fit uint64 (not int64).
+  if (uint64_t{cloud.width} * cloud.point_step > cloud.row_step) {
     return absl::InvalidArgumentError(absl::StrCat(type, ": width ", width, " x point_step ", point_step,
                                                    " exceeds row_step ", row_step));
   }
-  if (height * row_step > int64_t{cloud.data.count}) {
+  if (uint64_t{cloud.height} * cloud.row_step > cloud.data.count) {
     return absl::InvalidArgumentError(absl::StrCat(type, ": height ", height, " x row_step ", row_step,
                                                    " exceeds the ", cloud.data.count, " bytes of data"));
   }
   if (width > 0 && height > 0 && point_step == 0) {
-    return absl::InvalidArgumentError(absl::StrCat(type, ": point_step 0 with ", width * height, " points"));
+    return absl::InvalidArgumentError(
+        absl::StrCat(type, ": point_step 0 with ", uint64_t{cloud.width} * cloud.height, " points"));
   }
   UAVTRACK_RETURN_IF_ERROR(ReadPointFields(root, &cloud));
   return cloud;
@@ -324,6 +325,10 @@ void ConvertPointsTimed(const CloudLayout& cloud, int64_t t_ns, PointSink* sink)
 
 void ConvertCloud(const CloudLayout& cloud, Scan* scan) {
   PointSink sink(scan, size_t{cloud.width} * cloud.height, cloud.time.present);
+  if (cloud.width == 0) {  // no points, however many empty rows
+    sink.Finish();
+    return;
+  }
   if (IsLidarPointPrefix(cloud)) {
     ConvertPointsTimed<true>(cloud, scan->t_ns, &sink);
   } else {
@@ -460,8 +465,9 @@ absl::StatusOr<Pose> ReadPose(const MessageRef& message, absl::string_view posit
   UAVTRACK_ASSIGN_OR_RETURN(const MessageRef position, message.Message(position_field));
   UAVTRACK_ASSIGN_OR_RETURN(const MessageRef orientation, message.Message(orientation_field));
   Pose pose;
+  constexpr absl::string_view kAxes[] = {"x", "y", "z"};
   for (int i = 0; i < 3; ++i) {
-    UAVTRACK_ASSIGN_OR_RETURN(pose.position[i], position.Number(absl::string_view("xyz" + i, 1)));
+    UAVTRACK_ASSIGN_OR_RETURN(pose.position[i], position.Number(kAxes[i]));
   }
   UAVTRACK_ASSIGN_OR_RETURN(pose.orientation.x(), orientation.Number("x"));
   UAVTRACK_ASSIGN_OR_RETURN(pose.orientation.y(), orientation.Number("y"));
