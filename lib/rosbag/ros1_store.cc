@@ -162,7 +162,17 @@ absl::Status CheckRos1FileHeader(const Ros1Record& r, const std::string& path, R
   return absl::OkStatus();
 }
 
-absl::Status AddRos1Record(const Ros1Record& r, const std::string& path, Ros1Walk* walk, Ros1Layout* layout) {
+// A connection record's data is the connection header, in the header
+// format (Bags/Format/2.0, "Connection"); librosbag parses it with
+// ros::Header::parse, which trusts the field lengths.
+bool Ros1ConnectionHeaderWellFormed(int fd, const Ros1Record& r) {
+  std::string header(r.data_len, '\0');
+  Ros1Fields fields;
+  return Ros1ReadAt(fd, r.data_pos, header.data(), r.data_len) && ParseRos1Header(header, &fields);
+}
+
+absl::Status AddRos1Record(int fd, const Ros1Record& r, const std::string& path, Ros1Walk* walk,
+                           Ros1Layout* layout) {
   const std::string at = absl::StrCat(path, ": record at offset ", r.pos);
   uint32_t count = 0, version = 0, connection = 0;
   if (r.pos == walk->index_pos) walk->index_pos_is_record = true;
@@ -203,8 +213,8 @@ absl::Status AddRos1Record(const Ros1Record& r, const std::string& path, Ros1Wal
       return absl::OkStatus();
     }
     case kRos1OpConnection:
-      if (!Ros1Field(r.fields, "conn", &connection)) {
-        return absl::DataLossError(absl::StrCat(at, ": connection record without conn"));
+      if (!Ros1Field(r.fields, "conn", &connection) || !Ros1ConnectionHeaderWellFormed(fd, r)) {
+        return absl::DataLossError(absl::StrCat(at, ": malformed connection record"));
       }
       walk->connections.push_back(connection);
       return absl::OkStatus();
@@ -261,7 +271,7 @@ absl::StatusOr<Ros1Layout> ReadRos1Layout(const std::string& path) {
   }
   for (uint64_t pos = header.next; pos < size;) {
     UAVTRACK_ASSIGN_OR_RETURN(Ros1Record r, ReadRos1Record(fd, pos, size, path));
-    UAVTRACK_RETURN_IF_ERROR(AddRos1Record(r, path, &walk, &layout));
+    UAVTRACK_RETURN_IF_ERROR(AddRos1Record(fd, r, path, &walk, &layout));
     pos = r.next;
   }
   UAVTRACK_RETURN_IF_ERROR(CheckRos1Index(walk, layout, path));
@@ -380,7 +390,10 @@ absl::Status Ros1Store::Open() {
   if (fd_ < 0) return absl::NotFoundError(absl::StrCat(path_, ": cannot open: ", std::strerror(errno)));
   absl::MutexLock lock(&mu_);
   try {
-    bag_ = std::make_unique<::rosbag::Bag>(path_, ::rosbag::bagmode::Read);
+    // Opened after construction, not by the constructor: when open throws,
+    // the Bag's destructor still runs and frees the connections read so far.
+    bag_ = std::make_unique<::rosbag::Bag>();
+    bag_->open(path_, ::rosbag::bagmode::Read);
     view_ = std::make_unique<Ros1IndexView>(*bag_);
     IndexConnections();
   } catch (const std::exception& e) {
