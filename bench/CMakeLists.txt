@@ -30,6 +30,7 @@ target_link_libraries(rosmsg_benchmark PRIVATE uavtrack_rosmsg benchmark::benchm
 add_executable(mcap_benchmark mcap_benchmark.cc)
 target_include_directories(mcap_benchmark PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(mcap_benchmark PRIVATE uavtrack_mcap benchmark::benchmark uavtrack_warnings)
+target_compile_definitions(mcap_benchmark PRIVATE UAVTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(sim_benchmark sim_benchmark.cc)
 target_include_directories(sim_benchmark PRIVATE ${PROJECT_SOURCE_DIR})

@@ -1,7 +1,11 @@
 // Reading a LiDAR scan again from an MCAP file (lib/mcap/mcap_reader.h):
 // one 20,000-point PointCloud2 message (16 bytes a point, x y z intensity:
 // 320 kB), one message per chunk, as a Mid-360 recording with ~1 MiB chunks
-// has, chunks uncompressed, zstd (level 3) and lz4. ReadMessage is timed
+// has, chunks uncompressed, zstd (level 3) and lz4. Two kinds of points:
+// uniformly random within 40 m (the codecs' worst case: random mantissas)
+// and the simulated Mid-360 returns of the fixture source log
+// (tests/fixtures/ros/source_log/scans, x y z intensity offset_time,
+// repeated to 320 kB), which compress as a recording does. ReadMessage is timed
 // going from one chunk to the next (every read decompresses: a tool walking
 // the scans in order) and on the same message twice (the cached chunk);
 // also the CRC-32 of one chunk, which every decompression checks. The files
@@ -16,6 +20,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <random>
 #include <string>
 #include <vector>
@@ -41,6 +46,23 @@ std::vector<uint8_t> ScanBytes(uint32_t seed) {
   }
   const auto* bytes = reinterpret_cast<const uint8_t*>(values.data());
   return std::vector<uint8_t>(bytes, bytes + values.size() * sizeof(float));
+}
+
+// The fixture scans' PCD bodies, one after another, cut to 320 kB.
+std::vector<uint8_t> SimulatedScanBytes() {
+  std::vector<uint8_t> out;
+  const std::string dir = std::string(UAVTRACK_SOURCE_DIR) + "/tests/fixtures/ros/source_log/scans/";
+  for (int k = 0; out.size() < kPoints * 16u; k = (k + 1) % 60) {
+    char name[16];
+    std::snprintf(name, sizeof(name), "%06d.pcd", k);
+    std::ifstream in(dir + name, std::ios::binary);
+    const std::string pcd((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const size_t body = pcd.find("DATA binary\n");
+    if (body == std::string::npos) std::abort();
+    out.insert(out.end(), pcd.begin() + static_cast<long>(body + 12), pcd.end());
+  }
+  out.resize(kPoints * 16u);
+  return out;
 }
 
 void Put(std::vector<uint8_t>& out, uint64_t value, int bytes) {
@@ -73,7 +95,7 @@ std::vector<uint8_t> Compress(const std::string& compression, const std::vector<
 }
 
 // Magic, Header, Schema, Channel, one Chunk per scan, Data End, Footer, magic.
-std::string WriteBenchFile(const std::string& compression) {
+std::string WriteBenchFile(const std::string& compression, bool simulated) {
   std::vector<uint8_t> file(kMagic, kMagic + kMagicSize), content;
   PutString(content, "ros2");
   PutString(content, "uavtrack mcap_benchmark");
@@ -97,7 +119,7 @@ std::string WriteBenchFile(const std::string& compression) {
     Put(message, static_cast<uint64_t>(k), 4);
     Put(message, 1'700'000'000'000'000'000ull + k * 100'000'000ull, 8);
     Put(message, 1'700'000'000'000'000'000ull + k * 100'000'000ull, 8);
-    const std::vector<uint8_t> points = ScanBytes(static_cast<uint32_t>(k));
+    const std::vector<uint8_t> points = simulated ? SimulatedScanBytes() : ScanBytes(static_cast<uint32_t>(k));
     message.insert(message.end(), points.begin(), points.end());
     PutRecord(records, Opcode::kMessage, message);
     const std::vector<uint8_t> stored = Compress(compression, records);
@@ -129,9 +151,9 @@ struct BenchFile {
   uint64_t file_bytes = 0;
 };
 
-BenchFile OpenBenchFile(const std::string& compression) {
+BenchFile OpenBenchFile(const std::string& compression, bool simulated) {
   BenchFile f;
-  const std::string path = WriteBenchFile(compression);
+  const std::string path = WriteBenchFile(compression, simulated);
   f.file_bytes = std::filesystem::file_size(path);
   f.reader = *McapReader::Open(path);
   if (!f.reader->damage().ok()) std::abort();
@@ -148,26 +170,27 @@ BenchFile OpenBenchFile(const std::string& compression) {
 
 const char* kCompressions[] = {"", "zstd", "lz4"};
 
-// Each read is of the next chunk: nothing cached.
+// Each read is of the next chunk: nothing cached. Arguments: compression
+// (none, zstd, lz4), points (0 random, 1 simulated).
 void BM_ReReadScanNextChunk(benchmark::State& state) {
   const std::string compression = kCompressions[state.range(0)];
-  BenchFile f = OpenBenchFile(compression);
+  BenchFile f = OpenBenchFile(compression, state.range(1) == 1);
   std::vector<uint8_t> out;
   size_t i = 0;
   for (auto _ : state) {
     if (!f.reader->ReadMessage(f.locations[i++ % kScans], out).ok()) std::abort();
     benchmark::DoNotOptimize(out.data());
   }
-  state.SetLabel(absl::StrCat(compression.empty() ? "none" : compression, ", file ", f.file_bytes / kScans,
-                              " B/scan"));
+  state.SetLabel(absl::StrCat(compression.empty() ? "none" : compression, state.range(1) == 1 ? ", simulated" : ", random",
+                              ", ", f.file_bytes / kScans, " B/scan in the file"));
   state.SetBytesProcessed(static_cast<int64_t>(state.iterations()) * kPoints * 16);
 }
-BENCHMARK(BM_ReReadScanNextChunk)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ReReadScanNextChunk)->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMicrosecond);
 
 // The same message again: its chunk is the cached one.
 void BM_ReReadScanSameChunk(benchmark::State& state) {
   const std::string compression = kCompressions[state.range(0)];
-  BenchFile f = OpenBenchFile(compression);
+  BenchFile f = OpenBenchFile(compression, false);
   std::vector<uint8_t> out;
   for (auto _ : state) {
     if (!f.reader->ReadMessage(f.locations[3], out).ok()) std::abort();
