@@ -260,6 +260,19 @@ TEST_P(DecodeTest, TfMessageWithTwoTransformsAndTransformStamped) {
   ExpectPose((*single)[0], {10.0, 20.0, 30.0}, {0.0, 0.0, 0.0, 1.0});
 }
 
+// The stamp needs the header's bytes only: a bag reader indexes every scan
+// by it when it opens a bag.
+TEST_P(DecodeTest, HeaderStampReadsOnlyTheHeader) {
+  const Fixture f = Load("cloud_xyzrtlt", Spelled("sensor_msgs", "PointCloud2"));
+  // ROS 1: seq, secs, nsecs, "livox_frame" (4 + 11); CDR: 4 + sec, nanosec, 4 + 12.
+  const size_t header_bytes = GetParam() == Encoding::kRos1 ? 12 + 4 + 11 : 4 + 8 + 4 + 12;
+  absl::StatusOr<int64_t> stamp = DecodeHeaderStampNs(f.schema, absl::MakeConstSpan(f.bytes.data(), header_bytes));
+  ASSERT_THAT(stamp, IsOk());
+  EXPECT_EQ(*stamp, kStampNs);
+  EXPECT_THAT(DecodeHeaderStampNs(f.schema, absl::MakeConstSpan(f.bytes.data(), header_bytes - 1)),
+              StatusIs(absl::StatusCode::kInvalidArgument, "field header.frame_id"));
+}
+
 // Every strict prefix of every fixture is refused with InvalidArgument (no
 // crash, no value from a cut message); the full message decodes.
 TEST_P(DecodeTest, EveryTruncationIsAnError) {
@@ -307,11 +320,11 @@ struct TestField {
   uint8_t datatype;
 };
 
-// PointCloud2 with `fields`; `data` as given; height 1.
+// PointCloud2 with `fields`; `data` as given.
 std::vector<uint8_t> Ros1Cloud(const std::vector<TestField>& fields, uint32_t width, uint32_t point_step,
-                               uint32_t row_step, const std::vector<uint8_t>& data) {
+                               uint32_t row_step, const std::vector<uint8_t>& data, uint32_t height = 1) {
   Ros1Bytes b;
-  b.Header("f").U32(1).U32(width).U32(static_cast<uint32_t>(fields.size()));
+  b.Header("f").U32(height).U32(width).U32(static_cast<uint32_t>(fields.size()));
   for (const TestField& f : fields) b.Str(f.name).U32(f.offset).U8(f.datatype).U32(1);
   b.U8(0).U32(point_step).U32(row_step).U32(static_cast<uint32_t>(data.size())).Raw(data.data(), data.size()).U8(1);
   return b.bytes;
@@ -369,6 +382,15 @@ TEST(DecodeCloudTest, RefusesInconsistentClouds) {
   EXPECT_THAT(DecodePoints(schema, Ros1Cloud({{"x", 0, kNoSuchType}, {"y", 4, kFloat32}, {"z", 8, kFloat32}}, 2, 12, 24, six)),
               StatusIs(code, "unknown datatype 9"));
   EXPECT_THAT(DecodePoints(schema, Ros1Cloud(xyz, 2, 0, 24, six)), StatusIs(code, "point_step 0"));
+  // Products of uint32 beyond int64 (the fuzzer's find): refused, not overflowed.
+  EXPECT_THAT(DecodePoints(schema, Ros1Cloud(xyz, 4'215'406'592u, 2'197'848'832u, 4'000'000'000u, six)),
+              StatusIs(code, "width 4215406592 x point_step 2197848832 exceeds row_step"));
+  EXPECT_THAT(DecodePoints(schema, Ros1Cloud(xyz, 1, 12, 4'000'000'000u, six, 4'000'000'000u)),
+              StatusIs(code, "height 4000000000 x row_step 4000000000 exceeds the 24 bytes"));
+  // Four billion empty rows hold no points (and are not walked one by one).
+  absl::StatusOr<PointsMessage> empty = DecodePoints(schema, Ros1Cloud(xyz, 0, 12, 0, six, 4'000'000'000u));
+  ASSERT_THAT(empty, IsOk());
+  EXPECT_TRUE(empty->scan.points.empty());
   // A data count larger than the bytes left: named with field and offset.
   std::vector<uint8_t> hostile = Ros1Cloud(xyz, 2, 12, 24, six);
   const size_t count_at = hostile.size() - 1 - six.size() - 4;
