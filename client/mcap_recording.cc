@@ -40,18 +40,33 @@ PerceptionFrame PerceptionFrameOf(const v1::TrackFrame& frame) {
   return out;
 }
 
-absl::Status McapRecordings::Record(const std::string& path, const v1::TrackFrame& frame) {
+absl::Status McapRecordings::Record(const std::string& path, const std::string& session,
+                                    const v1::TrackFrame& frame) {
   if (auto failed = failed_.find(path); failed != failed_.end()) return failed->second;
-  auto recorder = recorders_.find(path);
+  auto recording = recordings_.find(path);
   absl::Status status = absl::OkStatus();
-  if (recorder == recorders_.end()) {
+  if (recording == recordings_.end()) {
     mcap::WriterOptions options;
     options.chunk_span_ns = kChunkSpanNs;
     absl::StatusOr<std::unique_ptr<viz::RunRecorder>> opened = viz::RunRecorder::Open(path, options);
     status = opened.status();
-    if (status.ok()) recorder = recorders_.emplace(path, *std::move(opened)).first;
+    if (status.ok()) {
+      recording = recordings_.emplace(path, Recording{*std::move(opened), session, frame.t_ns(), {}}).first;
+    }
   }
-  if (status.ok()) status = recorder->second->WriteFrame(PerceptionFrameOf(frame));
+  if (!status.ok()) {
+    failed_.emplace(path, status);
+    return status;
+  }
+  Recording& r = recording->second;
+  if (session == r.session && frame.t_ns() < r.latest_t_ns) return absl::OkStatus();
+  if (session != r.session || frame.t_ns() > r.latest_t_ns) {
+    r.session = session;
+    r.latest_t_ns = frame.t_ns();
+    r.sensors_at_latest.clear();
+  }
+  if (!r.sensors_at_latest.insert(frame.sensor_id()).second) return absl::OkStatus();
+  status = r.recorder->WriteFrame(PerceptionFrameOf(frame));
   if (!status.ok()) failed_.emplace(path, status);
   return status;
 }
@@ -61,11 +76,11 @@ absl::Status McapRecordings::CloseAll() {
   for (const auto& [path, status] : failed_) {
     if (first.ok()) first = status;
   }
-  for (auto& [path, recorder] : recorders_) {
-    absl::Status closed = recorder->Close();
+  for (auto& [path, recording] : recordings_) {
+    absl::Status closed = recording.recorder->Close();
     if (first.ok()) first = closed;
   }
-  recorders_.clear();
+  recordings_.clear();
   return first;
 }
 

@@ -8,7 +8,9 @@
 #define UAVTRACK_CLIENT_MCAP_RECORDING_H_
 
 #include <map>
+#include <cstdint>
 #include <memory>
+#include <set>
 #include <string>
 
 #include "absl/status/status.h"
@@ -26,15 +28,26 @@ PerceptionFrame PerceptionFrameOf(const v1::TrackFrame& frame);
 // Recordings by path; not thread-safe (the ground station holds its lock).
 class McapRecordings {
  public:
-  // Records `frame` into the file at `path`, created with its first frame.
-  // After an error on a path, that path records nothing more and the same
-  // error comes back.
-  absl::Status Record(const std::string& path, const v1::TrackFrame& frame);
+  // Records `frame` of `session` into the file at `path`, created with its
+  // first frame. Each sensor's frame of an instant is recorded once: a
+  // frame earlier than the session's latest, or of a sensor already
+  // recorded at the latest instant (a resubscription starts with the
+  // latest frame again), is skipped; the frames of several sensors at one instant are all kept
+  // (their detections and poses differ; their tracks are the same). After
+  // an error on a path, that path records nothing more and the same error
+  // comes back.
+  absl::Status Record(const std::string& path, const std::string& session, const v1::TrackFrame& frame);
   // Closes every file; the first error, of a Record or a close.
   absl::Status CloseAll();
 
  private:
-  std::map<std::string, std::unique_ptr<viz::RunRecorder>> recorders_;
+  struct Recording {
+    std::unique_ptr<viz::RunRecorder> recorder;
+    std::string session;  // of the latest frame: a replacing session starts afresh
+    int64_t latest_t_ns = 0;
+    std::set<std::string> sensors_at_latest;
+  };
+  std::map<std::string, Recording> recordings_;
   std::map<std::string, absl::Status> failed_;
 };
 

@@ -159,16 +159,18 @@ class GroundStation {
  private:
   void Take(const std::string& session, const v1::TrackFrame& frame) {
     absl::MutexLock lock(&mutex_);
-    if (!board_.Update(session, frame)) return;
-    if (jsonl_.is_open()) jsonl_ << client::TrackBoard::JsonLines(session, frame) << std::flush;
     if (!absl::GetFlag(FLAGS_mcap).empty()) {
-      // Several tickets: one file per session, as --csv. One ticket: one
-      // file, which a replacing session continues.
+      // Before the board, which keeps one sensor's frame of an instant: the
+      // recording keeps every sensor's (client/mcap_recording.h). Several
+      // tickets: one file per session, as --csv. One ticket: one file,
+      // which a replacing session continues.
       const std::string path = PathFor(absl::GetFlag(FLAGS_mcap), session, several_);
-      if (absl::Status s = mcap_.Record(path, frame); !s.ok() && mcap_errors_.insert(path).second) {
+      if (absl::Status s = mcap_.Record(path, session, frame); !s.ok() && mcap_errors_.insert(path).second) {
         std::fprintf(stderr, "error: %s\n", std::string(s.message()).c_str());
       }
     }
+    if (!board_.Update(session, frame)) return;
+    if (jsonl_.is_open()) jsonl_ << client::TrackBoard::JsonLines(session, frame) << std::flush;
     if (table_) std::fprintf(stdout, "\x1b[H\x1b[2J%s", board_.Table().c_str());
     std::fflush(stdout);
   }

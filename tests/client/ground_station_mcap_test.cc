@@ -1,7 +1,8 @@
 // uavtrack_ground_station --mcap as separate processes on loopback: the
 // server, the station and a replay of the fixture log. The MCAP file holds
 // the frames' detections, tracks and poses, its track entities are the rows
-// of the station's CSV, and a station stopped by SIGTERM closes its file.
+// of the station's CSV, and a station stopped by SIGTERM closes its file;
+// client::McapRecordings, what the station records with, in process.
 #include <csignal>
 #include <cstdlib>
 #include <fstream>
@@ -11,6 +12,8 @@
 #include <string>
 
 #include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
+#include "client/mcap_recording.h"
 #include "foxglove/FrameTransform.pb.h"
 #include "foxglove/SceneUpdate.pb.h"
 #include "gmock/gmock.h"
@@ -127,6 +130,48 @@ TEST(GroundStationMcapTest, SigtermClosesTheFile) {
   EXPECT_TRUE(parsed->complete);
   EXPECT_GE(parsed->OnTopic("/uavtrack/tracks").size(), 1u);
   EXPECT_EQ(parsed->statistics.message_count, parsed->messages.size());
+}
+
+v1::TrackFrame StationTestFrame(int64_t t_ns, const std::string& sensor, double z) {
+  v1::TrackFrame frame;
+  frame.set_t_ns(t_ns);
+  frame.set_sensor_id(sensor);
+  frame.mutable_sensor_pose()->set_z(z);
+  frame.mutable_sensor_pose()->set_qw(1.0);
+  return frame;
+}
+
+// Every sensor's frame of an instant once: a repeated frame (a
+// resubscription's first) and an older one are skipped, a second sensor's
+// frame of the same instant is kept, and a replacing session starts afresh.
+TEST(GroundStationMcapTest, RecordingsKeepEachSensorsFrameOfAnInstantOnce) {
+  const std::string path = testing_util::MakeTempDir() + "/r.mcap";
+  client::McapRecordings recordings;
+  for (const auto& [session, frame] : std::vector<std::pair<std::string, v1::TrackFrame>>{
+           {"s1", StationTestFrame(100, "a", 1.0)}, {"s1", StationTestFrame(100, "b", 2.0)},
+           {"s1", StationTestFrame(100, "a", 3.0)}, {"s1", StationTestFrame(50, "b", 4.0)},
+           {"s1", StationTestFrame(200, "a", 5.0)}, {"s2", StationTestFrame(10, "a", 6.0)}}) {
+    ASSERT_TRUE(recordings.Record(path, session, frame).ok());
+  }
+  ASSERT_TRUE(recordings.CloseAll().ok());
+  const absl::StatusOr<mcap_test::ParsedMcap> parsed = mcap_test::ParseMcap(StationMcapBytes(path));
+  ASSERT_TRUE(parsed.ok()) << parsed.status();
+  std::vector<std::string> recorded;
+  for (const mcap_test::TestMessage* m : parsed->OnTopic("/tf")) {
+    foxglove::FrameTransform tf;
+    ASSERT_TRUE(tf.ParseFromString(m->data));
+    recorded.push_back(absl::StrCat(m->log_time, " ", tf.child_frame_id(), " ", tf.translation().z()));
+  }
+  EXPECT_THAT(recorded, ::testing::ElementsAre("100 a 1", "100 b 2", "200 a 5", "10 a 6"));
+}
+
+TEST(GroundStationMcapTest, AnUnwritablePathIsReportedByEveryRecordAndByCloseAll) {
+  client::McapRecordings recordings;
+  const absl::Status first = recordings.Record("/nonexistent/dir/x.mcap", "s", StationTestFrame(1, "", 0.0));
+  EXPECT_EQ(first.code(), absl::StatusCode::kNotFound);
+  EXPECT_THAT(std::string(first.message()), ::testing::HasSubstr("/nonexistent/dir/x.mcap"));
+  EXPECT_EQ(recordings.Record("/nonexistent/dir/x.mcap", "s", StationTestFrame(2, "", 0.0)), first);
+  EXPECT_EQ(recordings.CloseAll(), first);
 }
 
 TEST(GroundStationMcapTest, HelpDocumentsTheFlag) {
