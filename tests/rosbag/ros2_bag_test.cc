@@ -214,6 +214,20 @@ TEST(Ros2BagTest, IronDb3HasDefinitions) {
   EXPECT_EQ(Ros2PointCloudData(scans[9].bytes, &stamp), Ros2PcdBody(9));
 }
 
+// An MCAP-storage bag folder goes to the MCAP store (mcap_store.h), named
+// as a ROS 2 bag; its scans are the same PCD bodies.
+TEST(Ros2BagTest, McapStorageFolder) {
+  const std::unique_ptr<MessageStore> store = OpenRos2OrDie(Ros2Fixture("ros2_mcap"));
+  ASSERT_NE(store, nullptr);
+  EXPECT_EQ(store->format(), "ROS 2 bag (MCAP)");
+  ASSERT_EQ(store->topics().size(), 4u);
+  const std::vector<Ros2Message> scans = AllRos2Messages(*store, {Ros2TopicIndex(*store, "/livox/lidar")});
+  ASSERT_EQ(scans.size(), 60u);
+  int64_t stamp;
+  EXPECT_EQ(Ros2PointCloudData(scans[59].bytes, &stamp), Ros2PcdBody(59));
+  EXPECT_EQ(stamp, 1700000005900000000);
+}
+
 // A copy of the Humble db3 with `sql` run on it, in a bag folder of its own.
 std::string EditedRos2Bag(const std::string& sql) {
   const std::string dir = testing_util::MakeTempDir();
