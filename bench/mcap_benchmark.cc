@@ -181,8 +181,9 @@ void BM_ReReadScanNextChunk(benchmark::State& state) {
     if (!f.reader->ReadMessage(f.locations[i++ % kScans], out).ok()) std::abort();
     benchmark::DoNotOptimize(out.data());
   }
-  state.SetLabel(absl::StrCat(compression.empty() ? "none" : compression, state.range(1) == 1 ? ", simulated" : ", random",
-                              ", ", f.file_bytes / kScans, " B/scan in the file"));
+  state.SetLabel(absl::StrCat(compression.empty() ? "none" : compression,
+                              state.range(1) == 1 ? ", simulated" : ", random", ", ", f.file_bytes / kScans,
+                              " B/scan in the file"));
   state.SetBytesProcessed(static_cast<int64_t>(state.iterations()) * kPoints * 16);
 }
 BENCHMARK(BM_ReReadScanNextChunk)->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMicrosecond);

@@ -58,24 +58,31 @@ class ChunkWindow {
 };
 
 // The Message record at file offset `offset`, which must end by `end`: its
-// header into `header` and its data into `data` (resized).
+// header into `header` and its data into `data` (resized). `topic`, when
+// known, goes into the errors.
 absl::Status ReadMessageRecord(const ByteSource& source, absl::string_view file, uint64_t offset, uint64_t end,
-                               MessageHeader& header, std::vector<uint8_t>& data) {
+                               MessageHeader& header, std::vector<uint8_t>& data, absl::string_view topic = {}) {
   constexpr uint8_t kMessage = static_cast<uint8_t>(Opcode::kMessage);
-  UAVTRACK_ASSIGN_OR_RETURN(const RecordPrefix p, ReadRecordPrefix(source, file, offset, end));
-  if (p.opcode != kMessage) {
-    return RecordError(file, p.opcode, offset, absl::InvalidArgumentError("expected a Message record here"));
+  absl::StatusOr<RecordPrefix> p = ReadRecordPrefix(source, file, offset, end);
+  if (!p.ok() && !topic.empty()) {
+    return absl::Status(p.status().code(), absl::StrCat(p.status().message(), " (topic ", topic, ")"));
+  }
+  if (!p.ok()) return p.status();
+  if (p->opcode != kMessage) {
+    return RecordError(file, p->opcode, offset, absl::InvalidArgumentError("expected a Message record here"),
+                       topic);
   }
   uint8_t fields[kMessageHeaderSize];
-  if (p.length < kMessageHeaderSize) {
+  if (p->length < kMessageHeaderSize) {
     return RecordError(file, kMessage, offset,
-                       absl::InvalidArgumentError(absl::StrCat("its length ", p.length, " is under the ",
-                                                               kMessageHeaderSize, " bytes of its fields")));
+                       absl::InvalidArgumentError(absl::StrCat("its length ", p->length, " is under the ",
+                                                               kMessageHeaderSize, " bytes of its fields")),
+                       topic);
   }
-  UAVTRACK_RETURN_IF_ERROR(source.ReadAt(p.content_offset, kMessageHeaderSize, fields));
+  UAVTRACK_RETURN_IF_ERROR(source.ReadAt(p->content_offset, kMessageHeaderSize, fields));
   UAVTRACK_ASSIGN_OR_RETURN(header, ParseMessageHeader(fields));
-  data.resize(static_cast<size_t>(p.length - kMessageHeaderSize));
-  return source.ReadAt(p.content_offset + kMessageHeaderSize, data.size(), data.data());
+  data.resize(static_cast<size_t>(p->length - kMessageHeaderSize));
+  return source.ReadAt(p->content_offset + kMessageHeaderSize, data.size(), data.data());
 }
 
 }  // namespace
@@ -90,13 +97,13 @@ absl::Status McapReader::ForEachMessage(absl::Span<const uint16_t> channel_ids, 
     MessageView m;
     if (e.location.chunk_offset == 0) {
       MessageHeader h;
-      absl::Status read = ReadMessageRecord(*source_, name_, e.location.record_offset, source_->size(), h, unchunked);
-      if (!read.ok()) return absl::Status(read.code(), absl::StrCat(read.message(), " (topic ", TopicOf(e.channel_id), ")"));
+      UAVTRACK_RETURN_IF_ERROR(ReadMessageRecord(*source_, name_, e.location.record_offset, source_->size(), h,
+                                                 unchunked, TopicOf(e.channel_id)));
       m = {h.channel_id, h.sequence, h.log_time, h.publish_time, unchunked, e.location};
     } else {
-      absl::StatusOr<absl::Span<const uint8_t>> records = window.Records(e.location.chunk_offset, TopicOf(e.channel_id));
-      if (!records.ok()) return records.status();
-      absl::StatusOr<MessageView> in = MessageIn(*records, e.location.record_offset);
+      UAVTRACK_ASSIGN_OR_RETURN(const absl::Span<const uint8_t> records,
+                                window.Records(e.location.chunk_offset, TopicOf(e.channel_id)));
+      absl::StatusOr<MessageView> in = MessageIn(records, e.location.record_offset);
       if (!in.ok()) {
         return RecordError(name_, static_cast<uint8_t>(Opcode::kChunk), e.location.chunk_offset, in.status(),
                            TopicOf(e.channel_id));

@@ -7,8 +7,10 @@
 // (channel, log time, where it is), so that messages can be visited in
 // log-time order and read again later by location, one at a time, as a tool
 // reaches them. The index comes from the summary section when the footer
-// points to one that indexes every message (Chunk Index and Message Index
-// records); otherwise the data section is scanned record by record. A file
+// points to one that indexes every message: Chunk Index records, each
+// chunk's Message Index records, and as many messages as the Statistics
+// record counts (fewer means messages outside chunks, which no index
+// lists). Otherwise the data section is scanned record by record. A file
 // cut short (a recorder that crashed leaves no footer) or damaged in its data
 // section still opens when the damage follows the magic and header: the
 // messages before the damage are indexed and damage() says where it is.
@@ -96,8 +98,9 @@ struct RecordPrefix;
 class McapReader {
  public:
   // NotFound when the file cannot be opened; InvalidArgument when it is no
-  // MCAP file (leading magic, header) or its summary is corrupt; DataLoss
-  // when nothing past the header can be read.
+  // MCAP file (no leading magic, no Header first) or its summary section is
+  // malformed; DataLoss when the summary fails its CRC. Damage after the
+  // Header does not fail Open: see damage().
   static absl::StatusOr<std::unique_ptr<McapReader>> Open(const std::string& path);
   // The same from bytes in memory; `name` stands for the file in messages.
   static absl::StatusOr<std::unique_ptr<McapReader>> FromBuffer(std::vector<uint8_t> bytes,
@@ -116,9 +119,11 @@ class McapReader {
   // Counted from the message index, so it agrees with what ForEachMessage
   // visits.
   ChannelStats StatsOf(uint16_t channel_id) const;
-  // OK, or DataLoss naming where the data section stopped being readable
-  // (the messages before it are indexed). Also true of a file without its
-  // footer: the error says so.
+  // OK, or why the data section stopped being readable, naming the file and
+  // the offset: DataLoss for a file cut short (no footer, a record running
+  // past the end) or a CRC mismatch, InvalidArgument for a malformed
+  // record, Unimplemented for an unknown compression. The messages before
+  // the damage are indexed.
   const absl::Status& damage() const { return damage_; }
   // Whether the index came from the summary section rather than a scan.
   bool indexed_from_summary() const { return indexed_from_summary_; }
@@ -137,14 +142,13 @@ class McapReader {
   // CRC was checked when ForEachMessage read the chunk). Thread-safe.
   absl::Status ReadMessage(const MessageLocation& location, std::vector<uint8_t>& out) const;
 
-  // Index entry of one message; public for the .cc's helpers.
+ private:
+  // One message in the index.
   struct IndexEntry {
     uint64_t log_time = 0;
     MessageLocation location;
     uint16_t channel_id = 0;
   };
-
- private:
   struct SummaryIndexes;
   struct ScanBuffers;
   McapReader(std::unique_ptr<ByteSource> source, std::string name);

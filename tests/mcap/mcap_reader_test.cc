@@ -331,7 +331,9 @@ TEST_F(DamagedMcapTest, BadLeadingMagicIsNoMcapFile) {
   points_[1] = 'X';
   EXPECT_THAT(McapReader::FromBuffer(points_, "bad.mcap"),
               StatusIs(absl::StatusCode::kInvalidArgument, "bad.mcap: not an MCAP file: no magic"));
-  EXPECT_THAT(McapReader::FromBuffer({0x89, 'M'}, "short.mcap"), StatusIs(absl::StatusCode::kInvalidArgument, "offset 0"));
+  const absl::Status short_file = McapReader::FromBuffer({0x89, 'M'}, "short.mcap").status();
+  EXPECT_THAT(short_file, StatusIs(absl::StatusCode::kInvalidArgument, "short.mcap: not an MCAP file"));
+  EXPECT_THAT(short_file.message(), HasSubstr("at offset 0"));
   EXPECT_THAT(McapReader::Open("/nonexistent/x.mcap"), StatusIs(absl::StatusCode::kNotFound, "/nonexistent/x.mcap"));
 }
 
@@ -361,11 +363,13 @@ TEST_F(DamagedMcapTest, ABadChunkLengthIsAnErrorWithTheOffset) {
   PutLe(records_length, chunk_ + kRecordsLengthAt, 8, uint64_t{1} << 40);
   EXPECT_THAT(OpenAndReadAll(records_length),
               StatusIs(absl::StatusCode::kInvalidArgument,
-                       absl::StrCat("bad.mcap: Chunk record at offset ", chunk_, " (topic /livox/lidar): records length")));
+                       absl::StrCat("bad.mcap: Chunk record at offset ", chunk_,
+                                    " (topic /livox/lidar): records length")));
   PutLe(points_, chunk_ + 1, 8, uint64_t{1} << 40);
   EXPECT_THAT(OpenAndReadAll(points_),
               StatusIs(absl::StatusCode::kDataLoss,
-                       absl::StrCat("bad.mcap: Chunk record at offset ", chunk_, ": its length 1099511627776 runs past")));
+                       absl::StrCat("bad.mcap: Chunk record at offset ", chunk_,
+                                    ": its length 1099511627776 runs past")));
 }
 
 TEST_F(DamagedMcapTest, AnUnknownCompressionIsUnimplemented) {
@@ -419,7 +423,8 @@ TEST(DamagedUnscannedMcapTest, TheDataSectionCrcAndChunkCrcAreCheckedWhenScannin
   r = McapReader::FromBuffer(bytes, "scan.mcap");
   ASSERT_THAT(r, IsOk());
   EXPECT_THAT((*r)->damage(), StatusIs(absl::StatusCode::kDataLoss,
-                                       absl::StrCat("scan.mcap: Chunk record at offset ", first_chunk, ": the CRC-32")));
+                                       absl::StrCat("scan.mcap: Chunk record at offset ", first_chunk,
+                                                    ": the CRC-32")));
   EXPECT_EQ(ReadAll(**r).size(), 0u);
 }
 
