@@ -10,6 +10,7 @@
 #include <iterator>
 #include <map>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
@@ -188,6 +189,27 @@ TEST(Ros1StoreTest, ReadMessageGivesTheSameBytesAsForEach) {
     EXPECT_EQ(out, all[i].bytes) << i;
     EXPECT_EQ(out.size(), all[i].ref.size);
   }
+}
+
+// librosbag keeps one file position and one decompressed chunk per Bag;
+// reads from several threads at once must still give each message's bytes.
+TEST(Ros1StoreTest, ReadMessageFromSeveralThreads) {
+  const std::unique_ptr<MessageStore> store = OpenRos1OrDie(WrittenRos1Bag("--compression lz4"));
+  ASSERT_NE(store, nullptr);
+  const std::vector<Ros1Message> all = AllRos1Messages(*store, {0, 1, 2, 3});
+  std::vector<int> wrong(4, 0);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 4; ++t) {
+    threads.emplace_back([&, t] {
+      std::vector<uint8_t> out;
+      for (size_t i = t; i < all.size() * 3; i += 4) {  // each thread in its own order through the chunks
+        const Ros1Message& m = all[(i * 7) % all.size()];
+        if (!store->ReadMessage(m.ref, out).ok() || out != m.bytes) ++wrong[t];
+      }
+    });
+  }
+  for (std::thread& t : threads) t.join();
+  EXPECT_EQ(wrong, std::vector<int>(4, 0));
 }
 
 TEST(Ros1StoreTest, CompressedBagsGiveIdenticalMessages) {
