@@ -2,6 +2,7 @@
 
 #include <cstring>
 #include <fstream>
+#include <map>
 #include <utility>
 #include <vector>
 
@@ -42,7 +43,6 @@ class McapStore : public MessageStore {
  public:
   McapStore(std::unique_ptr<mcap::McapReader> reader, std::string path, std::string format)
       : reader_(std::move(reader)), path_(std::move(path)), format_(std::move(format)) {
-    topic_of_channel_.assign(size_t{1} << 16, kNoTopic);
     for (const mcap::Channel& c : reader_->channels()) {
       topic_of_channel_[c.id] = topics_.size();
       channel_of_topic_.push_back(c.id);
@@ -63,8 +63,12 @@ class McapStore : public MessageStore {
       channels.push_back(channel_of_topic_[t]);
     }
     UAVTRACK_RETURN_IF_ERROR(reader_->ForEachMessage(channels, [&](const mcap::MessageView& m) {
+      const auto topic = topic_of_channel_.find(m.channel_id);
+      if (topic == topic_of_channel_.end()) {
+        return absl::InternalError(absl::StrCat(path_, ": a message on unlisted channel ", m.channel_id));
+      }
       MessageRef ref;
-      ref.topic = topic_of_channel_[m.channel_id];
+      ref.topic = topic->second;
       ref.log_time_ns = static_cast<int64_t>(m.log_time);
       ref.offset = m.location.chunk_offset;
       ref.inner = m.location.record_offset;
@@ -85,14 +89,12 @@ class McapStore : public MessageStore {
   }
 
  private:
-  static constexpr size_t kNoTopic = ~size_t{0};
-
   std::unique_ptr<mcap::McapReader> reader_;
   std::string path_;
   std::string format_;
   std::vector<Topic> topics_;
   std::vector<uint16_t> channel_of_topic_;
-  std::vector<size_t> topic_of_channel_;
+  std::map<uint16_t, size_t> topic_of_channel_;
 };
 
 }  // namespace
