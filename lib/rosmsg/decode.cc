@@ -394,11 +394,27 @@ class CustomPointReader {
     }
   }
 
-  // One point and its offset_time from the element at body offset `at`;
-  // returns the next element's offset.
-  uint64_t Read(const uint8_t* body, uint64_t at, LidarPoint* p, double* offset_time) const {
-    const CustomPointOffsets& o = offsets_[at & phase_mask_];
-    const uint8_t* element = body + at;
+  // Whether every element from body offset `start` on has the same layout
+  // (the phases it reaches agree; CustomPoint's 20-byte CDR stride keeps
+  // its uint32 4-aligned): then one layout serves the whole array.
+  bool SameLayoutFrom(uint64_t start) const {
+    const CustomPointOffsets& first = offsets_[start & phase_mask_];
+    uint64_t phase = start & phase_mask_;
+    for (int step = 0; step < 8; ++step) {
+      const CustomPointOffsets& o = offsets_[phase];
+      if (o.offset_time != first.offset_time || o.x != first.x || o.y != first.y || o.z != first.z ||
+          o.reflectivity != first.reflectivity || o.stride != first.stride) {
+        return false;
+      }
+      phase = (phase + o.stride) & phase_mask_;
+    }
+    return true;
+  }
+  const CustomPointOffsets& OffsetsAt(uint64_t at) const { return offsets_[at & phase_mask_]; }
+
+  // One point and its offset_time from the element at `element`, laid out
+  // as `o` says.
+  void Read(const CustomPointOffsets& o, const uint8_t* element, LidarPoint* p, double* offset_time) const {
     if (fast_) {
       uint32_t offset;
       std::memcpy(&p->x, element + o.x, 4);
@@ -407,7 +423,7 @@ class CustomPointReader {
       p->intensity = element[o.reflectivity];
       std::memcpy(&offset, element + o.offset_time, 4);
       *offset_time = offset;
-      return at + o.stride;
+      return;
     }
     const auto load = [&](int field, uint32_t offset) {
       return LoadNumber(definition_.fields[static_cast<size_t>(field)].type, element + offset, big_endian_);
@@ -415,7 +431,6 @@ class CustomPointReader {
     *p = {NarrowToFloat(load(fields_.x, o.x)), NarrowToFloat(load(fields_.y, o.y)), NarrowToFloat(load(fields_.z, o.z)),
           NarrowToFloat(load(fields_.reflectivity, o.reflectivity))};
     *offset_time = load(fields_.offset_time, o.offset_time);
-    return at + o.stride;
   }
 
  private:
@@ -447,10 +462,14 @@ absl::StatusOr<PointsMessage> DecodeCustomMsg(const MessageSchema& schema, const
   const double base = base_fits ? static_cast<double>(base_ns) : std::numeric_limits<double>::quiet_NaN();
   PointSink sink(&out.scan, points.count, true);
   uint64_t at = points.offset;  // the walk checked that every element fits
+  const bool same_layout = reader.SameLayoutFrom(at);
+  const CustomPointOffsets first = reader.OffsetsAt(at);
   for (uint32_t i = 0; i < points.count; ++i) {
+    const CustomPointOffsets& o = same_layout ? first : reader.OffsetsAt(at);
     LidarPoint p;
     double offset_time = 0.0;
-    at = reader.Read(bytes.body.data(), at, &p, &offset_time);
+    reader.Read(o, bytes.body.data() + at, &p, &offset_time);
+    at += o.stride;
     sink.Add(p, sink.timed() ? OffsetNs(TimeUnit::kOffsetNs, base + offset_time, 0) : 0);
   }
   sink.Finish();

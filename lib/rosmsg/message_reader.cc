@@ -57,6 +57,53 @@ class MessageWalker {
   size_t pos_ = 0;
 };
 
+// Stride and extent of a fixed-size message's elements in CDR by start
+// phase (offset mod 8), computed when first needed.
+class PhaseStrides {
+ public:
+  PhaseStrides(const MessageSchema& schema, int message) : schema_(schema), message_(message) {}
+  uint64_t stride(uint64_t phase) { return Get(phase).stride; }
+  uint64_t extent(uint64_t phase) { return Get(phase).extent; }
+
+ private:
+  const FixedLayout& Get(uint64_t phase) {
+    if (!known_[phase]) {
+      layouts_[phase] = LayoutFixedMessage(schema_, message_, static_cast<uint32_t>(phase));
+      known_[phase] = true;
+    }
+    return layouts_[phase];
+  }
+  const MessageSchema& schema_;
+  int message_;
+  FixedLayout layouts_[8];
+  bool known_[8] = {};
+};
+
+// Where `count` (> 0) elements starting at `start` end. The start phases
+// follow phase -> (phase + stride) mod 8, which enters a cycle within 8
+// elements; whole cycles are skipped at once, so a 20k-point CustomPoint[]
+// costs a few steps, not 20k. Saturates at UINT64_MAX.
+uint64_t CdrArrayEnd(PhaseStrides* strides, uint64_t start, uint32_t count) {
+  uint64_t at = start;
+  uint32_t i = 0;
+  for (; i + 1 < count && i < 8; ++i) at += strides->stride(at % 8);
+  if (i + 1 < count) {
+    uint64_t period = 0, period_bytes = 0, probe = at;
+    do {
+      const uint64_t step = strides->stride(probe % 8);
+      probe += step, period_bytes += step, ++period;
+    } while (probe % 8 != at % 8);
+    const uint64_t cycles = (count - 1 - i) / period;
+    uint64_t skipped = 0;
+    if (__builtin_mul_overflow(cycles, period_bytes, &skipped) || __builtin_add_overflow(at, skipped, &at)) {
+      return std::numeric_limits<uint64_t>::max();
+    }
+    i += static_cast<uint32_t>(cycles * period);
+  }
+  for (; i + 1 < count; ++i) at += strides->stride(at % 8);
+  return at + strides->extent(at % 8);
+}
+
 // `at` is where the value in question starts (after its count or length).
 absl::Status MessageWalker::ErrorAt(const WalkPath* path, absl::string_view what, size_t at) const {
   return absl::InvalidArgumentError(absl::StrCat(schema_.root().type, ": field ", PathText(path), ": ", what,
@@ -134,24 +181,12 @@ absl::Status MessageWalker::WalkFixedMessages(const FieldSchema& field, uint32_t
     const uint64_t size = uint64_t{schema_.message(field.message).ros1_size} * count;
     return Skip(size, path, absl::StrCat(count, " elements of ", size, " bytes run past the end"));
   }
-  // Elements repeat their layout once their start phase (offset mod 8) does.
-  FixedLayout layouts[8];
-  bool known[8] = {};
-  uint64_t at = pos_;
-  layouts[at % 8] = LayoutFixedMessage(schema_, field.message, static_cast<uint32_t>(at % 8));
-  known[at % 8] = true;
-  if (layouts[at % 8].extent == 0) return absl::OkStatus();  // elements of no bytes, e.g. "uint8[0] none"
+  PhaseStrides strides(schema_, field.message);
+  if (strides.extent(pos_ % 8) == 0) return absl::OkStatus();  // elements of no bytes, e.g. "uint8[0] none"
   if (count > remaining()) return Error(path, absl::StrCat(count, " elements cannot fit the bytes left"));
-  for (uint32_t i = 0; i < count; ++i) {
-    const uint32_t phase = static_cast<uint32_t>(at % 8);
-    if (!known[phase]) layouts[phase] = LayoutFixedMessage(schema_, field.message, phase), known[phase] = true;
-    const uint64_t end = at + (i + 1 == count ? layouts[phase].extent : layouts[phase].stride);
-    if (end > bytes_.body.size()) {
-      return Error(path, absl::StrCat(count, " elements run past the end (element ", i, ")"));
-    }
-    at = end;
-  }
-  pos_ = static_cast<size_t>(at);
+  const uint64_t end = CdrArrayEnd(&strides, pos_, count);
+  if (end > bytes_.body.size()) return Error(path, absl::StrCat(count, " elements run past the end"));
+  pos_ = static_cast<size_t>(end);
   return absl::OkStatus();
 }
 
