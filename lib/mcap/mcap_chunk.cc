@@ -25,6 +25,20 @@ struct ZstdContextFree {
   void operator()(ZSTD_DCtx* context) const { ZSTD_freeDCtx(context); }
 };
 
+// A Zstandard frame may declare its content size (RFC 8878, 3.1.1.1.4;
+// libzstd writes it when the size is known, as for an MCAP chunk): a chunk
+// that is one frame declaring another size than uncompressed_size is
+// refused before anything is allocated.
+absl::Status CheckZstdFrameSize(absl::Span<const uint8_t> compressed, uint64_t uncompressed_size) {
+  const unsigned long long declared = ZSTD_getFrameContentSize(compressed.data(), compressed.size());
+  if (declared == ZSTD_CONTENTSIZE_ERROR) return absl::DataLossError("zstd: not a Zstandard frame");
+  if (declared == ZSTD_CONTENTSIZE_UNKNOWN || declared == uncompressed_size) return absl::OkStatus();
+  const size_t first_frame = ZSTD_findFrameCompressedSize(compressed.data(), compressed.size());
+  if (ZSTD_isError(first_frame) || first_frame != compressed.size()) return absl::OkStatus();  // several frames
+  return absl::DataLossError(absl::StrCat("zstd: the frame holds ", declared, " bytes, not the uncompressed_size ",
+                                          uncompressed_size));
+}
+
 absl::Status DecompressZstd(absl::Span<const uint8_t> compressed, std::vector<uint8_t>& out) {
   // One context per thread, reused: ZSTD_decompress would create and free
   // one (and its window) for every chunk.
@@ -98,6 +112,9 @@ absl::Status DecompressChunk(absl::string_view compression, absl::Span<const uin
                              uint64_t uncompressed_size, std::vector<uint8_t>& out) {
   if (absl::Status sizes = CheckChunkSizes(compression, compressed.size(), uncompressed_size); !sizes.ok()) {
     return sizes;
+  }
+  if (compression == "zstd") {
+    if (absl::Status frame = CheckZstdFrameSize(compressed, uncompressed_size); !frame.ok()) return frame;
   }
   out.resize(static_cast<size_t>(uncompressed_size));
   if (compression.empty()) {

@@ -380,6 +380,11 @@ TEST_F(DamagedMcapTest, AnUnknownCompressionIsUnimplemented) {
 }
 
 TEST_F(DamagedMcapTest, AHostileUncompressedSizeIsRefusedBeforeAllocating) {
+  const uint64_t size = Le(points_, chunk_ + kUncompressedSizeAt, 8);
+  PutLe(points_, chunk_ + kUncompressedSizeAt, 8, size * 100);  // the zstd frame says `size`
+  EXPECT_THAT(OpenAndReadAll(points_),
+              StatusIs(absl::StatusCode::kDataLoss, absl::StrCat("zstd: the frame holds ", size,
+                                                                 " bytes, not the uncompressed_size ", size * 100)));
   PutLe(points_, chunk_ + kUncompressedSizeAt, 8, uint64_t{1} << 40);
   EXPECT_THAT(OpenAndReadAll(points_), StatusIs(absl::StatusCode::kInvalidArgument, "is over the cap"));
   // A chunk of about 100 bytes cannot hold 64 MiB, although the cap allows that.
