@@ -414,8 +414,11 @@ absl::StatusOr<int64_t> MessageRef::TimeNs(absl::string_view field) const {
   if (schema.array != ArrayKind::kNone) return Wrong(field, "a time");
   if (schema.type == FieldType::kTime || schema.type == FieldType::kDuration) {
     const uint8_t* at = bytes_->body.data() + node_->fields[static_cast<size_t>(index)].offset;
+    // ROS 1 time has uint32 secs; as a CDR primitive (Foxglove's writers)
+    // it is builtin_interfaces/Time's int32 sec.
+    const bool signed_sec = schema.type == FieldType::kDuration || schema_->encoding() == Encoding::kCdr;
     const bool is_signed = schema.type == FieldType::kDuration;
-    const int64_t sec = is_signed ? LoadScalar<int32_t>(at, bytes_->big_endian)
+    const int64_t sec = signed_sec ? LoadScalar<int32_t>(at, bytes_->big_endian)
                                   : int64_t{LoadScalar<uint32_t>(at, bytes_->big_endian)};
     const int64_t nsec = is_signed ? LoadScalar<int32_t>(at + 4, bytes_->big_endian)
                                    : int64_t{LoadScalar<uint32_t>(at + 4, bytes_->big_endian)};

@@ -489,6 +489,23 @@ TEST(DecodeMessageTest, BoundsWstringsAndWrongKinds) {
               StatusIs(absl::StatusCode::kUnimplemented, "wstring"));
 }
 
+// "time" as a CDR primitive (Foxglove's reading of ROS 2 definitions) is
+// int32 sec + uint32 nanosec; ROS 1's is uint32 secs.
+TEST(DecodeMessageTest, TimePrimitiveSignednessFollowsTheEncoding) {
+  const std::string text = "Header header\n=====\nMSG: std_msgs/Header\ntime stamp\nstring frame_id\n";
+  const std::vector<uint8_t> cdr = {0, 1, 0, 0, 0xff, 0xff, 0xff, 0xff, 5, 0, 0, 0, 1, 0, 0, 0, 0};
+  absl::StatusOr<MessageSchema> ros2 = MessageSchema::Parse("p/Stamped", text, Encoding::kCdr);
+  ASSERT_THAT(ros2, IsOk());
+  absl::StatusOr<int64_t> stamp = DecodeHeaderStampNs(*ros2, cdr);
+  ASSERT_THAT(stamp, IsOk());
+  EXPECT_EQ(*stamp, -1'000'000'000 + 5);
+  absl::StatusOr<MessageSchema> ros1 = MessageSchema::Parse("p/Stamped", text, Encoding::kRos1);
+  ASSERT_THAT(ros1, IsOk());
+  stamp = DecodeHeaderStampNs(*ros1, std::vector<uint8_t>{0xff, 0xff, 0xff, 0xff, 5, 0, 0, 0, 0, 0, 0, 0});
+  ASSERT_THAT(stamp, IsOk());
+  EXPECT_EQ(*stamp, int64_t{0xffffffff} * 1'000'000'000 + 5);
+}
+
 TEST(DecodeMessageTest, NonUnitQuaternionIsRefusedNamingTheField) {
   const MessageSchema schema = Builtin("geometry_msgs/PoseStamped");
   Ros1Bytes b;

@@ -149,6 +149,7 @@ TEST(MessageSchemaTest, ReadsTheSyntaxCornersOfMsgFiles) {
       "string<=8 bounded_string \"x # y\"\n"
       "int16[<=4] bounded_sequence [1, 2]\n"
       "uint8[3] fixed\n"
+      "string<=5[<=10] bounded_strings\n"
       "byte b\nchar c\nduration d\nwstring w\n"
       "Inner[] relative\n"
       "other_pkg/msg/Outer spelled_ros2\n"
@@ -161,25 +162,29 @@ TEST(MessageSchemaTest, ReadsTheSyntaxCornersOfMsgFiles) {
   absl::StatusOr<MessageSchema> ros2 = MessageSchema::Parse("test_pkg/Corners", text, Encoding::kCdr);
   ASSERT_TRUE(ros2.ok()) << ros2.status();
   const MessageDefinition& root = ros2->root();
-  EXPECT_THAT(FieldNames(root), ElementsAre("with_default", "bounded_string", "bounded_sequence", "fixed", "b", "c",
-                                            "d", "w", "relative", "spelled_ros2"));
+  EXPECT_THAT(FieldNames(root), ElementsAre("with_default", "bounded_string", "bounded_sequence", "fixed",
+                                            "bounded_strings", "b", "c", "d", "w", "relative", "spelled_ros2"));
+  const FieldSchema& strings = root.fields[4];
+  EXPECT_EQ(strings.type, FieldType::kString);
+  EXPECT_EQ(strings.string_bound, 5u);
+  EXPECT_EQ(strings.sequence_bound, 10u);
   EXPECT_EQ(root.fields[1].string_bound, 8u);
   EXPECT_EQ(root.fields[2].sequence_bound, 4u);
   EXPECT_EQ(root.fields[2].type, FieldType::kInt16);
   EXPECT_EQ(root.fields[3].array, ArrayKind::kFixed);
   EXPECT_EQ(root.fields[3].fixed_length, 3u);
-  EXPECT_EQ(root.fields[4].type, FieldType::kUint8);  // ROS 2 byte is an octet
-  EXPECT_EQ(root.fields[6].type, FieldType::kDuration);
-  EXPECT_EQ(root.fields[7].type, FieldType::kWstring);
-  EXPECT_EQ(ros2->message(root.fields[8].message).type, "test_pkg/Inner");
-  EXPECT_EQ(ros2->message(root.fields[9].message).type, "other_pkg/Outer");
+  EXPECT_EQ(root.fields[5].type, FieldType::kUint8);  // ROS 2 byte is an octet
+  EXPECT_EQ(root.fields[7].type, FieldType::kDuration);
+  EXPECT_EQ(root.fields[8].type, FieldType::kWstring);
+  EXPECT_EQ(ros2->message(root.fields[9].message).type, "test_pkg/Inner");
+  EXPECT_EQ(ros2->message(root.fields[10].message).type, "other_pkg/Outer");
   // An empty ROS 2 message has one uint8 member (ROS 2 design "Legacy
   // interface definition"); in ROS 1 it has none.
-  EXPECT_THAT(FieldNames(ros2->message(root.fields[8].message)), ElementsAre("structure_needs_at_least_one_member"));
+  EXPECT_THAT(FieldNames(ros2->message(root.fields[9].message)), ElementsAre("structure_needs_at_least_one_member"));
   absl::StatusOr<MessageSchema> ros1 = MessageSchema::Parse("test_pkg/Corners", text, Encoding::kRos1);
   ASSERT_TRUE(ros1.ok()) << ros1.status();
-  EXPECT_EQ(ros1->root().fields[4].type, FieldType::kInt8);  // ROS 1 byte is a deprecated int8
-  EXPECT_TRUE(ros1->message(ros1->root().fields[8].message).fields.empty());
+  EXPECT_EQ(ros1->root().fields[5].type, FieldType::kInt8);  // ROS 1 byte is a deprecated int8
+  EXPECT_TRUE(ros1->message(ros1->root().fields[9].message).fields.empty());
 }
 
 TEST(MessageSchemaTest, RefusesMalformedDefinitions) {
