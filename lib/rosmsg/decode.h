@@ -63,7 +63,7 @@ absl::StatusOr<int64_t> DecodeHeaderStampNs(const MessageSchema& schema, absl::S
 // Velodyne) or "timestamp" (FLOAT64 absolute ns, livox_ros_driver2's
 // PointXYZRTLT). Big-endian clouds (is_bigendian) are byte-swapped.
 // height * row_step must fit `data` and width * point_step fit row_step;
-// every field must lie within point_step.
+// each field read must lie within point_step (other fields are skipped).
 //
 // livox CustomMsg: header, timebase (ns) and points, each CustomPoint with
 // offset_time (ns after timebase), x, y, z and reflectivity (the intensity),
@@ -71,10 +71,11 @@ absl::StatusOr<int64_t> DecodeHeaderStampNs(const MessageSchema& schema, absl::S
 // time is timebase + offset_time.
 //
 // Non-finite points are dropped (organized clouds mark "no return" with
-// NaN). time_offset_ns is one per kept point when the cloud has a time field
-// and every point's time lies in [t_ns, t_ns + 2^32 - 1 ns] (4.29 s); it is
-// left empty otherwise (a time field that puts points before the stamp, as
-// drivers stamping the end of a sweep do, has no offset a Scan can hold).
+// NaN). time_offset_ns is one per kept point when the cloud has a time
+// field and every kept point's time lies in [t_ns, t_ns + 2^32 - 1 ns]
+// (4.29 s); it is left empty otherwise (a time field that puts points
+// before the stamp, as drivers stamping the end of a sweep do, has no
+// offset a Scan can hold).
 // For "timestamp" (float64, 256 ns resolution at today's epoch) times up to
 // 1 us before the stamp count as the stamp.
 absl::StatusOr<PointsMessage> DecodePoints(const MessageSchema& schema, absl::Span<const uint8_t> bytes);
