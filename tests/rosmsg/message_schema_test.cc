@@ -257,5 +257,40 @@ TEST(MessageSchemaTest, CdrLayoutDependsOnStartPhase) {
   EXPECT_EQ(ros1.stride, 9u);
 }
 
+// An array of fixed-size elements whose CDR padding varies by start phase,
+// after 0-7 bytes of padding and with 0-40 elements: the walk accepts
+// exactly the bytes an element-by-element layout gives (it skips whole
+// cycles of phases; this counts them one by one).
+TEST(MessageSchemaTest, CdrFixedArrayExtentMatchesElementByElementLayout) {
+  absl::StatusOr<MessageSchema> schema = MessageSchema::Parse(
+      "p/A", "uint8[] pad\nP[] items\n=====\nMSG: p/P\nuint8 line\nfloat64 weight\nuint32 t\nuint8 r\n",
+      Encoding::kCdr);
+  ASSERT_TRUE(schema.ok()) << schema.status();
+  const int element = schema->root().fields[1].message;
+  for (uint32_t pad = 0; pad < 8; ++pad) {
+    for (uint32_t count = 0; count <= 40; ++count) {
+      // Body: pad count, pad bytes, items count (4-aligned), the elements.
+      uint64_t end = 4 + pad;
+      end += (4 - end % 4) % 4 + 4;
+      for (uint32_t i = 0; i < count; ++i) {
+        const FixedLayout layout = LayoutFixedMessage(*schema, element, static_cast<uint32_t>(end % 8));
+        end += i + 1 == count ? layout.extent : layout.stride;
+      }
+      std::vector<uint8_t> bytes(4 + end, 0);
+      bytes[1] = 1;  // CDR_LE
+      bytes[4] = static_cast<uint8_t>(pad);
+      const size_t items_at = 4 + ((4 + pad + 3) / 4) * 4;
+      bytes[items_at] = static_cast<uint8_t>(count);
+      absl::StatusOr<MessageBytes> whole = OpenMessage(*schema, bytes);
+      ASSERT_TRUE(whole.ok());
+      EXPECT_TRUE(WalkMessage(*schema, *whole).ok()) << pad << " " << count;
+      bytes.pop_back();
+      absl::StatusOr<MessageBytes> cut = OpenMessage(*schema, bytes);
+      ASSERT_TRUE(cut.ok());
+      EXPECT_FALSE(WalkMessage(*schema, *cut).ok()) << pad << " " << count;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace uavtrack::rosmsg
