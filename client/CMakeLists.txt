@@ -8,7 +8,7 @@ add_library(uavtrack_client_programs
   track_board.cc)
 target_include_directories(uavtrack_client_programs PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(uavtrack_client_programs
-  PUBLIC uavtrack_client uavtrack_wire uavtrack_io uavtrack_livox uavtrack_config uavtrack_viz absl::flags
+  PUBLIC uavtrack_client uavtrack_wire uavtrack_io uavtrack_input uavtrack_config uavtrack_viz absl::flags
   PRIVATE uavtrack_warnings)
 uavtrack_unity_build(uavtrack_client_programs)
 
@@ -17,6 +17,8 @@ foreach(program uavtrack_replay uavtrack_session uavtrack_ground_station)
   set_target_properties(client_${program} PROPERTIES OUTPUT_NAME ${program})
   target_link_libraries(client_${program} PRIVATE uavtrack_client_programs uavtrack_cli uavtrack_report uavtrack_warnings)
 endforeach()
+# The replay's --log and the flags of what it reads, as the tools take them.
+target_link_libraries(client_uavtrack_replay PRIVATE uavtrack_input_flags)
 
 # --- The Livox Mid-360 bridge: its logic in a library the tests drive ---
 add_library(uavtrack_livox_bridge livox_bridge.cc)

@@ -14,7 +14,7 @@
 #include "lib/core/trajectory.h"
 #include "lib/io/pcd_file.h"
 #include "lib/io/tum_file.h"
-#include "lib/livox/capture_log.h"
+#include "lib/input/open_log.h"
 
 namespace uavtrack::client {
 namespace {
@@ -108,13 +108,13 @@ absl::StatusOr<std::vector<PcdFile>> ListPcdFiles(const std::string& pcd_dir) {
 
 }  // namespace
 
-absl::StatusOr<std::unique_ptr<ScanSource>> OpenLog(const std::string& path, const livox::LogInputOptions& options) {
-  UAVTRACK_ASSIGN_OR_RETURN(std::unique_ptr<io::ScanLog> log, livox::OpenScanLog(path, options));
+absl::StatusOr<std::unique_ptr<ScanSource>> OpenLog(const std::string& path, const input::LogOptions& options) {
+  UAVTRACK_ASSIGN_OR_RETURN(std::unique_ptr<io::ScanLog> log, input::OpenScanLog(path, options));
   return std::unique_ptr<ScanSource>(new ScanLogSource(std::move(log)));
 }
 
 absl::StatusOr<std::unique_ptr<ScanSource>> OpenRecordedLog(const std::string& dir) {
-  return OpenLog(dir, livox::LogInputOptions{});
+  return OpenLog(dir, input::LogOptions{});
 }
 
 absl::StatusOr<std::unique_ptr<ScanSource>> OpenPcdDirectory(const std::string& pcd_dir, const std::string& tum_path) {

@@ -10,7 +10,7 @@
 #include "absl/status/statusor.h"
 #include "lib/core/pose.h"
 #include "lib/core/scan.h"
-#include "lib/livox/capture_log.h"
+#include "lib/input/open_log.h"
 
 namespace uavtrack::client {
 
@@ -32,10 +32,9 @@ class ScanSource {
 // A recorded log directory (scans.csv, scans/, poses.tum, ...).
 absl::StatusOr<std::unique_ptr<ScanSource>> OpenRecordedLog(const std::string& dir);
 
-// What the tools' --log takes: a recorded log directory, or a Mid-360
-// recording (a pcap / pcapng capture or the bridge's packet file) with the
-// poses in `options` (lib/livox/capture_log.h).
-absl::StatusOr<std::unique_ptr<ScanSource>> OpenLog(const std::string& path, const livox::LogInputOptions& options);
+// What the tools' --log takes (lib/input/open_log.h): a recorded log
+// directory, a Mid-360 recording or a ROS recording, with `options`.
+absl::StatusOr<std::unique_ptr<ScanSource>> OpenLog(const std::string& path, const input::LogOptions& options);
 
 // Every "*.pcd" file of `pcd_dir`, its time taken from its name: an integer
 // "<t_ns>.pcd", or "<seconds>.<fraction>.pcd" (as ROS bag exporters write);

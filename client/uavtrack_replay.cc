@@ -15,19 +15,14 @@
 #include "lib/cli/command_line.h"
 #include "lib/client/session_follower.h"
 #include "lib/core/status_macros.h"
+#include "lib/input/log_flags.h"
 #include "lib/io/track_file.h"
 #include "lib/io/tum_file.h"
 
-ABSL_FLAG(std::string, log, "",
-          "Recorded log directory (scans.csv, scans/, ego poses), or a Mid-360 recording (pcap / pcapng capture or "
-          "the bridge's packet file) with --poses or --fixed_pose. One of --log or --pcd_dir.");
+// --log, --poses, --fixed_pose and the ROS recording flags: lib/input/log_flags.h.
 ABSL_FLAG(std::string, pcd_dir, "",
-          "Directory of <t_ns>.pcd or <seconds>.<fraction>.pcd files, with --poses or --fixed_pose.");
-ABSL_FLAG(std::string, poses, "",
-          "TUM pose file (t x y z qx qy qz qw) for --pcd_dir or a recording, interpolated at each scan.");
-ABSL_FLAG(std::string, fixed_pose, "",
-          "For --pcd_dir or a recording from a static sensor: its one pose \"x y z qx qy qz qw\" in the global "
-          "frame (metres; the quaternion w last, as in TUM files). Instead of --poses.");
+          "Instead of --log: a directory of <t_ns>.pcd or <seconds>.<fraction>.pcd files, with --poses or "
+          "--fixed_pose.");
 ABSL_FLAG(double, speed, 1.0, "1: the recorded pace; 4: four times faster; 0: as fast as the server answers.");
 ABSL_FLAG(std::string, ticket, "",
           "Ticket file of an existing session (uavtrack_session create). Empty: create a session here.");
@@ -49,22 +44,16 @@ constexpr char kUsage[] =
 // --log, or --pcd_dir with --poses or --fixed_pose.
 absl::StatusOr<std::unique_ptr<uavtrack::client::ScanSource>> OpenSource() {
   using namespace uavtrack;
-  const std::string tum = absl::GetFlag(FLAGS_poses);
-  const std::string fixed = absl::GetFlag(FLAGS_fixed_pose);
-  if (!absl::GetFlag(FLAGS_log).empty()) {
-    UAVTRACK_ASSIGN_OR_RETURN(const livox::LogInputOptions input, livox::LogInputOptionsFromFlags(tum, fixed));
-    return client::OpenLog(absl::GetFlag(FLAGS_log), input);
-  }
+  UAVTRACK_ASSIGN_OR_RETURN(const input::LogOptions options, input::LogOptionsFromFlags());
+  if (!absl::GetFlag(FLAGS_log).empty()) return client::OpenLog(absl::GetFlag(FLAGS_log), options);
   const std::string dir = absl::GetFlag(FLAGS_pcd_dir);
-  if (tum.empty() == fixed.empty()) {
+  if (options.tum_poses.empty() == !options.fixed_pose.has_value()) {
     return absl::InvalidArgumentError(
         "--pcd_dir needs one of --poses FILE.tum (a moving sensor) or --fixed_pose \"x y z qx qy qz qw\" "
         "(a static one)");
   }
-  if (!tum.empty()) return client::OpenPcdDirectory(dir, tum);
-  absl::StatusOr<Pose> pose = io::ParseTumPose(fixed);
-  if (!pose.ok()) return absl::InvalidArgumentError(absl::StrCat("--fixed_pose: ", pose.status().message()));
-  return client::OpenPcdDirectory(dir, *pose);
+  if (!options.tum_poses.empty()) return client::OpenPcdDirectory(dir, options.tum_poses);
+  return client::OpenPcdDirectory(dir, *options.fixed_pose);
 }
 
 int Run() {

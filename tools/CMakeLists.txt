@@ -8,14 +8,9 @@ function(uavtrack_tool name)
   target_link_libraries(tool_${name} PRIVATE ${ARG_DEPS} uavtrack_cli uavtrack_warnings)
 endfunction()
 
-# --log and the poses of a recording, shared by uavtrack_detect and uavtrack_track.
-add_library(uavtrack_tool_log_input log_input_flags.cc)
-target_include_directories(uavtrack_tool_log_input PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(uavtrack_tool_log_input PUBLIC uavtrack_livox uavtrack_io absl::flags PRIVATE uavtrack_warnings)
-
 uavtrack_tool(uavtrack_detect
   SOURCES uavtrack_detect.cc
-  DEPS uavtrack_eval uavtrack_io uavtrack_tool_log_input uavtrack_detect uavtrack_config)
+  DEPS uavtrack_eval uavtrack_io uavtrack_input_flags uavtrack_detect uavtrack_config)
 
 uavtrack_tool(uavtrack_simulate
   SOURCES uavtrack_simulate.cc
@@ -24,7 +19,7 @@ target_compile_definitions(tool_uavtrack_simulate PRIVATE UAVTRACK_SOURCE_DIR="$
 
 uavtrack_tool(uavtrack_inspect
   SOURCES uavtrack_inspect.cc
-  DEPS uavtrack_io uavtrack_livox)
+  DEPS uavtrack_io uavtrack_livox uavtrack_rosbag uavtrack_input)
 
 uavtrack_tool(uavtrack_mot
   SOURCES uavtrack_mot.cc
@@ -32,7 +27,7 @@ uavtrack_tool(uavtrack_mot
 
 uavtrack_tool(uavtrack_track
   SOURCES uavtrack_track.cc
-  DEPS uavtrack_track uavtrack_eval uavtrack_io uavtrack_tool_log_input uavtrack_detect uavtrack_config uavtrack_viz)
+  DEPS uavtrack_track uavtrack_eval uavtrack_io uavtrack_input_flags uavtrack_detect uavtrack_config uavtrack_viz)
 
 uavtrack_tool(uavtrack_experiment
   SOURCES uavtrack_experiment.cc

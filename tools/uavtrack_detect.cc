@@ -20,9 +20,9 @@
 #include "lib/core/status_macros.h"
 #include "lib/config/detector_config.h"
 #include "lib/eval/detector_replay.h"
+#include "lib/input/log_flags.h"
 #include "lib/io/detection_file.h"
 #include "lib/io/text_file.h"
-#include "tools/log_input_flags.h"
 
 ABSL_FLAG(std::string, preset, uavtrack::config::kDefaultPreset,
           "Comma-separated detector presets: SM, SM_L3 (single returns against a learned static-scene model; "
@@ -190,10 +190,11 @@ absl::Status Run() {
   if (log_dir.empty()) return absl::InvalidArgumentError("--log is required (see --help)");
   UAVTRACK_ASSIGN_OR_RETURN(const std::vector<v1::DetectorConfig> configs, Configs());
   UAVTRACK_ASSIGN_OR_RETURN(eval::ReplayOptions options, ReplayOptionsFromFlags());
-  UAVTRACK_ASSIGN_OR_RETURN(const std::unique_ptr<io::ScanLog> opened, tools::OpenLogFromFlags());
+  UAVTRACK_ASSIGN_OR_RETURN(const std::unique_ptr<io::ScanLog> opened, input::OpenLogFromFlags());
   const io::ScanLog& log = *opened;
   std::printf("log %s: %zu scans, ground truth: %s\n", log_dir.c_str(), log.size(),
               log.has_ground_truth() ? "yes" : "no");
+  input::PrintLogNotes(log);
 
   if (isatty(fileno(stderr))) {
     options.progress = [](size_t done, size_t all) {

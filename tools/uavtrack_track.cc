@@ -18,10 +18,10 @@
 #include "lib/eval/detector_replay.h"
 #include "lib/eval/mot_metrics.h"
 #include "lib/eval/tracker_replay.h"
+#include "lib/input/log_flags.h"
 #include "lib/io/detection_file.h"
 #include "lib/io/track_file.h"
 #include "lib/viz/run_recorder.h"
-#include "tools/log_input_flags.h"
 #include "lib/config/tracker_config.h"
 
 ABSL_FLAG(std::string, preset, uavtrack::config::kDefaultPreset,
@@ -124,7 +124,7 @@ absl::Status Run() {
   UAVTRACK_ASSIGN_OR_RETURN(const v1::TrackerConfig config, TrackerConfigFromFlags());
   UAVTRACK_RETURN_IF_ERROR(config::ValidateTrackerConfig(config));
   if (absl::GetFlag(FLAGS_show_config)) std::printf("%s", config::ToText(config).c_str());
-  UAVTRACK_ASSIGN_OR_RETURN(const std::unique_ptr<io::ScanLog> opened, tools::OpenLogFromFlags());
+  UAVTRACK_ASSIGN_OR_RETURN(const std::unique_ptr<io::ScanLog> opened, input::OpenLogFromFlags());
   const io::ScanLog& log = *opened;
   UAVTRACK_ASSIGN_OR_RETURN(const std::vector<Detection> detections, DetectionsFromFlags(log));
 
@@ -134,6 +134,7 @@ absl::Status Run() {
   std::printf("log %s: %zu scans, %zu detections, association %s\n", log.path().c_str(), log.size(),
               detections.size(),
               std::string(config::AssociationMethodName(config.association())).c_str());
+  input::PrintLogNotes(log);
   std::printf(
       "tracker: %lld tracks started, %lld confirmed, %lld resurrected, %lld deleted; dropped %lld non-finite "
       "detections, %lld past max_tracks; %lld filter failures; JPDA approximated clusters %lld (max error bound %g)\n",

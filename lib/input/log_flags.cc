@@ -1,6 +1,7 @@
 #include "lib/input/log_flags.h"
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -75,6 +76,10 @@ absl::StatusOr<std::unique_ptr<io::ScanLog>> OpenLogFromFlags() {
   if (absl::GetFlag(FLAGS_log).empty()) return absl::InvalidArgumentError("--log is required (see --help)");
   UAVTRACK_ASSIGN_OR_RETURN(const LogOptions options, LogOptionsFromFlags());
   return OpenScanLog(absl::GetFlag(FLAGS_log), options);
+}
+
+void PrintLogNotes(const io::ScanLog& log) {
+  for (const std::string& note : log.Notes()) std::printf("  %s\n", note.c_str());
 }
 
 }  // namespace uavtrack::input

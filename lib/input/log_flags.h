@@ -26,6 +26,9 @@ absl::StatusOr<LogOptions> LogOptionsFromFlags();
 // The log --log names, opened with LogOptionsFromFlags().
 absl::StatusOr<std::unique_ptr<io::ScanLog>> OpenLogFromFlags();
 
+// The log's notes (io::ScanLog::Notes), one indented line each on stdout.
+void PrintLogNotes(const io::ScanLog& log);
+
 }  // namespace uavtrack::input
 
 #endif  // UAVTRACK_INPUT_LOG_FLAGS_H_

@@ -39,8 +39,8 @@ absl::Status CheckOptions(const std::string& path, LogKind kind, const LogOption
   const char* why = kind == LogKind::kLogDirectory    ? "it holds its own ego poses and one sensor's scans"
                     : kind == LogKind::kRosRecording ? "its poses come from --pose_topic or --fixed_pose"
                                                       : "it holds one stream of Mid-360 packets";
-  return absl::InvalidArgumentError(absl::StrCat(path, " is a ", LogKindName(kind), " (", why, "): ",
-                                                 absl::StrJoin(unused, ", "), " do not apply"));
+  return absl::InvalidArgumentError(absl::StrCat(path, " is a ", LogKindName(kind), " (", why,
+                                                 "); not for it: ", absl::StrJoin(unused, ", ")));
 }
 
 absl::StatusOr<std::unique_ptr<io::ScanLog>> OpenRosRecording(const std::string& path, const LogOptions& options) {

@@ -38,6 +38,11 @@ class ScanLog {
   // Every ground-truth row, in scan order.
   virtual const std::vector<TargetTruth>& AllTruth() const = 0;
 
+  // What a user should know about how the input was read (the topics a
+  // ROS recording's scans and poses come from, scans skipped), one
+  // sentence each; empty for inputs that leave nothing to choose.
+  virtual std::vector<std::string> Notes() const { return {}; }
+
   // Every scan's t_ns, in order: the steps of a tracker replay.
   std::vector<int64_t> ScanTimes() const {
     std::vector<int64_t> times;

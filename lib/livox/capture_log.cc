@@ -8,7 +8,6 @@
 #include "absl/strings/str_cat.h"
 #include "lib/core/status_macros.h"
 #include "lib/core/status_prefix.h"
-#include "lib/io/recorded_log.h"
 #include "lib/io/tum_file.h"
 #include "lib/livox/packet_file.h"
 #include "lib/livox/pcap_file.h"
@@ -96,18 +95,6 @@ absl::StatusOr<AssembledRecording> AssembleMid360Recording(const std::string& pa
   return out;
 }
 
-absl::StatusOr<LogInputOptions> LogInputOptionsFromFlags(const std::string& tum_poses,
-                                                         const std::string& fixed_pose) {
-  LogInputOptions options;
-  options.tum_poses = tum_poses;
-  if (!fixed_pose.empty()) {
-    absl::StatusOr<Pose> pose = io::ParseTumPose(fixed_pose);
-    if (!pose.ok()) return absl::InvalidArgumentError(absl::StrCat("--fixed_pose: ", pose.status().message()));
-    options.fixed_pose = *pose;
-  }
-  return options;
-}
-
 bool IsMid360Recording(const std::string& path) {
   std::error_code error;
   if (!std::filesystem::is_regular_file(path, error)) return false;
@@ -129,16 +116,6 @@ absl::StatusOr<std::unique_ptr<io::ScanLog>> OpenMid360Recording(const std::stri
   if (recording.frames.empty()) return absl::InvalidArgumentError(absl::StrCat(path, ": no Mid-360 point frames in it"));
   UAVTRACK_ASSIGN_OR_RETURN(std::vector<Pose> poses, PosesOf(path, recording.frames, options));
   return std::unique_ptr<io::ScanLog>(new Mid360Recording(path, std::move(recording.frames), std::move(poses)));
-}
-
-absl::StatusOr<std::unique_ptr<io::ScanLog>> OpenScanLog(const std::string& path, const LogInputOptions& options) {
-  if (IsMid360Recording(path)) return OpenMid360Recording(path, options);
-  if (options.fixed_pose || !options.tum_poses.empty()) {
-    return absl::InvalidArgumentError(absl::StrCat(path, ": a recorded log holds its own ego poses: --poses and "
-                                                   "--fixed_pose are for Mid-360 recordings"));
-  }
-  UAVTRACK_ASSIGN_OR_RETURN(io::RecordedLog log, io::RecordedLog::Open(path));
-  return std::unique_ptr<io::ScanLog>(new io::RecordedLog(std::move(log)));
 }
 
 }  // namespace uavtrack::livox

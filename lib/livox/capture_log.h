@@ -52,11 +52,6 @@ struct AssembledRecording {
 };
 absl::StatusOr<AssembledRecording> AssembleMid360Recording(const std::string& path, const AssemblerOptions& options);
 
-// From the tools' --poses and --fixed_pose texts ("x y z qx qy qz qw",
-// io::ParseTumPose); either may be empty. InvalidArgument naming the flag.
-absl::StatusOr<LogInputOptions> LogInputOptionsFromFlags(const std::string& tum_poses,
-                                                         const std::string& fixed_pose);
-
 // Whether `path` is a Mid-360 recording this reads (a capture, an LVX2 or a
 // packet file), told by content; false for a directory.
 bool IsMid360Recording(const std::string& path);
@@ -66,11 +61,6 @@ bool IsMid360Recording(const std::string& path);
 // (naming the frame's time); the reader's errors otherwise.
 absl::StatusOr<std::unique_ptr<io::ScanLog>> OpenMid360Recording(const std::string& path,
                                                                  const LogInputOptions& options);
-
-// --log PATH of the offline tools and the replay: a recorded log directory
-// (InvalidArgument when `options` gives poses too: it has its own), or a
-// Mid-360 recording (with the poses in `options`).
-absl::StatusOr<std::unique_ptr<io::ScanLog>> OpenScanLog(const std::string& path, const LogInputOptions& options);
 
 }  // namespace uavtrack::livox
 

@@ -5,6 +5,7 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
 #include "lib/core/status_macros.h"
 #include "lib/core/status_prefix.h"
 #include "lib/core/trajectory.h"
@@ -216,6 +217,15 @@ absl::StatusOr<Scan> BagLog::ReadScan(size_t i) const {
   if (!points.ok()) return WithPrefix(Where(*store_, ref), points.status());
   points->scan.sensor_id.clear();
   return std::move(points->scan);
+}
+
+std::vector<std::string> BagLog::Notes() const {
+  std::vector<std::string> notes = {absl::StrCat(
+      std::string(store_->format()), ": points from ", points_topic_, ", pose from ",
+      pose_topic_.empty() ? "--fixed_pose" : pose_topic_,
+      truth_topics_.empty() ? ", no ground truth" : absl::StrCat(", ground truth from ", absl::StrJoin(truth_topics_, ", ")))};
+  notes.insert(notes.end(), notes_.begin(), notes_.end());
+  return notes;
 }
 
 absl::Span<const TargetTruth> BagLog::TruthAt(size_t i) const {

@@ -73,9 +73,10 @@ class BagLog final : public io::ScanLog {
   const std::string& points_topic() const { return points_topic_; }
   const std::string& pose_topic() const { return pose_topic_; }
   const std::vector<std::string>& truth_topics() const { return truth_topics_; }
-  // What a user should know about the reading: scans skipped for want of a
-  // pose, repeated stamps, truth candidates not used. One sentence each.
-  const std::vector<std::string>& notes() const { return notes_; }
+  // The topics used, then what a user should know about the reading:
+  // scans skipped for want of a pose, repeated stamps, truth candidates not
+  // used. One sentence each.
+  std::vector<std::string> Notes() const override;
 
  private:
   struct IndexedScan {

@@ -10,6 +10,7 @@
 #include "lib/core/trajectory.h"
 #include "lib/io/pcd_file.h"
 #include "lib/io/tum_file.h"
+#include "lib/livox/capture_log.h"
 #include "lib/sim/scenario_log.h"
 #include "lib/sim/scenario_presets.h"
 #include "tests/testing/status_matchers.h"
@@ -113,12 +114,14 @@ TEST(ScanSourceTest, APcdDirectoryWithAFixedPoseGivesThatPoseToEveryScan) {
 // frames of the capture with the pose given; a log directory with a pose
 // flag is refused (it has its own).
 TEST(ScanSourceTest, ARecordingGivesItsFramesWithTheGivenPose) {
-  livox::LogInputOptions options;
+  input::LogOptions options;
   options.fixed_pose = *io::ParseTumPose("1 2 12 0 0 0 1");
   absl::StatusOr<std::unique_ptr<ScanSource>> source = OpenLog("tests/livox/fixtures/stream.pcap", options);
   ASSERT_TRUE(source.ok()) << source.status();
+  livox::LogInputOptions recording;
+  recording.fixed_pose = options.fixed_pose;
   absl::StatusOr<std::unique_ptr<io::ScanLog>> frames =
-      livox::OpenMid360Recording("tests/livox/fixtures/stream.pkts", options);
+      livox::OpenMid360Recording("tests/livox/fixtures/stream.pkts", recording);
   ASSERT_TRUE(frames.ok()) << frames.status();
   ASSERT_EQ((*source)->size(), 3u);
   ASSERT_EQ((*frames)->size(), 3u);
@@ -138,8 +141,10 @@ TEST(ScanSourceTest, ARecordingGivesItsFramesWithTheGivenPose) {
   auto scenario = sim::Scenario::Create(*sim::MakeScenarioPreset("sc4-moderate", preset), 1);
   ASSERT_TRUE(sim::RecordScenario(*scenario, dir + "/log", /*overwrite=*/true).ok());
   EXPECT_THAT(OpenLog(dir + "/log", options).status(),
-              StatusIs(absl::StatusCode::kInvalidArgument, "a recorded log holds its own ego poses"));
-  EXPECT_THAT(OpenLog("tests/livox/fixtures/stream.pcap", livox::LogInputOptions{}).status(),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       "is a recorded log directory (it holds its own ego poses and one sensor's scans); not for "
+                       "it: --fixed_pose"));
+  EXPECT_THAT(OpenLog("tests/livox/fixtures/stream.pcap", input::LogOptions{}).status(),
               StatusIs(absl::StatusCode::kInvalidArgument, "a recording holds no poses"));
 }
 

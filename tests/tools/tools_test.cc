@@ -37,7 +37,7 @@ TEST(ToolsTest, HelpListsTheFlagsAndExitsZero) {
 TEST(ToolsTest, UsageErrorsExitOneWithAMessage) {
   EXPECT_EQ(RunCommand(kDetect).exit_code, 1);
   EXPECT_THAT(RunCommand(kDetect).output, HasSubstr("--log is required"));
-  EXPECT_THAT(RunCommand(kDetect + " --log /nonexistent").output, HasSubstr("not a directory"));
+  EXPECT_THAT(RunCommand(kDetect + " --log /nonexistent").output, HasSubstr("/nonexistent: no such file or directory"));
   EXPECT_EQ(RunCommand(kDetect + " --bogus").exit_code, 1);
   EXPECT_EQ(RunCommand(kDetect + " stray").exit_code, 1);
   EXPECT_THAT(RunCommand(kDetect + " --log /tmp --preset XL").output, HasSubstr("known presets"));
