@@ -2,7 +2,10 @@
 // content, as --log tells it), its scans or frames, their time span and
 // rate, whether it has poses and ground truth, and the command that reads
 // it.
+#include <algorithm>
+#include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -13,17 +16,23 @@
 #include "lib/core/status_macros.h"
 #include "lib/core/time.h"
 #include "lib/io/recorded_log.h"
+#include "lib/input/open_log.h"
 #include "lib/livox/capture_log.h"
+#include "lib/rosbag/open_store.h"
+#include "lib/rosbag/topic_roles.h"
+#include "lib/rosmsg/decode.h"
 
 namespace uavtrack {
 namespace {
 
 constexpr char kUsage[] =
     "uavtrack_inspect PATH [PATH ...]\n\n"
-    "Says what each input is, told by its content as the tools' --log tells it: a recorded log directory,\n"
-    "a pcap / pcapng capture of a Mid-360's UDP stream, or the bridge's packet file. Prints its scans or\n"
-    "frames, time span and rate, points per scan, whether it holds poses and ground truth, and the command\n"
-    "that reads it. Exit 0 when every PATH could be read, 1 otherwise (the error names the file).";
+    "Says what each input is, told by its content as the tools' --log tells it: a recorded log directory;\n"
+    "a pcap / pcapng capture of a Mid-360's UDP stream, an LVX2 file or the bridge's packet file; a ROS 1\n"
+    "bag, a ROS 2 bag (sqlite3 or MCAP) or an MCAP file. Prints its scans or frames, time span and rate,\n"
+    "points per scan, whether it holds poses and ground truth, and the command that reads it; for a ROS\n"
+    "recording its topics, types, counts and rates, and which topics the tools would use. Exit 0 when every\n"
+    "PATH could be read, 1 otherwise (the error names the file).";
 
 // Prints "  text", wrapped at spaces to fit 80 columns, continuation lines
 // indented further.
@@ -98,13 +107,67 @@ absl::Status InspectRecording(const std::string& path) {
   return absl::OkStatus();
 }
 
+// "N messages over S s (R Hz)" of one topic.
+std::string TopicLine(const rosbag::Topic& topic) {
+  std::string out = absl::StrFormat("%s: %s, %d messages", topic.name, topic.type, topic.message_count);
+  if (topic.message_count > 1 && topic.last_ns > topic.first_ns) {
+    const double span = SecondsSince(topic.first_ns, topic.last_ns);
+    absl::StrAppendFormat(&out, " over %.3f s (%.2f Hz)", span, static_cast<double>(topic.message_count - 1) / span);
+  }
+  const rosmsg::MessageKind kind = rosmsg::KindOfType(topic.type);
+  if (rosmsg::IsPointsKind(kind)) absl::StrAppend(&out, ": points");
+  if (rosmsg::IsPoseKind(kind)) absl::StrAppend(&out, ": a pose");
+  return out;
+}
+
+absl::Status InspectRosRecording(const std::string& path) {
+  UAVTRACK_ASSIGN_OR_RETURN(std::unique_ptr<rosbag::MessageStore> store, rosbag::OpenMessageStore(path));
+  absl::PrintF("%s\n", path);
+  Say(absl::StrCat("format: ", std::string(store->format()), " (docs/formats.md#ros-recordings)"));
+  int64_t first = INT64_MAX;
+  int64_t last = INT64_MIN;
+  for (const rosbag::Topic& topic : store->topics()) {
+    Say(TopicLine(topic));
+    if (topic.message_count == 0) continue;
+    first = std::min(first, topic.first_ns);
+    last = std::max(last, topic.last_ns);
+  }
+  if (first <= last) Say(absl::StrFormat("time span: %.3f s from t_ns %d", SecondsSince(first, last), first));
+  const absl::StatusOr<rosbag::ChosenTopics> chosen = rosbag::ChooseTopics(*store, {}, false);
+  if (!chosen.ok()) {
+    Say(absl::StrCat("the tools need flags: ", chosen.status().message()));
+    Say(absl::StrCat("read with: uavtrack_track --log ", path, " --points_topic T (--pose_topic T | --fixed_pose "
+                     "\"x y z qx qy qz qw\")"));
+    return absl::OkStatus();
+  }
+  const std::vector<rosbag::Topic>& topics = store->topics();
+  std::string use = absl::StrCat("the tools use: points ", topics[chosen->points].name, ", pose ",
+                                 chosen->pose_from_tf ? "tf" : topics[chosen->pose.front()].name);
+  for (size_t i = 0; i < chosen->truth.size(); ++i) {
+    absl::StrAppend(&use, i == 0 ? ", ground truth " : ", ", topics[chosen->truth[i]].name);
+  }
+  Say(use);
+  for (const std::string& note : chosen->notes) Say(note);
+  Say(absl::StrCat("read with: uavtrack_track --log ", path, " (or uavtrack_detect, uavtrack_replay)"));
+  return absl::OkStatus();
+}
+
 absl::Status Inspect(const std::string& path) {
   std::error_code error;
-  if (livox::IsMid360Recording(path)) return InspectRecording(path);
-  if (std::filesystem::is_directory(path, error)) return InspectLogDirectory(path);
+  switch (input::DetectLogKind(path)) {
+    case input::LogKind::kRosRecording:
+      return InspectRosRecording(path);
+    case input::LogKind::kMid360Recording:
+      return InspectRecording(path);
+    case input::LogKind::kLogDirectory:
+      return InspectLogDirectory(path);
+    case input::LogKind::kNone:
+      break;
+  }
   if (!std::filesystem::exists(path, error)) return absl::NotFoundError(absl::StrCat(path, ": no such file"));
-  return absl::InvalidArgumentError(absl::StrCat(path, ": not an input uavtrack reads (a recorded log directory, a "
-                                                 "pcap / pcapng capture or a Livox packet file)"));
+  return absl::InvalidArgumentError(absl::StrCat(
+      path, ": not an input uavtrack reads (a recorded log directory; a pcap / pcapng capture, an LVX2 file or a "
+            "Livox packet file; a ROS 1 bag, a ROS 2 bag or an MCAP file)"));
 }
 
 }  // namespace
