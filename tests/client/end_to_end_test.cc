@@ -3,6 +3,7 @@
 // log into it. What the ground station writes equals what the replay got
 // back, row for row, and scores like the tracker run directly.
 #include <csignal>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <optional>
@@ -117,6 +118,39 @@ TEST(ClientsEndToEndTest, TheServiceTracksALogAsUavtrackTrackDoesWithTheDefaultP
   const std::string replay_csv = Slurp(dir + "/replay.csv");
   EXPECT_GT(std::count(replay_csv.begin(), replay_csv.end(), '\n'), 50);  // tracks after the warm-up
   EXPECT_EQ(Slurp(dir + "/track.csv"), replay_csv);
+  server.Signal(SIGTERM);
+  EXPECT_EQ(server.Wait(), 0);
+}
+
+// The service path of the ROS recordings: the replay streams the scans and
+// poses of a ROS 1 bag (python3-rosbag, lz4), a ROS 2 bag in sqlite3 and in
+// MCAP and a lone MCAP file of one log to a server and gets back, byte for
+// byte, the tracks of the log directory itself. (Mid-360 recordings reach
+// the replay as the frames the tools get: ScanSourceTest.)
+TEST(ClientsEndToEndTest, EveryRosRecordingReplaysToTheTracksOfItsLogDirectory) {
+  const std::string dir = ::testing::TempDir() + "/uavtrack_e2e_rec_" + std::to_string(getpid());
+  std::filesystem::create_directories(dir);
+  const std::string bag = dir + "/source.bag";
+  const auto written = testing_util::RunCommand("/usr/bin/python3 tests/fixtures/ros/write_ros1_bag.py " + bag +
+                                                " --compression lz4");
+  ASSERT_EQ(written.exit_code, 0) << written.output;
+  testing_util::ChildProcess server({UAVTRACK_SERVER_BIN, "--address=127.0.0.1:0", "--shutdown_grace=1s"});
+  const std::string address = ServedAddress(server);
+  ASSERT_FALSE(address.empty());
+  const std::string replay = std::string(UAVTRACK_REPLAY_BIN) + " --server " + address + " --speed 0 --tracks_out ";
+  auto tracks_of = [&](const std::string& input, const std::string& name) {
+    const auto r = testing_util::RunCommand(replay + dir + "/" + name + " --log " + input);
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    return Slurp(dir + "/" + name);
+  };
+  const std::string want = tracks_of("tests/fixtures/ros/source_log", "dir.csv");
+  EXPECT_GT(std::count(want.begin(), want.end(), '\n'), 50);
+  for (const std::string& input : {bag, std::string("tests/fixtures/ros/ros2_sqlite"),
+                                  std::string("tests/fixtures/ros/ros2_mcap"),
+                                  std::string("tests/fixtures/ros/points.mcap")}) {
+    SCOPED_TRACE(input);
+    EXPECT_EQ(tracks_of(input, "rec.csv"), want);
+  }
   server.Signal(SIGTERM);
   EXPECT_EQ(server.Wait(), 0);
 }
