@@ -32,6 +32,12 @@ target_include_directories(mcap_benchmark PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(mcap_benchmark PRIVATE uavtrack_mcap benchmark::benchmark uavtrack_warnings)
 target_compile_definitions(mcap_benchmark PRIVATE UAVTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+add_executable(bag_log_benchmark bag_log_benchmark.cc)
+target_include_directories(bag_log_benchmark PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(bag_log_benchmark PRIVATE uavtrack_rosbag uavtrack_mcap uavtrack_io benchmark::benchmark
+                      uavtrack_warnings)
+target_compile_definitions(bag_log_benchmark PRIVATE UAVTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 add_executable(sim_benchmark sim_benchmark.cc)
 target_include_directories(sim_benchmark PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(sim_benchmark PRIVATE uavtrack_sim benchmark::benchmark uavtrack_warnings)
