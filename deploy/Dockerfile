@@ -27,9 +27,11 @@ FROM debian:12-slim
 # Found on the build stage's binaries with
 #   ldd /opt/uavtrack/bin/* | awk '/=>/ {print $3}' | sort -u | xargs dpkg -S | cut -d: -f1 | sort -u
 # (libc6, libgcc-s1, libstdc++6 and zlib1g are already in debian:12-slim;
-# apt brings each package's own dependencies). libpcl-io1.13 is for the
-# clients that read PCD logs (uavtrack_replay). The RUN after COPY fails
-# the build if a library is still missing.
+# apt brings each package's own dependencies: librosbag-storage4d brings
+# the ROS 1 libraries it loads). libpcap0.8 is for the Livox bridge's
+# captures; librosbag-storage4d, libsqlite3-0, libzstd1 and liblz4-1 for the
+# replay's ROS bags and MCAP files. The RUN after COPY fails the build if a
+# library is still missing.
 RUN apt-get update \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       libabsl20220623 \
@@ -38,16 +40,19 @@ RUN apt-get update \
       libgrpc++1.51 \
       libgrpc29 \
       liblz4-1 \
+      libpcap0.8 \
       libpcl-common1.13 \
       libpcl-filters1.13 \
-      libpcl-io1.13 \
       libpcl-kdtree1.13 \
       libpcl-octree1.13 \
       libpcl-sample-consensus1.13 \
       libpcl-search1.13 \
       libprotobuf32 \
       libre2-9 \
+      librosbag-storage4d \
+      libsqlite3-0 \
       libssl3 \
+      libzstd1 \
  && rm -rf /var/lib/apt/lists/*
 # A fixed numeric uid, so that Kubernetes' runAsNonRoot can check it and
 # mounted secrets can be made readable to it alone.
