@@ -34,7 +34,7 @@ ABSL_FLAG(std::string, tracks_out, "", "Write every frame's tracks (all statuses
 namespace {
 
 constexpr char kUsage[] =
-    "uavtrack_replay --log DIR | --pcd_dir DIR (--poses FILE.tum | --fixed_pose \"x y z qx qy qz qw\")\n"
+    "uavtrack_replay --log PATH | --pcd_dir DIR (--poses FILE.tum | --fixed_pose \"x y z qx qy qz qw\")\n"
     "                [--speed 1] [--server 127.0.0.1:50051]\n"
     "                [--ticket FILE | --preset S1 ...] [--tracks_out tracks.csv]\n\n"
     "Streams recorded scans with their ego poses to a session through one Process stream and collects the\n"

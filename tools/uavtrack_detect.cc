@@ -46,7 +46,7 @@ namespace uavtrack {
 namespace {
 
 constexpr char kUsage[] =
-    "uavtrack_detect --log DIR [--preset SM | --config FILE] [--out detections.csv]\n\n"
+    "uavtrack_detect --log PATH [--preset SM | --config FILE] [--out detections.csv]\n\n"
     "Detects small UAVs in a recorded Mid-360 log (ROI, by default a static-scene model learned\n"
     "online, voxel grid, range-adaptive DBSCAN, the validation layers) and prints the detections\n"
     "and, when the log has ground_truth.csv, TP/FP/FN, precision, recall, F1, Det%, RMSE and\n"

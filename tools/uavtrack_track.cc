@@ -45,7 +45,7 @@ namespace uavtrack {
 namespace {
 
 constexpr char kUsage[] =
-    "uavtrack_track --log DIR [--preset SM | --detector_config FILE | --detections FILE]\n"
+    "uavtrack_track --log PATH [--preset SM | --detector_config FILE | --detections FILE]\n"
     "               [--tracker_config FILE] [--association NAME] [--out tracks.csv] [--mcap run.mcap]\n\n"
     "Tracks small UAVs through a recorded Mid-360 log: the detector, then the IMM tracker\n"
     "with Hungarian, JPDA, JIPDA or JIPDA* association and tentative/confirmed/dormant tracks. Prints\n"
