@@ -23,6 +23,7 @@
 #include "tests/testing/child_process.h"
 #include "tests/testing/run_command.h"
 #include "tests/testing/temp_dir.h"
+#include "tests/viz/track_entities.h"
 
 namespace uavtrack {
 namespace {
@@ -93,19 +94,7 @@ TEST(GroundStationMcapTest, RecordsDetectionsTracksAndPosesThatMatchItsCsv) {
   const absl::StatusOr<std::vector<TrackEstimate>> rows = io::ReadTrackFile(dir + "/station.csv");
   ASSERT_TRUE(rows.ok()) << rows.status();
   ASSERT_FALSE(rows->empty());
-  std::map<std::pair<uint64_t, std::string>, foxglove::SceneEntity> entities;
-  for (const mcap_test::TestMessage* m : parsed->OnTopic("/uavtrack/tracks")) {
-    foxglove::SceneUpdate update;
-    ASSERT_TRUE(update.ParseFromString(m->data));
-    for (const foxglove::SceneEntity& e : update.entities()) entities[{m->log_time, e.id()}] = e;
-  }
-  EXPECT_EQ(entities.size(), rows->size());
-  for (const TrackEstimate& row : *rows) {
-    auto e = entities.find({static_cast<uint64_t>(row.t_ns), std::to_string(row.track_id)});
-    ASSERT_NE(e, entities.end()) << "track " << row.track_id << " at " << row.t_ns;
-    EXPECT_EQ(e->second.spheres(0).pose().position().y(), row.position.y());
-    EXPECT_EQ(e->second.texts(0).text(), std::to_string(row.track_id) + " " + std::string(TrackStatusName(row.status)));
-  }
+  viz_testing::ExpectRowsAreTheEntities(*rows, viz_testing::TrackEntitiesOf(*parsed));
 }
 
 // SIGTERM while the session is still open: the station exits 0 and its
