@@ -26,8 +26,8 @@ ABSL_FLAG(std::string, points_topic, "",
           "ROS recording: the points topic (PointCloud2 or Livox CustomMsg). Default: the only one.");
 ABSL_FLAG(std::string, pose_topic, "",
           "ROS recording: the sensor's pose (Odometry, PoseStamped, PoseWithCovarianceStamped, TransformStamped "
-          "or /tf). Default: the only Odometry topic, else the only other pose topic, else tf to the points' "
-          "frame.");
+          "or /tf). Default: the only Odometry topic, else tf to the points' frame, else the only other pose "
+          "topic.");
 ABSL_FLAG(std::vector<std::string>, truth_topics, {},
           "ROS recording: ground truth, one pose topic per target (motion capture), comma-separated; target i "
           "is the i-th. Default: the only pose topic left, if there is exactly one.");

@@ -71,9 +71,12 @@ absl::Status ChoosePose(const MessageStore& store, const TopicCandidates& c, con
                                               "a pose (Odometry, PoseStamped, TransformStamped or tf)"));
   } else if (!c.odometry.empty()) {
     UAVTRACK_ASSIGN_OR_RETURN(one, OneOf(store, c.odometry, "odometry", "--pose_topic"));
+  } else if (!c.tf.empty()) {
+    // tf before stamped poses: a recording with a tf tree has the sensor's
+    // pose in it, and its PoseStamped topics are mostly motion capture.
   } else if (const std::vector<size_t> stamped = Without(c.stamped_poses, named_truth); !stamped.empty()) {
     UAVTRACK_ASSIGN_OR_RETURN(one, OneOf(store, stamped, "pose", "--pose_topic (and --truth_topics)"));
-  } else if (c.tf.empty()) {
+  } else {
     return absl::InvalidArgumentError(absl::StrCat(
         store.path(), ": no pose topic (Odometry, PoseStamped, TransformStamped or tf): give --pose_topic or, "
                       "for a static sensor, --fixed_pose \"x y z qx qy qz qw\""));

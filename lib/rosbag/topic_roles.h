@@ -44,8 +44,8 @@ struct ChosenTopics {
 
 // The choice rules, in order: a named topic must exist and be of its
 // role's kind. Points: the one candidate. Pose (none with `fixed_pose`): the
-// one Odometry topic; else the one stamped-pose topic that is not named as
-// truth; else tf. Truth: the named topics; else the one stamped-pose topic
+// one Odometry topic; else tf; else the one stamped-pose topic that is not
+// named as truth. Truth: the named topics; else the one stamped-pose topic
 // that is not the pose; several are only listed in a note (a run without
 // ground truth is still a run). InvalidArgument naming the recording, the
 // role, the flag and the candidates.

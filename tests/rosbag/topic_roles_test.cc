@@ -85,6 +85,16 @@ TEST(ChooseTopicsTest, ThePoseIsTheStampedPoseThatIsNotTruth) {
   EXPECT_THAT(chosen->truth, ElementsAre(2u));
 }
 
+TEST(ChooseTopicsTest, TfComesBeforeStampedPosesWhichAreThenTruth) {
+  const TopicsOnlyStore store{{"/points", "sensor_msgs/PointCloud2"},
+                              {"/tf", "tf2_msgs/TFMessage"},
+                              {"/vrpn/uav1/pose", "geometry_msgs/PoseStamped"}};
+  const absl::StatusOr<ChosenTopics> chosen = ChooseTopics(store, {}, false);
+  ASSERT_THAT(chosen, IsOk());
+  EXPECT_TRUE(chosen->pose_from_tf);
+  EXPECT_THAT(chosen->truth, ElementsAre(2u));
+}
+
 TEST(ChooseTopicsTest, TfIsThePoseWhenNothingElseIs) {
   const TopicsOnlyStore store{{"/points", "sensor_msgs/PointCloud2"},
                                {"/tf", "tf2_msgs/TFMessage"},

@@ -73,6 +73,10 @@ TEST(RosInputTest, EveryRosRecordingGivesTheToolsWhatItsLogDirectoryGives) {
       WriteRos1Bag(out, "lz4.bag", "--compression lz4"),
       WriteRos1Bag(out, "bz2.bag", "--compression bz2"),
       WriteRos1Bag(out, "custom.bag", "--custom_msg"),
+      // The pose as tf: map -> base_link moving, base_link -> livox_frame
+      // static; and an identity --extrinsic on /odom.
+      WriteRos1Bag(out, "tf.bag", "--pose_as_tf"),
+      WriteRos1Bag(out, "extrinsic.bag", "") + " --extrinsic '0 0 0 0 0 0 1'",
       kRosFixtures + "ros2_sqlite",
       kRosFixtures + "ros2_mcap",
       kRosFixtures + "points.mcap",
@@ -98,6 +102,20 @@ TEST(RosInputTest, ABagOfPointsAndOdometryTracksWithNoOtherFlag) {
   EXPECT_THAT(r.output, HasSubstr("ROS 1 bag: points from /livox/lidar, pose from /odom, no ground truth"));
   EXPECT_THAT(r.output, HasSubstr("ground truth not read: several candidate topics, /uav1/pose"));
   EXPECT_THAT(r.output, HasSubstr("2 confirmed"));
+}
+
+// --extrinsic puts the LiDAR in the pose topic's frame: 1 m above the
+// odometry's frame, every candidate cluster lies 1 m higher in G.
+TEST(RosInputTest, AnExtrinsicMovesWhatTheLidarSees) {
+  const std::string out = testing_util::MakeTempDir();
+  const std::string detect = std::string(UAVTRACK_DETECT_BIN) + " --log " + kRosFixtures + "points.mcap --candidates ";
+  ASSERT_EQ(RunCommand(detect + out + "/plain.csv").exit_code, 0);
+  const auto raised = RunCommand(detect + out + "/raised.csv --extrinsic '0 0 1 0 0 0 1'");
+  ASSERT_EQ(raised.exit_code, 0) << raised.output;
+  EXPECT_NE(FileText(out + "/plain.csv"), FileText(out + "/raised.csv"));
+  const auto bad = RunCommand(detect + out + "/bad.csv --extrinsic '0 0 1'");
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_THAT(bad.output, HasSubstr("--extrinsic: pose \"0 0 1\": expected 7 numbers"));
 }
 
 TEST(RosInputTest, TopicAndFlagErrorsNameTheFileTheTopicAndTheFlag) {
