@@ -139,9 +139,11 @@ absl::Status LivoxBridge::Replay(const std::string& path, const std::atomic<bool
     HandleDatagram(d);
     return absl::OkStatus();
   };
-  const absl::StatusOr<std::optional<livox::CaptureCounts>> capture = livox::ReadMid360Datagrams(path, each);
+  std::optional<livox::Lvx2Counts> lvx2;
+  const absl::StatusOr<std::optional<livox::CaptureCounts>> capture = livox::ReadMid360Datagrams(path, each, &lvx2);
   if (!capture.ok()) return absl::IsCancelled(capture.status()) ? absl::OkStatus() : capture.status();
   if (*capture) Log(absl::StrCat(path, ": ", livox::FormatCaptureCounts(**capture)));
+  if (lvx2) Log(absl::StrCat(path, ": ", livox::FormatLvx2Counts(*lvx2)));
   return absl::OkStatus();
 }
 

@@ -29,6 +29,7 @@ class ScanLogSource final : public ScanSource {
     UAVTRACK_ASSIGN_OR_RETURN(Scan scan, log_->ReadScan(i));
     return PosedScan{std::move(scan), log_->PoseAt(i)};
   }
+  std::vector<std::string> Notes() const override { return log_->Notes(); }
 
  private:
   std::unique_ptr<io::ScanLog> log_;

@@ -6,6 +6,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "absl/status/statusor.h"
 #include "lib/core/pose.h"
@@ -27,6 +28,9 @@ class ScanSource {
   virtual absl::StatusOr<PosedScan> Read(size_t i) const = 0;
   // Time of scan i without reading its points.
   virtual int64_t TimeNs(size_t i) const = 0;
+  // How the input was read (io::ScanLog::Notes): the topics of a ROS
+  // recording, scans skipped; empty when there was nothing to choose.
+  virtual std::vector<std::string> Notes() const { return {}; }
 };
 
 // A recorded log directory (scans.csv, scans/, poses.tum, ...).

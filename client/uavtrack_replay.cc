@@ -65,6 +65,7 @@ int Run() {
   absl::StatusOr<std::unique_ptr<client::ScanSource>> opened = OpenSource();
   if (!opened.ok()) return cli::ReportError(opened.status());
   source = *std::move(opened);
+  for (const std::string& note : source->Notes()) std::fprintf(stderr, "%s\n", note.c_str());
   if (absl::GetFlag(FLAGS_speed) < 0) return cli::ReportError(absl::InvalidArgumentError("--speed must be >= 0"));
 
   client::SessionTicket ticket;

@@ -209,6 +209,25 @@ TEST(LivoxBridgeTest, ARecordedPacketFileGivesTheSameScans) {
   ExpectStreamCounters(**bridge);
 }
 
+// The stream as Livox Viewer 2 would record it (tests/livox/fixtures/
+// stream.lvx2, written by the fixtures' own LVX2 writer from stream.pkts):
+// --replay_packets gives the same scans. (The file holds only the stream's
+// well-formed point packets: LVX2 has no room for a malformed one.)
+TEST(LivoxBridgeTest, AnLvx2RecordingOfTheStreamGivesTheSameScans) {
+  const Stream stream = MakeStream();
+  VectorSink sink;
+  std::unique_ptr<livox::PoseSource> poses = livox::MakeFixedPoseSource(Pose());
+  absl::StatusOr<std::unique_ptr<LivoxBridge>> bridge = LivoxBridge::Create(Options(), poses.get(), &sink);
+  ASSERT_TRUE(bridge.ok());
+  std::atomic<bool> stop{false};
+  ASSERT_TRUE((*bridge)->Replay("tests/livox/fixtures/stream.lvx2", stop).ok());
+  ASSERT_TRUE((*bridge)->Finish().ok());
+  ASSERT_EQ(sink.published.size(), 3u);
+  for (size_t i = 0; i < 3; ++i) ExpectSameScan(sink.published[i].scan, stream.expected[i]);
+  EXPECT_EQ((*bridge)->assembler_counters().frames, 3);
+  EXPECT_EQ((*bridge)->counters().frames_sent, 3);
+}
+
 // The stream as tcpdump records it on loopback (an independent writer of
 // the pcap format): ReadCaptureUdpPayloads gives back every datagram byte
 // for byte, and the bridge the same scans as from the packet file. Needs
