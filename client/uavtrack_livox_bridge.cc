@@ -27,9 +27,9 @@
 ABSL_FLAG(std::string, listen, "0.0.0.0:56301",
           "UDP host:port to receive point-cloud packets on (the Mid-360 sends from 56300 to host port 56301).");
 ABSL_FLAG(std::string, replay_packets, "",
-          "Instead of --listen, read datagrams from this recorded packet file, or the UDP packets of a pcap / pcapng "
-          "capture (tcpdump, Wireshark; docs/formats.md), as fast as the "
-          "server takes the scans.");
+          "Instead of --listen, read datagrams from this recorded packet file, the UDP packets of a pcap / pcapng "
+          "capture (tcpdump, Wireshark) or the packages of an LVX2 file (Livox Viewer 2; docs/formats.md), as "
+          "fast as the server takes the scans.");
 ABSL_FLAG(std::string, record_packets, "", "Also write every datagram received to this packet file.");
 ABSL_FLAG(std::string, ticket, "", "Ticket file of an existing session (\"<session_id> <access_token>\").");
 ABSL_FLAG(std::string, ticket_out, "",

@@ -208,12 +208,13 @@ uavtrack_library(uavtrack_viz
 # --- lib/rosmsg: ROS 1 and ROS 2 (CDR) messages decoded from their definitions ---
 uavtrack_library(uavtrack_rosmsg
   SOURCES rosmsg/message_schema.cc rosmsg/builtin_definitions.cc rosmsg/message_reader.cc rosmsg/decode.cc
+          rosmsg/decode_points.cc rosmsg/decode_poses.cc
   DEPS uavtrack_core Eigen3::Eigen absl::status absl::statusor absl::strings absl::str_format absl::span)
 
 # --- lib/rosbag: ROS 1 bags, ROS 2 bags (sqlite3, MCAP) and MCAP files as scan logs ---
 uavtrack_library(uavtrack_rosbag
   SOURCES rosbag/mcap_store.cc rosbag/ros1_store.cc rosbag/ros2_bag.cc rosbag/sqlite_store.cc rosbag/open_store.cc
-          rosbag/topic_roles.cc rosbag/tf_tree.cc rosbag/bag_log.cc
+          rosbag/ros1_bag_records.cc rosbag/topic_roles.cc rosbag/tf_tree.cc rosbag/bag_log.cc
   DEPS uavtrack_core uavtrack_io uavtrack_mcap uavtrack_rosmsg PkgConfig::SQLITE3 uavtrack_rosbag_storage absl::status absl::statusor
        absl::strings absl::str_format absl::span absl::synchronization absl::flat_hash_map)
 
