@@ -1,7 +1,9 @@
 // A Chunk's records decompressed (MCAP spec, Chunk; the compression names
 // are the spec's "Well-known compression formats"): "" (stored as they
 // are), "zstd" (a Zstandard frame, libzstd) and "lz4" (an LZ4 frame,
-// liblz4's LZ4F API, not a raw LZ4 block). For mcap_reader.h.
+// liblz4's LZ4F API, not a raw LZ4 block). For mcap_reader.h, and for the
+// ROS 1 store's lz4 chunks (lib/rosbag/ros1_store.cc), which roslz4 writes
+// as LZ4 frames too.
 #ifndef UAVTRACK_MCAP_MCAP_CHUNK_H_
 #define UAVTRACK_MCAP_MCAP_CHUNK_H_
 

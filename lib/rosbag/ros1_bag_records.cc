@@ -168,6 +168,8 @@ absl::Status AddRos1Record(int fd, const Ros1Record& r, const std::string& path,
         return absl::DataLossError(absl::StrCat(at, ": uncompressed chunk of ", r.data_len, " bytes says ", chunk.size));
       }
       chunk.data_pos = r.data_pos;
+      chunk.data_len = r.data_len;
+      chunk.compression = compression->second;
       layout->chunks[r.pos] = chunk;
       return absl::OkStatus();
     }
@@ -287,6 +289,34 @@ absl::Status CheckRos1MessageRecord(const Ros1Layout& layout, int fd, uint64_t c
     return absl::DataLossError(absl::StrCat(where, ": op ", int{r.op}, " where a message record should be"));
   }
   return absl::OkStatus();
+}
+
+absl::StatusOr<absl::Span<const uint8_t>> Ros1MessageDataInChunk(absl::Span<const uint8_t> chunk, uint32_t offset,
+                                                                 uint32_t connection, const std::string& where) {
+  // A record: header length, header, data length, data (Bags/Format/2.0).
+  auto u32_at = [&](uint64_t at, uint32_t* v) {
+    if (at + 4 > chunk.size()) return false;
+    std::memcpy(v, chunk.data() + at, 4);
+    return true;
+  };
+  uint32_t header_len = 0;
+  uint32_t data_len = 0;
+  const uint64_t header_at = uint64_t{offset} + 4;
+  if (!u32_at(offset, &header_len) || !u32_at(header_at + header_len, &data_len) ||
+      header_at + header_len + 4 + data_len > chunk.size()) {
+    return absl::DataLossError(absl::StrCat(where, ": message record at chunk offset ", offset,
+                                            " runs past the chunk's ", chunk.size(), " bytes"));
+  }
+  Ros1Fields fields;
+  const std::string_view header(reinterpret_cast<const char*>(chunk.data() + header_at), header_len);
+  uint8_t op = 0;
+  uint32_t conn = 0;
+  if (!ParseRos1Header(header, &fields) || !Ros1Field(fields, "op", &op) || op != kRos1OpMessageData ||
+      !Ros1Field(fields, "conn", &conn) || conn != connection) {
+    return absl::DataLossError(absl::StrCat(where, ": no message data record of connection ", connection,
+                                            " at chunk offset ", offset));
+  }
+  return chunk.subspan(header_at + header_len + 4, data_len);
 }
 
 }  // namespace uavtrack::rosbag

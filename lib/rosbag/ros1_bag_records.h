@@ -14,12 +14,15 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "absl/types/span.h"
 
 namespace uavtrack::rosbag {
 
 struct Ros1Chunk {
   bool uncompressed = false;
+  std::string compression;    // "none", "bz2" or "lz4"
   uint64_t data_pos = 0;      // file offset of the chunk's (compressed) data
+  uint32_t data_len = 0;      // its length in the file
   uint32_t size = 0;          // its uncompressed size
 };
 
@@ -44,6 +47,12 @@ absl::Status CheckRos1IndexEntry(const Ros1Layout& layout, uint64_t chunk_pos, u
 // buffer, out of reach (they are trusted).
 absl::Status CheckRos1MessageRecord(const Ros1Layout& layout, int fd, uint64_t chunk_pos, uint32_t offset,
                                     const std::string& where);
+
+// The data of the message data record at `offset` in a chunk's
+// decompressed bytes, checked to be a message of `connection`: what
+// librosbag would copy out of its own buffer. DataLoss naming `where`.
+absl::StatusOr<absl::Span<const uint8_t>> Ros1MessageDataInChunk(absl::Span<const uint8_t> chunk, uint32_t offset,
+                                                                 uint32_t connection, const std::string& where);
 
 }  // namespace uavtrack::rosbag
 

@@ -25,6 +25,8 @@
 #include "absl/strings/str_cat.h"
 #include "absl/synchronization/mutex.h"
 #include "lib/core/status_macros.h"
+#include "lib/core/status_prefix.h"
+#include "lib/mcap/mcap_chunk.h"
 #include "lib/rosbag/ros1_bag_records.h"
 
 namespace uavtrack::rosbag {
@@ -93,6 +95,15 @@ class Ros1Store final : public MessageStore {
   std::vector<Ros1Entry> entries_;  // log-time order, ties in file order
   std::map<uint32_t, size_t> topic_of_connection_;
   std::map<uint32_t, const ::rosbag::ConnectionInfo*> connections_;
+
+  // An lz4 chunk read here (liblz4), not through librosbag, whose roslz4
+  // stream and copies cost as much again as the decompression; the last
+  // one is kept, as librosbag keeps its last chunk.
+  absl::Status ReadFromLz4Chunk(const Ros1Entry& entry, const Ros1Chunk& chunk, std::vector<uint8_t>& out) const;
+  mutable absl::Mutex lz4_mu_;
+  mutable uint64_t lz4_chunk_pos_ ABSL_GUARDED_BY(lz4_mu_) = UINT64_MAX;
+  mutable std::vector<uint8_t> lz4_compressed_ ABSL_GUARDED_BY(lz4_mu_);
+  mutable std::vector<uint8_t> lz4_chunk_ ABSL_GUARDED_BY(lz4_mu_);
 
   // A Bag keeps one file position and one decompressed chunk (the last
   // one read, which it reuses): one reader at a time.
@@ -168,7 +179,32 @@ std::string Ros1Store::Where(const Ros1Entry& e) const {
                       e.offset);
 }
 
+absl::Status Ros1Store::ReadFromLz4Chunk(const Ros1Entry& e, const Ros1Chunk& chunk,
+                                         std::vector<uint8_t>& out) const {
+  absl::MutexLock lock(&lz4_mu_);
+  if (lz4_chunk_pos_ != e.chunk_pos) {
+    lz4_chunk_pos_ = UINT64_MAX;
+    lz4_compressed_.resize(chunk.data_len);
+    const ssize_t got = ::pread(fd_, lz4_compressed_.data(), chunk.data_len, static_cast<off_t>(chunk.data_pos));
+    if (got != static_cast<ssize_t>(chunk.data_len)) {
+      return absl::DataLossError(absl::StrCat(Where(e), ": lz4 chunk of ", chunk.data_len, " bytes cut short"));
+    }
+    UAVTRACK_RETURN_IF_ERROR(WithPrefix(absl::StrCat(Where(e), ": lz4 chunk"),
+                                        mcap::CheckChunkSizes("lz4", chunk.data_len, chunk.size)));
+    UAVTRACK_RETURN_IF_ERROR(WithPrefix(absl::StrCat(Where(e), ": lz4 chunk"),
+                                        mcap::DecompressChunk("lz4", lz4_compressed_, chunk.size, lz4_chunk_)));
+    lz4_chunk_pos_ = e.chunk_pos;
+  }
+  UAVTRACK_ASSIGN_OR_RETURN(const absl::Span<const uint8_t> data,
+                            Ros1MessageDataInChunk(lz4_chunk_, e.offset, e.connection, Where(e)));
+  out.assign(data.begin(), data.end());
+  return absl::OkStatus();
+}
+
 absl::Status Ros1Store::ReadEntry(const Ros1Entry& e, std::vector<uint8_t>& out) const {
+  const auto chunk = layout_.chunks.find(e.chunk_pos);
+  if (chunk == layout_.chunks.end()) return absl::DataLossError(absl::StrCat(Where(e), ": no chunk there"));
+  if (chunk->second.compression == "lz4") return ReadFromLz4Chunk(e, chunk->second, out);
   UAVTRACK_RETURN_IF_ERROR(CheckRos1MessageRecord(layout_, fd_, e.chunk_pos, e.offset, Where(e)));
   out.clear();
   absl::MutexLock lock(&mu_);
