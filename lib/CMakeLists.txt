@@ -216,7 +216,7 @@ uavtrack_library(uavtrack_rosbag
   SOURCES rosbag/mcap_store.cc rosbag/ros1_store.cc rosbag/ros2_bag.cc rosbag/sqlite_store.cc rosbag/open_store.cc
           rosbag/ros1_bag_records.cc rosbag/topic_roles.cc rosbag/tf_tree.cc rosbag/bag_log.cc
   DEPS uavtrack_core uavtrack_io uavtrack_mcap uavtrack_rosmsg PkgConfig::SQLITE3 uavtrack_rosbag_storage absl::status absl::statusor
-       absl::strings absl::str_format absl::span absl::synchronization absl::flat_hash_map)
+       absl::strings absl::str_format absl::span absl::synchronization absl::flat_hash_map absl::flat_hash_set)
 
 # --- lib/input: --log PATH told apart by content (log directory, Mid-360 recording, ROS recording) ---
 uavtrack_library(uavtrack_input

@@ -26,14 +26,14 @@ ABSL_FLAG(std::string, points_topic, "",
           "ROS recording: the points topic (PointCloud2 or Livox CustomMsg). Default: the only one.");
 ABSL_FLAG(std::string, pose_topic, "",
           "ROS recording: the sensor's pose (Odometry, PoseStamped, PoseWithCovarianceStamped, TransformStamped "
-          "or /tf). Default: the only Odometry topic, else tf to the points' frame, else the only other pose "
-          "topic.");
+          "or /tf). Default: the only Odometry topic, else a moving tf to the points' frame, else the only "
+          "other pose topic.");
 ABSL_FLAG(std::vector<std::string>, truth_topics, {},
           "ROS recording: ground truth, one pose topic per target (motion capture), comma-separated; target i "
           "is the i-th. Default: the only pose topic left, if there is exactly one.");
 ABSL_FLAG(std::string, extrinsic, "",
-          "ROS recording: the LiDAR's pose \"x y z qx qy qz qw\" in the pose topic's frame (a pose topic that "
-          "tracks the vehicle, not the sensor). Default: identity.");
+          "ROS recording: the LiDAR's pose \"x y z qx qy qz qw\" in the frame the pose topic, tf or --fixed_pose "
+          "gives (a pose that tracks the vehicle, not the sensor). Default: identity.");
 ABSL_FLAG(double, start, 0.0, "ROS recording: skip this many seconds from the first scan.");
 ABSL_FLAG(double, duration, 0.0, "ROS recording: read this many seconds from --start; 0: to the end.");
 

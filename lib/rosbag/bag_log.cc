@@ -32,9 +32,12 @@ std::string Where(const MessageStore& store, const MessageRef& ref) {
   return absl::StrCat(store.path(), ": ", store.topics()[ref.topic].name, ", message at offset ", ref.offset);
 }
 
-// Every transform on `topic_indices`, in log-time order.
+// Every transform on `topic_indices`, in log-time order. A message whose
+// content does not decode (a zero quaternion in one tf message) is skipped
+// and counted in `notes`, so that one bad sample does not refuse the whole
+// recording; a store's read error ends the reading.
 absl::StatusOr<std::vector<std::pair<size_t, rosmsg::StampedTransform>>> ReadTransforms(
-    const MessageStore& store, const std::vector<size_t>& topic_indices) {
+    const MessageStore& store, const std::vector<size_t>& topic_indices, std::vector<std::string>& notes) {
   std::vector<rosmsg::MessageSchema> schemas;
   std::vector<size_t> schema_of(store.topics().size(), 0);
   for (size_t i : topic_indices) {
@@ -43,20 +46,31 @@ absl::StatusOr<std::vector<std::pair<size_t, rosmsg::StampedTransform>>> ReadTra
     schemas.push_back(std::move(schema));
   }
   std::vector<std::pair<size_t, rosmsg::StampedTransform>> out;
+  size_t skipped = 0;
+  absl::Status first_skipped;
   UAVTRACK_RETURN_IF_ERROR(store.ForEachMessage(
       topic_indices, [&](const MessageRef& ref, absl::Span<const uint8_t> bytes) -> absl::Status {
         absl::StatusOr<std::vector<rosmsg::StampedTransform>> transforms =
             rosmsg::DecodeTransforms(schemas[schema_of[ref.topic]], bytes);
+        if (absl::IsInvalidArgument(transforms.status())) {
+          if (skipped++ == 0) first_skipped = WithPrefix(Where(store, ref), transforms.status());
+          return absl::OkStatus();
+        }
         if (!transforms.ok()) return WithPrefix(Where(store, ref), transforms.status());
         for (rosmsg::StampedTransform& t : *transforms) out.emplace_back(ref.topic, std::move(t));
         return absl::OkStatus();
       }));
+  if (skipped > 0) {
+    notes.push_back(absl::StrCat(skipped, " pose messages skipped, not decodable (first: ", first_skipped.message(),
+                                 ")"));
+  }
   return out;
 }
 
 // One pose topic's messages as a trajectory.
-absl::StatusOr<Trajectory> TopicTrajectory(const MessageStore& store, size_t topic_index) {
-  UAVTRACK_ASSIGN_OR_RETURN(auto transforms, ReadTransforms(store, {topic_index}));
+absl::StatusOr<Trajectory> TopicTrajectory(const MessageStore& store, size_t topic_index,
+                                           std::vector<std::string>& notes) {
+  UAVTRACK_ASSIGN_OR_RETURN(auto transforms, ReadTransforms(store, {topic_index}, notes));
   std::vector<StampedPose> samples;
   samples.reserve(transforms.size());
   for (const auto& [topic, t] : transforms) samples.push_back({t.t_ns, t.pose});
@@ -64,10 +78,6 @@ absl::StatusOr<Trajectory> TopicTrajectory(const MessageStore& store, size_t top
   if (!trajectory.ok()) return WithPrefix(absl::StrCat(store.path(), ": ", store.topics()[topic_index].name),
                                           trajectory.status());
   return trajectory;
-}
-
-bool EndsWith(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
 }  // namespace
@@ -80,6 +90,7 @@ absl::StatusOr<std::unique_ptr<BagLog>> BagLog::Open(std::unique_ptr<MessageStor
   log->points_topic_index_ = chosen.points;
   log->points_topic_ = topics[chosen.points].name;
   log->pose_topic_indices_ = chosen.pose;
+  log->pose_from_tf_ = chosen.pose_from_tf;
   if (chosen.pose_from_tf) {
     log->pose_topic_ = "tf";
   } else if (!chosen.pose.empty()) {
@@ -145,13 +156,13 @@ absl::StatusOr<std::function<absl::StatusOr<Pose>(int64_t)>> BagLog::PoseSource(
     UAVTRACK_RETURN_IF_ERROR(CheckPose(*options.fixed_pose));
     return [pose = *options.fixed_pose](int64_t) -> absl::StatusOr<Pose> { return pose; };
   }
-  if (pose_topic_ != "tf") {
-    UAVTRACK_ASSIGN_OR_RETURN(Trajectory trajectory, TopicTrajectory(*store_, pose_topic_indices_.front()));
+  if (!pose_from_tf_) {
+    UAVTRACK_ASSIGN_OR_RETURN(Trajectory trajectory, TopicTrajectory(*store_, pose_topic_indices_.front(), notes_));
     return [trajectory = std::move(trajectory)](int64_t t_ns) { return trajectory.At(t_ns); };
   }
-  UAVTRACK_ASSIGN_OR_RETURN(auto transforms, ReadTransforms(*store_, pose_topic_indices_));
+  UAVTRACK_ASSIGN_OR_RETURN(auto transforms, ReadTransforms(*store_, pose_topic_indices_, notes_));
   auto tree = std::make_shared<TfTree>();
-  for (const auto& [topic, t] : transforms) tree->Add(t, EndsWith(store_->topics()[topic].name, "tf_static"));
+  for (const auto& [topic, t] : transforms) tree->Add(t, IsStaticTf(store_->topics()[topic]));
   UAVTRACK_RETURN_IF_ERROR(WithPrefix(path(), tree->Finish()));
   if (points_frame_.empty()) {
     return absl::InvalidArgumentError(absl::StrCat(path(), ": ", points_topic_,
@@ -192,7 +203,7 @@ absl::Status BagLog::AttachTruth() {
   if (truth_topic_indices_.empty()) return absl::OkStatus();
   std::vector<Trajectory> targets;
   for (size_t i : truth_topic_indices_) {
-    UAVTRACK_ASSIGN_OR_RETURN(Trajectory trajectory, TopicTrajectory(*store_, i));
+    UAVTRACK_ASSIGN_OR_RETURN(Trajectory trajectory, TopicTrajectory(*store_, i, notes_));
     targets.push_back(std::move(trajectory));
   }
   for (size_t s = 0; s < scans_.size(); ++s) {

@@ -99,6 +99,7 @@ class BagLog final : public io::ScanLog {
   std::string points_topic_;
   std::string points_frame_;
   std::string pose_topic_;
+  bool pose_from_tf_ = false;
   std::vector<size_t> pose_topic_indices_;  // the tf topics, or the one pose topic
   std::vector<std::string> truth_topics_;
   std::vector<size_t> truth_topic_indices_;

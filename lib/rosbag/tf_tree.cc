@@ -24,11 +24,19 @@ absl::StatusOr<Trajectory> TrajectoryFromStamped(std::vector<StampedPose> sample
   return Trajectory::Create(std::move(samples));
 }
 
+std::string TfFrameName(absl::string_view frame) {
+  while (!frame.empty() && frame.front() == '/') frame.remove_prefix(1);
+  return std::string(frame);
+}
+
 void TfTree::Add(const rosmsg::StampedTransform& transform, bool is_static) {
-  auto [it, inserted] = links_.try_emplace(transform.child_frame_id);
+  const std::string child = TfFrameName(transform.child_frame_id);
+  const std::string parent = TfFrameName(transform.frame_id);
+  auto [it, inserted] = links_.try_emplace(child);
   Link& link = it->second;
-  if (inserted) link.parent = transform.frame_id;
-  if (link.parent != transform.frame_id) return;
+  if (inserted) link.parent = parent;
+  if (link.parent != parent) return;
+  parents_.insert(parent);
   if (is_static) {
     link.is_static = true;
     link.static_pose = transform.pose;
@@ -51,9 +59,12 @@ absl::Status TfTree::Finish() {
   return absl::OkStatus();
 }
 
-absl::StatusOr<Pose> TfTree::PoseInRoot(const std::string& frame, int64_t t_ns) const {
+absl::StatusOr<Pose> TfTree::PoseInRoot(const std::string& frame_id, int64_t t_ns) const {
+  const std::string frame = TfFrameName(frame_id);
   if (!links_.contains(frame)) {
-    return absl::NotFoundError(absl::StrCat("tf has no transform to the frame ", frame));
+    // A cloud already in the root frame (a registered map cloud): identity.
+    if (parents_.contains(frame)) return Pose{};
+    return absl::NotFoundError(absl::StrCat("tf has no transform to the frame ", frame_id));
   }
   Pose pose;  // frame in the current ancestor, identity at the start
   std::string current = frame;
@@ -76,7 +87,7 @@ absl::StatusOr<Pose> TfTree::PoseInRoot(const std::string& frame, int64_t t_ns) 
 }
 
 std::string TfTree::RootOf(const std::string& frame) const {
-  std::string current = frame;
+  std::string current = TfFrameName(frame);
   for (int depth = 0; depth < kMaxTfDepth; ++depth) {
     const auto it = links_.find(current);
     if (it == links_.end()) return current;

@@ -12,6 +12,8 @@
 #include <vector>
 
 #include "absl/container/flat_hash_map.h"
+#include "absl/container/flat_hash_set.h"
+#include "absl/strings/string_view.h"
 #include "absl/status/statusor.h"
 #include "lib/core/pose.h"
 #include "lib/core/trajectory.h"
@@ -24,6 +26,10 @@ namespace uavtrack::rosbag {
 // first of repeated stamps kept (the same instant published twice).
 absl::StatusOr<Trajectory> TrajectoryFromStamped(std::vector<StampedPose> samples);
 
+// A frame id as tf2 compares it: without leading slashes (tf1-era bags
+// write "/base_link" where their clouds say "base_link").
+std::string TfFrameName(absl::string_view frame);
+
 class TfTree {
  public:
   // Adds one transform; `is_static` for /tf_static (the last one given for a
@@ -34,7 +40,8 @@ class TfTree {
   absl::Status Finish();
 
   // `frame` in the root of its tree at t_ns: the links from the root down,
-  // composed. NotFound when no transform names `frame` as a child;
+  // composed; identity for a root. NotFound when no transform names
+  // `frame`;
   // OutOfRange naming the link that has no pose at t_ns.
   absl::StatusOr<Pose> PoseInRoot(const std::string& frame, int64_t t_ns) const;
   // The root above `frame` (`frame` itself when nothing is its parent).
@@ -49,6 +56,7 @@ class TfTree {
     Trajectory trajectory = *Trajectory::Create({});
   };
   absl::flat_hash_map<std::string, Link> links_;  // by child frame
+  absl::flat_hash_set<std::string> parents_;      // every frame that is a parent
 };
 
 }  // namespace uavtrack::rosbag

@@ -38,6 +38,10 @@ absl::StatusOr<size_t> NamedTopic(const MessageStore& store, const std::string& 
                                           all.empty() ? "no topics" : ListTopics(topics, all)));
 }
 
+bool HasMovingTf(const MessageStore& store, const std::vector<size_t>& tf) {
+  return std::any_of(tf.begin(), tf.end(), [&](size_t i) { return !IsStaticTf(store.topics()[i]); });
+}
+
 // The one candidate, or an error that lists them.
 absl::StatusOr<size_t> OneOf(const MessageStore& store, const std::vector<size_t>& candidates, const char* role,
                              const char* flag) {
@@ -69,11 +73,12 @@ absl::Status ChoosePose(const MessageStore& store, const TopicCandidates& c, con
   if (!choice.pose_topic.empty()) {
     UAVTRACK_ASSIGN_OR_RETURN(one, NamedTopic(store, choice.pose_topic, "--pose_topic", pose_like,
                                               "a pose (Odometry, PoseStamped, TransformStamped or tf)"));
-  } else if (!c.odometry.empty()) {
-    UAVTRACK_ASSIGN_OR_RETURN(one, OneOf(store, c.odometry, "odometry", "--pose_topic"));
-  } else if (!c.tf.empty()) {
-    // tf before stamped poses: a recording with a tf tree has the sensor's
-    // pose in it, and its PoseStamped topics are mostly motion capture.
+  } else if (const std::vector<size_t> odometry = Without(c.odometry, named_truth); !odometry.empty()) {
+    UAVTRACK_ASSIGN_OR_RETURN(one, OneOf(store, odometry, "odometry", "--pose_topic"));
+  } else if (HasMovingTf(store, c.tf)) {
+    // tf before stamped poses: a recording with a moving tf tree has the
+    // sensor's pose in it, and its PoseStamped topics are mostly motion
+    // capture. /tf_static alone moves nothing: it cannot be a pose.
   } else if (const std::vector<size_t> stamped = Without(c.stamped_poses, named_truth); !stamped.empty()) {
     UAVTRACK_ASSIGN_OR_RETURN(one, OneOf(store, stamped, "pose", "--pose_topic (and --truth_topics)"));
   } else {
@@ -118,9 +123,16 @@ absl::Status ChooseTruth(const MessageStore& store, const TopicCandidates& c, co
 
 }  // namespace
 
+bool IsStaticTf(const Topic& topic) {
+  return topic.name.size() >= 9 && topic.name.compare(topic.name.size() - 9, 9, "tf_static") == 0;
+}
+
 TopicCandidates FindCandidates(const std::vector<Topic>& topics) {
   TopicCandidates c;
   for (size_t i = 0; i < topics.size(); ++i) {
+    // A topic advertised but never published (ROS 2 bags list them) can
+    // play no role.
+    if (topics[i].message_count == 0) continue;
     switch (rosmsg::KindOfType(topics[i].type)) {
       case rosmsg::MessageKind::kPointCloud2:
       case rosmsg::MessageKind::kLivoxCustomMsg:

@@ -43,13 +43,17 @@ struct ChosenTopics {
 };
 
 // The choice rules, in order: a named topic must exist and be of its
-// role's kind. Points: the one candidate. Pose (none with `fixed_pose`): the
-// one Odometry topic; else tf; else the one stamped-pose topic that is not
-// named as truth. Truth: the named topics; else the one stamped-pose topic
+// role's kind; a topic without messages is no candidate. Points: the one
+// candidate. Pose (none with `fixed_pose`): the one Odometry topic not
+// named as truth; else tf, when a moving /tf is recorded; else the one
+// stamped-pose topic that is not named as truth. Truth: the named topics; else the one stamped-pose topic
 // that is not the pose; several are only listed in a note (a run without
 // ground truth is still a run). InvalidArgument naming the recording, the
 // role, the flag and the candidates.
 absl::StatusOr<ChosenTopics> ChooseTopics(const MessageStore& store, const TopicChoice& choice, bool fixed_pose);
+
+// Whether a tf topic holds static transforms (/tf_static, by its name).
+bool IsStaticTf(const Topic& topic);
 
 // "/a (sensor_msgs/msg/PointCloud2), /b (...)".
 std::string ListTopics(const std::vector<Topic>& topics, const std::vector<size_t>& indices);

@@ -40,6 +40,20 @@ TEST(TfTreeTest, ChainsAMovingBaseAndAStaticMount) {
   EXPECT_EQ(tree.RootOf("livox_frame"), "map");
 }
 
+TEST(TfTreeTest, LeadingSlashesAreOneFrameAndARootIsWhereItIs) {
+  TfTree tree;
+  tree.Add(Link(0, "/map", "/base_link", {1, 2, 3}, 0), true);
+  ASSERT_THAT(tree.Finish(), IsOk());
+  const absl::StatusOr<Pose> base = tree.PoseInRoot("base_link", 0);
+  ASSERT_THAT(base, IsOk());
+  EXPECT_EQ(base->position, Eigen::Vector3d(1, 2, 3));
+  EXPECT_EQ(tree.RootOf("/base_link"), "map");
+  // A cloud registered in the root frame needs no transform.
+  const absl::StatusOr<Pose> root = tree.PoseInRoot("map", 0);
+  ASSERT_THAT(root, IsOk());
+  EXPECT_EQ(root->position, Eigen::Vector3d::Zero());
+}
+
 TEST(TfTreeTest, NamesTheFrameOrTheLinkThatHasNoPose) {
   TfTree tree;
   tree.Add(Link(0, "map", "base_link", {0, 0, 0}, 0), false);

@@ -24,6 +24,10 @@ class TopicsOnlyStore final : public MessageStore {
   TopicsOnlyStore(std::initializer_list<std::pair<std::string, std::string>> topics) {
     for (const auto& [name, type] : topics) topics_.push_back(Topic{name, type, MessageEncoding::kRos1, "", 1, 0, 0});
   }
+  TopicsOnlyStore& WithoutMessages(size_t topic) {
+    topics_[topic].message_count = 0;
+    return *this;
+  }
   const std::string& path() const override { return path_; }
   std::string_view format() const override { return "test"; }
   const std::vector<Topic>& topics() const override { return topics_; }
@@ -95,6 +99,32 @@ TEST(ChooseTopicsTest, TfComesBeforeStampedPosesWhichAreThenTruth) {
   EXPECT_THAT(chosen->truth, ElementsAre(2u));
 }
 
+TEST(ChooseTopicsTest, TopicsWithoutMessagesPlayNoRole) {
+  TopicsOnlyStore store{{"/points", "sensor_msgs/msg/PointCloud2"},
+                        {"/points_filtered", "sensor_msgs/msg/PointCloud2"},
+                        {"/odom", "nav_msgs/msg/Odometry"},
+                        {"/slam/pose", "geometry_msgs/msg/PoseStamped"}};
+  store.WithoutMessages(1).WithoutMessages(2);  // advertised, never published
+  const absl::StatusOr<ChosenTopics> chosen = ChooseTopics(store, {}, false);
+  ASSERT_THAT(chosen, IsOk());
+  EXPECT_EQ(chosen->points, 0u);
+  EXPECT_THAT(chosen->pose, ElementsAre(3u));
+}
+
+TEST(ChooseTopicsTest, StaticTfAloneIsNoPoseAndNamedTruthIsNoOdometry) {
+  const TopicsOnlyStore store{{"/points", "sensor_msgs/PointCloud2"},
+                              {"/tf_static", "tf2_msgs/TFMessage"},
+                              {"/drone/odom", "nav_msgs/Odometry"},
+                              {"/slam/pose", "geometry_msgs/PoseStamped"}};
+  TopicChoice choice;
+  choice.truth_topics = {"/drone/odom"};
+  const absl::StatusOr<ChosenTopics> chosen = ChooseTopics(store, choice, false);
+  ASSERT_THAT(chosen, IsOk());
+  EXPECT_FALSE(chosen->pose_from_tf);
+  EXPECT_THAT(chosen->pose, ElementsAre(3u));
+  EXPECT_THAT(chosen->truth, ElementsAre(2u));
+}
+
 TEST(ChooseTopicsTest, TfIsThePoseWhenNothingElseIs) {
   const TopicsOnlyStore store{{"/points", "sensor_msgs/PointCloud2"},
                                {"/tf", "tf2_msgs/TFMessage"},
@@ -134,6 +164,7 @@ TEST(ChooseTopicsTest, ErrorsNameTheFlagAndListTheCandidates) {
               StatusIs(absl::StatusCode::kInvalidArgument, "--points_topic /odom is a nav_msgs/Odometry topic"));
   TopicChoice both;
   both.points_topic = "/a";
+  both.pose_topic = "/odom";
   both.truth_topics = {"/odom"};
   EXPECT_THAT(ChooseTopics(two, both, false),
               StatusIs(absl::StatusCode::kInvalidArgument, "both the sensor's pose and a target's ground truth"));

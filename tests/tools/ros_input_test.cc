@@ -163,6 +163,32 @@ TEST(RosInputTest, AFileWithPointsAndNoPoseNeedsAFixedPose) {
   EXPECT_THAT(fixed.output, HasSubstr("points from /points, pose from --fixed_pose"));
 }
 
+// One undecodable pose sample (a zero quaternion) is skipped and said, not
+// a reason to refuse the recording: the scan's pose comes from the two
+// samples around it.
+TEST(RosInputTest, AnUndecodablePoseMessageIsSkippedAndSaid) {
+  const std::string dir = testing_util::MakeTempDir();
+  const std::string bag = dir + "/bad_odom.bag";
+  const auto w = RunCommand(
+      "/usr/bin/python3 -c 'import rosbag, rospy, struct\n"
+      "from sensor_msgs.msg import PointCloud2, PointField\n"
+      "from nav_msgs.msg import Odometry\n"
+      "m = PointCloud2(); m.header.stamp = rospy.Time(5, 0); m.header.frame_id = \"livox_frame\"\n"
+      "m.height = 1; m.width = 1; m.point_step = 12; m.row_step = 12; m.is_dense = True\n"
+      "m.fields = [PointField(n, 4 * i, PointField.FLOAT32, 1) for i, n in enumerate(\"xyz\")]\n"
+      "m.data = struct.pack(\"<3f\", 1, 2, 3)\n"
+      "b = rosbag.Bag(\"" + bag + "\", \"w\")\n"
+      "for t, w in ((4.9, 1.0), (5.0, 0.0), (5.1, 1.0)):\n"
+      "  o = Odometry(); o.header.stamp = rospy.Time.from_sec(t); o.pose.pose.orientation.w = w\n"
+      "  b.write(\"/odom\", o, t=o.header.stamp)\n"
+      "b.write(\"/points\", m, t=m.header.stamp); b.close()'");
+  ASSERT_EQ(w.exit_code, 0) << w.output;
+  const auto r = RunCommand(std::string(UAVTRACK_DETECT_BIN) + " --log " + bag);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("1 scans"));
+  EXPECT_THAT(r.output, HasSubstr("1 pose messages skipped, not decodable (first: " + bag + ": /odom"));
+}
+
 TEST(RosInputTest, StartAndDurationReadAPartOfTheRecording) {
   const auto r = RunCommand(std::string(UAVTRACK_DETECT_BIN) + " --log " + kRosFixtures +
                             "points.mcap --start 1 --duration 2.05");
