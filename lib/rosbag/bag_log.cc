@@ -137,7 +137,7 @@ absl::Status BagLog::IndexScans(const BagLogOptions& options) {
 
 absl::Status BagLog::ApplyWindow(const BagLogOptions& options) {
   if (options.start_ns < 0 || options.duration_ns < 0) {
-    return absl::InvalidArgumentError("--start and --duration must not be negative");
+    return absl::InvalidArgumentError(absl::StrCat(path(), ": --start and --duration must not be negative"));
   }
   const int64_t from = scans_.front().t_ns + options.start_ns;
   const int64_t to = options.duration_ns > 0 ? from + options.duration_ns : INT64_MAX;

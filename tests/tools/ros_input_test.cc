@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "absl/strings/str_split.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/testing/file_text.h"
@@ -104,15 +105,30 @@ TEST(RosInputTest, ABagOfPointsAndOdometryTracksWithNoOtherFlag) {
   EXPECT_THAT(r.output, HasSubstr("2 confirmed"));
 }
 
-// --extrinsic puts the LiDAR in the pose topic's frame: 1 m above the
-// odometry's frame, every candidate cluster lies 1 m higher in G.
+// --extrinsic puts the LiDAR in the pose topic's frame: 1 m along the
+// odometry frame's z. The fixture's sensor is rolled about 180 degrees
+// (looking down), so the first scan's first cluster, the same returns at
+// the same range, lies 1 m lower in G.
 TEST(RosInputTest, AnExtrinsicMovesWhatTheLidarSees) {
   const std::string out = testing_util::MakeTempDir();
   const std::string detect = std::string(UAVTRACK_DETECT_BIN) + " --log " + kRosFixtures + "points.mcap --candidates ";
   ASSERT_EQ(RunCommand(detect + out + "/plain.csv").exit_code, 0);
-  const auto raised = RunCommand(detect + out + "/raised.csv --extrinsic '0 0 1 0 0 0 1'");
-  ASSERT_EQ(raised.exit_code, 0) << raised.output;
-  EXPECT_NE(FileText(out + "/plain.csv"), FileText(out + "/raised.csv"));
+  const auto shifted = RunCommand(detect + out + "/shifted.csv --extrinsic '0 0 1 0 0 0 1'");
+  ASSERT_EQ(shifted.exit_code, 0) << shifted.output;
+  EXPECT_NE(FileText(out + "/plain.csv"), FileText(out + "/shifted.csv"));
+  // Row 1 of config,t_ns,x,y,z,points,extent_max,range,verdict.
+  auto first_row = [](const std::string& text) {
+    const std::vector<std::string> lines = absl::StrSplit(text, '\n');
+    return lines.size() > 1 ? std::vector<std::string>(absl::StrSplit(lines[1], ',')) : std::vector<std::string>();
+  };
+  const std::vector<std::string> plain = first_row(FileText(out + "/plain.csv"));
+  const std::vector<std::string> shifted_row = first_row(FileText(out + "/shifted.csv"));
+  ASSERT_EQ(plain.size(), 9u);
+  ASSERT_EQ(shifted_row.size(), 9u);
+  EXPECT_EQ(shifted_row[1], plain[1]);  // t_ns
+  EXPECT_EQ(shifted_row[5], plain[5]);  // points
+  EXPECT_EQ(shifted_row[7], plain[7]);  // range from the sensor
+  EXPECT_NEAR(std::stod(plain[4]) - std::stod(shifted_row[4]), 1.0, 0.01);  // z in G
   const auto bad = RunCommand(detect + out + "/bad.csv --extrinsic '0 0 1'");
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_THAT(bad.output, HasSubstr("--extrinsic: pose \"0 0 1\": expected 7 numbers"));
@@ -139,19 +155,27 @@ TEST(RosInputTest, TopicAndFlagErrorsNameTheFileTheTopicAndTheFlag) {
   EXPECT_THAT(bad_time.output, HasSubstr("--duration: -1 is not a duration"));
 }
 
-TEST(RosInputTest, AFileWithPointsAndNoPoseNeedsAFixedPose) {
-  const std::string dir = testing_util::MakeTempDir();
-  const std::string bag = dir + "/points_only.bag";
-  // One cloud of three points and nothing else, by python3-rosbag.
+// A ROS 1 bag written by python3-rosbag: one three-point cloud on /points
+// at 5 s in livox_frame, and what `more` (Python lines using the open bag
+// `b` and nav_msgs' Odometry) writes beside it.
+void WriteOneCloudBag(const std::string& bag, const std::string& more) {
   const auto w = RunCommand(
       "/usr/bin/python3 -c 'import rosbag, rospy, struct\n"
       "from sensor_msgs.msg import PointCloud2, PointField\n"
+      "from nav_msgs.msg import Odometry\n"
       "m = PointCloud2(); m.header.stamp = rospy.Time(5, 0); m.header.frame_id = \"livox_frame\"\n"
       "m.height = 1; m.width = 3; m.point_step = 12; m.row_step = 36; m.is_dense = True\n"
       "m.fields = [PointField(n, 4 * i, PointField.FLOAT32, 1) for i, n in enumerate(\"xyz\")]\n"
       "m.data = struct.pack(\"<9f\", 1, 2, 3, 4, 5, 6, 7, 8, 9)\n"
-      "b = rosbag.Bag(\"" + bag + "\", \"w\"); b.write(\"/points\", m, t=m.header.stamp); b.close()'");
+      "b = rosbag.Bag(\"" + bag + "\", \"w\")\n" + more +
+      "b.write(\"/points\", m, t=m.header.stamp); b.close()'");
   ASSERT_EQ(w.exit_code, 0) << w.output;
+}
+
+TEST(RosInputTest, AFileWithPointsAndNoPoseNeedsAFixedPose) {
+  const std::string dir = testing_util::MakeTempDir();
+  const std::string bag = dir + "/points_only.bag";
+  ASSERT_NO_FATAL_FAILURE(WriteOneCloudBag(bag, ""));
   const std::string detect = std::string(UAVTRACK_DETECT_BIN) + " --log " + bag;
   const auto refused = RunCommand(detect);
   EXPECT_EQ(refused.exit_code, 1);
@@ -169,20 +193,11 @@ TEST(RosInputTest, AFileWithPointsAndNoPoseNeedsAFixedPose) {
 TEST(RosInputTest, AnUndecodablePoseMessageIsSkippedAndSaid) {
   const std::string dir = testing_util::MakeTempDir();
   const std::string bag = dir + "/bad_odom.bag";
-  const auto w = RunCommand(
-      "/usr/bin/python3 -c 'import rosbag, rospy, struct\n"
-      "from sensor_msgs.msg import PointCloud2, PointField\n"
-      "from nav_msgs.msg import Odometry\n"
-      "m = PointCloud2(); m.header.stamp = rospy.Time(5, 0); m.header.frame_id = \"livox_frame\"\n"
-      "m.height = 1; m.width = 1; m.point_step = 12; m.row_step = 12; m.is_dense = True\n"
-      "m.fields = [PointField(n, 4 * i, PointField.FLOAT32, 1) for i, n in enumerate(\"xyz\")]\n"
-      "m.data = struct.pack(\"<3f\", 1, 2, 3)\n"
-      "b = rosbag.Bag(\"" + bag + "\", \"w\")\n"
+  ASSERT_NO_FATAL_FAILURE(WriteOneCloudBag(
+      bag,
       "for t, w in ((4.9, 1.0), (5.0, 0.0), (5.1, 1.0)):\n"
       "  o = Odometry(); o.header.stamp = rospy.Time.from_sec(t); o.pose.pose.orientation.w = w\n"
-      "  b.write(\"/odom\", o, t=o.header.stamp)\n"
-      "b.write(\"/points\", m, t=m.header.stamp); b.close()'");
-  ASSERT_EQ(w.exit_code, 0) << w.output;
+      "  b.write(\"/odom\", o, t=o.header.stamp)\n"));
   const auto r = RunCommand(std::string(UAVTRACK_DETECT_BIN) + " --log " + bag);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr("1 scans"));
