@@ -67,7 +67,7 @@ uavtrack_library(uavtrack_eval
 endif()
 
 uavtrack_library(uavtrack_cli
-  SOURCES cli/command_line.cc
+  SOURCES cli/command_line.cc cli/terminal.cc
   DEPS absl::flags absl::flags_parse absl::flags_usage absl::flags_reflection absl::status absl::strings)
 
 if(NOT UAVTRACK_SERVICE_ONLY)

@@ -59,8 +59,8 @@ target_compile_definitions(eval_test PRIVATE UAVTRACK_MOCAP_DIR="${PROJECT_SOURC
 uavtrack_test(tools_test
   SOURCES tools/tools_test.cc tools/mot_tool_test.cc tools/track_tool_test.cc tools/experiment_tool_test.cc
           tools/recording_input_test.cc tools/lvx2_inspect_test.cc
-          tools/mcap_output_test.cc tools/ros_input_test.cc
-  DEPS uavtrack_io uavtrack_livox uavtrack_viz)
+          tools/mcap_output_test.cc tools/ros_input_test.cc cli/terminal_test.cc
+  DEPS uavtrack_io uavtrack_livox uavtrack_viz uavtrack_cli util)
 add_dependencies(tools_test tool_uavtrack_detect tool_uavtrack_simulate tool_uavtrack_mot
                  tool_uavtrack_track tool_uavtrack_experiment tool_uavtrack_inspect)
 target_compile_definitions(tools_test PRIVATE

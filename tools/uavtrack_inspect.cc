@@ -2,6 +2,8 @@
 // content, as --log tells it), its scans or frames, their time span and
 // rate, whether it has poses and ground truth, and the command that reads
 // it.
+#include <unistd.h>
+
 #include <algorithm>
 #include <cstdint>
 #include <filesystem>
@@ -13,6 +15,7 @@
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_split.h"
 #include "lib/cli/command_line.h"
+#include "lib/cli/terminal.h"
 #include "lib/core/status_macros.h"
 #include "lib/core/time.h"
 #include "lib/io/recorded_log.h"
@@ -34,10 +37,14 @@ constexpr char kUsage[] =
     "recording its topics, types, counts and rates, and which topics the tools would use. Exit 0 when every\n"
     "PATH could be read, 1 otherwise (the error names the file).";
 
-// Prints "  text", wrapped at spaces to fit 80 columns, continuation lines
+// Prints "  text", wrapped at spaces to fit the width, continuation lines
 // indented further.
 void Say(const std::string& text) {
-  constexpr size_t kWidth = 79;
+  // 80 columns, or the terminal's when it is narrower (a split pane).
+  static const size_t kWidth = [] {
+    const int columns = cli::TerminalColumns(STDOUT_FILENO);
+    return columns > 20 && columns <= 80 ? static_cast<size_t>(columns - 1) : size_t{79};
+  }();
   std::string line = "  ";
   for (absl::string_view word : absl::StrSplit(text, ' ', absl::SkipEmpty())) {
     if (line.size() > 6 && line.size() + 1 + word.size() > kWidth) {
