@@ -6,6 +6,17 @@ add_library(uavtrack_client_programs
   mcap_recording.cc
   scan_source.cc
   track_board.cc)
+# The ground station's session following and its outputs (station/).
+add_library(uavtrack_ground_station
+  station/file_outputs.cc
+  station/ground_station.cc
+  station/mcap_output.cc
+  station/table_output.cc)
+target_include_directories(uavtrack_ground_station PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(uavtrack_ground_station
+  PUBLIC uavtrack_client_programs uavtrack_report absl::synchronization absl::time
+  PRIVATE uavtrack_warnings)
+uavtrack_unity_build(uavtrack_ground_station)
 target_include_directories(uavtrack_client_programs PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(uavtrack_client_programs
   PUBLIC uavtrack_client uavtrack_wire uavtrack_io uavtrack_input uavtrack_config uavtrack_viz absl::flags
@@ -17,6 +28,7 @@ foreach(program uavtrack_replay uavtrack_session uavtrack_ground_station)
   set_target_properties(client_${program} PROPERTIES OUTPUT_NAME ${program})
   target_link_libraries(client_${program} PRIVATE uavtrack_client_programs uavtrack_cli uavtrack_report uavtrack_warnings)
 endforeach()
+target_link_libraries(client_uavtrack_ground_station PRIVATE uavtrack_ground_station)
 # The replay's --log and the flags of what it reads, as the tools take them.
 target_link_libraries(client_uavtrack_replay PRIVATE uavtrack_input_flags)
 
