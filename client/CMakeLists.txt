@@ -11,6 +11,7 @@ add_library(uavtrack_ground_station
   station/file_outputs.cc
   station/ground_station.cc
   station/mcap_output.cc
+  station/svg_output.cc
   station/table_output.cc)
 target_include_directories(uavtrack_ground_station PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(uavtrack_ground_station

@@ -21,6 +21,7 @@
 #include "client/station/file_outputs.h"
 #include "client/station/ground_station.h"
 #include "client/station/mcap_output.h"
+#include "client/station/svg_output.h"
 #include "client/station/table_output.h"
 #include "lib/cli/command_line.h"
 
@@ -84,7 +85,7 @@ absl::StatusOr<std::vector<std::unique_ptr<client::FrameSink>>> MakeOutputs(bool
 // Waits for SIGINT or SIGTERM (or the SIGTERM the last follower sends
 // itself), ticking the station about twice a second and flushing it on
 // SIGUSR1.
-void RunUntilSignalled(client::GroundStation &station, const sigset_t &signals) {
+void RunUntilSignalled(client::GroundStation& station, const sigset_t& signals) {
   const timespec half_second{0, 500'000'000};
   while (true) {
     const int signal = sigtimedwait(&signals, nullptr, &half_second);
@@ -99,7 +100,7 @@ void RunUntilSignalled(client::GroundStation &station, const sigset_t &signals) 
 
 }  // namespace
 
-int main(int argc, char **argv) {
+int main(int argc, char** argv) {
   cli::ParseCommandLine(argc, argv, kUsage);
   const std::vector<std::string> tickets = absl::GetFlag(FLAGS_ticket);
   if (tickets.empty()) return cli::ReportError(absl::InvalidArgumentError("--ticket is required"));
@@ -125,9 +126,9 @@ int main(int argc, char **argv) {
   }
   RunUntilSignalled(station, signals);
   station.Stop();
-  for (std::thread &t : followers) t.join();
+  for (std::thread& t : followers) t.join();
   const absl::Status closed = station.Close();
-  for (const absl::Status &r : results) {
+  for (const absl::Status& r : results) {
     if (!r.ok()) return cli::ReportError(r);
   }
   if (!closed.ok()) return cli::ReportError(closed);

@@ -5,11 +5,10 @@
 #include <vector>
 
 #include "lib/io/track_file.h"
-#include "lib/report/xy_plot_svg.h"
 
 namespace uavtrack::client {
 
-std::string PathForSession(const std::string &path, const std::string &session, bool several) {
+std::string PathForSession(const std::string& path, const std::string& session, bool several) {
   if (!several) return path;
   const size_t dot = path.rfind('.');
   return dot == std::string::npos ? path + "-" + session : path.substr(0, dot) + "-" + session + path.substr(dot);
@@ -21,10 +20,10 @@ class CsvOutput : public FrameSink {
  public:
   CsvOutput(std::string path, bool several) : path_(std::move(path)), several_(several) {}
 
-  absl::Status Flush(const TrackBoard &board) override { return Close(board); }
-  absl::Status Close(const TrackBoard &board) override {
+  absl::Status Flush(const TrackBoard& board) override { return Close(board); }
+  absl::Status Close(const TrackBoard& board) override {
     const std::vector<std::string> sessions = board.sessions();
-    for (const std::string &s : sessions) {
+    for (const std::string& s : sessions) {
       if (absl::Status st = io::WriteTrackFile(PathForSession(path_, s, several_), board.rows(s)); !st.ok()) return st;
     }
     return absl::OkStatus();
@@ -39,7 +38,7 @@ class JsonlOutput : public FrameSink {
  public:
   explicit JsonlOutput(std::ofstream out) : out_(std::move(out)) {}
 
-  absl::Status Took(const std::string &session, const v1::TrackFrame &frame, const TrackBoard & /*board*/) override {
+  absl::Status Took(const std::string& session, const v1::TrackFrame& frame, const TrackBoard& /*board*/) override {
     out_ << TrackBoard::JsonLines(session, frame) << std::flush;
     return absl::OkStatus();
   }
@@ -48,38 +47,16 @@ class JsonlOutput : public FrameSink {
   std::ofstream out_;
 };
 
-class SvgOutput : public FrameSink {
- public:
-  explicit SvgOutput(std::string path) : path_(std::move(path)) {}
-
-  absl::Status Flush(const TrackBoard &board) override { return Close(board); }
-  absl::Status Close(const TrackBoard &board) override {
-    std::vector<TrackEstimate> all;
-    for (const std::string &s : board.sessions()) all.insert(all.end(), board.rows(s).begin(), board.rows(s).end());
-    absl::StatusOr<std::string> svg = report::RenderXyPlotSvg(report::MakeTrackPlot("tracks", {}, all));
-    if (!svg.ok()) return svg.status();
-    std::ofstream out(path_, std::ios::trunc);
-    out << *svg;
-    if (!out) return absl::PermissionDeniedError("cannot write " + path_);
-    return absl::OkStatus();
-  }
-
- private:
-  const std::string path_;
-};
-
 }  // namespace
 
 std::unique_ptr<FrameSink> MakeCsvOutput(std::string path, bool several) {
   return std::make_unique<CsvOutput>(std::move(path), several);
 }
 
-absl::StatusOr<std::unique_ptr<FrameSink>> MakeJsonlOutput(const std::string &path) {
+absl::StatusOr<std::unique_ptr<FrameSink>> MakeJsonlOutput(const std::string& path) {
   std::ofstream out(path, std::ios::trunc);
   if (!out) return absl::PermissionDeniedError("cannot create " + path + " (--jsonl)");
   return std::make_unique<JsonlOutput>(std::move(out));
 }
-
-std::unique_ptr<FrameSink> MakeSvgOutput(std::string path) { return std::make_unique<SvgOutput>(std::move(path)); }
 
 }  // namespace uavtrack::client

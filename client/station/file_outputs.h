@@ -1,5 +1,5 @@
-// The ground station's files: the tracks as the tools' track CSV and as
-// JSON lines, and an SVG map of their history (docs/formats.md has each).
+// The ground station's track files: the tools' track CSV and JSON lines
+// (docs/formats.md has both).
 #ifndef UAVTRACK_CLIENT_STATION_FILE_OUTPUTS_H_
 #define UAVTRACK_CLIENT_STATION_FILE_OUTPUTS_H_
 
@@ -13,16 +13,14 @@ namespace uavtrack::client {
 
 // `path` with the session id before its extension when the station follows
 // several tickets (a file per session), else `path`.
-std::string PathForSession(const std::string &path, const std::string &session, bool several);
+std::string PathForSession(const std::string& path, const std::string& session, bool several);
 
 // Every track row (all statuses) as the track CSV, a file per session when
 // `several`, written at Close.
 std::unique_ptr<FrameSink> MakeCsvOutput(std::string path, bool several);
 // One JSON object per track per frame; an error when the file cannot be
 // created.
-absl::StatusOr<std::unique_ptr<FrameSink>> MakeJsonlOutput(const std::string &path);
-// The confirmed tracks' history as an SVG map, written at Close.
-std::unique_ptr<FrameSink> MakeSvgOutput(std::string path);
+absl::StatusOr<std::unique_ptr<FrameSink>> MakeJsonlOutput(const std::string& path);
 
 }  // namespace uavtrack::client
 

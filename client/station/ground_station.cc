@@ -12,10 +12,10 @@ namespace uavtrack::client {
 GroundStation::GroundStation(std::vector<std::unique_ptr<FrameSink>> outputs, StationOptions options)
     : options_(std::move(options)), outputs_(std::move(outputs)) {}
 
-absl::Status GroundStation::Follow(const std::string &ticket_path) {
+absl::Status GroundStation::Follow(const std::string& ticket_path) {
   SessionFollower follower(
-      ticket_path, [](const SessionTicket &ticket) { return ConnectionFromFlags(&ticket); },
-      [this](const std::string &line) { Say(line); }, options_.follow);
+      ticket_path, [](const SessionTicket& ticket) { return ConnectionFromFlags(&ticket); },
+      [this](const std::string& line) { Say(line); }, options_.follow);
   if (absl::Status opened = follower.Open(); !opened.ok()) return opened;
   Register(&follower);
   absl::Status result = absl::OkStatus();
@@ -32,13 +32,13 @@ absl::Status GroundStation::Follow(const std::string &ticket_path) {
   }
   Unregister(&follower);
   absl::MutexLock lock(&mutex_);
-  for (const std::unique_ptr<FrameSink> &output : outputs_) {
+  for (const std::unique_ptr<FrameSink>& output : outputs_) {
     Report(output->Ended(follower.ticket().session_id, board_));
   }
   return result;
 }
 
-grpc::Status GroundStation::Subscribe(SessionFollower &follower, grpc::ClientContext &context) {
+grpc::Status GroundStation::Subscribe(SessionFollower& follower, grpc::ClientContext& context) {
   const SessionTicket ticket = follower.ticket();
   v1::SessionRef ref;
   ref.set_session_id(ticket.session_id);
@@ -60,7 +60,7 @@ grpc::Status GroundStation::Subscribe(SessionFollower &follower, grpc::ClientCon
 }
 
 void GroundStation::PollStats(std::shared_ptr<grpc::Channel> channel, SessionTicket ticket,
-                              const absl::Notification &done) {
+                              const absl::Notification& done) {
   std::unique_ptr<v1::PerceptionService::Stub> stub = v1::PerceptionService::NewStub(channel);
   v1::SessionRef ref;
   ref.set_session_id(ticket.session_id);
@@ -73,46 +73,46 @@ void GroundStation::PollStats(std::shared_ptr<grpc::Channel> channel, SessionTic
     v1::SessionStatsMessage stats;
     if (!stub->GetStats(&context, ref, &stats).ok()) continue;  // the subscription will say why
     absl::MutexLock lock(&mutex_);
-    for (const std::unique_ptr<FrameSink> &output : outputs_) Report(output->Stats(ticket.session_id, stats));
+    for (const std::unique_ptr<FrameSink>& output : outputs_) Report(output->Stats(ticket.session_id, stats));
   }
 }
 
-void GroundStation::Take(const std::string &session, const v1::TrackFrame &frame) {
+void GroundStation::Take(const std::string& session, const v1::TrackFrame& frame) {
   absl::MutexLock lock(&mutex_);
-  for (const std::unique_ptr<FrameSink> &output : outputs_) Report(output->Received(session, frame));
+  for (const std::unique_ptr<FrameSink>& output : outputs_) Report(output->Received(session, frame));
   if (!board_.Update(session, frame)) return;
-  for (const std::unique_ptr<FrameSink> &output : outputs_) Report(output->Took(session, frame, board_));
+  for (const std::unique_ptr<FrameSink>& output : outputs_) Report(output->Took(session, frame, board_));
 }
 
 void GroundStation::Tick(absl::Time now) {
   absl::MutexLock lock(&mutex_);
-  for (const std::unique_ptr<FrameSink> &output : outputs_) Report(output->Tick(board_, now));
+  for (const std::unique_ptr<FrameSink>& output : outputs_) Report(output->Tick(board_, now));
 }
 
 void GroundStation::Flush() {
   absl::MutexLock lock(&mutex_);
-  for (const std::unique_ptr<FrameSink> &output : outputs_) Report(output->Flush(board_));
+  for (const std::unique_ptr<FrameSink>& output : outputs_) Report(output->Flush(board_));
 }
 
 absl::Status GroundStation::Close() {
   absl::MutexLock lock(&mutex_);
   absl::Status first;
-  for (const std::unique_ptr<FrameSink> &output : outputs_) first.Update(output->Close(board_));
+  for (const std::unique_ptr<FrameSink>& output : outputs_) first.Update(output->Close(board_));
   return first;
 }
 
-void GroundStation::Report(const absl::Status &status) {
+void GroundStation::Report(const absl::Status& status) {
   if (status.ok() || !said_.insert(std::string(status.message())).second) return;
   std::fprintf(stderr, "error: %s\n", std::string(status.message()).c_str());
 }
 
-void GroundStation::Announce(const std::string &line) {
+void GroundStation::Announce(const std::string& line) {
   absl::MutexLock lock(&mutex_);
   std::fprintf(stdout, "%s\n", line.c_str());
   std::fflush(stdout);
 }
 
-void GroundStation::Say(const std::string &line) {
+void GroundStation::Say(const std::string& line) {
   absl::MutexLock lock(&mutex_);
   std::fprintf(stderr, "%s\n", line.c_str());
 }
@@ -120,29 +120,29 @@ void GroundStation::Say(const std::string &line) {
 void GroundStation::Stop() {
   absl::MutexLock lock(&mutex_);
   stopping_ = true;
-  for (grpc::ClientContext *context : contexts_) context->TryCancel();
-  for (SessionFollower *follower : followers_) follower->Stop();
+  for (grpc::ClientContext* context : contexts_) context->TryCancel();
+  for (SessionFollower* follower : followers_) follower->Stop();
 }
 
-void GroundStation::Register(SessionFollower *follower) {
+void GroundStation::Register(SessionFollower* follower) {
   absl::MutexLock lock(&mutex_);
   followers_.insert(follower);
   if (stopping_) follower->Stop();
 }
 
-void GroundStation::Unregister(SessionFollower *follower) {
+void GroundStation::Unregister(SessionFollower* follower) {
   absl::MutexLock lock(&mutex_);
   followers_.erase(follower);
 }
 
-bool GroundStation::Track(grpc::ClientContext *context) {
+bool GroundStation::Track(grpc::ClientContext* context) {
   absl::MutexLock lock(&mutex_);
   if (stopping_) return false;
   contexts_.insert(context);
   return true;
 }
 
-void GroundStation::Untrack(grpc::ClientContext *context) {
+void GroundStation::Untrack(grpc::ClientContext* context) {
   absl::MutexLock lock(&mutex_);
   contexts_.erase(context);
 }

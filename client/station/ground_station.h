@@ -38,7 +38,7 @@ class GroundStation {
 
   // Follows the session of one ticket file until it ends or Stop(); the
   // follower's error when it gives up (a ticket refused at the start).
-  absl::Status Follow(const std::string &ticket_path);
+  absl::Status Follow(const std::string& ticket_path);
 
   // Hands the outputs a clock tick (call about twice a second).
   void Tick(absl::Time now);
@@ -50,22 +50,22 @@ class GroundStation {
   absl::Status Close();
 
   // A line on stdout, for scripts that wait for it ("subscribed to ...").
-  void Announce(const std::string &line);
+  void Announce(const std::string& line);
   // A line for the user on stderr.
-  void Say(const std::string &line);
+  void Say(const std::string& line);
 
  private:
   // Reads the frames of one subscription until it ends.
-  grpc::Status Subscribe(SessionFollower &follower, grpc::ClientContext &context);
+  grpc::Status Subscribe(SessionFollower& follower, grpc::ClientContext& context);
   // Asks for the session's counters every stats_period until `done`.
-  void PollStats(std::shared_ptr<grpc::Channel> channel, SessionTicket ticket, const absl::Notification &done);
-  void Take(const std::string &session, const v1::TrackFrame &frame);
+  void PollStats(std::shared_ptr<grpc::Channel> channel, SessionTicket ticket, const absl::Notification& done);
+  void Take(const std::string& session, const v1::TrackFrame& frame);
   // Says an output's error once per distinct message.
-  void Report(const absl::Status &status) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex_);
-  void Register(SessionFollower *follower);
-  void Unregister(SessionFollower *follower);
-  bool Track(grpc::ClientContext *context);
-  void Untrack(grpc::ClientContext *context);
+  void Report(const absl::Status& status) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex_);
+  void Register(SessionFollower* follower);
+  void Unregister(SessionFollower* follower);
+  bool Track(grpc::ClientContext* context);
+  void Untrack(grpc::ClientContext* context);
 
   const StationOptions options_;
   absl::Mutex mutex_;  // the board, the outputs, stdout and stderr, and what
@@ -73,8 +73,8 @@ class GroundStation {
   std::vector<std::unique_ptr<FrameSink>> outputs_ ABSL_GUARDED_BY(mutex_);
   TrackBoard board_ ABSL_GUARDED_BY(mutex_);
   bool stopping_ ABSL_GUARDED_BY(mutex_) = false;
-  std::set<grpc::ClientContext *> contexts_ ABSL_GUARDED_BY(mutex_);
-  std::set<SessionFollower *> followers_ ABSL_GUARDED_BY(mutex_);
+  std::set<grpc::ClientContext*> contexts_ ABSL_GUARDED_BY(mutex_);
+  std::set<SessionFollower*> followers_ ABSL_GUARDED_BY(mutex_);
   std::set<std::string> said_ ABSL_GUARDED_BY(mutex_);  // output errors already reported
 };
 

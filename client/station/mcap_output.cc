@@ -14,10 +14,10 @@ class McapOutput : public FrameSink {
 
   // Before the board, which keeps one sensor's frame of an instant: the
   // recording keeps every sensor's.
-  absl::Status Received(const std::string &session, const v1::TrackFrame &frame) override {
+  absl::Status Received(const std::string& session, const v1::TrackFrame& frame) override {
     return recordings_.Record(PathForSession(path_, session, several_), session, frame);
   }
-  absl::Status Close(const TrackBoard & /*board*/) override { return recordings_.CloseAll(); }
+  absl::Status Close(const TrackBoard& /*board*/) override { return recordings_.CloseAll(); }
 
  private:
   const std::string path_;

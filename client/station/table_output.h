@@ -11,7 +11,7 @@
 namespace uavtrack::client {
 
 // Draws on `out` (stdout).
-std::unique_ptr<FrameSink> MakeTableOutput(std::FILE *out);
+std::unique_ptr<FrameSink> MakeTableOutput(std::FILE* out);
 
 }  // namespace uavtrack::client
 
