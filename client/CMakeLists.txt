@@ -1,7 +1,6 @@
 # The client programs: thin programs over lib/client and the
 # generated stubs. Each binary is named after its file.
 add_library(uavtrack_client_programs
-  client_flags.cc
   log_replay.cc
   mcap_recording.cc
   scan_source.cc
@@ -15,7 +14,7 @@ add_library(uavtrack_ground_station
   station/table_output.cc)
 target_include_directories(uavtrack_ground_station PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(uavtrack_ground_station
-  PUBLIC uavtrack_client_programs uavtrack_report absl::synchronization absl::time
+  PUBLIC uavtrack_client_programs uavtrack_connection_flags uavtrack_report absl::synchronization absl::time
   PRIVATE uavtrack_warnings)
 uavtrack_unity_build(uavtrack_ground_station)
 target_include_directories(uavtrack_client_programs PUBLIC ${PROJECT_SOURCE_DIR})
@@ -23,12 +22,25 @@ target_link_libraries(uavtrack_client_programs
   PUBLIC uavtrack_client uavtrack_wire uavtrack_io uavtrack_input uavtrack_config uavtrack_viz absl::flags
   PRIVATE uavtrack_warnings)
 uavtrack_unity_build(uavtrack_client_programs)
+# The flags, a library each so that a program's --help lists only the flags
+# it links: the connection (every client) and a created session's config
+# (only the programs that create sessions).
+add_library(uavtrack_connection_flags connection_flags.cc)
+target_include_directories(uavtrack_connection_flags PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(uavtrack_connection_flags PUBLIC uavtrack_client absl::flags PRIVATE uavtrack_warnings)
+add_library(uavtrack_session_config_flags session_config_flags.cc)
+target_include_directories(uavtrack_session_config_flags PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(uavtrack_session_config_flags
+  PUBLIC uavtrack_config uavtrack_service_proto absl::flags absl::statusor PRIVATE uavtrack_warnings)
 
 foreach(program uavtrack_replay uavtrack_session uavtrack_ground_station)
   add_executable(client_${program} ${program}.cc)
   set_target_properties(client_${program} PROPERTIES OUTPUT_NAME ${program})
-  target_link_libraries(client_${program} PRIVATE uavtrack_client_programs uavtrack_cli uavtrack_report uavtrack_warnings)
+  target_link_libraries(client_${program}
+    PRIVATE uavtrack_client_programs uavtrack_connection_flags uavtrack_cli uavtrack_report uavtrack_warnings)
 endforeach()
+target_link_libraries(client_uavtrack_replay PRIVATE uavtrack_session_config_flags)
+target_link_libraries(client_uavtrack_session PRIVATE uavtrack_session_config_flags)
 target_link_libraries(client_uavtrack_ground_station PRIVATE uavtrack_ground_station)
 # The replay's --log and the flags of what it reads, as the tools take them.
 target_link_libraries(client_uavtrack_replay PRIVATE uavtrack_input_flags)
@@ -42,7 +54,8 @@ target_link_libraries(uavtrack_livox_bridge
 add_executable(client_uavtrack_livox_bridge uavtrack_livox_bridge.cc)
 set_target_properties(client_uavtrack_livox_bridge PROPERTIES OUTPUT_NAME uavtrack_livox_bridge)
 target_link_libraries(client_uavtrack_livox_bridge
-  PRIVATE uavtrack_livox_bridge uavtrack_client_programs uavtrack_cli absl::flags uavtrack_warnings)
+  PRIVATE uavtrack_livox_bridge uavtrack_client_programs uavtrack_connection_flags uavtrack_session_config_flags
+          uavtrack_cli absl::flags uavtrack_warnings)
 
 # uavtrack_health_check: grpc.health.v1 Check, exit 0 when SERVING; the
 # container and compose health checks run it (deploy/).

@@ -4,7 +4,7 @@
 #include <thread>
 #include <utility>
 
-#include "client/client_flags.h"
+#include "client/connection_flags.h"
 #include "lib/wire/service_metadata.h"
 
 namespace uavtrack::client {
