@@ -111,6 +111,8 @@ if(NOT UAVTRACK_SERVICE_ONLY)
 endif()
 add_subdirectory(server)
 add_subdirectory(client)
+# The Python client's stubs, generated at build time (client/python/README.md).
+add_subdirectory(client/python)
 
 # Reference implementations shared by the tests and the benchmarks.
 if(UAVTRACK_BUILD_TESTS OR UAVTRACK_BUILD_BENCHMARKS)
