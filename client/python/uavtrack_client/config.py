@@ -1,6 +1,6 @@
 """The config of a session to create, as the C++ clients' --preset,
 --detector_config, --tracker_config and --expected_sensors flags build it
-(client/client_flags.h, SessionConfigFromFlags).
+(client/session_config_flags.h, SessionConfigFromFlags).
 
 Config files are protobuf text format or JSON, told apart as
 lib/config/proto_file.h does: JSON when the name ends in ".json" or the text

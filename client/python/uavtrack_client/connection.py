@@ -1,5 +1,5 @@
 """Channels to uavtrack_server: plain on loopback, TLS or mutual TLS across a
-network, as the C++ clients' --server / --tls_* flags (client/client_flags.h,
+network, as the C++ clients' --server / --tls_* flags (client/connection_flags.h,
 lib/client/service_client.h's OpenChannel) make them.
 """
 
@@ -108,7 +108,7 @@ def session_address(ticket: Ticket, fallback: str) -> str:
 
     A server listening on all interfaces without --advertise_address names
     itself 0.0.0.0 or [::], which is no address to dial: the fallback then
-    (client/client_flags.cc, ConnectionFromFlags).
+    (client/connection_flags.cc, ConnectionFromFlags).
     """
     owner = ticket.owner_address
     if owner and not owner.startswith("0.0.0.0:") and not owner.startswith("[::]:"):

@@ -7,6 +7,7 @@ those of the log, and every refusal the documented exception."""
 
 from __future__ import annotations
 
+import shutil
 import stat
 import tempfile
 import threading
@@ -16,7 +17,7 @@ from pathlib import Path
 import grpc
 
 import uavtrack_client as uc
-from uavtrack_processes import FIXTURE_LOG, Server, fixture_scans, read_tracks_csv, replay
+from uavtrack_processes import FIXTURE_LOG, Server, fixture_scans, make_certificates, read_tracks_csv, replay
 
 
 def track_rows(frames: list[uc.Frame]) -> list[tuple[int, int, tuple[float, ...], tuple[float, ...], str]]:
@@ -265,6 +266,46 @@ class OwnerReplicaTest(unittest.TestCase):
                 ticket = uc.Ticket(made.session_id, made.access_token, any_address)
                 self.assertEqual(client.get_stats(ticket).scans, 0)  # asked at the server given
             client.close_session(made)
+
+
+@unittest.skipUnless(shutil.which("openssl"), "needs the openssl command (Debian package openssl) for certificates")
+class MutualTlsTest(unittest.TestCase):
+    """A server that asks for client certificates of its CA, its own naming
+    only "localhost" while it is dialled at 127.0.0.1."""
+
+    @classmethod
+    def setUpClass(cls) -> None:
+        directory = Path(cls.enterClassContext(tempfile.TemporaryDirectory(prefix="uavtrack_python_tls_")))
+        cls.pem = make_certificates(directory)
+        cls.server = cls.enterClassContext(Server(f"--tls_cert={cls.pem['server.pem']}",
+                                                  f"--tls_key={cls.pem['server.key']}",
+                                                  f"--tls_client_ca={cls.pem['ca.pem']}"))
+
+    def connect(self, **tls: str) -> uc.Client:
+        return self.enterContext(uc.connect(self.server.address, **tls))
+
+    def test_a_client_with_the_cas_certificate_uses_sessions(self) -> None:
+        client = self.connect(tls_ca=self.pem["ca.pem"], tls_cert=self.pem["client.pem"],
+                              tls_key=self.pem["client.key"], tls_server_name="localhost")
+        ticket = client.create_session()
+        with client.subscribe(ticket) as subscription:
+            self.assertEqual(client.get_stats(ticket).subscribers, 1)
+            client.close_session(ticket)
+            self.assertEqual(list(subscription), [])
+        self.assertEqual(subscription.end_reason, "closed")
+
+    def test_clients_the_server_or_the_client_does_not_trust_are_refused(self) -> None:
+        refused = {
+            "plain text": {},
+            "no client certificate": {"tls_ca": self.pem["ca.pem"], "tls_server_name": "localhost"},
+            "another CA's client": {"tls_ca": self.pem["ca.pem"], "tls_cert": self.pem["stranger.pem"],
+                                    "tls_key": self.pem["stranger.key"], "tls_server_name": "localhost"},
+            "a name the certificate lacks": {"tls_ca": self.pem["ca.pem"], "tls_cert": self.pem["client.pem"],
+                                             "tls_key": self.pem["client.key"]},
+        }
+        for name, tls in refused.items():
+            with self.subTest(name), self.assertRaises(uc.ServerUnavailableError):
+                self.connect(**tls).list_sessions()
 
 
 if __name__ == "__main__":

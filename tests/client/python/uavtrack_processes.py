@@ -74,12 +74,12 @@ class LineReader:
 
 
 class Server:
-    """uavtrack_server on 127.0.0.1, on the port it picks; stopped with
-    SIGTERM on exit, which must end it with 0."""
+    """uavtrack_server on 127.0.0.1, on the port it picks, with `flags`
+    added; stop() ends it with SIGTERM, the context's exit kills it."""
 
-    def __init__(self) -> None:
-        self.process = subprocess.Popen([binary("UAVTRACK_SERVER_BIN"), "--address=127.0.0.1:0", "--shutdown_grace=1s"],
-                                        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    def __init__(self, *flags: str) -> None:
+        command = [binary("UAVTRACK_SERVER_BIN"), "--address=127.0.0.1:0", "--shutdown_grace=1s", *flags]
+        self.process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         assert self.process.stdout is not None and self.process.stderr is not None
         self._stdout = LineReader(self.process.stdout)
         self.log = LineReader(self.process.stderr)  # the event log (docs/service.md)
@@ -154,3 +154,30 @@ def fixture_scans() -> list[tuple[int, int]]:
         points = next(int(f.split()[1]) for f in header.splitlines() if f.startswith("POINTS "))
         scans.append((int(t_ns), points))
     return scans
+
+
+def make_certificates(directory: Path) -> dict[str, str]:
+    """PEM files made with the openssl command: a CA ("ca.pem"), a server
+    certificate it signed that names only DNS:localhost ("server.pem",
+    "server.key"), a client certificate it signed ("client.pem",
+    "client.key") and one signed by another CA ("stranger.pem",
+    "stranger.key"). Keys are P-256, valid for two days."""
+    def run(*arguments: str) -> None:
+        subprocess.run(["openssl", *arguments], check=True, capture_output=True, cwd=directory, timeout=WAIT_S)
+
+    def key_and_request(name: str) -> None:
+        run("req", "-new", "-newkey", "ec", "-pkeyopt", "ec_paramgen_curve:prime256v1", "-nodes", "-keyout",
+            f"{name}.key", "-out", f"{name}.csr", "-subj", f"/CN={name}")
+
+    for ca in ("ca", "other_ca"):
+        run("req", "-x509", "-newkey", "ec", "-pkeyopt", "ec_paramgen_curve:prime256v1", "-nodes", "-keyout",
+            f"{ca}.key", "-out", f"{ca}.pem", "-days", "2", "-subj", f"/CN=uavtrack test {ca}")
+    (directory / "server.ext").write_text("subjectAltName=DNS:localhost\nextendedKeyUsage=serverAuth\n")
+    (directory / "client.ext").write_text("extendedKeyUsage=clientAuth\n")
+    for name, ca, extensions, serial in (("server", "ca", "server.ext", "2"), ("client", "ca", "client.ext", "3"),
+                                         ("stranger", "other_ca", "client.ext", "4")):
+        key_and_request(name)
+        run("x509", "-req", "-in", f"{name}.csr", "-CA", f"{ca}.pem", "-CAkey", f"{ca}.key", "-set_serial", serial,
+            "-days", "2", "-extfile", extensions, "-out", f"{name}.pem")
+    files = ("ca.pem", "server.pem", "server.key", "client.pem", "client.key", "stranger.pem", "stranger.key")
+    return {name: str(directory / name) for name in files}
