@@ -18,6 +18,16 @@ uavtrack_library(uavtrack_core
   SOURCES core/pose.cc core/trajectory.cc core/track_estimate.cc core/crc32.cc
   DEPS Eigen3::Eigen absl::status absl::statusor absl::strings absl::span)
 
+# --- lib/geo: WGS 84 geodesy (geodetic <-> ECEF, local ENU frames), beside core ---
+uavtrack_library(uavtrack_geo
+  SOURCES geo/wgs84.cc geo/local_enu.cc
+  DEPS Eigen3::Eigen)
+
+# --- lib/mavlink: MAVLink 2 frames and the messages the ground station sends ---
+uavtrack_library(uavtrack_mavlink
+  SOURCES mavlink/crc.cc mavlink/frame.cc mavlink/messages.cc
+  DEPS absl::status absl::statusor absl::strings absl::span)
+
 uavtrack_library(uavtrack_config
   SOURCES config/proto_file.cc config/field_checks.cc config/detector_config.cc config/tracker_config.cc
   DEPS uavtrack_core uavtrack_proto protobuf::libprotobuf absl::status absl::statusor absl::strings)

@@ -24,6 +24,16 @@ uavtrack_test(core_test
   SOURCES core/pose_test.cc core/trajectory_test.cc core/crc32_test.cc
   DEPS uavtrack_core)
 
+# WGS 84 geodesy, checked against PROJ (tests/fixtures/geo/pyproj_oracle.py).
+uavtrack_test(geo_test
+  SOURCES geo/wgs84_test.cc geo/local_enu_test.cc
+  DEPS uavtrack_geo)
+
+# MAVLink 2 frames and messages; CRC_EXTRA computed from the definitions.
+uavtrack_test(mavlink_test
+  SOURCES mavlink/crc_test.cc mavlink/frame_test.cc mavlink/messages_test.cc
+  DEPS uavtrack_mavlink)
+
 uavtrack_test(config_test
   SOURCES config/proto_file_test.cc config/field_checks_test.cc config/detector_config_test.cc
           config/tracker_config_test.cc
