@@ -18,6 +18,7 @@ from typing import TypeVar
 from google.protobuf import json_format, text_format
 from google.protobuf.message import Message
 
+from ._files import read_text
 from ._stubs import detector_config_pb2, perception_service_pb2, tracker_config_pb2
 from .errors import ConfigFileError
 
@@ -32,12 +33,7 @@ def read_config_file(path: str | os.PathLike[str], message: MessageT) -> Message
         ConfigFileError: naming the file, with the parser's reason.
     """
     name = os.fspath(path)
-    try:
-        with open(name, encoding="utf-8") as file:
-            text = file.read()
-    except (OSError, UnicodeDecodeError) as error:
-        reason = error.strerror if isinstance(error, OSError) and error.strerror else str(error)
-        raise ConfigFileError(name, f"cannot read: {reason}") from error
+    text = read_text(name, ConfigFileError)
     message.Clear()
     try:
         if name.endswith(".json") or text.lstrip().startswith("{"):

@@ -12,6 +12,7 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass, field
 
+from ._files import read_text
 from .errors import TicketError
 
 _EXPECTED_LINE = 'expected one line "<session_id> <access_token> [<owner_address>]"'
@@ -42,12 +43,7 @@ def read_ticket(path: str | os.PathLike[str]) -> Ticket:
             line of two or three fields.
     """
     name = os.fspath(path)
-    try:
-        with open(name, encoding="utf-8") as file:
-            text = file.read()
-    except (OSError, UnicodeDecodeError) as error:
-        reason = error.strerror if isinstance(error, OSError) and error.strerror else str(error)
-        raise TicketError(name, f"cannot read: {reason}") from error
+    text = read_text(name, TicketError)
     fields = text.split()
     if len(fields) not in (2, 3) or text.strip().count("\n") != 0:
         raise TicketError(name, _EXPECTED_LINE)

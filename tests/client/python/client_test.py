@@ -17,6 +17,7 @@ from pathlib import Path
 import grpc
 
 import uavtrack_client as uc
+from uavtrack.v1 import tracker_config_pb2
 from uavtrack_processes import FIXTURE_LOG, Server, fixture_scans, make_certificates, read_tracks_csv, replay
 
 
@@ -200,6 +201,42 @@ class RefusalsTest(unittest.TestCase):
         with uc.connect(address) as client, self.assertRaises(uc.ServerUnavailableError) as raised:
             client.list_sessions()
         self.assertIn(f"ListSessions at {address}: UNAVAILABLE", str(raised.exception))
+
+
+class SessionConfigTest(unittest.TestCase):
+    """Sessions made from config files and fields, as the C++ flags make them."""
+
+    @classmethod
+    def setUpClass(cls) -> None:
+        cls.dir = Path(cls.enterClassContext(tempfile.TemporaryDirectory(prefix="uavtrack_python_config_")))
+        cls.server = cls.enterClassContext(Server())
+        cls.client = cls.enterClassContext(uc.connect(cls.server.address))
+
+    def test_config_files_and_fields_reach_the_session(self) -> None:
+        detector = self.dir / "detector.txt"
+        detector.write_text('preset: "B_s"\nclustering { eps0: 0.9 }\n')
+        tracker = self.dir / "tracker.json"
+        tracker.write_text('{"association": "ASSOCIATION_HUNGARIAN", "management": {"confirmHits": 4}}')
+        config = uc.session_config("S1", detector_config=detector, tracker_config=tracker,
+                                   expected_sensors=["left", "right"], reorder_window_ns=50_000_000)
+        ticket = self.client.create_session(config)
+        resolved = self.client.get_session(ticket).config
+        self.assertEqual((resolved.detector.preset, resolved.detector.clustering.eps0), ("B_s", 0.9))
+        self.assertEqual(resolved.tracker.association, tracker_config_pb2.ASSOCIATION_HUNGARIAN)
+        self.assertEqual(resolved.tracker.management.confirm_hits, 4)
+        self.assertEqual(list(resolved.expected_sensors), ["left", "right"])
+        self.assertEqual(resolved.reorder_window_ns, 50_000_000)
+        self.client.close_session(ticket)
+
+    def test_config_files_that_cannot_be_used_name_the_file(self) -> None:
+        bad = self.dir / "bad.txt"
+        bad.write_text("clustering {\n  no_such_field: 1\n}\n")
+        with self.assertRaisesRegex(uc.ConfigFileError, f'^config "{bad}": 2:.*no_such_field'):
+            uc.session_config(detector_config=bad)
+        missing = self.dir / "missing.json"
+        with self.assertRaises(uc.ConfigFileError) as raised:
+            uc.session_config(tracker_config=missing)
+        self.assertEqual(str(raised.exception), f'config "{missing}": cannot read: No such file or directory')
 
 
 class SubscriptionTest(unittest.TestCase):
