@@ -9,6 +9,7 @@ Needs PYTHONPATH=build/client/python:client/python (client/python/README.md).
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 
 import uavtrack_client as uc
@@ -25,7 +26,8 @@ Frames lost because this program read too slowly are said on stderr.
 
 Exit codes: 0 the session ended (closed or expired); 1 an error (a ticket that
 cannot be read, a refused token, an unknown session, an unreachable server;
-the reason on stderr); 2 bad arguments; 130 interrupted (Ctrl-C).
+the reason on stderr); 2 bad arguments; 130 interrupted (Ctrl-C); 141 the
+reader of stdout left (| head).
 """
 
 
@@ -77,6 +79,12 @@ def main(argv: list[str]) -> int:
         return 1
     except KeyboardInterrupt:
         return 130  # 128 + SIGINT, the shell's code; the `with` blocks closed the stream
+    except BrokenPipeError:
+        # Python's exit would flush stdout again and fail on it: stdout goes
+        # to /dev/null first (the Python documentation, signal module, "Note
+        # on SIGPIPE").
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 141  # 128 + SIGPIPE, what a program the signal ends gives
     return 0
 
 

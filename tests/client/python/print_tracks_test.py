@@ -100,6 +100,26 @@ class PrintTracksTest(unittest.TestCase):
         self.assertEqual(self.client.get_stats(ticket).subscribers, 0)
         self.client.close_session(ticket)
 
+    def test_a_reader_that_leaves_ends_it_quietly_with_141(self) -> None:
+        ticket, path = self.new_ticket("ticket_head")
+        pipeline = subprocess.Popen(["bash", "-c", 'set -o pipefail; "$0" "$1" --ticket "$2" | head -n 2',
+                                     sys.executable, str(EXAMPLE), str(path)],
+                                    stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        assert pipeline.stdout is not None and pipeline.stderr is not None
+        stdout, stderr = LineReader(pipeline.stdout), LineReader(pipeline.stderr)
+        # head passes nothing on before it ends (it buffers): the server's
+        # log says when the example is subscribed.
+        self.server.log.wait_for(f"session {ticket.session_id}: SubscribeTracks stream opened")
+        replay(self.server, path, self.dir / "replay_head.csv")  # far more than a pipe holds
+        self.assertEqual(pipeline.wait(timeout=WAIT_S), 141)
+        self.assertEqual(stdout.next_line(), f"subscribed to session {ticket.session_id}")
+        self.assertRegex(stdout.next_line() or "", TRACK_LINE)
+        stdout.close()
+        stderr.close()
+        self.assertEqual(stderr.text(), "")
+        self.server.log.wait_for(f"session {ticket.session_id}: SubscribeTracks stream ended")
+        self.client.close_session(ticket)
+
     def test_errors_exit_1_naming_the_ticket_or_the_refusal(self) -> None:
         missing = self.dir / "no_ticket"
         code, _, stderr = Example("--ticket", str(missing)).finish()
