@@ -53,6 +53,7 @@ uavtrack_library(uavtrack_detect
 uavtrack_library(uavtrack_io
   SOURCES
     io/text_file.cc
+    io/durable_file.cc
     io/pcd_file.cc
     io/tum_file.cc
     io/ground_truth_file.cc
@@ -144,7 +145,7 @@ uavtrack_library(uavtrack_track
 
 # --- lib/report: figures and reports of the experiments ---
 uavtrack_library(uavtrack_report
-  SOURCES report/xy_plot_svg.cc report/markdown_table.cc
+  SOURCES report/xy_plot_svg.cc report/svg_text.cc report/plot_marks.cc report/track_plot.cc report/markdown_table.cc
   DEPS uavtrack_core Eigen3::Eigen absl::status absl::statusor absl::strings absl::str_format absl::span)
 
 if(NOT UAVTRACK_SERVICE_ONLY)

@@ -115,6 +115,7 @@ target_compile_definitions(sim_test PRIVATE
 uavtrack_test(io_test
   SOURCES
     io/text_file_test.cc
+    io/durable_file_test.cc
     io/pcd_file_test.cc
     io/tum_file_test.cc
     io/ground_truth_file_test.cc
@@ -148,7 +149,7 @@ uavtrack_test(track_test
 
 # --- tests/report ---
 uavtrack_test(report_test
-  SOURCES report/xy_plot_svg_test.cc report/markdown_table_test.cc
+  SOURCES report/xy_plot_svg_test.cc report/track_plot_test.cc report/markdown_table_test.cc
   DEPS uavtrack_report)
 
 # --- tests/experiment ---
@@ -199,6 +200,11 @@ target_compile_definitions(client_test PRIVATE
   UAVTRACK_SESSION_BIN="$<TARGET_FILE:client_uavtrack_session>"
   UAVTRACK_GROUND_STATION_BIN="$<TARGET_FILE:client_uavtrack_ground_station>"
   UAVTRACK_LIVOX_BRIDGE_BIN="$<TARGET_FILE:client_uavtrack_livox_bridge>")
+# The ground station's SVG map, in-process with a fake clock (no server, no
+# processes): a binary of its own, quick to build and run.
+uavtrack_test(svg_output_test
+  SOURCES client/svg_output_test.cc
+  DEPS uavtrack_ground_station)
 
 # --- tests/deploy: the entrypoint, the systemd unit's command line and the manifests against the real server ---
 # The clients of a sensor host or a ground station carry no PCL.

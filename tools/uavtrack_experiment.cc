@@ -31,6 +31,7 @@
 #include "lib/io/detection_file.h"
 #include "lib/io/text_file.h"
 #include "lib/io/track_file.h"
+#include "lib/report/track_plot.h"
 #include "lib/report/xy_plot_svg.h"
 #include "lib/sim/scenario_presets.h"
 #include "lib/config/tracker_config.h"
@@ -191,7 +192,7 @@ absl::StatusOr<std::vector<std::string>> WriteFigures(const std::string& out, co
     const std::string association(config::AssociationMethodName(t.association));
     const report::XyPlot plot = report::MakeTrackPlot(
         absl::StrCat(run.name, ": ", detector, " + ", association, " (truth dashed, tracks solid)"), run.truth,
-        t.replay.tracks);
+        t.replay.tracks, {report::SensorPoses{"", run.sensor_poses}});
     UAVTRACK_ASSIGN_OR_RETURN(const std::string svg, report::RenderXyPlotSvg(plot));
     const std::string file = absl::StrCat("figures/", run.name, "_", association, ".svg");
     UAVTRACK_RETURN_IF_ERROR(io::WriteTextFileAtomically(absl::StrCat(out, "/", file), svg));

@@ -28,6 +28,7 @@ absl::Status Simulate(sim::ScenarioSpec spec, const ScenarioRunOptions& options,
 absl::Status DetectAndTrack(const ScenarioRunOptions& options, ScenarioRun& run) {
   UAVTRACK_ASSIGN_OR_RETURN(const io::RecordedLog log, io::RecordedLog::Open(options.log_dir));
   run.truth = log.AllTruth();
+  for (size_t i = 0; i < log.size(); ++i) run.sensor_poses.push_back({log.TimeNs(i), log.PoseAt(i)});
   eval::ReplayOptions replay;
   replay.match = options.match;
   replay.sensor_id = "mid360-sim";

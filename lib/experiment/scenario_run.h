@@ -14,6 +14,7 @@
 
 #include "absl/status/statusor.h"
 #include "lib/core/ground_truth.h"
+#include "lib/core/trajectory.h"
 #include "lib/config/detector_config.h"
 #include "lib/eval/detector_replay.h"
 #include "lib/eval/mot_metrics.h"
@@ -59,6 +60,7 @@ struct ScenarioRun {
   int num_scans = 0;
   sim::ScenarioStats stats;   // what the simulated recording turned out to be
   std::vector<TargetTruth> truth;
+  std::vector<StampedPose> sensor_poses;        // the ego pose (L in G) of every scan, in scan order
   std::vector<std::string> detector_names;      // per detector, in order
   std::vector<eval::DetectorReplay> detection;  // per detector, in order
   std::vector<TrackingRun> tracking;            // detector-major, then association

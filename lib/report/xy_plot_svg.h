@@ -1,24 +1,31 @@
 // Top-down (XY) trajectory plots as standalone SVG, like the paper's Fig. 3:
-// ground truth dashed, tracks solid, one colour per track id. SVG because a
-// browser or a markdown viewer shows it with nothing installed, and a test
-// can read it as text.
+// ground truth dashed, tracks solid, one colour per track id, and what an
+// operator needs to read a map: where each line starts and ends, which way
+// it goes, when it was where, and where the sensor was and looked. SVG
+// because a browser or a markdown viewer shows it with nothing installed,
+// and a test can read it as text. track_plot.h builds such a plot from truth
+// rows, track rows and sensor poses.
 #ifndef UAVTRACK_REPORT_XY_PLOT_SVG_H_
 #define UAVTRACK_REPORT_XY_PLOT_SVG_H_
 
+#include <Eigen/Core>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
-
 #include "absl/status/statusor.h"
-#include "absl/types/span.h"
-#include "lib/core/ground_truth.h"
-#include "lib/core/track_estimate.h"
 
 namespace uavtrack::report {
 
-enum class LineStyle { kSolid, kDashed };
+// kDashed is ground truth's; kDotted and kDashDot tell tracks apart once the
+// palette's colours repeat (track_plot.h).
+enum class LineStyle { kSolid, kDashed, kDotted, kDashDot };
+
+// Which side of its line (looking along it) a series' time tick labels go:
+// tracks and truth on opposite sides, so that a track lying on its truth
+// leaves both readable.
+enum class TickLabels { kLeft, kRight, kNone };
 
 // One polyline of the plot, in metres of the global frame G (x right, y up).
 struct XySeries {
@@ -26,14 +33,49 @@ struct XySeries {
   std::vector<Eigen::Vector2d> points;
   LineStyle style = LineStyle::kSolid;
   std::string colour;  // CSS colour, e.g. "#1f77b4"
+  // Optional: each point's time in seconds (any origin all series of the
+  // plot share), as many as `points`, finite and non-decreasing. A series
+  // with times carries a tick across its line at every multiple of the
+  // plot's time step, labelled with that time.
+  std::vector<double> times_s;
+  TickLabels tick_labels = TickLabels::kLeft;
+  bool start_mark = false;  // an open circle on the first point
+  bool end_mark = false;    // a filled square on the last point, end_label beside it
+  std::string end_label;    // e.g. the track's id
+  bool arrows = false;      // arrowheads along the line, pointing the way it goes
+  // Thin and translucent, drawn beneath every other series, without arrows
+  // or time ticks, and listed last in the legend: lines that are there but
+  // should not draw the eye (short-lived tracks).
+  bool faded = false;
+};
+
+// A sensor's path over time and its heading at the last (latest) point.
+struct SensorTrace {
+  std::string label;                    // the legend's text and the mark's caption
+  std::vector<Eigen::Vector2d> points;  // in time order; a fixed sensor has one
+  std::vector<double> times_s;          // optional, as XySeries::times_s
+  // At the last point: counter-clockwise from G's x axis in radians (the
+  // direction of the sensor's own x axis, track_plot.h's HeadingInG). NaN:
+  // unknown, drawn as a dot instead of a triangle.
+  double heading_rad = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct XyPlot {
   std::string title;
   std::vector<XySeries> series;
-  // Optional markers (e.g. the observer's position), drawn as small crosses.
+  std::vector<SensorTrace> sensors;
+  // Optional markers, drawn as small crosses.
   std::vector<Eigen::Vector2d> markers;
   std::string marker_label;
+  // The step of the time ticks in seconds; 0 chooses one from the span of
+  // all times: the smallest 1, 2, 5 x 10^k s giving at most 8 steps over it.
+  double time_step_s = 0.0;
+  // What time 0 of the series' times is, for the legend ("12:00:03 UTC");
+  // empty says nothing.
+  std::string time_zero;
+  // For the caller: the instant (ns) that MakeTrackPlot took as time 0, its
+  // earliest row or pose. The renderer does not read it.
+  int64_t time_zero_ns = 0;
 };
 
 struct SvgOptions {
@@ -50,35 +92,28 @@ struct SvgOptions {
 // any index, negative ones too.
 std::string PaletteColour(int64_t index);
 
+// The i-th colour of ground truth's own palette of 6 dark colours (navy,
+// magenta, green, brown, teal, violet), cycling for any index: at least 24
+// apart from each other and from every PaletteColour and grey in CIELAB
+// (Delta E 1976), so truth never reads as a track.
+std::string TruthColour(int64_t index);
+
 // A standalone SVG 1.1 document: axes with tick labels in metres at 1, 2, 5 x
-// 10^k steps, a grid, every series (y up) and, right of the plot, a legend
-// with each non-empty series' label once (first appearance's style and
-// colour) and marker_label. Empty series are skipped; a series whose points
-// all fall on one pixel is a dot (a ring if dashed). Data narrower than 1 mm,
-// a single point or no points at all still render: a 2 m square around the
-// point, or the origin. InvalidArgument for a non-finite coordinate (naming
-// the series and point, or the marker), non-positive sizes or a bad
-// padding_fraction.
+// 10^k steps, a grid, the faded series, the others (y up) with their marks
+// (arrowheads every 1, 2, 5 x 10^k m, at least 90 px apart; time ticks;
+// start and end marks), the sensors' paths with a triangle along each
+// heading at its last point, and, right of the plot, a legend: each
+// non-empty series' label once (first appearance's style and colour; faded
+// ones last), each sensor, marker_label, then a key to the marks drawn
+// (start, end, arrow spacing, time step and time_zero). Empty series are
+// skipped; a series whose points all fall on one pixel is a dot (a ring if
+// dashed). Data narrower than 1 mm, a single point or no points at all
+// still render: a 2 m square around the point, or the origin.
+// InvalidArgument for a non-finite coordinate or time, times out of order
+// or not one per point (naming the series or sensor and the point, or the
+// marker), an infinite heading, non-positive sizes, a bad padding_fraction
+// or time_step_s.
 absl::StatusOr<std::string> RenderXyPlotSvg(const XyPlot& plot, const SvgOptions& options = {});
-
-struct TrackPlotOptions {
-  // Which track rows are drawn: confirmed always; tentative and dormant only
-  // if asked (dormant rows repeat the frozen last position).
-  bool include_tentative = false;
-  bool include_dormant = false;
-  // A track's line is broken where consecutive drawn rows are further apart
-  // in time than this, so a track that vanished and returned is not joined
-  // across the gap by a straight line.
-  double max_gap_s = 0.5;
-};
-
-// The plot of one scenario: one dashed series per target id ("truth N", in
-// black and greys, never a track colour), one solid series per drawn track
-// id ("track N", split at gaps), the k-th track id in PaletteColour(k): a
-// plot's first 18 tracks have distinct colours, so a new colour is a new
-// identity. `truth` and `tracks` in any order (sorted by time internally).
-XyPlot MakeTrackPlot(std::string title, absl::Span<const TargetTruth> truth,
-                     absl::Span<const TrackEstimate> tracks, const TrackPlotOptions& options = {});
 
 }  // namespace uavtrack::report
 

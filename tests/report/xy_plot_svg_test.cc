@@ -1,23 +1,27 @@
-// The SVG is read back as text: element counts, attributes and the pixel
-// coordinates of the polylines, so the tests check what a viewer would draw
-// without an XML parser.
+// The SVG is read back as text (tests/testing/svg_reading.h): element
+// counts, attributes and the pixel coordinates of the lines and marks, so
+// the tests check what a viewer would draw; an XML parser and librsvg read
+// a full plot too.
 #include "lib/report/xy_plot_svg.h"
 
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
+#include <fstream>
 #include <limits>
 #include <set>
 #include <string>
 #include <utility>
 #include <vector>
 
-#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/string_view.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/testing/status_matchers.h"
+#include "tests/testing/svg_reading.h"
+#include "tests/testing/temp_dir.h"
 
 namespace uavtrack::report {
 namespace {
@@ -25,67 +29,16 @@ namespace {
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 using ::testing::Not;
+using testing_util::Attribute;
+using testing_util::Count;
+using testing_util::Elements;
+using testing_util::ExpectWellFormed;
 using testing_util::IsOk;
+using testing_util::Number;
+using testing_util::Pixel;
+using testing_util::Polylines;
 using testing_util::StatusIs;
-
-using Pixel = std::pair<double, double>;
-
-int Count(absl::string_view text, absl::string_view needle) {
-  int n = 0;
-  for (size_t at = text.find(needle); at != absl::string_view::npos; at = text.find(needle, at + 1)) ++n;
-  return n;
-}
-
-// Every element with `tag` ("<polyline"), from its "<" to the next ">".
-std::vector<std::string> Elements(const std::string& doc, const std::string& tag) {
-  std::vector<std::string> out;
-  for (size_t at = doc.find(tag); at != std::string::npos; at = doc.find(tag, at + 1)) {
-    out.push_back(doc.substr(at, doc.find('>', at) - at + 1));
-  }
-  return out;
-}
-
-std::string Attribute(const std::string& element, const std::string& name) {
-  const std::string key = " " + name + "=\"";
-  const size_t at = element.find(key);
-  if (at == std::string::npos) return "";
-  const size_t begin = at + key.size();
-  return element.substr(begin, element.find('"', begin) - begin);
-}
-
-double Number(absl::string_view text) {
-  double v = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_TRUE(absl::SimpleAtod(text, &v)) << text;
-  return v;
-}
-
-// The pixel points of every polyline, in document order.
-std::vector<std::vector<Pixel>> Polylines(const std::string& doc) {
-  std::vector<std::vector<Pixel>> out;
-  for (const std::string& e : Elements(doc, "<polyline")) {
-    std::vector<Pixel> points;
-    for (absl::string_view pair : absl::StrSplit(Attribute(e, "points"), ' ')) {
-      const std::vector<absl::string_view> xy = absl::StrSplit(pair, ',');
-      EXPECT_EQ(xy.size(), 2u) << pair;
-      if (xy.size() == 2) points.emplace_back(Number(xy[0]), Number(xy[1]));
-    }
-    out.push_back(points);
-  }
-  return out;
-}
-
-// The contents of the <text> elements of the group with this class.
-std::vector<std::string> TextsOfGroup(const std::string& doc, const std::string& group_class) {
-  const size_t begin = doc.find("<g class=\"" + group_class + "\"");
-  if (begin == std::string::npos) return {};
-  const size_t end = doc.find("</g>", begin);
-  std::vector<std::string> out;
-  for (size_t at = doc.find("<text", begin); at < end; at = doc.find("<text", at + 1)) {
-    const size_t open_end = doc.find('>', at) + 1;
-    out.push_back(doc.substr(open_end, doc.find("</text>", open_end) - open_end));
-  }
-  return out;
-}
+using testing_util::TextsOfGroup;
 
 std::vector<double> TickValues(const std::string& doc, const std::string& axis) {
   std::vector<double> out;
@@ -93,23 +46,8 @@ std::vector<double> TickValues(const std::string& doc, const std::string& axis) 
   return out;
 }
 
-// Well-formed as far as counting can tell: the prolog, one root, and as many
-// ends (closing tags or "/>") as starts.
-void ExpectWellFormed(const std::string& doc) {
-  ASSERT_EQ(doc.rfind("<?xml", 0), 0u);
-  EXPECT_EQ(Count(doc, "<svg "), 1);
-  EXPECT_EQ(Count(doc, "</svg>"), 1);
-  EXPECT_EQ(doc.substr(doc.size() - 7), "</svg>\n");
-  EXPECT_EQ(Count(doc, "<g "), Count(doc, "</g>"));
-  EXPECT_EQ(Count(doc, "<text "), Count(doc, "</text>"));
-  EXPECT_EQ(Count(doc, "<title>"), Count(doc, "</title>"));
-  const int starts = Count(doc, "<") - Count(doc, "</") - Count(doc, "<?");
-  EXPECT_EQ(starts, Count(doc, "/>") + Count(doc, "</"));
-  EXPECT_EQ(Count(doc, "<"), Count(doc, ">"));  // no stray brackets in text
-}
-
-XySeries Series(std::string label, std::vector<Eigen::Vector2d> points,
-                LineStyle style = LineStyle::kSolid, std::string colour = "#1f77b4") {
+XySeries Series(std::string label, std::vector<Eigen::Vector2d> points, LineStyle style = LineStyle::kSolid,
+                std::string colour = "#1f77b4") {
   XySeries s;
   s.label = std::move(label);
   s.points = std::move(points);
@@ -251,8 +189,7 @@ void ExpectNiceTicks(const std::vector<double>& ticks, double lo, double hi) {
   ASSERT_GT(step, 0);
   for (size_t i = 1; i < ticks.size(); ++i) EXPECT_NEAR(ticks[i] - ticks[i - 1], step, step * 1e-6);
   const double mantissa = step / std::pow(10.0, std::floor(std::log10(step) + 1e-9));
-  EXPECT_TRUE(std::abs(mantissa - 1) < 1e-6 || std::abs(mantissa - 2) < 1e-6 ||
-              std::abs(mantissa - 5) < 1e-6)
+  EXPECT_TRUE(std::abs(mantissa - 1) < 1e-6 || std::abs(mantissa - 2) < 1e-6 || std::abs(mantissa - 5) < 1e-6)
       << "step " << step;
   EXPECT_LE(ticks.front(), lo + step);
   EXPECT_GE(ticks.back(), hi - step);
@@ -476,7 +413,7 @@ TEST(XyPlotSvgTest, PaletteCyclesAndIsStable) {
     const std::string c = PaletteColour(i);
     ASSERT_EQ(c.size(), 7u);
     EXPECT_EQ(c[0], '#');
-    EXPECT_NE(c, "#7f7f7f");  // no greys: they would read as truth
+    EXPECT_NE(c, "#7f7f7f");  // no greys: grey is the short-lived tracks'
     EXPECT_NE(c, "#c7c7c7");
     distinct.insert(c);
     EXPECT_EQ(PaletteColour(i + 18), c);
@@ -492,155 +429,391 @@ TEST(XyPlotSvgTest, PaletteCyclesAndIsStable) {
   EXPECT_EQ(PaletteColour(std::numeric_limits<int64_t>::max()), PaletteColour(7));
 }
 
-TargetTruth Truth(double t_s, int64_t id, double x, double y, bool visible = true) {
-  TargetTruth r;
-  r.t_ns = static_cast<int64_t>(std::llround(t_s * 1e9));
-  r.target_id = id;
-  r.position = Eigen::Vector3d(x, y, 5);
-  r.visible = visible;
-  return r;
-}
-
-TrackEstimate Track(double t_s, int64_t id, double x, double y,
-                    TrackStatus status = TrackStatus::kConfirmed) {
-  TrackEstimate r;
-  r.t_ns = static_cast<int64_t>(std::llround(t_s * 1e9));
-  r.track_id = id;
-  r.position = Eigen::Vector3d(x, y, 5);
-  r.status = status;
-  return r;
-}
-
-std::vector<double> Xs(const XySeries& s) {
-  std::vector<double> out;
-  for (const Eigen::Vector2d& p : s.points) out.push_back(p.x());
+// Pixels of "Mx,yLx,y..." path data: one list per "M".
+std::vector<std::vector<Pixel>> Subpaths(const std::string& d) {
+  std::vector<std::vector<Pixel>> out;
+  for (absl::string_view piece : absl::StrSplit(d, 'M', absl::SkipEmpty())) {
+    std::vector<Pixel> points;
+    for (absl::string_view xy : absl::StrSplit(piece, absl::ByAnyChar("LZ"), absl::SkipEmpty())) {
+      const std::vector<absl::string_view> c = absl::StrSplit(xy, ',');
+      EXPECT_EQ(c.size(), 2u) << xy;
+      if (c.size() == 2) points.emplace_back(Number(c[0]), Number(c[1]));
+    }
+    out.push_back(points);
+  }
   return out;
 }
 
-TEST(TrackPlotTest, OneDashedTruthSeriesPerTargetWithAllItsRowsInTimeOrder) {
-  const std::vector<TargetTruth> truth = {
-      Truth(0.2, 2, 12, 0), Truth(0.1, 1, 1, 0),  Truth(0.0, 2, 10, 0),
-      Truth(0.0, 1, 0, 0),  Truth(0.1, 2, 11, 0, false), Truth(5.0, 1, 2, 3, false),
-  };
-  const XyPlot plot = MakeTrackPlot("s", truth, {});
-  EXPECT_EQ(plot.title, "s");
-  ASSERT_EQ(plot.series.size(), 2u);
-  EXPECT_EQ(plot.series[0].label, "truth 1");
-  EXPECT_EQ(plot.series[0].style, LineStyle::kDashed);
-  EXPECT_EQ(plot.series[0].colour, "#000000");
-  EXPECT_THAT(Xs(plot.series[0]), ElementsAre(0, 1, 2));  // not split at the 4.9 s gap
-  EXPECT_EQ(plot.series[0].points[2], Eigen::Vector2d(2, 3));
-  EXPECT_EQ(plot.series[1].label, "truth 2");
-  EXPECT_EQ(plot.series[1].colour, "#555555");
-  EXPECT_THAT(Xs(plot.series[1]), ElementsAre(10, 11, 12));  // the invisible row too
-}
+Pixel Mid(const Pixel& a, const Pixel& b) { return {0.5 * (a.first + b.first), 0.5 * (a.second + b.second)}; }
 
-TEST(TrackPlotTest, EveryTrackOfAPlotHasItsOwnColourAndTruthNoneOfThem) {
-  // Ids as a long run gives them: 3, 13, 23, ... would share one colour if
-  // colours came from the id modulo the palette.
-  std::vector<TrackEstimate> tracks;
-  for (int64_t k = 0; k < 18; ++k) tracks.push_back(Track(0.1 * k, 3 + 10 * k, static_cast<double>(k), 0));
-  const std::vector<TargetTruth> truth = {Truth(0, 1, 0, 0), Truth(0, 2, 5, 0), Truth(0, 13, 9, 0)};
-  const XyPlot plot = MakeTrackPlot("", truth, tracks);
-  ASSERT_EQ(plot.series.size(), 21u);
-  std::set<std::string> truth_colours, track_colours;
-  for (const XySeries& s : plot.series) {
-    (s.style == LineStyle::kDashed ? truth_colours : track_colours).insert(s.colour);
+// A line of `n` m along x from the origin, one point per metre, at 1 m/s.
+XySeries Timed(std::string label, int n, double t0 = 0.0) {
+  XySeries s = Series(std::move(label), {});
+  for (int i = 0; i <= n; ++i) {
+    s.points.emplace_back(i, 0.0);
+    s.times_s.push_back(t0 + i);
   }
-  EXPECT_EQ(track_colours.size(), 18u);
-  EXPECT_EQ(truth_colours.size(), 3u);
-  for (const std::string& c : truth_colours) EXPECT_EQ(track_colours.count(c), 0u) << c;
-  // The k-th track by id gets colour k, whatever its id.
-  EXPECT_EQ(plot.series[3].label, "track 3");
-  EXPECT_EQ(plot.series[3].colour, PaletteColour(0));
-  EXPECT_EQ(plot.series[4].label, "track 13");
-  EXPECT_EQ(plot.series[4].colour, PaletteColour(1));
+  return s;
 }
 
-TEST(TrackPlotTest, KeepsConfirmedRowsAndOthersOnlyWhenAsked) {
-  const std::vector<TrackEstimate> tracks = {
-      Track(0.0, 1, 0, 0, TrackStatus::kTentative), Track(0.1, 1, 1, 0, TrackStatus::kConfirmed),
-      Track(0.2, 1, 2, 0, TrackStatus::kConfirmed), Track(0.3, 1, 3, 0, TrackStatus::kDormant),
-      Track(0.0, 4, 9, 9, TrackStatus::kTentative),  // never confirmed
-  };
-  XyPlot plot = MakeTrackPlot("", {}, tracks);
-  ASSERT_EQ(plot.series.size(), 1u);
-  EXPECT_THAT(Xs(plot.series[0]), ElementsAre(1, 2));
-
-  plot = MakeTrackPlot("", {}, tracks, {.include_tentative = true});
-  ASSERT_EQ(plot.series.size(), 2u);
-  EXPECT_THAT(Xs(plot.series[0]), ElementsAre(0, 1, 2));
-  EXPECT_EQ(plot.series[1].label, "track 4");
-
-  plot = MakeTrackPlot("", {}, tracks, {.include_dormant = true});
-  ASSERT_EQ(plot.series.size(), 1u);
-  EXPECT_THAT(Xs(plot.series[0]), ElementsAre(1, 2, 3));
-
-  plot = MakeTrackPlot("", {}, tracks, {.include_tentative = true, .include_dormant = true});
-  ASSERT_EQ(plot.series.size(), 2u);
-  EXPECT_THAT(Xs(plot.series[0]), ElementsAre(0, 1, 2, 3));
-}
-
-TEST(TrackPlotTest, SplitsATrackWhereItsRowsAreFurtherApartThanMaxGap) {
-  const std::vector<TrackEstimate> tracks = {
-      Track(0.0, 7, 0, 0), Track(0.1, 7, 1, 0), Track(0.6, 7, 2, 0),  // 0.5 s: not more than the gap
-      Track(1.2, 7, 3, 0), Track(1.3, 7, 4, 0),                       // 0.6 s: split
-      Track(5.0, 7, 5, 0),                                            // alone after the gap
-  };
-  XyPlot plot = MakeTrackPlot("", {}, tracks, {.max_gap_s = 0.5});
-  ASSERT_EQ(plot.series.size(), 3u);
-  EXPECT_THAT(Xs(plot.series[0]), ElementsAre(0, 1, 2));
-  EXPECT_THAT(Xs(plot.series[1]), ElementsAre(3, 4));
-  EXPECT_THAT(Xs(plot.series[2]), ElementsAre(5));
-  for (const XySeries& s : plot.series) {
-    EXPECT_EQ(s.label, "track 7");
-    EXPECT_EQ(s.colour, PaletteColour(0));  // the plot's first track
-    EXPECT_EQ(s.style, LineStyle::kSolid);
-  }
-  plot = MakeTrackPlot("", {}, tracks, {.max_gap_s = 10});
-  ASSERT_EQ(plot.series.size(), 1u);
-  EXPECT_EQ(plot.series[0].points.size(), 6u);
-
-  // Rows dropped by the status filter open a gap too.
-  const std::vector<TrackEstimate> dormant_between = {
-      Track(0.0, 2, 0, 0), Track(0.1, 2, 1, 0, TrackStatus::kDormant),
-      Track(0.5, 2, 1, 0, TrackStatus::kDormant), Track(0.8, 2, 1, 0, TrackStatus::kDormant),
-      Track(0.9, 2, 2, 0)};
-  EXPECT_EQ(MakeTrackPlot("", {}, dormant_between).series.size(), 2u);
-  EXPECT_EQ(MakeTrackPlot("", {}, dormant_between, {.include_dormant = true}).series.size(), 1u);
-}
-
-TEST(TrackPlotTest, GroupsIdsAndOrdersTruthThenTracksByIdThenTime) {
-  const std::vector<TrackEstimate> tracks = {
-      Track(2.0, 5, 52, 0), Track(0.1, 3, 31, 0), Track(0.0, 5, 50, 0), Track(0.0, 3, 30, 0),
-      Track(0.1, 5, 51, 0), Track(2.3, 5, 53, 0),
-  };
-  const std::vector<TargetTruth> truth = {Truth(0.0, 9, 90, 0), Truth(0.0, 0, 0, 0)};
-  const XyPlot plot = MakeTrackPlot("", truth, tracks);
-  std::vector<std::string> labels;
-  for (const XySeries& s : plot.series) labels.push_back(s.label);
-  EXPECT_THAT(labels, ElementsAre("truth 0", "truth 9", "track 3", "track 5", "track 5"));
-  EXPECT_THAT(Xs(plot.series[2]), ElementsAre(30, 31));
-  EXPECT_THAT(Xs(plot.series[3]), ElementsAre(50, 51));
-  EXPECT_THAT(Xs(plot.series[4]), ElementsAre(52, 53));
-  EXPECT_EQ(plot.series[2].colour, PaletteColour(0));
-  EXPECT_EQ(plot.series[3].colour, PaletteColour(1));
-  EXPECT_EQ(plot.series[4].colour, PaletteColour(1));  // track 5 after its gap
-  EXPECT_TRUE(plot.markers.empty());
-}
-
-TEST(TrackPlotTest, RendersWithOneLegendEntryPerTrack) {
-  const std::vector<TargetTruth> truth = {Truth(0, 1, 0, 0), Truth(1, 1, 10, 0), Truth(2, 1, 20, 5)};
-  const std::vector<TrackEstimate> tracks = {Track(0, 4, 0.5, 0), Track(0.1, 4, 1, 0), Track(1.5, 4, 15, 2),
-                                             Track(1.6, 4, 16, 2.5)};
-  const XyPlot plot = MakeTrackPlot("scenario <1>", truth, tracks);
-  ASSERT_EQ(plot.series.size(), 3u);
+TEST(XyPlotSvgTest, StartAndEndMarksSitOnTheFirstAndLastPoints) {
+  XyPlot plot;
+  XySeries s = Series("track 7", {{0, 0}, {5, 2}, {9, -3}});
+  s.start_mark = true;
+  s.end_mark = true;
+  s.end_label = "7";
+  plot.series.push_back(s);
+  plot.series.push_back(Series("plain", {{0, 5}, {3, 5}}));
   const std::string doc = Render(plot);
   ExpectWellFormed(doc);
-  EXPECT_EQ(Count(doc, "<polyline"), 3);
-  EXPECT_EQ(Count(doc, "stroke-dasharray"), 2);  // the truth line and its legend sample
-  EXPECT_THAT(TextsOfGroup(doc, "legend"), ElementsAre("truth 1", "track 4"));
-  EXPECT_THAT(doc, HasSubstr("scenario &lt;1&gt;"));
+  const std::vector<Pixel> line = Polylines(doc).at(0);
+  const std::vector<std::string> starts = Elements(doc, "<circle class=\"start\"");
+  const std::vector<std::string> ends = Elements(doc, "<rect class=\"end\"");
+  ASSERT_EQ(starts.size(), 1u);  // none for the plain series
+  ASSERT_EQ(ends.size(), 1u);
+  EXPECT_NEAR(Number(Attribute(starts[0], "cx")), line.front().first, 0.011);
+  EXPECT_NEAR(Number(Attribute(starts[0], "cy")), line.front().second, 0.011);
+  EXPECT_EQ(Attribute(starts[0], "fill"), "#ffffff");  // open
+  EXPECT_EQ(Attribute(starts[0], "stroke"), "#1f77b4");
+  const double w = Number(Attribute(ends[0], "width"));
+  EXPECT_NEAR(Number(Attribute(ends[0], "x")) + 0.5 * w, line.back().first, 0.011);
+  EXPECT_NEAR(Number(Attribute(ends[0], "y")) + 0.5 * Number(Attribute(ends[0], "height")), line.back().second, 0.011);
+  EXPECT_EQ(Attribute(ends[0], "fill"), "#1f77b4");  // filled
+  EXPECT_THAT(TextsOfGroup(doc, "ends"), ElementsAre("7"));
+  // The legend explains both marks after the lines.
+  EXPECT_THAT(TextsOfGroup(doc, "legend"), ElementsAre("track 7", "plain", "start", "end, with its id"));
+}
+
+TEST(XyPlotSvgTest, ArrowsPointTheWayTheLineGoesAtTheSpacingTheLegendSays) {
+  for (const bool backwards : {false, true}) {
+    SCOPED_TRACE(backwards ? "backwards" : "forwards");
+    XyPlot plot;
+    XySeries s = Series("track 1", {{0, 0}, {100, 0}});
+    if (backwards) std::swap(s.points[0], s.points[1]);
+    s.arrows = true;
+    plot.series.push_back(s);
+    const std::string doc = Render(plot, {.width_px = 800, .height_px = 400});
+    const std::vector<Pixel> line = Polylines(doc).at(0);
+    const double px_per_m = std::abs(line[1].first - line[0].first) / 100.0;
+    const std::vector<std::string> arrows = Elements(doc, "<path class=\"arrows\"");
+    ASSERT_EQ(arrows.size(), 1u);
+    const std::vector<std::vector<Pixel>> heads = Subpaths(Attribute(arrows[0], "d"));
+    const std::vector<std::string> legend = TextsOfGroup(doc, "legend");
+    ASSERT_EQ(legend.size(), 2u);
+    ASSERT_EQ(legend[1].rfind("arrow every ", 0), 0u) << legend[1];
+    const double spacing_m = Number(legend[1].substr(12, legend[1].size() - 12 - 2));
+    EXPECT_GE(spacing_m * px_per_m, 90.0 * 0.9);
+    EXPECT_EQ(static_cast<double>(heads.size()), std::floor(100.0 / spacing_m - 0.5) + 1);
+    double previous = backwards ? 1e9 : -1e9;
+    for (const std::vector<Pixel>& h : heads) {
+      ASSERT_EQ(h.size(), 3u);  // tip, then the two corners of the base
+      const Pixel base = Mid(h[1], h[2]);
+      EXPECT_NEAR(h[0].second, line[0].second, 0.011);  // on the line
+      EXPECT_NEAR(base.second, line[0].second, 0.011);
+      EXPECT_EQ(h[0].first > base.first, !backwards);  // the tip leads
+      EXPECT_EQ(h[0].first > previous, !backwards);    // in order along the line
+      if (std::abs(previous) < 1e9) {
+        EXPECT_NEAR(std::abs(h[0].first - previous), spacing_m * px_per_m, 0.05);
+      }
+      previous = h[0].first;
+    }
+  }
+}
+
+// The tick segments (as their midpoints) and labels of a time-ticks group.
+struct Ticks {
+  std::vector<Pixel> at;
+  std::vector<Pixel> ends_a, ends_b;
+  std::vector<std::string> labels;
+  std::vector<Pixel> label_at;
+};
+
+Ticks TimeTicksOf(const std::string& doc, const std::string& id) {
+  Ticks ticks;
+  const std::string group = testing_util::Group(doc, "<g class=\"time-ticks\" id=\"" + id + "\"");
+  EXPECT_FALSE(group.empty()) << id;
+  const std::vector<std::string> paths = Elements(group, "<path");
+  if (paths.empty()) return ticks;
+  for (const std::vector<Pixel>& t : Subpaths(Attribute(paths[0], "d"))) {
+    EXPECT_EQ(t.size(), 2u);
+    ticks.at.push_back(Mid(t[0], t[1]));
+    ticks.ends_a.push_back(t[0]);
+    ticks.ends_b.push_back(t[1]);
+  }
+  ticks.labels = testing_util::Texts(group);
+  for (const std::string& e : Elements(group, "<text")) {
+    ticks.label_at.emplace_back(Number(Attribute(e, "x")), Number(Attribute(e, "y")));
+  }
+  return ticks;
+}
+
+TEST(XyPlotSvgTest, TimeTicksFallOnTheLineAtMultiplesOfTheStepLabelledInOrder) {
+  XyPlot plot;
+  plot.series.push_back(Timed("track 1", 37, /*t0=*/3.0));  // 3 s to 40 s
+  const std::string doc = Render(plot);
+  ExpectWellFormed(doc);
+  const std::vector<Pixel> line = Polylines(doc).at(0);
+  const double px_per_m = (line.back().first - line.front().first) / 37.0;
+  const Ticks ticks = TimeTicksOf(doc, "ticks-0");
+  // 37 s over at most 8 steps: 5 s, ticks at 5, 10, ..., 40 s.
+  ASSERT_EQ(ticks.at.size(), 8u);
+  EXPECT_THAT(ticks.labels, ElementsAre("5 s", "10 s", "15 s", "20 s", "25 s", "30 s", "35 s", "40 s"));
+  double previous = -1;
+  for (size_t k = 0; k < ticks.at.size(); ++k) {
+    const double t = 5.0 * static_cast<double>(k + 1);
+    EXPECT_NEAR(ticks.at[k].first, line.front().first + (t - 3.0) * px_per_m, 0.02);
+    EXPECT_NEAR(ticks.at[k].second, line.front().second, 0.02);
+    EXPECT_NEAR(ticks.ends_a[k].first, ticks.ends_b[k].first, 0.011);  // across the line
+    const double value = Number(ticks.labels[k].substr(0, ticks.labels[k].size() - 2));
+    EXPECT_GT(value, previous);
+    previous = value;
+  }
+  EXPECT_THAT(TextsOfGroup(doc, "legend"), ElementsAre("track 1", "tick every 5 s"));
+}
+
+TEST(XyPlotSvgTest, TickLabelsGoToTheSideAskedAndTheStepAndTimeZeroAsGiven) {
+  XyPlot plot;
+  plot.series.push_back(Timed("left", 30));
+  plot.series.push_back(Timed("right", 30));
+  plot.series.back().tick_labels = TickLabels::kRight;
+  plot.series.push_back(Timed("none", 30));
+  plot.series.back().tick_labels = TickLabels::kNone;
+  plot.time_step_s = 10;
+  plot.time_zero = "12:00:03 UTC";
+  const std::string doc = Render(plot);
+  const double line_y = Polylines(doc).at(0).front().second;
+  const Ticks left = TimeTicksOf(doc, "ticks-0");
+  const Ticks right = TimeTicksOf(doc, "ticks-1");
+  const Ticks none = TimeTicksOf(doc, "ticks-2");
+  EXPECT_THAT(left.labels, ElementsAre("0 s", "10 s", "20 s", "30 s"));
+  EXPECT_EQ(right.labels, left.labels);
+  EXPECT_TRUE(none.labels.empty());
+  EXPECT_EQ(none.at.size(), 4u);
+  // Travelling right (+x), left is up the screen.
+  for (const Pixel& p : left.label_at) EXPECT_LT(p.second, line_y - 5);
+  for (const Pixel& p : right.label_at) EXPECT_GT(p.second, line_y + 5);
+  EXPECT_THAT(TextsOfGroup(doc, "legend"),
+              ElementsAre("left", "right", "none", "tick every 10 s", "0 s = 12:00:03 UTC"));
+}
+
+TEST(XyPlotSvgTest, FadedSeriesAreThinTranslucentBeneathTheOthersAndLastInTheLegend) {
+  XyPlot plot;
+  plot.series.push_back(Timed("real", 20));
+  plot.series.back().arrows = true;
+  plot.series.back().end_mark = true;
+  XySeries faint = Timed("short-lived", 20);
+  faint.arrows = true;  // ignored: a faded line draws no eye
+  faint.end_mark = true;
+  faint.colour = "#7f7f7f";
+  faint.faded = true;
+  for (Eigen::Vector2d& p : faint.points) p.y() = 3;
+  plot.series.push_back(faint);
+  const std::string doc = Render(plot);
+  ExpectWellFormed(doc);
+  const std::vector<std::string> lines = Elements(doc, "<polyline");
+  ASSERT_EQ(lines.size(), 2u);
+  EXPECT_EQ(Attribute(lines[0], "class"), "faded");  // drawn first, beneath
+  EXPECT_EQ(Attribute(lines[0], "stroke"), "#7f7f7f");
+  EXPECT_EQ(Attribute(lines[0], "stroke-width"), "1");
+  EXPECT_LT(Number(Attribute(lines[0], "opacity")), 0.5);
+  EXPECT_EQ(Attribute(lines[1], "class"), "");
+  EXPECT_EQ(Attribute(lines[1], "opacity"), "");
+  EXPECT_EQ(Attribute(lines[1], "stroke-width"), "");  // the group's 1.5
+  EXPECT_EQ(Elements(doc, "<path class=\"arrows\"").size(), 1u);
+  EXPECT_EQ(Count(doc, "<g class=\"time-ticks\""), 1);
+  const std::vector<std::string> ends = Elements(doc, "<rect class=\"end");
+  ASSERT_EQ(ends.size(), 2u);
+  EXPECT_EQ(Attribute(ends[0], "class"), "end faded");
+  EXPECT_LT(Number(Attribute(ends[0], "opacity")), 0.5);
+  EXPECT_EQ(Attribute(ends[1], "class"), "end");
+  EXPECT_EQ(Attribute(ends[1], "opacity"), "");
+  const std::vector<std::string> legend = TextsOfGroup(doc, "legend");
+  ASSERT_GE(legend.size(), 2u);
+  EXPECT_EQ(legend[0], "real");
+  EXPECT_EQ(legend[1], "short-lived");
+  const std::vector<std::string> samples = Elements(testing_util::Group(doc, "<g class=\"legend\""), "<line");
+  ASSERT_GE(samples.size(), 2u);
+  EXPECT_LT(Number(Attribute(samples[1], "opacity")), 0.5);
+  EXPECT_EQ(Attribute(samples[0], "opacity"), "");
+}
+
+// The centroid of a triangle and the unit vector from it to the first corner.
+std::pair<Pixel, Pixel> CentreAndTip(const std::vector<Pixel>& t) {
+  const Pixel c{(t[0].first + t[1].first + t[2].first) / 3.0, (t[0].second + t[1].second + t[2].second) / 3.0};
+  const double dx = t[0].first - c.first, dy = t[0].second - c.second;
+  const double n = std::hypot(dx, dy);
+  return {c, {dx / n, dy / n}};
+}
+
+TEST(XyPlotSvgTest, SensorTriangleSitsOnTheLatestPointAndPointsAlongTheHeading) {
+  for (const double heading : {0.0, M_PI / 2, 3 * M_PI / 4, -M_PI / 6}) {
+    SCOPED_TRACE(testing::Message() << "heading " << heading);
+    XyPlot plot;
+    plot.series.push_back(Series("track 1", {{0, 0}, {30, 20}}));
+    SensorTrace sensor;
+    sensor.label = "sensor";
+    sensor.points = {{-10, -5}, {-5, -5}, {-5, 0}};
+    sensor.heading_rad = heading;
+    plot.sensors.push_back(sensor);
+    const std::string doc = Render(plot);
+    ExpectWellFormed(doc);
+    const std::vector<Pixel> track = Polylines(doc).at(0);
+    const double scale = (track[1].first - track[0].first) / 30.0;
+    const std::vector<std::vector<Pixel>> path = Polylines(doc, "<polyline class=\"sensor-path\"");
+    ASSERT_EQ(path.size(), 1u);
+    ASSERT_EQ(path[0].size(), 3u);
+    EXPECT_NEAR(path[0][2].first - path[0][0].first, 5 * scale, 0.02);
+    EXPECT_NEAR(path[0][2].second - path[0][0].second, -5 * scale, 0.02);  // y up
+    const std::vector<std::vector<Pixel>> triangles = Polylines(doc, "<polygon class=\"heading\"");
+    ASSERT_EQ(triangles.size(), 1u);
+    ASSERT_EQ(triangles[0].size(), 3u);
+    const auto [centre, tip] = CentreAndTip(triangles[0]);
+    EXPECT_NEAR(centre.first, path[0][2].first, 0.02);
+    EXPECT_NEAR(centre.second, path[0][2].second, 0.02);
+    EXPECT_NEAR(tip.first, std::cos(heading), 1e-3);
+    EXPECT_NEAR(tip.second, -std::sin(heading), 1e-3);  // screen y is down
+    // A start mark where the sensor began; the legend names it.
+    const std::vector<std::string> start =
+        Elements(testing_util::Group(doc, "<g class=\"sensors\""), "<circle class=\"start\"");
+    ASSERT_EQ(start.size(), 1u);
+    EXPECT_NEAR(Number(Attribute(start[0], "cx")), path[0][0].first, 0.011);
+    EXPECT_THAT(TextsOfGroup(doc, "legend"), ElementsAre("track 1", "sensor"));
+  }
+}
+
+TEST(XyPlotSvgTest, AFixedSensorHasNoPathAndOneWithoutHeadingIsADot) {
+  XyPlot plot;
+  SensorTrace fixed;
+  fixed.label = "a";
+  fixed.points = {{40, 40}, {40, 40}};
+  fixed.heading_rad = 1.0;
+  SensorTrace unknown;
+  unknown.label = "b";
+  unknown.points = {{0, 0}};
+  plot.sensors = {fixed, unknown};
+  const std::string doc = Render(plot, {.width_px = 500, .height_px = 500});
+  ExpectWellFormed(doc);
+  EXPECT_EQ(Count(doc, "<polyline"), 0);
+  EXPECT_EQ(Elements(doc, "<polygon class=\"heading\"").size(), 1u);
+  const std::vector<std::string> dots = Elements(doc, "<circle class=\"sensor-position\"");
+  ASSERT_EQ(dots.size(), 1u);
+  // The view holds both: (0, 0) and (40, 40) inside the image.
+  for (const std::string& e : dots) {
+    EXPECT_GT(Number(Attribute(e, "cx")), 0);
+    EXPECT_GT(Number(Attribute(e, "cy")), 0);
+    EXPECT_LT(Number(Attribute(e, "cy")), 500);
+  }
+  // Two sensors: each named beside its mark.
+  EXPECT_THAT(TextsOfGroup(doc, "sensors"), ElementsAre("a", "b"));
+}
+
+TEST(XyPlotSvgTest, RejectsBadTimesHeadingsAndTimeSteps) {
+  const auto invalid = [](const char* text) { return StatusIs(absl::StatusCode::kInvalidArgument, text); };
+  XyPlot plot;
+  plot.series.push_back(Timed("track 3", 3));
+  EXPECT_THAT(RenderXyPlotSvg(plot), IsOk());
+  plot.series[0].times_s.pop_back();
+  EXPECT_THAT(RenderXyPlotSvg(plot), invalid("series \"track 3\": 3 times for 4 points"));
+  plot.series[0].times_s = {0, 2, 1, 3};
+  EXPECT_THAT(RenderXyPlotSvg(plot), invalid("series \"track 3\" point 2: time earlier"));
+  plot.series[0].times_s = {0, 1, std::numeric_limits<double>::quiet_NaN(), 3};
+  EXPECT_THAT(RenderXyPlotSvg(plot), invalid("series \"track 3\" point 2: non-finite time"));
+  plot.series[0].times_s.clear();
+  SensorTrace sensor;
+  sensor.label = "sensor";
+  sensor.points = {{0, 0}};
+  sensor.heading_rad = std::numeric_limits<double>::infinity();
+  plot.sensors.push_back(sensor);
+  EXPECT_THAT(RenderXyPlotSvg(plot), invalid("sensor \"sensor\": infinite heading"));
+  plot.sensors[0].heading_rad = 0;
+  plot.sensors[0].points[0].x() = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THAT(RenderXyPlotSvg(plot), invalid("sensor \"sensor\" point 0: non-finite coordinate"));
+  plot.sensors.clear();
+  plot.time_step_s = -1;
+  EXPECT_THAT(RenderXyPlotSvg(plot), invalid("time_step_s = -1"));
+  plot.time_step_s = std::numeric_limits<double>::infinity();
+  EXPECT_THAT(RenderXyPlotSvg(plot), invalid("time_step_s"));
+  // A step absurdly small for the span draws no ticks rather than millions.
+  plot.time_step_s = 1e-9;
+  plot.series[0] = Timed("track 3", 3);
+  absl::StatusOr<std::string> svg = RenderXyPlotSvg(plot);
+  ASSERT_THAT(svg, IsOk());
+  EXPECT_LT(svg->size(), 20000u);
+}
+
+// CIELAB (D65) of an sRGB "#rrggbb", by the sRGB (IEC 61966-2-1) and CIE 1976
+// formulas.
+Eigen::Vector3d Lab(const std::string& hex) {
+  Eigen::Vector3d rgb;
+  for (int i = 0; i < 3; ++i) {
+    const double c = std::stoi(hex.substr(1 + 2 * i, 2), nullptr, 16) / 255.0;
+    rgb[i] = c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+  }
+  Eigen::Matrix3d to_xyz;
+  to_xyz << 0.4124, 0.3576, 0.1805, 0.2126, 0.7152, 0.0722, 0.0193, 0.1192, 0.9505;
+  Eigen::Vector3d xyz = to_xyz * rgb;
+  xyz = xyz.cwiseQuotient(Eigen::Vector3d(0.95047, 1.0, 1.08883));
+  auto f = [](double t) { return t > 216.0 / 24389.0 ? std::cbrt(t) : (24389.0 / 27.0 * t + 16.0) / 116.0; };
+  return {116.0 * f(xyz.y()) - 16.0, 500.0 * (f(xyz.x()) - f(xyz.y())), 200.0 * (f(xyz.y()) - f(xyz.z()))};
+}
+
+double DeltaE76(const std::string& a, const std::string& b) { return (Lab(a) - Lab(b)).norm(); }
+
+TEST(XyPlotSvgTest, TruthColoursAreApartFromEachOtherTracksAndGrey) {
+  // The helper against published values: sRGB red is L* 53.24, a* 80.09, b* 67.20.
+  EXPECT_NEAR((Lab("#ff0000") - Eigen::Vector3d(53.24, 80.09, 67.20)).norm(), 0.05, 0.05);
+  EXPECT_NEAR(DeltaE76("#000000", "#ffffff"), 100.0, 0.01);
+  std::vector<std::string> others = {"#7f7f7f", "#000000"};  // short-lived tracks, sensors
+  for (int64_t i = 0; i < 18; ++i) others.push_back(PaletteColour(i));
+  std::set<std::string> truth;
+  for (int64_t i = 0; i < 6; ++i) {
+    const std::string c = TruthColour(i);
+    truth.insert(c);
+    EXPECT_EQ(TruthColour(i + 6), c);
+    EXPECT_EQ(TruthColour(i - 6), c);
+    for (int64_t j = 0; j < i; ++j) EXPECT_GE(DeltaE76(c, TruthColour(j)), 24.0) << c << " " << TruthColour(j);
+    for (const std::string& o : others) EXPECT_GE(DeltaE76(c, o), 24.0) << c << " " << o;
+  }
+  EXPECT_EQ(truth.size(), 6u);
+}
+
+// Everything at once, read by an XML parser (Python's) and rendered by
+// librsvg (rsvg-convert, scripts/setup installs both): what a browser gets.
+TEST(XyPlotSvgTest, AFullPlotParsesAsXmlAndRendersWithLibrsvg) {
+  XyPlot plot;
+  plot.title = "all <marks> & more";
+  plot.series.push_back(Timed("truth 1", 30));
+  plot.series.back().style = LineStyle::kDashed;
+  plot.series.back().tick_labels = TickLabels::kRight;
+  plot.series.push_back(Timed("track 1", 28, 1));
+  plot.series.back().arrows = plot.series.back().start_mark = plot.series.back().end_mark = true;
+  plot.series.back().end_label = "1";
+  plot.series.push_back(Timed("short", 2, 4));
+  plot.series.back().faded = plot.series.back().end_mark = true;
+  for (LineStyle style : {LineStyle::kDotted, LineStyle::kDashDot}) {
+    plot.series.push_back(Timed("styled", 10));
+    plot.series.back().style = style;
+  }
+  SensorTrace sensor;
+  sensor.label = "sensor";
+  sensor.points = {{0, -5}, {5, -5}};
+  sensor.times_s = {0, 30};
+  sensor.heading_rad = 1;
+  plot.sensors.push_back(sensor);
+  plot.markers = {{2, 2}};
+  plot.marker_label = "marker";
+  plot.time_zero = "start";
+  const std::string path = testing_util::WriteTempFile("plot.svg", Render(plot));
+  EXPECT_EQ(std::system(absl::StrCat("/usr/bin/python3 -c 'import sys, xml.etree.ElementTree as E; "
+                                     "E.parse(sys.argv[1])' ",
+                                     path)
+                            .c_str()),
+            0);
+  EXPECT_EQ(std::system(absl::StrCat("rsvg-convert -o ", path, ".png ", path).c_str()), 0);
+  std::ifstream png(path + ".png", std::ios::binary);
+  std::string magic(8, '\0');
+  png.read(magic.data(), 8);
+  EXPECT_EQ(magic, "\x89PNG\r\n\x1a\n");
 }
 
 }  // namespace
