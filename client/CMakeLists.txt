@@ -16,6 +16,10 @@ target_include_directories(uavtrack_ground_station PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(uavtrack_ground_station
   PUBLIC uavtrack_client_programs uavtrack_connection_flags uavtrack_report absl::synchronization absl::time
   PRIVATE uavtrack_warnings)
+# --mavlink (station/mavlink_output.h): the confirmed tracks as ADSB_VEHICLE
+# over UDP, their WGS 84 positions from lib/geo, the frames from lib/mavlink.
+target_sources(uavtrack_ground_station PRIVATE station/mavlink_output.cc station/udp_sender.cc)
+target_link_libraries(uavtrack_ground_station PUBLIC uavtrack_geo uavtrack_mavlink)
 uavtrack_unity_build(uavtrack_ground_station)
 target_include_directories(uavtrack_client_programs PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(uavtrack_client_programs

@@ -20,6 +20,7 @@
 #include "absl/time/time.h"
 #include "client/station/file_outputs.h"
 #include "client/station/ground_station.h"
+#include "client/station/mavlink_output.h"
 #include "client/station/mcap_output.h"
 #include "client/station/svg_output.h"
 #include "client/station/table_output.h"
@@ -46,6 +47,17 @@ ABSL_FLAG(std::string, mcap, "",
           "session id before the extension.");
 ABSL_FLAG(std::string, table, "auto", "Live table of tracks refreshed in place: auto (on a terminal), on, off.");
 ABSL_FLAG(absl::Duration, max_backoff, absl::Seconds(10), "Longest wait between reconnection attempts.");
+ABSL_FLAG(std::string, mavlink, "",
+          "Send the confirmed tracks as MAVLink 2 ADSB_VEHICLE (and a HEARTBEAT each second) to udp:HOST:PORT, "
+          "e.g. udp:127.0.0.1:14550 for QGroundControl or Mission Planner (docs/mavlink.md). Needs --origin.");
+ABSL_FLAG(std::string, origin, "",
+          "LAT,LON,ALT of G's origin for --mavlink: degrees, degrees, metres above the WGS 84 ellipsoid; G is "
+          "taken as east-north-up there.");
+ABSL_FLAG(int, mavlink_system_id, 1,
+          "MAVLink system id of --mavlink's messages (1..255): QGroundControl shows ADSB_VEHICLE only from the "
+          "system id of a vehicle it is connected to.");
+ABSL_FLAG(int, mavlink_component_id, 156,
+          "MAVLink component id of --mavlink's messages (1..255; 156 is MAV_COMP_ID_ADSB).");
 
 namespace {
 
@@ -79,6 +91,11 @@ absl::StatusOr<std::vector<std::unique_ptr<client::FrameSink>>> MakeOutputs(bool
     outputs.push_back(*std::move(jsonl));
   }
   if (!absl::GetFlag(FLAGS_svg).empty()) outputs.push_back(client::MakeSvgOutput(absl::GetFlag(FLAGS_svg)));
+  absl::StatusOr<std::unique_ptr<client::FrameSink>> mavlink = client::MakeMavlinkOutputFromFlags(
+      absl::GetFlag(FLAGS_mavlink), absl::GetFlag(FLAGS_origin), absl::GetFlag(FLAGS_mavlink_system_id),
+      absl::GetFlag(FLAGS_mavlink_component_id));
+  if (!mavlink.ok()) return mavlink.status();
+  if (*mavlink != nullptr) outputs.push_back(*std::move(mavlink));
   return outputs;
 }
 

@@ -206,6 +206,21 @@ uavtrack_test(svg_output_test
   SOURCES client/svg_output_test.cc
   DEPS uavtrack_ground_station)
 
+# The ground station's --mavlink: in process against a loopback socket, and
+# the real programs with node-mavlink (a pinned npm oracle,
+# client/mavlink_listener.cjs) as the ground control station, its messages
+# checked against the station's CSV with PROJ (client/mavlink_csv_check.py).
+uavtrack_test(mavlink_output_test
+  SOURCES client/mavlink_output_test.cc client/ground_station_mavlink_test.cc
+  DEPS uavtrack_ground_station uavtrack_livox uavtrack_testing_server)
+add_dependencies(mavlink_output_test server_uavtrack_server client_uavtrack_replay client_uavtrack_session
+                 client_uavtrack_ground_station)
+target_compile_definitions(mavlink_output_test PRIVATE
+  UAVTRACK_SERVER_BIN="$<TARGET_FILE:server_uavtrack_server>"
+  UAVTRACK_REPLAY_BIN="$<TARGET_FILE:client_uavtrack_replay>"
+  UAVTRACK_SESSION_BIN="$<TARGET_FILE:client_uavtrack_session>"
+  UAVTRACK_GROUND_STATION_BIN="$<TARGET_FILE:client_uavtrack_ground_station>")
+
 # --- tests/deploy: the entrypoint, the systemd unit's command line and the manifests against the real server ---
 # The clients of a sensor host or a ground station carry no PCL.
 add_test(NAME ClientsLinkNoPcl

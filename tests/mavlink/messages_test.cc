@@ -13,6 +13,7 @@
 
 #include "gtest/gtest.h"
 #include "lib/mavlink/crc.h"
+#include "lib/mavlink/frame.h"
 
 namespace uavtrack::mavlink {
 namespace {
@@ -194,6 +195,23 @@ TEST(MavlinkMessagesTest, AdsbVehicleFieldsAtTheirWireOffsets) {
   EXPECT_EQ(ReadAt(payload, layout.at("tslc")), 3u);
   const auto [at, size] = layout.at("callsign");
   EXPECT_EQ(std::string(payload.begin() + at, payload.begin() + at + size), std::string("UAV42\0\0\0\0", 9));
+}
+
+// The same HEARTBEAT as node-mavlink 2.3.0 serialises it
+// (MavLinkProtocolV2(1, 156).serialize(heartbeat, 0) with type 27, autopilot
+// 8, system_status 4, mavlink_version 3), byte for byte.
+TEST(MavlinkMessagesTest, AHeartbeatFrameAsNodeMavlinkWritesIt) {
+  Heartbeat h;
+  h.type = kMavTypeAdsb;
+  h.autopilot = kMavAutopilotInvalid;
+  h.system_status = kMavStateActive;
+  FrameHeader header;
+  header.system_id = 1;
+  header.component_id = kMavCompIdAdsb;
+  header.message_id = kHeartbeatId;
+  const std::vector<uint8_t> node_mavlink = {0xfd, 0x09, 0x00, 0x00, 0x00, 0x01, 0x9c, 0x00, 0x00, 0x00, 0x00,
+                                             0x00, 0x00, 0x00, 0x1b, 0x08, 0x00, 0x04, 0x03, 0x5c, 0xc5};
+  EXPECT_EQ(EncodeFrame(header, PackHeartbeat(h), kHeartbeatCrcExtra), node_mavlink);
 }
 
 TEST(MavlinkMessagesTest, UnpackInvertsPackAndFillsTruncatedPayloads) {
