@@ -5,17 +5,39 @@ add_library(uavtrack_client_programs
   mcap_recording.cc
   scan_source.cc
   track_board.cc)
+# The web map's page (web/), embedded into the ground station at build time
+# as byte arrays (embed_web_assets.cmake), so the binary serves it alone.
+set(uavtrack_web_files index.html map.js style.css favicon.svg)
+list(TRANSFORM uavtrack_web_files PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/web/ OUTPUT_VARIABLE uavtrack_web_paths)
+string(REPLACE ";" "," uavtrack_web_list "${uavtrack_web_files}")
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/web_assets_data.cc
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/web -DFILES=${uavtrack_web_list}
+          -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/web_assets_data.cc -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_web_assets.cmake
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/embed_web_assets.cmake ${uavtrack_web_paths}
+  COMMENT "Embedding the web map's page (client/web/)"
+  VERBATIM)
+set_source_files_properties(${CMAKE_CURRENT_BINARY_DIR}/web_assets_data.cc PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+# Debian's cpp-httplib serves the web map (station/web_map_output.cc).
+pkg_check_modules(CPP_HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
+
 # The ground station's session following and its outputs (station/).
 add_library(uavtrack_ground_station
   station/file_outputs.cc
   station/ground_station.cc
   station/mcap_output.cc
   station/svg_output.cc
-  station/table_output.cc)
+  station/table_output.cc
+  station/web_assets.cc
+  station/web_map_access.cc
+  station/web_map_output.cc
+  station/web_map_queue.cc
+  station/web_map_state.cc
+  ${CMAKE_CURRENT_BINARY_DIR}/web_assets_data.cc)
 target_include_directories(uavtrack_ground_station PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(uavtrack_ground_station
   PUBLIC uavtrack_client_programs uavtrack_connection_flags uavtrack_report absl::synchronization absl::time
-  PRIVATE uavtrack_warnings)
+  PRIVATE PkgConfig::CPP_HTTPLIB uavtrack_warnings)
 # --mavlink (station/mavlink_output.h): the confirmed tracks as ADSB_VEHICLE
 # over UDP, their WGS 84 positions from lib/geo, the frames from lib/mavlink.
 target_sources(uavtrack_ground_station PRIVATE station/mavlink_output.cc station/udp_sender.cc)

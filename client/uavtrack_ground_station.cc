@@ -24,6 +24,7 @@
 #include "client/station/mcap_output.h"
 #include "client/station/svg_output.h"
 #include "client/station/table_output.h"
+#include "client/station/web_map_output.h"
 #include "lib/cli/command_line.h"
 
 ABSL_FLAG(std::vector<std::string>, ticket, {},
@@ -58,6 +59,14 @@ ABSL_FLAG(int, mavlink_system_id, 1,
           "system id of a vehicle it is connected to.");
 ABSL_FLAG(int, mavlink_component_id, 156,
           "MAVLink component id of --mavlink's messages (1..255; 156 is MAV_COMP_ID_ADSB).");
+ABSL_FLAG(std::string, http, "",
+          "Serve a live web map at HOST:PORT (port 0: any free one), printed as \"web map at "
+          "http://HOST:PORT/\" once listening. A non-loopback address needs --http_token.");
+ABSL_FLAG(std::string, http_token, "",
+          "Token every web map request must carry: ?token=TOKEN on the first page load (then a cookie) "
+          "or Authorization: Bearer TOKEN; else 401. At least 16 of A-Z a-z 0-9 . _ ~ -. Plain HTTP: "
+          "tunnel it (ssh -L) or put a TLS proxy in front to cross a network.");
+ABSL_FLAG(double, trail, 30.0, "Seconds of scan time of each track's path the web map keeps and draws.");
 
 namespace {
 
@@ -96,6 +105,19 @@ absl::StatusOr<std::vector<std::unique_ptr<client::FrameSink>>> MakeOutputs(bool
       absl::GetFlag(FLAGS_mavlink_component_id));
   if (!mavlink.ok()) return mavlink.status();
   if (*mavlink != nullptr) outputs.push_back(*std::move(mavlink));
+  if (!absl::GetFlag(FLAGS_http).empty()) {
+    client::WebMapOptions web;
+    web.address = absl::GetFlag(FLAGS_http);
+    web.token = absl::GetFlag(FLAGS_http_token);
+    const double trail = absl::GetFlag(FLAGS_trail);
+    if (!(trail >= 0.0 && trail <= 3600.0)) return absl::InvalidArgumentError("--trail: seconds in [0, 3600]");
+    web.trail = absl::Seconds(trail);
+    absl::StatusOr<std::unique_ptr<client::FrameSink>> map = client::MakeWebMapOutput(web, stdout);
+    if (!map.ok()) return map.status();
+    outputs.push_back(*std::move(map));
+  } else if (!absl::GetFlag(FLAGS_http_token).empty()) {
+    return absl::InvalidArgumentError("--http_token without --http: no web map to guard");
+  }
   return outputs;
 }
 

@@ -206,6 +206,22 @@ uavtrack_test(svg_output_test
   SOURCES client/svg_output_test.cc
   DEPS uavtrack_ground_station)
 
+# The ground station's web map (--http): its JSON, queue and access rules,
+# and the output on an ephemeral loopback port, in process...
+uavtrack_test(web_map_test
+  SOURCES client/web_map_state_test.cc client/web_map_output_test.cc
+  DEPS uavtrack_ground_station PkgConfig::CPP_HTTPLIB protobuf::libprotobuf)
+# ...and the page in headless Chromium (puppeteer-core, a pinned test
+# oracle) against the real server, station and replay; its screenshots are
+# left in the build tree (docs/images/ has a copy).
+add_test(NAME WebMapInABrowser
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/client/web_map_browser_test.sh
+                 $<TARGET_FILE:server_uavtrack_server> $<TARGET_FILE:client_uavtrack_session>
+                 $<TARGET_FILE:client_uavtrack_replay> $<TARGET_FILE:client_uavtrack_ground_station>
+                 ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/web_map)
+# The first run on a machine installs the npm oracles into their cache.
+set_tests_properties(WebMapInABrowser PROPERTIES TIMEOUT 600)
+
 # The ground station's --mavlink: in process against a loopback socket, and
 # the real programs with node-mavlink (a pinned npm oracle,
 # client/mavlink_listener.cjs) as the ground control station, its messages
