@@ -222,6 +222,22 @@ add_test(NAME WebMapInABrowser
 # The first run on a machine installs the npm oracles into their cache.
 set_tests_properties(WebMapInABrowser PROPERTIES TIMEOUT 600)
 
+# The Python client (client/python) against the real server and replay, and
+# its example print_tracks.py run as a user runs it: Debian's python3, the
+# stubs generated at build time (uavtrack_python_stubs) and the module on
+# PYTHONPATH.
+set(python_client_test_environment
+  "PYTHONPATH=${PROJECT_BINARY_DIR}/client/python:${PROJECT_SOURCE_DIR}/client/python"
+  "PYTHONDONTWRITEBYTECODE=1"  # no __pycache__ in the source tree
+  "UAVTRACK_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+  "UAVTRACK_SERVER_BIN=$<TARGET_FILE:server_uavtrack_server>"
+  "UAVTRACK_REPLAY_BIN=$<TARGET_FILE:client_uavtrack_replay>")
+add_test(NAME PythonClient COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/client/python/client_test.py)
+add_test(NAME PythonPrintTracksExample
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/client/python/print_tracks_test.py)
+set_tests_properties(PythonClient PythonPrintTracksExample
+                     PROPERTIES TIMEOUT 120 ENVIRONMENT "${python_client_test_environment}")
+
 # The ground station's --mavlink: in process against a loopback socket, and
 # the real programs with node-mavlink (a pinned npm oracle,
 # client/mavlink_listener.cjs) as the ground control station, its messages
