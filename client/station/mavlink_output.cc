@@ -65,12 +65,15 @@ absl::StatusOr<geo::Geodetic> ParseOrigin(const std::string& text) {
     return absl::InvalidArgumentError(absl::StrCat(
         "--origin: '", text, "': expected LAT,LON,ALT (degrees, degrees, metres above the WGS 84 ellipsoid)"));
   }
-  if (!(std::abs(values[0]) <= 90.0))
+  if (!(std::abs(values[0]) <= 90.0)) {
     return absl::InvalidArgumentError(absl::StrCat("--origin: latitude ", parts[0], " is not within -90..90"));
-  if (!(std::abs(values[1]) <= 180.0))
+  }
+  if (!(std::abs(values[1]) <= 180.0)) {
     return absl::InvalidArgumentError(absl::StrCat("--origin: longitude ", parts[1], " is not within -180..180"));
-  if (!std::isfinite(values[2]))
+  }
+  if (!std::isfinite(values[2])) {
     return absl::InvalidArgumentError(absl::StrCat("--origin: altitude ", parts[2], " is not finite"));
+  }
   return geo::Geodetic{values[0], values[1], values[2]};
 }
 
