@@ -78,8 +78,9 @@ uavtrack_library(uavtrack_eval
 endif()
 
 uavtrack_library(uavtrack_cli
-  SOURCES cli/command_line.cc cli/terminal.cc
-  DEPS absl::flags absl::flags_parse absl::flags_usage absl::flags_reflection absl::status absl::strings)
+  SOURCES cli/command_line.cc cli/terminal.cc cli/stop_signals.cc
+  DEPS absl::flags absl::flags_parse absl::flags_usage absl::flags_reflection absl::status absl::strings
+       absl::synchronization)
 
 if(NOT UAVTRACK_SERVICE_ONLY)
 # --- lib/sim: simulated Mid-360 scans of a scene with target UAVs ---

@@ -4,12 +4,18 @@
 #include <unistd.h>
 
 namespace uavtrack::cli {
+namespace {
 
-int TerminalColumns(int fd) {
-  if (!isatty(fd)) return 0;
+winsize SizeOf(int fd) {
   winsize size{};
-  if (ioctl(fd, TIOCGWINSZ, &size) != 0) return 0;
-  return size.ws_col;
+  if (!isatty(fd) || ioctl(fd, TIOCGWINSZ, &size) != 0) return winsize{};
+  return size;
 }
+
+}  // namespace
+
+int TerminalColumns(int fd) { return SizeOf(fd).ws_col; }
+
+int TerminalRows(int fd) { return SizeOf(fd).ws_row; }
 
 }  // namespace uavtrack::cli
