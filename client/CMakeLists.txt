@@ -3,6 +3,7 @@
 add_library(uavtrack_client_programs
   log_replay.cc
   mcap_recording.cc
+  progress_line.cc
   scan_source.cc
   track_board.cc)
 # The web map's page (web/), embedded into the ground station at build time
@@ -28,6 +29,7 @@ add_library(uavtrack_ground_station
   station/mcap_output.cc
   station/svg_output.cc
   station/table_output.cc
+  station/track_table.cc
   station/web_assets.cc
   station/web_map_access.cc
   station/web_map_output.cc
@@ -36,7 +38,8 @@ add_library(uavtrack_ground_station
   ${CMAKE_CURRENT_BINARY_DIR}/web_assets_data.cc)
 target_include_directories(uavtrack_ground_station PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(uavtrack_ground_station
-  PUBLIC uavtrack_client_programs uavtrack_connection_flags uavtrack_report absl::synchronization absl::time
+  PUBLIC uavtrack_client_programs uavtrack_connection_flags uavtrack_cli uavtrack_report absl::synchronization
+         absl::time
   PRIVATE PkgConfig::CPP_HTTPLIB uavtrack_warnings)
 # --mavlink (station/mavlink_output.h): the confirmed tracks as ADSB_VEHICLE
 # over UDP, their WGS 84 positions from lib/geo, the frames from lib/mavlink.
@@ -46,6 +49,7 @@ uavtrack_unity_build(uavtrack_ground_station)
 target_include_directories(uavtrack_client_programs PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(uavtrack_client_programs
   PUBLIC uavtrack_client uavtrack_wire uavtrack_io uavtrack_input uavtrack_config uavtrack_viz absl::flags
+         absl::synchronization absl::time
   PRIVATE uavtrack_warnings)
 uavtrack_unity_build(uavtrack_client_programs)
 # The flags, a library each so that a program's --help lists only the flags

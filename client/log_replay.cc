@@ -8,6 +8,37 @@
 #include "lib/wire/scan_codec.h"
 
 namespace uavtrack::client {
+namespace {
+
+// Waits until scan `i` is due at `options.speed` after `start` (a steady
+// clock: the pace survives a wall-clock step); false when the replay was
+// stopped meanwhile.
+bool WaitForScan(const ScanSource& source, size_t i, const ReplayOptions& options,
+                 std::chrono::steady_clock::time_point start) {
+  if (options.stop != nullptr && options.stop->HasBeenNotified()) return false;
+  if (options.speed <= 0) return true;
+  const double offset_s = static_cast<double>(source.TimeNs(i) - source.TimeNs(0)) * 1e-9 / options.speed;
+  const auto due =
+      start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(offset_s));
+  if (options.stop == nullptr) {
+    std::this_thread::sleep_until(due);
+    return true;
+  }
+  return !options.stop->WaitForNotificationWithTimeout(absl::FromChrono(due - std::chrono::steady_clock::now()));
+}
+
+// Frames of several sensors at one instant share one tracker step: its
+// tracks once, in time order.
+std::vector<TrackEstimate> TracksOf(const std::vector<v1::TrackFrame>& frames) {
+  std::vector<TrackEstimate> tracks;
+  for (size_t k = 0; k < frames.size(); ++k) {
+    if (k > 0 && frames[k].t_ns() == frames[k - 1].t_ns()) continue;
+    for (TrackEstimate& t : wire::DecodeTracks(frames[k])) tracks.push_back(std::move(t));
+  }
+  return tracks;
+}
+
+}  // namespace
 
 absl::StatusOr<ReplayResult> ReplayScans(v1::PerceptionService::Stub& stub, const SessionTicket& ticket,
                                          const ScanSource& source, const ReplayOptions& options) {
@@ -17,9 +48,11 @@ absl::StatusOr<ReplayResult> ReplayScans(v1::PerceptionService::Stub& stub, cons
   ReplayResult result;
   // Frames are read on their own thread: with several sensors a scan's
   // frame may come only after later scans were sent.
+  absl::Notification all_read;
   std::thread reader([&] {
     v1::TrackFrame frame;
     while (stream->Read(&frame)) result.frames.push_back(frame);
+    all_read.Notify();
   });
   absl::Status failure;
   v1::ProcessRequest request;
@@ -33,10 +66,9 @@ absl::StatusOr<ReplayResult> ReplayScans(v1::PerceptionService::Stub& stub, cons
       break;
     }
     if (!options.sensor_id.empty()) posed->scan.sensor_id = options.sensor_id;
-    if (options.speed > 0) {
-      const double offset_s = static_cast<double>(source.TimeNs(i) - source.TimeNs(0)) * 1e-9 / options.speed;
-      std::this_thread::sleep_until(start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                                std::chrono::duration<double>(offset_s)));
+    if (!WaitForScan(source, i, options, start)) {
+      result.interrupted = true;
+      break;
     }
     *request.mutable_scan() = wire::EncodeScan(posed->scan, posed->pose);
     open = stream->Write(request);
@@ -45,18 +77,16 @@ absl::StatusOr<ReplayResult> ReplayScans(v1::PerceptionService::Stub& stub, cons
   }
   if (!failure.ok()) context.TryCancel();
   stream->WritesDone();
+  // The server answers the scans it has and then ends the stream; an
+  // interrupted replay waits for that only so long.
+  if (result.interrupted && !all_read.WaitForNotificationWithTimeout(options.drain_timeout)) context.TryCancel();
   reader.join();
   const grpc::Status status = stream->Finish();
   if (!failure.ok()) return failure;
-  if (!status.ok()) {
+  if (!status.ok() && !result.interrupted) {
     return FromGrpc(status, "Process (after " + std::to_string(result.scans_sent) + " scans sent)");
   }
-  // Frames of several sensors at one instant share one tracker step: its
-  // tracks once.
-  for (size_t k = 0; k < result.frames.size(); ++k) {
-    if (k > 0 && result.frames[k].t_ns() == result.frames[k - 1].t_ns()) continue;
-    for (TrackEstimate& t : wire::DecodeTracks(result.frames[k])) result.tracks.push_back(std::move(t));
-  }
+  result.tracks = TracksOf(result.frames);
   return result;
 }
 

@@ -9,6 +9,8 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "absl/synchronization/notification.h"
+#include "absl/time/time.h"
 #include "client/scan_source.h"
 #include "lib/client/service_client.h"
 #include "lib/core/track_estimate.h"
@@ -30,10 +32,18 @@ struct ReplayOptions {
   std::string sensor_id;
   // Called after each scan is sent, from the sending thread.
   std::function<void(const ReplayProgress&)> progress;
+  // When notified (SIGINT, say), no scan is sent after the one in flight,
+  // not even to keep the pace; the frames of the scans already sent are
+  // still collected, for at most `drain_timeout`, and the replay returns
+  // what it has, `interrupted`.
+  const absl::Notification* stop = nullptr;
+  absl::Duration drain_timeout = absl::Seconds(5);
 };
 
 struct ReplayResult {
   size_t scans_sent = 0;
+  // Stopped by ReplayOptions::stop before every scan was sent.
+  bool interrupted = false;
   std::vector<v1::TrackFrame> frames;  // as received, in order
   // Every track of every frame, in time order: what the tracker tool
   // writes for the same scans.
@@ -41,7 +51,9 @@ struct ReplayResult {
 };
 
 // Errors: a scan that cannot be read (its file named), or the stream's
-// status (the server's reason for refusing a scan, say).
+// status (the server's reason for refusing a scan, say). An interrupted
+// replay is no error: its result holds the frames received, whatever the
+// stream's end.
 absl::StatusOr<ReplayResult> ReplayScans(v1::PerceptionService::Stub& stub, const SessionTicket& ticket,
                                          const ScanSource& source, const ReplayOptions& options);
 

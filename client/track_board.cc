@@ -1,6 +1,5 @@
 #include "client/track_board.h"
 
-#include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "lib/wire/frame_codec.h"
 
@@ -12,8 +11,7 @@ bool TrackBoard::Update(const std::string& session, const v1::TrackFrame& frame)
   state.any = true;
   state.latest_t_ns = frame.t_ns();
   state.latest = wire::DecodeTracks(frame);
-  state.sensor_position =
-      Eigen::Vector3d(frame.sensor_pose().x(), frame.sensor_pose().y(), frame.sensor_pose().z());
+  state.sensor_position = Eigen::Vector3d(frame.sensor_pose().x(), frame.sensor_pose().y(), frame.sensor_pose().z());
   for (const TrackEstimate& t : state.latest) {
     state.first_seen_ns.emplace(t.track_id, t.t_ns);
     state.rows.push_back(t);
@@ -21,17 +19,14 @@ bool TrackBoard::Update(const std::string& session, const v1::TrackFrame& frame)
   return true;
 }
 
-std::string TrackBoard::Table() const {
-  std::string out = absl::StrFormat("%-20s %6s %-10s %26s %22s %7s %9s %7s\n", "session", "id", "status",
-                                    "position x y z (m)", "velocity (m/s)", "speed", "range (m)", "age (s)");
-  for (const auto& [session, state] : sessions_) {
-    for (const TrackEstimate& t : state.latest) {
-      const double age = (t.t_ns - state.first_seen_ns.at(t.track_id)) * 1e-9;
-      absl::StrAppendFormat(&out, "%-20s %6d %-10s %8.2f %8.2f %8.2f %7.2f %7.2f %6.2f %7.2f %9.2f %7.1f\n",
-                            session, t.track_id, TrackStatusName(t.status), t.position.x(), t.position.y(),
-                            t.position.z(), t.velocity.x(), t.velocity.y(), t.velocity.z(), t.velocity.norm(),
-                            (t.position - state.sensor_position).norm(), age);
-    }
+std::vector<TrackBoard::LatestTrack> TrackBoard::Latest(const std::string& session) const {
+  std::vector<LatestTrack> out;
+  const auto it = sessions_.find(session);
+  if (it == sessions_.end()) return out;
+  const SessionState& state = it->second;
+  for (const TrackEstimate& t : state.latest) {
+    out.push_back(
+        {t, (t.position - state.sensor_position).norm(), (t.t_ns - state.first_seen_ns.at(t.track_id)) * 1e-9});
   }
   return out;
 }

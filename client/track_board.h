@@ -1,6 +1,6 @@
 // What the ground station knows of each session: its latest tracks, when
 // each was first seen (for its age), and every track row received, kept to
-// write as CSV and draw as a map.
+// draw as a map.
 #ifndef UAVTRACK_CLIENT_TRACK_BOARD_H_
 #define UAVTRACK_CLIENT_TRACK_BOARD_H_
 
@@ -21,10 +21,16 @@ class TrackBoard {
   // frame again, and several sensors' frames of one instant share tracks.
   bool Update(const std::string& session, const v1::TrackFrame& frame);
 
-  // The latest tracks of every session as a fixed-width table: session,
-  // id, status, position (m, G), velocity (m/s), speed, range (m, from the
-  // sensor of the latest frame), age (s since the track was first seen).
-  std::string Table() const;
+  // A track of a session's latest frame with what the live table shows
+  // beside it.
+  struct LatestTrack {
+    TrackEstimate estimate;
+    double range_m = 0.0;  // from the sensor of the latest frame
+    double age_s = 0.0;    // scan time since the track was first seen
+  };
+  // The tracks of `session`'s latest frame, in the frame's order; none for a
+  // session without frames.
+  std::vector<LatestTrack> Latest(const std::string& session) const;
 
   // Every track row of `session` received, in time order (the tools' track
   // CSV rows).
@@ -40,7 +46,7 @@ class TrackBoard {
     bool any = false;
     std::vector<TrackEstimate> latest;
     Eigen::Vector3d sensor_position = Eigen::Vector3d::Zero();  // of the latest frame
-    std::map<int64_t, int64_t> first_seen_ns;  // by track id
+    std::map<int64_t, int64_t> first_seen_ns;                   // by track id
     std::vector<TrackEstimate> rows;
   };
   std::map<std::string, SessionState> sessions_;

@@ -41,6 +41,12 @@ class FrameSink {
   virtual absl::Status Tick(const TrackBoard& /*board*/, absl::Time /*now*/) { return absl::OkStatus(); }
   // The session ended (closed or expired), or its following failed.
   virtual absl::Status Ended(const std::string& /*session*/, const TrackBoard& /*board*/) { return absl::OkStatus(); }
+  // A line the station says to the user: on stdout when `announce` (for
+  // scripts that wait for it), else on stderr. An output that draws on the
+  // terminal shows it in its own area, and returns true when the station
+  // writing it to the stream as well would break that drawing; the station
+  // then does not.
+  virtual bool Shows(const std::string& /*line*/, bool /*announce*/, const TrackBoard& /*board*/) { return false; }
   // Write now what is kept for later (SIGUSR1 asks for it).
   virtual absl::Status Flush(const TrackBoard& /*board*/) { return absl::OkStatus(); }
   // Once, at exit, after the last frame: finish and close files.

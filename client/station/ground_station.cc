@@ -103,18 +103,26 @@ absl::Status GroundStation::Close() {
 
 void GroundStation::Report(const absl::Status& status) {
   if (status.ok() || !said_.insert(std::string(status.message())).second) return;
-  std::fprintf(stderr, "error: %s\n", std::string(status.message()).c_str());
+  Tell("error: " + std::string(status.message()), /*announce=*/false);
+}
+
+void GroundStation::Tell(const std::string& line, bool announce) {
+  bool shown = false;
+  for (const std::unique_ptr<FrameSink>& output : outputs_) shown |= output->Shows(line, announce, board_);
+  if (shown) return;
+  std::FILE* const stream = announce ? stdout : stderr;
+  std::fprintf(stream, "%s\n", line.c_str());
+  std::fflush(stream);
 }
 
 void GroundStation::Announce(const std::string& line) {
   absl::MutexLock lock(&mutex_);
-  std::fprintf(stdout, "%s\n", line.c_str());
-  std::fflush(stdout);
+  Tell(line, /*announce=*/true);
 }
 
 void GroundStation::Say(const std::string& line) {
   absl::MutexLock lock(&mutex_);
-  std::fprintf(stderr, "%s\n", line.c_str());
+  Tell(line, /*announce=*/false);
 }
 
 void GroundStation::Stop() {

@@ -50,8 +50,10 @@ class GroundStation {
   absl::Status Close();
 
   // A line on stdout, for scripts that wait for it ("subscribed to ...").
+  // An output drawing on the terminal (the table) shows it instead.
   void Announce(const std::string& line);
-  // A line for the user on stderr.
+  // A line for the user on stderr, or in the table while it is drawn on
+  // the terminal stderr goes to.
   void Say(const std::string& line);
 
  private:
@@ -62,6 +64,9 @@ class GroundStation {
   void Take(const std::string& session, const v1::TrackFrame& frame);
   // Says an output's error once per distinct message.
   void Report(const absl::Status& status) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex_);
+  // Hands `line` to the outputs (FrameSink::Shows), then writes it to
+  // stdout (`announce`) or stderr unless one of them took it.
+  void Tell(const std::string& line, bool announce) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex_);
   void Register(SessionFollower* follower);
   void Unregister(SessionFollower* follower);
   bool Track(grpc::ClientContext* context);

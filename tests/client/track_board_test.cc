@@ -39,13 +39,16 @@ TEST(TrackBoardTest, KeepsEachSessionsRowsOnceAndTheLatestTracks) {
   EXPECT_EQ(board.rows("b").size(), 1u);
   EXPECT_TRUE(board.rows("c").empty());
   EXPECT_EQ(board.sessions(), (std::vector<std::string>{"a", "b"}));
-  const std::string table = board.Table();
   // Track 1 of a: 1 m from the sensor, first seen at 1 s, now 3.5 s: 2.5 s
-  // old, at 5 m/s; track 2, 2 m away.
-  EXPECT_THAT(table, HasSubstr("confirmed"));
-  EXPECT_THAT(table, HasSubstr("5.00      1.00     2.5"));
-  EXPECT_THAT(table, HasSubstr("5.00      2.00     0.0"));
-  EXPECT_THAT(table, HasSubstr("b"));
+  // old; track 2, 2 m away, new.
+  const std::vector<TrackBoard::LatestTrack> latest = board.Latest("a");
+  ASSERT_EQ(latest.size(), 2u);
+  EXPECT_EQ(latest[0].estimate.track_id, 1);
+  EXPECT_DOUBLE_EQ(latest[0].range_m, 1.0);
+  EXPECT_DOUBLE_EQ(latest[0].age_s, 2.5);
+  EXPECT_DOUBLE_EQ(latest[1].range_m, 2.0);
+  EXPECT_DOUBLE_EQ(latest[1].age_s, 0.0);
+  EXPECT_TRUE(board.Latest("c").empty());
 }
 
 TEST(TrackBoardTest, JsonLinesHaveOneObjectPerTrack) {
