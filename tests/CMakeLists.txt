@@ -189,8 +189,10 @@ target_compile_definitions(server_test PRIVATE UAVTRACK_SERVER_BIN="$<TARGET_FIL
 # --- tests/client: the client programs end to end, as separate processes ---
 uavtrack_test(client_test
   SOURCES client/end_to_end_test.cc client/scan_source_test.cc client/track_board_test.cc client/session_follower_test.cc
-          client/ground_station_mcap_test.cc
-  DEPS uavtrack_client_programs uavtrack_livox uavtrack_sim uavtrack_service uavtrack_testing_server)
+          client/ground_station_mcap_test.cc client/interruption_test.cc client/track_table_test.cc
+          client/station_outputs_test.cc client/progress_line_test.cc
+  DEPS uavtrack_client_programs uavtrack_ground_station uavtrack_livox uavtrack_sim uavtrack_service
+       uavtrack_testing_server)
 add_dependencies(client_test server_uavtrack_server client_uavtrack_replay client_uavtrack_session
                  client_uavtrack_ground_station client_uavtrack_livox_bridge tool_uavtrack_track)
 target_compile_definitions(client_test PRIVATE
@@ -200,6 +202,13 @@ target_compile_definitions(client_test PRIVATE
   UAVTRACK_SESSION_BIN="$<TARGET_FILE:client_uavtrack_session>"
   UAVTRACK_GROUND_STATION_BIN="$<TARGET_FILE:client_uavtrack_ground_station>"
   UAVTRACK_LIVOX_BRIDGE_BIN="$<TARGET_FILE:client_uavtrack_livox_bridge>")
+# The ground station's table and the replay's progress bar on tmux terminals
+# of 60 and 80 columns, against the real server.
+add_test(NAME ClientsOnATerminal
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/client/terminal_output_test.py
+                 $<TARGET_FILE:server_uavtrack_server> $<TARGET_FILE:client_uavtrack_session>
+                 $<TARGET_FILE:client_uavtrack_replay> $<TARGET_FILE:client_uavtrack_ground_station>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/ros/source_log)
 # The ground station's SVG map, in-process with a fake clock (no server, no
 # processes): a binary of its own, quick to build and run.
 uavtrack_test(svg_output_test

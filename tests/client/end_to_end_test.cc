@@ -449,6 +449,40 @@ TEST(ClientsEndToEndTest, ClientsExplainBadUse) {
   EXPECT_THAT(refused.output, HasSubstr("ListSessions"));
 }
 
+// Each program's --help lists the flags it uses and only those: the ground
+// station creates no session, so it has no session-config flag.
+TEST(ClientsEndToEndTest, HelpListsTheFlagsEachProgramUses) {
+  const std::vector<std::string> connection = {"--server", "--tls_ca", "--tls_cert", "--tls_key", "--tls_server_name"};
+  const std::vector<std::string> session_config = {"--preset", "--detector_config", "--tracker_config",
+                                                   "--expected_sensors"};
+  struct Program {
+    std::string binary;
+    std::vector<std::string> own;
+    bool creates_sessions;
+  };
+  const std::vector<Program> programs = {
+      {UAVTRACK_GROUND_STATION_BIN,
+       {"--ticket", "--table", "--csv", "--jsonl", "--svg", "--mcap", "--max_backoff"},
+       false},
+      {UAVTRACK_REPLAY_BIN, {"--log", "--speed", "--ticket", "--keep_session", "--tracks_out"}, true},
+      {UAVTRACK_SESSION_BIN, {"--create", "--close", "--list"}, true},
+  };
+  for (const Program& program : programs) {
+    SCOPED_TRACE(program.binary);
+    const auto help = testing_util::RunCommand(program.binary + " --help");
+    EXPECT_EQ(help.exit_code, 0);
+    for (const std::string& flag : program.own) EXPECT_THAT(help.output, HasSubstr("  " + flag + " (default"));
+    for (const std::string& flag : connection) EXPECT_THAT(help.output, HasSubstr("  " + flag + " (default"));
+    for (const std::string& flag : session_config) {
+      if (program.creates_sessions) {
+        EXPECT_THAT(help.output, HasSubstr("  " + flag + " (default"));
+      } else {
+        EXPECT_THAT(help.output, ::testing::Not(HasSubstr("  " + flag + " (default")));
+      }
+    }
+  }
+}
+
 // One quaternion order on every pose flag: --fixed_pose and --pose_feed are
 // TUM's, w last; the old w-first --pose and --pose_udp still work for now,
 // with a warning.
