@@ -30,12 +30,14 @@ FROM debian:12-slim
 # apt brings each package's own dependencies: librosbag-storage4d brings
 # the ROS 1 libraries it loads). libpcap0.8 is for the Livox bridge's
 # captures; librosbag-storage4d, libsqlite3-0, libzstd1 and liblz4-1 for the
-# replay's ROS bags and MCAP files. The RUN after COPY fails the build if a
+# replay's ROS bags and MCAP files; libcpp-httplib0.11 for the ground
+# station's web map (--http). The RUN after COPY fails the build if a
 # library is still missing.
 RUN apt-get update \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       libabsl20220623 \
       libc-ares2 \
+      libcpp-httplib0.11 \
       libgomp1 \
       libgrpc++1.51 \
       libgrpc29 \

@@ -1,7 +1,7 @@
 // The ground station's web map: reads the station's Server-Sent Events
 // (/api/events: a snapshot, then frames, counters, heartbeats; the format is
 // docs/formats.md#web-map-snapshot-and-events) and draws every session's
-// sensors and tracks top-down in G (x east, y north, metres) as SVG, with a
+// sensors and tracks top-down in G (x right, y up, metres) as SVG, with a
 // table of the tracks and the session's counters beside or below the map.
 'use strict';
 
@@ -290,8 +290,12 @@
     const [px, py] = local(e);
     zoomAt(px, py, Math.exp(-e.deltaY * 0.0015));
   }, { passive: false });
-  document.getElementById('zoom-in').addEventListener('click', () => { const { w, h } = size(); zoomAt(w / 2, h / 2, 1.5); });
-  document.getElementById('zoom-out').addEventListener('click', () => { const { w, h } = size(); zoomAt(w / 2, h / 2, 1 / 1.5); });
+  const zoomCentre = (factor) => {
+    const { w, h } = size();
+    zoomAt(w / 2, h / 2, factor);
+  };
+  document.getElementById('zoom-in').addEventListener('click', () => zoomCentre(1.5));
+  document.getElementById('zoom-out').addEventListener('click', () => zoomCentre(1 / 1.5));
   fitButton.addEventListener('click', () => { setAuto(true); fit(); scheduleRender(); });
   window.addEventListener('resize', () => { if (view.auto) fit(); scheduleRender(); });
 
@@ -388,7 +392,25 @@
     el('polygon', { points: `${ex},${ey} ${p1.join(',')} ${p2.join(',')}`, class: `velocity ${ink}` }, g);
   }
 
-  function drawTrack(g, session, t, w, h) {
+  // Where a label of `chars` characters goes beside the point (sx, sy):
+  // the first of above right, below right, above left, below left that is
+  // in view and clear of the labels `placed` so far (12 px text, about 7 px
+  // a character).
+  function labelSpot(placed, sx, sy, chars, w, h) {
+    const width = chars * 7 + 2;
+    const spots = [[9, -8, 'start'], [9, 17, 'start'], [-9, -8, 'end'], [-9, 17, 'end']].map(([dx, dy, anchor]) => {
+      const x = sx + dx, y = sy + dy;
+      const x0 = anchor === 'start' ? x : x - width;
+      return { x, y, anchor, box: [x0, y - 11, x0 + width, y + 3] };
+    });
+    const inView = (b) => b[0] >= 0 && b[1] >= 0 && b[2] <= w && b[3] <= h;
+    const clear = (b) => placed.every((p) => b[2] < p[0] || b[0] > p[2] || b[3] < p[1] || b[1] > p[3]);
+    const spot = spots.find((c) => inView(c.box) && clear(c.box)) ?? spots.find((c) => inView(c.box)) ?? spots[0];
+    placed.push(spot.box);
+    return spot;
+  }
+
+  function drawTrack(g, session, t, w, h, placed) {
     const ink = `${t.status}-ink`;
     const young = t.age_s < YOUNG_S;
     const group = el('g', {
@@ -400,12 +422,12 @@
     drawVelocity(group, t, ink, w, h);
     const [sx, sy] = toScreen(t.position[0], t.position[1], w, h);
     el('circle', { cx: sx, cy: sy, r: 6, class: 'dot' }, group);
-    // The id, and the age of a confirmed or dormant track; on the left of a
-    // track near the map's right edge.
-    const left = sx > w - 80;
-    const label = el('text', { x: left ? sx - 9 : sx + 9, y: sy - 8, class: `label ${ink}`,
-      'text-anchor': left ? 'end' : 'start' }, group, String(t.id));
-    if (t.status !== 'tentative') el('tspan', { class: 'age' }, label, ` ${t.age_s.toFixed(1)} s`);
+    // The id, and the age of a confirmed or dormant track.
+    const age = t.status === 'tentative' ? '' : ` ${t.age_s.toFixed(1)} s`;
+    const spot = labelSpot(placed, sx, sy, String(t.id).length + age.length, w, h);
+    const label = el('text', { x: spot.x, y: spot.y, class: `label ${ink}`, 'text-anchor': spot.anchor }, group,
+      String(t.id));
+    if (age !== '') el('tspan', { class: 'age' }, label, age);
   }
 
   // The sensor: a wedge pointing along its x axis (its yaw in G).
@@ -413,7 +435,8 @@
     const [sx, sy] = toScreen(sensor.position[0], sensor.position[1], w, h);
     const deg = -sensor.yaw_rad * 180 / Math.PI;
     const group = el('g', { class: 'sensor', 'data-session': session.id, 'data-sensor': sensor.sensor_id }, g);
-    el('path', { d: 'M 13 0 L -8 -8 L -4 0 L -8 8 Z', transform: `translate(${sx} ${sy}) rotate(${deg.toFixed(2)})` }, group);
+    const transform = `translate(${sx} ${sy}) rotate(${deg.toFixed(2)})`;
+    el('path', { d: 'M 13 0 L -8 -8 L -4 0 L -8 8 Z', transform }, group);
     const name = sensor.sensor_id === '' ? 'sensor' : sensor.sensor_id;
     el('text', { x: sx + 12, y: sy + 18 }, group, name);
   }
@@ -427,10 +450,14 @@
     const trails = el('g', { class: 'trails' }, svg);
     const tracks = el('g', { class: 'tracks' }, svg);
     const sensors = el('g', { class: 'sensors' }, svg);
+    const placed = [];
     for (const session of model.sessions.values()) {
       const statusOf = new Map(session.tracks.map((t) => [t.id, t.status]));
       for (const [id, points] of session.trails) drawTrail(trails, session, id, points, statusOf.get(id) ?? null, w, h);
-      for (const t of session.tracks) drawTrack(tracks, session, t, w, h);
+      // Confirmed tracks' labels are placed first, so they get the best spots.
+      const rank = (t) => (t.status === 'confirmed' ? 0 : 1);
+      const order = [...session.tracks].sort((a, b) => rank(a) - rank(b));
+      for (const t of order) drawTrack(tracks, session, t, w, h, placed);
       for (const sensor of session.sensors) drawSensor(sensors, session, sensor, w, h);
     }
   }
