@@ -5,6 +5,12 @@
 // The moment to stop comes from the service itself (frames seen by a
 // subscriber of the session, rows in the station's JSON lines), never from
 // a timer.
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
 #include <csignal>
 #include <fstream>
 #include <memory>
@@ -186,6 +192,53 @@ std::string Slurp(const std::string& path) {
   std::ostringstream text;
   text << in.rdbuf();
   return text.str();
+}
+
+// A loopback TCP port that accepts connections and never says a word: a
+// server that hangs.
+class SilentListener {
+ public:
+  SilentListener() : fd_(socket(AF_INET, SOCK_STREAM, 0)) {
+    sockaddr_in address{};
+    address.sin_family = AF_INET;
+    address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    socklen_t size = sizeof address;
+    if (bind(fd_, reinterpret_cast<sockaddr*>(&address), size) != 0 || listen(fd_, 4) != 0 ||
+        getsockname(fd_, reinterpret_cast<sockaddr*>(&address), &size) != 0) {
+      ADD_FAILURE() << "no loopback listener";
+    }
+    port_ = ntohs(address.sin_port);
+  }
+  ~SilentListener() {
+    if (accepted_ >= 0) close(accepted_);
+    close(fd_);
+  }
+  int port() const { return port_; }
+  // Waits (up to 30 s, against a hung child) for a connection.
+  bool Accept() {
+    pollfd ready{fd_, POLLIN, 0};
+    if (poll(&ready, 1, 30'000) != 1) return false;
+    accepted_ = accept(fd_, nullptr, nullptr);
+    return accepted_ >= 0;
+  }
+
+ private:
+  const int fd_;
+  int accepted_ = -1;
+  int port_ = 0;
+};
+
+// The first signal waits for the call in flight (here one that would hang
+// until gRPC gives up on the connection and the replay exits 1); a second
+// one ends the replay at once.
+TEST_F(InterruptionTest, ASecondSignalEndsAReplayWaitingOnAServerThatNeverAnswers) {
+  SilentListener silent;
+  ChildProcess replay({UAVTRACK_REPLAY_BIN, "--server=127.0.0.1:" + std::to_string(silent.port()), "--log=" + log()});
+  ASSERT_TRUE(silent.Accept());  // the replay is past its start: the signals are its own
+  replay.Signal(SIGINT);
+  replay.Signal(SIGTERM);  // not a second SIGINT: two pending SIGINTs are one
+  const int exit_code = replay.Wait();
+  EXPECT_TRUE(exit_code == 128 + SIGINT || exit_code == 128 + SIGTERM) << exit_code << " " << replay.Stderr();
 }
 
 // The rows of the station's JSON lines as "t_ns,track_id" with their frame
