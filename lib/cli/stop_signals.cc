@@ -1,6 +1,7 @@
 #include "lib/cli/stop_signals.h"
 
 #include <pthread.h>
+#include <unistd.h>
 
 #include <csignal>
 #include <thread>
@@ -21,7 +22,8 @@ const StopSignals& StopSignals::Watch() {
       int signal = 0;
       while (sigwait(&signals, &signal) == 0) {
         int none = 0;
-        if (created->signal_.compare_exchange_strong(none, signal)) created->requested_.Notify();
+        if (!created->signal_.compare_exchange_strong(none, signal)) _exit(128 + signal);
+        created->requested_.Notify();
       }
     }).detach();
     return created;

@@ -20,7 +20,10 @@ class StopSignals {
   // The object lives until the process exits; later calls return it.
   static const StopSignals& Watch();
 
-  // Notified at the first SIGINT or SIGTERM; later ones change nothing.
+  // Notified at the first SIGINT or SIGTERM. A second one ends the process
+  // at once with exit 128 + its number (as the shell reports a program a
+  // signal killed): the way out for a user whose first one waits on a call
+  // that hangs.
   const absl::Notification& requested() const { return requested_; }
   // SIGINT or SIGTERM once requested, 0 before.
   int signal() const { return signal_.load(); }
