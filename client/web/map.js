@@ -445,6 +445,7 @@
     const { w, h } = size();
     svg.setAttribute('viewBox', `0 0 ${w} ${h}`);
     if (view.auto) follow();
+    svg.dataset.scale = String(view.scale);  // pixels per metre, for tests and curious users
     svg.replaceChildren();
     drawGrid(el('g', { class: 'grid' }, svg), w, h);
     const trails = el('g', { class: 'trails' }, svg);

@@ -5,10 +5,11 @@
 // a second opens after it (from the snapshot); both must show the station's
 // CSV rows of the last frame (ids, positions and speeds to the two decimals
 // shown, ages to one), one track shape per confirmed track and the sensor,
-// the session's counters, and then a STALE mark once frames stop. A second
-// case: a station with --http_token answers 401 without the token, and a
-// network address without one is refused at the start. Screenshots at
-// 1280x800 and 390x844 (and the STALE mark at 1280x800) go to OUT_DIR.
+// and the session's counters; the map zooms by button and wheel and fits
+// again, and shows a STALE mark once frames stop. A second case: a station
+// with --http_token answers 401 without the token, and a network address
+// without one is refused at the start. Screenshots at 1280x800 and 390x844
+// (and the STALE mark at 1280x800) go to OUT_DIR.
 //   . tests/fixtures/npm_env.sh && node web_map_browser_test.cjs SERVER SESSION REPLAY STATION SOURCE_DIR OUT_DIR
 'use strict';
 
@@ -194,6 +195,20 @@ test('the map shows what the station took, live and from the snapshot', async ()
   // A page in a background tab draws nothing (requestAnimationFrame waits).
   await live.bringToFront();
   await live.screenshot({ path: path.join(OUT_DIR, 'web_map_1280x800.png') });
+
+  // Fit, zoom with the button and the wheel, then fit again (no frame
+  // comes any more: the same view).
+  await live.click('#fit');
+  const fitted = await live.$eval('#map', (m) => Number(m.dataset.scale));
+  await live.click('#zoom-in');
+  await waitFor(live, (s) => Math.abs(Number(document.getElementById('map').dataset.scale) / s - 1.5) < 1e-9, fitted);
+  assert.equal(await live.$eval('#fit', (b) => b.getAttribute('aria-pressed')), 'false', 'zooming leaves follow mode');
+  const box = await (await live.$('#map')).boundingBox();
+  await live.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+  await live.mouse.wheel({ deltaY: -200 });
+  await waitFor(live, (s) => Number(document.getElementById('map').dataset.scale) > 1.5 * s * 1.01, fitted);
+  await live.click('#fit');
+  await waitFor(live, (s) => Math.abs(Number(document.getElementById('map').dataset.scale) / s - 1) < 1e-9, fitted);
 
   // No frame comes after the replay: the page marks the session STALE.
   await waitFor(live, () => document.querySelector('#sessions .badge.stale') !== null);
