@@ -150,7 +150,10 @@ int Run(const uavtrack::cli::StopSignals& signals) {
   options.stop = &signals.requested();
   absl::StatusOr<client::ReplayResult> result = client::ReplayScans(*target->stub, target->ticket, **source, options);
   const bool interrupted = result.ok() && result->interrupted;
-  bar.Finish(result.ok() ? result->scans_sent : 0, (*source)->size(), interrupted ? "interrupted" : "done");
+  bar.Finish(result.ok() ? result->scans_sent : 0, (*source)->size(),
+             !result.ok()  ? "failed"
+             : interrupted ? "interrupted"
+                           : "done");
   // What it got is written first: closing the session may fail.
   absl::Status written;
   if (result.ok() && !absl::GetFlag(FLAGS_tracks_out).empty()) {
