@@ -16,8 +16,10 @@ namespace {
 // megabytes of them.
 constexpr int64_t kMaxMarksPerLine = 2000;
 constexpr double kDirectionWindowPx = 8.0;
+constexpr int64_t kMaxArrowsPerLine = 12;
 constexpr double kMinArrowPathPx = 24.0;
-constexpr double kTickLabelOffsetPx = 10.0;
+// Between a tick's end and its label's box.
+constexpr double kTickLabelGapPx = 2.0;
 // The heading triangle: tip ahead of its centre, base behind, so that its
 // centroid is the sensor's position; narrow (31 degrees at the tip) so that
 // no side could be taken for the one it points to.
@@ -153,10 +155,14 @@ PixelPath ToPixels(const std::vector<Eigen::Vector2d>& points, const Frame& fram
 void AppendArrows(std::string& out, const PixelPath& path, double spacing_px, const std::string& colour,
                   const std::string& element_class) {
   if (!(spacing_px > 0.0) || path.length() < kMinArrowPathPx) return;
+  // A long line (laps of a circuit, an hour of a live map) takes a multiple
+  // of the spacing, so that its arrows show the way and do not become a
+  // texture.
+  spacing_px *= std::max(1.0, std::ceil(path.length() / (spacing_px * static_cast<double>(kMaxArrowsPerLine))));
   std::vector<double> at;
   if (path.length() < 0.5 * spacing_px) {
     at.push_back(0.5 * path.length());
-  } else if (path.length() / spacing_px < static_cast<double>(kMaxMarksPerLine)) {
+  } else {
     for (double s = 0.5 * spacing_px; s < path.length(); s += spacing_px) at.push_back(s);
   }
   std::string d;
@@ -192,9 +198,14 @@ void AppendTimeTicks(std::string& out, const PixelPath& path, const std::vector<
     const Eigen::Vector2d left = LeftOf(direction);
     absl::StrAppend(&ticks, "M", Point(at + kTickHalfPx * left), "L", Point(at - kTickHalfPx * left));
     if (side == TickLabels::kNone) continue;
-    const Eigen::Vector2d anchor = at + (side == TickLabels::kLeft ? 1.0 : -1.0) * kTickLabelOffsetPx * left;
     const std::string text = absl::StrCat(StepLabel(t, step_s), " s");
-    if (!space.TryTake(anchor, LabelHalf(text))) continue;
+    const Eigen::Vector2d half = LabelHalf(text);
+    // Far enough along the normal that the label's box clears the tick,
+    // however the line runs: the box's extent along the normal.
+    const double reach = half.x() * std::abs(left.x()) + half.y() * std::abs(left.y());
+    const Eigen::Vector2d anchor =
+        at + (side == TickLabels::kLeft ? 1.0 : -1.0) * (kTickHalfPx + kTickLabelGapPx + reach) * left;
+    if (!space.TryTake(anchor, half)) continue;
     absl::StrAppendFormat(&labels, "<text x=\"%s\" y=\"%s\" dy=\"0.35em\">%s</text>\n", Px(anchor.x()), Px(anchor.y()),
                           text);
   }

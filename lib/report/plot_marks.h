@@ -72,9 +72,10 @@ class LabelSpace {
 // The path of `points` (m) on `frame`.
 PixelPath ToPixels(const std::vector<Eigen::Vector2d>& points, const Frame& frame);
 
-// A filled arrowhead every `spacing_px` of the path, the first half a
-// spacing from its start (one in the middle of a path shorter than that, if
-// it is at least 24 px long), as one <path class="..."> of `element_class`.
+// A filled arrowhead every `spacing_px` of the path (or the smallest
+// multiple of it that gives at most 12), the first half a spacing from its
+// start (one in the middle of a path shorter than that, if it is at least
+// 24 px long), as one <path class="..."> of `element_class`.
 void AppendArrows(std::string& out, const PixelPath& path, double spacing_px, const std::string& colour,
                   const std::string& element_class = "arrows");
 

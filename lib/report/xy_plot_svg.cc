@@ -241,7 +241,7 @@ void AppendKey(const XyPlot& plot, const MarkSteps& steps, std::vector<LegendEnt
   if (start) entries.push_back({"start", Glyph::kStart});
   if (end) entries.push_back({"end, with its id", Glyph::kEnd});
   if (arrows && steps.arrow_m > 0.0) {
-    entries.push_back({absl::StrCat("arrow every ", StepText(steps.arrow_m), " m"), Glyph::kArrow});
+    entries.push_back({absl::StrCat("direction, ", StepText(steps.arrow_m), " m apart or more"), Glyph::kArrow});
   }
   if (ticks && steps.time_s > 0.0) {
     entries.push_back({absl::StrCat("tick every ", StepText(steps.time_s), " s"), Glyph::kTick});
@@ -496,6 +496,12 @@ void AppendLines(std::string& out, const XyPlot& plot, const Frame& frame) {
       if (s.faded == faded) AppendLine(out, s.points, frame, s.colour, s.style, faded ? "faded" : "", faded);
     }
   }
+  absl::StrAppendFormat(&out, "</g>\n");
+  if (plot.sensors.empty()) return;
+  // Thinner than the lines: a hovering sensor's sway is a scribble, not data.
+  absl::StrAppendFormat(&out,
+                        "<g class=\"sensor-paths\" fill=\"none\" stroke-width=\"1\" stroke-linejoin=\"round\" "
+                        "stroke-linecap=\"round\">\n");
   for (const SensorTrace& s : plot.sensors) {
     // A sensor that stayed on one pixel has its heading mark, not a dot.
     AppendLine(out, s.points, frame, kSensorColour, LineStyle::kSolid, "sensor-path", false, /*dot=*/false);

@@ -100,7 +100,8 @@ std::string TruthColour(int64_t index);
 
 // A standalone SVG 1.1 document: axes with tick labels in metres at 1, 2, 5 x
 // 10^k steps, a grid, the faded series, the others (y up) with their marks
-// (arrowheads every 1, 2, 5 x 10^k m, at least 90 px apart; time ticks;
+// (arrowheads every 1, 2, 5 x 10^k m, at least 90 px apart, or a multiple
+// of that giving at most 12 on a long line; time ticks;
 // start and end marks), the sensors' paths with a triangle along each
 // heading at its last point, and, right of the plot, a legend: each
 // non-empty series' label once (first appearance's style and colour; faded

@@ -378,7 +378,7 @@ TEST(TrackPlotTest, SensorsPathInTimeOrderWithTheLatestHeadingDrawnThere) {
   // by its start and heading marks leave their labels out.
   const std::string ticks = testing_util::Group(doc, "<g class=\"time-ticks\" id=\"ticks-sensor-0\"");
   EXPECT_EQ(Count(testing_util::Group(ticks, "<path"), "M"), 7);
-  ExpectInOrderAmong(testing_util::Texts(ticks), {"0.0 s", "0.5 s", "1.0 s", "1.5 s", "2.0 s", "2.5 s", "3.0 s"}, 4);
+  ExpectInOrderAmong(testing_util::Texts(ticks), {"0.0 s", "0.5 s", "1.0 s", "1.5 s", "2.0 s", "2.5 s", "3.0 s"}, 2);
 }
 
 TEST(TrackPlotTest, RendersEveryMarkAndItsKeyInTheLegend) {
@@ -396,7 +396,7 @@ TEST(TrackPlotTest, RendersEveryMarkAndItsKeyInTheLegend) {
   EXPECT_EQ(Count(doc, "stroke-dasharray=\"6 4\""), 2);
   EXPECT_THAT(TextsOfGroup(doc, "legend"),
               ElementsAre("truth 1", "track 4", "short-lived, &lt; 2 s: 1 track", "sensor", "start", "end, with its id",
-                          ::testing::MatchesRegex("arrow every [0-9]+ m"), "tick every 5 s"));
+                          ::testing::MatchesRegex("direction, [0-9]+ m apart or more"), "tick every 5 s"));
   // Start and end marks: truth, track 4 and track 9.
   EXPECT_EQ(Elements(doc, "<circle class=\"start").size(), 3u);
   EXPECT_EQ(Elements(doc, "<rect class=\"end").size(), 3u);

@@ -500,8 +500,8 @@ TEST(XyPlotSvgTest, ArrowsPointTheWayTheLineGoesAtTheSpacingTheLegendSays) {
     const std::vector<std::vector<Pixel>> heads = Subpaths(Attribute(arrows[0], "d"));
     const std::vector<std::string> legend = TextsOfGroup(doc, "legend");
     ASSERT_EQ(legend.size(), 2u);
-    ASSERT_EQ(legend[1].rfind("arrow every ", 0), 0u) << legend[1];
-    const double spacing_m = Number(legend[1].substr(12, legend[1].size() - 12 - 2));
+    ASSERT_EQ(legend[1].rfind("direction, ", 0), 0u) << legend[1];
+    const double spacing_m = Number(legend[1].substr(11, legend[1].find(" m apart") - 11));
     EXPECT_GE(spacing_m * px_per_m, 90.0 * 0.9);
     EXPECT_EQ(static_cast<double>(heads.size()), std::floor(100.0 / spacing_m - 0.5) + 1);
     double previous = backwards ? 1e9 : -1e9;
@@ -518,6 +518,28 @@ TEST(XyPlotSvgTest, ArrowsPointTheWayTheLineGoesAtTheSpacingTheLegendSays) {
       previous = h[0].first;
     }
   }
+}
+
+TEST(XyPlotSvgTest, ALongLineGetsAtMostTwelveArrowsAtAMultipleOfTheSpacing) {
+  XyPlot plot;
+  XySeries laps = Series("track 1", {});
+  for (int lap = 0; lap < 10; ++lap) {  // 2 km of path over a 100 m circle
+    for (int i = 0; i < 64; ++i) {
+      const double a = 2 * M_PI * i / 64;
+      laps.points.emplace_back(31.83 * std::cos(a), 31.83 * std::sin(a));
+    }
+  }
+  laps.arrows = true;
+  plot.series.push_back(laps);
+  const std::string doc = Render(plot);
+  const std::vector<std::string> arrows = Elements(doc, "<path class=\"arrows\"");
+  ASSERT_EQ(arrows.size(), 1u);
+  const std::vector<std::vector<Pixel>> heads = Subpaths(Attribute(arrows[0], "d"));
+  EXPECT_LE(heads.size(), 12u);
+  EXPECT_GE(heads.size(), 6u);
+  const std::vector<std::string> legend = TextsOfGroup(doc, "legend");
+  ASSERT_EQ(legend.size(), 2u);
+  EXPECT_THAT(legend[1], ::testing::MatchesRegex("direction, [0-9]+ m apart or more"));
 }
 
 // The tick segments (as their midpoints) and labels of a time-ticks group.
