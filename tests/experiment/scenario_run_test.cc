@@ -77,6 +77,12 @@ TEST(ScenarioRunTest, ShortScenarioRunsEndToEnd) {
   ASSERT_TRUE(log.ok()) << log.status();
   EXPECT_EQ(log->size(), static_cast<size_t>(kScans));
   EXPECT_EQ(log->AllTruth().size(), run->truth.size());
+  // The observer's ego pose of every scan, for the figures' sensor path.
+  ASSERT_EQ(run->sensor_poses.size(), log->size());
+  for (size_t i = 0; i < log->size(); ++i) {
+    EXPECT_EQ(run->sensor_poses[i].t_ns, log->TimeNs(i));
+    EXPECT_EQ(run->sensor_poses[i].pose.position, log->PoseAt(i).position);
+  }
 }
 
 // The recorded log reads back as simulated: the same points bit for bit (PCD
