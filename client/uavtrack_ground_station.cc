@@ -73,21 +73,20 @@ namespace {
 using namespace uavtrack;
 
 constexpr char kUsage[] =
-    "uavtrack_ground_station --ticket FILE[,FILE...] "
-    "[--server 127.0.0.1:50051] [--csv tracks.csv]\n"
-    "                        [--jsonl tracks.jsonl] "
-    "[--svg map.svg] [--mcap run.mcap]\n\n"
-    "Follows the tracks of sessions of uavtrack_server. "
-    "Prints \"subscribed to session ID\" once it misses\n"
-    "no frame of it; ends when every session was closed "
-    "(exit 0), on SIGINT/SIGTERM (exit 0, files\n"
-    "written), or on a ticket the server refuses at the "
-    "start (exit 1). Reconnects with back-off (0.5 s,\n"
-    "doubling up to --max_backoff) when the server is "
-    "unavailable, and says so on stderr.";
+    "uavtrack_ground_station --ticket FILE[,FILE...] [--server 127.0.0.1:50051] [--table auto]\n"
+    "                        [--csv tracks.csv] [--jsonl tracks.jsonl] [--svg map.svg] [--mcap run.mcap]\n"
+    "                        [--http 127.0.0.1:8080] [--mavlink udp:HOST:PORT --origin LAT,LON,ALT]\n\n"
+    "Follows the tracks of sessions of uavtrack_server: a live table on a terminal, track files written as\n"
+    "frames arrive, an SVG map, an MCAP recording, a live web map, MAVLink ADSB_VEHICLE traffic. Prints\n"
+    "\"subscribed to session ID\" once it misses no frame of it (and \"web map at URL\" with --http); ends\n"
+    "when every session was closed (exit 0), on SIGINT/SIGTERM (exit 0, files written), or on a ticket the\n"
+    "server refuses at the start (exit 1). Reconnects with back-off (0.5 s, doubling up to --max_backoff)\n"
+    "when the server is unavailable, and says so.";
 
-// The outputs the flags ask for, in the order they are handed each frame.
-absl::StatusOr<std::vector<std::unique_ptr<client::FrameSink>>> MakeOutputs(bool several) {
+// The outputs the flags ask for, in the order they are handed each frame,
+// and the lines to announce once the station runs (where the web map is).
+absl::StatusOr<std::vector<std::unique_ptr<client::FrameSink>>> MakeOutputs(bool several,
+                                                                            std::vector<std::string>* announcements) {
   std::vector<std::unique_ptr<client::FrameSink>> outputs;
   const std::string table = absl::GetFlag(FLAGS_table);
   if (table != "auto" && table != "on" && table != "off") return absl::InvalidArgumentError("--table: auto, on or off");
@@ -112,8 +111,10 @@ absl::StatusOr<std::vector<std::unique_ptr<client::FrameSink>>> MakeOutputs(bool
     const double trail = absl::GetFlag(FLAGS_trail);
     if (!(trail >= 0.0 && trail <= 3600.0)) return absl::InvalidArgumentError("--trail: seconds in [0, 3600]");
     web.trail = absl::Seconds(trail);
-    absl::StatusOr<std::unique_ptr<client::FrameSink>> map = client::MakeWebMapOutput(web, stdout);
+    std::string url;
+    absl::StatusOr<std::unique_ptr<client::FrameSink>> map = client::MakeWebMapOutput(web, &url);
     if (!map.ok()) return map.status();
+    announcements->push_back("web map at " + url);
     outputs.push_back(*std::move(map));
   } else if (!absl::GetFlag(FLAGS_http_token).empty()) {
     return absl::InvalidArgumentError("--http_token without --http: no web map to guard");
@@ -148,11 +149,14 @@ int main(int argc, char** argv) {
   for (int s : {SIGINT, SIGTERM, SIGUSR1}) sigaddset(&signals, s);
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);  // taken by sigtimedwait
 
-  absl::StatusOr<std::vector<std::unique_ptr<client::FrameSink>>> outputs = MakeOutputs(tickets.size() > 1);
+  std::vector<std::string> announcements;
+  absl::StatusOr<std::vector<std::unique_ptr<client::FrameSink>>> outputs =
+      MakeOutputs(tickets.size() > 1, &announcements);
   if (!outputs.ok()) return cli::ReportError(outputs.status());
   client::StationOptions options;
   options.follow.max_backoff = absl::ToChronoMilliseconds(absl::GetFlag(FLAGS_max_backoff));
   client::GroundStation station(*std::move(outputs), options);
+  for (const std::string& line : announcements) station.Announce(line);
 
   std::vector<absl::Status> results(tickets.size());
   std::vector<std::thread> followers;

@@ -40,7 +40,7 @@ class WebMapOutput : public FrameSink {
       : options_(options), address_(std::move(address)), state_(options.trail) {}
   ~WebMapOutput() override { Shutdown(); }
 
-  absl::Status Listen(std::FILE* announce);
+  absl::Status Listen(std::string* url);
 
   absl::Status Received(const std::string& session, const v1::TrackFrame& frame) override {
     absl::MutexLock lock(&mutex_);
@@ -102,7 +102,7 @@ class WebMapOutput : public FrameSink {
   bool closing_ ABSL_GUARDED_BY(mutex_) = false;
 };
 
-absl::Status WebMapOutput::Listen(std::FILE* announce) {
+absl::Status WebMapOutput::Listen(std::string* url) {
   const int threads = options_.max_streams + 8;  // the event streams, and the page's other requests beside them
   server_.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
   server_.set_keep_alive_timeout(1);  // an idle connection holds a thread that long, and delays Close
@@ -123,8 +123,7 @@ absl::Status WebMapOutput::Listen(std::FILE* announce) {
     server_.listen_after_bind();
     listener_done_.Notify();
   });
-  std::fprintf(announce, "web map at http://%s:%d/\n", UrlHost(address_.host).c_str(), port);
-  std::fflush(announce);
+  *url = absl::StrCat("http://", UrlHost(address_.host), ":", port, "/");
   return absl::OkStatus();
 }
 
@@ -229,12 +228,12 @@ void WebMapOutput::Shutdown() {
 
 }  // namespace
 
-absl::StatusOr<std::unique_ptr<FrameSink>> MakeWebMapOutput(const WebMapOptions& options, std::FILE* announce) {
+absl::StatusOr<std::unique_ptr<FrameSink>> MakeWebMapOutput(const WebMapOptions& options, std::string* url) {
   absl::StatusOr<HttpAddress> address = ParseHttpAddress(options.address);
   if (!address.ok()) return address.status();
   if (absl::Status exposure = CheckHttpExposure(*address, options.token); !exposure.ok()) return exposure;
   auto output = std::make_unique<WebMapOutput>(options, *std::move(address));
-  if (absl::Status listening = output->Listen(announce); !listening.ok()) return listening;
+  if (absl::Status listening = output->Listen(url); !listening.ok()) return listening;
   return output;
 }
 

@@ -8,7 +8,6 @@
 #ifndef UAVTRACK_CLIENT_STATION_WEB_MAP_OUTPUT_H_
 #define UAVTRACK_CLIENT_STATION_WEB_MAP_OUTPUT_H_
 
-#include <cstdio>
 #include <memory>
 #include <string>
 
@@ -26,10 +25,11 @@ struct WebMapOptions {
   int max_streams = 8;                       // event streams open at once; more get 503
 };
 
-// Listens at once and prints "web map at http://HOST:PORT/" on `announce`
-// (flushed; the port is the one bound). Errors: a bad address or token, a
-// non-loopback address without a token (web_map_access.h), a port in use.
-absl::StatusOr<std::unique_ptr<FrameSink>> MakeWebMapOutput(const WebMapOptions& options, std::FILE* announce);
+// Listens at once and sets `*url` to the page's address,
+// "http://HOST:PORT/" (the port the one bound), for the station to announce.
+// Errors: a bad address or token, a non-loopback address without a token
+// (web_map_access.h), a port in use.
+absl::StatusOr<std::unique_ptr<FrameSink>> MakeWebMapOutput(const WebMapOptions& options, std::string* url);
 
 }  // namespace uavtrack::client
 

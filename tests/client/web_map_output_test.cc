@@ -36,20 +36,15 @@ std::string SourceDir() {
 struct RunningMap {
   explicit RunningMap(WebMapOptions options) {
     options.address = "127.0.0.1:0";
-    char* text = nullptr;
-    size_t size = 0;
-    std::FILE* announce = open_memstream(&text, &size);
-    absl::StatusOr<std::unique_ptr<FrameSink>> made = MakeWebMapOutput(options, announce);
-    std::fclose(announce);
-    const std::string line(text, size);
-    std::free(text);
+    std::string url;
+    absl::StatusOr<std::unique_ptr<FrameSink>> made = MakeWebMapOutput(options, &url);
     EXPECT_TRUE(made.ok()) << made.status();
     if (made.ok()) output = *std::move(made);
-    constexpr absl::string_view kPrefix = "web map at http://127.0.0.1:";
-    EXPECT_TRUE(absl::StartsWith(line, kPrefix)) << line;
-    EXPECT_TRUE(absl::EndsWith(line, "/\n")) << line;
-    if (absl::StartsWith(line, kPrefix)) {
-      EXPECT_TRUE(absl::SimpleAtoi(line.substr(kPrefix.size(), line.size() - kPrefix.size() - 2), &port)) << line;
+    constexpr absl::string_view kPrefix = "http://127.0.0.1:";
+    EXPECT_TRUE(absl::StartsWith(url, kPrefix)) << url;
+    EXPECT_TRUE(absl::EndsWith(url, "/")) << url;
+    if (absl::StartsWith(url, kPrefix)) {
+      EXPECT_TRUE(absl::SimpleAtoi(url.substr(kPrefix.size(), url.size() - kPrefix.size() - 1), &port)) << url;
     }
   }
   ~RunningMap() {
@@ -205,7 +200,7 @@ TEST(WebMapOutputTest, AnotherSitesHostNameIsRefused) {
 TEST(WebMapOutputTest, RefusesANetworkAddressWithoutAToken) {
   WebMapOptions options;
   options.address = "0.0.0.0:0";
-  const absl::StatusOr<std::unique_ptr<FrameSink>> made = MakeWebMapOutput(options, stdout);
+  const absl::StatusOr<std::unique_ptr<FrameSink>> made = MakeWebMapOutput(options, nullptr);
   EXPECT_EQ(made.status().code(), absl::StatusCode::kPermissionDenied);
   EXPECT_THAT(std::string(made.status().message()), HasSubstr("--http_token"));
 }
