@@ -47,6 +47,7 @@ constexpr double kLegendRowPx = 18.0;
 constexpr double kLegendSamplePx = 24.0;  // length of a legend's line sample
 constexpr double kMarkerHalfPx = 4.0;     // half the size of a marker's cross
 constexpr double kPointRadiusPx = 3.0;    // a series of one point
+constexpr double kMinStepPx = 0.5;        // between the points of a line written
 // Arrowheads at the 1, 2, 5 x 10^k m step at least this far apart.
 constexpr double kArrowSpacingPx = 90.0;
 // An automatic time step gives at most this many steps over the plot's span.
@@ -457,16 +458,27 @@ void AppendLabels(std::string& out, const Layout& layout, const std::string& tit
   }
 }
 
-// One line. Consecutive points on the same 0.01 px are written once: a
-// dormant track repeats its frozen position for many rows. A line on one
+// One line, its points at least kMinStepPx apart: a dormant track repeats its
+// frozen position for many rows, and an hour at 10 Hz is 36,000 rows. A line on one
 // pixel is a dot when `dot` says so, else nothing.
 void AppendLine(std::string& out, const std::vector<Eigen::Vector2d>& points, const Frame& frame,
                 const std::string& colour, LineStyle style, const std::string& element_class, bool faded,
                 bool dot = true) {
+  // A point closer than kMinStepPx to the last one kept adds nothing a
+  // viewer shows (the line is 1.5 px wide); the last point is always kept,
+  // where the end mark sits.
   std::vector<std::pair<std::string, std::string>> pixels;
-  for (const Eigen::Vector2d& p : points) {
-    std::pair<std::string, std::string> px(Px(frame.X(p.x())), Px(frame.Y(p.y())));
-    if (pixels.empty() || px != pixels.back()) pixels.push_back(std::move(px));
+  Eigen::Vector2d kept = Eigen::Vector2d::Zero();
+  for (size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector2d px(frame.X(points[i].x()), frame.Y(points[i].y()));
+    const bool last = i + 1 == points.size();
+    if (!pixels.empty() && (px - kept).norm() < kMinStepPx && !last) continue;
+    std::pair<std::string, std::string> text(Px(px.x()), Px(px.y()));
+    if (!pixels.empty() && text == pixels.back()) continue;
+    // The last point replaces a kept one closer than the step.
+    if (last && pixels.size() > 1 && (px - kept).norm() < kMinStepPx) pixels.pop_back();
+    pixels.push_back(std::move(text));
+    kept = px;
   }
   if (pixels.empty()) return;
   const std::string cls = element_class.empty() ? "" : absl::StrFormat(" class=\"%s\"", element_class);

@@ -407,6 +407,31 @@ TEST(XyPlotSvgTest, ThousandsOfPointsStaySmall) {
   EXPECT_LT(doc.size(), 5000u * 14 + 10000);
 }
 
+TEST(XyPlotSvgTest, PointsCloserThanHalfAPixelAreLeftOutButNeverTheEnds) {
+  XyPlot plot;
+  // 10,000 rows creeping along 10 m, then a last one 1 mm further: what a
+  // slow target gives at 10 Hz for a quarter of an hour.
+  XySeries s = Series("track 1", {});
+  for (int i = 0; i < 10000; ++i) s.points.emplace_back(i * 1e-3, 0.3 * std::sin(i * 1e-3));
+  s.points.emplace_back(10.0, 0.3 * std::sin(10.0));
+  s.end_mark = true;
+  plot.series.push_back(s);
+  const std::string doc = Render(plot, {.width_px = 600, .height_px = 600});
+  const std::vector<Pixel> line = Polylines(doc).at(0);
+  const double scale = (line.back().first - line.front().first) / 10.0;  // px per m
+  EXPECT_GT(scale, 30.0);
+  EXPECT_LT(line.size(), static_cast<size_t>(10.0 * scale / 0.5) + 2);  // about one point per 0.5 px
+  EXPECT_GT(line.size(), static_cast<size_t>(10.0 * scale / 1.0));
+  for (size_t i = 1; i + 1 < line.size(); ++i) {
+    EXPECT_GE(std::hypot(line[i].first - line[i - 1].first, line[i].second - line[i - 1].second), 0.5 - 0.011) << i;
+  }
+  // The end mark sits on the line's last point, the last row's.
+  const std::vector<std::string> ends = Elements(doc, "<rect class=\"end\"");
+  ASSERT_EQ(ends.size(), 1u);
+  EXPECT_NEAR(Number(Attribute(ends[0], "x")) + 3.5, line.back().first, 0.011);
+  EXPECT_NEAR(Number(Attribute(ends[0], "y")) + 3.5, line.back().second, 0.011);
+}
+
 TEST(XyPlotSvgTest, PaletteCyclesAndIsStable) {
   std::set<std::string> distinct;
   for (int64_t i = 0; i < 18; ++i) {
