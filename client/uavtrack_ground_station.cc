@@ -28,24 +28,19 @@
 #include "lib/cli/command_line.h"
 
 ABSL_FLAG(std::vector<std::string>, ticket, {},
-          "Ticket file(s) of the session(s) to follow, comma-separated. "
-          "Required. A ticket file re-read after "
+          "Ticket file(s) of the session(s) to follow, comma-separated. Required. A ticket file re-read after "
           "the server restarts follows the session that replaced it.");
 ABSL_FLAG(std::string, csv, "",
-          "Write the tracks (all statuses) as the tools' track CSV; with "
-          "several sessions, one file each, "
-          "the session id before the extension.");
-ABSL_FLAG(std::string, jsonl, "", "Write one JSON object per track per frame to this file.");
+          "Write the tracks (all statuses) as the tools' track CSV, rows appended as frames arrive; with "
+          "several sessions, one file each, the session id before the extension.");
+ABSL_FLAG(std::string, jsonl, "", "Write one JSON object per track per frame to this file, as frames arrive.");
 ABSL_FLAG(std::string, svg, "",
-          "Draw the tracks' history (confirmed) as an SVG map here on exit and "
-          "on SIGUSR1.");
+          "Draw the confirmed tracks' history and the sensors' paths as an SVG map here: rewritten every 2 s "
+          "while frames come, on SIGUSR1 and on exit.");
 ABSL_FLAG(std::string, mcap, "",
-          "Record the frames as MCAP for Foxglove Studio: detections, tracks "
-          "(3-sigma ellipsoids, status, "
-          "velocity) and the sensor pose on /uavtrack/detections, "
-          "/uavtrack/tracks and /tf, written as they "
-          "come and closed on exit; with several sessions, one file each, the "
-          "session id before the extension.");
+          "Record the frames as MCAP for Foxglove Studio: detections, tracks (3-sigma ellipsoids, status, "
+          "velocity) and the sensor pose on /uavtrack/detections, /uavtrack/tracks and /tf, written as they "
+          "come and closed on exit; with several sessions, one file each, the session id before the extension.");
 ABSL_FLAG(std::string, table, "auto", "Live table of tracks refreshed in place: auto (on a terminal), on, off.");
 ABSL_FLAG(absl::Duration, max_backoff, absl::Seconds(10), "Longest wait between reconnection attempts.");
 ABSL_FLAG(std::string, mavlink, "",
