@@ -142,6 +142,8 @@ function shown(page, session) {
       sensors: onMap('g.sensor').length,
       confirmedShapes: onMap('g.track.confirmed').map((g) => Number(g.dataset.track)).sort((a, b) => a - b),
       trails: onMap('polyline.trail').length,
+      // A trail is a line: filled, its polygon would cover the map.
+      filledTrails: onMap('polyline.trail').filter((t) => getComputedStyle(t).fill !== 'none').length,
       stats: Object.fromEntries([...box.querySelectorAll('.stats div')].map((d) => [d.querySelector('dt').textContent, d.querySelector('dd').textContent])),
       stale: box.querySelector('.badge.stale') !== null,
       mapStale: document.querySelector('#map-status .mark.stale') !== null,
@@ -237,6 +239,7 @@ test('the map shows what the station took, live and from the snapshot', async ()
     assert.equal(page.sensors, 1, `${name}: one sensor mark`);
     assert.deepEqual(page.confirmedShapes, expected.map((r) => r.id), `${name}: one shape per confirmed track`);
     assert.ok(page.trails >= expected.length, `${name}: trails drawn`);
+    assert.equal(page.filledTrails, 0, `${name}: trails are lines, not filled shapes`);
   }
   assert.deepEqual(fromSnapshot.rows, fromEvents.rows, 'the snapshot shows what the events built');
   assert.equal(fromEvents.stats.frames, String(scans.length));
