@@ -1,8 +1,8 @@
 # uavtrack: sparse-LiDAR multi-UAV detection and tracking as a gRPC service.
 cmake_minimum_required(VERSION 3.25)
 
-# C is enabled on purpose: Debian's PCL pulls in VTK, whose CMake config needs
-# the C language (FindMPI's MPI::MPI_C) even though no C is compiled here.
+# C is enabled on purpose: Debian's PCL io pulls in VTK, whose CMake config
+# needs the C language (FindMPI's MPI::MPI_C) even though no C is compiled here.
 project(uavtrack VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 17)
@@ -101,8 +101,16 @@ foreach(lib rosbag_storage class_loader rcpputils rcutils ament_index_cpp)
 endforeach()
 target_link_libraries(uavtrack_rosbag_storage INTERFACE
   PkgConfig::ROSCPP_SERIALIZATION PkgConfig::CONSOLE_BRIDGE PkgConfig::TINYXML2)
-# Only the PCL components the detector, its I/O and its reference tests use.
-find_package(PCL 1.12 REQUIRED COMPONENTS common filters io search kdtree segmentation)
+# Only the PCL components used: the libraries (and so the server) need
+# common and filters (lib/detect/voxel_downsample.cc's VoxelGrid); the
+# reference tests and benchmarks add io (tests/io) and search, kdtree and
+# segmentation (tests/testing/pcl_reference.cc). io is what loads VTK's CMake
+# config, so a build without tests or benchmarks (the image's) skips it.
+set(uavtrack_pcl_components common filters)
+if(UAVTRACK_BUILD_TESTS OR UAVTRACK_BUILD_BENCHMARKS)
+  list(APPEND uavtrack_pcl_components io search kdtree segmentation)
+endif()
+find_package(PCL 1.12 REQUIRED COMPONENTS ${uavtrack_pcl_components})
 
 add_subdirectory(proto)
 add_subdirectory(lib)

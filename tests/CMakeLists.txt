@@ -269,6 +269,10 @@ add_test(NAME ClientsLinkNoPcl
                  $<TARGET_FILE:client_uavtrack_ground_station> $<TARGET_FILE:client_uavtrack_replay>
                  $<TARGET_FILE:client_uavtrack_livox_bridge> $<TARGET_FILE:client_uavtrack_session>
                  $<TARGET_FILE:client_uavtrack_health_check>)
+# The server loads PCL's common and filters (with their own dependencies)
+# and no VTK: what the runtime image installs (deploy/README.md, Image).
+add_test(NAME ServerLinksNoVtk
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deploy/server_links_test.sh $<TARGET_FILE:server_uavtrack_server>)
 
 uavtrack_test(deploy_test
   SOURCES deploy/deploy_test.cc deploy/yaml_subset.cc
