@@ -62,6 +62,11 @@ uavtrack_library(uavtrack_io
     io/track_file.cc
   DEPS uavtrack_core absl::status absl::statusor absl::strings absl::str_format absl::span)
 
+# --- lib/metrics: counters, gauges, histograms and their Prometheus text (the server's /metrics) ---
+uavtrack_library(uavtrack_metrics
+  SOURCES metrics/metric_values.cc metrics/text_format.cc metrics/metric_registry.cc
+  DEPS absl::status absl::statusor absl::strings absl::synchronization)
+
 uavtrack_library(uavtrack_assign
   SOURCES assign/hungarian.cc assign/linear_assignment.cc assign/jpda_marginals.cc assign/jpda_star.cc
   DEPS Eigen3::Eigen absl::status absl::statusor absl::strings absl::flat_hash_map)

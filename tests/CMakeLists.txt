@@ -169,6 +169,11 @@ uavtrack_test(wire_test
   SOURCES wire/scan_codec_test.cc
   DEPS uavtrack_wire)
 
+# --- tests/metrics: the registry and its Prometheus text, against hand-written expositions ---
+uavtrack_test(metrics_test
+  SOURCES metrics/metric_registry_test.cc
+  DEPS uavtrack_metrics)
+
 # --- tests/server: the real server on an ephemeral loopback port ---
 # The standard health and reflection messages the tests speak, as raw bytes.
 add_library(uavtrack_standard_services_proto ${CMAKE_CURRENT_SOURCE_DIR}/server/standard_services.proto)
