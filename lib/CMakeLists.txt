@@ -47,6 +47,7 @@ uavtrack_library(uavtrack_detect
     detect/floor_map.cc
     detect/static_scene_map.cc
     detect/detector.cc
+    detect/detector_state.cc
   DEPS uavtrack_core uavtrack_config uavtrack_proto uavtrack_pcl absl::flat_hash_map
        ${PCL_COMMON_LIBRARIES} ${PCL_FILTERS_LIBRARIES})
 
@@ -146,6 +147,7 @@ uavtrack_library(uavtrack_track
     track/track_lifecycle.cc
     track/track_initiator.cc
     track/tracker.cc
+    track/tracker_state.cc
   DEPS uavtrack_core uavtrack_config uavtrack_proto uavtrack_filter uavtrack_assign
        absl::status absl::statusor absl::strings absl::span absl::flat_hash_map)
 
@@ -164,7 +166,7 @@ endif()
 
 # --- lib/session: a perception session (detectors per sensor, one tracker), what the service hosts ---
 uavtrack_library(uavtrack_session
-  SOURCES session/reorder_buffer.cc session/perception_session.cc
+  SOURCES session/reorder_buffer.cc session/perception_session.cc session/session_checkpoint.cc
   DEPS uavtrack_core uavtrack_detect uavtrack_track absl::status absl::statusor absl::strings)
 
 # --- lib/wire: library types on the service's wire (protobuf) and back, for server and clients ---

@@ -4,6 +4,7 @@
 add_library(uavtrack_proto
   uavtrack/v1/detector_config.proto
   uavtrack/v1/tracker_config.proto
+  uavtrack/v1/session_state.proto
 )
 target_link_libraries(uavtrack_proto PUBLIC protobuf::libprotobuf)
 target_include_directories(uavtrack_proto PUBLIC ${CMAKE_CURRENT_BINARY_DIR})

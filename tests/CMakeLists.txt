@@ -161,7 +161,7 @@ target_compile_definitions(experiment_test PRIVATE UAVTRACK_MOCAP_DIR="${PROJECT
 
 # --- tests/session ---
 uavtrack_test(session_test
-  SOURCES session/reorder_buffer_test.cc session/perception_session_test.cc
+  SOURCES session/reorder_buffer_test.cc session/perception_session_test.cc session/session_checkpoint_test.cc
   DEPS uavtrack_session uavtrack_sim)
 
 # --- tests/wire ---

@@ -11,6 +11,9 @@
 
 #include <Eigen/Core>
 
+#include "absl/status/status.h"
+#include "uavtrack/v1/session_state.pb.h"
+
 namespace uavtrack::detect {
 
 struct CellShapeOptions {
@@ -54,6 +57,12 @@ class CellGaussian {
   // than a volume (foliage) or a line.
   bool surface() const { return surface_; }
   const Eigen::Vector3f& thin_axis() const { return thin_axis_; }
+
+  // Every member as it is, derived ones too: Update runs only when the
+  // shape is Stale, so recomputing them would not give the same cell
+  // (detector_state.cc).
+  void SaveState(v1::SceneCellState* state) const;
+  absl::Status RestoreState(const v1::SceneCellState& state);
 
  private:
   float weight_ = 0.0f;

@@ -23,6 +23,7 @@
 #include "lib/detect/range_image_history.h"
 #include "lib/detect/roi_filter.h"
 #include "lib/detect/static_scene_map.h"
+#include "uavtrack/v1/session_state.pb.h"
 
 namespace uavtrack::detect {
 
@@ -94,6 +95,15 @@ class Detector {
   const v1::DetectorConfig& config() const { return config_; }
   // The static-scene model, when the config enables it.
   const StaticSceneMap* static_map() const { return map_ ? &*map_ : nullptr; }
+
+  // What the next Process reads from the scans before it: Layers 2 and 3's
+  // candidate history, the scan times, the static-scene map and the recent
+  // range images (detector_state.cc). A detector of the same config
+  // restored from it continues bit for bit as this one would.
+  void SaveState(v1::DetectorState* state) const;
+  // InvalidArgument naming the field for a state that does not fit this
+  // detector's config; the detector is then unchanged.
+  absl::Status RestoreState(const v1::DetectorState& state);
 
  private:
   explicit Detector(v1::DetectorConfig config);

@@ -17,6 +17,7 @@
 #include <Eigen/Core>
 
 #include "absl/container/flat_hash_map.h"
+#include "uavtrack/v1/session_state.pb.h"
 
 namespace uavtrack::detect {
 
@@ -34,6 +35,10 @@ class FloorMap {
   std::optional<double> FloorUnder(const Eigen::Vector3d& p) const;
 
   int64_t bytes() const;
+
+  // The columns, by key (detector_state.cc).
+  void SaveState(v1::StaticSceneMapState* state) const;
+  void RestoreState(const v1::StaticSceneMapState& state);
 
  private:
   static uint64_t ColumnKey(int64_t x, int64_t y);

@@ -26,7 +26,9 @@
 
 #include <Eigen/Core>
 
+#include "absl/status/status.h"
 #include "absl/types/span.h"
+#include "uavtrack/v1/session_state.pb.h"
 #include "lib/core/pose.h"
 
 namespace uavtrack::detect {
@@ -65,6 +67,11 @@ class RangeImage {
 
   const Eigen::Vector3d& origin() const { return origin_; }
   int64_t returns() const { return returns_; }
+
+  // The image as it is (detector_state.cc); InvalidArgument when the state
+  // has another number of bins than kBins.
+  void SaveState(v1::RangeImageState* state) const;
+  absl::Status RestoreState(const v1::RangeImageState& state);
 
   // The bin of a direction (need not be unit; not zero). Exposed for tests.
   static int BinOf(const Eigen::Vector3f& direction);

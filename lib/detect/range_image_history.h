@@ -26,6 +26,11 @@ class RangeImageHistory {
     return images_[latest_];
   }
   const RangeImage& latest() const { return images_[latest_]; }
+  // The images kept so far (at most the capacity), and the one `i` scans
+  // before the newest (i < kept()).
+  int kept() const { return kept_; }
+  int capacity() const { return static_cast<int>(images_.size()); }
+  const RangeImage& ago(int i) const { return images_[(latest_ + images_.size() - i) % images_.size()]; }
 
   // How many of the newest `newest` kept scans but the newest `skip` said
   // `evidence` of `p_global` (RangeImage::Classify with `margin`).

@@ -13,6 +13,9 @@ namespace uavtrack::detect {
 
 class SlotWindow {
  public:
+  SlotWindow() = default;
+  // A window as bits() and slot() gave it (a checkpoint's).
+  SlotWindow(uint64_t bits, int64_t slot) : bits_(bits), slot_(slot) {}
   // One slot: a 10 Hz sensor's scan period. 64 of them make the window.
   static constexpr int64_t kSlotNs = 100'000'000;
   static constexpr int kSlots = 64;
@@ -37,6 +40,10 @@ class SlotWindow {
   // when none).
   static int Count(uint64_t bits) { return absl::popcount(bits); }
   static int OldestAge(uint64_t bits) { return bits == 0 ? -1 : kSlots - 1 - absl::countl_zero(bits); }
+
+  // The window as stored: bit i for slot() - i.
+  uint64_t bits() const { return bits_; }
+  int64_t slot() const { return slot_; }
 
  private:
   uint64_t bits_ = 0;

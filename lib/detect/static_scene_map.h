@@ -125,6 +125,14 @@ class StaticSceneMap {
   };
   CellReport ReportAt(const Eigen::Vector3d& p, int64_t t_ns) const;
 
+  // The map as it is, cells in their order (the sweep's), for a checkpoint
+  // (detector_state.cc). RestoreState replaces this map's contents with the
+  // state's; InvalidArgument naming the field for a malformed one (a key
+  // twice, a state or field out of range, more than max_cells), the map
+  // unchanged.
+  void SaveState(v1::StaticSceneMapState* state) const;
+  absl::Status RestoreState(const v1::StaticSceneMapState& state);
+
  private:
   enum class State : uint8_t { kTransient, kCompact, kStatic };
   struct Cell {

@@ -26,6 +26,7 @@
 #include "lib/session/reorder_buffer.h"
 #include "lib/track/tracker.h"
 #include "lib/config/tracker_config.h"
+#include "uavtrack/v1/session_state.pb.h"
 
 namespace uavtrack::session {
 
@@ -107,6 +108,17 @@ class PerceptionSession {
   const v1::DetectorConfig& detector_config() const { return detector_config_; }
   const v1::TrackerConfig& tracker_config() const { return tracker_config_; }
   const SessionOptions& options() const { return options_; }
+
+  // The session's whole state: its configs and options, the tracker, every
+  // sensor's detector, the re-order buffer (its held scans too), the
+  // counters (session_checkpoint.h has the format's version and the bytes).
+  // A session restored from it gives, for the same later scans, the same
+  // frames bit for bit as this one.
+  v1::SessionState Checkpoint() const;
+  // A session from a Checkpoint: InvalidArgument for another format_version
+  // or a state that does not fit its own configs (naming the field), the
+  // configs' own errors as Create's.
+  static absl::StatusOr<std::unique_ptr<PerceptionSession>> Restore(const v1::SessionState& state);
 
  private:
   PerceptionSession(v1::DetectorConfig detector, std::unique_ptr<track::Tracker> tracker,

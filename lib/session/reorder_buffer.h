@@ -19,6 +19,7 @@
 #include "absl/status/status.h"
 #include "lib/core/pose.h"
 #include "lib/core/scan.h"
+#include "uavtrack/v1/session_state.pb.h"
 
 namespace uavtrack::session {
 
@@ -56,6 +57,13 @@ class ReorderBuffer {
 
   size_t pending() const { return held_.size(); }
   int64_t held_points() const { return held_points_; }
+
+  // The latest time of every sensor, the newest and last released times and
+  // the held scans (session_checkpoint.cc). RestoreState replaces them;
+  // InvalidArgument for a malformed state (a held scan twice, points not in
+  // fours, an offset count not matching the points), the buffer unchanged.
+  void SaveState(v1::ReorderBufferState* state) const;
+  absl::Status RestoreState(const v1::ReorderBufferState& state);
 
  private:
   std::vector<TimedScan> TakeUpTo(int64_t t_ns);

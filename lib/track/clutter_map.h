@@ -24,6 +24,8 @@
 #include <Eigen/Core>
 
 #include "absl/container/flat_hash_map.h"
+#include "absl/status/status.h"
+#include "uavtrack/v1/session_state.pb.h"
 #include "uavtrack/v1/tracker_config.pb.h"
 
 namespace uavtrack::track {
@@ -44,6 +46,11 @@ class ClutterMap {
 
   int cells() const { return static_cast<int>(cells_.size()); }
   int64_t steps() const { return steps_; }
+
+  // The cells in slot order and the step count (tracker_state.cc).
+  void SaveState(v1::TrackerState* state) const;
+  // InvalidArgument for more cells than max_clutter_cells or a key twice.
+  absl::Status RestoreState(const v1::TrackerState& state);
 
  private:
   struct Cell {

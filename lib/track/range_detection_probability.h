@@ -15,6 +15,8 @@
 
 #include <vector>
 
+#include "absl/status/status.h"
+#include "uavtrack/v1/session_state.pb.h"
 #include "uavtrack/v1/tracker_config.pb.h"
 
 namespace uavtrack::track {
@@ -36,6 +38,11 @@ class RangeDetectionProbability {
   void Observe(double range_m, double visible, double detected);
 
   int bins() const { return static_cast<int>(opportunities_.size()); }
+
+  // The learned counts per bin (tracker_state.cc); InvalidArgument when
+  // the state has another number of bins than the config gives.
+  void SaveState(v1::TrackerState* state) const;
+  absl::Status RestoreState(const v1::TrackerState& state);
 
  private:
   int Bin(double range_m) const;

@@ -42,6 +42,7 @@
 #include "lib/track/track_initiator.h"
 #include "lib/track/track_lifecycle.h"
 #include "lib/config/tracker_config.h"
+#include "uavtrack/v1/session_state.pb.h"
 
 namespace uavtrack::track {
 
@@ -85,6 +86,16 @@ class Tracker {
   // What JIPDA has learned (unused, at their priors, for the others).
   const RangeDetectionProbability& detection_probability() const { return detection_probability_; }
   const ClutterMap& clutter_map() const { return clutter_map_; }
+
+  // Everything a Step reads that earlier Steps left (tracks, the next id,
+  // the time base, the counters, what JIPDA learned), for a checkpoint
+  // (tracker_state.cc). A tracker of the same config restored from it
+  // continues bit for bit as this one would.
+  void SaveState(v1::TrackerState* state) const;
+  // Replaces this tracker's state with `state`; InvalidArgument naming the
+  // field when it does not fit this tracker's config (a field of the wrong
+  // size, an unknown status, tracks out of id order), the tracker unchanged.
+  absl::Status RestoreState(const v1::TrackerState& state);
 
  private:
   // One step's work, built on copies so that an error leaves the tracker
