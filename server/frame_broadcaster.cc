@@ -53,10 +53,13 @@ void Subscription::Close(absl::Status why) {
   why_closed_ = std::move(why);
 }
 
-void FrameBroadcaster::Publish(const v1::TrackFrame& frame) {
+int64_t FrameBroadcaster::Publish(const v1::TrackFrame& frame) {
   absl::MutexLock lock(&mutex_);
   latest_ = frame;
-  for (const std::shared_ptr<Subscription>& s : subscribers_) dropped_total_ += s->Push(frame);
+  int64_t dropped = 0;
+  for (const std::shared_ptr<Subscription>& s : subscribers_) dropped += s->Push(frame);
+  dropped_total_ += dropped;
+  return dropped;
 }
 
 absl::StatusOr<std::shared_ptr<Subscription>> FrameBroadcaster::Subscribe() {

@@ -58,7 +58,8 @@ class FrameBroadcaster {
       : capacity_(capacity < 1 ? 1 : capacity), max_subscribers_(max_subscribers) {}
 
   // To every subscriber; kept as the latest frame for those joining later.
-  void Publish(const v1::TrackFrame& frame) ABSL_LOCKS_EXCLUDED(mutex_);
+  // The frames this lost: one per subscriber whose queue was full.
+  int64_t Publish(const v1::TrackFrame& frame) ABSL_LOCKS_EXCLUDED(mutex_);
 
   // A new subscriber, its queue starting with the latest frame if any.
   // ResourceExhausted past max_subscribers; after CloseAll, its status.

@@ -37,6 +37,9 @@ ABSL_FLAG(absl::Duration, idle_timeout, kDefaults.idle_timeout,
           "A session without scans, calls or open streams this long is closed (e.g. 30s, 10m; inf: never).");
 ABSL_FLAG(absl::Duration, shutdown_grace, kDefaults.shutdown_grace,
           "On SIGINT/SIGTERM, how long open producer streams may run before they are cancelled.");
+ABSL_FLAG(std::string, metrics_address, "",
+          "host:port to serve Prometheus metrics on (GET /metrics, plain HTTP); port 0 picks a free one (printed). "
+          "Empty: none. Keep it on loopback or a trusted network.");
 ABSL_FLAG(std::string, tls_cert, "", "PEM certificate chain of the server; with --tls_key turns TLS on.");
 ABSL_FLAG(std::string, tls_key, "", "PEM private key of the server.");
 ABSL_FLAG(std::string, tls_client_ca, "",
@@ -46,10 +49,11 @@ namespace {
 
 constexpr char kUsage[] =
     "uavtrack_server [--address 127.0.0.1:50051] [--advertise_address HOST:PORT] [--max_sessions 64]\n"
-    "                [--idle_timeout 10m]\n"
+    "                [--idle_timeout 10m] [--metrics_address 127.0.0.1:9464]\n"
     "                [--tls_cert server.pem --tls_key server.key [--tls_client_ca ca.pem]] [--flagfile FILE]\n\n"
     "Serves the uavtrack perception service (proto/uavtrack/v1/perception_service.proto), the standard\n"
-    "grpc.health.v1.Health service and server reflection. Prints \"listening on port N\" once it serves,\n"
+    "grpc.health.v1.Health service and server reflection. Prints \"listening on port N\" once it serves\n"
+    "(then, with --metrics_address, \"metrics at http://HOST:PORT/metrics\"),\n"
     "logs one line per session event on stderr, and on SIGINT/SIGTERM shuts down gracefully and exits 0.\n"
     "Flags can be kept in a file, one --flag=value per line, read with --flagfile.";
 
@@ -73,6 +77,7 @@ int main(int argc, char** argv) {
   options.tls.certificate_chain = absl::GetFlag(FLAGS_tls_cert);
   options.tls.private_key = absl::GetFlag(FLAGS_tls_key);
   options.tls.client_ca = absl::GetFlag(FLAGS_tls_client_ca);
+  options.metrics_address = absl::GetFlag(FLAGS_metrics_address);
 
   // The signals are taken by sigwait below, never by a handler: every
   // thread the server starts inherits this mask.
@@ -86,6 +91,7 @@ int main(int argc, char** argv) {
       uavtrack::server::PerceptionServer::Start(options);
   if (!server.ok()) return uavtrack::cli::ReportError(server.status());
   std::printf("listening on port %d%s\n", (*server)->port(), options.tls.enabled() ? " (TLS)" : "");
+  if (!(*server)->metrics_url().empty()) std::printf("metrics at %s\n", (*server)->metrics_url().c_str());
   std::fflush(stdout);
 
   int signal = 0;

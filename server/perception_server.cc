@@ -48,15 +48,34 @@ absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> CredentialsFor(const Tl
 
 }  // namespace
 
-PerceptionServer::PerceptionServer(const ServerOptions& options)
-    : options_(options), service_(std::make_unique<PerceptionServiceImpl>(options)) {}
+PerceptionServer::PerceptionServer(const ServerOptions& options, std::unique_ptr<ServiceMetrics> metrics)
+    : options_(options),
+      metrics_(std::move(metrics)),
+      service_(std::make_unique<PerceptionServiceImpl>(options, metrics_.get())) {}
+
+absl::Status PerceptionServer::ServeMetrics() {
+  if (absl::Status watched = metrics_->WatchSessions(service_->registry()); !watched.ok()) return watched;
+  if (options_.metrics_address.empty()) return absl::OkStatus();
+  absl::StatusOr<std::unique_ptr<MetricsEndpoint>> endpoint =
+      MetricsEndpoint::Start(options_.metrics_address, [metrics = metrics_.get()] { return metrics->Render(); });
+  if (!endpoint.ok()) return endpoint.status();
+  metrics_endpoint_ = *std::move(endpoint);
+  metrics_port_ = metrics_endpoint_->port();
+  metrics_url_ = metrics_endpoint_->url();
+  return absl::OkStatus();
+}
 
 absl::StatusOr<std::unique_ptr<PerceptionServer>> PerceptionServer::Start(const ServerOptions& options) {
   if (absl::Status valid = ValidateServerOptions(options); !valid.ok()) return valid;
   absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> credentials = CredentialsFor(options.tls);
   if (!credentials.ok()) return credentials.status();
 
-  std::unique_ptr<PerceptionServer> server(new PerceptionServer(options));
+  absl::StatusOr<std::unique_ptr<ServiceMetrics>> metrics = ServiceMetrics::Create();
+  if (!metrics.ok()) return metrics.status();
+  std::unique_ptr<PerceptionServer> server(new PerceptionServer(options, *std::move(metrics)));
+  // Before the gRPC port: a bad --metrics_address is refused before
+  // anything listens there.
+  if (absl::Status serving = server->ServeMetrics(); !serving.ok()) return serving;
   // Both are process-wide switches that the builder reads.
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
@@ -91,6 +110,7 @@ absl::StatusOr<std::unique_ptr<PerceptionServer>> PerceptionServer::Start(const 
                                    : options.advertise_address;
   server->service_->registry().SetOwner(server->advertise_address_);
   server->Log(absl::StrCat("listening on port ", server->port_, ", advertised as ", server->advertise_address_));
+  if (!server->metrics_url_.empty()) server->Log(absl::StrCat("metrics at ", server->metrics_url_));
   // "" is the whole server; the service's own name too, for clients that
   // ask for it.
   server->server_->GetHealthCheckService()->SetServingStatus(true);
@@ -136,6 +156,8 @@ void PerceptionServer::Shutdown() {
   service_->BeginShutdown();
   server_->Shutdown(std::chrono::system_clock::now() + absl::ToChronoNanoseconds(options_.shutdown_grace));
   server_->Wait();
+  // A scrape during the grace still sees the counts; none after.
+  metrics_endpoint_.reset();
   Log("shut down");
   absl::MutexLock lock(&mutex_);
   state_ = State::kStopped;  // a second caller's Await returns once mutex_ is released

@@ -15,8 +15,10 @@
 #include "absl/base/thread_annotations.h"
 #include "absl/status/statusor.h"
 #include "absl/synchronization/mutex.h"
+#include "server/metrics_endpoint.h"
 #include "server/perception_service_impl.h"
 #include "server/server_options.h"
+#include "server/service_metrics.h"
 
 namespace uavtrack::server {
 
@@ -24,7 +26,7 @@ class PerceptionServer {
  public:
   // Listening when it returns. InvalidArgument for bad options (naming
   // them), NotFound for a TLS file that cannot be read, Unavailable when the
-  // address cannot be bound.
+  // address or the metrics address cannot be bound.
   static absl::StatusOr<std::unique_ptr<PerceptionServer>> Start(const ServerOptions& options);
 
   PerceptionServer(const PerceptionServer&) = delete;
@@ -37,6 +39,13 @@ class PerceptionServer {
   // options.advertise_address, or the listening address with the bound
   // port.
   const std::string& advertise_address() const { return advertise_address_; }
+  // The port GET /metrics is served on (options.metrics_address; the one
+  // picked for port 0), 0 without one, and its URL ("" without one).
+  int metrics_port() const { return metrics_port_; }
+  const std::string& metrics_url() const { return metrics_url_; }
+  // The server's Prometheus metrics; others may register theirs in its
+  // registry() (docs/service.md#metrics).
+  ServiceMetrics& metrics() { return *metrics_; }
 
   // Graceful shutdown: health turns NOT_SERVING; new sessions and calls are
   // refused; subscriber streams end with UNAVAILABLE; a scan being
@@ -52,12 +61,20 @@ class PerceptionServer {
   PerceptionServiceImpl& service() { return *service_; }
 
  private:
-  PerceptionServer(const ServerOptions& options);
+  PerceptionServer(const ServerOptions& options, std::unique_ptr<ServiceMetrics> metrics);
+  // Registers the gauges read from the sessions and, with
+  // options.metrics_address, starts serving GET /metrics.
+  absl::Status ServeMetrics();
   // Closes idle sessions until Shutdown.
   void ExpireIdleSessions() ABSL_LOCKS_EXCLUDED(mutex_);
 
   const ServerOptions options_;
+  const std::unique_ptr<ServiceMetrics> metrics_;  // before the service, which counts into it
   std::unique_ptr<PerceptionServiceImpl> service_;
+  // After the service and metrics it reads: destroyed before them.
+  std::unique_ptr<MetricsEndpoint> metrics_endpoint_;
+  int metrics_port_ = 0;
+  std::string metrics_url_;
   std::unique_ptr<grpc::Server> server_;
   int port_ = 0;
   std::string advertise_address_;

@@ -89,10 +89,11 @@ grpc::Status ToGrpc(const absl::Status& status) {
   return grpc::Status(static_cast<grpc::StatusCode>(status.code()), std::string(status.message()));
 }
 
-PerceptionServiceImpl::PerceptionServiceImpl(const ServerOptions& options)
-    : registry_(RegistryLimits{options.max_sessions, options.max_subscribers_per_session, options.max_points_per_scan,
+PerceptionServiceImpl::PerceptionServiceImpl(const ServerOptions& options, ServiceMetrics* metrics)
+    : metrics_(metrics),
+      registry_(RegistryLimits{options.max_sessions, options.max_subscribers_per_session, options.max_points_per_scan,
                                options.max_sensors_per_session},
-                options.log) {}
+                options.log, metrics == nullptr ? nullptr : &metrics->session_counters()) {}
 
 void PerceptionServiceImpl::BeginShutdown() {
   shutting_down_ = true;
@@ -131,6 +132,7 @@ absl::StatusOr<std::shared_ptr<HostedSession>> PerceptionServiceImpl::FindNamed(
 absl::StatusOr<std::vector<v1::TrackFrame>> PerceptionServiceImpl::Submit(HostedSession& hosted,
                                                                            const v1::ScanMessage& scan) {
   absl::StatusOr<std::vector<v1::TrackFrame>> out = hosted.Submit(wire::DecodeScan(scan), shutting_down_);
+  if (metrics_ != nullptr) metrics_->CountScan(out.status());
   // Logged outside the session's mutex: a slow log must not stall it.
   if (!out.ok() && SessionEndedReason(out.status()).empty()) {
     registry_.Log(hosted, absl::StrCat("scan refused: ", out.status().ToString()));

@@ -12,6 +12,7 @@
 
 #include "lib/wire/scan_codec.h"
 #include "server/server_options.h"
+#include "server/service_metrics.h"
 #include "server/session_registry.h"
 #include "uavtrack/v1/perception_service.grpc.pb.h"
 
@@ -19,7 +20,9 @@ namespace uavtrack::server {
 
 class PerceptionServiceImpl final : public v1::PerceptionService::Service {
  public:
-  explicit PerceptionServiceImpl(const ServerOptions& options);
+  // Scans and sessions are counted into `metrics` (null: not counted),
+  // which outlives the service.
+  explicit PerceptionServiceImpl(const ServerOptions& options, ServiceMetrics* metrics = nullptr);
 
   // Refuses new sessions, ends subscriber streams with UNAVAILABLE and
   // producer streams at their next message, refusing it (a scan being
@@ -68,6 +71,7 @@ class PerceptionServiceImpl final : public v1::PerceptionService::Service {
   absl::StatusOr<std::shared_ptr<HostedSession>> OpenProducer(grpc::ServerContext& context,
                                                               const v1::ProcessRequest& first);
 
+  ServiceMetrics* const metrics_;
   SessionRegistry registry_;
   std::atomic<bool> shutting_down_{false};
 };

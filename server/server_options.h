@@ -61,6 +61,10 @@ struct ServerOptions {
   // their connections.
   absl::Duration shutdown_grace = absl::Seconds(5);
   TlsFiles tls;
+  // host:port of the Prometheus endpoint, GET /metrics over plain HTTP
+  // (server/metrics_endpoint.h); port 0 picks a free one. Empty: none (the
+  // metrics are still counted, PerceptionServer::metrics()).
+  std::string metrics_address;
   EventLog log = StderrEventLog();
 };
 

@@ -60,12 +60,14 @@ double LatencyWindow::Quantile(double q) const {
 }
 
 HostedSession::HostedSession(std::string id, std::string token, v1::SessionConfig config,
-                             std::unique_ptr<session::PerceptionSession> session, size_t max_subscribers)
+                             std::unique_ptr<session::PerceptionSession> session, size_t max_subscribers,
+                             const SessionCounters* counters)
     : id_(std::move(id)),
       token_(std::move(token)),
       config_(std::move(config)),
       session_(std::move(session)),
-      broadcaster_(kSubscriberQueueFrames, max_subscribers) {
+      broadcaster_(kSubscriberQueueFrames, max_subscribers),
+      counters_(counters) {
   Touch();
 }
 
@@ -93,10 +95,14 @@ absl::StatusOr<std::vector<v1::TrackFrame>> HostedSession::Submit(absl::StatusOr
     ++scans_refused_by_server_;
     return decoded.status();
   }
+  const session::SessionStats before = session_->stats();
   const auto start = std::chrono::steady_clock::now();
   absl::StatusOr<std::vector<PerceptionFrame>> frames = session_->Submit(std::move(decoded->scan), decoded->pose);
+  const auto elapsed = std::chrono::steady_clock::now() - start;
+  CountLocked(before);  // a late scan is counted too
   if (!frames.ok()) return frames.status();
-  processing_us_.Add(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count());
+  processing_us_.Add(std::chrono::duration<double, std::micro>(elapsed).count());
+  if (counters_ != nullptr) counters_->processing_seconds->Observe(std::chrono::duration<double>(elapsed).count());
   std::vector<v1::TrackFrame> out = PublishLocked(*frames);
   // A shutdown that began while this scan was processed has flushed the
   // session already, or will; this scan may have been held after it.
@@ -111,16 +117,27 @@ std::vector<v1::TrackFrame> HostedSession::PublishLocked(const std::vector<Perce
   std::vector<v1::TrackFrame> out;
   for (const PerceptionFrame& frame : frames) {
     out.push_back(wire::EncodeFrame(frame));
-    broadcaster_.Publish(out.back());
+    const int64_t dropped = broadcaster_.Publish(out.back());
+    if (counters_ != nullptr) counters_->frames_dropped_for_subscribers->Increment(static_cast<uint64_t>(dropped));
     live_tracks_ = static_cast<int>(frame.tracks.size());
   }
   return out;
 }
 
 std::vector<v1::TrackFrame> HostedSession::FlushLocked() {
+  const session::SessionStats before = session_->stats();
   // Only a failed session refuses to flush, and it has nothing to give.
   absl::StatusOr<std::vector<PerceptionFrame>> held = session_->Flush();
+  CountLocked(before);  // the detections of the held scans
   return held.ok() ? PublishLocked(*held) : std::vector<v1::TrackFrame>();
+}
+
+void HostedSession::CountLocked(const session::SessionStats& before) {
+  if (counters_ == nullptr) return;
+  const session::SessionStats& now = session_->stats();
+  counters_->points->Increment(static_cast<uint64_t>(now.points - before.points));
+  counters_->detections->Increment(static_cast<uint64_t>(now.detections - before.detections));
+  counters_->late_scans->Increment(static_cast<uint64_t>(now.late_scans - before.late_scans));
 }
 
 std::vector<v1::TrackFrame> HostedSession::Flush() {
@@ -175,8 +192,8 @@ std::string SessionEndedReason(const absl::Status& status) {
   return reason.has_value() ? std::string(*reason) : std::string();
 }
 
-SessionRegistry::SessionRegistry(const RegistryLimits& limits, EventLog log)
-    : limits_(limits), log_(log ? std::move(log) : [](absl::string_view) {}) {}
+SessionRegistry::SessionRegistry(const RegistryLimits& limits, EventLog log, const SessionCounters* counters)
+    : limits_(limits), log_(log ? std::move(log) : [](absl::string_view) {}), counters_(counters) {}
 
 void SessionRegistry::Log(const HostedSession& hosted, absl::string_view what) {
   Log(absl::StrCat("session ", hosted.id(), ": ", what));
@@ -213,7 +230,7 @@ absl::StatusOr<std::shared_ptr<HostedSession>> SessionRegistry::Create(const v1:
     }
     const std::string id = MakeSessionId(absl::StrCat("s", ++created_, "-", RandomHex().substr(0, 8)), owner_);
     hosted = std::make_shared<HostedSession>(id, RandomHex(), std::move(resolved), std::move(made),
-                                             static_cast<size_t>(limits_.max_subscribers_per_session));
+                                             static_cast<size_t>(limits_.max_subscribers_per_session), counters_);
     sessions_[id] = hosted;
   }
   Log(*hosted, absl::StrCat("created (", config.expected_sensors_size(), " expected sensors, reorder window ",

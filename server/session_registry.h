@@ -18,6 +18,7 @@
 #include "lib/wire/scan_codec.h"
 #include "server/frame_broadcaster.h"
 #include "server/server_options.h"
+#include "server/service_metrics.h"
 #include "uavtrack/v1/perception_service.pb.h"
 
 namespace uavtrack::server {
@@ -45,8 +46,11 @@ class HostedSession {
   // it loses the oldest.
   static constexpr size_t kSubscriberQueueFrames = 64;
 
+  // `counters` (null: none) are the process-wide metrics the session adds
+  // its scans, points, detections and drops to; they outlive the session.
   HostedSession(std::string id, std::string token, v1::SessionConfig config,
-                std::unique_ptr<session::PerceptionSession> session, size_t max_subscribers);
+                std::unique_ptr<session::PerceptionSession> session, size_t max_subscribers,
+                const SessionCounters* counters = nullptr);
 
   const std::string& id() const { return id_; }
   const std::string& token() const { return token_; }
@@ -88,6 +92,8 @@ class HostedSession {
   std::vector<v1::TrackFrame> PublishLocked(const std::vector<PerceptionFrame>& frames)
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex_);
   std::vector<v1::TrackFrame> FlushLocked() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex_);
+  // Adds what the session counted since `before` to counters_.
+  void CountLocked(const session::SessionStats& before) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex_);
 
   const std::string id_;
   const std::string token_;
@@ -104,6 +110,7 @@ class HostedSession {
   FrameBroadcaster broadcaster_;
   std::atomic<int64_t> last_used_ns_{0};  // steady clock
   std::atomic<int> open_streams_{0};
+  const SessionCounters* const counters_;
 };
 
 // The status that ends a session's streams: CANCELLED, with `reason`
@@ -122,7 +129,8 @@ struct RegistryLimits {
 
 class SessionRegistry {
  public:
-  SessionRegistry(const RegistryLimits& limits, EventLog log);
+  // Sessions count into `counters` (null: none), which outlive them.
+  SessionRegistry(const RegistryLimits& limits, EventLog log, const SessionCounters* counters = nullptr);
 
   // The config's errors (InvalidArgument naming the field);
   // ResourceExhausted past max_sessions; Unavailable once shutting down.
@@ -170,6 +178,7 @@ class SessionRegistry {
 
   const RegistryLimits limits_;
   const EventLog log_;
+  const SessionCounters* const counters_;
   absl::Mutex log_mutex_;  // one log line at a time
   mutable absl::Mutex mutex_;
   SessionMap sessions_ ABSL_GUARDED_BY(mutex_);

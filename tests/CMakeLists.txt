@@ -186,8 +186,11 @@ protobuf_generate(
   PROTOC_OUT_DIR ${PROJECT_BINARY_DIR}/tests)
 uavtrack_test(server_test
   SOURCES server/perception_service_test.cc server/perception_server_test.cc server/scale_out_test.cc
+          server/metrics_endpoint_test.cc
   DEPS uavtrack_service uavtrack_client uavtrack_sim uavtrack_testing_server uavtrack_standard_services_proto
-       absl::synchronization absl::time)
+       absl::synchronization absl::time PkgConfig::CPP_HTTPLIB)
+# httplib.h's <resolv.h> and Eigen do not share a translation unit (server/CMakeLists.txt).
+set_source_files_properties(server/metrics_endpoint_test.cc PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 add_dependencies(server_test server_uavtrack_server)
 target_compile_definitions(server_test PRIVATE UAVTRACK_SERVER_BIN="$<TARGET_FILE:server_uavtrack_server>")
 
@@ -251,6 +254,12 @@ add_test(NAME PythonPrintTracksExample
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/client/python/print_tracks_test.py)
 set_tests_properties(PythonClient PythonPrintTracksExample
                      PROPERTIES TIMEOUT 120 ENVIRONMENT "${python_client_test_environment}")
+# uavtrack_server --metrics_address: sessions driven from Python (the client,
+# raw stubs and uavtrack_replay), /metrics scraped over loopback and parsed
+# strictly, by a parser of the format's specification and by Debian's
+# python3-prometheus-client.
+add_test(NAME MetricsScrape COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/server/metrics_scrape_test.py)
+set_tests_properties(MetricsScrape PROPERTIES TIMEOUT 120 ENVIRONMENT "${python_client_test_environment}")
 
 # The ground station's --mavlink: in process against a loopback socket, and
 # the real programs with node-mavlink (a pinned npm oracle,
