@@ -1,17 +1,25 @@
-# The server, a log replay feeding it and a ground station reading the
-# tracks, each in its own container of the same image (deploy/Dockerfile):
-#   docker compose -f deploy/docker-compose.yml up --build
-# The replay creates the session and writes its ticket (id and token) to the
-# shared volume; the ground station subscribes with that ticket. Put the
-# recorded log in ./data/log (a uavtrack log directory, or PCD files with a
-# TUM pose file). The tracks end up in the shared volume's tracks.csv.
-name: uavtrack
+# The server, and (profile "demo") a run of a recorded log through it:
+#   docker-compose -f deploy/docker-compose.yml build       # both images (deploy/Dockerfile)
+#   docker-compose -f deploy/docker-compose.yml up          # the server alone, on port 50051
+#   docker-compose -f deploy/docker-compose.yml --profile demo up --exit-code-from demo
+# The demo (deploy/demo.sh in the clients image) creates a session, starts a
+# ground station on it, replays ./data/log (a uavtrack log directory, a
+# Mid-360 or ROS recording; uavtrack_simulate --out deploy/data/log makes
+# one) at the recorded pace, closes the session, waits for the ground
+# station to write its files to the "shared" volume (tracks.csv, map.svg,
+# replay_tracks.csv), prints what each program reports, and exits: `up`
+# then stops the server and returns the demo's exit code (0).
+# Written for the Compose Specification, which Debian's docker-compose 1.29
+# reads when the file has no version key and docker compose v2 always
+# reads: no top-level name (1.29 refuses it), profiles, depends_on
+# conditions. tests/deploy/compose_config_test.sh validates it with 1.29.
 
 services:
   server:
     build:
       context: ..
       dockerfile: deploy/Dockerfile
+      target: server
     image: uavtrack:latest
     environment:
       UAVTRACK_ADDRESS: "0.0.0.0:50051"
@@ -22,14 +30,15 @@ services:
       UAVTRACK_SHUTDOWN_GRACE: "5s"
     ports:
       - "50051:50051"
+    read_only: true
+    cap_drop:
+      - ALL
     # The image's HEALTHCHECK, restated so that the timing is visible here:
-    # grpc.health.v1 Check, SERVING or unhealthy.
+    # grpc.health.v1 Check at UAVTRACK_ADDRESS's port, SERVING or unhealthy.
     healthcheck:
       test:
         - CMD
-        - /opt/uavtrack/bin/uavtrack_health_check
-        - --address
-        - 127.0.0.1:50051
+        - /opt/uavtrack/deploy/health_check.sh
         - --timeout
         - 2s
       interval: 10s
@@ -39,68 +48,28 @@ services:
     # Longer than the server's drain (twice UAVTRACK_SHUTDOWN_GRACE).
     stop_grace_period: 15s
 
-  # One-shot: creates the session and writes its ticket for the others.
-  session:
-    image: uavtrack:latest
+  # One run of ./data/log through the server; ends by itself.
+  demo:
+    profiles:
+      - demo
+    build:
+      context: ..
+      dockerfile: deploy/Dockerfile
+      target: clients
+    image: uavtrack-clients:latest
     depends_on:
       server:
         condition: service_healthy
     entrypoint:
-      - /opt/uavtrack/bin/uavtrack_session
+      - /opt/uavtrack/deploy/demo.sh
     command:
-      - --server
       - server:50051
-      - --create
-      - /shared/ticket
-      - --preset
-      - B_s
-    volumes:
-      - shared:/shared
-
-  # Follows the session until it is closed; its files land in the volume.
-  ground_station:
-    image: uavtrack:latest
-    depends_on:
-      session:
-        condition: service_completed_successfully
-    entrypoint:
-      - /opt/uavtrack/bin/uavtrack_ground_station
-    command:
-      - --server
-      - server:50051
-      - --ticket
-      - /shared/ticket
-      - --table
-      - "off"
-      - --csv
-      - /shared/tracks.csv
-      - --svg
-      - /shared/map.svg
-    volumes:
-      - shared:/shared
-
-  # Replays ./data/log (uavtrack_simulate --out deploy/data/log) at the
-  # recorded pace. Compose cannot wait for the ground station's
-  # "subscribed" line (scripts/run does), so a ground station that
-  # subscribes a moment late starts with the latest frame.
-  replay:
-    image: uavtrack:latest
-    depends_on:
-      ground_station:
-        condition: service_started
-    entrypoint:
-      - /opt/uavtrack/bin/uavtrack_replay
-    command:
-      - --server
-      - server:50051
-      - --ticket
-      - /shared/ticket
-      - --log
       - /data/log
-      - --speed
-      - "1"
-      - --tracks_out
-      - /shared/replay_tracks.csv
+      - /shared
+      - B_s
+    # The clients image's /shared belongs to uid 10001, and a named volume
+    # mounted there for the first time takes that owner: the demo (uid
+    # 10001) can write. A bind mount instead must be writable by 10001.
     volumes:
       - ./data:/data:ro
       - shared:/shared

@@ -19,6 +19,8 @@
 #                              (docker: 10 s, Kubernetes: terminationGracePeriodSeconds)
 #   UAVTRACK_TLS_CERT, UAVTRACK_TLS_KEY   --tls_cert, --tls_key (PEM files, e.g. a mounted secret)
 #   UAVTRACK_TLS_CLIENT_CA     --tls_client_ca (mutual TLS)
+#   UAVTRACK_STATE_DIR         --state_dir: a writable directory (a mounted volume) where the
+#                              sessions are kept, so that a restarted server serves them again
 #   UAVTRACK_ADVERTISE_ADDRESS left in the environment, where the server reads it: the
 #                              host:port clients are sent to for this replica's sessions
 #
@@ -44,7 +46,8 @@ for pair in \
     shutdown_grace:UAVTRACK_SHUTDOWN_GRACE \
     tls_cert:UAVTRACK_TLS_CERT \
     tls_key:UAVTRACK_TLS_KEY \
-    tls_client_ca:UAVTRACK_TLS_CLIENT_CA; do
+    tls_client_ca:UAVTRACK_TLS_CLIENT_CA \
+    state_dir:UAVTRACK_STATE_DIR; do
   eval "value=\${${pair#*:}:-}"
   [ -z "$value" ] || set -- "--${pair%%:*}=$value" "$@"
 done

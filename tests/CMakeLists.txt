@@ -287,6 +287,14 @@ add_test(NAME ClientsLinkNoPcl
 # and no VTK: what the runtime image installs (deploy/README.md, Image).
 add_test(NAME ServerLinksNoVtk
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deploy/server_links_test.sh $<TARGET_FILE:server_uavtrack_server>)
+# deploy/k8s against the Kubernetes API schemas (pinned npm kubernetes-models,
+# no cluster), and the compose file as Debian's docker-compose 1.29 reads it.
+add_test(NAME KubernetesManifestsValidate
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deploy/k8s_validate_test.sh ${PROJECT_SOURCE_DIR}/deploy/k8s)
+add_test(NAME ComposeConfig
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/deploy/compose_config_test.py
+                 ${PROJECT_SOURCE_DIR}/deploy/docker-compose.yml)
+set_tests_properties(KubernetesManifestsValidate ComposeConfig PROPERTIES TIMEOUT 300)
 
 uavtrack_test(deploy_test
   SOURCES deploy/deploy_test.cc deploy/yaml_subset.cc

@@ -30,6 +30,8 @@ spec:
         runAsNonRoot: true
         runAsUser: 10001
         runAsGroup: 10001
+        # Volumes (the state directory) are made writable by this group.
+        fsGroup: 10001
         seccompProfile:
           type: RuntimeDefault
       containers:
@@ -54,6 +56,11 @@ spec:
               value: "10m"
             - name: UAVTRACK_SHUTDOWN_GRACE
               value: "5s"
+            # --state_dir: the sessions' checkpoints, on the volume mounted
+            # there below (the root filesystem is read-only), so that a
+            # restarted or replaced server serves the same sessions.
+            - name: UAVTRACK_STATE_DIR
+              value: "/var/lib/uavtrack"
           # Kubernetes' own gRPC probe (1.24+) calls grpc.health.v1.Health/Check;
           # the server answers SERVING for "" and for uavtrack.v1.PerceptionService,
           # and turns NOT_SERVING for both as soon as
@@ -98,7 +105,14 @@ spec:
             - name: configs
               mountPath: /etc/uavtrack
               readOnly: true
+            - name: state
+              mountPath: /var/lib/uavtrack
       volumes:
         - name: configs
           configMap:
             name: uavtrack-configs
+        # One replica, replaced (Recreate) rather than overlapped: the new
+        # pod mounts the claim the old one released (state-claim.yaml).
+        - name: state
+          persistentVolumeClaim:
+            claimName: uavtrack-server-state

@@ -33,6 +33,8 @@ spec:
         runAsNonRoot: true
         runAsUser: 10001
         runAsGroup: 10001
+        # Volumes (the state directory) are made writable by this group.
+        fsGroup: 10001
         seccompProfile:
           type: RuntimeDefault
       containers:
@@ -67,6 +69,11 @@ spec:
               value: "10m"
             - name: UAVTRACK_SHUTDOWN_GRACE
               value: "5s"
+            # --state_dir: the sessions' checkpoints, on the volume mounted
+            # there below (the root filesystem is read-only), so that a
+            # restarted or replaced server serves the same sessions.
+            - name: UAVTRACK_STATE_DIR
+              value: "/var/lib/uavtrack"
           # grpc.health.v1 probes, as in deployment.yaml.
           readinessProbe:
             grpc:
@@ -95,3 +102,17 @@ spec:
             capabilities:
               drop:
                 - ALL
+          # Each replica's own sessions, on its own claim: a replica
+          # restarted under the same name serves them again.
+          volumeMounts:
+            - name: state
+              mountPath: /var/lib/uavtrack
+  volumeClaimTemplates:
+    - metadata:
+        name: state
+      spec:
+        accessModes:
+          - ReadWriteOnce
+        resources:
+          requests:
+            storage: 1Gi

@@ -54,6 +54,9 @@ const std::string kDeployDir = UAVTRACK_DEPLOY_DIR;
 constexpr char kInstalledServer[] = "/opt/uavtrack/bin/uavtrack_server";
 constexpr char kInstalledHealthCheck[] = "/opt/uavtrack/bin/uavtrack_health_check";
 constexpr char kInstalledEntrypoint[] = "/opt/uavtrack/deploy/entrypoint.sh";
+constexpr char kInstalledHealthScript[] = "/opt/uavtrack/deploy/health_check.sh";
+// The clients image's copy of deploy/demo.sh (built under /opt/uavtrack-clients).
+constexpr char kInstalledDemo[] = "/opt/uavtrack/deploy/demo.sh";
 
 std::string ReadFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -79,6 +82,22 @@ struct HealthResult {
 
 HealthResult RunHealthCheck(std::vector<std::string> argv) {
   argv.insert(argv.begin(), UAVTRACK_HEALTH_CHECK_BIN);
+  ChildProcess check(argv);
+  HealthResult result;
+  if (!check.running()) return result;
+  result.out = check.ReadLine().value_or("");
+  result.exit_code = check.Wait();
+  result.err = check.Stderr();
+  return result;
+}
+
+// deploy/health_check.sh (the image's HEALTHCHECK) with only the given
+// environment, the build tree's uavtrack_health_check and a PATH.
+HealthResult RunHealthScript(const std::vector<std::string>& environment) {
+  std::vector<std::string> argv = {"/usr/bin/env", "-i", "PATH=/usr/bin:/bin",
+                                   absl::StrCat("UAVTRACK_HEALTH_CHECK_BIN=", UAVTRACK_HEALTH_CHECK_BIN)};
+  argv.insert(argv.end(), environment.begin(), environment.end());
+  argv.push_back(kDeployDir + "/health_check.sh");
   ChildProcess check(argv);
   HealthResult result;
   if (!check.running()) return result;
@@ -423,17 +442,22 @@ TEST(DockerfileTest, HealthcheckAndEntrypointRunWhatTheImageInstalls) {
       }
     }
   }
-  ASSERT_EQ(from.size(), 2u) << "a build stage and a runtime stage";
+  // A build stage, the clients image and the server image, last: what a
+  // `docker build` without --target makes.
+  ASSERT_EQ(from.size(), 3u) << "build, clients and server stages";
   EXPECT_THAT(from[0], testing::StartsWith("debian:12 AS "));
-  EXPECT_EQ(from[1], "debian:12-slim");
-  EXPECT_THAT(installed, testing::IsSupersetOf({kInstalledServer, kInstalledHealthCheck, kInstalledEntrypoint}));
-  ASSERT_FALSE(healthcheck.empty());
-  EXPECT_EQ(healthcheck[0], kInstalledHealthCheck);
+  EXPECT_EQ(from[1], "debian:12-slim AS clients");
+  EXPECT_EQ(from[2], "debian:12-slim AS server");
+  EXPECT_THAT(installed, testing::IsSupersetOf({kInstalledServer, kInstalledHealthCheck, kInstalledEntrypoint,
+                                                kInstalledHealthScript}));
+  EXPECT_THAT(healthcheck, ElementsAre(kInstalledHealthScript));
   EXPECT_THAT(entrypoint, ElementsAre(kInstalledEntrypoint));
   EXPECT_THAT(expose, ElementsAre("50051"));
-  ASSERT_EQ(user.size(), 1u);
-  EXPECT_NE(user[0].substr(0, user[0].find(':')), "0");
-  EXPECT_NE(user[0].substr(0, user[0].find(':')), "root");
+  ASSERT_EQ(user.size(), 2u) << "the clients and the server run unprivileged";
+  for (const std::string& u : user) {
+    EXPECT_NE(u.substr(0, u.find(':')), "0");
+    EXPECT_NE(u.substr(0, u.find(':')), "root");
+  }
   // The build tree lays the binaries out where the install lines take them
   // from (…/server/uavtrack_server, …/client/uavtrack_health_check).
   const std::string dockerfile = ReadFile(kDeployDir + "/Dockerfile");
@@ -442,20 +466,37 @@ TEST(DockerfileTest, HealthcheckAndEntrypointRunWhatTheImageInstalls) {
   EXPECT_THAT(std::string(UAVTRACK_HEALTH_CHECK_BIN), testing::EndsWith("/client/uavtrack_health_check"));
   EXPECT_THAT(dockerfile, HasSubstr("/client/uavtrack_health_check " + std::string(kInstalledHealthCheck)));
   EXPECT_THAT(dockerfile, HasSubstr("deploy/entrypoint.sh " + std::string(kInstalledEntrypoint)));
+  EXPECT_THAT(dockerfile, HasSubstr("deploy/health_check.sh " + std::string(kInstalledHealthScript)));
+  EXPECT_THAT(dockerfile, HasSubstr("deploy/demo.sh /opt/uavtrack-clients/deploy/demo.sh"));
+  // Only a build without tests, benchmarks and tools: no PCL io, no VTK.
+  EXPECT_THAT(dockerfile, HasSubstr("-DUAVTRACK_SERVICE_ONLY=ON"));
+}
 
-  // The HEALTHCHECK's own arguments pass against a server started by the
-  // entrypoint (only the address differs: the test's port is ephemeral).
+TEST(DockerfileTest, TheHealthcheckDialsThePortOfUavtrackAddress) {
+  // The server on an ephemeral loopback port, as the entrypoint starts it.
   ChildProcess server(EntrypointCommand({"UAVTRACK_ADDRESS=127.0.0.1:0", "UAVTRACK_SHUTDOWN_GRACE=1s"}));
   ASSERT_TRUE(server.running());
   const std::optional<std::string> port = ListeningPort(server);
   ASSERT_TRUE(port.has_value()) << server.Stderr();
-  std::vector<std::string> args(healthcheck.begin() + 1, healthcheck.end());
-  ASSERT_THAT(args, ElementsAre("--address", "127.0.0.1:50051"));
-  args[1] = "127.0.0.1:" + *port;
-  const HealthResult health = RunHealthCheck(args);
-  EXPECT_EQ(health.exit_code, 0) << health.err;
+  // A wildcard host is dialled on loopback; another host as given; the
+  // port is always UAVTRACK_ADDRESS's, not 50051.
+  for (const std::string& address : {"0.0.0.0:" + *port, "127.0.0.1:" + *port, ":" + *port}) {
+    const HealthResult health = RunHealthScript({"UAVTRACK_ADDRESS=" + address});
+    EXPECT_EQ(health.exit_code, 0) << address << ": " << health.err;
+    EXPECT_EQ(health.out, "SERVING") << address;
+  }
   server.Signal(SIGTERM);
   EXPECT_EQ(server.Wait(), 0);
+
+  const std::string stopped = StoppedAddress();
+  ASSERT_FALSE(stopped.empty());
+  const std::string stopped_port = stopped.substr(stopped.rfind(':') + 1);
+  HealthResult health = RunHealthScript({"UAVTRACK_ADDRESS=0.0.0.0:" + stopped_port});
+  EXPECT_EQ(health.exit_code, 1);
+  EXPECT_THAT(health.err, HasSubstr("error: " + stopped));
+  health = RunHealthScript({"UAVTRACK_ADDRESS=server-without-port"});
+  EXPECT_EQ(health.exit_code, 1);
+  EXPECT_THAT(health.err, HasSubstr("UAVTRACK_ADDRESS=server-without-port has no numeric port"));
 }
 
 // --- the manifests and the compose file ----------------------------------------------
@@ -636,53 +677,55 @@ TEST(ManifestTest, ConfigMapHoldsADetectorAndATrackerConfigThatLoad) {
   EXPECT_EQ(tracker->association(), v1::ASSOCIATION_JPDA);
 }
 
-TEST(ManifestTest, ComposeRunsServerReplayAndGroundStationAfterTheHealthCheck) {
+TEST(ManifestTest, ComposeRunsTheServerAndADemoThatEndsByItself) {
   const YamlNode compose = Manifest("docker-compose.yml");
+  // Debian's docker-compose 1.29 refuses a top-level name.
+  EXPECT_EQ(compose.Get("name"), nullptr);
   const YamlNode* services = compose.Get("services");
   ASSERT_NE(services, nullptr);
   ASSERT_NE(services->Get("server"), nullptr);
   const YamlNode& server = *services->Get("server");
   EXPECT_EQ(server.ScalarAt("ports.0"), "50051:50051");
   EXPECT_EQ(server.ScalarAt("build.dockerfile"), "deploy/Dockerfile");
+  EXPECT_EQ(server.ScalarAt("build.target"), "server");
+  EXPECT_EQ(server.ScalarAt("read_only"), "true");
+  EXPECT_EQ(server.ScalarAt("cap_drop.0"), "ALL");
+  EXPECT_EQ(server.ScalarAt("environment.UAVTRACK_ADVERTISE_ADDRESS"), "server:50051");
   const YamlNode* test = server.At("healthcheck.test");
   ASSERT_NE(test, nullptr);
-  ASSERT_GE(test->seq.size(), 4u);
+  ASSERT_GE(test->seq.size(), 2u);
   EXPECT_EQ(test->seq[0].scalar, "CMD");
-  EXPECT_EQ(test->seq[1].scalar, kInstalledHealthCheck);
-  // The clients start in order: the session once the server is healthy,
-  // the ground station once the session's ticket is written, the replay
-  // once the ground station runs.
-  for (const auto& [client, after, condition] : std::vector<std::tuple<std::string, std::string, std::string>>{
-           {"session", "server", "service_healthy"},
-           {"ground_station", "session", "service_completed_successfully"},
-           {"replay", "ground_station", "service_started"}}) {
-    ASSERT_NE(services->Get(client), nullptr) << client;
-    EXPECT_EQ(services->Get(client)->ScalarAt("depends_on." + after + ".condition"), condition) << client;
-    const YamlNode* command = services->Get(client)->Get("command");
-    ASSERT_NE(command, nullptr) << client;
-    std::vector<std::string> argv = {services->Get(client)->ScalarAt("entrypoint.0")};
-    for (const YamlNode& arg : command->seq) argv.push_back(arg.scalar);
-    EXPECT_THAT(argv[0], testing::StartsWith("/opt/uavtrack/bin/")) << client;
-    // The server's compose name and port (its UAVTRACK_ADVERTISE_ADDRESS).
-    EXPECT_EQ(FlagValue(argv, "--server"), "server:50051") << client;
-    EXPECT_EQ(server.ScalarAt("environment.UAVTRACK_ADVERTISE_ADDRESS"), "server:50051");
-  }
+  EXPECT_EQ(test->seq[1].scalar, kInstalledHealthScript);
 
-  // The healthcheck's command line passes against the real server.
+  // The demo: the clients image, once the server is healthy, running
+  // demo.sh against the server's compose name; only with --profile demo.
+  ASSERT_NE(services->Get("demo"), nullptr);
+  const YamlNode& demo = *services->Get("demo");
+  EXPECT_EQ(demo.ScalarAt("profiles.0"), "demo");
+  EXPECT_EQ(demo.ScalarAt("build.target"), "clients");
+  EXPECT_EQ(demo.ScalarAt("depends_on.server.condition"), "service_healthy");
+  EXPECT_EQ(demo.ScalarAt("entrypoint.0"), kInstalledDemo);
+  EXPECT_EQ(demo.ScalarAt("command.0"), "server:50051");
+  EXPECT_EQ(demo.ScalarAt("command.2"), "/shared");
+  EXPECT_EQ(demo.ScalarAt("volumes.1"), "shared:/shared");
+  ASSERT_NE(compose.At("volumes.shared"), nullptr);
+
+  // The healthcheck's command line passes against the real server, with
+  // the compose file's UAVTRACK_ADDRESS moved to the test's port.
   ChildProcess real({UAVTRACK_SERVER_BIN, "--address=127.0.0.1:0", "--shutdown_grace=1s"});
   ASSERT_TRUE(real.running());
   const std::optional<std::string> port = ListeningPort(real);
   ASSERT_TRUE(port.has_value()) << real.Stderr();
-  std::vector<std::string> args;
-  for (size_t i = 2; i < test->seq.size(); ++i) args.push_back(test->seq[i].scalar);
-  for (size_t i = 0; i + 1 < args.size(); ++i) {
-    if (args[i] == "--address") {
-      EXPECT_EQ(args[i + 1], "127.0.0.1:50051");
-      args[i + 1] = "127.0.0.1:" + *port;
-    }
-  }
-  const HealthResult health = RunHealthCheck(args);
-  EXPECT_EQ(health.exit_code, 0) << health.err;
+  const std::string address = server.ScalarAt("environment.UAVTRACK_ADDRESS");
+  EXPECT_EQ(address, "0.0.0.0:50051");
+  std::vector<std::string> argv = {"/usr/bin/env", "-i", "PATH=/usr/bin:/bin",
+                                   absl::StrCat("UAVTRACK_HEALTH_CHECK_BIN=", UAVTRACK_HEALTH_CHECK_BIN),
+                                   "UAVTRACK_ADDRESS=0.0.0.0:" + *port, kDeployDir + "/health_check.sh"};
+  for (size_t i = 2; i < test->seq.size(); ++i) argv.push_back(test->seq[i].scalar);
+  ChildProcess check(argv);
+  ASSERT_TRUE(check.running());
+  EXPECT_EQ(check.ReadLine().value_or(""), "SERVING");
+  EXPECT_EQ(check.Wait(), 0) << check.Stderr();
   real.Signal(SIGTERM);
   EXPECT_EQ(real.Wait(), 0);
 }
