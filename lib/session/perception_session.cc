@@ -114,6 +114,9 @@ absl::StatusOr<std::vector<PerceptionFrame>> PerceptionSession::Submit(Scan scan
   }
   ++stats_.scans;
   stats_.points += points;
+  SensorScans& clock = sensor_scans_[sensor];
+  if (clock.scans++ == 0) clock.first_t_ns = t_ns;
+  clock.last_t_ns = t_ns;
   return Process(buffer_.TakeReady());
 }
 

@@ -75,6 +75,13 @@ struct SessionStats {
   int sensors = 0;
 };
 
+// The accepted scans of one sensor.
+struct SensorScans {
+  int64_t scans = 0;
+  int64_t first_t_ns = 0;
+  int64_t last_t_ns = 0;
+};
+
 class PerceptionSession {
  public:
   // The configs are resolved and validated (their errors, InvalidArgument
@@ -105,6 +112,8 @@ class PerceptionSession {
   absl::StatusOr<std::vector<PerceptionFrame>> Flush();
 
   const SessionStats& stats() const { return stats_; }
+  // Per sensor id, its accepted scans.
+  const std::map<std::string, SensorScans>& sensor_scans() const { return sensor_scans_; }
   const v1::DetectorConfig& detector_config() const { return detector_config_; }
   const v1::TrackerConfig& tracker_config() const { return tracker_config_; }
   const SessionOptions& options() const { return options_; }
@@ -141,6 +150,7 @@ class PerceptionSession {
   std::map<std::string, detect::Detector> detectors_;
   ReorderBuffer buffer_;
   SessionStats stats_;
+  std::map<std::string, SensorScans> sensor_scans_;
   std::optional<int64_t> first_t_ns_;  // of the first accepted scan
   absl::Status failure_;               // OK until the session failed
 };

@@ -2,6 +2,8 @@
 // and the checkpoint's bytes.
 #include "lib/session/session_checkpoint.h"
 
+#include <algorithm>
+#include <cmath>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
@@ -151,6 +153,13 @@ v1::SessionState PerceptionSession::Checkpoint() const {
   SaveStats(stats_, state.mutable_stats());
   if (first_t_ns_) state.set_first_t_ns(*first_t_ns_);
   if (!failure_.ok()) state.set_failure(std::string(failure_.message()));
+  for (const auto& [sensor, clock] : sensor_scans_) {
+    v1::SensorScansState* s = state.add_sensor_scans();
+    s->set_sensor_id(sensor);
+    s->set_scans(clock.scans);
+    s->set_first_t_ns(clock.first_t_ns);
+    s->set_last_t_ns(clock.last_t_ns);
+  }
   return state;
 }
 
@@ -179,6 +188,9 @@ absl::StatusOr<std::unique_ptr<PerceptionSession>> PerceptionSession::Restore(co
   session->stats_ = RestoreStats(state.stats(), static_cast<int>(session->detectors_.size()));
   if (state.has_first_t_ns()) session->first_t_ns_ = state.first_t_ns();
   if (!state.failure().empty()) session->failure_ = absl::InternalError(state.failure());
+  for (const v1::SensorScansState& s : state.sensor_scans()) {
+    session->sensor_scans_[s.sensor_id()] = SensorScans{s.scans(), s.first_t_ns(), s.last_t_ns()};
+  }
   return session;
 }
 
@@ -203,6 +215,14 @@ absl::StatusOr<v1::SessionState> ParseSessionState(absl::string_view bytes) {
                                                    "; this build reads ", kSessionStateFormatVersion));
   }
   return state;
+}
+
+int64_t ScansInGap(const SensorScans& before, int64_t next_t_ns) {
+  if (before.scans < 2 || next_t_ns <= before.last_t_ns || before.last_t_ns <= before.first_t_ns) return 0;
+  const double period =
+      static_cast<double>(before.last_t_ns - before.first_t_ns) / static_cast<double>(before.scans - 1);
+  const double periods = static_cast<double>(next_t_ns - before.last_t_ns) / period;
+  return std::max<int64_t>(0, std::llround(periods) - 1);
 }
 
 }  // namespace uavtrack::session

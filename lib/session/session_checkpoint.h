@@ -9,6 +9,7 @@
 
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
+#include "lib/session/perception_session.h"
 #include "uavtrack/v1/session_state.pb.h"
 
 namespace uavtrack::session {
@@ -16,6 +17,13 @@ namespace uavtrack::session {
 // SessionState.format_version of the checkpoints this build writes; it
 // reads only these. Raised whenever a field's meaning changes.
 inline constexpr uint32_t kSessionStateFormatVersion = 1;
+
+// How many scans of a sensor came between its scans `before` (as a
+// checkpoint holds them) and its next scan at next_t_ns: the time between
+// in units of the sensor's mean period so far, less the one that came. 0
+// when that is unknown (fewer than two scans before) or no time passed.
+// What a session restored after a crash lost of each sensor's scans.
+int64_t ScansInGap(const SensorScans& before, int64_t next_t_ns);
 
 // The state as protobuf bytes (deterministic serialization, so that one
 // state gives one byte string).

@@ -242,5 +242,32 @@ TEST(SessionCheckpointTest, AFailedSessionIsRestoredFailed) {
               StatusIs(absl::StatusCode::kInternal, "boom"));
 }
 
+// The scans of a gap, from the sensor's mean period: a 10 Hz sensor's
+// scans 1-30 at 0.1 s, then the next at scan 36 (35 sent, 5 lost).
+TEST(SessionCheckpointTest, ScansInGapCountsTheMissedPeriods) {
+  const SensorScans ten_hz{30, 100'000'000, 3'000'000'000};
+  EXPECT_EQ(ScansInGap(ten_hz, 3'600'000'000), 5);
+  EXPECT_EQ(ScansInGap(ten_hz, 3'100'000'000), 0);                // the next scan: none lost
+  EXPECT_EQ(ScansInGap(ten_hz, 3'140'000'000), 0);                // jitter within half a period
+  EXPECT_EQ(ScansInGap(ten_hz, 3'000'000'000), 0);                // no time passed
+  EXPECT_EQ(ScansInGap(SensorScans{1, 5, 5}, 1'000'000'000), 0);  // period unknown
+}
+
+// The session keeps each sensor's scan count and times, and so does its
+// checkpoint.
+TEST(SessionCheckpointTest, KeepsEachSensorsScans) {
+  auto session = PerceptionSession::Create(*config::DetectorPreset("A_s"), v1::TrackerConfig());
+  ASSERT_TRUE(session.ok());
+  for (size_t k = 0; k < 12; ++k) {
+    ASSERT_TRUE((*session)->Submit(CheckpointFrames()[k].scan, CheckpointFrames()[k].sensor_pose).ok());
+  }
+  auto restored = PerceptionSession::Restore((*session)->Checkpoint());
+  ASSERT_TRUE(restored.ok());
+  const SensorScans& clock = (*restored)->sensor_scans().at(CheckpointFrames()[0].scan.sensor_id);
+  EXPECT_EQ(clock.scans, 12);
+  EXPECT_EQ(clock.first_t_ns, CheckpointFrames()[0].scan.t_ns);
+  EXPECT_EQ(clock.last_t_ns, CheckpointFrames()[11].scan.t_ns);
+}
+
 }  // namespace checkpoint_test
 }  // namespace uavtrack::session
