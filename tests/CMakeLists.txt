@@ -295,6 +295,10 @@ add_test(NAME ComposeConfig
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/deploy/compose_config_test.py
                  ${PROJECT_SOURCE_DIR}/deploy/docker-compose.yml)
 set_tests_properties(KubernetesManifestsValidate ComposeConfig PROPERTIES TIMEOUT 300)
+# The compose demo's script (deploy/demo.sh) with the build tree's programs.
+add_test(NAME ComposeDemoScript
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deploy/demo_test.sh $<TARGET_FILE:server_uavtrack_server>
+                 $<TARGET_FILE_DIR:client_uavtrack_replay> $<TARGET_FILE:tool_uavtrack_simulate>)
 
 uavtrack_test(deploy_test
   SOURCES deploy/deploy_test.cc deploy/yaml_subset.cc
