@@ -16,7 +16,7 @@ protobuf_generate(
 )
 
 # The service contract: messages and the gRPC stubs.
-add_library(uavtrack_service_proto uavtrack/v1/perception_service.proto)
+add_library(uavtrack_service_proto uavtrack/v1/perception_service.proto uavtrack/v1/persisted_session.proto)
 target_link_libraries(uavtrack_service_proto PUBLIC uavtrack_proto gRPC::grpc++ protobuf::libprotobuf)
 target_include_directories(uavtrack_service_proto PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
 protobuf_generate(

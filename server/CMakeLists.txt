@@ -3,6 +3,9 @@
 # Debian's cpp-httplib serves GET /metrics (metrics_endpoint.cc), as it
 # serves the ground station's web map (client/CMakeLists.txt).
 pkg_check_modules(CPP_HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
+# SHA-256 of the access tokens kept with --state_dir (token_hash.cc):
+# OpenSSL's libcrypto, which gRPC links already.
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 add_library(uavtrack_service
   frame_broadcaster.cc
   metrics_endpoint.cc
@@ -11,12 +14,14 @@ add_library(uavtrack_service
   server_options.cc
   service_metrics.cc
   session_id.cc
-  session_registry.cc)
+  session_registry.cc
+  session_store.cc
+  token_hash.cc)
 target_include_directories(uavtrack_service PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(uavtrack_service
   PUBLIC uavtrack_session uavtrack_wire uavtrack_metrics uavtrack_service_proto gRPC::grpc++ absl::synchronization
          absl::time
-  PRIVATE gRPC::grpc++_reflection PkgConfig::CPP_HTTPLIB uavtrack_warnings)
+  PRIVATE gRPC::grpc++_reflection PkgConfig::CPP_HTTPLIB uavtrack_io OpenSSL::Crypto uavtrack_warnings)
 uavtrack_unity_build(uavtrack_service)
 # httplib.h includes <resolv.h>, whose macro _res breaks Eigen's headers
 # included after it in one translation unit: compiled on its own.

@@ -40,6 +40,14 @@ ABSL_FLAG(absl::Duration, shutdown_grace, kDefaults.shutdown_grace,
 ABSL_FLAG(std::string, metrics_address, "",
           "host:port to serve Prometheus metrics on (GET /metrics, plain HTTP); port 0 picks a free one (printed). "
           "Empty: none. Keep it on loopback or a trusted network.");
+ABSL_FLAG(std::string, state_dir, "",
+          "Directory to keep every session's state in (one file each, replaced atomically): a server restarted on it "
+          "serves the same sessions, ids and tokens. Empty: a restart loses every session.");
+ABSL_FLAG(int, checkpoint_every_scans, kDefaults.checkpoint_every_scans,
+          "With --state_dir: a session's state is written after this many scans (or --checkpoint_interval).");
+ABSL_FLAG(absl::Duration, checkpoint_interval, kDefaults.checkpoint_interval,
+          "With --state_dir: a session's state is written at its first scan this long after the previous write "
+          "(or after --checkpoint_every_scans scans), e.g. 10s.");
 ABSL_FLAG(std::string, tls_cert, "", "PEM certificate chain of the server; with --tls_key turns TLS on.");
 ABSL_FLAG(std::string, tls_key, "", "PEM private key of the server.");
 ABSL_FLAG(std::string, tls_client_ca, "",
@@ -49,7 +57,8 @@ namespace {
 
 constexpr char kUsage[] =
     "uavtrack_server [--address 127.0.0.1:50051] [--advertise_address HOST:PORT] [--max_sessions 64]\n"
-    "                [--idle_timeout 10m] [--metrics_address 127.0.0.1:9464]\n"
+    "                [--idle_timeout 10m] [--state_dir DIR [--checkpoint_every_scans 50] [--checkpoint_interval 10s]]\n"
+    "                [--metrics_address 127.0.0.1:9464]\n"
     "                [--tls_cert server.pem --tls_key server.key [--tls_client_ca ca.pem]] [--flagfile FILE]\n\n"
     "Serves the uavtrack perception service (proto/uavtrack/v1/perception_service.proto), the standard\n"
     "grpc.health.v1.Health service and server reflection. Prints \"listening on port N\" once it serves\n"
@@ -74,6 +83,9 @@ int main(int argc, char** argv) {
   options.max_message_bytes = absl::GetFlag(FLAGS_max_message_bytes);
   options.idle_timeout = absl::GetFlag(FLAGS_idle_timeout);
   options.shutdown_grace = absl::GetFlag(FLAGS_shutdown_grace);
+  options.state_dir = absl::GetFlag(FLAGS_state_dir);
+  options.checkpoint_every_scans = absl::GetFlag(FLAGS_checkpoint_every_scans);
+  options.checkpoint_interval = absl::GetFlag(FLAGS_checkpoint_interval);
   options.tls.certificate_chain = absl::GetFlag(FLAGS_tls_cert);
   options.tls.private_key = absl::GetFlag(FLAGS_tls_key);
   options.tls.client_ca = absl::GetFlag(FLAGS_tls_client_ca);

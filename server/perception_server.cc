@@ -73,6 +73,10 @@ absl::StatusOr<std::unique_ptr<PerceptionServer>> PerceptionServer::Start(const 
   absl::StatusOr<std::unique_ptr<ServiceMetrics>> metrics = ServiceMetrics::Create();
   if (!metrics.ok()) return metrics.status();
   std::unique_ptr<PerceptionServer> server(new PerceptionServer(options, *std::move(metrics)));
+  // Before the port opens: a client reconnecting after a restart finds its
+  // session at once, and a state directory that cannot be read stops the
+  // server before anything listens.
+  if (absl::Status kept = server->KeepSessions(); !kept.ok()) return kept;
   // Before the gRPC port: a bad --metrics_address is refused before
   // anything listens there.
   if (absl::Status serving = server->ServeMetrics(); !serving.ok()) return serving;
@@ -139,6 +143,18 @@ void PerceptionServer::ExpireIdleSessions() {
 }
 
 void PerceptionServer::Log(absl::string_view line) { service_->registry().Log(line); }
+
+absl::Status PerceptionServer::KeepSessions() {
+  if (options_.state_dir.empty()) return absl::OkStatus();
+  absl::StatusOr<SessionStore> store = SessionStore::Open(options_.state_dir);
+  if (!store.ok()) return store.status();
+  const CheckpointPolicy policy{options_.checkpoint_every_scans, options_.checkpoint_interval};
+  absl::StatusOr<int> restored =
+      service_->registry().KeepSessionsIn(std::make_shared<const SessionStore>(*std::move(store)), policy);
+  if (!restored.ok()) return restored.status();
+  Log(absl::StrCat("state directory ", options_.state_dir, ": ", *restored, " sessions restored"));
+  return absl::OkStatus();
+}
 
 void PerceptionServer::Shutdown() {
   {

@@ -65,6 +65,9 @@ class PerceptionServer {
   // Registers the gauges read from the sessions and, with
   // options.metrics_address, starts serving GET /metrics.
   absl::Status ServeMetrics();
+  // With options.state_dir: restores the sessions stored there and keeps
+  // every session in it from now on (server/session_store.h).
+  absl::Status KeepSessions();
   // Closes idle sessions until Shutdown.
   void ExpireIdleSessions() ABSL_LOCKS_EXCLUDED(mutex_);
 

@@ -26,7 +26,8 @@ absl::Status ValidateServerOptions(const ServerOptions& options) {
         at_least_one("max_subscribers_per_session", options.max_subscribers_per_session),
         at_least_one("max_points_per_scan", options.max_points_per_scan),
         at_least_one("max_sensors_per_session", options.max_sensors_per_session),
-        at_least_one("max_message_bytes", options.max_message_bytes)}) {
+        at_least_one("max_message_bytes", options.max_message_bytes),
+        at_least_one("checkpoint_every_scans", options.checkpoint_every_scans)}) {
     if (!status.ok()) return status;
   }
   if (options.idle_timeout <= absl::ZeroDuration()) {
@@ -34,6 +35,9 @@ absl::Status ValidateServerOptions(const ServerOptions& options) {
   }
   if (options.shutdown_grace < absl::ZeroDuration()) {
     return absl::InvalidArgumentError("shutdown_grace must not be negative");
+  }
+  if (options.checkpoint_interval <= absl::ZeroDuration()) {
+    return absl::InvalidArgumentError("checkpoint_interval must be positive (inf: by checkpoint_every_scans only)");
   }
   const TlsFiles& tls = options.tls;
   if (tls.enabled() && (tls.certificate_chain.empty() || tls.private_key.empty())) {

@@ -61,6 +61,14 @@ struct ServerOptions {
   // their connections.
   absl::Duration shutdown_grace = absl::Seconds(5);
   TlsFiles tls;
+  // Where every session's state is kept (server/session_store.h), so that
+  // a restarted server serves the same sessions; empty: nowhere, a restart
+  // loses them. A session writes its checkpoint after
+  // checkpoint_every_scans scans or the first scan checkpoint_interval after
+  // the previous one, and at shutdown.
+  std::string state_dir;
+  int checkpoint_every_scans = 50;
+  absl::Duration checkpoint_interval = absl::Seconds(10);
   // host:port of the Prometheus endpoint, GET /metrics over plain HTTP
   // (server/metrics_endpoint.h); port 0 picks a free one. Empty: none (the
   // metrics are still counted, PerceptionServer::metrics()).

@@ -7,13 +7,16 @@
 #include <cstdint>
 #include <utility>
 
+#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "lib/core/status_macros.h"
+#include "lib/session/session_checkpoint.h"
 #include "lib/config/detector_config.h"
 #include "lib/wire/frame_codec.h"
 #include "lib/wire/service_metadata.h"
 #include "server/session_id.h"
+#include "server/token_hash.h"
 
 namespace uavtrack::server {
 namespace {
@@ -30,14 +33,6 @@ std::string RandomHex() {
   std::string out;
   for (const uint32_t w : words) absl::StrAppendFormat(&out, "%08x", w);
   return out;
-}
-
-// Constant-time comparison: a token must not leak through timing.
-bool SameToken(const std::string& a, const std::string& b) {
-  if (a.size() != b.size()) return false;
-  unsigned char diff = 0;
-  for (size_t i = 0; i < a.size(); ++i) diff |= static_cast<unsigned char>(a[i] ^ b[i]);
-  return diff == 0;
 }
 
 }  // namespace
@@ -68,7 +63,108 @@ HostedSession::HostedSession(std::string id, std::string token, v1::SessionConfi
       session_(std::move(session)),
       broadcaster_(kSubscriberQueueFrames, max_subscribers),
       counters_(counters) {
+  if (!token_.empty()) token_sha256_ = TokenSha256(token_);
   Touch();
+}
+
+bool HostedSession::TokenMatches(const std::string& token) const {
+  return SameDigest(TokenSha256(token), token_sha256_);
+}
+
+absl::StatusOr<std::shared_ptr<HostedSession>> HostedSession::Restore(const v1::PersistedSession& stored,
+                                                                      size_t max_subscribers,
+                                                                      const SessionCounters* counters) {
+  absl::StatusOr<std::unique_ptr<session::PerceptionSession>> restored =
+      session::PerceptionSession::Restore(stored.state());
+  if (!restored.ok()) {
+    return absl::Status(restored.status().code(),
+                        absl::StrCat("session ", stored.session_id(), ": ", restored.status().message()));
+  }
+  if (stored.access_token_sha256().size() != 32) {
+    return absl::InvalidArgumentError(absl::StrCat("session ", stored.session_id(), ": the token's SHA-256 has ",
+                                                   stored.access_token_sha256().size(), " bytes, not 32"));
+  }
+  auto hosted = std::make_shared<HostedSession>(stored.session_id(), "", stored.config(), *std::move(restored),
+                                                max_subscribers, counters);
+  hosted->token_sha256_ = stored.access_token_sha256();
+  absl::MutexLock lock(&hosted->mutex_);
+  hosted->scans_refused_by_server_ = stored.scans_refused_by_server();
+  hosted->restores_ = stored.restores() + 1;
+  hosted->scans_lost_in_restart_ = stored.scans_lost_in_restart();
+  hosted->before_restart_ = hosted->session_->sensor_scans();
+  return hosted;
+}
+
+void HostedSession::CountGapLocked(const std::string& sensor, int64_t t_ns, AfterScan& after) {
+  const auto it = before_restart_.find(sensor);
+  if (it == before_restart_.end()) return;
+  const int64_t lost = session::ScansInGap(it->second, t_ns);
+  if (lost > 0) {
+    scans_lost_in_restart_ += lost;
+    after.gap = absl::StrCat("session ", id_, ": sensor \"", sensor, "\" lost ", lost,
+                             " scans in the restart (its scans after t_ns ", it->second.last_t_ns, ", before ", t_ns,
+                             ")");
+  }
+  before_restart_.erase(it);
+}
+
+void HostedSession::KeepIn(std::shared_ptr<const SessionStore> store, const CheckpointPolicy& policy,
+                           EventLog log) {
+  absl::MutexLock lock(&mutex_);
+  store_ = std::move(store);
+  policy_ = policy;
+  checkpoint_log_ = std::move(log);
+  last_checkpoint_ = absl::Now();
+}
+
+absl::Status HostedSession::Checkpoint() {
+  std::optional<PendingCheckpoint> due;
+  {
+    absl::MutexLock lock(&mutex_);
+    due = TakeCheckpointLocked();
+  }
+  return due ? Write(*due) : absl::OkStatus();
+}
+
+std::optional<HostedSession::PendingCheckpoint> HostedSession::TakeCheckpointLocked() {
+  if (store_ == nullptr || !ended_.ok()) return std::nullopt;
+  PendingCheckpoint due;
+  due.sequence = ++checkpoints_taken_;
+  v1::PersistedSession& stored = due.stored;
+  stored.set_format_version(kPersistedSessionFormatVersion);
+  stored.set_session_id(id_);
+  stored.set_access_token_sha256(token_sha256_);
+  *stored.mutable_config() = config_;
+  *stored.mutable_state() = session_->Checkpoint();
+  stored.set_scans_refused_by_server(scans_refused_by_server_);
+  stored.set_restores(restores_);
+  // A sensor not heard since the restart: its gap is still to be counted
+  // after the next restart, from the same times.
+  stored.set_scans_lost_in_restart(scans_lost_in_restart_);
+  const absl::Time now = absl::Now();
+  stored.set_checkpoint_unix_ns(absl::ToUnixNanos(now));
+  scans_since_checkpoint_ = 0;
+  last_checkpoint_ = now;
+  return due;
+}
+
+absl::Status HostedSession::Write(const PendingCheckpoint& due) {
+  std::shared_ptr<const SessionStore> store;
+  EventLog log;
+  {
+    absl::MutexLock lock(&mutex_);
+    store = store_;
+    log = checkpoint_log_;
+  }
+  absl::MutexLock lock(&write_mutex_);
+  if (due.sequence <= checkpoints_written_) return absl::OkStatus();  // a later one is on disk
+  absl::Status saved = store->Save(due.stored);
+  if (saved.ok()) {
+    checkpoints_written_ = due.sequence;
+  } else if (log) {
+    log(absl::StrCat("session ", id_, ": checkpoint not written (the previous one is kept): ", saved.message()));
+  }
+  return saved;
 }
 
 void HostedSession::Touch() {
@@ -84,7 +180,22 @@ void HostedSession::StreamClosed() {
 
 absl::StatusOr<std::vector<v1::TrackFrame>> HostedSession::Submit(absl::StatusOr<wire::DecodedScan> decoded,
                                                                   const std::atomic<bool>& shutting_down) {
-  absl::MutexLock lock(&mutex_);
+  AfterScan after;
+  absl::StatusOr<std::vector<v1::TrackFrame>> out;
+  EventLog log;
+  {
+    absl::MutexLock lock(&mutex_);
+    out = SubmitLocked(std::move(decoded), shutting_down, after);
+    log = checkpoint_log_;
+  }
+  if (!after.gap.empty() && log) log(after.gap);
+  if (after.checkpoint) Write(*after.checkpoint).IgnoreError();  // logged; the session goes on
+  return out;
+}
+
+absl::StatusOr<std::vector<v1::TrackFrame>> HostedSession::SubmitLocked(absl::StatusOr<wire::DecodedScan> decoded,
+                                                                        const std::atomic<bool>& shutting_down,
+                                                                        AfterScan& after) {
   Touch();
   if (!ended_.ok()) return ended_;
   if (shutting_down) {
@@ -97,10 +208,17 @@ absl::StatusOr<std::vector<v1::TrackFrame>> HostedSession::Submit(absl::StatusOr
   }
   const session::SessionStats before = session_->stats();
   const auto start = std::chrono::steady_clock::now();
+  const std::string sensor = decoded->scan.sensor_id;
+  const int64_t t_ns = decoded->scan.t_ns;
   absl::StatusOr<std::vector<PerceptionFrame>> frames = session_->Submit(std::move(decoded->scan), decoded->pose);
   const auto elapsed = std::chrono::steady_clock::now() - start;
   CountLocked(before);  // a late scan is counted too
   if (!frames.ok()) return frames.status();
+  if (store_ != nullptr && (++scans_since_checkpoint_ >= policy_.every_scans ||
+                            absl::Now() - last_checkpoint_ >= policy_.interval)) {
+    after.checkpoint = TakeCheckpointLocked();
+  }
+  CountGapLocked(sensor, t_ns, after);
   processing_us_.Add(std::chrono::duration<double, std::micro>(elapsed).count());
   if (counters_ != nullptr) counters_->processing_seconds->Observe(std::chrono::duration<double>(elapsed).count());
   std::vector<v1::TrackFrame> out = PublishLocked(*frames);
@@ -171,6 +289,8 @@ v1::SessionStatsMessage HostedSession::Stats() const {
   out.set_frames(s.frames);
   out.set_rejected_scans(s.rejected_scans + scans_refused_by_server_);
   out.set_detections_not_tracked(s.detections_not_tracked);
+  out.set_scans_lost_in_restart(scans_lost_in_restart_);
+  out.set_restores(restores_);
   out.set_late_scans(s.late_scans);
   out.set_sensors(s.sensors);
   out.set_live_tracks(live_tracks_);
@@ -231,6 +351,7 @@ absl::StatusOr<std::shared_ptr<HostedSession>> SessionRegistry::Create(const v1:
     const std::string id = MakeSessionId(absl::StrCat("s", ++created_, "-", RandomHex().substr(0, 8)), owner_);
     hosted = std::make_shared<HostedSession>(id, RandomHex(), std::move(resolved), std::move(made),
                                              static_cast<size_t>(limits_.max_subscribers_per_session), counters_);
+    if (store_ != nullptr) hosted->KeepIn(store_, policy_, [this](absl::string_view line) { Log(line); });
     sessions_[id] = hosted;
   }
   Log(*hosted, absl::StrCat("created (", config.expected_sensors_size(), " expected sensors, reorder window ",
@@ -251,7 +372,7 @@ absl::StatusOr<SessionRegistry::SessionMap::iterator> SessionRegistry::FindLocke
     }
     return absl::NotFoundError(absl::StrCat("session \"", id, "\": no such session"));
   }
-  if (!SameToken(it->second->token(), token)) {
+  if (!it->second->TokenMatches(token)) {
     return absl::PermissionDeniedError(absl::StrCat("session \"", id, "\": wrong or missing access token"));
   }
   return it;
@@ -294,6 +415,7 @@ absl::Status SessionRegistry::Close(const std::string& id, const std::string& to
   }
   hosted->End(SessionEndedError(wire::kSessionClosed, "session closed"));
   Log(*hosted, "closed by a client");
+  ForgetStored(*hosted);
   return absl::OkStatus();
 }
 
@@ -321,6 +443,7 @@ std::vector<std::string> SessionRegistry::ExpireIdle(std::chrono::steady_clock::
   for (const std::shared_ptr<HostedSession>& hosted : expired) {
     hosted->End(SessionEndedError(wire::kSessionExpired, "session expired: idle too long"));
     Log(*hosted, absl::StrCat("expired after ", std::chrono::duration<double>(idle).count(), " s without use"));
+    ForgetStored(*hosted);
     ids.push_back(hosted->id());
   }
   return ids;
@@ -335,8 +458,56 @@ void SessionRegistry::BeginShutdown() {
   }
   for (const std::shared_ptr<HostedSession>& hosted : open) {
     hosted->Flush();
+    // A graceful restart loses nothing: the state after the held scans.
+    if (absl::Status saved = hosted->Checkpoint(); !saved.ok()) Log(*hosted, saved.message());
     hosted->broadcaster().CloseAll(absl::UnavailableError("the server is shutting down"));
   }
+}
+
+void SessionRegistry::ForgetStored(const HostedSession& hosted) {
+  std::shared_ptr<const SessionStore> store;
+  {
+    absl::MutexLock lock(&mutex_);
+    store = store_;
+  }
+  if (store == nullptr) return;
+  if (absl::Status removed = store->Remove(hosted.id()); !removed.ok()) Log(hosted, removed.message());
+}
+
+absl::StatusOr<int> SessionRegistry::KeepSessionsIn(std::shared_ptr<const SessionStore> store,
+                                                    const CheckpointPolicy& policy) {
+  UAVTRACK_ASSIGN_OR_RETURN(std::vector<v1::PersistedSession> stored, store->LoadAll());
+  std::vector<std::shared_ptr<HostedSession>> restored;
+  std::vector<std::string> lines;
+  for (const v1::PersistedSession& s : stored) {
+    absl::StatusOr<std::shared_ptr<HostedSession>> hosted =
+        HostedSession::Restore(s, static_cast<size_t>(limits_.max_subscribers_per_session), counters_);
+    if (!hosted.ok()) {
+      return absl::Status(hosted.status().code(), absl::StrCat("--state_dir file ", store->PathOf(s.session_id()),
+                                                               ": ", hosted.status().message()));
+    }
+    (*hosted)->KeepIn(store, policy, [this](absl::string_view line) { Log(line); });
+    restored.push_back(*std::move(hosted));
+    lines.push_back(absl::StrCat("restored from ", store->PathOf(s.session_id()), " (", s.state().stats().scans(),
+                                 " scans, ", s.state().tracker().tracks_size(), " tracks)"));
+  }
+  {
+    absl::MutexLock lock(&mutex_);
+    store_ = store;
+    policy_ = policy;
+    for (const std::shared_ptr<HostedSession>& hosted : restored) {
+      sessions_[hosted->id()] = hosted;
+      // New local ids continue past the restored ones ("s<n>-..."), so that
+      // they read in creation order.
+      int64_t n = 0;
+      const std::string& id = hosted->id();
+      if (id.size() > 1 && id[0] == 's' && absl::SimpleAtoi(id.substr(1, id.find('-') - 1), &n)) {
+        created_ = std::max(created_, n);
+      }
+    }
+  }
+  for (size_t i = 0; i < restored.size(); ++i) Log(*restored[i], lines[i]);
+  return static_cast<int>(restored.size());
 }
 
 }  // namespace uavtrack::server

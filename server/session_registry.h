@@ -7,6 +7,7 @@
 #include <atomic>
 #include <chrono>
 #include <map>
+#include <optional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -14,10 +15,13 @@
 #include "absl/base/thread_annotations.h"
 #include "absl/status/statusor.h"
 #include "absl/synchronization/mutex.h"
+#include "absl/time/clock.h"
+#include "absl/time/time.h"
 #include "lib/session/perception_session.h"
 #include "lib/wire/scan_codec.h"
 #include "server/frame_broadcaster.h"
 #include "server/server_options.h"
+#include "server/session_store.h"
 #include "server/service_metrics.h"
 #include "uavtrack/v1/perception_service.pb.h"
 
@@ -34,6 +38,14 @@ class LatencyWindow {
   static constexpr size_t kSize = 1024;
   std::vector<double> samples_;  // a ring of the latest kSize
   size_t next_ = 0;
+};
+
+// When a session with a state directory writes its checkpoint: after
+// `every_scans` scans, or the first scan `interval` after the previous
+// checkpoint, whichever comes first.
+struct CheckpointPolicy {
+  int every_scans = 50;
+  absl::Duration interval = absl::Seconds(10);
 };
 
 // One hosted session: the library session, what the service keeps beside
@@ -53,7 +65,25 @@ class HostedSession {
                 const SessionCounters* counters = nullptr);
 
   const std::string& id() const { return id_; }
+  // Empty for a session restored from a checkpoint: only its hash is kept.
   const std::string& token() const { return token_; }
+  // Whether `token` is the session's (compared by SHA-256, in constant time).
+  bool TokenMatches(const std::string& token) const;
+
+  // A session from its stored file: its id, token hash, config and state,
+  // counting scans refused by the server on from the stored count. The
+  // state's errors (PerceptionSession::Restore), naming the session.
+  static absl::StatusOr<std::shared_ptr<HostedSession>> Restore(const v1::PersistedSession& stored,
+                                                                size_t max_subscribers,
+                                                                const SessionCounters* counters = nullptr);
+  // From now on the session is checkpointed into `store` as `policy` says
+  // (and at Checkpoint); a checkpoint that cannot be written is a line in
+  // `log` (the session goes on, its previous checkpoint kept). Call before
+  // the session is shared.
+  void KeepIn(std::shared_ptr<const SessionStore> store, const CheckpointPolicy& policy, EventLog log);
+  // Writes the session's checkpoint now (nothing without a store or after
+  // End). Its error names the file.
+  absl::Status Checkpoint();
   // As resolved at creation.
   const v1::SessionConfig& config() const { return config_; }
 
@@ -92,11 +122,34 @@ class HostedSession {
   std::vector<v1::TrackFrame> PublishLocked(const std::vector<PerceptionFrame>& frames)
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex_);
   std::vector<v1::TrackFrame> FlushLocked() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex_);
+  // A checkpoint taken under mutex_, written after it is released: a scan
+  // of the session waits for the state's copy, not for the disk.
+  struct PendingCheckpoint {
+    int64_t sequence = 0;
+    v1::PersistedSession stored;
+  };
+  // What a scan leaves to do once mutex_ is released.
+  struct AfterScan {
+    std::optional<PendingCheckpoint> checkpoint;
+    std::string gap;  // a log line about scans lost in a restart
+  };
+  absl::StatusOr<std::vector<v1::TrackFrame>> SubmitLocked(absl::StatusOr<wire::DecodedScan> decoded,
+                                                           const std::atomic<bool>& shutting_down, AfterScan& after)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex_);
+  // After a restore, the first scan of each sensor tells how many of its
+  // scans the restart lost (session::ScansInGap).
+  void CountGapLocked(const std::string& sensor, int64_t t_ns, AfterScan& after) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex_);
+  // A checkpoint of the session as it is now; nullopt without a store or
+  // after End.
+  std::optional<PendingCheckpoint> TakeCheckpointLocked() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex_);
+  // Writes `due` unless a later checkpoint was written already.
+  absl::Status Write(const PendingCheckpoint& due) ABSL_LOCKS_EXCLUDED(mutex_);
   // Adds what the session counted since `before` to counters_.
   void CountLocked(const session::SessionStats& before) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex_);
 
   const std::string id_;
   const std::string token_;
+  std::string token_sha256_;  // set at construction or Restore, then read only
   const v1::SessionConfig config_;
   mutable absl::Mutex mutex_;
   const std::unique_ptr<session::PerceptionSession> session_ ABSL_PT_GUARDED_BY(mutex_);
@@ -106,6 +159,20 @@ class HostedSession {
   // shutting-down server); the session counts the others.
   int64_t scans_refused_by_server_ ABSL_GUARDED_BY(mutex_) = 0;
   absl::Status ended_ ABSL_GUARDED_BY(mutex_);
+  // The state directory (null: none) and when to write to it.
+  std::shared_ptr<const SessionStore> store_ ABSL_GUARDED_BY(mutex_);
+  CheckpointPolicy policy_ ABSL_GUARDED_BY(mutex_);
+  EventLog checkpoint_log_ ABSL_GUARDED_BY(mutex_);
+  int64_t scans_since_checkpoint_ ABSL_GUARDED_BY(mutex_) = 0;
+  absl::Time last_checkpoint_ ABSL_GUARDED_BY(mutex_) = absl::Now();
+  int64_t checkpoints_taken_ ABSL_GUARDED_BY(mutex_) = 0;
+  // Restores from a checkpoint, the scans they lost, and each sensor's
+  // scans as the last restore found them (until its first scan after it).
+  int restores_ ABSL_GUARDED_BY(mutex_) = 0;
+  int64_t scans_lost_in_restart_ ABSL_GUARDED_BY(mutex_) = 0;
+  std::map<std::string, session::SensorScans> before_restart_ ABSL_GUARDED_BY(mutex_);
+  absl::Mutex write_mutex_ ABSL_ACQUIRED_AFTER(mutex_);  // one file write at a time, in order
+  int64_t checkpoints_written_ ABSL_GUARDED_BY(write_mutex_) = 0;
   // Thread-safe on its own; frames are published in order under mutex_.
   FrameBroadcaster broadcaster_;
   std::atomic<int64_t> last_used_ns_{0};  // steady clock
@@ -164,6 +231,14 @@ class SessionRegistry {
   // Every hosted session, by id.
   std::vector<std::shared_ptr<HostedSession>> List() const;
 
+  // Keeps every session in `store` from now on (server/session_store.h):
+  // restores the sessions stored there first, with their ids and tokens,
+  // then checkpoints each session as `policy` says and removes the file of
+  // a session closed or expired. Call once, before serving. A stored
+  // session that cannot be restored is an error naming its file; the
+  // number restored otherwise.
+  absl::StatusOr<int> KeepSessionsIn(std::shared_ptr<const SessionStore> store, const CheckpointPolicy& policy);
+
   // A line about one session in the event log; a line about the server.
   // Never call them holding a session's mutex: a slow log must not stall
   // a session.
@@ -172,6 +247,8 @@ class SessionRegistry {
 
  private:
   using SessionMap = std::map<std::string, std::shared_ptr<HostedSession>>;
+  // Removes a closed or expired session's file, if there is a store.
+  void ForgetStored(const HostedSession& hosted) ABSL_LOCKS_EXCLUDED(mutex_);
   // The session, or NotFound / PermissionDenied.
   absl::StatusOr<SessionMap::iterator> FindLocked(const std::string& id, const std::string& token)
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex_);
@@ -183,6 +260,8 @@ class SessionRegistry {
   mutable absl::Mutex mutex_;
   SessionMap sessions_ ABSL_GUARDED_BY(mutex_);
   std::string owner_ ABSL_GUARDED_BY(mutex_);
+  std::shared_ptr<const SessionStore> store_ ABSL_GUARDED_BY(mutex_);
+  CheckpointPolicy policy_ ABSL_GUARDED_BY(mutex_);
   int64_t created_ ABSL_GUARDED_BY(mutex_) = 0;
   bool shutting_down_ ABSL_GUARDED_BY(mutex_) = false;
 };

@@ -193,6 +193,12 @@ uavtrack_test(server_test
 set_source_files_properties(server/metrics_endpoint_test.cc PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 add_dependencies(server_test server_uavtrack_server)
 target_compile_definitions(server_test PRIVATE UAVTRACK_SERVER_BIN="$<TARGET_FILE:server_uavtrack_server>")
+# --state_dir: session files, and a server killed with SIGKILL and restarted.
+uavtrack_test(state_dir_test
+  SOURCES server/state_dir_test.cc
+  DEPS uavtrack_service uavtrack_sim uavtrack_testing_server)
+add_dependencies(state_dir_test server_uavtrack_server)
+target_compile_definitions(state_dir_test PRIVATE UAVTRACK_SERVER_BIN="$<TARGET_FILE:server_uavtrack_server>")
 
 # --- tests/client: the client programs end to end, as separate processes ---
 uavtrack_test(client_test
