@@ -4,6 +4,10 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
+
+#include "absl/strings/match.h"
+#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/time/time.h"
 #include "lib/livox/capture_log.h"
@@ -38,13 +42,59 @@ absl::Status PublishScansSink::FinishStream() {
   const grpc::Status status = writer_->Finish();
   writer_.reset();
   context_.reset();
-  return FromGrpc(status, "PublishScans");
+  const absl::Status end = FromGrpc(status, "PublishScans");
+  Settle(end);
+  return end;
+}
+
+void PublishScansSink::Settle(const absl::Status& end) {
+  const int64_t written = written_on_stream_;
+  written_on_stream_ = 0;
+  const std::optional<int64_t> before_refusal = ScansAcceptedBeforeRefusal(end);
+  int64_t accepted = 0;
+  int64_t refused = 0;
+  if (end.ok()) {
+    accepted = std::min(response_.scans_accepted(), written);
+  } else if (before_refusal.has_value()) {
+    accepted = std::min(*before_refusal, written);
+    refused = accepted < written ? 1 : 0;
+  }
+  // Without the server's word (the server went away, the network broke)
+  // the scans of the stream count as lost: some may have been processed.
+  const int64_t lost = written - accepted - refused;
+  settled_.accepted += accepted;
+  settled_.refused += refused;
+  settled_.lost += lost;
+  if (refused > 0 && log_) {
+    log_(absl::StrCat("PublishScans: the server refused scan ", accepted + 1, " of the stream (", accepted,
+                      " accepted before it, ", lost, " written after it lost): ", end.ToString()));
+  }
+}
+
+DeliveryCounts PublishScansSink::delivery() const {
+  DeliveryCounts counts = settled_;
+  counts.pending = written_on_stream_;
+  return counts;
+}
+
+std::optional<int64_t> ScansAcceptedBeforeRefusal(const absl::Status& status) {
+  constexpr absl::string_view kSuffix = " scans of this stream were accepted before it)";
+  const absl::string_view message = status.message();
+  if (status.ok() || !absl::EndsWith(message, kSuffix)) return std::nullopt;
+  const absl::string_view head = message.substr(0, message.size() - kSuffix.size());
+  const size_t open = head.rfind('(');
+  int64_t count = 0;
+  if (open == absl::string_view::npos || !absl::SimpleAtoi(head.substr(open + 1), &count) || count < 0) {
+    return std::nullopt;
+  }
+  return count;
 }
 
 absl::Status PublishScansSink::Publish(const Scan& scan, const Pose& pose) {
   if (writer_ == nullptr) {
     if (absl::Status s = Open(); !s.ok()) {
       if (log_) log_(absl::StrCat("stream did not open: ", s.ToString()));
+      ++settled_.lost;
       return s;
     }
     if (streams_opened_ > 1 && log_) log_("PublishScans stream reopened");
@@ -52,9 +102,10 @@ absl::Status PublishScansSink::Publish(const Scan& scan, const Pose& pose) {
   v1::ProcessRequest request;
   *request.mutable_scan() = wire::EncodeScan(scan, pose);
   if (writer_->Write(request)) {
-    ++scans_written_;
+    ++written_on_stream_;
     return absl::OkStatus();
   }
+  ++settled_.lost;  // this scan: the stream had already ended
   // The stream ended under us: its status says why (a refused scan, the
   // server going away, the session closed). The next scan reopens it.
   absl::Status status = FinishStream();
@@ -83,8 +134,11 @@ absl::StatusOr<std::unique_ptr<LivoxBridge>> LivoxBridge::Create(BridgeOptions o
   if (options.max_frames < 0) return absl::InvalidArgumentError("max_frames must not be negative");
   absl::StatusOr<livox::FrameAssembler> assembler = livox::FrameAssembler::Create(options.assembler);
   if (!assembler.ok()) return assembler.status();
+  options.clock.frame_ns = options.assembler.frame_ns;
+  absl::StatusOr<livox::ClockRebaser> rebaser = livox::ClockRebaser::Create(options.clock);
+  if (!rebaser.ok()) return rebaser.status();
   return std::unique_ptr<LivoxBridge>(
-      new LivoxBridge(std::move(options), *std::move(assembler), pose, sink, std::move(log), recorder));
+      new LivoxBridge(std::move(options), *std::move(assembler), *rebaser, pose, sink, std::move(log), recorder));
 }
 
 bool LivoxBridge::done() const { return options_.max_frames > 0 && frames_assembled_ >= options_.max_frames; }
@@ -98,6 +152,11 @@ void LivoxBridge::HandleDatagram(absl::Span<const uint8_t> datagram) {
   }
   std::vector<Scan> scans;
   assembler_.AddDatagram(datagram, &scans);
+  if (!told_bad_crc_ && assembler_.counters().bad_crc > 0) {
+    told_bad_crc_ = true;
+    Log("a packet's CRC-32 did not match: dropped (counted in bad_crc). If every packet fails, the sensor's "
+        "firmware may leave the field unfilled: --keep_bad_crc keeps them (docs/livox-mid360.md §9.3)");
+  }
   Send(scans);
   absl::MutexLock lock(&handled_mutex_);  // releasing it wakes WaitForDatagrams
   ++handled_;
@@ -110,17 +169,46 @@ void LivoxBridge::Send(std::vector<Scan>& scans) {
       continue;
     }
     ++frames_assembled_;
-    absl::StatusOr<Pose> pose = pose_->At(scan.t_ns);
-    if (!pose.ok()) {
-      ++counters_.frames_without_pose;
-      Log(absl::StrCat("frame at ", scan.t_ns, " ns not sent: ", pose.status().ToString()));
-    } else if (absl::Status s = sink_->Publish(scan, *pose); !s.ok()) {
-      ++counters_.frames_not_sent;
-    } else {
-      ++counters_.frames_sent;
+    // The pose source is in the sensor's clock (docs/livox-mid360.md §5):
+    // looked up at the sensor's time, the scan sent at the re-based one.
+    const int64_t sensor_t_ns = scan.t_ns;
+    if (Rebase(scan)) {
+      absl::StatusOr<Pose> pose = pose_->At(sensor_t_ns);
+      if (!pose.ok()) {
+        ++counters_.frames_without_pose;
+        Log(absl::StrCat("frame at ", sensor_t_ns, " ns not sent: ", pose.status().ToString()));
+      } else {
+        // Its fate is in the sink's DeliveryCounts.
+        sink_->Publish(scan, *pose).IgnoreError();
+      }
     }
     if (options_.stats_every > 0 && frames_assembled_ % options_.stats_every == 0) Log(FormatStats());
   }
+}
+
+bool LivoxBridge::Rebase(Scan& scan) {
+  const int64_t previous = rebaser_.last_raw_ns();
+  absl::StatusOr<livox::RebasedTime> rebased = rebaser_.Rebase(scan.t_ns);
+  if (!rebased.ok()) {
+    ++counters_.frames_bad_time;
+    Log(absl::StrCat("frame at ", scan.t_ns, " ns not sent: ", rebased.status().ToString()));
+    return false;
+  }
+  if (rebased->step == livox::ClockStep::kBack || rebased->step == livox::ClockStep::kForward) {
+    const bool back = rebased->step == livox::ClockStep::kBack;
+    ++(back ? counters_.clock_back_jumps : counters_.clock_forward_jumps);
+    Log(absl::StrCat("sensor clock jumped ", back ? "back (a reboot?)" : "forward", ": frame at ", scan.t_ns,
+                     " ns after ", previous, " ns; re-based to t_ns ", rebased->t_ns, ", one frame after the previous",
+                     " (offset now ", rebaser_.offset_ns(), " ns)"));
+  }
+  scan.t_ns = rebased->t_ns;
+  return true;
+}
+
+BridgeCounters LivoxBridge::counters() const {
+  BridgeCounters counters = counters_;
+  counters.delivery = sink_->delivery();
+  return counters;
 }
 
 absl::Status LivoxBridge::RunUdp(livox::UdpSocket& socket, const std::atomic<bool>& stop) {
@@ -166,9 +254,12 @@ int64_t LivoxBridge::datagrams_handled() const {
 }
 
 std::string LivoxBridge::FormatStats() const {
-  return absl::StrCat(livox::FormatCounters(assembler_.counters()), " frames_sent ", counters_.frames_sent,
-                      " frames_without_pose ", counters_.frames_without_pose, " frames_not_sent ",
-                      counters_.frames_not_sent);
+  const BridgeCounters c = counters();
+  return absl::StrCat(livox::FormatCounters(assembler_.counters()), " frames_accepted ", c.delivery.accepted,
+                      " frames_refused ", c.delivery.refused, " frames_lost ", c.delivery.lost, " frames_pending ",
+                      c.delivery.pending, " frames_without_pose ", c.frames_without_pose, " frames_over_limit ",
+                      c.frames_over_limit, " frames_bad_time ", c.frames_bad_time, " clock_back_jumps ",
+                      c.clock_back_jumps, " clock_forward_jumps ", c.clock_forward_jumps);
 }
 
 // ---------------------------------------------------------------------------

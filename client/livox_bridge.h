@@ -1,7 +1,9 @@
 // The Livox Mid-360 bridge's logic, without a process: datagrams (from a UDP
 // socket or a recorded packet file) -> FrameAssembler -> a pose per scan ->
-// a ScanSink (the service's PublishScans, or a vector in tests). The
-// program (uavtrack_livox_bridge.cc) only parses flags and wires these up.
+// a ScanSink (the service's PublishScans, or a vector in tests). Scan times
+// go through a ClockRebaser (lib/livox/clock_rebaser.h) so that a sensor
+// reboot or a far clock jump does not stop the session. The program
+// (uavtrack_livox_bridge.cc) only parses flags and wires these up.
 #ifndef UAVTRACK_CLIENT_LIVOX_BRIDGE_H_
 #define UAVTRACK_CLIENT_LIVOX_BRIDGE_H_
 
@@ -25,6 +27,7 @@
 #include "lib/client/service_client.h"
 #include "lib/core/pose.h"
 #include "lib/core/scan.h"
+#include "lib/livox/clock_rebaser.h"
 #include "lib/livox/control.h"
 #include "lib/livox/frame_assembler.h"
 #include "lib/livox/packet_file.h"
@@ -34,6 +37,15 @@
 
 namespace uavtrack::client {
 
+// What became of the scans handed to a sink. Every scan published is in
+// exactly one of the four.
+struct DeliveryCounts {
+  int64_t accepted = 0;  // the server took them
+  int64_t refused = 0;   // the server refused them (a bad scan; the reason is logged)
+  int64_t lost = 0;      // not delivered, or the stream broke before the server said it took them
+  int64_t pending = 0;   // written on the open stream: the server says what it took when the stream ends
+};
+
 // Where finished scans go.
 class ScanSink {
  public:
@@ -42,11 +54,15 @@ class ScanSink {
   virtual absl::Status Publish(const Scan& scan, const Pose& pose) = 0;
   // Ends the stream, waiting for the server to take what was written.
   virtual absl::Status Close() = 0;
+  virtual DeliveryCounts delivery() const = 0;
 };
 
 // One PublishScans stream of a session, opened at the first scan and
 // reopened at the next scan after it ends (server restart, network, a
-// refused scan): one scan is lost per break, the status is logged.
+// refused scan): the scan whose write failed is lost, the status is
+// logged. PublishScans says how many scans it took only when the stream
+// ends (in its response, or in the message of the status that ended it), so
+// the scans of the open stream are pending until then.
 class PublishScansSink : public ScanSink {
  public:
   PublishScansSink(std::shared_ptr<grpc::Channel> channel, SessionTicket ticket,
@@ -55,13 +71,14 @@ class PublishScansSink : public ScanSink {
 
   absl::Status Publish(const Scan& scan, const Pose& pose) override;
   absl::Status Close() override;
+  DeliveryCounts delivery() const override;
 
   int64_t streams_opened() const { return streams_opened_; }
-  int64_t scans_written() const { return scans_written_; }
 
  private:
   absl::Status Open();
-  absl::Status FinishStream();  // the stream's final status
+  absl::Status FinishStream();  // the stream's final status, its scans settled
+  void Settle(const absl::Status& end);
 
   std::unique_ptr<v1::PerceptionService::Stub> stub_;
   SessionTicket ticket_;
@@ -70,18 +87,28 @@ class PublishScansSink : public ScanSink {
   std::unique_ptr<grpc::ClientWriter<v1::ProcessRequest>> writer_;
   v1::PublishScansResponse response_;
   int64_t streams_opened_ = 0;
-  int64_t scans_written_ = 0;
+  int64_t written_on_stream_ = 0;  // scans written on the open stream
+  DeliveryCounts settled_;         // every scan of the streams that ended
 };
 
+// The server's PublishScans refusal says how many scans of the stream it took
+// before the refused one ("... (N scans of this stream were accepted before
+// it)", server/perception_service_impl.cc): N, or nullopt for any other status.
+std::optional<int64_t> ScansAcceptedBeforeRefusal(const absl::Status& status);
+
 struct BridgeCounters {
-  int64_t frames_sent = 0;          // published
+  DeliveryCounts delivery;          // of the frames handed to the sink (the sink's counts)
   int64_t frames_without_pose = 0;  // the pose source had none: not sent
-  int64_t frames_not_sent = 0;      // the sink refused them
   int64_t frames_over_limit = 0;    // assembled after --max_frames: not sent
+  int64_t frames_bad_time = 0;      // the re-based time would pass int64: not sent
+  int64_t clock_back_jumps = 0;     // the sensor clock went back (a reboot): re-based
+  int64_t clock_forward_jumps = 0;  // it jumped more than the clock's max_gap_ns ahead: re-based
 };
 
 struct BridgeOptions {
   livox::AssemblerOptions assembler;
+  // Its frame_ns is the assembler's (set by Create).
+  livox::ClockRebaserOptions clock;
   int64_t max_frames = 0;  // stop after this many assembled frames; 0: never
   int stats_every = 0;     // log the counters every N frames; 0: never
 };
@@ -120,28 +147,33 @@ class LivoxBridge {
   // Copies of the counters (not thread-safe against a running RunUdp
   // except datagrams_handled).
   const livox::AssemblerCounters& assembler_counters() const { return assembler_.counters(); }
-  const BridgeCounters& counters() const { return counters_; }
+  BridgeCounters counters() const;
   int64_t datagrams_handled() const ABSL_LOCKS_EXCLUDED(handled_mutex_);
 
   // Every counter on one line.
   std::string FormatStats() const;
 
  private:
-  LivoxBridge(BridgeOptions options, livox::FrameAssembler assembler, livox::PoseSource* pose, ScanSink* sink,
-              std::function<void(const std::string&)> log, livox::PacketFileWriter* recorder)
+  LivoxBridge(BridgeOptions options, livox::FrameAssembler assembler, livox::ClockRebaser rebaser,
+              livox::PoseSource* pose, ScanSink* sink, std::function<void(const std::string&)> log,
+              livox::PacketFileWriter* recorder)
       : options_(std::move(options)),
         assembler_(std::move(assembler)),
+        rebaser_(rebaser),
         pose_(pose),
         sink_(sink),
         log_(std::move(log)),
         recorder_(recorder) {}
   void Send(std::vector<Scan>& scans);
+  // The scan's time re-based (logging a clock jump); false: not to be sent.
+  bool Rebase(Scan& scan);
   void Log(const std::string& line) const {
     if (log_) log_(line);
   }
 
   BridgeOptions options_;
   livox::FrameAssembler assembler_;
+  livox::ClockRebaser rebaser_;
   livox::PoseSource* pose_;
   ScanSink* sink_;
   std::function<void(const std::string&)> log_;
@@ -149,6 +181,7 @@ class LivoxBridge {
   BridgeCounters counters_;
   int64_t frames_assembled_ = 0;
   bool recorder_failed_ = false;
+  bool told_bad_crc_ = false;
 
   // Only the count of datagrams handled is shared with other threads.
   mutable absl::Mutex handled_mutex_;

@@ -50,6 +50,15 @@ ABSL_FLAG(std::string, pose_udp, "",
           "Deprecated, use --pose_feed: the same feed with lines \"t_ns x y z qw qx qy qz\", the quaternion w "
           "FIRST. Still accepted, with a warning.");
 ABSL_FLAG(int, frame_ms, 100, "Frame length, ms: frames are cut at whole multiples of it of the packet timestamps.");
+ABSL_FLAG(bool, keep_bad_crc, false,
+          "Keep packets whose CRC-32 does not match (counted in bad_crc_kept) instead of dropping them (bad_crc): "
+          "for a firmware that leaves the field unfilled.");
+ABSL_FLAG(double, max_range_m, uavtrack::livox::kMid360MaxRangeM,
+          "Points farther than this from the sensor, metres, are dropped (far_points); the Mid-360's specified "
+          "range is 70 m at 80% reflectivity.");
+ABSL_FLAG(int64_t, max_clock_gap_s, 10,
+          "A frame more than one frame length plus this many seconds after the previous one is a clock jump, "
+          "re-based like a jump back (a reboot): its t_ns follows the previous frame's by one frame length.");
 ABSL_FLAG(std::string, control_sensor_ip, "",
           "Send the sensor at this IP (port 56100) the command that sets its point-cloud destination to this "
           "host's --listen port and its work mode to SAMPLING, before listening. Default: passive.");
@@ -68,8 +77,12 @@ constexpr char kUsage[] =
     "Receives a Livox Mid-360's point-cloud packets (data types 1, 2 and 3; IMU packets are skipped), cuts\n"
     "them into frames by their timestamps, and pushes each frame with its ego pose to a uavtrack_server\n"
     "session (PublishScans; the stream is reopened when it ends). Malformed, truncated, wrong-version,\n"
-    "duplicate and out-of-order packets are counted and dropped. Prints the counters on exit; exits 0 on\n"
-    "SIGINT/SIGTERM after sending the frame in progress, 1 on a usage or setup error.";
+    "bad-CRC (unless --keep_bad_crc), duplicate and out-of-order packets, and packets timestamped 2^63 ns or\n"
+    "later, are counted and dropped, as are points beyond --max_range_m. When the sensor's clock goes back (a\n"
+    "reboot) or jumps ahead by more than --max_clock_gap_s, the scans' t_ns are re-based to go on one frame\n"
+    "after the previous (counted, logged). Counts only the scans the server accepted as accepted. Prints the\n"
+    "counters on exit; exits 0 on SIGINT/SIGTERM or the file's end after sending the frame in progress, 1 on a\n"
+    "usage or setup error.";
 
 void Log(const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); }
 
@@ -146,6 +159,30 @@ absl::StatusOr<std::pair<client::SessionTicket, std::shared_ptr<grpc::Channel>>>
   return std::make_pair(*ticket, *channel);
 }
 
+// The frames, their guards and the clock re-basing (the bridge checks the
+// values again).
+absl::StatusOr<client::BridgeOptions> BridgeOptionsFromFlags() {
+  if (absl::GetFlag(FLAGS_frame_ms) < 1) return absl::InvalidArgumentError("--frame_ms must be >= 1");
+  client::BridgeOptions options;
+  options.assembler.frame_ns = int64_t{absl::GetFlag(FLAGS_frame_ms)} * 1'000'000;
+  options.assembler.max_jump_ns = std::max<int64_t>(options.assembler.max_jump_ns, options.assembler.frame_ns);
+  options.assembler.sensor_id = absl::GetFlag(FLAGS_sensor_id);
+  options.assembler.keep_bad_crc = absl::GetFlag(FLAGS_keep_bad_crc);
+  options.assembler.max_range_m = absl::GetFlag(FLAGS_max_range_m);
+  if (!(options.assembler.max_range_m > 0)) {
+    return absl::InvalidArgumentError(absl::StrCat("--max_range_m ", options.assembler.max_range_m, ": must be > 0"));
+  }
+  const int64_t max_clock_gap_s = absl::GetFlag(FLAGS_max_clock_gap_s);
+  if (max_clock_gap_s < 0 || max_clock_gap_s > 1'000'000'000) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--max_clock_gap_s ", max_clock_gap_s, ": must be between 0 and 1e9"));
+  }
+  options.clock.max_gap_ns = max_clock_gap_s * 1'000'000'000;
+  options.max_frames = absl::GetFlag(FLAGS_max_frames);
+  options.stats_every = absl::GetFlag(FLAGS_stats_every);
+  return options;
+}
+
 int Run() {
   // Signals are taken by one thread with sigwait, never by a handler: every
   // thread started after this (gRPC's, the pose feed's) inherits the mask.
@@ -155,14 +192,8 @@ int Run() {
   sigaddset(&signals, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
 
-  if (absl::GetFlag(FLAGS_frame_ms) < 1) return cli::ReportError(absl::InvalidArgumentError("--frame_ms must be >= 1"));
-  client::BridgeOptions options;
-  options.assembler.frame_ns = int64_t{absl::GetFlag(FLAGS_frame_ms)} * 1'000'000;
-  options.assembler.max_jump_ns = std::max<int64_t>(options.assembler.max_jump_ns, options.assembler.frame_ns);
-  options.assembler.sensor_id = absl::GetFlag(FLAGS_sensor_id);
-  options.max_frames = absl::GetFlag(FLAGS_max_frames);
-  options.stats_every = absl::GetFlag(FLAGS_stats_every);
-
+  absl::StatusOr<client::BridgeOptions> options = BridgeOptionsFromFlags();
+  if (!options.ok()) return cli::ReportError(options.status());
   absl::StatusOr<std::unique_ptr<livox::PoseSource>> pose = PoseSourceFromFlags();
   if (!pose.ok()) return cli::ReportError(pose.status());
 
@@ -203,7 +234,7 @@ int Run() {
 
   client::PublishScansSink sink(channel_value, ticket_value, Log);
   absl::StatusOr<std::unique_ptr<client::LivoxBridge>> bridge =
-      client::LivoxBridge::Create(options, pose->get(), &sink, Log, recorder.has_value() ? &*recorder : nullptr);
+      client::LivoxBridge::Create(*options, pose->get(), &sink, Log, recorder.has_value() ? &*recorder : nullptr);
   if (!bridge.ok()) return cli::ReportError(bridge.status());
 
   std::atomic<bool> stop{false};

@@ -205,6 +205,7 @@ uavtrack_library(uavtrack_livox
     livox/lvx2_file.cc
     livox/capture_log.cc
     livox/frame_assembler.cc
+    livox/clock_rebaser.cc
     livox/control.cc
     livox/udp_socket.cc
     livox/pose_source.cc

@@ -320,6 +320,7 @@ uavtrack_test(livox_test
   SOURCES
     livox/packet_test.cc
     livox/frame_assembler_test.cc
+    livox/clock_rebaser_test.cc
     livox/control_test.cc
     livox/pose_source_test.cc
     livox/packet_file_test.cc

@@ -1,5 +1,6 @@
 #include "lib/livox/frame_assembler.h"
 
+#include <cmath>
 #include <limits>
 
 #include "absl/strings/str_cat.h"
@@ -7,7 +8,7 @@
 namespace uavtrack::livox {
 
 int64_t AssemblerCounters::dropped() const {
-  int64_t n = duplicates + out_of_order + time_jumps;
+  int64_t n = duplicates + out_of_order + time_jumps + bad_crc;
   for (int k = 1; k < kNumPacketFaults; ++k) n += faults[k];
   return n;
 }
@@ -18,10 +19,11 @@ std::string FormatCounters(const AssemblerCounters& c) {
     absl::StrAppend(&faults, k > 1 ? " " : "", PacketFaultName(static_cast<PacketFault>(k)), " ", c.faults[k]);
   }
   return absl::StrCat("datagrams ", c.datagrams, " packets_ok ", c.packets_ok, " imu_skipped ", c.imu_packets,
-                      " dropped ", c.dropped(), " (", faults, " duplicate ", c.duplicates, " out_of_order ",
-                      c.out_of_order, " time_jump ", c.time_jumps, ") resyncs ", c.resyncs, " crc_mismatch ",
-                      c.crc_mismatches, " points ", c.points, " zero_points ", c.zero_points,
-                      " overflow_points ", c.overflow_points, " frames ", c.frames);
+                      " dropped ", c.dropped(), " (", faults, " bad_crc ", c.bad_crc, " duplicate ", c.duplicates,
+                      " out_of_order ", c.out_of_order, " time_jump ", c.time_jumps, ") resyncs ", c.resyncs,
+                      " bad_crc_kept ", c.bad_crc_kept, " points ", c.points, " zero_points ", c.zero_points,
+                      " far_points ", c.far_points, " non_finite_points ", c.non_finite_points, " overflow_points ",
+                      c.overflow_points, " frames ", c.frames);
 }
 
 absl::StatusOr<FrameAssembler> FrameAssembler::Create(AssemblerOptions options) {
@@ -34,6 +36,9 @@ absl::StatusOr<FrameAssembler> FrameAssembler::Create(AssemblerOptions options) 
   }
   if (options.resync_packets < 1) return absl::InvalidArgumentError("resync_packets must be at least 1");
   if (options.max_points_per_frame < 1) return absl::InvalidArgumentError("max_points_per_frame must be at least 1");
+  if (!(options.max_range_m > 0)) {
+    return absl::InvalidArgumentError(absl::StrCat("max_range_m ", options.max_range_m, ": must be above 0"));
+  }
   return FrameAssembler(std::move(options));
 }
 
@@ -72,10 +77,31 @@ void FrameAssembler::Take(const DecodedPacket& packet, std::vector<Scan>* out) {
     ++counters_.imu_packets;
     return;
   }
-  if (!packet.crc_ok) ++counters_.crc_mismatches;
+  if (!packet.crc_ok) {
+    if (!options_.keep_bad_crc) {
+      ++counters_.bad_crc;
+      return;
+    }
+    ++counters_.bad_crc_kept;
+  }
   // Unsigned throughout, as on the wire: no overflow on wild timestamps.
   const uint64_t t = packet.header.timestamp_ns;
+  if (!InTimeOrder(t, out)) return;
+  ++counters_.packets_ok;
 
+  const uint64_t window = WindowStart(t);
+  if (frame_.has_value() && frame_window_ != window) Flush(out);
+  if (!frame_.has_value()) {
+    frame_.emplace();
+    frame_window_ = window;
+    // DecodePacket refuses timestamps past kMaxTimestampNs: the window fits.
+    frame_->t_ns = static_cast<int64_t>(window);
+    frame_->sensor_id = options_.sensor_id;
+  }
+  AddPoints(packet, window);
+}
+
+bool FrameAssembler::InTimeOrder(uint64_t t, std::vector<Scan>* out) {
   if (last_ns_.has_value()) {
     const uint64_t forward = t - *last_ns_;
     const uint64_t backward = *last_ns_ - t;
@@ -83,14 +109,12 @@ void FrameAssembler::Take(const DecodedPacket& packet, std::vector<Scan>* out) {
     const bool later = t > *last_ns_;
     const bool jumped = later ? forward > max_jump : backward > max_jump;
     if (jumped) {
-      const bool continues_run =
-          jump_last_ns_.has_value() && t > *jump_last_ns_ &&
-          t - *jump_last_ns_ <= max_jump;
+      const bool continues_run = jump_last_ns_.has_value() && t > *jump_last_ns_ && t - *jump_last_ns_ <= max_jump;
       jump_run_ = continues_run ? jump_run_ + 1 : 1;
       jump_last_ns_ = t;
       if (jump_run_ < options_.resync_packets) {
         ++counters_.time_jumps;
-        return;
+        return false;
       }
       // Enough packets agree on the new time line: follow it. The packets of
       // the run before this one stay counted as time jumps.
@@ -99,31 +123,34 @@ void FrameAssembler::Take(const DecodedPacket& packet, std::vector<Scan>* out) {
       last_ns_.reset();
     } else if (t == *last_ns_) {
       ++counters_.duplicates;
-      return;
+      return false;
     } else if (t < *last_ns_) {
       ++counters_.out_of_order;
-      return;
+      return false;
     }
   }
   jump_run_ = 0;
   jump_last_ns_.reset();
   last_ns_ = t;
-  ++counters_.packets_ok;
+  return true;
+}
 
-  const uint64_t window = WindowStart(t);
-  if (frame_.has_value() && frame_window_ != window) Flush(out);
-  if (!frame_.has_value()) {
-    frame_.emplace();
-    frame_window_ = window;
-    // Past 2^63 ns (292 years) the time would not fit a Scan: such a
-    // sensor clock is garbage anyway, and wraps here rather than overflow.
-    frame_->t_ns = static_cast<int64_t>(window);
-    frame_->sensor_id = options_.sensor_id;
-  }
+void FrameAssembler::AddPoints(const DecodedPacket& packet, uint64_t window) {
+  const double max_range = options_.max_range_m;
   for (int i = 0; i < static_cast<int>(packet.points.size()); ++i) {
     const PacketPoint& q = packet.points[i];
+    if (!std::isfinite(q.x) || !std::isfinite(q.y) || !std::isfinite(q.z)) {
+      ++counters_.non_finite_points;
+      continue;
+    }
     if (q.x == 0.0f && q.y == 0.0f && q.z == 0.0f) {
       ++counters_.zero_points;
+      continue;
+    }
+    // Squared in double: a coordinate of 2e6 m squared does not lose the comparison.
+    const double range2 = double{q.x} * q.x + double{q.y} * q.y + double{q.z} * q.z;
+    if (range2 > max_range * max_range) {
+      ++counters_.far_points;
       continue;
     }
     if (static_cast<int64_t>(frame_->points.size()) >= options_.max_points_per_frame) {

@@ -25,8 +25,13 @@
 // dropped as a time jump, unless resync_packets such packets in a row agree
 // with each other (each after the previous, within max_jump_ns): then the
 // assembler flushes its frame and follows the new time line (counted as a
-// resync). Note the server will refuse scans earlier than the ones it has, so a
-// backward resync needs a new session.
+// resync). The scans of the new time line are earlier than the old ones after
+// a reboot: the bridge re-bases them (lib/livox/clock_rebaser.h) before the
+// server, which refuses a scan not later than the previous, sees them.
+//
+// Guards: a packet whose CRC-32 does not match is dropped unless keep_bad_crc
+// (docs/livox-mid360.md §7, §9.3); a point farther than max_range_m from the
+// sensor, or with a coordinate that is not finite, is dropped. Each is counted.
 #ifndef UAVTRACK_LIVOX_FRAME_ASSEMBLER_H_
 #define UAVTRACK_LIVOX_FRAME_ASSEMBLER_H_
 
@@ -43,6 +48,12 @@
 
 namespace uavtrack::livox {
 
+// Points farther than this from the sensor are not returns but garbage (a
+// type-1 record reaches 2,147 km): Livox specifies the Mid-360's range as
+// 70 m at 80% reflectivity (docs/livox-mid360.md §4); 200 m leaves room for
+// a retro-reflector's returns beyond it.
+inline constexpr double kMid360MaxRangeM = 200.0;
+
 struct AssemblerOptions {
   int64_t frame_ns = 100'000'000;  // 10 Hz, the ROS driver's default (docs/livox-mid360.md §4)
   std::string sensor_id;
@@ -51,6 +62,10 @@ struct AssemblerOptions {
   // The server's default per-scan limit: points past it in one frame are
   // dropped and counted (a 100 ms Mid-360 frame has about 20,000).
   int64_t max_points_per_frame = 200'000;
+  // Keep packets whose CRC-32 does not match (counted in bad_crc_kept), for
+  // a firmware that leaves the field unfilled (docs/livox-mid360.md §9.3).
+  bool keep_bad_crc = false;
+  double max_range_m = kMid360MaxRangeM;
 };
 
 struct AssemblerCounters {
@@ -58,7 +73,8 @@ struct AssemblerCounters {
   int64_t packets_ok = 0;       // decoded point packets taken into a frame
   int64_t imu_packets = 0;      // decoded, data_type 0: skipped
   std::array<int64_t, kNumPacketFaults> faults{};  // indexed by PacketFault
-  int64_t crc_mismatches = 0;   // decoded and used anyway (docs/livox-mid360.md §7, §9.3)
+  int64_t bad_crc = 0;          // CRC-32 mismatch: dropped (docs/livox-mid360.md §7, §9.3)
+  int64_t bad_crc_kept = 0;     // CRC-32 mismatch, used anyway (keep_bad_crc)
   int64_t duplicates = 0;
   int64_t out_of_order = 0;
   int64_t time_jumps = 0;
@@ -66,6 +82,8 @@ struct AssemblerCounters {
   int64_t points = 0;           // in emitted scans
   int64_t zero_points = 0;      // x = y = z = 0, "no return" / FOV-cropped (docs/livox-mid360.md §3.6): dropped
   int64_t overflow_points = 0;  // past max_points_per_frame: dropped
+  int64_t far_points = 0;       // farther than max_range_m: dropped
+  int64_t non_finite_points = 0;  // a coordinate NaN or infinite: dropped
   int64_t frames = 0;           // scans emitted
 
   int64_t fault(PacketFault f) const { return faults[static_cast<int>(f)]; }
@@ -80,7 +98,7 @@ class FrameAssembler {
  public:
   // InvalidArgument for frame_ns < 1 ms or > 1 s (offsets are uint32 ns;
   // one second keeps them far from overflowing), max_jump_ns < frame_ns,
-  // resync_packets < 1 or max_points_per_frame < 1.
+  // resync_packets < 1, max_points_per_frame < 1 or max_range_m not > 0.
   static absl::StatusOr<FrameAssembler> Create(AssemblerOptions options);
 
   // Decodes one datagram and takes it; completed scans are appended to *out.
@@ -96,6 +114,8 @@ class FrameAssembler {
  private:
   explicit FrameAssembler(AssemblerOptions options) : options_(std::move(options)) {}
   void Take(const DecodedPacket& packet, std::vector<Scan>* out);
+  bool InTimeOrder(uint64_t t, std::vector<Scan>* out);  // false: dropped (counted)
+  void AddPoints(const DecodedPacket& packet, uint64_t window);
   uint64_t WindowStart(uint64_t t_ns) const;
 
   AssemblerOptions options_;

@@ -60,6 +60,7 @@ const char* PacketFaultName(PacketFault fault) {
     case PacketFault::kLengthMismatch: return "length_mismatch";
     case PacketFault::kUnknownDataType: return "unknown_data_type";
     case PacketFault::kDotNumMismatch: return "dot_num_mismatch";
+    case PacketFault::kTimestampOutOfRange: return "timestamp_out_of_range";
   }
   return "unknown";
 }
@@ -111,6 +112,12 @@ absl::Status CheckHeader(const PacketHeader& h, size_t size, PacketFault* fault)
     return Fail(PacketFault::kDotNumMismatch, fault,
                 absl::StrCat("dot_num ", h.dot_num, " records of data_type ", int{h.data_type}, " are ",
                              size_t{h.dot_num} * record, " bytes, the payload has ", payload));
+  }
+  // Refused rather than wrapped into a negative Scan::t_ns.
+  if (h.timestamp_ns > kMaxTimestampNs) {
+    return Fail(PacketFault::kTimestampOutOfRange, fault,
+                absl::StrCat("timestamp ", h.timestamp_ns, " ns is 2^63 ns or more (the largest taken is ",
+                             kMaxTimestampNs, ")"));
   }
   return absl::OkStatus();
 }

@@ -73,9 +73,9 @@ struct DecodedPacket {
   PacketHeader header;
   std::vector<PacketPoint> points;  // types 1, 2, 3
   std::vector<ImuSample> imu;       // type 0
-  // Whether the header's crc32 matches the bytes. No source confirms that
-  // the firmware fills it (docs/livox-mid360.md §7, §9.3), so a mismatch is
-  // only counted.
+  // Whether the header's crc32 matches the bytes. The frame assembler drops
+  // a mismatch unless told to keep it: no source confirms that the firmware
+  // fills the field (docs/livox-mid360.md §7, §9.3).
   bool crc_ok = false;
 };
 
@@ -88,15 +88,20 @@ enum class PacketFault {
   kLengthMismatch,   // more bytes than the length field says, or a length below 36
   kUnknownDataType,  // data_type not 0, 1, 2 or 3
   kDotNumMismatch,   // length - 36 is not dot_num records of data_type
+  kTimestampOutOfRange,  // timestamp >= 2^63 ns: past what a signed ns time (Scan::t_ns) holds
 };
-inline constexpr int kNumPacketFaults = 7;
+inline constexpr int kNumPacketFaults = 8;
+// The first timestamp refused (docs/livox-mid360.md §5): 2^63 ns is 292
+// years, beyond any clock the sensor may use (since power-on, PTP, GPS).
+inline constexpr uint64_t kMaxTimestampNs = (uint64_t{1} << 63) - 1;
 const char* PacketFaultName(PacketFault fault);
 
 // Decodes one datagram. InvalidArgument naming what is wrong, with *fault
 // (when given) set to its kind; kNone on success. Checks, in this order:
 // size >= 36, version, length field == datagram size, data_type known,
-// dot_num x record size == length - 36. The CRC is checked but never a
-// reason to refuse (see DecodedPacket::crc_ok).
+// dot_num x record size == length - 36, timestamp <= kMaxTimestampNs (the
+// message names the timestamp). The CRC is checked but not a reason to
+// refuse here (see DecodedPacket::crc_ok).
 absl::StatusOr<DecodedPacket> DecodePacket(absl::Span<const uint8_t> datagram, PacketFault* fault = nullptr);
 
 // The time of point i of a packet, ns: the ROS driver's rule

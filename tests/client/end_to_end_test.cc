@@ -413,7 +413,7 @@ TEST(ClientsEndToEndTest, TheLivoxBridgeReplaysARecordedPacketStreamIntoASession
                                                 " --replay_packets " + dir + "/packets.bin --fixed_pose '0 0 10 0 0 0 1'");
   EXPECT_EQ(bridged.exit_code, 0) << bridged.output;
   // The last frame is sent when the file ends: all three.
-  EXPECT_THAT(bridged.output, HasSubstr("frames_sent 3"));
+  EXPECT_THAT(bridged.output, HasSubstr("frames_accepted 3 frames_refused 0 frames_lost 0 frames_pending 0"));
   EXPECT_THAT(bridged.output, ::testing::Not(HasSubstr("warning")));  // the stream ended OK
   // The closing report comes once, however often the sink is closed.
   const std::string report = "scans on the last stream";

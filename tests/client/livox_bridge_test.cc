@@ -4,10 +4,13 @@
 // points sent directly with Process.
 #include "client/livox_bridge.h"
 
+#include <algorithm>
 #include <atomic>
 #include <cstdlib>
 #include <filesystem>
+#include <iterator>
 #include <optional>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -46,6 +49,11 @@ class VectorSink : public ScanSink {
   absl::Status Close() override {
     ++closed;
     return absl::OkStatus();
+  }
+  DeliveryCounts delivery() const override {
+    DeliveryCounts counts;
+    counts.accepted = static_cast<int64_t>(published.size());
+    return counts;
   }
   std::vector<Published> published;
   int closed = 0;
@@ -116,12 +124,16 @@ Stream MakeStream() {
 
 void ExpectStreamCounters(const LivoxBridge& bridge) {
   const livox::AssemblerCounters& c = bridge.assembler_counters();
-  for (int k = 1; k < livox::kNumPacketFaults; ++k) EXPECT_EQ(c.faults[k], 1) << k;
+  // One of each kind but the out-of-range timestamp (the fixtures made of
+  // this stream have none).
+  for (int k = 1; k < livox::kNumPacketFaults; ++k) {
+    EXPECT_EQ(c.faults[k], k == static_cast<int>(livox::PacketFault::kTimestampOutOfRange) ? 0 : 1) << k;
+  }
   EXPECT_EQ(c.duplicates, 1);
   EXPECT_EQ(c.out_of_order, 1);
   EXPECT_EQ(c.imu_packets, 1);
   EXPECT_EQ(c.frames, 3);
-  EXPECT_EQ(bridge.counters().frames_sent, 3);
+  EXPECT_EQ(bridge.counters().delivery.accepted, 3);
 }
 
 BridgeOptions Options() {
@@ -225,7 +237,7 @@ TEST(LivoxBridgeTest, AnLvx2RecordingOfTheStreamGivesTheSameScans) {
   ASSERT_EQ(sink.published.size(), 3u);
   for (size_t i = 0; i < 3; ++i) ExpectSameScan(sink.published[i].scan, stream.expected[i]);
   EXPECT_EQ((*bridge)->assembler_counters().frames, 3);
-  EXPECT_EQ((*bridge)->counters().frames_sent, 3);
+  EXPECT_EQ((*bridge)->counters().delivery.accepted, 3);
 }
 
 // The stream as tcpdump records it on loopback (an independent writer of
@@ -306,7 +318,7 @@ TEST(LivoxBridgeTest, MaxFramesStopsAndFramesWithoutAPoseAreNotSent) {
   ASSERT_EQ(sink.published.size(), 1u);
   EXPECT_EQ(sink.published[0].scan.t_ns, kT0);
   EXPECT_EQ((*bridge)->counters().frames_without_pose, 1);
-  EXPECT_EQ((*bridge)->counters().frames_sent, 1);
+  EXPECT_EQ((*bridge)->counters().delivery.accepted, 1);
 }
 
 TEST(LivoxBridgeTest, ControlCommandReachesAFakeSensorAndItsAckIsRead) {
@@ -398,7 +410,7 @@ TEST(LivoxBridgeEndToEndTest, BridgedPacketsGiveTheSameFramesAsTheSamePointsSent
   ASSERT_TRUE(sent.ok()) << sent;
   ASSERT_TRUE(ran.ok()) << ran;
   ASSERT_TRUE((*bridge)->Finish().ok());
-  EXPECT_EQ((*bridge)->counters().frames_sent, kScans);
+  EXPECT_EQ((*bridge)->counters().delivery.accepted, kScans);
   EXPECT_EQ((*bridge)->assembler_counters().dropped(), 0);
 
   std::vector<v1::TrackFrame> via_bridge(kScans);
@@ -426,6 +438,218 @@ TEST(LivoxBridgeEndToEndTest, BridgedPacketsGiveTheSameFramesAsTheSamePointsSent
   EXPECT_TRUE(stream->Finish().ok());
   EXPECT_GT(detections, 0);  // the comparison is not of empty frames
   subscriber.Leave();
+}
+
+// The packets of sim frames k in [from, to), frame k's first packet at
+// origin + (k - from) * kFrameNs, as PacketsOf makes them.
+std::vector<std::vector<uint8_t>> FramesAsPackets(const std::vector<sim::SimFrame>& sim, int from, int to,
+                                                  int64_t origin, uint16_t* cnt) {
+  std::vector<std::vector<uint8_t>> datagrams;
+  for (int k = from; k < to; ++k) {
+    std::vector<std::vector<uint8_t>> packets = PacketsOf(sim[k].scan.points, origin + (k - from) * kFrameNs, 1, cnt);
+    datagrams.insert(datagrams.end(), packets.begin(), packets.end());
+  }
+  return datagrams;
+}
+
+// A packet half a packet step after `packet` (so it would be taken, in time
+// order, if it were kept) with these points.
+std::vector<uint8_t> PacketBetween(const std::vector<uint8_t>& packet, const std::vector<livox::PacketPoint>& points) {
+  absl::StatusOr<livox::DecodedPacket> decoded = livox::DecodePacket(packet);
+  EXPECT_TRUE(decoded.ok());
+  livox::PacketHeader h = decoded->header;
+  h.timestamp_ns += livox::testing::kPacketStepNs / 2;
+  return livox::EncodePacket(h, points);
+}
+
+struct BridgeRun {
+  std::vector<v1::TrackFrame> frames;
+  BridgeCounters counters;
+  livox::AssemblerCounters assembler;
+  v1::SessionStatsMessage stats;
+  std::vector<std::string> log;
+};
+
+// `datagrams` over loopback UDP into a bridge pushing to a new session of
+// `server`, with poses from `trajectory`; the session's frames as a
+// subscriber got them.
+BridgeRun RunBridge(server::TestServer& server, const std::vector<std::vector<uint8_t>>& datagrams,
+                    const Trajectory& trajectory, int frames) {
+  BridgeRun run;
+  const v1::CreateSessionResponse session = server.Create("A_s");
+  server::Subscriber subscriber(server.stub(), session);
+  EXPECT_TRUE(server.WaitForLog("SubscribeTracks stream opened", 1));
+  std::unique_ptr<livox::PoseSource> poses = livox::MakeTrajectoryPoseSource(trajectory);
+  const auto log = [&run](const std::string& line) { run.log.push_back(line); };
+  PublishScansSink sink(server.channel(), SessionTicket{session.session_id(), session.access_token()}, log);
+  absl::StatusOr<std::unique_ptr<LivoxBridge>> bridge = LivoxBridge::Create(Options(), poses.get(), &sink, log);
+  EXPECT_TRUE(bridge.ok());
+  absl::StatusOr<livox::UdpSocket> socket = livox::UdpSocket::Bind("127.0.0.1:0");
+  EXPECT_TRUE(socket.ok());
+  std::atomic<bool> stop{false};
+  absl::Status ran;
+  std::thread receiver([&] { ran = (*bridge)->RunUdp(*socket, stop); });
+  const absl::Status sent = SendAll(datagrams, socket->port(), **bridge);
+  stop = true;
+  receiver.join();
+  EXPECT_TRUE(sent.ok()) << sent;
+  EXPECT_TRUE(ran.ok()) << ran;
+  EXPECT_TRUE((*bridge)->Finish().ok());
+  run.counters = (*bridge)->counters();
+  run.assembler = (*bridge)->assembler_counters();
+  // As many frames as the session made (fewer if scans were refused: the
+  // subscriber waits for no frame that will not come).
+  run.stats = server.Stats(session);
+  run.frames.resize(std::min<int64_t>(frames, run.stats.frames()));
+  for (v1::TrackFrame& f : run.frames) EXPECT_TRUE(subscriber.Read(&f));
+  subscriber.Leave();
+  return run;
+}
+
+// A Mid-360 that reboots mid-stream starts its timestamps over near zero.
+// The bridge re-bases them so that the session goes on: no scan refused,
+// the same frames (track ids included) as a run without the reboot, one
+// reset counted. Bad-CRC packets, far points and a 2^63 timestamp mixed
+// into the stream are dropped and counted, and change no frame.
+TEST(LivoxBridgeEndToEndTest, ASensorRebootMidStreamKeepsTheSessionAndItsTracks) {
+  constexpr int kScans = 14;
+  constexpr int kReboot = 7;
+  const std::vector<sim::SimFrame> sim = server::SimulatedScans(kScans);
+  server::TestServer server;
+  ASSERT_NE(server.server(), nullptr);
+
+  // Without the reboot: frame k at kT0 + k * 100 ms.
+  uint16_t cnt = 0;
+  const std::vector<std::vector<uint8_t>> plain = FramesAsPackets(sim, 0, kScans, kT0, &cnt);
+  // With it: frames from kReboot on at (1 + k - kReboot) * 100 ms of the new
+  // clock. The assembler follows a new time line once 16 packets agree
+  // (resync_packets): 15 packets of the booting sensor come first, dropped
+  // as time jumps, so that every frame keeps all its points. Junk follows
+  // the first packet of three frames: in frame 2 a packet whose CRC is wrong
+  // (of points that would change the frame), in frame 4 one of 96 points at
+  // 2,147 km (the i32 mm limit) with a right CRC, in frame 9 (after the
+  // reboot) one timestamped 2^63 ns.
+  std::vector<std::vector<uint8_t>> rebooted;
+  cnt = 0;
+  for (int k = 0; k < kScans; ++k) {
+    if (k == kReboot) {
+      const std::vector<std::vector<uint8_t>> booting = PacketsOf(Points(15 * 96, 4.0f), 1'000'000, 1, &cnt);
+      rebooted.insert(rebooted.end(), booting.begin(), booting.end());
+    }
+    const int64_t origin = k < kReboot ? kT0 + k * kFrameNs : (1 + k - kReboot) * kFrameNs;
+    const std::vector<std::vector<uint8_t>> packets = FramesAsPackets(sim, k, k + 1, origin, &cnt);
+    rebooted.push_back(packets[0]);
+    if (k == 2) {
+      std::vector<uint8_t> bad = PacketBetween(packets[0], std::vector<livox::PacketPoint>(96, {5, 5, 1, 100, 0}));
+      bad[40] ^= 0x01;  // a point byte: the CRC no longer matches
+      rebooted.push_back(bad);
+    } else if (k == 4) {
+      rebooted.push_back(PacketBetween(packets[0], std::vector<livox::PacketPoint>(96, {3e6f, 0, 0, 9, 0})));
+    } else if (k == 9) {
+      livox::PacketHeader h;
+      h.time_interval = livox::testing::kTimeInterval;
+      h.timestamp_ns = uint64_t{1} << 63;
+      rebooted.push_back(livox::EncodePacket(h, {{1, 1, 1, 1, 0}}));
+    }
+    rebooted.insert(rebooted.end(), packets.begin() + 1, packets.end());
+  }
+
+  // The sensor's poses, stamped in its own clock: both time lines.
+  std::vector<StampedPose> stamped;
+  for (int k = kReboot; k < kScans; ++k) stamped.push_back({(1 + k - kReboot) * kFrameNs, sim[k].sensor_pose});
+  for (int k = 0; k < kScans; ++k) stamped.push_back({kT0 + k * kFrameNs, sim[k].sensor_pose});
+  absl::StatusOr<Trajectory> trajectory = Trajectory::Create(stamped);
+  ASSERT_TRUE(trajectory.ok()) << trajectory.status();
+
+  const BridgeRun want = RunBridge(server, plain, *trajectory, kScans);
+  const BridgeRun got = RunBridge(server, rebooted, *trajectory, kScans);
+
+  EXPECT_EQ(want.counters.clock_back_jumps, 0);
+  EXPECT_EQ(got.counters.clock_back_jumps, 1);
+  EXPECT_EQ(got.counters.clock_forward_jumps, 0);
+  for (const BridgeRun* run : {&want, &got}) {
+    EXPECT_EQ(run->counters.delivery.accepted, kScans);
+    EXPECT_EQ(run->counters.delivery.refused, 0);
+    EXPECT_EQ(run->counters.delivery.lost, 0);
+    EXPECT_EQ(run->counters.delivery.pending, 0);
+    EXPECT_EQ(run->stats.scans(), kScans);  // the server's own count
+    EXPECT_EQ(run->stats.rejected_scans(), 0);
+  }
+  EXPECT_EQ(got.assembler.resyncs, 1);
+  EXPECT_EQ(got.assembler.time_jumps, 15);
+  EXPECT_EQ(got.assembler.bad_crc, 1);
+  EXPECT_EQ(got.assembler.far_points, 96);
+  EXPECT_EQ(got.assembler.fault(livox::PacketFault::kTimestampOutOfRange), 1);
+  EXPECT_EQ(got.assembler.points, want.assembler.points);
+  const auto said_reset = std::find_if(got.log.begin(), got.log.end(), [](const std::string& line) {
+    return line.find("sensor clock jumped back") != std::string::npos;
+  });
+  EXPECT_NE(said_reset, got.log.end());
+
+  // Frame for frame the same, t_ns and track ids included; and the
+  // comparison is not of empty frames: tracks live across the reboot.
+  ASSERT_EQ(want.frames.size(), static_cast<size_t>(kScans));
+  ASSERT_EQ(got.frames.size(), static_cast<size_t>(kScans));
+  std::set<int64_t> ids_before, ids_after;
+  for (int k = 0; k < kScans; ++k) {
+    EXPECT_EQ(got.frames[k].t_ns(), kT0 + k * kFrameNs);
+    EXPECT_TRUE(google::protobuf::util::MessageDifferencer::Equals(got.frames[k], want.frames[k]))
+        << "frame " << k << "\nrebooted: " << got.frames[k].ShortDebugString()
+        << "\nwithout: " << want.frames[k].ShortDebugString();
+    for (const v1::TrackMessage& track : got.frames[k].tracks()) {
+      (k < kReboot ? ids_before : ids_after).insert(track.track_id());
+    }
+  }
+  std::vector<int64_t> kept;
+  std::set_intersection(ids_before.begin(), ids_before.end(), ids_after.begin(), ids_after.end(),
+                        std::back_inserter(kept));
+  EXPECT_FALSE(kept.empty()) << "no track lives across the reboot";
+}
+
+// A scan the server refuses (not later than the previous) is counted as
+// refused, not accepted, and the scans after it as the server says: the
+// sink's counts add up to what was published and agree with the session's.
+TEST(LivoxBridgeEndToEndTest, RefusedScansAreCountedAsRefusedNotAccepted) {
+  server::TestServer server;
+  ASSERT_NE(server.server(), nullptr);
+  const v1::CreateSessionResponse session = server.Create("A_s");
+  std::vector<std::string> log;
+  PublishScansSink sink(server.channel(), SessionTicket{session.session_id(), session.access_token()},
+                        [&log](const std::string& line) { log.push_back(line); });
+  const std::vector<int64_t> times = {1, 2, 3, 2, 4, 5, 6, 7};  // the fourth goes back
+  for (int64_t k : times) {
+    Scan scan;
+    scan.t_ns = kT0 + k * kFrameNs;
+    scan.sensor_id = "mid360";
+    scan.points = {{5, 5, 1, 10}};
+    scan.time_offset_ns = {0};
+    sink.Publish(scan, Pose()).IgnoreError();
+  }
+  // The refusal ends the stream: Close reports it unless a later write
+  // found the stream ended first and opened another.
+  sink.Close().IgnoreError();
+  const DeliveryCounts c = sink.delivery();
+  EXPECT_EQ(c.refused, 1);
+  EXPECT_EQ(c.pending, 0);
+  EXPECT_EQ(c.accepted + c.refused + c.lost, static_cast<int64_t>(times.size()));
+  const v1::SessionStatsMessage stats = server.Stats(session);
+  EXPECT_EQ(c.accepted, stats.scans());
+  EXPECT_GE(c.accepted, 3);
+  EXPECT_EQ(stats.rejected_scans(), 1);
+  const auto said = std::find_if(log.begin(), log.end(), [](const std::string& line) {
+    return line.find("the server refused scan 4 of the stream (3 accepted before it") != std::string::npos;
+  });
+  EXPECT_NE(said, log.end());
+}
+
+TEST(LivoxBridgeTest, TheAcceptedCountIsReadFromTheServersRefusal) {
+  EXPECT_EQ(ScansAcceptedBeforeRefusal(absl::InvalidArgumentError(
+                "t_ns = 5: not later than the previous scan (12 scans of this stream were accepted before it)")),
+            12);
+  EXPECT_EQ(ScansAcceptedBeforeRefusal(absl::UnavailableError("the server is shutting down")), std::nullopt);
+  EXPECT_EQ(ScansAcceptedBeforeRefusal(absl::OkStatus()), std::nullopt);
+  EXPECT_EQ(ScansAcceptedBeforeRefusal(absl::InvalidArgumentError("(x scans of this stream were accepted before it)")),
+            std::nullopt);
 }
 
 }  // namespace

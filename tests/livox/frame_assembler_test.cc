@@ -1,5 +1,7 @@
 #include "lib/livox/frame_assembler.h"
 
+#include <limits>
+#include <string>
 #include <vector>
 
 #include "gtest/gtest.h"
@@ -157,25 +159,94 @@ TEST(FrameAssemblerTest, MalformedDatagramsAreCountedByKindAndNeverStopAFrame) {
   }
   EXPECT_EQ(c.dropped(), 6);
   EXPECT_EQ(c.packets_ok, 2);
-  EXPECT_EQ(c.crc_mismatches, 0);
+  EXPECT_EQ(c.bad_crc, 0);
 }
 
-TEST(FrameAssemblerTest, ImuPacketsAreSkippedAndCrcMismatchesOnlyCounted) {
+TEST(FrameAssemblerTest, ImuPacketsAreSkippedAndBadCrcPacketsDropped) {
   FrameAssembler a = Make();
   std::vector<Scan> out;
   PacketHeader imu;
   imu.data_type = 0;
   imu.timestamp_ns = kT0 + 1;
   a.AddDatagram(EncodePacket(imu, {}, {ImuSample{}}), &out);
-  std::vector<uint8_t> p = PacketsOf(Points(96, 1.0f), kT0 + 2)[0];
+  const std::vector<std::vector<uint8_t>> packets = PacketsOf(Points(2 * 96, 1.0f), kT0 + 2);
+  std::vector<uint8_t> p = packets[0];
   p[24] ^= 1;  // crc32 field
+  a.AddDatagram(p, &out);
+  // A corrupt timestamp under a bad CRC does not disturb the time line.
+  std::vector<uint8_t> q = packets[1];
+  q[35] ^= 0x40;  // the timestamp's top byte: about 146 years ahead
+  a.AddDatagram(q, &out);
+  a.AddDatagram(packets[1], &out);
+  a.Flush(&out);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].points.size(), 96u);
+  EXPECT_EQ(out[0].points[0].x, testing::AsMillimetres(1.0f + 0.001f * 96));
+  EXPECT_EQ(a.counters().imu_packets, 1);
+  EXPECT_EQ(a.counters().bad_crc, 2);
+  EXPECT_EQ(a.counters().bad_crc_kept, 0);
+  EXPECT_EQ(a.counters().time_jumps, 0);
+  EXPECT_EQ(a.counters().dropped(), 2);
+  EXPECT_NE(FormatCounters(a.counters()).find("bad_crc 2"), std::string::npos);
+}
+
+TEST(FrameAssemblerTest, KeepBadCrcKeepsThemCounted) {
+  AssemblerOptions o;
+  o.keep_bad_crc = true;
+  FrameAssembler a = Make(o);
+  std::vector<Scan> out;
+  std::vector<uint8_t> p = PacketsOf(Points(96, 1.0f), kT0 + 2)[0];
+  p[24] ^= 1;
   a.AddDatagram(p, &out);
   a.Flush(&out);
   ASSERT_EQ(out.size(), 1u);
   EXPECT_EQ(out[0].points.size(), 96u);
-  EXPECT_EQ(a.counters().imu_packets, 1);
-  EXPECT_EQ(a.counters().crc_mismatches, 1);
+  EXPECT_EQ(a.counters().bad_crc, 0);
+  EXPECT_EQ(a.counters().bad_crc_kept, 1);
   EXPECT_EQ(a.counters().dropped(), 0);
+}
+
+TEST(FrameAssemblerTest, PointsBeyondTheRangeAndNonFiniteOnesAreDropped) {
+  FrameAssembler a = Make();
+  std::vector<Scan> out;
+  // Type 1 reaches +-2,147 km: the largest i32 mm, and points just inside
+  // and outside 200 m (checked against the Euclidean norm, not per axis).
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float inf = std::numeric_limits<float>::infinity();
+  DecodedPacket packet;
+  packet.crc_ok = true;
+  packet.header.dot_num = 7;
+  packet.header.time_interval = 4750;
+  packet.header.timestamp_ns = kT0;
+  packet.points = {PacketPoint{2147483.647f, 0, 0, 1, 0}, PacketPoint{-2147483.648f, 1, 1, 1, 0},
+                   PacketPoint{199.9f, 0, 0, 1, 0},       PacketPoint{150, 150, 0, 1, 0},
+                   PacketPoint{nan, 1, 1, 1, 0},          PacketPoint{1, -inf, 1, 1, 0},
+                   PacketPoint{115, 115, 0, 1, 0}};
+  a.AddPacket(packet, &out);
+  a.Flush(&out);
+  ASSERT_EQ(out.size(), 1u);
+  ASSERT_EQ(out[0].points.size(), 2u);  // 199.9 m and 162.6 m
+  EXPECT_EQ(out[0].points[0].x, 199.9f);
+  EXPECT_EQ(out[0].points[1].x, 115.0f);
+  EXPECT_EQ(out[0].time_offset_ns.size(), 2u);
+  EXPECT_EQ(a.counters().far_points, 3);  // 2,147 km twice and 212 m
+  EXPECT_EQ(a.counters().non_finite_points, 2);
+  // The same from the wire: a type-1 packet at the i32 limit.
+  FrameAssembler wire = Make();
+  for (const auto& d : PacketsOf({LidarPoint{3e6f, 0, 0, 0}, LidarPoint{1, 2, 3, 0}}, kT0)) wire.AddDatagram(d, &out);
+  wire.Flush(&out);
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_EQ(out[1].points.size(), 1u);
+  EXPECT_EQ(wire.counters().far_points, 1);
+  // The range is an option.
+  AssemblerOptions near;
+  near.max_range_m = 2.0;
+  FrameAssembler close = Make(near);
+  for (const auto& d : PacketsOf({LidarPoint{1.5f, 1.5f, 0, 0}, LidarPoint{1, 1, 1, 0}}, kT0)) close.AddDatagram(d, &out);
+  close.Flush(&out);
+  EXPECT_EQ(close.counters().far_points, 1);
+  near.max_range_m = 0;
+  EXPECT_FALSE(FrameAssembler::Create(near).ok());
 }
 
 TEST(FrameAssemblerTest, ZeroPointsAreDroppedAndTheFrameSizeIsBounded) {
@@ -219,7 +290,7 @@ TEST(FrameAssemblerTest, ALoneTimeJumpIsDroppedAndARunOfThemResyncs) {
   EXPECT_EQ(out[1].points.size(), 96u);  // the third packet of the run, the one that resynced
 }
 
-TEST(FrameAssemblerTest, WildTimestampsNeverOverflow) {
+TEST(FrameAssemblerTest, WildTimestampsNeverOverflowAndThoseFrom2To63AreRefused) {
   FrameAssembler a = Make();
   std::vector<Scan> out;
   for (uint64_t t : {~0ull, 0ull, ~0ull - 5, 1ull << 63, (1ull << 63) - 1}) {
@@ -231,6 +302,8 @@ TEST(FrameAssemblerTest, WildTimestampsNeverOverflow) {
   }
   a.Flush(&out);
   EXPECT_FALSE(out.empty());
+  EXPECT_EQ(a.counters().fault(PacketFault::kTimestampOutOfRange), 3);
+  for (const Scan& scan : out) EXPECT_GE(scan.t_ns, 0);
 }
 
 }  // namespace

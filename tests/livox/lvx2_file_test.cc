@@ -127,7 +127,7 @@ TEST(Lvx2FileTest, TheRecordingGivesTheFramesOfThePacketFileAndTheCaptureBitForB
     EXPECT_EQ(got.points, wire.points);
     EXPECT_EQ(got.zero_points, wire.zero_points);
     EXPECT_EQ(got.frames, wire.frames);
-    EXPECT_EQ(got.crc_mismatches, 0);
+    EXPECT_EQ(got.bad_crc, 0);
     // The broken datagrams and the IMU packet were never recorded.
     EXPECT_EQ(got.datagrams, wire.datagrams - wire.imu_packets - (wire.dropped() - wire.duplicates - wire.out_of_order));
     EXPECT_EQ(got.dropped(), got.duplicates + got.out_of_order);

@@ -152,6 +152,17 @@ TEST(PacketTest, CrcMismatchIsReportedNotRefused) {
   EXPECT_FALSE(p->crc_ok);
 }
 
+TEST(PacketTest, TheLargestTimestampTakenIs2To63Minus1) {
+  std::vector<uint8_t> b = HandMadeType1();
+  for (int i = 28; i < 35; ++i) b[i] = 0xFF;
+  b[35] = 0x7F;
+  absl::StatusOr<DecodedPacket> p = DecodePacket(b);
+  ASSERT_TRUE(p.ok()) << p.status();
+  EXPECT_EQ(p->header.timestamp_ns, kMaxTimestampNs);
+  EXPECT_EQ(kMaxTimestampNs, 9223372036854775807u);
+  EXPECT_STREQ(PacketFaultName(PacketFault::kTimestampOutOfRange), "timestamp_out_of_range");
+}
+
 struct Malformed {
   const char* name;
   std::vector<uint8_t> bytes;
@@ -188,6 +199,12 @@ std::vector<Malformed> MalformedPackets() {
   b = good;
   Put16(b, 5, 0xFFFF);
   cases.push_back({"dot_num_max", b, PacketFault::kDotNumMismatch, "dot_num 65535"});
+  b = good;
+  b[35] = 0x80;  // the timestamp's top bit: 2^63 + 0x02030405060708 ns
+  cases.push_back({"timestamp_2_to_63", b, PacketFault::kTimestampOutOfRange, "timestamp 9223938302607230728 ns"});
+  b = good;
+  for (int i = 28; i < 36; ++i) b[i] = 0xFF;
+  cases.push_back({"timestamp_max", b, PacketFault::kTimestampOutOfRange, "timestamp 18446744073709551615 ns"});
   return cases;
 }
 
