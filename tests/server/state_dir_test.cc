@@ -4,6 +4,7 @@
 #include <grpcpp/grpcpp.h>
 #include <signal.h>
 
+#include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <optional>
@@ -260,6 +261,39 @@ TEST(StateDirTest, AnUnreadableSessionFileStopsTheServerNamingIt) {
   testing_util::ChildProcess child({UAVTRACK_SERVER_BIN, "--address=127.0.0.1:0", "--state_dir=" + dir});
   EXPECT_EQ(child.Wait(), 1);
   EXPECT_THAT(child.Stderr(), HasSubstr(path));
+}
+
+// A closed or expired session's file goes with it; a live one's stays,
+// written after every scan with --checkpoint_every_scans 1.
+TEST(StateDirTest, AnExpiredSessionsFileIsRemoved) {
+  ServerOptions options;
+  options.state_dir = testing_util::MakeTempDir() + "/state";
+  options.checkpoint_every_scans = 1;
+  v1::CreateSessionResponse kept, expired;
+  {
+    TestServer server(options);
+    ASSERT_NE(server.server(), nullptr);
+    kept = server.Create();
+    expired = server.Create();
+    grpc::Status status;
+    Process(server.stub(), kept, SimulatedScans(2), &status);
+    ASSERT_TRUE(status.ok()) << status.error_message();
+    // Used an hour ago, within 90 minutes: nothing expires.
+    SessionRegistry& registry = server.server()->service().registry();
+    ASSERT_TRUE(registry.Find(kept.session_id(), kept.access_token()).ok());
+    const std::vector<std::string> gone =
+        registry.ExpireIdle(std::chrono::steady_clock::now() + std::chrono::hours(1), std::chrono::minutes(90));
+    EXPECT_TRUE(gone.empty());
+    ASSERT_TRUE(registry.Close(expired.session_id(), expired.access_token()).ok());
+    absl::StatusOr<std::vector<v1::PersistedSession>> stored = SessionStore::Open(options.state_dir)->LoadAll();
+    ASSERT_TRUE(stored.ok());
+    ASSERT_EQ(stored->size(), 1u);
+    EXPECT_EQ((*stored)[0].session_id(), kept.session_id());
+    EXPECT_EQ((*stored)[0].state().stats().scans(), 2);  // written after every scan
+    EXPECT_EQ(registry.ExpireIdle(std::chrono::steady_clock::now() + std::chrono::hours(1), std::chrono::minutes(1)),
+              std::vector<std::string>{kept.session_id()});
+    EXPECT_TRUE(SessionStore::Open(options.state_dir)->LoadAll()->empty());
+  }
 }
 
 }  // namespace state_dir_test
