@@ -197,6 +197,16 @@ TEST(WebMapOutputTest, AnotherSitesHostNameIsRefused) {
   EXPECT_EQ(rebound->status, 403);
 }
 
+TEST(WebMapOutputTest, APortInUseIsRefusedNotShared) {
+  RunningMap first(WebMapOptions{});
+  WebMapOptions options;
+  options.address = absl::StrCat("127.0.0.1:", first.port);
+  std::string url;
+  const absl::StatusOr<std::unique_ptr<FrameSink>> second = MakeWebMapOutput(options, &url);
+  EXPECT_EQ(second.status().code(), absl::StatusCode::kUnavailable) << url;
+  EXPECT_THAT(std::string(second.status().message()), HasSubstr("cannot listen"));
+}
+
 TEST(WebMapOutputTest, RefusesANetworkAddressWithoutAToken) {
   WebMapOptions options;
   options.address = "0.0.0.0:0";
