@@ -32,7 +32,10 @@ absl::Status PublishScansSink::Open() {
   v1::ProcessRequest first;
   first.mutable_session()->set_session_id(ticket_.session_id);
   ++streams_opened_;
-  if (!writer_->Write(first)) return FinishStream();
+  if (!writer_->Write(first)) {
+    const absl::Status ended = FinishStream();
+    return ended.ok() ? absl::UnavailableError("PublishScans: the stream ended at its first message") : ended;
+  }
   return absl::OkStatus();
 }
 
