@@ -365,81 +365,6 @@ TEST(LivoxBridgeTest, ControlCommandWithoutAnAnswerTimesOut) {
   EXPECT_EQ(SendDestinationCommand(options, {}).code(), absl::StatusCode::kDeadlineExceeded);
 }
 
-// End to end: simulated Mid-360 frames as packets over UDP into the bridge,
-// pushed to a real server, read back by a subscriber, against the same
-// points (as the packets carry them: mm) sent directly with Process.
-TEST(LivoxBridgeEndToEndTest, BridgedPacketsGiveTheSameFramesAsTheSamePointsSentDirectly) {
-  constexpr int kScans = 8;
-  const std::vector<sim::SimFrame> sim = server::SimulatedScans(kScans);
-  server::TestServer server;
-  ASSERT_NE(server.server(), nullptr);
-  const v1::CreateSessionResponse bridged = server.Create("A_s");
-  const v1::CreateSessionResponse direct = server.Create("A_s");
-
-  // The stream, and the scans the bridge is expected to make of it.
-  std::vector<std::vector<uint8_t>> datagrams;
-  std::vector<StampedPose> stamped;
-  std::vector<Scan> expected;
-  uint16_t cnt = 0;
-  for (int k = 0; k < kScans; ++k) {
-    const int64_t window = kT0 + k * kFrameNs;
-    const std::vector<LidarPoint>& points = sim[k].scan.points;
-    std::vector<std::vector<uint8_t>> packets = PacketsOf(points, window, 1, &cnt);
-    datagrams.insert(datagrams.end(), packets.begin(), packets.end());
-    expected.push_back(ExpectedScan(points, window, window, "mid360"));
-    stamped.push_back({window, sim[k].sensor_pose});
-  }
-  absl::StatusOr<Trajectory> trajectory = Trajectory::Create(stamped);
-  ASSERT_TRUE(trajectory.ok()) << trajectory.status();
-  std::unique_ptr<livox::PoseSource> poses = livox::MakeTrajectoryPoseSource(*trajectory);
-
-  server::Subscriber subscriber(server.stub(), bridged);
-  ASSERT_TRUE(server.WaitForLog("SubscribeTracks stream opened"));
-
-  PublishScansSink sink(server.channel(), SessionTicket{bridged.session_id(), bridged.access_token()}, {});
-  absl::StatusOr<std::unique_ptr<LivoxBridge>> bridge = LivoxBridge::Create(Options(), poses.get(), &sink);
-  ASSERT_TRUE(bridge.ok());
-  absl::StatusOr<livox::UdpSocket> socket = livox::UdpSocket::Bind("127.0.0.1:0");
-  ASSERT_TRUE(socket.ok());
-  std::atomic<bool> stop{false};
-  absl::Status ran;
-  std::thread receiver([&] { ran = (*bridge)->RunUdp(*socket, stop); });
-  const absl::Status sent = SendAll(datagrams, socket->port(), **bridge);
-  stop = true;
-  receiver.join();
-  ASSERT_TRUE(sent.ok()) << sent;
-  ASSERT_TRUE(ran.ok()) << ran;
-  ASSERT_TRUE((*bridge)->Finish().ok());
-  EXPECT_EQ((*bridge)->counters().delivery.accepted, kScans);
-  EXPECT_EQ((*bridge)->assembler_counters().dropped(), 0);
-
-  std::vector<v1::TrackFrame> via_bridge(kScans);
-  for (v1::TrackFrame& f : via_bridge) ASSERT_TRUE(subscriber.Read(&f));
-
-  // Directly: the expected scans with the poses the bridge looked up.
-  grpc::ClientContext context;
-  server::TestServer::Authorize(context, direct.access_token());
-  auto stream = server.stub().Process(&context);
-  v1::ProcessRequest first;
-  first.mutable_session()->set_session_id(direct.session_id());
-  ASSERT_TRUE(stream->Write(first));
-  int detections = 0;
-  for (int k = 0; k < kScans; ++k) {
-    v1::ProcessRequest request;
-    *request.mutable_scan() = wire::EncodeScan(expected[k], *trajectory->At(expected[k].t_ns));
-    ASSERT_TRUE(stream->Write(request));
-    v1::TrackFrame frame;
-    ASSERT_TRUE(stream->Read(&frame));
-    EXPECT_TRUE(google::protobuf::util::MessageDifferencer::Equals(frame, via_bridge[k]))
-        << "frame " << k << "\ndirect: " << frame.ShortDebugString() << "\nbridge: " << via_bridge[k].ShortDebugString();
-    detections += frame.detections_size();
-  }
-  stream->WritesDone();
-  EXPECT_TRUE(stream->Finish().ok());
-  EXPECT_GT(detections, 0);  // the comparison is not of empty frames
-  subscriber.Leave();
-}
-
 // The packets of sim frames k in [from, to), frame k's first packet at
 // origin + (k - from) * kFrameNs, as PacketsOf makes them.
 std::vector<std::vector<uint8_t>> FramesAsPackets(const std::vector<sim::SimFrame>& sim, int from, int to,
@@ -477,8 +402,13 @@ BridgeRun RunBridge(server::TestServer& server, const std::vector<std::vector<ui
                     const Trajectory& trajectory, int frames) {
   BridgeRun run;
   const v1::CreateSessionResponse session = server.Create("A_s");
+  // Subscribed before the first scan: every frame reaches the subscriber.
+  const std::string opened = "SubscribeTracks stream opened";
+  const std::vector<std::string> before = server.Log();
+  const int subscribed = static_cast<int>(std::count_if(
+      before.begin(), before.end(), [&](const std::string& line) { return line.find(opened) != std::string::npos; }));
   server::Subscriber subscriber(server.stub(), session);
-  EXPECT_TRUE(server.WaitForLog("SubscribeTracks stream opened", 1));
+  EXPECT_TRUE(server.WaitForLog(opened, subscribed + 1));
   std::unique_ptr<livox::PoseSource> poses = livox::MakeTrajectoryPoseSource(trajectory);
   const auto log = [&run](const std::string& line) { run.log.push_back(line); };
   PublishScansSink sink(server.channel(), SessionTicket{session.session_id(), session.access_token()}, log);
@@ -504,6 +434,61 @@ BridgeRun RunBridge(server::TestServer& server, const std::vector<std::vector<ui
   for (v1::TrackFrame& f : run.frames) EXPECT_TRUE(subscriber.Read(&f));
   subscriber.Leave();
   return run;
+}
+
+// End to end: simulated Mid-360 frames as packets over UDP into the bridge,
+// pushed to a real server, read back by a subscriber, against the same
+// points (as the packets carry them: mm) sent directly with Process.
+TEST(LivoxBridgeEndToEndTest, BridgedPacketsGiveTheSameFramesAsTheSamePointsSentDirectly) {
+  constexpr int kScans = 8;
+  const std::vector<sim::SimFrame> sim = server::SimulatedScans(kScans);
+  server::TestServer server;
+  ASSERT_NE(server.server(), nullptr);
+  const v1::CreateSessionResponse direct = server.Create("A_s");
+
+  // The stream, and the scans the bridge is expected to make of it.
+  std::vector<std::vector<uint8_t>> datagrams;
+  std::vector<StampedPose> stamped;
+  std::vector<Scan> expected;
+  uint16_t cnt = 0;
+  for (int k = 0; k < kScans; ++k) {
+    const int64_t window = kT0 + k * kFrameNs;
+    const std::vector<LidarPoint>& points = sim[k].scan.points;
+    std::vector<std::vector<uint8_t>> packets = PacketsOf(points, window, 1, &cnt);
+    datagrams.insert(datagrams.end(), packets.begin(), packets.end());
+    expected.push_back(ExpectedScan(points, window, window, "mid360"));
+    stamped.push_back({window, sim[k].sensor_pose});
+  }
+  absl::StatusOr<Trajectory> trajectory = Trajectory::Create(stamped);
+  ASSERT_TRUE(trajectory.ok()) << trajectory.status();
+
+  const BridgeRun run = RunBridge(server, datagrams, *trajectory, kScans);
+  EXPECT_EQ(run.counters.delivery.accepted, kScans);
+  EXPECT_EQ(run.assembler.dropped(), 0);
+  const std::vector<v1::TrackFrame>& via_bridge = run.frames;
+  ASSERT_EQ(via_bridge.size(), static_cast<size_t>(kScans));
+
+  // Directly: the expected scans with the poses the bridge looked up.
+  grpc::ClientContext context;
+  server::TestServer::Authorize(context, direct.access_token());
+  auto stream = server.stub().Process(&context);
+  v1::ProcessRequest first;
+  first.mutable_session()->set_session_id(direct.session_id());
+  ASSERT_TRUE(stream->Write(first));
+  int detections = 0;
+  for (int k = 0; k < kScans; ++k) {
+    v1::ProcessRequest request;
+    *request.mutable_scan() = wire::EncodeScan(expected[k], *trajectory->At(expected[k].t_ns));
+    ASSERT_TRUE(stream->Write(request));
+    v1::TrackFrame frame;
+    ASSERT_TRUE(stream->Read(&frame));
+    EXPECT_TRUE(google::protobuf::util::MessageDifferencer::Equals(frame, via_bridge[k]))
+        << "frame " << k << "\ndirect: " << frame.ShortDebugString() << "\nbridge: " << via_bridge[k].ShortDebugString();
+    detections += frame.detections_size();
+  }
+  stream->WritesDone();
+  EXPECT_TRUE(stream->Finish().ok());
+  EXPECT_GT(detections, 0);  // the comparison is not of empty frames
 }
 
 // A Mid-360 that reboots mid-stream starts its timestamps over near zero.
