@@ -8,7 +8,6 @@
 #include <cstdio>
 #include <fstream>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -24,6 +23,7 @@
 #include "server/token_hash.h"
 #include "tests/server/test_server.h"
 #include "tests/testing/child_process.h"
+#include "tests/testing/file_text.h"
 #include "tests/testing/temp_dir.h"
 #include "uavtrack/v1/perception_service.grpc.pb.h"
 
@@ -46,13 +46,6 @@ TEST(TokenHashTest, GivesTheStandardsExampleDigests) {
   EXPECT_FALSE(SameDigest("", ""));  // no digest matches nothing
 }
 
-std::string ReadAll(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 TEST(SessionStoreTest, SavesLoadsAndRemovesSessionsAndRefusesBadFiles) {
   const std::string dir = testing_util::MakeTempDir() + "/state";
   absl::StatusOr<SessionStore> store = SessionStore::Open(dir);  // made
@@ -68,7 +61,7 @@ TEST(SessionStoreTest, SavesLoadsAndRemovesSessionsAndRefusesBadFiles) {
   absl::StatusOr<std::vector<v1::PersistedSession>> loaded = store->LoadAll();
   ASSERT_TRUE(loaded.ok()) << loaded.status();
   ASSERT_EQ(loaded->size(), 2u);
-  EXPECT_EQ(ReadAll(store->PathOf("s1-0123abcd@127.0.0.1:50051")).find("secret"), std::string::npos);
+  EXPECT_EQ(testing_util::FileText(store->PathOf("s1-0123abcd@127.0.0.1:50051")).find("secret"), std::string::npos);
   ASSERT_TRUE(store->Remove("s2-0123abcd").ok());
   ASSERT_TRUE(store->Remove("s2-0123abcd").ok());  // gone already
   loaded = store->LoadAll();
@@ -176,7 +169,7 @@ TEST(StateDirTest, ASessionSurvivesSigkillFromItsLastCheckpoint) {
     first.child().Signal(SIGKILL);
     EXPECT_EQ(first.child().Wait(), -1);
   }
-  const std::string stored = ReadAll(SessionStore::Open(dir)->PathOf(session.session_id()));
+  const std::string stored = testing_util::FileText(SessionStore::Open(dir)->PathOf(session.session_id()));
   ASSERT_FALSE(stored.empty());
   EXPECT_EQ(stored.find(session.access_token()), std::string::npos);  // only its hash
 
