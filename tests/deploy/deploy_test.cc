@@ -448,8 +448,8 @@ TEST(DockerfileTest, HealthcheckAndEntrypointRunWhatTheImageInstalls) {
   EXPECT_THAT(from[0], testing::StartsWith("debian:12 AS "));
   EXPECT_EQ(from[1], "debian:12-slim AS clients");
   EXPECT_EQ(from[2], "debian:12-slim AS server");
-  EXPECT_THAT(installed, testing::IsSupersetOf({kInstalledServer, kInstalledHealthCheck, kInstalledEntrypoint,
-                                                kInstalledHealthScript}));
+  EXPECT_THAT(installed, testing::IsSupersetOf(
+                             {kInstalledServer, kInstalledHealthCheck, kInstalledEntrypoint, kInstalledHealthScript}));
   EXPECT_THAT(healthcheck, ElementsAre(kInstalledHealthScript));
   EXPECT_THAT(entrypoint, ElementsAre(kInstalledEntrypoint));
   EXPECT_THAT(expose, ElementsAre("50051"));
@@ -718,9 +718,11 @@ TEST(ManifestTest, ComposeRunsTheServerAndADemoThatEndsByItself) {
   ASSERT_TRUE(port.has_value()) << real.Stderr();
   const std::string address = server.ScalarAt("environment.UAVTRACK_ADDRESS");
   EXPECT_EQ(address, "0.0.0.0:50051");
-  std::vector<std::string> argv = {"/usr/bin/env", "-i", "PATH=/usr/bin:/bin",
-                                   absl::StrCat("UAVTRACK_HEALTH_CHECK_BIN=", UAVTRACK_HEALTH_CHECK_BIN),
-                                   "UAVTRACK_ADDRESS=0.0.0.0:" + *port, kDeployDir + "/health_check.sh"};
+  const std::vector<std::string> environment = {absl::StrCat("UAVTRACK_HEALTH_CHECK_BIN=", UAVTRACK_HEALTH_CHECK_BIN),
+                                                "UAVTRACK_ADDRESS=0.0.0.0:" + *port};
+  std::vector<std::string> argv = {"/usr/bin/env", "-i", "PATH=/usr/bin:/bin"};
+  argv.insert(argv.end(), environment.begin(), environment.end());
+  argv.push_back(kDeployDir + "/health_check.sh");
   for (size_t i = 2; i < test->seq.size(); ++i) argv.push_back(test->seq[i].scalar);
   ChildProcess check(argv);
   ASSERT_TRUE(check.running());
