@@ -2,7 +2,7 @@
 # is tested by tests/detect/dbscan_test.cc). Every TEST is its own ctest test.
 
 function(uavtrack_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PROPERTIES" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gmock GTest::gtest_main uavtrack_warnings)
@@ -16,9 +16,15 @@ function(uavtrack_test name)
   endif()
   gtest_discover_tests(${name}
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-    PROPERTIES ENVIRONMENT "UAVTRACK_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+    PROPERTIES ENVIRONMENT "UAVTRACK_SOURCE_DIR=${PROJECT_SOURCE_DIR}" ${ARG_PROPERTIES}
     DISCOVERY_TIMEOUT 60)
 endfunction()
+
+# The npm test oracles (tests/fixtures/package.json) installed into their
+# cache once, before any test that runs them: on a fresh machine that takes
+# minutes, which no test's own wait for its oracle's first line should count.
+add_test(NAME NpmOracles COMMAND bash -c ". tests/fixtures/npm_env.sh" WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(NpmOracles PROPERTIES FIXTURES_SETUP npm_oracles TIMEOUT 900)
 
 uavtrack_test(core_test
   SOURCES core/pose_test.cc core/trajectory_test.cc core/crc32_test.cc
@@ -242,8 +248,7 @@ add_test(NAME WebMapInABrowser
                  $<TARGET_FILE:server_uavtrack_server> $<TARGET_FILE:client_uavtrack_session>
                  $<TARGET_FILE:client_uavtrack_replay> $<TARGET_FILE:client_uavtrack_ground_station>
                  ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/web_map)
-# The first run on a machine installs the npm oracles into their cache.
-set_tests_properties(WebMapInABrowser PROPERTIES TIMEOUT 600)
+set_tests_properties(WebMapInABrowser PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED npm_oracles)
 
 # The Python client (client/python) against the real server and replay, and
 # its example print_tracks.py run as a user runs it: Debian's python3, the
@@ -273,7 +278,8 @@ set_tests_properties(MetricsScrape PROPERTIES TIMEOUT 120 ENVIRONMENT "${python_
 # checked against the station's CSV with PROJ (client/mavlink_csv_check.py).
 uavtrack_test(mavlink_output_test
   SOURCES client/mavlink_output_test.cc client/ground_station_mavlink_test.cc
-  DEPS uavtrack_ground_station uavtrack_livox uavtrack_testing_server)
+  DEPS uavtrack_ground_station uavtrack_livox uavtrack_testing_server
+  PROPERTIES FIXTURES_REQUIRED npm_oracles)
 add_dependencies(mavlink_output_test server_uavtrack_server client_uavtrack_replay client_uavtrack_session
                  client_uavtrack_ground_station)
 target_compile_definitions(mavlink_output_test PRIVATE
@@ -301,6 +307,7 @@ add_test(NAME ComposeConfig
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/deploy/compose_config_test.py
                  ${PROJECT_SOURCE_DIR}/deploy/docker-compose.yml)
 set_tests_properties(KubernetesManifestsValidate ComposeConfig PROPERTIES TIMEOUT 300)
+set_tests_properties(KubernetesManifestsValidate PROPERTIES FIXTURES_REQUIRED npm_oracles)
 # The compose demo's script (deploy/demo.sh) with the build tree's programs.
 add_test(NAME ComposeDemoScript
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deploy/demo_test.sh $<TARGET_FILE:server_uavtrack_server>
