@@ -149,6 +149,8 @@ class SessionStats:
     processing_us_p50: float
     processing_us_p99: float
     detections_not_tracked: int
+    restores: int
+    scans_lost_in_restart: int
 
     @staticmethod
     def from_message(message: pb.SessionStatsMessage) -> SessionStats:
@@ -158,7 +160,8 @@ class SessionStats:
             live_tracks=message.live_tracks, subscribers=message.subscribers,
             frames_dropped_for_subscribers=message.frames_dropped_for_subscribers,
             processing_us_p50=message.processing_us_p50, processing_us_p99=message.processing_us_p99,
-            detections_not_tracked=message.detections_not_tracked)
+            detections_not_tracked=message.detections_not_tracked, restores=message.restores,
+            scans_lost_in_restart=message.scans_lost_in_restart)
 
 
 @dataclass(frozen=True)

@@ -137,6 +137,20 @@ class ReplayedSessionTest(RowsTestCase):
         self.assertNotIn(self.ticket.session_id, [s.session_id for s in self.client.list_sessions()])
 
 
+class MessageMirrorTest(unittest.TestCase):
+    """The dataclasses keep every field of the messages they mirror, so a
+    field added to the protocol cannot be silently dropped here."""
+
+    def test_session_stats_has_every_field_of_the_message(self) -> None:
+        from uavtrack.v1 import perception_service_pb2 as pb
+        message_fields = [f.name for f in pb.SessionStatsMessage.DESCRIPTOR.fields]
+        self.assertEqual(sorted(message_fields), sorted(uc.SessionStats.__dataclass_fields__))
+        message = pb.SessionStatsMessage(**{name: i + 1 for i, name in enumerate(message_fields)})
+        stats = uc.SessionStats.from_message(message)
+        for i, name in enumerate(message_fields):
+            self.assertEqual(getattr(stats, name), i + 1, name)
+
+
 class RefusalsTest(unittest.TestCase):
     """What goes wrong, as the documented exceptions."""
 
