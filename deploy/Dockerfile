@@ -69,12 +69,13 @@ FROM debian:12-slim AS server
 # Found as for the clients. uavtrack_server links PCL's common and filters
 # (the detector's VoxelGrid), whose packages bring search, kdtree, octree
 # and sample-consensus; none of them needs VTK (tests/deploy/
-# server_links_test.sh checks the binary loads none). liblz4-1 is in
-# debian:12-slim.
+# server_links_test.sh checks the binary loads none). libcpp-httplib0.11
+# serves --metrics_address. liblz4-1 is in debian:12-slim.
 RUN apt-get update \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       libabsl20220623 \
       libc-ares2 \
+      libcpp-httplib0.11 \
       libgomp1 \
       libgrpc++1.51 \
       libgrpc29 \
