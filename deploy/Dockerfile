@@ -15,15 +15,18 @@ COPY scripts/setup scripts/setup
 RUN scripts/setup && rm -rf /var/lib/apt/lists/*
 COPY . .
 # The service and its clients only (no tools, tests or benchmarks, so no
-# PCL io and no VTK): server/all and client/all, whatever their names.
+# PCL io and no VTK): server/all and client/all, whatever their names. One
+# RUN that also removes the build tree: with the vfs storage driver every
+# layer is a whole copy of the file system (scripts/container-test).
 RUN cmake -S . -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release -DUAVTRACK_SERVICE_ONLY=ON \
- && cmake --build /build --target server/all client/all
-RUN install -D -m 0755 /build/server/uavtrack_server /opt/uavtrack/bin/uavtrack_server \
+ && cmake --build /build --target server/all client/all \
+ && install -D -m 0755 /build/server/uavtrack_server /opt/uavtrack/bin/uavtrack_server \
  && install -D -m 0755 /build/client/uavtrack_health_check /opt/uavtrack/bin/uavtrack_health_check \
  && install -D -m 0755 deploy/entrypoint.sh /opt/uavtrack/deploy/entrypoint.sh \
  && install -D -m 0755 deploy/health_check.sh /opt/uavtrack/deploy/health_check.sh \
  && install -D -m 0755 deploy/demo.sh /opt/uavtrack-clients/deploy/demo.sh \
- && find /build/client -maxdepth 1 -type f -perm -u+x -name 'uavtrack_*' -exec install -D -t /opt/uavtrack-clients/bin {} +
+ && find /build/client -maxdepth 1 -type f -perm -u+x -name 'uavtrack_*' -exec install -D -t /opt/uavtrack-clients/bin {} + \
+ && rm -rf /build
 
 # --- clients: the client programs and the libraries they link ---
 FROM debian:12-slim AS clients
