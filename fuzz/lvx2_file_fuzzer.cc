@@ -7,8 +7,8 @@
 //     data types) and hand on exactly `datagrams` datagrams;
 //   - hand on only datagrams the decoder takes whole: length = size, data
 //     type 1 or 2, dot_num records, the nominal time_interval and a right
-//     CRC; a wrong version byte, copied from the package, is the one fault
-//     allowed (the decoder counts it).
+//     CRC; a wrong version byte or a timestamp past 2^63 ns, both copied
+//     from the package, are the faults allowed (the decoder counts them).
 // A broken property is __builtin_trap(): libFuzzer saves the input.
 #include <cstddef>
 #include <cstdint>
@@ -36,7 +36,8 @@ void CheckDatagram(absl::Span<const uint8_t> datagram) {
   livox::PacketFault fault = livox::PacketFault::kNone;
   const absl::StatusOr<livox::DecodedPacket> p = livox::DecodePacket(datagram, &fault);
   if (!p.ok()) {
-    RequireLvx2(fault == livox::PacketFault::kWrongVersion, "a datagram the decoder refuses for its shape");
+    RequireLvx2(fault == livox::PacketFault::kWrongVersion || fault == livox::PacketFault::kTimestampOutOfRange,
+                "a datagram the decoder refuses for its shape");
     return;
   }
   RequireLvx2(p->crc_ok, "a datagram with a wrong CRC");
