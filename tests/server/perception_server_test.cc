@@ -177,31 +177,6 @@ TEST_F(TlsTest, BadTlsFilesAreRefusedNamingTheFlag) {
 
 // --- Sessions under load and clients that vanish ---------------------------
 
-// Streams `scans` through a Process stream of the session; its frames.
-std::vector<v1::TrackFrame> ProcessAll(v1::PerceptionService::Stub& stub, const v1::CreateSessionResponse& session,
-                                       const std::vector<v1::ScanMessage>& scans, grpc::Status* status) {
-  grpc::ClientContext context;
-  TestServer::Authorize(context, session.access_token());
-  auto stream = stub.Process(&context);
-  v1::ProcessRequest first;
-  first.mutable_session()->set_session_id(session.session_id());
-  stream->Write(first);
-  std::vector<v1::TrackFrame> frames;
-  for (const v1::ScanMessage& scan : scans) {
-    v1::ProcessRequest request;
-    *request.mutable_scan() = scan;
-    if (!stream->Write(request)) break;
-    v1::TrackFrame frame;
-    if (!stream->Read(&frame)) break;
-    frames.push_back(std::move(frame));
-  }
-  stream->WritesDone();
-  v1::TrackFrame extra;
-  while (stream->Read(&extra)) frames.push_back(extra);
-  *status = stream->Finish();
-  return frames;
-}
-
 // The library's frames for the same scans.
 std::vector<PerceptionFrame> DirectRun(const std::string& preset, const std::vector<v1::ScanMessage>& scans) {
   auto direct = session::PerceptionSession::Create(*config::DetectorPreset(preset), v1::TrackerConfig());

@@ -107,25 +107,9 @@ class ServerProcess {
 // Every frame of `scans` through one Process stream.
 std::vector<v1::TrackFrame> Process(v1::PerceptionService::Stub& stub, const v1::CreateSessionResponse& session,
                                     const std::vector<sim::SimFrame>& scans, grpc::Status* status) {
-  grpc::ClientContext context;
-  TestServer::Authorize(context, session.access_token());
-  auto stream = stub.Process(&context);
-  v1::ProcessRequest first;
-  first.mutable_session()->set_session_id(session.session_id());
-  stream->Write(first);
-  std::vector<v1::TrackFrame> frames;
-  for (const sim::SimFrame& scan : scans) {
-    v1::ProcessRequest request;
-    *request.mutable_scan() = wire::EncodeScan(scan.scan, scan.sensor_pose);
-    v1::TrackFrame frame;
-    if (!stream->Write(request) || !stream->Read(&frame)) break;
-    frames.push_back(std::move(frame));
-  }
-  stream->WritesDone();
-  v1::TrackFrame extra;
-  while (stream->Read(&extra)) frames.push_back(extra);
-  *status = stream->Finish();
-  return frames;
+  std::vector<v1::ScanMessage> messages;
+  for (const sim::SimFrame& scan : scans) messages.push_back(wire::EncodeScan(scan.scan, scan.sensor_pose));
+  return ProcessAll(stub, session, messages, status);
 }
 
 grpc::Status Stats(v1::PerceptionService::Stub& stub, const v1::CreateSessionResponse& session,

@@ -189,6 +189,33 @@ inline void ExpectSameFrame(const v1::TrackFrame& got, const PerceptionFrame& ex
   }
 }
 
+// Streams `scans` through one Process stream of the session, a frame read
+// after each scan; its frames, and the stream's status in `*status`.
+inline std::vector<v1::TrackFrame> ProcessAll(v1::PerceptionService::Stub& stub,
+                                              const v1::CreateSessionResponse& session,
+                                              const std::vector<v1::ScanMessage>& scans, grpc::Status* status) {
+  grpc::ClientContext context;
+  TestServer::Authorize(context, session.access_token());
+  auto stream = stub.Process(&context);
+  v1::ProcessRequest first;
+  first.mutable_session()->set_session_id(session.session_id());
+  stream->Write(first);
+  std::vector<v1::TrackFrame> frames;
+  for (const v1::ScanMessage& scan : scans) {
+    v1::ProcessRequest request;
+    *request.mutable_scan() = scan;
+    if (!stream->Write(request)) break;
+    v1::TrackFrame frame;
+    if (!stream->Read(&frame)) break;
+    frames.push_back(std::move(frame));
+  }
+  stream->WritesDone();
+  v1::TrackFrame extra;
+  while (stream->Read(&extra)) frames.push_back(extra);
+  *status = stream->Finish();
+  return frames;
+}
+
 }  // namespace uavtrack::server
 
 #endif  // UAVTRACK_TESTS_SERVER_TEST_SERVER_H_
