@@ -78,6 +78,9 @@ pkg_check_modules(PCAP REQUIRED IMPORTED_TARGET libpcap)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
 pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
+# The HTTP listeners: the server's /metrics and the ground station's web map
+# (lib/http has what both share).
+pkg_check_modules(CPP_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 # ROS 1 bags are read with Debian's librosbag-dev (lib/rosbag/ros1_store.cc).
 # Its rosbag_storage.pc requires a pluginlib.pc that Debian does not ship,
 # and rosbag/bag.h includes pluginlib (for bag encryption), whose headers

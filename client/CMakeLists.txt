@@ -19,8 +19,6 @@ add_custom_command(
   COMMENT "Embedding the web map's page (client/web/)"
   VERBATIM)
 set_source_files_properties(${CMAKE_CURRENT_BINARY_DIR}/web_assets_data.cc PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
-# Debian's cpp-httplib serves the web map (station/web_map_output.cc).
-pkg_check_modules(CPP_HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
 
 # The ground station's session following and its outputs (station/).
 add_library(uavtrack_ground_station

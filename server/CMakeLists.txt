@@ -1,8 +1,5 @@
 # The gRPC service: a thin layer over lib/session, hosted with
 # health, reflection, TLS and graceful shutdown by PerceptionServer.
-# Debian's cpp-httplib serves GET /metrics (metrics_endpoint.cc), as it
-# serves the ground station's web map (client/CMakeLists.txt).
-pkg_check_modules(CPP_HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
 # SHA-256 of the access tokens kept with --state_dir (token_hash.cc):
 # OpenSSL's libcrypto, which gRPC links already.
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)

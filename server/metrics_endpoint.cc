@@ -9,6 +9,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/synchronization/notification.h"
 #include "absl/time/time.h"
+#include "lib/http/exclusive_port.h"
 #include "lib/metrics/text_format.h"
 
 namespace uavtrack::server {
@@ -68,13 +69,7 @@ absl::Status HttpMetricsEndpoint::Listen(const MetricsHostPort& address) {
   server_.set_read_timeout(5, 0);
   server_.set_write_timeout(5, 0);
   server_.set_payload_max_length(4096);
-  // SO_REUSEADDR only: httplib's default adds SO_REUSEPORT, with which a
-  // second server given the same address would bind it too and take half
-  // the scrapes instead of failing.
-  server_.set_socket_options([](socket_t sock) {
-    int yes = 1;
-    setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
-  });
+  http::ListenExclusively(server_);
   server_.Get("/metrics", [this](const httplib::Request&, httplib::Response& response) {
     response.set_header("Cache-Control", "no-store");
     response.set_content(render_(), metrics::kTextFormatContentType);

@@ -16,6 +16,7 @@
 #include "client/station/web_map_access.h"
 #include "client/station/web_map_queue.h"
 #include "client/station/web_map_state.h"
+#include "lib/http/exclusive_port.h"
 
 namespace uavtrack::client {
 namespace {
@@ -110,13 +111,7 @@ absl::Status WebMapOutput::Listen(std::string* url) {
   server_.set_write_timeout(2, 0);  // a stalled browser's stream ends after this
   server_.set_payload_max_length(64 * 1024);
   server_.set_default_headers(SecurityHeaders());
-  // SO_REUSEADDR only: httplib's default adds SO_REUSEPORT, with which a
-  // second station given the same address would share the port (and the
-  // browsers) instead of failing.
-  server_.set_socket_options([](socket_t sock) {
-    int yes = 1;
-    setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
-  });
+  http::ListenExclusively(server_);
   int port = address_.port;
   const bool bound =
       port == 0 ? (port = server_.bind_to_any_port(address_.host)) > 0 : server_.bind_to_port(address_.host, port);
