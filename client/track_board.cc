@@ -14,7 +14,7 @@ bool TrackBoard::Update(const std::string& session, const v1::TrackFrame& frame)
   state.sensor_position = Eigen::Vector3d(frame.sensor_pose().x(), frame.sensor_pose().y(), frame.sensor_pose().z());
   for (const TrackEstimate& t : state.latest) {
     state.first_seen_ns.emplace(t.track_id, t.t_ns);
-    state.rows.push_back(t);
+    if (keep_rows_) state.rows.push_back(t);
   }
   return true;
 }

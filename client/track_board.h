@@ -16,6 +16,11 @@ namespace uavtrack::client {
 
 class TrackBoard {
  public:
+  // `keep_rows`: keep every track row received (rows()), for an output that
+  // draws the whole history; a station without one keeps only the latest
+  // frames, so its memory does not grow with the run.
+  explicit TrackBoard(bool keep_rows = true) : keep_rows_(keep_rows) {}
+
   // Takes a frame of `session`; false (and nothing changes) for a frame not
   // later than the session's latest: a resubscription starts with the latest
   // frame again, and several sensors' frames of one instant share tracks.
@@ -33,7 +38,7 @@ class TrackBoard {
   std::vector<LatestTrack> Latest(const std::string& session) const;
 
   // Every track row of `session` received, in time order (the tools' track
-  // CSV rows).
+  // CSV rows); none when the board keeps no rows.
   const std::vector<TrackEstimate>& rows(const std::string& session) const;
   std::vector<std::string> sessions() const;
 
@@ -49,6 +54,7 @@ class TrackBoard {
     std::map<int64_t, int64_t> first_seen_ns;                   // by track id
     std::vector<TrackEstimate> rows;
   };
+  const bool keep_rows_;
   std::map<std::string, SessionState> sessions_;
 };
 

@@ -150,6 +150,7 @@ int main(int argc, char** argv) {
   if (!outputs.ok()) return cli::ReportError(outputs.status());
   client::StationOptions options;
   options.follow.max_backoff = absl::ToChronoMilliseconds(absl::GetFlag(FLAGS_max_backoff));
+  options.keep_rows = !absl::GetFlag(FLAGS_svg).empty();  // the map draws every row
   client::GroundStation station(*std::move(outputs), options);
   for (const std::string& line : announcements) station.Announce(line);
 

@@ -10,7 +10,7 @@
 namespace uavtrack::client {
 
 GroundStation::GroundStation(std::vector<std::unique_ptr<FrameSink>> outputs, StationOptions options)
-    : options_(std::move(options)), outputs_(std::move(outputs)) {}
+    : options_(std::move(options)), outputs_(std::move(outputs)), board_(options_.keep_rows) {}
 
 absl::Status GroundStation::Follow(const std::string& ticket_path) {
   SessionFollower follower(

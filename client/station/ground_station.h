@@ -30,6 +30,9 @@ struct StationOptions {
   FollowOptions follow;
   // How often each followed session's counters are asked for (GetStats).
   absl::Duration stats_period = absl::Seconds(1);
+  // Whether an output draws the whole history (the SVG map): the board
+  // keeps every track row only then (TrackBoard::rows).
+  bool keep_rows = true;
 };
 
 class GroundStation {

@@ -25,6 +25,19 @@ v1::TrackFrame FrameAt(int64_t t_ns, std::vector<int64_t> ids) {
   return wire::EncodeFrame(frame);
 }
 
+TEST(TrackBoardTest, ABoardKeepingNoRowsStillHasTheLatestTracksAndTheirAges) {
+  TrackBoard board(/*keep_rows=*/false);
+  EXPECT_TRUE(board.Update("a", FrameAt(1'000'000'000, {1})));
+  EXPECT_TRUE(board.Update("a", FrameAt(3'500'000'000, {1, 2})));
+  EXPECT_TRUE(board.rows("a").empty());
+  EXPECT_EQ(board.sessions(), (std::vector<std::string>{"a"}));
+  const std::vector<TrackBoard::LatestTrack> latest = board.Latest("a");
+  ASSERT_EQ(latest.size(), 2u);
+  EXPECT_EQ(latest[0].estimate.track_id, 1);
+  EXPECT_DOUBLE_EQ(latest[0].age_s, 2.5);
+  EXPECT_DOUBLE_EQ(latest[1].age_s, 0.0);
+}
+
 TEST(TrackBoardTest, KeepsEachSessionsRowsOnceAndTheLatestTracks) {
   TrackBoard board;
   EXPECT_TRUE(board.Update("a", FrameAt(1'000'000'000, {1})));
