@@ -37,7 +37,8 @@ FROM debian:12-slim AS clients
 # the ROS 1 libraries it loads). libpcap0.8 is for the Livox bridge's
 # captures; librosbag-storage4d, libsqlite3-0 and libzstd1 for the replay's
 # ROS bags and MCAP files; libcpp-httplib0.11 for the ground station's web
-# map (--http). The RUN after COPY fails the build if a library is missing.
+# map (--http). wget is demo.sh's fetch of the server's /metrics. The RUN
+# after COPY fails the build if a library is missing.
 RUN apt-get update \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       libabsl20220623 \
@@ -52,6 +53,7 @@ RUN apt-get update \
       libsqlite3-0 \
       libssl3 \
       libzstd1 \
+      wget \
  && apt-get clean && rm -rf /var/lib/apt/lists/*
 RUN groupadd --system --gid 10001 uavtrack \
  && useradd --system --uid 10001 --gid uavtrack --no-create-home --home-dir /nonexistent \

@@ -5,8 +5,10 @@
 # waits for its "subscribed to session" line (so that it misses no frame),
 # replays the log, closes the session, and waits for the ground station,
 # which ends when the session is closed, after writing its files. Prints
-# each program's summary (the replay's scans, frames and track rows) and
-# exits 0 when every step succeeded, else with the first failure's code.
+# each program's summary (the replay's scans, frames and track rows) and,
+# with UAVTRACK_SERVER_METRICS, last of all the server's Prometheus metrics
+# (also kept as OUT/metrics.txt). Exits 0 when every step succeeded, else
+# with the first failure's code (1 when the metrics could not be fetched).
 #
 #   demo.sh SERVER LOG OUT [PRESET]
 #     SERVER  host:port of uavtrack_server
@@ -17,6 +19,8 @@
 #                            as the server answers)
 #   UAVTRACK_CLIENT_BIN_DIR  the programs' directory (default /opt/uavtrack/bin;
 #                            the tests point it at the build tree's client/)
+#   UAVTRACK_SERVER_METRICS  host:port of the server's --metrics_address: its GET /metrics
+#                            (text format 0.0.4) is fetched with wget and printed at the end
 set -eu
 
 if [ $# -lt 3 ] || [ $# -gt 4 ]; then
@@ -74,7 +78,24 @@ if [ "$status" -eq 0 ]; then
   else
     echo "the ground station's tracks differ from the replay's: compare replay_tracks.csv and tracks.csv"
   fi
+fi
+# After the close: the counters hold the whole run, and no session is open.
+metrics=${UAVTRACK_SERVER_METRICS:-} fetched=""
+if [ -n "$metrics" ]; then
+  if wget --quiet --tries=1 --timeout=10 --output-document="$out/metrics.txt" "http://$metrics/metrics"; then
+    fetched=yes
+  else
+    fetch_status=$?
+    echo "demo: wget of http://$metrics/metrics failed (exit $fetch_status; is the server's --metrics_address $metrics?)" >&2
+    [ "$status" -ne 0 ] || status=1
+  fi
+fi
+if [ "$status" -eq 0 ]; then
   echo "demo: done; files in $out:"
   ls -l "$out"
+fi
+if [ -n "$fetched" ]; then
+  echo "demo: the server's metrics (http://$metrics/metrics):"
+  cat "$out/metrics.txt"
 fi
 exit "$status"

@@ -7,7 +7,8 @@
 # Mid-360 or ROS recording; uavtrack_simulate --out deploy/data/log makes
 # one) at the recorded pace, closes the session, waits for the ground
 # station to write its files to the "shared" volume (tracks.csv, map.svg,
-# replay_tracks.csv), prints what each program reports, and exits: `up`
+# replay_tracks.csv), prints what each program reports and, last, the
+# server's Prometheus metrics (GET /metrics on port 9464), and exits: `up`
 # then stops the server and returns the demo's exit code (0).
 # Written for the Compose Specification, which Debian's docker-compose 1.29
 # reads when the file has no version key and docker compose v2 always
@@ -28,8 +29,12 @@ services:
       UAVTRACK_MAX_SESSIONS: "16"
       UAVTRACK_IDLE_TIMEOUT: "10m"
       UAVTRACK_SHUTDOWN_GRACE: "5s"
+      # GET /metrics (Prometheus text, plain HTTP): the demo prints it at
+      # its end; published on the host's loopback only.
+      UAVTRACK_METRICS_ADDRESS: "0.0.0.0:9464"
     ports:
       - "50051:50051"
+      - "127.0.0.1:9464:9464"
     read_only: true
     cap_drop:
       - ALL
@@ -67,6 +72,9 @@ services:
       - /data/log
       - /shared
       - B_s
+    environment:
+      # The server's UAVTRACK_METRICS_ADDRESS, by its compose name.
+      UAVTRACK_SERVER_METRICS: "server:9464"
     # The clients image's /shared belongs to uid 10001, and a named volume
     # mounted there for the first time takes that owner: the demo (uid
     # 10001) can write. A bind mount instead must be writable by 10001.

@@ -21,6 +21,8 @@
 #   UAVTRACK_TLS_CLIENT_CA     --tls_client_ca (mutual TLS)
 #   UAVTRACK_STATE_DIR         --state_dir: a writable directory (a mounted volume) where the
 #                              sessions are kept, so that a restarted server serves them again
+#   UAVTRACK_METRICS_ADDRESS   --metrics_address: host:port of GET /metrics (Prometheus text,
+#                              plain HTTP); unset, no metrics endpoint
 #   UAVTRACK_ADVERTISE_ADDRESS left in the environment, where the server reads it: the
 #                              host:port clients are sent to for this replica's sessions
 #
@@ -47,7 +49,8 @@ for pair in \
     tls_cert:UAVTRACK_TLS_CERT \
     tls_key:UAVTRACK_TLS_KEY \
     tls_client_ca:UAVTRACK_TLS_CLIENT_CA \
-    state_dir:UAVTRACK_STATE_DIR; do
+    state_dir:UAVTRACK_STATE_DIR \
+    metrics_address:UAVTRACK_METRICS_ADDRESS; do
   eval "value=\${${pair#*:}:-}"
   [ -z "$value" ] || set -- "--${pair%%:*}=$value" "$@"
 done
