@@ -82,11 +82,16 @@ fi
 # After the close: the counters hold the whole run, and no session is open.
 metrics=${UAVTRACK_SERVER_METRICS:-} fetched=""
 if [ -n "$metrics" ]; then
-  if wget --quiet --tries=1 --timeout=10 --output-document="$out/metrics.txt" "http://$metrics/metrics"; then
+  # wget takes any bytes without a status line as an HTTP/0.9 answer (a
+  # gRPC port's HTTP/2 frames, say): the text must have the server's types.
+  fetch_status=0
+  wget --quiet --tries=1 --timeout=10 --output-document="$out/metrics.txt" "http://$metrics/metrics" ||
+    fetch_status=$?
+  if [ "$fetch_status" -eq 0 ] && grep -q '^# TYPE uavtrack_' "$out/metrics.txt"; then
     fetched=yes
   else
-    fetch_status=$?
-    echo "demo: wget of http://$metrics/metrics failed (exit $fetch_status; is the server's --metrics_address $metrics?)" >&2
+    echo "demo: no Prometheus text at http://$metrics/metrics (wget exit $fetch_status;" \
+      "is it the server's --metrics_address?)" >&2
     [ "$status" -ne 0 ] || status=1
   fi
 fi

@@ -4,7 +4,7 @@
 a top-level name, unknown keys, bad depends_on conditions) and prints it
 resolved; the resolved file (read with Debian's python3-yaml, a dependency of
 docker-compose) is checked for what the demo needs: the server in every profile, the demo
-only with --profile demo, after the server's health check.
+only with --profile demo, after the server's health check, dialling the metrics the server serves.
   /usr/bin/python3 compose_config_test.py deploy/docker-compose.yml
 """
 
@@ -56,6 +56,18 @@ class ComposeConfigTest(unittest.TestCase):
         self.assertIn("shared:/shared:rw", demo["volumes"])
         self.assertIn("shared", config["volumes"])
         self.assertTrue(any(v.endswith("/deploy/data:/data:ro") for v in demo["volumes"]), demo["volumes"])
+
+    def test_the_demo_fetches_the_metrics_the_server_serves(self):
+        # demo.sh prints GET /metrics of UAVTRACK_SERVER_METRICS at its end:
+        # the server's compose name and the port of its --metrics_address
+        # (entrypoint.sh maps UAVTRACK_METRICS_ADDRESS), which is also
+        # published on the host's loopback.
+        config = yaml.safe_load(compose("--profile", "demo", "config"))
+        server, demo = config["services"]["server"], config["services"]["demo"]
+        listen_host, _, port = server["environment"]["UAVTRACK_METRICS_ADDRESS"].rpartition(":")
+        self.assertEqual(listen_host, "0.0.0.0")
+        self.assertEqual(demo["environment"]["UAVTRACK_SERVER_METRICS"], f"server:{port}")
+        self.assertIn(f"127.0.0.1:{port}:{port}/tcp", server["ports"])
 
 
 if __name__ == "__main__":

@@ -143,10 +143,15 @@ TEST(EntrypointTest, StartsTheServerWhichPassesTheHealthCheckAndStopsOnSigterm) 
 TEST(EntrypointTest, MapsTheEnvironmentToTheServersFlags) {
   ChildProcess server(EntrypointCommand({"UAVTRACK_ADDRESS=127.0.0.1:0", "UAVTRACK_MAX_SESSIONS=1",
                                          "UAVTRACK_IDLE_TIMEOUT=inf", "UAVTRACK_SHUTDOWN_GRACE=1s",
-                                         "UAVTRACK_ADVERTISE_ADDRESS=uavtrack-server-0.example:50051"}));
+                                         "UAVTRACK_ADVERTISE_ADDRESS=uavtrack-server-0.example:50051",
+                                         "UAVTRACK_METRICS_ADDRESS=127.0.0.1:0"}));
   ASSERT_TRUE(server.running());
   const std::optional<std::string> port = ListeningPort(server);
   ASSERT_TRUE(port.has_value()) << server.Stderr();
+  // UAVTRACK_METRICS_ADDRESS became --metrics_address: the server says
+  // where it serves GET /metrics only with that flag.
+  EXPECT_THAT(server.ReadLine().value_or(""),
+              testing::MatchesRegex("metrics at http://127\\.0\\.0\\.1:[0-9]+/metrics"));
   auto stub = v1::PerceptionService::NewStub(
       grpc::CreateChannel("127.0.0.1:" + *port, grpc::InsecureChannelCredentials()));
   v1::CreateSessionRequest request;
@@ -686,6 +691,10 @@ TEST(ManifestTest, ComposeRunsTheServerAndADemoThatEndsByItself) {
   ASSERT_NE(services->Get("server"), nullptr);
   const YamlNode& server = *services->Get("server");
   EXPECT_EQ(server.ScalarAt("ports.0"), "50051:50051");
+  // The metrics: served on every interface of the container, published on
+  // the host's loopback, dialled by the demo at the server's compose name.
+  EXPECT_EQ(server.ScalarAt("environment.UAVTRACK_METRICS_ADDRESS"), "0.0.0.0:9464");
+  EXPECT_EQ(server.ScalarAt("ports.1"), "127.0.0.1:9464:9464");
   EXPECT_EQ(server.ScalarAt("build.dockerfile"), "deploy/Dockerfile");
   EXPECT_EQ(server.ScalarAt("build.target"), "server");
   EXPECT_EQ(server.ScalarAt("read_only"), "true");
@@ -707,6 +716,7 @@ TEST(ManifestTest, ComposeRunsTheServerAndADemoThatEndsByItself) {
   EXPECT_EQ(demo.ScalarAt("entrypoint.0"), kInstalledDemo);
   EXPECT_EQ(demo.ScalarAt("command.0"), "server:50051");
   EXPECT_EQ(demo.ScalarAt("command.2"), "/shared");
+  EXPECT_EQ(demo.ScalarAt("environment.UAVTRACK_SERVER_METRICS"), "server:9464");
   EXPECT_EQ(demo.ScalarAt("volumes.1"), "shared:/shared");
   ASSERT_NE(compose.At("volumes.shared"), nullptr);
 
