@@ -8,12 +8,16 @@ add_library(uavtrack_service
   metrics_endpoint.cc
   perception_server.cc
   perception_service_impl.cc
+  producer_streams.cc
   server_options.cc
+  service_core.cc
   service_metrics.cc
   session_id.cc
   session_registry.cc
   session_store.cc
-  token_hash.cc)
+  subscriber_stream.cc
+  token_hash.cc
+  worker_pool.cc)
 target_include_directories(uavtrack_service PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(uavtrack_service
   PUBLIC uavtrack_session uavtrack_wire uavtrack_metrics uavtrack_service_proto gRPC::grpc++ absl::synchronization

@@ -1,6 +1,7 @@
 #include "server/frame_broadcaster.h"
 
 #include <utility>
+#include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
@@ -54,16 +55,23 @@ void Subscription::Close(absl::Status why) {
 }
 
 int64_t FrameBroadcaster::Publish(const v1::TrackFrame& frame) {
-  absl::MutexLock lock(&mutex_);
-  latest_ = frame;
+  std::vector<std::shared_ptr<Subscription>> told;
   int64_t dropped = 0;
-  for (const std::shared_ptr<Subscription>& s : subscribers_) dropped += s->Push(frame);
-  dropped_total_ += dropped;
+  {
+    absl::MutexLock lock(&mutex_);
+    latest_ = frame;
+    for (const std::shared_ptr<Subscription>& s : subscribers_) dropped += s->Push(frame);
+    dropped_total_ += dropped;
+    told.assign(subscribers_.begin(), subscribers_.end());
+  }
+  // Without the lock: a subscriber's callback takes its frame (Next) and
+  // may start a write, which must not wait for other subscribers.
+  for (const std::shared_ptr<Subscription>& s : told) s->NotifyReady();
   return dropped;
 }
 
-absl::StatusOr<std::shared_ptr<Subscription>> FrameBroadcaster::Subscribe() {
-  std::shared_ptr<Subscription> s(new Subscription(capacity_));
+absl::StatusOr<std::shared_ptr<Subscription>> FrameBroadcaster::Subscribe(FrameReady ready) {
+  std::shared_ptr<Subscription> s(new Subscription(capacity_, std::move(ready)));
   absl::MutexLock lock(&mutex_);
   if (!closed_.ok()) return closed_;
   if (subscribers_.size() >= max_subscribers_) {
@@ -82,10 +90,14 @@ void FrameBroadcaster::Unsubscribe(const std::shared_ptr<Subscription>& subscrip
 }
 
 void FrameBroadcaster::CloseAll(absl::Status why) {
-  absl::MutexLock lock(&mutex_);
-  closed_ = why.ok() ? absl::CancelledError("closed") : why;
-  for (const std::shared_ptr<Subscription>& s : subscribers_) s->Close(closed_);
-  subscribers_.clear();
+  std::set<std::shared_ptr<Subscription>> told;
+  {
+    absl::MutexLock lock(&mutex_);
+    closed_ = why.ok() ? absl::CancelledError("closed") : why;
+    for (const std::shared_ptr<Subscription>& s : subscribers_) s->Close(closed_);
+    told.swap(subscribers_);
+  }
+  for (const std::shared_ptr<Subscription>& s : told) s->NotifyReady();
 }
 
 size_t FrameBroadcaster::subscribers() const {

@@ -2,13 +2,15 @@
 // and leave at any time. The producer never waits for a subscriber: each
 // has a bounded queue, and a subscriber that reads too slowly loses its
 // oldest frames and is told how many. A late joiner first gets the latest
-// frame.
+// frame. A subscriber either waits in Next or is called back when a frame
+// is ready (a gRPC callback stream, which must not block).
 #ifndef UAVTRACK_SERVER_FRAME_BROADCASTER_H_
 #define UAVTRACK_SERVER_FRAME_BROADCASTER_H_
 
 #include <chrono>
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <set>
@@ -23,10 +25,15 @@ namespace uavtrack::server {
 
 class FrameBroadcaster;
 
+// Called (on the publishing thread, with no lock held) after a frame was
+// queued or the subscription was closed: the subscriber's cue to call Next.
+using FrameReady = std::function<void()>;
+
 class Subscription {
  public:
   // The next frame, its dropped_before set to the frames lost before it;
-  // nothing if none came by `deadline` or the subscription was closed.
+  // nothing if none came by `deadline` (a past one: nothing waits) or the
+  // subscription was closed.
   std::optional<v1::TrackFrame> Next(std::chrono::steady_clock::time_point deadline) ABSL_LOCKS_EXCLUDED(mutex_);
   bool closed() const ABSL_LOCKS_EXCLUDED(mutex_);
   // Why the subscription was closed (OK while open, or when the subscriber
@@ -35,7 +42,10 @@ class Subscription {
 
  private:
   friend class FrameBroadcaster;
-  explicit Subscription(size_t capacity) : capacity_(capacity) {}
+  Subscription(size_t capacity, FrameReady ready) : capacity_(capacity), ready_(std::move(ready)) {}
+  void NotifyReady() const {
+    if (ready_) ready_();
+  }
   // True when the queue was full and its oldest frame was dropped.
   bool Push(const v1::TrackFrame& frame) ABSL_LOCKS_EXCLUDED(mutex_);
   void Close(absl::Status why) ABSL_LOCKS_EXCLUDED(mutex_);
@@ -43,6 +53,7 @@ class Subscription {
   bool ReadyLocked() const ABSL_SHARED_LOCKS_REQUIRED(mutex_) { return !queue_.empty() || closed_; }
 
   const size_t capacity_;
+  const FrameReady ready_;
   mutable absl::Mutex mutex_;
   std::deque<v1::TrackFrame> queue_ ABSL_GUARDED_BY(mutex_);
   int64_t dropped_ ABSL_GUARDED_BY(mutex_) = 0;  // since the last frame handed out
@@ -61,12 +72,16 @@ class FrameBroadcaster {
   // The frames this lost: one per subscriber whose queue was full.
   int64_t Publish(const v1::TrackFrame& frame) ABSL_LOCKS_EXCLUDED(mutex_);
 
-  // A new subscriber, its queue starting with the latest frame if any.
-  // ResourceExhausted past max_subscribers; after CloseAll, its status.
-  absl::StatusOr<std::shared_ptr<Subscription>> Subscribe() ABSL_LOCKS_EXCLUDED(mutex_);
+  // A new subscriber, its queue starting with the latest frame if any;
+  // `ready` (may be empty) is called after every later frame and at the
+  // close (not for the latest frame: the subscriber asks Next once it holds
+  // the subscription). ResourceExhausted past max_subscribers; after
+  // CloseAll, its status.
+  absl::StatusOr<std::shared_ptr<Subscription>> Subscribe(FrameReady ready = nullptr) ABSL_LOCKS_EXCLUDED(mutex_);
   void Unsubscribe(const std::shared_ptr<Subscription>& subscription) ABSL_LOCKS_EXCLUDED(mutex_);
   // Ends every subscription with `why` (the session closes, expires or the
-  // server shuts down) and refuses new ones with it.
+  // server shuts down), tells each (FrameReady), and refuses new ones with
+  // it.
   void CloseAll(absl::Status why) ABSL_LOCKS_EXCLUDED(mutex_);
 
   size_t subscribers() const ABSL_LOCKS_EXCLUDED(mutex_);

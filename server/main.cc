@@ -40,6 +40,9 @@ ABSL_FLAG(absl::Duration, shutdown_grace, kDefaults.shutdown_grace,
 ABSL_FLAG(std::string, metrics_address, "",
           "host:port to serve Prometheus metrics on (GET /metrics, plain HTTP); port 0 picks a free one (printed). "
           "Empty: none. Keep it on loopback or a trusted network.");
+ABSL_FLAG(int, worker_threads, kDefaults.worker_threads,
+          "Threads that process scans, shared by every stream first come, first served; 0: one per hardware "
+          "thread (in a container limited to fewer CPUs, set it to that limit).");
 ABSL_FLAG(std::string, state_dir, "",
           "Directory to keep every session's state in (one file each, replaced atomically): a server restarted on it "
           "serves the same sessions, ids and tokens. Empty: a restart loses every session.");
@@ -58,7 +61,7 @@ namespace {
 constexpr char kUsage[] =
     "uavtrack_server [--address 127.0.0.1:50051] [--advertise_address HOST:PORT] [--max_sessions 64]\n"
     "                [--idle_timeout 10m] [--state_dir DIR [--checkpoint_every_scans 50] [--checkpoint_interval 10s]]\n"
-    "                [--metrics_address 127.0.0.1:9464]\n"
+    "                [--metrics_address 127.0.0.1:9464] [--worker_threads 0]\n"
     "                [--tls_cert server.pem --tls_key server.key [--tls_client_ca ca.pem]] [--flagfile FILE]\n\n"
     "Serves the uavtrack perception service (proto/uavtrack/v1/perception_service.proto), the standard\n"
     "grpc.health.v1.Health service and server reflection. Prints \"listening on port N\" once it serves\n"
@@ -90,6 +93,7 @@ int main(int argc, char** argv) {
   options.tls.private_key = absl::GetFlag(FLAGS_tls_key);
   options.tls.client_ca = absl::GetFlag(FLAGS_tls_client_ca);
   options.metrics_address = absl::GetFlag(FLAGS_metrics_address);
+  options.worker_threads = absl::GetFlag(FLAGS_worker_threads);
 
   // The signals are taken by sigwait below, never by a handler: every
   // thread the server starts inherits this mask.

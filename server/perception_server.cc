@@ -152,6 +152,7 @@ absl::Status PerceptionServer::KeepSessions() {
   absl::StatusOr<int> restored =
       service_->registry().KeepSessionsIn(std::make_shared<const SessionStore>(*std::move(store)), policy);
   if (!restored.ok()) return restored.status();
+  if (absl::Status watched = metrics_->WatchCheckpoints(service_->registry()); !watched.ok()) return watched;
   Log(absl::StrCat("state directory ", options_.state_dir, ": ", *restored, " sessions restored"));
   return absl::OkStatus();
 }

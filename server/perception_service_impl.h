@@ -1,24 +1,25 @@
 // The gRPC service over lib/session: it only translates between protobuf
 // and library types (lib/wire) and checks access tokens; every decision
-// about scans and tracks is the library's. PerceptionServer hosts it with
-// health, reflection, TLS and graceful shutdown.
+// about scans and tracks is the library's. It runs on gRPC's callback API:
+// the unary calls answer on gRPC's threads, the streams are reactors
+// (server/producer_streams.h, server/subscriber_stream.h) whose scans are
+// processed on a bounded pool of workers, so no thread is held per stream.
+// PerceptionServer hosts it with health, reflection, TLS and graceful
+// shutdown.
 #ifndef UAVTRACK_SERVER_PERCEPTION_SERVICE_IMPL_H_
 #define UAVTRACK_SERVER_PERCEPTION_SERVICE_IMPL_H_
 
-#include <atomic>
-#include <vector>
-
 #include <grpcpp/grpcpp.h>
 
-#include "lib/wire/scan_codec.h"
 #include "server/server_options.h"
+#include "server/service_core.h"
 #include "server/service_metrics.h"
 #include "server/session_registry.h"
 #include "uavtrack/v1/perception_service.grpc.pb.h"
 
 namespace uavtrack::server {
 
-class PerceptionServiceImpl final : public v1::PerceptionService::Service {
+class PerceptionServiceImpl final : public v1::PerceptionService::CallbackService {
  public:
   // Scans and sessions are counted into `metrics` (null: not counted),
   // which outlives the service.
@@ -27,57 +28,37 @@ class PerceptionServiceImpl final : public v1::PerceptionService::Service {
   // Refuses new sessions, ends subscriber streams with UNAVAILABLE and
   // producer streams at their next message, refusing it (a scan being
   // processed is finished and answered).
-  void BeginShutdown();
+  void BeginShutdown() { core_.BeginShutdown(); }
 
-  SessionRegistry& registry() { return registry_; }
+  SessionRegistry& registry() { return core_.registry(); }
+  // The workers that process every stream's scans.
+  const WorkerPool& workers() { return core_.workers(); }
 
-  grpc::Status CreateSession(grpc::ServerContext* context, const v1::CreateSessionRequest* request,
-                             v1::CreateSessionResponse* response) override;
-  grpc::Status CloseSession(grpc::ServerContext* context, const v1::SessionRef* request,
-                            v1::CloseSessionResponse* response) override;
+  grpc::ServerUnaryReactor* CreateSession(grpc::CallbackServerContext* context, const v1::CreateSessionRequest* request,
+                                          v1::CreateSessionResponse* response) override;
+  grpc::ServerUnaryReactor* CloseSession(grpc::CallbackServerContext* context, const v1::SessionRef* request,
+                                         v1::CloseSessionResponse* response) override;
   // The session's resolved config and stats; needs its token.
-  grpc::Status GetSession(grpc::ServerContext* context, const v1::SessionRef* request,
-                          v1::SessionInfo* response) override;
+  grpc::ServerUnaryReactor* GetSession(grpc::CallbackServerContext* context, const v1::SessionRef* request,
+                                       v1::SessionInfo* response) override;
   // Every session's id and config (no stats, no tracks): ids are not
   // secrets, tokens are.
-  grpc::Status ListSessions(grpc::ServerContext* context, const v1::ListSessionsRequest* request,
-                            v1::ListSessionsResponse* response) override;
-  grpc::Status GetStats(grpc::ServerContext* context, const v1::SessionRef* request,
-                        v1::SessionStatsMessage* response) override;
-  // Like Process, without frames back: they go to the subscribers.
-  grpc::Status PublishScans(grpc::ServerContext* context, grpc::ServerReader<v1::ProcessRequest>* reader,
-                            v1::PublishScansResponse* response) override;
-  // The session's frames from now on (the latest one first), until the
-  // client leaves or the session ends (then CANCELLED with
-  // wire::kSessionEndedKey in the trailing metadata).
-  grpc::Status SubscribeTracks(grpc::ServerContext* context, const v1::SessionRef* request,
-                               grpc::ServerWriter<v1::TrackFrame>* writer) override;
-  // The first message names the session; each later one is a scan, answered
-  // with the frames that became ready. A bad scan ends the stream with its
-  // status; the session keeps everything before it. A half-close flushes
-  // the session's held scans, their frames back on this stream.
-  grpc::Status Process(grpc::ServerContext* context,
-                       grpc::ServerReaderWriter<v1::TrackFrame, v1::ProcessRequest>* stream) override;
+  grpc::ServerUnaryReactor* ListSessions(grpc::CallbackServerContext* context, const v1::ListSessionsRequest* request,
+                                         v1::ListSessionsResponse* response) override;
+  grpc::ServerUnaryReactor* GetStats(grpc::CallbackServerContext* context, const v1::SessionRef* request,
+                                     v1::SessionStatsMessage* response) override;
+  // StartPublishStream (server/producer_streams.h).
+  grpc::ServerReadReactor<v1::ProcessRequest>* PublishScans(grpc::CallbackServerContext* context,
+                                                            v1::PublishScansResponse* response) override;
+  // StartSubscriberStream (server/subscriber_stream.h).
+  grpc::ServerWriteReactor<v1::TrackFrame>* SubscribeTracks(grpc::CallbackServerContext* context,
+                                                            const v1::SessionRef* request) override;
+  // StartProcessStream (server/producer_streams.h).
+  grpc::ServerBidiReactor<v1::ProcessRequest, v1::TrackFrame>* Process(grpc::CallbackServerContext* context) override;
 
  private:
-  // Decodes a scan, submits it to the session and publishes its frames;
-  // logs a refusal.
-  absl::StatusOr<std::vector<v1::TrackFrame>> Submit(HostedSession& hosted, const v1::ScanMessage& scan);
-  // The session a call names, its token checked (SessionRegistry::Find);
-  // when another replica owns it, the owner also goes into the call's
-  // trailing metadata (wire::kOwnerKey).
-  absl::StatusOr<std::shared_ptr<HostedSession>> FindNamed(grpc::ServerContext& context, const std::string& id);
-  // The session named by a producer stream's first message, or why not.
-  absl::StatusOr<std::shared_ptr<HostedSession>> OpenProducer(grpc::ServerContext& context,
-                                                              const v1::ProcessRequest& first);
-
-  ServiceMetrics* const metrics_;
-  SessionRegistry registry_;
-  std::atomic<bool> shutting_down_{false};
+  ServiceCore core_;
 };
-
-// absl::Status -> grpc::Status: the codes are the same canonical codes.
-grpc::Status ToGrpc(const absl::Status& status);
 
 }  // namespace uavtrack::server
 

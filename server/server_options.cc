@@ -30,6 +30,10 @@ absl::Status ValidateServerOptions(const ServerOptions& options) {
         at_least_one("checkpoint_every_scans", options.checkpoint_every_scans)}) {
     if (!status.ok()) return status;
   }
+  if (options.worker_threads < 0) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("worker_threads must be >= 0 (0: one per hardware thread), not ", options.worker_threads));
+  }
   if (options.idle_timeout <= absl::ZeroDuration()) {
     return absl::InvalidArgumentError("idle_timeout must be positive (inf keeps sessions until closed)");
   }

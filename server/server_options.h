@@ -73,6 +73,11 @@ struct ServerOptions {
   // (server/metrics_endpoint.h); port 0 picks a free one. Empty: none (the
   // metrics are still counted, PerceptionServer::metrics()).
   std::string metrics_address;
+  // Threads that process scans (detector and tracker passes), shared by
+  // every stream first come, first served (server/worker_pool.h); 0: one
+  // per hardware thread. More than the cores only time-slices the passes:
+  // each scan's latency grows with the number of passes sharing a core.
+  int worker_threads = 0;
   EventLog log = StderrEventLog();
 };
 

@@ -1,10 +1,13 @@
 #include "server/service_metrics.h"
 
+#include <algorithm>
 #include <iterator>
 #include <string>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "absl/time/clock.h"
+#include "absl/time/time.h"
 #include "lib/core/status_macros.h"
 #include "server/session_registry.h"
 
@@ -78,6 +81,21 @@ absl::Status ServiceMetrics::WatchSessions(const SessionRegistry& sessions) {
                                       }
                                       return static_cast<double>(open);
                                     });
+}
+
+absl::Status ServiceMetrics::WatchCheckpoints(const SessionRegistry& sessions) {
+  return registry_.AddGaugeCallback(
+      "uavtrack_checkpoint_age_seconds",
+      "Over the sessions kept in the state directory, how long the oldest processed scan not yet in a written "
+      "checkpoint has waited (0: every session's state is on disk); what a crash now would lose.",
+      [&] {
+        const absl::Time now = absl::Now();
+        absl::Duration oldest = absl::ZeroDuration();
+        for (const auto& hosted : sessions.List()) {
+          oldest = std::max(oldest, hosted->CheckpointAge(now).value_or(absl::ZeroDuration()));
+        }
+        return absl::ToDoubleSeconds(oldest);
+      });
 }
 
 void ServiceMetrics::CountScan(const absl::Status& outcome) {

@@ -40,14 +40,17 @@ class ServiceMetrics {
   // Registers the gauges read from `sessions` at each scrape (sessions and
   // subscribers open); it must outlive every scrape.
   absl::Status WatchSessions(const SessionRegistry& sessions);
+  // Registers uavtrack_checkpoint_age_seconds, read from `sessions` at each
+  // scrape: for a server with a state directory.
+  absl::Status WatchCheckpoints(const SessionRegistry& sessions);
 
   // One scan a producer stream sent: accepted when `outcome` is OK, else
   // refused with its code.
   void CountScan(const absl::Status& outcome);
 
   const SessionCounters& session_counters() const { return session_counters_; }
-  // Where other parts of the server register theirs (checkpoints' age, for
-  // one): Render shows them all.
+  // Where other parts of the server may register theirs: Render shows them
+  // all.
   metrics::MetricRegistry& registry() { return registry_; }
   std::string Render() const { return registry_.Render(); }
 

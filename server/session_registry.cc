@@ -145,6 +145,7 @@ std::optional<HostedSession::PendingCheckpoint> HostedSession::TakeCheckpointLoc
   stored.set_checkpoint_unix_ns(absl::ToUnixNanos(now));
   scans_since_checkpoint_ = 0;
   last_checkpoint_ = now;
+  due.unsaved_since = std::exchange(oldest_unsaved_, absl::InfiniteFuture());
   return due;
 }
 
@@ -161,10 +162,26 @@ absl::Status HostedSession::Write(const PendingCheckpoint& due) {
   absl::Status saved = store->Save(due.stored);
   if (saved.ok()) {
     checkpoints_written_ = due.sequence;
-  } else if (log) {
-    log(absl::StrCat("session ", id_, ": checkpoint not written (the previous one is kept): ", saved.message()));
+    unwritten_since_ = absl::InfiniteFuture();  // this checkpoint holds every scan before it
+    return saved;
   }
+  unwritten_since_ = std::min(unwritten_since_, due.unsaved_since);
+  if (log) log(absl::StrCat("session ", id_, ": checkpoint not written (the previous one is kept): ", saved.message()));
   return saved;
+}
+
+std::optional<absl::Duration> HostedSession::CheckpointAge(absl::Time now) const {
+  absl::Time since;
+  {
+    absl::MutexLock lock(&mutex_);
+    if (store_ == nullptr) return std::nullopt;
+    since = oldest_unsaved_;
+  }
+  {
+    absl::MutexLock lock(&write_mutex_);
+    since = std::min(since, unwritten_since_);
+  }
+  return since == absl::InfiniteFuture() ? absl::ZeroDuration() : std::max(absl::ZeroDuration(), now - since);
 }
 
 void HostedSession::Touch() {
@@ -214,9 +231,12 @@ absl::StatusOr<std::vector<v1::TrackFrame>> HostedSession::SubmitLocked(absl::St
   const auto elapsed = std::chrono::steady_clock::now() - start;
   CountLocked(before);  // a late scan is counted too
   if (!frames.ok()) return frames.status();
-  if (store_ != nullptr && (++scans_since_checkpoint_ >= policy_.every_scans ||
-                            absl::Now() - last_checkpoint_ >= policy_.interval)) {
-    after.checkpoint = TakeCheckpointLocked();
+  if (store_ != nullptr) {
+    const absl::Time now = absl::Now();
+    if (oldest_unsaved_ == absl::InfiniteFuture()) oldest_unsaved_ = now;
+    if (++scans_since_checkpoint_ >= policy_.every_scans || now - last_checkpoint_ >= policy_.interval) {
+      after.checkpoint = TakeCheckpointLocked();
+    }
   }
   CountGapLocked(sensor, t_ns, after);
   processing_us_.Add(std::chrono::duration<double, std::micro>(elapsed).count());

@@ -84,6 +84,11 @@ class HostedSession {
   // Writes the session's checkpoint now (nothing without a store or after
   // End). Its error names the file.
   absl::Status Checkpoint();
+  // How long the oldest accepted scan not yet in a written checkpoint has
+  // waited (zero when the state on disk is the session's); nullopt for a
+  // session kept nowhere. A scan taken into a checkpoint whose write failed
+  // still counts as waiting, until a later write succeeds.
+  std::optional<absl::Duration> CheckpointAge(absl::Time now) const;
   // As resolved at creation.
   const v1::SessionConfig& config() const { return config_; }
 
@@ -127,6 +132,7 @@ class HostedSession {
   struct PendingCheckpoint {
     int64_t sequence = 0;
     v1::PersistedSession stored;
+    absl::Time unsaved_since = absl::InfiniteFuture();  // its oldest scan not in an earlier checkpoint
   };
   // What a scan leaves to do once mutex_ is released.
   struct AfterScan {
@@ -166,13 +172,17 @@ class HostedSession {
   int64_t scans_since_checkpoint_ ABSL_GUARDED_BY(mutex_) = 0;
   absl::Time last_checkpoint_ ABSL_GUARDED_BY(mutex_) = absl::Now();
   int64_t checkpoints_taken_ ABSL_GUARDED_BY(mutex_) = 0;
+  // When the oldest accepted scan not in a checkpoint taken was processed.
+  absl::Time oldest_unsaved_ ABSL_GUARDED_BY(mutex_) = absl::InfiniteFuture();
   // Restores from a checkpoint, the scans they lost, and each sensor's
   // scans as the last restore found them (until its first scan after it).
   int restores_ ABSL_GUARDED_BY(mutex_) = 0;
   int64_t scans_lost_in_restart_ ABSL_GUARDED_BY(mutex_) = 0;
   std::map<std::string, session::SensorScans> before_restart_ ABSL_GUARDED_BY(mutex_);
-  absl::Mutex write_mutex_ ABSL_ACQUIRED_AFTER(mutex_);  // one file write at a time, in order
+  mutable absl::Mutex write_mutex_ ABSL_ACQUIRED_AFTER(mutex_);  // one file write at a time, in order
   int64_t checkpoints_written_ ABSL_GUARDED_BY(write_mutex_) = 0;
+  // The oldest scan of a checkpoint that could not be written, until one is.
+  absl::Time unwritten_since_ ABSL_GUARDED_BY(write_mutex_) = absl::InfiniteFuture();
   // Thread-safe on its own; frames are published in order under mutex_.
   FrameBroadcaster broadcaster_;
   std::atomic<int64_t> last_used_ns_{0};  // steady clock

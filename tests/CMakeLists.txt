@@ -192,7 +192,7 @@ protobuf_generate(
   PROTOC_OUT_DIR ${PROJECT_BINARY_DIR}/tests)
 uavtrack_test(server_test
   SOURCES server/perception_service_test.cc server/perception_server_test.cc server/scale_out_test.cc
-          server/metrics_endpoint_test.cc
+          server/metrics_endpoint_test.cc server/worker_pool_test.cc
   DEPS uavtrack_service uavtrack_client uavtrack_sim uavtrack_testing_server uavtrack_standard_services_proto
        absl::synchronization absl::time PkgConfig::CPP_HTTPLIB)
 # httplib.h's <resolv.h> and Eigen do not share a translation unit (server/CMakeLists.txt).

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -482,6 +483,31 @@ TEST(FrameBroadcasterTest, ASlowSubscriberLosesItsOldestFramesAndIsToldHowMany) 
   EXPECT_EQ(broadcaster.subscribers(), 0u);
   // Nobody subscribes to a closed session.
   EXPECT_EQ(broadcaster.Subscribe().status(), absl::CancelledError("session closed"));
+}
+
+TEST(FrameBroadcasterTest, TellsASubscriberWhenAFrameIsReadyAndWhenItCloses) {
+  FrameBroadcaster broadcaster(4, 2);
+  std::shared_ptr<Subscription> subscription;
+  std::vector<int64_t> taken;
+  int told_closed = 0;
+  // The callback takes its frames at once: it runs without the
+  // broadcaster's or the subscription's lock (else Next would deadlock).
+  subscription = *broadcaster.Subscribe([&] {
+    while (std::optional<v1::TrackFrame> frame = subscription->Next(std::chrono::steady_clock::now())) {
+      taken.push_back(frame->t_ns());
+    }
+    told_closed += subscription->closed();
+  });
+  for (int t = 1; t <= 3; ++t) {
+    v1::TrackFrame frame;
+    frame.set_t_ns(t);
+    broadcaster.Publish(frame);
+    EXPECT_EQ(taken.size(), static_cast<size_t>(t));
+  }
+  EXPECT_EQ(taken, (std::vector<int64_t>{1, 2, 3}));
+  EXPECT_EQ(told_closed, 0);
+  broadcaster.CloseAll(absl::CancelledError("session closed"));
+  EXPECT_EQ(told_closed, 1);
 }
 
 TEST(LatencyWindowTest, NearestRankQuantilesOfTheLatestSamples) {

@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <optional>
 #include <string>
@@ -271,6 +272,42 @@ TEST(StateDirTest, AnExpiredSessionsFileIsRemoved) {
               std::vector<std::string>{kept.session_id()});
     EXPECT_TRUE(SessionStore::Open(options.state_dir)->LoadAll()->empty());
   }
+}
+
+// uavtrack_checkpoint_age_seconds: how long a processed scan has waited to
+// be on disk. Nothing waits once a checkpoint holds every scan; a failed
+// write leaves its scans waiting.
+TEST(StateDirTest, TheCheckpointAgeCountsOnlyScansNotOnDisk) {
+  ServerOptions options;
+  options.state_dir = testing_util::MakeTempDir() + "/state";
+  options.checkpoint_every_scans = 3;
+  options.checkpoint_interval = absl::InfiniteDuration();
+  TestServer server(options);
+  ASSERT_NE(server.server(), nullptr);
+  const v1::CreateSessionResponse session = server.Create();
+  std::shared_ptr<HostedSession> hosted =
+      *server.server()->service().registry().Find(session.session_id(), session.access_token());
+  const auto age_in_an_hour = [&] { return *hosted->CheckpointAge(absl::Now() + absl::Hours(1)); };
+  EXPECT_EQ(age_in_an_hour(), absl::ZeroDuration());  // no scan yet
+  const std::vector<sim::SimFrame> scans = SimulatedScans(6);
+  grpc::Status status;
+  Process(server.stub(), session, {scans[0], scans[1]}, &status);
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  EXPECT_GE(age_in_an_hour(), absl::Hours(1));  // two scans wait for the third's checkpoint
+  Process(server.stub(), session, {scans[2]}, &status);
+  EXPECT_EQ(age_in_an_hour(), absl::ZeroDuration());
+  EXPECT_THAT(server.server()->metrics().Render(), HasSubstr("\nuavtrack_checkpoint_age_seconds 0\n"));
+  // The directory replaced by a file: the next checkpoint cannot be
+  // written, and its scans keep waiting.
+  ASSERT_EQ(std::system(("rm -rf '" + options.state_dir + "' && touch '" + options.state_dir + "'").c_str()), 0);
+  Process(server.stub(), session, {scans[3], scans[4], scans[5]}, &status);
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  EXPECT_TRUE(server.WaitForLog("checkpoint not written"));
+  EXPECT_GE(age_in_an_hour(), absl::Hours(1));
+  // A server without a state directory has no such gauge.
+  TestServer stateless;
+  ASSERT_NE(stateless.server(), nullptr);
+  EXPECT_THAT(stateless.server()->metrics().Render(), ::testing::Not(HasSubstr("uavtrack_checkpoint_age_seconds")));
 }
 
 }  // namespace state_dir_test
