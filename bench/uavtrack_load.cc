@@ -84,6 +84,9 @@ ABSL_FLAG(absl::Duration, drain_timeout, absl::Seconds(10),
           "After the last send, how long to wait for outstanding frames before cancelling the streams.");
 ABSL_FLAG(std::string, csv, "", "Optional file for one CSV row of results per session.");
 ABSL_FLAG(bool, server_log, false, "In-process server: its session events on stderr (default: quiet).");
+ABSL_FLAG(int, worker_threads, 0,
+          "In-process server: threads that process scans (ServerOptions::worker_threads); 0: one per hardware "
+          "thread, the server's default.");
 ABSL_FLAG(bool, progress, true, "A progress line on stderr every 10 s.");
 
 namespace uavtrack {
@@ -639,6 +642,7 @@ absl::StatusOr<ServerTarget> StartOrFindServer(int sessions) {
   options.address = "127.0.0.1:0";
   options.max_sessions = std::max(sessions, options.max_sessions);
   if (!absl::GetFlag(FLAGS_server_log)) options.log = [](absl::string_view) {};
+  options.worker_threads = absl::GetFlag(FLAGS_worker_threads);
   absl::StatusOr<std::unique_ptr<server::PerceptionServer>> started = server::PerceptionServer::Start(options);
   if (!started.ok()) return started.status();
   server.in_process = *std::move(started);

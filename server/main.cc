@@ -10,6 +10,7 @@
 #include <string>
 
 #include "absl/flags/flag.h"
+#include "absl/synchronization/mutex.h"
 #include "absl/time/time.h"
 #include "lib/cli/command_line.h"
 #include "server/perception_server.h"
@@ -73,6 +74,11 @@ constexpr char kUsage[] =
 
 int main(int argc, char** argv) {
   uavtrack::cli::ParseCommandLine(argc, argv, kUsage);
+  // Debian's abseil is built with absl::Mutex deadlock detection on: it
+  // keeps a graph of every lock order taken (GraphCycles, 0.7 % of the
+  // server's CPU samples at 50 sessions, bench/README.md). The tests keep
+  // it on.
+  absl::SetMutexDeadlockDetectionMode(absl::OnDeadlockCycle::kIgnore);
   uavtrack::server::ServerOptions options;
   options.address = absl::GetFlag(FLAGS_address);
   // The flag wins over the environment: a command line is the more
