@@ -975,6 +975,9 @@ absl::Status Run() {
 
 int main(int argc, char** argv) {
   uavtrack::cli::ParseCommandLine(argc, argv, uavtrack::kUsage);
+  // As uavtrack_server does (server/main.cc): the in-process server is
+  // measured as it runs in production, without absl's deadlock detection.
+  absl::SetMutexDeadlockDetectionMode(absl::OnDeadlockCycle::kIgnore);
   if (absl::Status s = uavtrack::Run(); !s.ok()) return uavtrack::cli::ReportError(s);
   return 0;
 }

@@ -749,6 +749,62 @@ TEST(PerceptionServerTest, ASubscriberThatDoesNotReadNeverHoldsUpTheProducerNorL
   subscriber.Leave();
 }
 
+// A Process client that sends and does not read: its frames wait (at the
+// server, then in its small window) and its scans stop being read, while
+// another session goes on; once it reads, every frame comes, in order.
+TEST(PerceptionServerTest, AProcessClientThatStopsReadingHoldsUpOnlyItselfAndLosesNoFrame) {
+  TestServer server;
+  ASSERT_NE(server.server(), nullptr);
+  const v1::CreateSessionResponse stalled = server.Create();
+  const v1::CreateSessionResponse other = server.Create();
+  grpc::ChannelArguments small_window;
+  small_window.SetInt(GRPC_ARG_HTTP2_STREAM_LOOKAHEAD_BYTES, 1024);
+  small_window.SetInt(GRPC_ARG_HTTP2_BDP_PROBE, 0);
+  auto slow_stub = v1::PerceptionService::NewStub(
+      grpc::CreateCustomChannel(server.address(), grpc::InsecureChannelCredentials(), small_window));
+  const sim::SimFrame base = SimulatedScans(1)[0];
+  constexpr int kScans = 2000;
+  const auto small_scan = [&](int k) {
+    Scan scan = base.scan;
+    scan.points.resize(20);
+    scan.time_offset_ns.clear();
+    scan.t_ns = base.scan.t_ns + int64_t{k} * 100'000'000;
+    return wire::EncodeScan(scan, base.sensor_pose);
+  };
+  grpc::ClientContext context;
+  TestServer::Authorize(context, stalled.access_token());
+  auto stream = slow_stub->Process(&context);
+  v1::ProcessRequest first;
+  first.mutable_session()->set_session_id(stalled.session_id());
+  ASSERT_TRUE(stream->Write(first));
+  // The writer is held once the server stops reading: it runs beside the
+  // reads below, which release it.
+  std::thread writer([&] {
+    for (int k = 0; k < kScans; ++k) {
+      v1::ProcessRequest request;
+      *request.mutable_scan() = small_scan(k);
+      if (!stream->Write(request)) return;
+    }
+    stream->WritesDone();
+  });
+  // Meanwhile the other session is served as if alone.
+  std::vector<v1::ScanMessage> others;
+  for (int k = 0; k < 50; ++k) others.push_back(small_scan(k));
+  grpc::Status other_status;
+  const std::vector<v1::TrackFrame> other_frames = ProcessAll(server.stub(), other, others, &other_status);
+  EXPECT_TRUE(other_status.ok()) << other_status.error_message();
+  EXPECT_EQ(other_frames.size(), others.size());
+
+  std::vector<int64_t> t_ns;
+  v1::TrackFrame frame;
+  while (stream->Read(&frame)) t_ns.push_back(frame.t_ns());
+  writer.join();
+  const grpc::Status status = stream->Finish();
+  EXPECT_TRUE(status.ok()) << status.error_message();
+  ASSERT_EQ(t_ns.size(), static_cast<size_t>(kScans));
+  for (int k = 0; k < kScans; ++k) EXPECT_EQ(t_ns[k], base.scan.t_ns + int64_t{k} * 100'000'000) << k;
+}
+
 // --- Shutdown --------------------------------------------------------------
 
 TEST(PerceptionServerTest, ShutdownEndsEveryStreamWithAStatus) {
