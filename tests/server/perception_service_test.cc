@@ -533,9 +533,12 @@ TEST(ServerBinaryTest, HelpAndBadFlags) {
   EXPECT_THAT(bad.output, HasSubstr("error: max_sessions must be >= 1"));
   for (const char* flag : {"--max_subscribers_per_session", "--max_points_per_scan", "--max_message_bytes",
                            "--idle_timeout", "--shutdown_grace", "--tls_cert", "--tls_key", "--tls_client_ca",
-                           "--flagfile"}) {
+                           "--flagfile", "--worker_threads", "--state_dir", "--metrics_address"}) {
     EXPECT_THAT(help.output, HasSubstr(flag));
   }
+  const auto no_workers = testing_util::RunCommand(std::string(UAVTRACK_SERVER_BIN) + " --worker_threads=-1 2>&1");
+  EXPECT_EQ(no_workers.exit_code, 1);
+  EXPECT_THAT(no_workers.output, HasSubstr("error: worker_threads must be >= 0"));
   // Flags from a file: the same checks.
   const std::string flagfile = ::testing::TempDir() + "/uavtrack_server_test.flags";
   ASSERT_EQ(testing_util::RunCommand("printf -- '--idle_timeout=0s\\n' > " + flagfile).exit_code, 0);
