@@ -30,7 +30,7 @@ class ProducerStream : public Base {
     }
     if (hosted_ == nullptr) return Open();
     if (!request_.has_scan()) return Refuse(absl::InvalidArgumentError(kOnlyScans));
-    core_.workers().Post([this] { ScanDone(core_.Submit(*hosted_, request_.scan())); });
+    hosted_->passes().Post(core_.workers(), [this] { ScanDone(core_.Submit(*hosted_, request_.scan())); });
   }
 
  protected:
@@ -121,7 +121,7 @@ void ProcessStream::ReadsEnded() {
   if (!end.ok()) return EndWith(open_->End(end));
   // A half-close is the end of the client's scans: what the session still
   // holds for re-ordering is processed now and comes back on this stream.
-  core_.workers().Post([this] {
+  hosted_->passes().Post(core_.workers(), [this] {
     const bool sent = Send(hosted_->Flush());
     EndWith(open_->End(sent ? grpc::Status::OK : ClientLeft()));
   });

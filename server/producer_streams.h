@@ -1,10 +1,10 @@
 // The producer calls of the PerceptionService on gRPC's callback API:
 // Process (scans in, their frames back) and PublishScans (scans in, frames
 // to the subscribers). No thread waits for a stream: a scan read is
-// processed on the service's workers (server/worker_pool.h), and the next
-// is read once it is done, so a stream's scans are processed one at a
-// time, in order, and a producer the server cannot keep up with waits in
-// its own Write (HTTP/2 flow control).
+// processed on the service's workers, through its session's queue of
+// passes (server/worker_pool.h), and the next is read once it is done, so a
+// stream's scans are processed one at a time, in order, and a producer the
+// server cannot keep up with waits in its own Write (HTTP/2 flow control).
 #ifndef UAVTRACK_SERVER_PRODUCER_STREAMS_H_
 #define UAVTRACK_SERVER_PRODUCER_STREAMS_H_
 

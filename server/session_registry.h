@@ -22,6 +22,7 @@
 #include "server/frame_broadcaster.h"
 #include "server/server_options.h"
 #include "server/session_store.h"
+#include "server/worker_pool.h"
 #include "server/service_metrics.h"
 #include "uavtrack/v1/perception_service.pb.h"
 
@@ -112,6 +113,9 @@ class HostedSession {
   v1::SessionStatsMessage Stats() const;
 
   FrameBroadcaster& broadcaster() { return broadcaster_; }
+  // Where the service runs the session's passes (Submit, Flush), one at a
+  // time on its workers (server/worker_pool.h).
+  SerialQueue& passes() { return *passes_; }
 
   // Marks the session as used now: idle expiry counts from the latest use.
   void Touch();
@@ -185,6 +189,7 @@ class HostedSession {
   absl::Time unwritten_since_ ABSL_GUARDED_BY(write_mutex_) = absl::InfiniteFuture();
   // Thread-safe on its own; frames are published in order under mutex_.
   FrameBroadcaster broadcaster_;
+  const std::shared_ptr<SerialQueue> passes_ = std::make_shared<SerialQueue>();
   std::atomic<int64_t> last_used_ns_{0};  // steady clock
   std::atomic<int> open_streams_{0};
   const SessionCounters* const counters_;

@@ -43,6 +43,34 @@ void WorkerPool::Work() {
   }
 }
 
+void SerialQueue::Post(WorkerPool& pool, WorkerPool::Task task) {
+  {
+    absl::MutexLock lock(&mutex_);
+    tasks_.push_back(std::move(task));
+    if (scheduled_) return;
+    scheduled_ = true;
+  }
+  pool.Post([self = shared_from_this(), &pool] { self->RunOne(pool); });
+}
+
+void SerialQueue::RunOne(WorkerPool& pool) {
+  WorkerPool::Task task;
+  {
+    absl::MutexLock lock(&mutex_);
+    task = std::move(tasks_.front());
+    tasks_.pop_front();
+  }
+  std::move(task)();
+  {
+    absl::MutexLock lock(&mutex_);
+    if (tasks_.empty()) {
+      scheduled_ = false;
+      return;
+    }
+  }
+  pool.Post([self = shared_from_this(), &pool] { self->RunOne(pool); });
+}
+
 int WorkerThreadsFor(int requested) {
   if (requested > 0) return requested;
   return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));

@@ -8,6 +8,7 @@
 
 #include <cstddef>
 #include <deque>
+#include <memory>
 #include <thread>
 #include <vector>
 
@@ -44,6 +45,25 @@ class WorkerPool {
   std::deque<Task> queue_ ABSL_GUARDED_BY(mutex_);
   bool stopping_ ABSL_GUARDED_BY(mutex_) = false;
   std::vector<std::thread> threads_;
+};
+
+// Tasks of one owner (a session) run one at a time, in the order posted,
+// on a WorkerPool's workers. Two streams feeding one session (two sensors)
+// then never hold two workers with one waiting for the other's pass: the
+// second scan waits in here, not on a worker. After each task the queue
+// goes to the back of the pool's line, so a busy session does not hold a
+// worker against the others. Post through a shared_ptr: a task may drop
+// the last other reference to the queue's owner while it runs.
+class SerialQueue : public std::enable_shared_from_this<SerialQueue> {
+ public:
+  void Post(WorkerPool& pool, WorkerPool::Task task) ABSL_LOCKS_EXCLUDED(mutex_);
+
+ private:
+  void RunOne(WorkerPool& pool) ABSL_LOCKS_EXCLUDED(mutex_);
+
+  absl::Mutex mutex_;
+  std::deque<WorkerPool::Task> tasks_ ABSL_GUARDED_BY(mutex_);
+  bool scheduled_ ABSL_GUARDED_BY(mutex_) = false;  // a RunOne is in the pool or running
 };
 
 // The workers a server gets for `requested` (ServerOptions::worker_threads):

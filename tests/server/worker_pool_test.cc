@@ -5,6 +5,7 @@
 #include <dirent.h>
 
 #include <algorithm>
+#include <atomic>
 #include <memory>
 #include <thread>
 #include <vector>
@@ -79,6 +80,33 @@ TEST(WorkerPoolTest, ZeroThreadsMeansOnePerHardwareThread) {
   EXPECT_EQ(WorkerThreadsFor(4), 4);
   EXPECT_GE(WorkerThreadsFor(0), 1);
   EXPECT_EQ(WorkerThreadsFor(0), std::max(1, static_cast<int>(std::thread::hardware_concurrency())));
+}
+
+// A session's passes: one at a time, in order, whichever worker runs
+// them, and the queue outlives its last owner while tasks remain.
+TEST(SerialQueueTest, RunsItsTasksOneAtATimeInOrderOnAnyWorker) {
+  absl::Mutex mutex;
+  std::vector<int> ran;
+  int overlaps = 0;
+  std::atomic<int> running{0};
+  {
+    WorkerPool pool(4);
+    auto queue = std::make_shared<SerialQueue>();
+    for (int i = 0; i < 500; ++i) {
+      queue->Post(pool, [&, i] {
+        if (running.fetch_add(1) != 0) ++overlaps;
+        {
+          absl::MutexLock lock(&mutex);
+          ran.push_back(i);
+        }
+        running.fetch_sub(1);
+      });
+    }
+    queue.reset();  // the posted tasks keep it
+  }                 // the pool runs everything queued before it stops
+  EXPECT_EQ(overlaps, 0);
+  ASSERT_EQ(ran.size(), 500u);
+  for (int i = 0; i < 500; ++i) EXPECT_EQ(ran[i], i);
 }
 
 int ThreadsOfThisProcess() {
