@@ -1,7 +1,6 @@
 #include "server/frame_broadcaster.h"
 
 #include <utility>
-#include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
@@ -55,19 +54,24 @@ void Subscription::Close(absl::Status why) {
 }
 
 int64_t FrameBroadcaster::Publish(const v1::TrackFrame& frame) {
-  std::vector<std::shared_ptr<Subscription>> told;
+  absl::MutexLock lock(&mutex_);
+  latest_ = frame;
   int64_t dropped = 0;
+  for (const std::shared_ptr<Subscription>& s : subscribers_) dropped += s->Push(frame);
+  dropped_total_ += dropped;
+  to_tell_.insert(subscribers_.begin(), subscribers_.end());
+  return dropped;
+}
+
+void FrameBroadcaster::TellSubscribers() {
+  std::set<std::shared_ptr<Subscription>> told;
   {
     absl::MutexLock lock(&mutex_);
-    latest_ = frame;
-    for (const std::shared_ptr<Subscription>& s : subscribers_) dropped += s->Push(frame);
-    dropped_total_ += dropped;
-    told.assign(subscribers_.begin(), subscribers_.end());
+    told.swap(to_tell_);
   }
   // Without the lock: a subscriber's callback takes its frame (Next) and
   // may start a write, which must not wait for other subscribers.
   for (const std::shared_ptr<Subscription>& s : told) s->NotifyReady();
-  return dropped;
 }
 
 absl::StatusOr<std::shared_ptr<Subscription>> FrameBroadcaster::Subscribe(FrameReady ready) {
@@ -86,6 +90,7 @@ absl::StatusOr<std::shared_ptr<Subscription>> FrameBroadcaster::Subscribe(FrameR
 void FrameBroadcaster::Unsubscribe(const std::shared_ptr<Subscription>& subscription) {
   absl::MutexLock lock(&mutex_);
   subscribers_.erase(subscription);
+  to_tell_.erase(subscription);
   subscription->Close(absl::OkStatus());
 }
 
@@ -96,6 +101,7 @@ void FrameBroadcaster::CloseAll(absl::Status why) {
     closed_ = why.ok() ? absl::CancelledError("closed") : why;
     for (const std::shared_ptr<Subscription>& s : subscribers_) s->Close(closed_);
     told.swap(subscribers_);
+    to_tell_.clear();  // told below, with the close
   }
   for (const std::shared_ptr<Subscription>& s : told) s->NotifyReady();
 }

@@ -25,8 +25,9 @@ namespace uavtrack::server {
 
 class FrameBroadcaster;
 
-// Called (on the publishing thread, with no lock held) after a frame was
-// queued or the subscription was closed: the subscriber's cue to call Next.
+// Called after a frame was queued (by TellSubscribers) or the subscription
+// was closed (by CloseAll), on that caller's thread with none of the
+// broadcaster's locks held: the subscriber's cue to call Next.
 using FrameReady = std::function<void()>;
 
 class Subscription {
@@ -69,8 +70,13 @@ class FrameBroadcaster {
       : capacity_(capacity < 1 ? 1 : capacity), max_subscribers_(max_subscribers) {}
 
   // To every subscriber; kept as the latest frame for those joining later.
-  // The frames this lost: one per subscriber whose queue was full.
+  // The frames this lost: one per subscriber whose queue was full. The
+  // subscribers are told later, by TellSubscribers: a session publishes
+  // under its own mutex, and a subscriber's callback starts a write.
   int64_t Publish(const v1::TrackFrame& frame) ABSL_LOCKS_EXCLUDED(mutex_);
+  // Calls FrameReady of every subscriber that got a frame since the last
+  // call. Call it with no lock held, after Publish.
+  void TellSubscribers() ABSL_LOCKS_EXCLUDED(mutex_);
 
   // A new subscriber, its queue starting with the latest frame if any;
   // `ready` (may be empty) is called after every later frame and at the
@@ -96,6 +102,7 @@ class FrameBroadcaster {
   mutable absl::Mutex mutex_;
   absl::Status closed_ ABSL_GUARDED_BY(mutex_);  // OK until CloseAll
   std::set<std::shared_ptr<Subscription>> subscribers_ ABSL_GUARDED_BY(mutex_);
+  std::set<std::shared_ptr<Subscription>> to_tell_ ABSL_GUARDED_BY(mutex_);  // got frames since TellSubscribers
   std::optional<v1::TrackFrame> latest_ ABSL_GUARDED_BY(mutex_);
   int64_t dropped_total_ ABSL_GUARDED_BY(mutex_) = 0;
 };

@@ -9,8 +9,9 @@
 namespace uavtrack::server {
 namespace {
 
-// A unary call's answer, given at once: the unary calls only look sessions
-// up and copy what they hold, so they run on gRPC's thread.
+// A unary call's answer, given at once on gRPC's thread: the unary calls
+// but CloseSession only look sessions up and copy what they hold (a
+// session's stats wait at most for the pass under way).
 grpc::ServerUnaryReactor* Answer(grpc::CallbackServerContext* context, const grpc::Status& status) {
   grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
   reactor->Finish(status);
@@ -41,7 +42,15 @@ grpc::ServerUnaryReactor* PerceptionServiceImpl::CreateSession(grpc::CallbackSer
 grpc::ServerUnaryReactor* PerceptionServiceImpl::CloseSession(grpc::CallbackServerContext* context,
                                                               const v1::SessionRef* request,
                                                               v1::CloseSessionResponse*) {
-  return Answer(context, ToGrpc(core_.Close(*context, request->session_id())));
+  absl::StatusOr<std::shared_ptr<HostedSession>> hosted = core_.FindNamed(*context, request->session_id());
+  if (!hosted.ok()) return Answer(context, ToGrpc(hosted.status()));
+  // Closing waits for a pass under way and processes the held scans: on
+  // the session's queue, as its last pass, not on gRPC's thread.
+  grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
+  (*hosted)->passes().Post(core_.workers(), [this, context, reactor, id = request->session_id()] {
+    reactor->Finish(ToGrpc(core_.Close(*context, id)));
+  });
+  return reactor;
 }
 
 grpc::ServerUnaryReactor* PerceptionServiceImpl::GetSession(grpc::CallbackServerContext* context,

@@ -36,6 +36,8 @@ class PerceptionServiceImpl final : public v1::PerceptionService::CallbackServic
 
   grpc::ServerUnaryReactor* CreateSession(grpc::CallbackServerContext* context, const v1::CreateSessionRequest* request,
                                           v1::CreateSessionResponse* response) override;
+  // Answered from the session's queue of passes (it processes the held
+  // scans), once the session is closed.
   grpc::ServerUnaryReactor* CloseSession(grpc::CallbackServerContext* context, const v1::SessionRef* request,
                                          v1::CloseSessionResponse* response) override;
   // The session's resolved config and stats; needs its token.

@@ -94,11 +94,15 @@ grpc::Status OpenStream::End(const grpc::Status& status) {
   return status;
 }
 
-grpc::Status OpenStream::End(grpc::ServerContextBase& context, const absl::Status& status) {
+grpc::Status CallStatus(grpc::ServerContextBase& context, const absl::Status& status) {
   if (const std::string reason = SessionEndedReason(status); !reason.empty()) {
     context.AddTrailingMetadata(wire::kSessionEndedKey, reason);
   }
-  return End(ToGrpc(status));
+  return ToGrpc(status);
+}
+
+grpc::Status OpenStream::End(grpc::ServerContextBase& context, const absl::Status& status) {
+  return End(CallStatus(context, status));
 }
 
 grpc::Status StreamEnd(grpc::ServerContextBase& context, bool shutting_down) {

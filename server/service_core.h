@@ -26,6 +26,10 @@ namespace uavtrack::server {
 
 // absl::Status -> grpc::Status: the codes are the same canonical codes.
 grpc::Status ToGrpc(const absl::Status& status);
+// The same as a call's status: a session's end (SessionEndedError) also
+// goes into the call's trailing metadata (wire::kSessionEndedKey), so that
+// a client knows not to come back.
+grpc::Status CallStatus(grpc::ServerContextBase& context, const absl::Status& status);
 
 // What a stream cut by the shutdown's deadline ends with in the event log
 // (the client itself sees gRPC's CANCELLED, without kSessionEndedKey).

@@ -205,6 +205,7 @@ absl::StatusOr<std::vector<v1::TrackFrame>> HostedSession::Submit(absl::StatusOr
     out = SubmitLocked(std::move(decoded), shutting_down, after);
     log = checkpoint_log_;
   }
+  broadcaster_.TellSubscribers();  // outside mutex_: their streams start writes
   if (!after.gap.empty() && log) log(after.gap);
   if (after.checkpoint) Write(*after.checkpoint).IgnoreError();  // logged; the session goes on
   return out;
@@ -279,9 +280,14 @@ void HostedSession::CountLocked(const session::SessionStats& before) {
 }
 
 std::vector<v1::TrackFrame> HostedSession::Flush() {
-  absl::MutexLock lock(&mutex_);
-  if (!ended_.ok()) return {};
-  return FlushLocked();
+  std::vector<v1::TrackFrame> out;
+  {
+    absl::MutexLock lock(&mutex_);
+    if (!ended_.ok()) return {};
+    out = FlushLocked();
+  }
+  broadcaster_.TellSubscribers();
+  return out;
 }
 
 void HostedSession::End(const absl::Status& why) {

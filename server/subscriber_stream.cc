@@ -61,7 +61,7 @@ grpc::ServerWriteReactor<v1::TrackFrame>* SubscriberStream::Start(ServiceCore& c
         if (std::shared_ptr<SubscriberStream> alive = weak.lock()) alive->Pump();
       });
   if (!subscription.ok()) {
-    stream->Finish(ToGrpc(subscription.status()));
+    stream->Finish(CallStatus(*context, subscription.status()));
     return stream.get();
   }
   stream->subscription_ = *std::move(subscription);
@@ -77,13 +77,16 @@ void SubscriberStream::Pump() {
   {
     absl::MutexLock lock(&mutex_);
     if (writing_ || finished_) return;
+    // Closed before Next: a closed subscription takes no more frames, so
+    // an empty queue then means every frame was written.
+    const bool closed = subscription_->closed();
     if (cancelled_) {
       finish = Left();
     } else if (std::optional<v1::TrackFrame> next = subscription_->Next(std::chrono::steady_clock::now())) {
       frame_ = *std::move(next);
       writing_ = true;
       to_write = &frame_;
-    } else if (subscription_->closed()) {
+    } else if (closed) {
       finish = open_->End(context_, subscription_->status());
     } else {
       return;

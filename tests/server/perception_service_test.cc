@@ -501,9 +501,13 @@ TEST(FrameBroadcasterTest, TellsASubscriberWhenAFrameIsReadyAndWhenItCloses) {
   for (int t = 1; t <= 3; ++t) {
     v1::TrackFrame frame;
     frame.set_t_ns(t);
-    broadcaster.Publish(frame);
+    broadcaster.Publish(frame);  // under the session's mutex: nobody is told yet
+    EXPECT_EQ(taken.size(), static_cast<size_t>(t - 1));
+    broadcaster.TellSubscribers();
     EXPECT_EQ(taken.size(), static_cast<size_t>(t));
   }
+  broadcaster.TellSubscribers();  // nothing new: not told again
+  EXPECT_EQ(taken.size(), 3u);
   EXPECT_EQ(taken, (std::vector<int64_t>{1, 2, 3}));
   EXPECT_EQ(told_closed, 0);
   broadcaster.CloseAll(absl::CancelledError("session closed"));
