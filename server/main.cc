@@ -75,9 +75,10 @@ constexpr char kUsage[] =
 int main(int argc, char** argv) {
   uavtrack::cli::ParseCommandLine(argc, argv, kUsage);
   // Debian's abseil is built with absl::Mutex deadlock detection on: it
-  // keeps a graph of every lock order taken (GraphCycles, 0.7 % of the
-  // server's CPU samples at 50 sessions, bench/README.md). The tests keep
-  // it on.
+  // keeps one graph of every lock order taken, shared by all threads
+  // (bench/README.md, the callback server: 0.7 % of a separate server's
+  // CPU samples, and in one process with the load tool's client threads
+  // 2.41 ms per scan instead of 1.74). The tests keep it on.
   absl::SetMutexDeadlockDetectionMode(absl::OnDeadlockCycle::kIgnore);
   uavtrack::server::ServerOptions options;
   options.address = absl::GetFlag(FLAGS_address);

@@ -2,14 +2,12 @@
 
 #include <httplib.h>
 
-#include <thread>
 #include <utility>
 
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
-#include "absl/synchronization/notification.h"
-#include "absl/time/time.h"
 #include "lib/http/exclusive_port.h"
+#include "lib/http/listener_thread.h"
 #include "lib/metrics/text_format.h"
 
 namespace uavtrack::server {
@@ -43,19 +41,15 @@ absl::StatusOr<MetricsHostPort> ParseMetricsAddress(const std::string& address) 
 class HttpMetricsEndpoint final : public MetricsEndpoint {
  public:
   explicit HttpMetricsEndpoint(std::function<std::string()> render) : render_(std::move(render)) {}
-  ~HttpMetricsEndpoint() override { Stop(); }
 
   absl::Status Listen(const MetricsHostPort& address);
   int port() const override { return port_; }
   std::string url() const override { return url_; }
 
  private:
-  void Stop();
-
   const std::function<std::string()> render_;
   httplib::Server server_;
-  std::thread listener_;
-  absl::Notification listener_done_;
+  http::ListenerThread listener_;  // after server_, which it runs
   int port_ = 0;
   std::string url_;
 };
@@ -83,21 +77,8 @@ absl::Status HttpMetricsEndpoint::Listen(const MetricsHostPort& address) {
   }
   const std::string host = address.host.find(':') == std::string::npos ? address.host : "[" + address.host + "]";
   url_ = absl::StrCat("http://", host, ":", port_, "/metrics");
-  listener_ = std::thread([this] {
-    server_.listen_after_bind();
-    listener_done_.Notify();
-  });
+  listener_.Start(server_);
   return absl::OkStatus();
-}
-
-void HttpMetricsEndpoint::Stop() {
-  if (!listener_.joinable()) return;
-  // stop() closes the listening socket only once listen_after_bind() runs:
-  // until the listener says it returned, ask again.
-  do {
-    server_.stop();
-  } while (!listener_done_.WaitForNotificationWithTimeout(absl::Milliseconds(20)));
-  listener_.join();
 }
 
 }  // namespace

@@ -4,19 +4,18 @@
 
 #include <optional>
 #include <set>
-#include <thread>
 #include <utility>
 
 #include "absl/base/thread_annotations.h"
 #include "absl/strings/str_cat.h"
 #include "absl/synchronization/mutex.h"
-#include "absl/synchronization/notification.h"
 #include "absl/time/clock.h"
 #include "client/station/web_assets.h"
 #include "client/station/web_map_access.h"
 #include "client/station/web_map_queue.h"
 #include "client/station/web_map_state.h"
 #include "lib/http/exclusive_port.h"
+#include "lib/http/listener_thread.h"
 
 namespace uavtrack::client {
 namespace {
@@ -94,8 +93,7 @@ class WebMapOutput : public FrameSink {
   const HttpAddress address_;
   std::optional<AccessPolicy> policy_;  // set before the listener starts, read-only after
   httplib::Server server_;
-  std::thread listener_;
-  absl::Notification listener_done_;
+  http::ListenerThread listener_;  // after server_, which it runs
 
   mutable absl::Mutex mutex_;
   WebMapState state_ ABSL_GUARDED_BY(mutex_);
@@ -121,10 +119,7 @@ absl::Status WebMapOutput::Listen(std::string* url) {
   }
   policy_.emplace(options_.token, IsLoopbackHost(address_.host), port);
   Route();
-  listener_ = std::thread([this] {
-    server_.listen_after_bind();
-    listener_done_.Notify();
-  });
+  listener_.Start(server_);
   *url = absl::StrCat("http://", UrlHost(address_.host), ":", port, "/");
   return absl::OkStatus();
 }
@@ -219,13 +214,7 @@ void WebMapOutput::Shutdown() {
     absl::MutexLock lock(&mutex_);
     closing_ = true;
   }
-  if (!listener_.joinable()) return;
-  // stop() closes the listening socket only once listen_after_bind() runs:
-  // until the listener says it returned, ask again.
-  do {
-    server_.stop();
-  } while (!listener_done_.WaitForNotificationWithTimeout(absl::Milliseconds(20)));
-  listener_.join();
+  listener_.Stop();
 }
 
 }  // namespace

@@ -80,8 +80,8 @@ struct HealthResult {
   std::string err;
 };
 
-HealthResult RunHealthCheck(std::vector<std::string> argv) {
-  argv.insert(argv.begin(), UAVTRACK_HEALTH_CHECK_BIN);
+// Runs `argv`: its first line of output, exit code and stderr.
+HealthResult RunCheck(const std::vector<std::string>& argv) {
   ChildProcess check(argv);
   HealthResult result;
   if (!check.running()) return result;
@@ -91,6 +91,11 @@ HealthResult RunHealthCheck(std::vector<std::string> argv) {
   return result;
 }
 
+HealthResult RunHealthCheck(std::vector<std::string> argv) {
+  argv.insert(argv.begin(), UAVTRACK_HEALTH_CHECK_BIN);
+  return RunCheck(argv);
+}
+
 // deploy/health_check.sh (the image's HEALTHCHECK) with only the given
 // environment, the build tree's uavtrack_health_check and a PATH.
 HealthResult RunHealthScript(const std::vector<std::string>& environment) {
@@ -98,13 +103,7 @@ HealthResult RunHealthScript(const std::vector<std::string>& environment) {
                                    absl::StrCat("UAVTRACK_HEALTH_CHECK_BIN=", UAVTRACK_HEALTH_CHECK_BIN)};
   argv.insert(argv.end(), environment.begin(), environment.end());
   argv.push_back(kDeployDir + "/health_check.sh");
-  ChildProcess check(argv);
-  HealthResult result;
-  if (!check.running()) return result;
-  result.out = check.ReadLine().value_or("");
-  result.exit_code = check.Wait();
-  result.err = check.Stderr();
-  return result;
+  return RunCheck(argv);
 }
 
 // The entrypoint with only the given environment (and a PATH), the way a

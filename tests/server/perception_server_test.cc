@@ -703,6 +703,25 @@ TEST(PerceptionServerTest, TwoSensorsOnTwoStreamsAreMergedInTimeOrder) {
   subscriber.Leave();
 }
 
+// A stub whose connection takes little before it stops reading: a small
+// HTTP/2 window, not grown by bandwidth probes.
+std::unique_ptr<v1::PerceptionService::Stub> SmallWindowStub(TestServer& server) {
+  grpc::ChannelArguments small_window;
+  small_window.SetInt(GRPC_ARG_HTTP2_STREAM_LOOKAHEAD_BYTES, 1024);
+  small_window.SetInt(GRPC_ARG_HTTP2_BDP_PROBE, 0);
+  return v1::PerceptionService::NewStub(
+      grpc::CreateCustomChannel(server.address(), grpc::InsecureChannelCredentials(), small_window));
+}
+
+// Scan k of a stream of cheap scans: 20 points of `base`, 100 ms apart.
+v1::ScanMessage SmallScan(const sim::SimFrame& base, int k) {
+  Scan scan = base.scan;
+  scan.points.resize(20);
+  scan.time_offset_ns.clear();
+  scan.t_ns = base.scan.t_ns + int64_t{k} * 100'000'000;
+  return wire::EncodeScan(scan, base.sensor_pose);
+}
+
 // A subscriber that reads nothing while the producer streams: the producer
 // is never held up, and every frame is either delivered or counted in
 // dropped_before.
@@ -710,14 +729,9 @@ TEST(PerceptionServerTest, ASubscriberThatDoesNotReadNeverHoldsUpTheProducerNorL
   TestServer server;
   ASSERT_NE(server.server(), nullptr);
   const v1::CreateSessionResponse session = server.Create();
-  // The subscriber's connection takes little before it stops reading (a
-  // small HTTP/2 window, not grown by bandwidth probes), so its queue at the
-  // server must overflow.
-  grpc::ChannelArguments small_window;
-  small_window.SetInt(GRPC_ARG_HTTP2_STREAM_LOOKAHEAD_BYTES, 1024);
-  small_window.SetInt(GRPC_ARG_HTTP2_BDP_PROBE, 0);
-  auto slow_stub = v1::PerceptionService::NewStub(
-      grpc::CreateCustomChannel(server.address(), grpc::InsecureChannelCredentials(), small_window));
+  // The subscriber's connection takes little before it stops reading, so
+  // its queue at the server must overflow.
+  auto slow_stub = SmallWindowStub(server);
   Subscriber subscriber(*slow_stub, session);
   ASSERT_TRUE(server.WaitForLog("SubscribeTracks stream opened"));
 
@@ -726,13 +740,7 @@ TEST(PerceptionServerTest, ASubscriberThatDoesNotReadNeverHoldsUpTheProducerNorL
   const sim::SimFrame base = SimulatedScans(1)[0];
   constexpr int kScans = 3000;
   Publisher publisher(server.stub(), session);
-  for (int k = 0; k < kScans; ++k) {
-    Scan scan = base.scan;
-    scan.points.resize(20);
-    scan.time_offset_ns.clear();
-    scan.t_ns = base.scan.t_ns + int64_t{k} * 100'000'000;
-    ASSERT_TRUE(publisher.Send(wire::EncodeScan(scan, base.sensor_pose)));
-  }
+  for (int k = 0; k < kScans; ++k) ASSERT_TRUE(publisher.Send(SmallScan(base, k)));
   const grpc::Status published = publisher.Finish();
   ASSERT_TRUE(published.ok()) << published.error_message();
   EXPECT_EQ(publisher.response.scans_accepted(), kScans);
@@ -757,20 +765,9 @@ TEST(PerceptionServerTest, AProcessClientThatStopsReadingHoldsUpOnlyItselfAndLos
   ASSERT_NE(server.server(), nullptr);
   const v1::CreateSessionResponse stalled = server.Create();
   const v1::CreateSessionResponse other = server.Create();
-  grpc::ChannelArguments small_window;
-  small_window.SetInt(GRPC_ARG_HTTP2_STREAM_LOOKAHEAD_BYTES, 1024);
-  small_window.SetInt(GRPC_ARG_HTTP2_BDP_PROBE, 0);
-  auto slow_stub = v1::PerceptionService::NewStub(
-      grpc::CreateCustomChannel(server.address(), grpc::InsecureChannelCredentials(), small_window));
+  auto slow_stub = SmallWindowStub(server);
   const sim::SimFrame base = SimulatedScans(1)[0];
   constexpr int kScans = 2000;
-  const auto small_scan = [&](int k) {
-    Scan scan = base.scan;
-    scan.points.resize(20);
-    scan.time_offset_ns.clear();
-    scan.t_ns = base.scan.t_ns + int64_t{k} * 100'000'000;
-    return wire::EncodeScan(scan, base.sensor_pose);
-  };
   grpc::ClientContext context;
   TestServer::Authorize(context, stalled.access_token());
   auto stream = slow_stub->Process(&context);
@@ -782,14 +779,14 @@ TEST(PerceptionServerTest, AProcessClientThatStopsReadingHoldsUpOnlyItselfAndLos
   std::thread writer([&] {
     for (int k = 0; k < kScans; ++k) {
       v1::ProcessRequest request;
-      *request.mutable_scan() = small_scan(k);
+      *request.mutable_scan() = SmallScan(base, k);
       if (!stream->Write(request)) return;
     }
     stream->WritesDone();
   });
   // Meanwhile the other session is served as if alone.
   std::vector<v1::ScanMessage> others;
-  for (int k = 0; k < 50; ++k) others.push_back(small_scan(k));
+  for (int k = 0; k < 50; ++k) others.push_back(SmallScan(base, k));
   grpc::Status other_status;
   const std::vector<v1::TrackFrame> other_frames = ProcessAll(server.stub(), other, others, &other_status);
   EXPECT_TRUE(other_status.ok()) << other_status.error_message();
