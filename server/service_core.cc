@@ -88,9 +88,10 @@ OpenStream::OpenStream(SessionRegistry& registry, HostedSession& hosted, std::st
 }
 
 grpc::Status OpenStream::End(const grpc::Status& status) {
-  registry_.Log(hosted_, absl::StrCat(kind_, " stream ended: ", Describe(status)));
+  // Counted before it is logged: whoever reads the line sees the count.
   if (!ended_) hosted_.StreamClosed();
   ended_ = true;
+  registry_.Log(hosted_, absl::StrCat(kind_, " stream ended: ", Describe(status)));
   return status;
 }
 

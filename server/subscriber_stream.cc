@@ -87,15 +87,17 @@ void SubscriberStream::Pump() {
       writing_ = true;
       to_write = &frame_;
     } else if (closed) {
-      finish = open_->End(context_, subscription_->status());
+      finish = CallStatus(context_, subscription_->status());
     } else {
       return;
     }
     finished_ = finish.has_value();
   }
   if (!finish) return StartWrite(to_write);
+  // Unsubscribed before the end is logged and counted, so that whoever sees
+  // the stream ended also sees the session without this subscriber.
   hosted_->broadcaster().Unsubscribe(subscription_);
-  Finish(*std::move(finish));
+  Finish(open_->End(*finish));
 }
 
 void SubscriberStream::WriteDone(bool ok) {
@@ -120,8 +122,8 @@ void SubscriberStream::OnDone() {
 }
 
 grpc::Status SubscriberStream::Left() {
-  if (core_.shutting_down()) return open_->End(grpc::Status(grpc::StatusCode::UNAVAILABLE, kShuttingDown));
-  return open_->End(grpc::Status(grpc::StatusCode::CANCELLED, "the subscriber left"));
+  if (core_.shutting_down()) return grpc::Status(grpc::StatusCode::UNAVAILABLE, kShuttingDown);
+  return grpc::Status(grpc::StatusCode::CANCELLED, "the subscriber left");
 }
 
 }  // namespace
