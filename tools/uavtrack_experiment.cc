@@ -50,7 +50,7 @@ ABSL_FLAG(std::string, mocap_dir, UAVTRACK_SOURCE_DIR "/data/mocap",
 ABSL_FLAG(bool, families, true,
           "Also run the scenario families (urban, park, patrol, mast) over the tuning and report seeds with "
           "--family_presets, and write families.md and families.csv.");
-ABSL_FLAG(std::string, family_tuning_seeds, "1-5",
+ABSL_FLAG(std::string, family_tuning_seeds, "1-15",
           "Seeds the sparse-regime defaults were tuned on: a list of seeds and ranges, e.g. 1-5 or 1,3,7-9.");
 ABSL_FLAG(std::string, family_report_seeds, "101-125",
           "Seeds the families are reported on, never used for tuning (same syntax); with --quick: 101,102.");

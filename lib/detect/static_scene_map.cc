@@ -392,9 +392,14 @@ void StaticSceneMap::Learn(const ScanReturns& returns, const RangeImage& image, 
     // surfaces that fill the cell: a handful of returns always lie on some
     // plane (three do exactly), and the top of a pole or a clump of a crown
     // seen four times made a "floor" 7 m up beside which a UAV stood.
+    // And surfaces seen from above: what the sensor sees from below is the
+    // underside of a crown or an eave, which nobody stands on (an upright
+    // sensor on a mast never sees the ground near it; a crown's underside
+    // 5 m up then made the floor for a UAV flying beside it).
     const Cell& cell = cells_[index_.at(key)];
     if (cell.state == State::kStatic && cell.shape.surface() && std::abs(cell.shape.thin_axis().z()) >= 0.8f &&
-        cell.shape.weight() >= kFloorWeight && cell.shape.WidthAcross(cell.shape.thin_axis()) >= kFloorWidth) {
+        cell.shape.weight() >= kFloorWeight && cell.shape.WidthAcross(cell.shape.thin_axis()) >= kFloorWidth &&
+        MeanOf(cell).z() < image.origin().z()) {
       floor_.Add(MeanOf(cell));
     }
   }

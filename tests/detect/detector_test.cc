@@ -373,6 +373,31 @@ TEST(DetectorTest, WithTheStaticSceneModelWhatStandsOnTheGroundIsNotADetection) 
   EXPECT_EQ(grounded, 30);
 }
 
+TEST(DetectorTest, WithTheStaticSceneModelALevelSurfaceSeenFromBelowIsNoFloor) {
+  // An upright sensor low on a mast: no ground in view, a wall 12 m away,
+  // and a level underside 4 m above the sensor (an eave, a crown), beside
+  // which a UAV flies at its height. Nobody stands on what is seen from
+  // below, so the UAV is not grounded.
+  Detector d = MakeDetector(config::kDefaultPreset);
+  std::mt19937_64 rng(14);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  int grounded = 0, detections = 0;
+  for (int k = 1; k <= 80; ++k) {
+    Scan scan;
+    scan.t_ns = k * kScanNs;
+    scan.sensor_id = "mid360";
+    for (int i = 0; i < 400; ++i) scan.points.push_back({12.0f, -3.0f + 6.0f * u(rng), -1.0f + 8.0f * u(rng), 50});
+    for (int i = 0; i < 300; ++i) scan.points.push_back({-8.0f + 8.0f * u(rng), -8.0f + 16.0f * u(rng), 4.0f, 5});
+    if (k > 50) scan.points.push_back({4.0f, -4.0f + 0.12f * (k - 50), 4.5f, 10});
+    auto out = d.Process(scan, At(0, 0, 0));
+    ASSERT_TRUE(out.ok()) << out.status();
+    grounded += CountVerdict(*out, Verdict::kGrounded);
+    detections += static_cast<int>(out->detections.size());
+  }
+  EXPECT_EQ(grounded, 0);
+  EXPECT_EQ(detections, 30);
+}
+
 TEST(DetectorTest, WithTheStaticSceneModelStructureJustUncoveredIsHidden) {
   Detector d = MakeDetector(config::kDefaultPreset);
   std::mt19937_64 rng(13);
