@@ -397,10 +397,11 @@ void StaticSceneMap::Learn(const ScanReturns& returns, const RangeImage& image, 
     // sensor on a mast never sees the ground near it; a crown's underside
     // 5 m up then made the floor for a UAV flying beside it).
     const Cell& cell = cells_[index_.at(key)];
-    if (cell.state == State::kStatic && cell.shape.surface() && std::abs(cell.shape.thin_axis().z()) >= 0.8f &&
-        cell.shape.weight() >= kFloorWeight && cell.shape.WidthAcross(cell.shape.thin_axis()) >= kFloorWidth &&
-        MeanOf(cell).z() < image.origin().z()) {
-      floor_.Add(MeanOf(cell));
+    if (cell.state != State::kStatic) continue;
+    const Eigen::Vector3d mean = MeanOf(cell);
+    if (cell.shape.surface() && std::abs(cell.shape.thin_axis().z()) >= 0.8f && cell.shape.weight() >= kFloorWeight &&
+        cell.shape.WidthAcross(cell.shape.thin_axis()) >= kFloorWidth && mean.z() < image.origin().z()) {
+      floor_.Add(mean);
     }
   }
   Sweep(image, t_ns);

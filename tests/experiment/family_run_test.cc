@@ -41,5 +41,29 @@ TEST(FamilyRunTest, ATargetHoveringForSixtySecondsKeepsOneTrackThroughout) {
   }
 }
 
+// Mast tuning seed 13: targets against the sky that loiter, as the recorded
+// flights do. Over a 2 s coactive window their trails were taken for
+// structure and learned into the background; over the default 0.3 s they
+// stay foreground. 60 s, detection only.
+TEST(FamilyRunTest, LoiteringTargetsAreNotLearnedIntoTheBackground) {
+  sim::FamilyOptions family;
+  family.mocap_dir = UAVTRACK_MOCAP_DIR;
+  family.num_scans = 600;
+  absl::StatusOr<sim::ScenarioSpec> spec = sim::MakeFamilyScenario("mast", 13, family);
+  ASSERT_TRUE(spec.ok()) << spec.status();
+  v1::DetectorConfig two_s = config::DetectorPreset(config::kDefaultPreset).value();
+  two_s.mutable_static_map()->set_coactive_s(2.0);
+
+  FamilyRunOptions options;
+  options.noise_seed = 13;
+  options.detectors = {{"SM", config::DetectorPreset(config::kDefaultPreset).value()}, {"SM, 2 s", two_s}};
+  absl::StatusOr<FamilyRun> run = RunFamilyScenario(*std::move(spec), options);
+  ASSERT_TRUE(run.ok()) << run.status();
+  ASSERT_EQ(run->detection.size(), 2u);
+  // Measured: 0.901 and 0.358 of the target-scans with a return.
+  EXPECT_GE(run->detection[0].recall_of_ceiling(), 0.85);
+  EXPECT_LE(run->detection[1].recall_of_ceiling(), 0.5);
+}
+
 }  // namespace
 }  // namespace uavtrack::experiment
