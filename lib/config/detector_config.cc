@@ -72,7 +72,12 @@ DetectorConfig RegimeConfig(const RegimePreset& row) {
   clustering->set_r_ref(kPaperRRef);
   config.mutable_roi()->set_r_max(40.0);
   config.mutable_roi()->set_h_min(-1000.0);
-  config.mutable_geometry()->set_clearance(0.0);
+  // What the map has not learned yet, clear of the candidate, tells a
+  // fragment by its spread, not by its count: another UAV gives 0-3 returns
+  // within 4 m as well, but over less than 1 m.
+  config.mutable_geometry()->set_clearance(4.0);
+  config.mutable_geometry()->set_max_foreign(1 << 30);
+  config.mutable_geometry()->set_foreign_extent(1.0);
   config.mutable_jump()->set_enabled(false);
   config.mutable_consistency()->set_enabled(row.consistency);
   if (row.consistency) config.mutable_consistency()->set_m(1);
@@ -170,6 +175,7 @@ absl::Status ValidateDetectorConfig(const DetectorConfig& c) {
   UAVTRACK_RETURN_IF_ERROR(CheckAbove("geometry.e_max", g.e_max(), 0.0, false));
   UAVTRACK_RETURN_IF_ERROR(CheckInRange("geometry.clearance", g.clearance(), 0.0, 100.0));
   UAVTRACK_RETURN_IF_ERROR(CheckIntInRange("geometry.max_foreign", g.max_foreign(), 0, 1 << 30));
+  UAVTRACK_RETURN_IF_ERROR(CheckInRange("geometry.foreign_extent", g.foreign_extent(), 0.0, 100.0));
 
   const auto& j = c.jump();
   UAVTRACK_RETURN_IF_ERROR(CheckAbove("jump.tau_min", j.tau_min(), 0.0, true));

@@ -17,11 +17,13 @@ namespace uavtrack::detect {
 // n_min <= count <= n_max and max(e_x, e_y, e_z) < e_max.
 bool PassesGeometry(const v1::GeometryConfig& config, const ClusterShape& shape);
 
-// True when the layer or the clearance check is disabled, or at most
-// max_foreign points of `grid` that are not in cluster `cluster` (per
-// `label`, indexed like the grid's input) lie within `clearance` of
-// `centroid`. Stops counting at max_foreign + 1. Any grid over the points
-// answers (the detector reuses the clustering's).
+// True when the layer or the clearance check is disabled, or the points of
+// `grid` that are not in cluster `cluster` (per `label`, indexed like the
+// grid's input) and lie within `clearance` of `centroid` are at most
+// max_foreign and, when foreign_extent > 0, span less than foreign_extent
+// (their bounding box's diagonal). Stops at the first point that breaks
+// either. Any grid over the points answers (the detector reuses the
+// clustering's).
 bool PassesClearance(const v1::GeometryConfig& config, const PointGrid& grid,
                      absl::Span<const int> label, int cluster, const Eigen::Vector3d& centroid);
 

@@ -69,7 +69,13 @@ TEST(DetectorPresetTest, TheSparseRegimePresets) {
     EXPECT_EQ(c->roi().r_max(), 40.0) << name;
     EXPECT_LT(c->roi().h_min(), -100.0) << name;      // the map knows the ground
     EXPECT_FALSE(c->jump().enabled()) << name;
-    EXPECT_EQ(c->geometry().clearance(), 0.0) << name;
+    // Foreign returns judged by their spread, not their count.
+    EXPECT_EQ(c->geometry().clearance(), 4.0) << name;
+    EXPECT_EQ(c->geometry().foreign_extent(), 1.0) << name;
+    EXPECT_EQ(c->geometry().max_foreign(), 1 << 30) << name;
+  }
+  for (const char* name : {"O", "A", "B", "C", "D", "S1", "MR", "A_s", "B_s", "C_s"}) {
+    EXPECT_EQ(DetectorPreset(name)->geometry().foreign_extent(), 0.0) << name;  // the paper's presets as they were
   }
   EXPECT_FALSE(DetectorPreset("SM")->consistency().enabled());
   EXPECT_TRUE(DetectorPreset("SM_L3")->consistency().enabled());

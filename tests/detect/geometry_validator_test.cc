@@ -65,6 +65,37 @@ TEST(ClearanceTest, CountsOnlyOtherClustersReturnsWithinTheRadius) {
   }
 }
 
+TEST(ClearanceTest, ForeignReturnsThatSpreadMakeAFragmentHoweverFewTheyAre) {
+  v1::GeometryConfig c;
+  c.set_clearance(3.0);
+  c.set_max_foreign(1 << 30);
+  c.set_foreign_extent(1.0);
+  // Cluster 0 at the origin. Another UAV 2 m away: two returns 0.4 m apart.
+  std::vector<Eigen::Vector3f> points = {{0, 0, 0}, {2.0f, 0, 0}, {2.0f, 0.4f, 0}};
+  std::vector<int> label = {0, 1, 1};
+  // A surface's returns the same distance away span 0.9 m, then 1.2 m (the
+  // diagonal of their box: sqrt(0.3^2 + 0.85^2) = 0.90, sqrt(0.3^2 + 1.16^2) = 1.20).
+  const std::vector<Eigen::Vector3f> surface = {{-2.0f, 0, 0}, {-2.3f, 0.85f, 0}, {-2.3f, 1.16f, 0}};
+  // Beyond the clearance: never counts, however far it spreads.
+  const std::vector<Eigen::Vector3f> far = {{0, 0, 3.1f}, {0, 2.5f, 2.5f}};
+  for (double cell : {0.3, 0.8, 10.0}) {  // the answer must not depend on the grid
+    EXPECT_TRUE(PassesClearance(c, PointGrid(points, cell), label, 0, {0, 0, 0})) << cell;
+    std::vector<Eigen::Vector3f> with_far = points;
+    with_far.insert(with_far.end(), far.begin(), far.end());
+    std::vector<int> far_label = label;
+    far_label.insert(far_label.end(), {2, 2});
+    EXPECT_TRUE(PassesClearance(c, PointGrid(with_far, cell), far_label, 0, {0, 0, 0})) << cell;
+    std::vector<Eigen::Vector3f> with_surface = {points[0], surface[0], surface[1]};
+    const std::vector<int> surface_label = {0, -1, 3};
+    EXPECT_TRUE(PassesClearance(c, PointGrid(with_surface, cell), surface_label, 0, {0, 0, 0})) << cell;
+    with_surface[2] = surface[2];
+    EXPECT_FALSE(PassesClearance(c, PointGrid(with_surface, cell), surface_label, 0, {0, 0, 0})) << cell;
+    c.set_foreign_extent(0.0);  // the rule off: only the count decides
+    EXPECT_TRUE(PassesClearance(c, PointGrid(with_surface, cell), surface_label, 0, {0, 0, 0})) << cell;
+    c.set_foreign_extent(1.0);
+  }
+}
+
 TEST(ClearanceTest, ZeroClearanceOrDisabledLayerSkipsTheCheck) {
   v1::GeometryConfig c;
   c.set_max_foreign(0);
