@@ -398,6 +398,65 @@ TEST(DetectorTest, WithTheStaticSceneModelALevelSurfaceSeenFromBelowIsNoFloor) {
   EXPECT_EQ(detections, 30);
 }
 
+// A wall the map has learned, then a sparse facade 18-28 m away that comes
+// into view at 6 s (12 returns over 60 square metres a scan: DBSCAN cuts
+// it into single returns), beside two UAVs 2 m apart that give one return
+// each per scan. Returns the detections on the facade and on the UAVs, and
+// the candidates rejected by the clearance check.
+struct NewFacadeCounts {
+  int on_facade = 0;
+  int on_uavs = 0;
+  int clearance = 0;
+};
+NewFacadeCounts RunNewFacade(Detector& d) {
+  std::mt19937_64 rng(15);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  NewFacadeCounts counts;
+  for (int k = 1; k <= 80; ++k) {
+    Scan scan;
+    scan.t_ns = k * kScanNs;
+    scan.sensor_id = "mid360";
+    for (int i = 0; i < 400; ++i) scan.points.push_back({12.0f, -3.0f + 6.0f * u(rng), -1.0f + 4.0f * u(rng), 50});
+    if (k > 60) {
+      for (int i = 0; i < 12; ++i) scan.points.push_back({25.0f, 10.0f + 10.0f * u(rng), 6.0f * u(rng), 20});
+      scan.points.push_back({8.0f, 6.0f, 2.0f, 10});
+      scan.points.push_back({8.0f, 8.0f, 2.0f, 10});
+    }
+    auto out = d.Process(scan, At(0, 0, 0));
+    EXPECT_TRUE(out.ok()) << out.status();
+    if (!out.ok()) return counts;
+    counts.clearance += CountVerdict(*out, Verdict::kClearance);
+    for (const Detection& det : out->detections) {
+      (det.position_global.x() > 20.0 ? counts.on_facade : counts.on_uavs) += 1;
+    }
+  }
+  return counts;
+}
+
+TEST(DetectorTest, WithTheStaticSceneModelASurfaceComingIntoViewIsAFragmentAndAnotherUavIsNot) {
+  Detector d = MakeDetector(config::kDefaultPreset);
+  const NewFacadeCounts counts = RunNewFacade(d);
+  // Of its 240 returns, those at the facade's edge with too few neighbours
+  // pass (5 here), as in the families (the rule answers about two thirds of
+  // patrol's false detections).
+  EXPECT_LE(counts.on_facade, 10);
+  EXPECT_EQ(counts.on_uavs, 40);  // both, in each of the 20 scans
+  EXPECT_GE(counts.clearance, 150);
+  // Judged by count instead (S1's rule: more than 3 foreign returns within
+  // 2 m) or not at all, the facade's single returns are detections.
+  Detector unchecked = MakeDetector(config::kDefaultPreset, [](v1::DetectorConfig* c) {
+    c->mutable_geometry()->set_foreign_extent(0.0);
+    c->mutable_geometry()->set_clearance(0.0);
+  });
+  EXPECT_GT(RunNewFacade(unchecked).on_facade, 100);
+  Detector counted = MakeDetector(config::kDefaultPreset, [](v1::DetectorConfig* c) {
+    c->mutable_geometry()->set_foreign_extent(0.0);
+    c->mutable_geometry()->set_clearance(2.0);
+    c->mutable_geometry()->set_max_foreign(3);
+  });
+  EXPECT_GT(RunNewFacade(counted).on_facade, 100);
+}
+
 TEST(DetectorTest, WithTheStaticSceneModelStructureJustUncoveredIsHidden) {
   Detector d = MakeDetector(config::kDefaultPreset);
   std::mt19937_64 rng(13);
