@@ -102,8 +102,10 @@ foreach(lib rosbag_storage class_loader rcpputils rcutils ament_index_cpp)
   find_library(ROSBAG_${lib}_LIBRARY ${lib} REQUIRED)
   target_link_libraries(uavtrack_rosbag_storage INTERFACE ${ROSBAG_${lib}_LIBRARY})
 endforeach()
+# bz2 chunks are decompressed by lib/rosbag itself (libbz2-dev).
+find_package(BZip2 REQUIRED)
 target_link_libraries(uavtrack_rosbag_storage INTERFACE
-  PkgConfig::ROSCPP_SERIALIZATION PkgConfig::CONSOLE_BRIDGE PkgConfig::TINYXML2)
+  PkgConfig::ROSCPP_SERIALIZATION PkgConfig::CONSOLE_BRIDGE PkgConfig::TINYXML2 BZip2::BZip2)
 # Only the PCL components used: the libraries (and so the server) need
 # common and filters (lib/detect/voxel_downsample.cc's VoxelGrid); the
 # reference tests and benchmarks add io (tests/io) and search, kdtree and

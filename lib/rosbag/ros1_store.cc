@@ -4,6 +4,7 @@
 // caught as statuses.
 #include "lib/rosbag/ros1_store.h"
 
+#include <bzlib.h>
 #include <fcntl.h>
 #include <rosbag/bag.h>
 #include <rosbag/message_instance.h>
@@ -27,10 +28,36 @@
 #include "lib/core/status_macros.h"
 #include "lib/core/status_prefix.h"
 #include "lib/mcap/mcap_chunk.h"
+#include "lib/mcap/mcap_reader.h"
 #include "lib/rosbag/ros1_bag_records.h"
 
 namespace uavtrack::rosbag {
 namespace {
+
+// Decompresses a bz2 chunk (libbz2) into `out`, which it must fill exactly:
+// `size` bytes, as the chunk's header says, at most MCAP's chunk cap (a
+// bz2 stream can expand a millionfold, so its length bounds nothing).
+absl::Status DecompressBz2(absl::Span<const uint8_t> compressed, uint32_t size, std::vector<uint8_t>& out) {
+  if (size > mcap::kMaxChunkUncompressedSize) {
+    return absl::DataLossError(absl::StrCat("says ", size, " bytes uncompressed, more than the cap of ",
+                                            mcap::kMaxChunkUncompressedSize));
+  }
+  out.resize(size);
+  unsigned int produced = size;
+  // libbz2 only reads its source, but declares it char*.
+  char* source = const_cast<char*>(reinterpret_cast<const char*>(compressed.data()));
+  const int rc = BZ2_bzBuffToBuffDecompress(reinterpret_cast<char*>(out.data()), &produced, source,
+                                            static_cast<unsigned int>(compressed.size()), /*small=*/0,
+                                            /*verbosity=*/0);
+  if (rc == BZ_OUTBUFF_FULL) {
+    return absl::DataLossError(absl::StrCat("decompresses to more than the ", size, " bytes its header says"));
+  }
+  if (rc != BZ_OK) return absl::DataLossError(absl::StrCat("is no valid bz2 stream (libbz2 error ", rc, ")"));
+  if (produced != size) {
+    return absl::DataLossError(absl::StrCat("decompresses to ", produced, " bytes, its header says ", size));
+  }
+  return absl::OkStatus();
+}
 
 // librosbag's View keeps, per connection, the range of the bag's index it
 // selects (protected ranges_) and makes MessageInstances from index entries
@@ -96,14 +123,19 @@ class Ros1Store final : public MessageStore {
   std::map<uint32_t, size_t> topic_of_connection_;
   std::map<uint32_t, const ::rosbag::ConnectionInfo*> connections_;
 
-  // An lz4 chunk read here (liblz4), not through librosbag, whose roslz4
-  // stream and copies cost as much again as the decompression; the last
-  // one is kept, as librosbag keeps its last chunk.
-  absl::Status ReadFromLz4Chunk(const Ros1Entry& entry, const Ros1Chunk& chunk, std::vector<uint8_t>& out) const;
-  mutable absl::Mutex lz4_mu_;
-  mutable uint64_t lz4_chunk_pos_ ABSL_GUARDED_BY(lz4_mu_) = UINT64_MAX;
-  mutable std::vector<uint8_t> lz4_compressed_ ABSL_GUARDED_BY(lz4_mu_);
-  mutable std::vector<uint8_t> lz4_chunk_ ABSL_GUARDED_BY(lz4_mu_);
+  // A compressed chunk read here (liblz4, libbz2), not through librosbag:
+  // librosbag parses the records of a chunk it decompressed without
+  // checking their lengths against the chunk (a bz2 chunk's message header
+  // whose field runs past the chunk read past librosbag's buffer), and its
+  // roslz4 stream and copies cost as much again as the decompression. The
+  // message record is checked in the decompressed chunk; the last chunk is
+  // kept, as librosbag keeps its last.
+  absl::Status ReadFromCompressedChunk(const Ros1Entry& entry, const Ros1Chunk& chunk,
+                                       std::vector<uint8_t>& out) const;
+  mutable absl::Mutex chunk_mu_;
+  mutable uint64_t chunk_pos_ ABSL_GUARDED_BY(chunk_mu_) = UINT64_MAX;
+  mutable std::vector<uint8_t> compressed_ ABSL_GUARDED_BY(chunk_mu_);
+  mutable std::vector<uint8_t> chunk_ ABSL_GUARDED_BY(chunk_mu_);
 
   // A Bag keeps one file position and one decompressed chunk (the last
   // one read, which it reuses): one reader at a time.
@@ -179,24 +211,27 @@ std::string Ros1Store::Where(const Ros1Entry& e) const {
                       e.offset);
 }
 
-absl::Status Ros1Store::ReadFromLz4Chunk(const Ros1Entry& e, const Ros1Chunk& chunk,
-                                         std::vector<uint8_t>& out) const {
-  absl::MutexLock lock(&lz4_mu_);
-  if (lz4_chunk_pos_ != e.chunk_pos) {
-    lz4_chunk_pos_ = UINT64_MAX;
-    lz4_compressed_.resize(chunk.data_len);
-    const ssize_t got = ::pread(fd_, lz4_compressed_.data(), chunk.data_len, static_cast<off_t>(chunk.data_pos));
+absl::Status Ros1Store::ReadFromCompressedChunk(const Ros1Entry& e, const Ros1Chunk& chunk,
+                                                std::vector<uint8_t>& out) const {
+  absl::MutexLock lock(&chunk_mu_);
+  if (chunk_pos_ != e.chunk_pos) {
+    chunk_pos_ = UINT64_MAX;
+    const std::string what = absl::StrCat(Where(e), ": ", chunk.compression, " chunk");
+    compressed_.resize(chunk.data_len);
+    const ssize_t got = ::pread(fd_, compressed_.data(), chunk.data_len, static_cast<off_t>(chunk.data_pos));
     if (got != static_cast<ssize_t>(chunk.data_len)) {
-      return absl::DataLossError(absl::StrCat(Where(e), ": lz4 chunk of ", chunk.data_len, " bytes cut short"));
+      return absl::DataLossError(absl::StrCat(what, " of ", chunk.data_len, " bytes cut short"));
     }
-    UAVTRACK_RETURN_IF_ERROR(WithPrefix(absl::StrCat(Where(e), ": lz4 chunk"),
-                                        mcap::CheckChunkSizes("lz4", chunk.data_len, chunk.size)));
-    UAVTRACK_RETURN_IF_ERROR(WithPrefix(absl::StrCat(Where(e), ": lz4 chunk"),
-                                        mcap::DecompressChunk("lz4", lz4_compressed_, chunk.size, lz4_chunk_)));
-    lz4_chunk_pos_ = e.chunk_pos;
+    if (chunk.compression == "bz2") {
+      UAVTRACK_RETURN_IF_ERROR(WithPrefix(what, DecompressBz2(compressed_, chunk.size, chunk_)));
+    } else {
+      UAVTRACK_RETURN_IF_ERROR(WithPrefix(what, mcap::CheckChunkSizes("lz4", chunk.data_len, chunk.size)));
+      UAVTRACK_RETURN_IF_ERROR(WithPrefix(what, mcap::DecompressChunk("lz4", compressed_, chunk.size, chunk_)));
+    }
+    chunk_pos_ = e.chunk_pos;
   }
   UAVTRACK_ASSIGN_OR_RETURN(const absl::Span<const uint8_t> data,
-                            Ros1MessageDataInChunk(lz4_chunk_, e.offset, e.connection, Where(e)));
+                            Ros1MessageDataInChunk(chunk_, e.offset, e.connection, Where(e)));
   out.assign(data.begin(), data.end());
   return absl::OkStatus();
 }
@@ -204,7 +239,9 @@ absl::Status Ros1Store::ReadFromLz4Chunk(const Ros1Entry& e, const Ros1Chunk& ch
 absl::Status Ros1Store::ReadEntry(const Ros1Entry& e, std::vector<uint8_t>& out) const {
   const auto chunk = layout_.chunks.find(e.chunk_pos);
   if (chunk == layout_.chunks.end()) return absl::DataLossError(absl::StrCat(Where(e), ": no chunk there"));
-  if (chunk->second.compression == "lz4") return ReadFromLz4Chunk(e, chunk->second, out);
+  if (chunk->second.compression == "lz4" || chunk->second.compression == "bz2") {
+    return ReadFromCompressedChunk(e, chunk->second, out);
+  }
   UAVTRACK_RETURN_IF_ERROR(CheckRos1MessageRecord(layout_, fd_, e.chunk_pos, e.offset, Where(e)));
   out.clear();
   absl::MutexLock lock(&mu_);

@@ -1,9 +1,11 @@
 // A ROS 1 bag (format 2.0, ROS wiki "Bags/Format/2.0") as a MessageStore:
 // what `rosbag record` writes on a Livox ROS driver's topics. Debian's
-// librosbag (librosbag-dev) reads the file, uncompressed or with bz2 or lz4
-// chunks; this code checks the file's record layout first (librosbag trusts
-// lengths and offsets it reads), turns its connections into topics and
-// catches its exceptions, so that none crosses this API.
+// librosbag (librosbag-dev) reads the index and the uncompressed chunks;
+// bz2 and lz4 chunks are decompressed here (libbz2, liblz4) and their
+// message records checked in them. This code checks the file's record
+// layout first (librosbag trusts lengths and offsets it reads), turns its
+// connections into topics and catches its exceptions, so that none
+// crosses this API.
 //
 // Topics: one per topic name and message type. Connections on the same
 // topic with the same type (two publishers, two recordings merged) are one

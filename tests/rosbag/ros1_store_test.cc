@@ -309,6 +309,26 @@ TEST(Ros1StoreTest, TruncatedBagsAreRefused) {
   }
 }
 
+// A bz2 chunk whose stream is damaged (bytes overwritten inside it) is
+// refused when its messages are read, naming the file and the chunk; the
+// fuzzer's input fuzz/regressions/ros1_bag/bz2_chunk_message_header_overrun
+// decompresses into a message header that runs past the chunk.
+TEST(Ros1StoreTest, DamagedBz2ChunkIsRefusedWhenRead) {
+  std::string bag = ReadRos1TestFile(WrittenRos1Bag("--compression bz2"));
+  const size_t stream = bag.find("BZh9");
+  ASSERT_NE(stream, std::string::npos);
+  for (size_t i = stream + 40; i < stream + 60; ++i) bag[i] = static_cast<char>(bag[i] ^ 0x5a);
+  const std::string path = testing_util::WriteTempFile("damaged_bz2.bag", bag);
+  const std::unique_ptr<MessageStore> store = OpenRos1OrDie(path);
+  ASSERT_NE(store, nullptr);
+  const absl::Status s = store->ForEachMessage({0, 1, 2, 3}, [](const MessageRef&, absl::Span<const uint8_t>) {
+    return absl::OkStatus();
+  });
+  EXPECT_EQ(s.code(), absl::StatusCode::kDataLoss);
+  EXPECT_THAT(s.message(), HasSubstr(path));
+  EXPECT_THAT(s.message(), HasSubstr("bz2 chunk"));
+}
+
 // A byte overwritten inside an uncompressed chunk's message record header
 // is caught when the message is read, naming the topic and its offset.
 TEST(Ros1StoreTest, CorruptMessageRecordNamesTopicAndOffset) {
