@@ -309,6 +309,16 @@ TEST(Ros1StoreTest, TruncatedBagsAreRefused) {
   }
 }
 
+// Opens the bag at `path` (it must open) and reads every message of its
+// four topics: the first error.
+absl::Status ReadEveryMessage(const std::string& path) {
+  const std::unique_ptr<MessageStore> store = OpenRos1OrDie(path);
+  if (store == nullptr) return absl::InternalError("the bag does not open");
+  return store->ForEachMessage({0, 1, 2, 3}, [](const MessageRef&, absl::Span<const uint8_t>) {
+    return absl::OkStatus();
+  });
+}
+
 // A bz2 chunk whose stream is damaged (bytes overwritten inside it) is
 // refused when its messages are read, naming the file and the chunk; the
 // fuzzer's input fuzz/regressions/ros1_bag/bz2_chunk_message_header_overrun
@@ -319,11 +329,7 @@ TEST(Ros1StoreTest, DamagedBz2ChunkIsRefusedWhenRead) {
   ASSERT_NE(stream, std::string::npos);
   for (size_t i = stream + 40; i < stream + 60; ++i) bag[i] = static_cast<char>(bag[i] ^ 0x5a);
   const std::string path = testing_util::WriteTempFile("damaged_bz2.bag", bag);
-  const std::unique_ptr<MessageStore> store = OpenRos1OrDie(path);
-  ASSERT_NE(store, nullptr);
-  const absl::Status s = store->ForEachMessage({0, 1, 2, 3}, [](const MessageRef&, absl::Span<const uint8_t>) {
-    return absl::OkStatus();
-  });
+  const absl::Status s = ReadEveryMessage(path);
   EXPECT_EQ(s.code(), absl::StatusCode::kDataLoss);
   EXPECT_THAT(s.message(), HasSubstr(path));
   EXPECT_THAT(s.message(), HasSubstr("bz2 chunk"));
@@ -337,11 +343,7 @@ TEST(Ros1StoreTest, CorruptMessageRecordNamesTopicAndOffset) {
   ASSERT_NE(op, std::string::npos);
   bag[op + 3] = '\x09';
   const std::string path = testing_util::WriteTempFile("corrupt.bag", bag);
-  const std::unique_ptr<MessageStore> store = OpenRos1OrDie(path);
-  ASSERT_NE(store, nullptr);
-  const absl::Status s = store->ForEachMessage({0, 1, 2, 3}, [](const MessageRef&, absl::Span<const uint8_t>) {
-    return absl::OkStatus();
-  });
+  const absl::Status s = ReadEveryMessage(path);
   EXPECT_EQ(s.code(), absl::StatusCode::kDataLoss);
   EXPECT_THAT(s.message(), HasSubstr(path));
   EXPECT_THAT(s.message(), HasSubstr("topic /"));
