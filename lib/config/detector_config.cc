@@ -48,10 +48,11 @@ constexpr double kPaperRRef = 10.0;
 // The presets of the sparse regime, beside the paper's: S1's clustering
 // (min_pts 1: a single return is a cluster), the static-scene model (its
 // defaults), Layer 1's size and extent limits kept and its clearance check
-// judging what the map leaves unexplained by its spread, Layer 2 off (at a return in every second scan the
-// previous scan rarely holds the target: it lost 40 % of true clusters on
-// outside logs), the ROI out to the Mid-360's 40 m and with no floor (the
-// map learns the ground and the floor test replaces h_min). SM leaves the
+// judging what the map leaves unexplained by its spread, Layer 2 off (at a
+// return in every second scan the previous scan rarely holds the target: it
+// lost 40 % of true clusters on outside logs), the ROI out to the Mid-360's
+// 40 m and with no floor (the map learns the ground and the floor test
+// replaces h_min). SM leaves the
 // temporal evidence to the tracker; SM_L3 keeps Layer 3 at one earlier
 // candidate within d_cons in k scans. docs/static_scene_model.md has their
 // measurements.
