@@ -161,6 +161,9 @@ absl::Status ValidateManagement(const v1::ManagementConfig& m) {
   UAVTRACK_RETURN_IF_ERROR(CheckInRange("management.confident_gate_probability",
                                         m.confident_gate_probability(), 1e-6, 1.0 - 1e-9));
   UAVTRACK_RETURN_IF_ERROR(CheckIntInRange("management.max_tracks", m.max_tracks(), 1, 1000000));
+  UAVTRACK_RETURN_IF_ERROR(CheckInRange("management.max_coast_sigma", m.max_coast_sigma(), 0.0, 1e4));
+  UAVTRACK_RETURN_IF_ERROR(CheckIntInRange("management.resurrection_confirm_hits", m.resurrection_confirm_hits(), 0,
+                                           m.confirm_window()));
   return absl::OkStatus();
 }
 

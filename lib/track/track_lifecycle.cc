@@ -14,6 +14,20 @@ void ReturnToDormancy(Track& track) {
   track.on_probation = false;
 }
 
+// A confirmed track coasting without a hit whose predicted position is too
+// uncertain to be reported (ManagementConfig::max_coast_sigma).
+bool CoastTooUncertain(const Track& track, double since_hit_s, const v1::ManagementConfig& config) {
+  if (config.max_coast_sigma() <= 0.0 || since_hit_s <= 0.0) return false;
+  const double position_variance = filter::FuseImm(track.state).covariance.topLeftCorner<3, 3>().trace();
+  return position_variance > config.max_coast_sigma() * config.max_coast_sigma();
+}
+
+// The hits within confirm_window that confirm `track`.
+int HitsToConfirm(const Track& track, const v1::ManagementConfig& config) {
+  if (track.on_probation && config.resurrection_confirm_hits() > 0) return config.resurrection_confirm_hits();
+  return config.confirm_hits();
+}
+
 }  // namespace
 
 void RecordStep(Track& track, bool hit, int64_t t_ns) {
@@ -36,7 +50,8 @@ LifecycleDecision ApplyTimeouts(Track& track, int64_t t_ns, const v1::Management
     if (!track.on_probation) return LifecycleDecision::kDelete;
     ReturnToDormancy(track);
   }
-  if (track.status == TrackStatus::kConfirmed && since_hit_s >= config.dormant_after()) {
+  if (track.status == TrackStatus::kConfirmed &&
+      (since_hit_s >= config.dormant_after() || CoastTooUncertain(track, since_hit_s, config))) {
     track.status = TrackStatus::kDormant;
     track.state = track.last_hit_state;
   }
@@ -53,10 +68,11 @@ LifecycleDecision AdvanceLifecycle(Track& track, int64_t t_ns,
                                    const v1::ManagementConfig& config) {
   if (track.status == TrackStatus::kTentative) {
     const int steps_left = config.confirm_window() - track.window_steps;
-    if (track.window_hits >= config.confirm_hits()) {
+    const int hits_to_confirm = HitsToConfirm(track, config);
+    if (track.window_hits >= hits_to_confirm) {
       track.status = TrackStatus::kConfirmed;
       track.on_probation = false;
-    } else if (steps_left <= 0 || track.window_hits + steps_left < config.confirm_hits()) {
+    } else if (steps_left <= 0 || track.window_hits + steps_left < hits_to_confirm) {
       if (!track.on_probation) return LifecycleDecision::kDelete;
       ReturnToDormancy(track);
     }

@@ -1,9 +1,10 @@
 // The track life cycle (paper Sec. III-C4): tentative -> confirmed by M of
-// N hits -> dormant after a time without hits -> deleted after a longer
-// time; a dormant track found again is resurrected (keeping its id) on
-// probation: tentative until M of N hits confirm it again, back to dormancy
-// as it was otherwise. These functions only count and decide; gating and
-// association are the tracker's.
+// N hits -> dormant after a time without hits, or sooner once its predicted
+// position is too uncertain -> deleted after a longer time; a dormant track
+// found again is resurrected (keeping its id) on probation: tentative until
+// resurrection_confirm_hits hits confirm it again (by default the one that
+// found it), back to dormancy as it was otherwise. These functions only
+// count and decide; gating and association are the tracker's.
 #ifndef UAVTRACK_TRACK_TRACK_LIFECYCLE_H_
 #define UAVTRACK_TRACK_TRACK_LIFECYCLE_H_
 
@@ -24,8 +25,9 @@ enum class LifecycleDecision { kKeep, kDelete };
 // The time-based transitions at t_ns, from the time since the last hit:
 //  - tentative, unseen for dormant_after: deleted, or back to dormancy when
 //    on probation;
-//  - confirmed, unseen for dormant_after: dormant, its state frozen at the
-//    last hit;
+//  - confirmed, unseen for dormant_after, or unseen and its (predicted)
+//    position's standard deviation sqrt(trace P_pos) above max_coast_sigma:
+//    dormant, its state frozen at the last hit;
 //  - dormant, unseen for delete_after: deleted.
 // The tracker applies them before predicting, so that a gap between scans
 // cannot carry a stale track into association.
@@ -35,9 +37,10 @@ LifecycleDecision ApplyTimeouts(Track& track, int64_t t_ns, const v1::Management
 LifecycleDecision ApplyDormantTimeout(const Track& track, int64_t t_ns, const v1::ManagementConfig& config);
 
 // After RecordStep at t_ns: a tentative track is confirmed once it has
-// confirm_hits hits within its first confirm_window steps, and deleted (or,
-// on probation, returned to dormancy) as soon as that can no longer happen;
-// then ApplyTimeouts.
+// confirm_hits hits (on probation: resurrection_confirm_hits, if not 0)
+// within its first confirm_window steps, and deleted (or, on probation,
+// returned to dormancy) as soon as that can no longer happen; then
+// ApplyTimeouts.
 LifecycleDecision AdvanceLifecycle(Track& track, int64_t t_ns,
                                    const v1::ManagementConfig& config);
 

@@ -147,7 +147,8 @@ absl::Status Tracker::CheckStep(int64_t t_ns, size_t detections) const {
 }
 
 // Time-based transitions first: after a gap between scans, a track unseen
-// for dormant_after is dormant (frozen at its last hit) before it is gated,
+// for dormant_after, or coasting with too uncertain a prediction, is dormant
+// (frozen at its last hit) before it is gated,
 // and one unseen for delete_after is gone. A Track is a few kB of fixed-size
 // matrices, so moving one is copying it: the list is copied once, compacted
 // in place and grown into space reserved for the tracks this step can start.

@@ -126,7 +126,8 @@ TEST(TrackLifecycleTest, TimeoutsAfterAGapBetweenScans) {
 }
 
 TEST(TrackLifecycleTest, AResurrectedTrackIsOnProbation) {
-  v1::ManagementConfig config;  // 3 of 5
+  v1::ManagementConfig config;
+  config.set_resurrection_confirm_hits(0);  // 3 of 5, as a new track
   Track track = NewTrack();
   track.status = TrackStatus::kDormant;
   track.last_hit_ns = 0;
@@ -157,6 +158,89 @@ TEST(TrackLifecycleTest, AResurrectedTrackIsOnProbation) {
   EXPECT_EQ(AdvanceLifecycle(track, t0 + 12 * kScanNs, config), LifecycleDecision::kKeep);
   EXPECT_EQ(track.status, TrackStatus::kConfirmed);
   EXPECT_FALSE(track.on_probation);
+}
+
+TEST(TrackLifecycleTest, ByDefaultAResurrectedTrackIsConfirmedByASecondHit) {
+  v1::ManagementConfig config;
+  ASSERT_EQ(config.resurrection_confirm_hits(), 2);
+  const int64_t t0 = 30 * kScanNs;
+  // Found again, a miss, a hit: two of five, confirmed on the third step.
+  Track track = NewTrack();
+  track.status = TrackStatus::kDormant;
+  Resurrect(track, filter::ImmState{});
+  RecordStep(track, true, t0);
+  EXPECT_EQ(AdvanceLifecycle(track, t0, config), LifecycleDecision::kKeep);
+  EXPECT_EQ(track.status, TrackStatus::kTentative);
+  RecordStep(track, false, t0 + kScanNs);
+  EXPECT_EQ(AdvanceLifecycle(track, t0 + kScanNs, config), LifecycleDecision::kKeep);
+  EXPECT_EQ(track.status, TrackStatus::kTentative);
+  RecordStep(track, true, t0 + 2 * kScanNs);
+  EXPECT_EQ(AdvanceLifecycle(track, t0 + 2 * kScanNs, config), LifecycleDecision::kKeep);
+  EXPECT_EQ(track.status, TrackStatus::kConfirmed);
+  EXPECT_FALSE(track.on_probation);
+  // One hit and four misses: dormant again, not deleted.
+  Track once = NewTrack();
+  once.status = TrackStatus::kDormant;
+  Resurrect(once, filter::ImmState{});
+  RecordStep(once, true, t0);
+  EXPECT_EQ(AdvanceLifecycle(once, t0, config), LifecycleDecision::kKeep);
+  for (int k = 1; k <= 4; ++k) {
+    RecordStep(once, false, t0 + k * kScanNs);
+    EXPECT_EQ(AdvanceLifecycle(once, t0 + k * kScanNs, config), LifecycleDecision::kKeep);
+  }
+  EXPECT_EQ(once.status, TrackStatus::kDormant);
+  // With 1, the detection that finds it confirms it.
+  config.set_resurrection_confirm_hits(1);
+  Track at_once = NewTrack();
+  at_once.status = TrackStatus::kDormant;
+  Resurrect(at_once, filter::ImmState{});
+  RecordStep(at_once, true, t0);
+  EXPECT_EQ(AdvanceLifecycle(at_once, t0, config), LifecycleDecision::kKeep);
+  EXPECT_EQ(at_once.status, TrackStatus::kConfirmed);
+}
+
+// A confirmed track whose fused position covariance is `variance` I (each
+// of the three IMM models alike, same mean, so the fused covariance is the
+// same): sqrt(trace) = sqrt(3 variance).
+Track CoastingTrack(double variance) {
+  Track track = NewTrack();
+  track.status = TrackStatus::kConfirmed;
+  for (filter::GaussianState& model : track.state.models) {
+    model.covariance.topLeftCorner<3, 3>() = variance * Eigen::Matrix3d::Identity();
+  }
+  for (filter::GaussianState& model : track.last_hit_state.models) model.mean(0) = 5.0;
+  return track;
+}
+
+TEST(TrackLifecycleTest, ACoastingTrackWhosePredictionIsTooUncertainIsDormantBeforeTheClock) {
+  v1::ManagementConfig config;  // 3 m, dormant_after 3 s
+  ASSERT_DOUBLE_EQ(config.max_coast_sigma(), 3.0);
+  // sqrt(3 * 2.9) = 2.95 m: still confirmed 0.5 s after the hit.
+  Track within = CoastingTrack(2.9);
+  EXPECT_EQ(ApplyTimeouts(within, 5 * kScanNs, config), LifecycleDecision::kKeep);
+  EXPECT_EQ(within.status, TrackStatus::kConfirmed);
+  // sqrt(3 * 3.1) = 3.05 m: dormant, frozen at its last hit.
+  Track beyond = CoastingTrack(3.1);
+  EXPECT_EQ(ApplyTimeouts(beyond, 5 * kScanNs, config), LifecycleDecision::kKeep);
+  EXPECT_EQ(beyond.status, TrackStatus::kDormant);
+  EXPECT_EQ(beyond.state.models[0].mean(0), 5.0);  // its last hit's, not the prediction's 0
+  // At the step of a hit the rule does not apply, however wide the state.
+  Track hit = CoastingTrack(3.1);
+  RecordStep(hit, true, 5 * kScanNs);
+  EXPECT_EQ(AdvanceLifecycle(hit, 5 * kScanNs, config), LifecycleDecision::kKeep);
+  EXPECT_EQ(hit.status, TrackStatus::kConfirmed);
+  // 0 switches the rule off: the clock alone.
+  config.set_max_coast_sigma(0.0);
+  Track clock_only = CoastingTrack(100.0);
+  EXPECT_EQ(ApplyTimeouts(clock_only, 29 * kScanNs, config), LifecycleDecision::kKeep);
+  EXPECT_EQ(clock_only.status, TrackStatus::kConfirmed);
+  EXPECT_EQ(ApplyTimeouts(clock_only, 30 * kScanNs, config), LifecycleDecision::kKeep);
+  EXPECT_EQ(clock_only.status, TrackStatus::kDormant);
+  // Tentative tracks keep the clock (default rule, 3 m).
+  Track tentative = CoastingTrack(100.0);
+  tentative.status = TrackStatus::kTentative;
+  EXPECT_EQ(ApplyTimeouts(tentative, 5 * kScanNs, v1::ManagementConfig()), LifecycleDecision::kKeep);
+  EXPECT_EQ(tentative.status, TrackStatus::kTentative);
 }
 
 }  // namespace

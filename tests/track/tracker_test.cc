@@ -180,6 +180,48 @@ TEST(TrackerTest, EmptyFramesTakeATrackThroughDormancyToDeletion) {
   EXPECT_EQ(out[0].track_id, 2);
 }
 
+double PositionSigma(const TrackEstimate& e) { return std::sqrt(e.covariance.topLeftCorner<3, 3>().trace()); }
+
+// Steps a target seen at 0.1 s intervals for `hits` steps, moving at 2 m/s,
+// then unseen; returns the estimates of track 1 from the first miss on,
+// until it is dormant.
+std::vector<TrackEstimate> CoastUntilDormant(const v1::TrackerConfig& config, int hits) {
+  auto tracker = MakeTracker(config);
+  const Eigen::Vector3d p(10, 0, 10), v(2, 0, 0);
+  for (int k = 0; k < hits; ++k) MustStep(*tracker, k * kScanNs, {At(p + v * (k * 0.1))});
+  std::vector<TrackEstimate> coasting;
+  for (int k = hits; k < hits + 40; ++k) {
+    for (const TrackEstimate& e : MustStep(*tracker, k * kScanNs, {})) {
+      if (e.track_id == 1) coasting.push_back(e);
+    }
+    if (!coasting.empty() && coasting.back().status == TrackStatus::kDormant) break;
+  }
+  return coasting;
+}
+
+TEST(TrackerTest, ACoastingTrackIsReportedOnlyWhileItsPredictionIsCertainEnough) {
+  const v1::TrackerConfig config;  // max_coast_sigma 3 m, dormant_after 3 s
+  for (const int hits : {5, 50}) {
+    const std::vector<TrackEstimate> coasting = CoastUntilDormant(config, hits);
+    ASSERT_FALSE(coasting.empty());
+    ASSERT_EQ(coasting.back().status, TrackStatus::kDormant) << hits << " hits";
+    // Dormant before the clock, and every confirmed row before it within
+    // the bound; the row before dormancy would have been beyond it.
+    EXPECT_LT(coasting.back().time_since_update_s, 3.0) << hits << " hits";
+    for (size_t i = 0; i + 1 < coasting.size(); ++i) {
+      EXPECT_EQ(coasting[i].status, TrackStatus::kConfirmed);
+      EXPECT_LE(PositionSigma(coasting[i]), 3.0) << hits << " hits, row " << i;
+    }
+  }
+  // The track confirmed from 5 returns knows its velocity worse and stops
+  // being reported sooner than the one confirmed from 50.
+  EXPECT_LT(CoastUntilDormant(config, 5).size(), CoastUntilDormant(config, 50).size());
+  // Without the bound: the clock, 3 s.
+  v1::TrackerConfig clock_only;
+  clock_only.mutable_management()->set_max_coast_sigma(0.0);
+  EXPECT_NEAR(CoastUntilDormant(clock_only, 5).back().time_since_update_s, 3.0, 1e-9);
+}
+
 TEST(TrackerTest, ADormantTrackIsResurrectedWithItsId) {
   auto tracker = MakeTracker();
   const Eigen::Vector3d p(10, 0, 10);
@@ -194,13 +236,13 @@ TEST(TrackerTest, ADormantTrackIsResurrectedWithItsId) {
   out = MustStep(*tracker, 45 * kScanNs, {At(q)});
   ASSERT_EQ(out.size(), 1u);
   EXPECT_EQ(out[0].track_id, 1);
-  // On probation: tentative until 3 of 5 hits confirm it again.
+  // On probation: tentative until 2 of 5 hits (resurrection_confirm_hits)
+  // confirm it again.
   EXPECT_EQ(out[0].status, TrackStatus::kTentative);
   EXPECT_EQ(out[0].time_since_update_s, 0.0);
   EXPECT_EQ(out[0].misses, 0);
   EXPECT_EQ(out[0].position, q);
-  MustStep(*tracker, 46 * kScanNs, {At(q)});
-  out = MustStep(*tracker, 47 * kScanNs, {At(q)});
+  out = MustStep(*tracker, 46 * kScanNs, {At(q)});
   ASSERT_EQ(out.size(), 1u);
   EXPECT_EQ(out[0].track_id, 1);
   EXPECT_EQ(out[0].status, TrackStatus::kConfirmed);
