@@ -15,6 +15,12 @@
 namespace uavtrack::io {
 
 absl::StatusOr<std::string> ReadTextFile(const std::string& path) {
+  // A directory opens as a stream whose end lies at an absurd offset: the
+  // read below would try to allocate that.
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    return absl::InvalidArgumentError(absl::StrCat(path, ": is a directory, not a file"));
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) return absl::NotFoundError(absl::StrCat(path, ": cannot open"));
   // One allocation of the file's size and one read into it: a stringstream

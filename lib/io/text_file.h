@@ -14,7 +14,8 @@
 
 namespace uavtrack::io {
 
-// The whole file; NotFound when it cannot be opened.
+// The whole file; NotFound when it cannot be opened, InvalidArgument for a
+// directory.
 absl::StatusOr<std::string> ReadTextFile(const std::string& path);
 
 // Writes `text` to path.tmp, then renames it over `path`, so that a reader

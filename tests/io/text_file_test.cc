@@ -85,5 +85,12 @@ TEST(TextFileTest, WritesAtomicallyAndReadsBack) {
   EXPECT_EQ(ReadTextFile(path + ".missing").status().code(), absl::StatusCode::kNotFound);
 }
 
+TEST(TextFileTest, ADirectoryIsRefusedByName) {
+  const std::string dir = testing_util::MakeTempDir();
+  const absl::StatusOr<std::string> text = ReadTextFile(dir);
+  EXPECT_EQ(text.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(text.status().message(), HasSubstr(dir + ": is a directory, not a file"));
+}
+
 }  // namespace
 }  // namespace uavtrack::io
