@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <iterator>
+#include <utility>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
@@ -147,6 +148,21 @@ std::string StatusLine(const std::string& session, const SessionLiveness& livene
   return Cut(choices.back(), width);
 }
 
+// Where a track's row goes: confirmed tracks first, then dormant, then
+// tentative, so that when the rows are too few the tracks cut are the ones
+// not yet (or no longer) reported as targets.
+int RowRank(TrackStatus status) {
+  switch (status) {
+    case TrackStatus::kConfirmed:
+      return 0;
+    case TrackStatus::kDormant:
+      return 1;
+    case TrackStatus::kTentative:
+      return 2;
+  }
+  return 3;
+}
+
 }  // namespace
 
 std::vector<std::string> TableLines(const TrackBoard& board, const std::map<std::string, SessionLiveness>& sessions,
@@ -155,17 +171,22 @@ std::vector<std::string> TableLines(const TrackBoard& board, const std::map<std:
   const std::vector<const Column*> columns = ColumnsFitting(width);
   std::vector<std::string> header;
   for (const Column* c : columns) header.push_back(c->header);
-  std::vector<std::string> rows, status;
+  std::vector<std::pair<int, std::string>> ranked_rows;
+  std::vector<std::string> status;
   for (const auto& [session, liveness] : sessions) {
     const std::vector<TrackBoard::LatestTrack> latest =
         liveness.ended ? std::vector<TrackBoard::LatestTrack>() : board.Latest(session);
     for (const TrackBoard::LatestTrack& track : latest) {
       std::vector<std::string> cells;
       for (const Column* c : columns) cells.push_back(CellText(*c, session, track));
-      rows.push_back(Cut(JoinCells(columns, cells), width));
+      ranked_rows.emplace_back(RowRank(track.estimate.status), Cut(JoinCells(columns, cells), width));
     }
     status.push_back(StatusLine(session, liveness, latest.size(), now, width));
   }
+  std::stable_sort(ranked_rows.begin(), ranked_rows.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<std::string> rows;
+  for (auto& [rank, row] : ranked_rows) rows.push_back(std::move(row));
   std::vector<std::string> said;
   for (const std::string& m : messages) said.push_back(Cut(m, width));
   if (screen.rows > 0) {

@@ -49,7 +49,9 @@ struct TableScreen {
 // The lines of the table, each at most `screen.columns` - 1 characters (the
 // last column stays empty: a terminal may wrap on writing it), at most
 // `screen.rows` of them:
-//  - the header and the latest tracks of every session that has not ended;
+//  - the header and the latest tracks of every session that has not ended,
+//    confirmed ones first, then dormant, then tentative (each in session
+//    and frame order);
 //  - a status line per session: "session S: last frame 0.4 s ago, 3 tracks",
 //    then "  STALE" when that is over kStaleAfter, or "session S: ended,
 //    last frame ..." (the id without its owner, then without the track

@@ -45,6 +45,11 @@ void RecordStep(Track& track, bool hit, int64_t t_ns) {
 }
 
 LifecycleDecision ApplyTimeouts(Track& track, int64_t t_ns, const v1::ManagementConfig& config) {
+  // Probation does not extend a lost track's life: unconfirmed hits count
+  // for nothing once it has been unseen for delete_after.
+  if (track.on_probation && SecondsSince(track.dormant_last_hit_ns, t_ns) >= config.delete_after()) {
+    return LifecycleDecision::kDelete;
+  }
   const double since_hit_s = SecondsSince(track.last_hit_ns, t_ns);
   if (track.status == TrackStatus::kTentative && since_hit_s >= config.dormant_after()) {
     if (!track.on_probation) return LifecycleDecision::kDelete;

@@ -28,7 +28,8 @@ enum class LifecycleDecision { kKeep, kDelete };
 //  - confirmed, unseen for dormant_after, or unseen and its (predicted)
 //    position's standard deviation sqrt(trace P_pos) above max_coast_sigma:
 //    dormant, its state frozen at the last hit;
-//  - dormant, unseen for delete_after: deleted.
+//  - dormant, unseen for delete_after: deleted; so is a track on probation
+//    whose last hit before it went dormant is that old.
 // The tracker applies them before predicting, so that a gap between scans
 // cannot carry a stale track into association.
 LifecycleDecision ApplyTimeouts(Track& track, int64_t t_ns, const v1::ManagementConfig& config);

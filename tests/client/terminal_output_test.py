@@ -7,8 +7,10 @@ sessions of a real server, and the replay runs in another. What the panes
 show (capture-pane) is checked at each step: no line reaches the width, no
 line wrapped (joined with -J, none is longer either), the header over its
 values, as many rows as the status lines count (nothing left of a drawing
-with more tracks), STALE once a feed stops, a session's rows gone when it
-ends, and after the station exits only its final table on the normal screen.
+with more tracks; with more than the pane holds, the rows shown and the
+"... and N more tracks" line add up to it), confirmed tracks first, STALE
+once a feed stops, a session's rows gone when it ends, and after the
+station exits only its final table on the normal screen.
 The bar stays on one line redrawn in place and leaves one final line.
 
 Every wait is for something the panes show, polled a bounded number of
@@ -26,6 +28,8 @@ import time
 import uuid
 
 POLLS = 300  # of 50 ms: 15 s at most for one condition
+MORE = re.compile(r"^\.\.\. and (\d+) more tracks$")
+RANK = {"confirmed": 0, "dormant": 1, "tentative": 2}
 STATUS = re.compile(r"^session (\S+): (ended, last frame|last frame) [0-9.]+ s ago(, (\d+) tracks?)?(  STALE)?$")
 
 
@@ -107,7 +111,7 @@ def table_parts(lines, screen):
         fail("no header first", screen)
     header = tokens(lines[0])
     rows, i = [], 1
-    while i < len(lines) and not STATUS.match(lines[i]):
+    while i < len(lines) and not STATUS.match(lines[i]) and not MORE.match(lines[i]):
         cells = tokens(lines[i])
         if len(cells) != len(header):
             fail("row %r has %d cells under %d headers" % (lines[i], len(cells), len(header)), screen)
@@ -117,6 +121,16 @@ def table_parts(lines, screen):
                 fail("column %s of %r is not under its header" % (name, lines[i]), screen)
         rows.append(lines[i])
         i += 1
+    # Too many tracks for the pane: the last row says how many were cut.
+    more = 0
+    if i < len(lines) and MORE.match(lines[i]):
+        more = int(MORE.match(lines[i]).group(1))
+        i += 1
+    names = [name for name, _, _ in header]
+    if "status" in names:
+        ranks = [RANK.get(tokens(row)[names.index("status")][0], 9) for row in rows]
+        if ranks != sorted(ranks):
+            fail("rows not confirmed first, then dormant, then tentative", screen)
     status = []
     while i < len(lines) and STATUS.match(lines[i]):
         status.append(STATUS.match(lines[i]))
@@ -125,8 +139,9 @@ def table_parts(lines, screen):
     if not status or len(messages) > 3 or any(not m for m in messages):
         fail("status lines then at most 3 messages expected", screen)
     counted = sum(int(s.group(4)) for s in status if s.group(4))
-    if counted != len(rows):
-        fail("%d rows for %d tracks in the status lines: a leftover or a missing row" % (len(rows), counted), screen)
+    if counted != len(rows) + more:
+        fail("%d rows and %d cut for %d tracks in the status lines: a leftover or a missing row" %
+             (len(rows), more, counted), screen)
     return rows, status, messages
 
 

@@ -140,8 +140,9 @@ TEST_F(TrackTableTest, TooFewRowsCutTheTracksAndSayHowManyAreLeftOut) {
   const std::vector<std::string> lines =
       TableLines(board_, sessions_, {"reconnecting in 0.5 s"}, kArrived, TableScreen{80, 6});
   ASSERT_EQ(lines.size(), 6u);
+  // Confirmed tracks (odd ids here) first: the tentative ones are cut.
   EXPECT_EQ(Words(lines[1])[1], "1");
-  EXPECT_EQ(Words(lines[2])[1], "2");
+  EXPECT_EQ(Words(lines[2])[1], "3");
   EXPECT_EQ(lines[3], "... and 8 more tracks");
   EXPECT_THAT(lines[4], HasSubstr("10 tracks"));
   EXPECT_EQ(lines[5], "reconnecting in 0.5 s");

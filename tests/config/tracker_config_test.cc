@@ -65,9 +65,17 @@ TEST(TrackerConfigTest, RejectsANonStochasticTransition) {
 
 TEST(TrackerConfigTest, RejectsInconsistentLifeCycle) {
   TrackerConfig c;
-  c.mutable_management()->set_confirm_hits(6);
+  c.mutable_management()->set_confirm_hits(16);  // of a 15-step window
   EXPECT_THAT(ValidateTrackerConfig(c),
               StatusIs(StatusCode::kInvalidArgument, "management.confirm_hits"));
+  c = TrackerConfig();
+  c.mutable_management()->set_resurrection_confirm_hits(16);
+  EXPECT_THAT(ValidateTrackerConfig(c),
+              StatusIs(StatusCode::kInvalidArgument, "management.resurrection_confirm_hits"));
+  c = TrackerConfig();
+  c.mutable_management()->set_max_coast_sigma(-1.0);
+  EXPECT_THAT(ValidateTrackerConfig(c),
+              StatusIs(StatusCode::kInvalidArgument, "management.max_coast_sigma"));
   c = TrackerConfig();
   c.mutable_management()->set_delete_after(0.5);
   EXPECT_THAT(ValidateTrackerConfig(c),

@@ -23,9 +23,13 @@ Detection At(int64_t t_ns, double x) {
 
 TEST(TrackerReplayTest, OneStepPerScanIncludingEmptyOnes) {
   const std::vector<int64_t> scans = {0, 100, 200, 300};
-  // Scan 200 has no detection: a miss, not a skipped step.
+  // Scan 200 has no detection: a miss, not a skipped step. Confirmed by 3
+  // hits of 5 (the paper's rule), so that four scans show it.
   const std::vector<Detection> detections = {At(0, 10), At(100, 10), At(300, 10)};
-  absl::StatusOr<TrackerReplay> replay = ReplayTracker(scans, detections, v1::TrackerConfig());
+  v1::TrackerConfig config;
+  config.mutable_management()->set_confirm_hits(3);
+  config.mutable_management()->set_confirm_window(5);
+  absl::StatusOr<TrackerReplay> replay = ReplayTracker(scans, detections, config);
   ASSERT_THAT(replay, IsOk());
   ASSERT_EQ(replay->tracks.size(), 4u);
   EXPECT_EQ(replay->tracks[2].t_ns, 200);
@@ -35,7 +39,7 @@ TEST(TrackerReplayTest, OneStepPerScanIncludingEmptyOnes) {
   EXPECT_EQ(replay->stats.steps, 4);
 
   // The same as stepping a tracker by hand.
-  auto tracker = *track::Tracker::Create(v1::TrackerConfig());
+  auto tracker = *track::Tracker::Create(config);
   std::vector<TrackEstimate> manual;
   for (int64_t t : scans) {
     std::vector<Detection> now;

@@ -20,6 +20,14 @@ Track NewTrack() {
   return t;
 }
 
+// The paper's 3 of 5, with which the window's mechanics are laid out below.
+v1::ManagementConfig ThreeOfFive() {
+  v1::ManagementConfig config;
+  config.set_confirm_hits(3);
+  config.set_confirm_window(5);
+  return config;
+}
+
 // Steps `track` through hits/misses from step 1 on; returns the step index
 // at which it was deleted, or -1.
 int RunSteps(Track& track, const std::vector<bool>& hits, const v1::ManagementConfig& config) {
@@ -32,7 +40,7 @@ int RunSteps(Track& track, const std::vector<bool>& hits, const v1::ManagementCo
 }
 
 TEST(TrackLifecycleTest, ConfirmedByThreeHitsOfFive) {
-  v1::ManagementConfig config;  // 3 of 5
+  const v1::ManagementConfig config = ThreeOfFive();
   Track track = NewTrack();
   EXPECT_EQ(RunSteps(track, {false, true}, config), -1);
   EXPECT_EQ(track.status, TrackStatus::kTentative);
@@ -43,7 +51,7 @@ TEST(TrackLifecycleTest, ConfirmedByThreeHitsOfFive) {
 }
 
 TEST(TrackLifecycleTest, TentativeDeletedAsSoonAsConfirmationIsImpossible) {
-  v1::ManagementConfig config;  // 3 of 5
+  const v1::ManagementConfig config = ThreeOfFive();
   Track track = NewTrack();
   // After creation (1 hit) and misses at steps 2, 3, 4 there is one step
   // left and two hits missing.
@@ -126,7 +134,7 @@ TEST(TrackLifecycleTest, TimeoutsAfterAGapBetweenScans) {
 }
 
 TEST(TrackLifecycleTest, AResurrectedTrackIsOnProbation) {
-  v1::ManagementConfig config;
+  v1::ManagementConfig config = ThreeOfFive();
   config.set_resurrection_confirm_hits(0);  // 3 of 5, as a new track
   Track track = NewTrack();
   track.status = TrackStatus::kDormant;
@@ -160,11 +168,26 @@ TEST(TrackLifecycleTest, AResurrectedTrackIsOnProbation) {
   EXPECT_FALSE(track.on_probation);
 }
 
-TEST(TrackLifecycleTest, ByDefaultAResurrectedTrackIsConfirmedByASecondHit) {
+TEST(TrackLifecycleTest, ByDefaultNewTracksNeedFiveHitsOfFifteenAndResurrectedOnesTwo) {
   v1::ManagementConfig config;
+  ASSERT_EQ(config.confirm_hits(), 5);
+  ASSERT_EQ(config.confirm_window(), 15);
   ASSERT_EQ(config.resurrection_confirm_hits(), 2);
+  // A new track: a hit every third step gives 5 hits by step 13.
+  Track fresh = NewTrack();
+  std::vector<bool> every_third;
+  for (int k = 2; k <= 13; ++k) every_third.push_back(k % 3 == 1);
+  EXPECT_EQ(RunSteps(fresh, every_third, config), -1);
+  EXPECT_EQ(fresh.hits, 5);
+  EXPECT_EQ(fresh.status, TrackStatus::kConfirmed);
+  // Hits at steps 1, 4, 7 and 10, then none: the fifth could still come at
+  // step 15, so it is deleted there (RunSteps' 14th step), not before.
+  Track sparse = NewTrack();
+  std::vector<bool> four_then_none;
+  for (int k = 2; k <= 15; ++k) four_then_none.push_back(k == 4 || k == 7 || k == 10);
+  EXPECT_EQ(RunSteps(sparse, four_then_none, config), 14);
   const int64_t t0 = 30 * kScanNs;
-  // Found again, a miss, a hit: two of five, confirmed on the third step.
+  // Found again, a miss, a hit: two hits, confirmed on the third step.
   Track track = NewTrack();
   track.status = TrackStatus::kDormant;
   Resurrect(track, filter::ImmState{});
@@ -178,17 +201,30 @@ TEST(TrackLifecycleTest, ByDefaultAResurrectedTrackIsConfirmedByASecondHit) {
   EXPECT_EQ(AdvanceLifecycle(track, t0 + 2 * kScanNs, config), LifecycleDecision::kKeep);
   EXPECT_EQ(track.status, TrackStatus::kConfirmed);
   EXPECT_FALSE(track.on_probation);
-  // One hit and four misses: dormant again, not deleted.
+  // One hit and fourteen misses: dormant again at the window's end, not
+  // deleted.
   Track once = NewTrack();
   once.status = TrackStatus::kDormant;
   Resurrect(once, filter::ImmState{});
   RecordStep(once, true, t0);
   EXPECT_EQ(AdvanceLifecycle(once, t0, config), LifecycleDecision::kKeep);
-  for (int k = 1; k <= 4; ++k) {
+  for (int k = 1; k <= 14; ++k) {
+    EXPECT_EQ(once.status, TrackStatus::kTentative) << k;
     RecordStep(once, false, t0 + k * kScanNs);
     EXPECT_EQ(AdvanceLifecycle(once, t0 + k * kScanNs, config), LifecycleDecision::kKeep);
   }
   EXPECT_EQ(once.status, TrackStatus::kDormant);
+  // On probation when delete_after has passed since its last hit before
+  // dormancy: deleted, as it would have been without the new hit.
+  Track late = NewTrack();
+  late.status = TrackStatus::kDormant;
+  Resurrect(late, filter::ImmState{});
+  RecordStep(late, true, 98 * kScanNs);
+  EXPECT_EQ(AdvanceLifecycle(late, 98 * kScanNs, config), LifecycleDecision::kKeep);
+  RecordStep(late, false, 99 * kScanNs);
+  EXPECT_EQ(AdvanceLifecycle(late, 99 * kScanNs, config), LifecycleDecision::kKeep);
+  RecordStep(late, false, 100 * kScanNs);
+  EXPECT_EQ(AdvanceLifecycle(late, 100 * kScanNs, config), LifecycleDecision::kDelete);  // 10 s
   // With 1, the detection that finds it confirms it.
   config.set_resurrection_confirm_hits(1);
   Track at_once = NewTrack();

@@ -94,11 +94,10 @@ TEST(TrackerTest, ConfirmsAndFollowsOneTarget) {
                                              0.1, 50, 1);
   auto tracker = MakeTracker();
   const auto steps = RunTracker(*tracker, frames);
-  // 3 of 5 with a hit every step: tentative for two steps, then confirmed.
+  // 5 of 15 with a hit every step: tentative for four steps, then confirmed.
   ASSERT_EQ(steps[0].size(), 1u);
-  EXPECT_EQ(steps[0][0].status, TrackStatus::kTentative);
-  EXPECT_EQ(steps[1][0].status, TrackStatus::kTentative);
-  EXPECT_EQ(steps[2][0].status, TrackStatus::kConfirmed);
+  for (int k = 0; k < 4; ++k) EXPECT_EQ(steps[k][0].status, TrackStatus::kTentative) << "step " << k;
+  EXPECT_EQ(steps[4][0].status, TrackStatus::kConfirmed);
   const TrackEstimate& last = steps.back().at(0);
   EXPECT_EQ(last.track_id, 1);
   EXPECT_EQ(last.t_ns, frames.back().t_ns);
@@ -236,8 +235,8 @@ TEST(TrackerTest, ADormantTrackIsResurrectedWithItsId) {
   out = MustStep(*tracker, 45 * kScanNs, {At(q)});
   ASSERT_EQ(out.size(), 1u);
   EXPECT_EQ(out[0].track_id, 1);
-  // On probation: tentative until 2 of 5 hits (resurrection_confirm_hits)
-  // confirm it again.
+  // On probation: tentative until 2 hits of the window
+  // (resurrection_confirm_hits) confirm it again.
   EXPECT_EQ(out[0].status, TrackStatus::kTentative);
   EXPECT_EQ(out[0].time_since_update_s, 0.0);
   EXPECT_EQ(out[0].misses, 0);
