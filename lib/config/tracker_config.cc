@@ -161,7 +161,6 @@ absl::Status ValidateManagement(const v1::ManagementConfig& m) {
   UAVTRACK_RETURN_IF_ERROR(CheckInRange("management.confident_gate_probability",
                                         m.confident_gate_probability(), 1e-6, 1.0 - 1e-9));
   UAVTRACK_RETURN_IF_ERROR(CheckIntInRange("management.max_tracks", m.max_tracks(), 1, 1000000));
-  UAVTRACK_RETURN_IF_ERROR(CheckInRange("management.max_coast_sigma", m.max_coast_sigma(), 0.0, 1e4));
   UAVTRACK_RETURN_IF_ERROR(CheckIntInRange("management.resurrection_confirm_hits", m.resurrection_confirm_hits(), 0,
                                            m.confirm_window()));
   return absl::OkStatus();
@@ -180,6 +179,18 @@ absl::Status ValidateDormantReach(const TrackerConfig& c) {
   return absl::OkStatus();
 }
 
+// The coast bound is off (0) or at least twice a track's spread right after
+// a hit, sqrt(3) measurement_sigma: a smaller one would make every
+// confirmed track dormant at its first miss.
+absl::Status ValidateCoastSigma(const TrackerConfig& c) {
+  const double sigma = c.management().max_coast_sigma();
+  const double least = 2.0 * std::sqrt(3.0) * c.motion().measurement_sigma();
+  if (sigma == 0.0 || (sigma >= least && sigma <= 1e4)) return absl::OkStatus();
+  return absl::InvalidArgumentError(absl::StrCat("management.max_coast_sigma = ", sigma,
+                                                 ": must be 0 (off) or in [2 sqrt(3) motion.measurement_sigma = ",
+                                                 least, ", 1e4] m"));
+}
+
 // P(chi^2_3 <= x) = erf(sqrt(x/2)) - sqrt(2x/pi) exp(-x/2).
 double ChiSquare3Cdf(double x) {
   if (x <= 0.0) return 0.0;
@@ -194,6 +205,7 @@ absl::Status ValidateTrackerConfig(const TrackerConfig& c) {
   UAVTRACK_RETURN_IF_ERROR(ValidateAssociation(c));
   UAVTRACK_RETURN_IF_ERROR(ValidateManagement(c.management()));
   UAVTRACK_RETURN_IF_ERROR(ValidateDormantReach(c));
+  UAVTRACK_RETURN_IF_ERROR(ValidateCoastSigma(c));
   UAVTRACK_RETURN_IF_ERROR(
       CheckIntInRange("max_detections_per_step", c.max_detections_per_step(), 1, 10000000));
   return absl::OkStatus();

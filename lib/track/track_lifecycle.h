@@ -2,9 +2,10 @@
 // N hits -> dormant after a time without hits, or sooner once its predicted
 // position is too uncertain -> deleted after a longer time; a dormant track
 // found again is resurrected (keeping its id) on probation: tentative until
-// resurrection_confirm_hits hits confirm it again (by default the one that
-// found it), back to dormancy as it was otherwise. These functions only
-// count and decide; gating and association are the tracker's.
+// resurrection_confirm_hits hits confirm it again (by default 2: the one that
+// found it and one more), back to dormancy as it was otherwise. These
+// functions only count and decide; gating and association are the
+// tracker's.
 #ifndef UAVTRACK_TRACK_TRACK_LIFECYCLE_H_
 #define UAVTRACK_TRACK_TRACK_LIFECYCLE_H_
 
@@ -25,9 +26,12 @@ enum class LifecycleDecision { kKeep, kDelete };
 // The time-based transitions at t_ns, from the time since the last hit:
 //  - tentative, unseen for dormant_after: deleted, or back to dormancy when
 //    on probation;
-//  - confirmed, unseen for dormant_after, or unseen and its (predicted)
+//  - confirmed, unseen for dormant_after, or not hit at t_ns and its
 //    position's standard deviation sqrt(trace P_pos) above max_coast_sigma:
-//    dormant, its state frozen at the last hit;
+//    dormant, its state frozen at the last hit. The tracker calls this
+//    before predicting (the state is then the last step's: its prediction
+//    after a miss, or its posterior after a weak hit) and again after
+//    updating (the state is this step's prediction after a miss);
 //  - dormant, unseen for delete_after: deleted; so is a track on probation
 //    whose last hit before it went dormant is that old.
 // The tracker applies them before predicting, so that a gap between scans

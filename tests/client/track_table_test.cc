@@ -148,6 +148,31 @@ TEST_F(TrackTableTest, TooFewRowsCutTheTracksAndSayHowManyAreLeftOut) {
   EXPECT_EQ(lines[5], "reconnecting in 0.5 s");
 }
 
+TEST_F(TrackTableTest, ConfirmedTracksComeFirstThenDormantThenTentativeAcrossSessions) {
+  const auto frame = [](std::vector<TrackStatus> statuses) {
+    PerceptionFrame f;
+    f.t_ns = 4'000'000'000;
+    for (size_t i = 0; i < statuses.size(); ++i) {
+      TrackEstimate t;
+      t.track_id = static_cast<int64_t>(i) + 1;
+      t.t_ns = f.t_ns;
+      t.status = statuses[i];
+      t.position = Eigen::Vector3d(1.0 + i, 0.0, 10.0);
+      f.tracks.push_back(t);
+    }
+    return wire::EncodeFrame(f);
+  };
+  const std::string other = "s2-0123abcd@127.0.0.1:50051";
+  board_.Update(kSession, frame({TrackStatus::kTentative, TrackStatus::kDormant, TrackStatus::kConfirmed}));
+  board_.Update(other, frame({TrackStatus::kConfirmed, TrackStatus::kTentative}));
+  sessions_[other].last_frame = kArrived;
+  const std::vector<std::string> lines = Lines(80);
+  ASSERT_GE(lines.size(), 6u);
+  std::vector<std::string> order;
+  for (size_t i = 1; i <= 5; ++i) order.push_back(Words(lines[i])[0].substr(0, 2) + "/" + Words(lines[i])[1]);
+  EXPECT_THAT(order, ElementsAre("s1/3", "s2/1", "s1/2", "s1/1", "s2/2"));
+}
+
 TEST_F(TrackTableTest, ValuesTooWideForTheirColumnAreNeverShownCut) {
   board_.Update(kSession, FrameAt(4'000'000'000, {{123456.7, 1234567.0, -0.04}}));
   const std::vector<std::string> words = Words(Lines(80)[1]);

@@ -72,10 +72,18 @@ TEST(TrackerConfigTest, RejectsInconsistentLifeCycle) {
   c.mutable_management()->set_resurrection_confirm_hits(16);
   EXPECT_THAT(ValidateTrackerConfig(c),
               StatusIs(StatusCode::kInvalidArgument, "management.resurrection_confirm_hits"));
-  c = TrackerConfig();
-  c.mutable_management()->set_max_coast_sigma(-1.0);
-  EXPECT_THAT(ValidateTrackerConfig(c),
-              StatusIs(StatusCode::kInvalidArgument, "management.max_coast_sigma"));
+  // The coast bound: 0 or at least 2 sqrt(3) 0.15 = 0.52 m.
+  for (const double sigma : {-1.0, 0.01, 0.5}) {
+    c = TrackerConfig();
+    c.mutable_management()->set_max_coast_sigma(sigma);
+    EXPECT_THAT(ValidateTrackerConfig(c), StatusIs(StatusCode::kInvalidArgument, "management.max_coast_sigma"))
+        << sigma;
+  }
+  for (const double sigma : {0.0, 0.53, 3.0}) {
+    c = TrackerConfig();
+    c.mutable_management()->set_max_coast_sigma(sigma);
+    EXPECT_THAT(ValidateTrackerConfig(c), IsOk()) << sigma;
+  }
   c = TrackerConfig();
   c.mutable_management()->set_delete_after(0.5);
   EXPECT_THAT(ValidateTrackerConfig(c),

@@ -260,11 +260,20 @@ TEST(TrackLifecycleTest, ACoastingTrackWhosePredictionIsTooUncertainIsDormantBef
   EXPECT_EQ(ApplyTimeouts(beyond, 5 * kScanNs, config), LifecycleDecision::kKeep);
   EXPECT_EQ(beyond.status, TrackStatus::kDormant);
   EXPECT_EQ(beyond.state.models[0].mean(0), 5.0);  // its last hit's, not the prediction's 0
-  // At the step of a hit the rule does not apply, however wide the state.
+  // At the step of a hit the rule does not apply, however wide the state;
+  // at the next scan, before it is predicted, a posterior that wide (a weak
+  // hit) makes it dormant, one within the bound does not.
   Track hit = CoastingTrack(3.1);
   RecordStep(hit, true, 5 * kScanNs);
   EXPECT_EQ(AdvanceLifecycle(hit, 5 * kScanNs, config), LifecycleDecision::kKeep);
   EXPECT_EQ(hit.status, TrackStatus::kConfirmed);
+  EXPECT_EQ(ApplyTimeouts(hit, 6 * kScanNs, config), LifecycleDecision::kKeep);
+  EXPECT_EQ(hit.status, TrackStatus::kDormant);
+  Track narrow = CoastingTrack(0.1);
+  RecordStep(narrow, true, 5 * kScanNs);
+  EXPECT_EQ(AdvanceLifecycle(narrow, 5 * kScanNs, config), LifecycleDecision::kKeep);
+  EXPECT_EQ(ApplyTimeouts(narrow, 6 * kScanNs, config), LifecycleDecision::kKeep);
+  EXPECT_EQ(narrow.status, TrackStatus::kConfirmed);
   // 0 switches the rule off: the clock alone.
   config.set_max_coast_sigma(0.0);
   Track clock_only = CoastingTrack(100.0);

@@ -205,7 +205,7 @@ TEST(TrackerTest, ACoastingTrackIsReportedOnlyWhileItsPredictionIsCertainEnough)
     ASSERT_FALSE(coasting.empty());
     ASSERT_EQ(coasting.back().status, TrackStatus::kDormant) << hits << " hits";
     // Dormant before the clock, and every confirmed row before it within
-    // the bound; the row before dormancy would have been beyond it.
+    // the bound.
     EXPECT_LT(coasting.back().time_since_update_s, 3.0) << hits << " hits";
     for (size_t i = 0; i + 1 < coasting.size(); ++i) {
       EXPECT_EQ(coasting[i].status, TrackStatus::kConfirmed);
