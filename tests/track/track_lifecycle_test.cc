@@ -168,12 +168,11 @@ TEST(TrackLifecycleTest, AResurrectedTrackIsOnProbation) {
   EXPECT_FALSE(track.on_probation);
 }
 
-TEST(TrackLifecycleTest, ByDefaultNewTracksNeedFiveHitsOfFifteenAndResurrectedOnesTwo) {
-  v1::ManagementConfig config;
+TEST(TrackLifecycleTest, ByDefaultNewTracksNeedFiveHitsOfFifteen) {
+  const v1::ManagementConfig config;
   ASSERT_EQ(config.confirm_hits(), 5);
   ASSERT_EQ(config.confirm_window(), 15);
-  ASSERT_EQ(config.resurrection_confirm_hits(), 2);
-  // A new track: a hit every third step gives 5 hits by step 13.
+  // A hit every third step gives 5 hits by step 13.
   Track fresh = NewTrack();
   std::vector<bool> every_third;
   for (int k = 2; k <= 13; ++k) every_third.push_back(k % 3 == 1);
@@ -186,53 +185,55 @@ TEST(TrackLifecycleTest, ByDefaultNewTracksNeedFiveHitsOfFifteenAndResurrectedOn
   std::vector<bool> four_then_none;
   for (int k = 2; k <= 15; ++k) four_then_none.push_back(k == 4 || k == 7 || k == 10);
   EXPECT_EQ(RunSteps(sparse, four_then_none, config), 14);
-  const int64_t t0 = 30 * kScanNs;
-  // Found again, a miss, a hit: two hits, confirmed on the third step.
+}
+
+// One step of `track` at t_ns: RecordStep, then AdvanceLifecycle.
+LifecycleDecision Step(Track& track, bool hit, int64_t t_ns, const v1::ManagementConfig& config) {
+  RecordStep(track, hit, t_ns);
+  return AdvanceLifecycle(track, t_ns, config);
+}
+
+// A dormant track (last hit at 0) found again at `t_ns`: resurrected and hit.
+Track FoundAgain(int64_t t_ns, const v1::ManagementConfig& config) {
   Track track = NewTrack();
   track.status = TrackStatus::kDormant;
   Resurrect(track, filter::ImmState{});
-  RecordStep(track, true, t0);
-  EXPECT_EQ(AdvanceLifecycle(track, t0, config), LifecycleDecision::kKeep);
+  EXPECT_EQ(Step(track, true, t_ns, config), LifecycleDecision::kKeep);
+  return track;
+}
+
+TEST(TrackLifecycleTest, ByDefaultAResurrectedTrackNeedsTwoHits) {
+  v1::ManagementConfig config;
+  ASSERT_EQ(config.resurrection_confirm_hits(), 2);
+  const int64_t t0 = 30 * kScanNs;
+  // Found again, a miss, a hit: two hits, confirmed on the third step.
+  Track track = FoundAgain(t0, config);
   EXPECT_EQ(track.status, TrackStatus::kTentative);
-  RecordStep(track, false, t0 + kScanNs);
-  EXPECT_EQ(AdvanceLifecycle(track, t0 + kScanNs, config), LifecycleDecision::kKeep);
+  EXPECT_EQ(Step(track, false, t0 + kScanNs, config), LifecycleDecision::kKeep);
   EXPECT_EQ(track.status, TrackStatus::kTentative);
-  RecordStep(track, true, t0 + 2 * kScanNs);
-  EXPECT_EQ(AdvanceLifecycle(track, t0 + 2 * kScanNs, config), LifecycleDecision::kKeep);
+  EXPECT_EQ(Step(track, true, t0 + 2 * kScanNs, config), LifecycleDecision::kKeep);
   EXPECT_EQ(track.status, TrackStatus::kConfirmed);
   EXPECT_FALSE(track.on_probation);
   // One hit and fourteen misses: dormant again at the window's end, not
   // deleted.
-  Track once = NewTrack();
-  once.status = TrackStatus::kDormant;
-  Resurrect(once, filter::ImmState{});
-  RecordStep(once, true, t0);
-  EXPECT_EQ(AdvanceLifecycle(once, t0, config), LifecycleDecision::kKeep);
+  Track once = FoundAgain(t0, config);
   for (int k = 1; k <= 14; ++k) {
     EXPECT_EQ(once.status, TrackStatus::kTentative) << k;
-    RecordStep(once, false, t0 + k * kScanNs);
-    EXPECT_EQ(AdvanceLifecycle(once, t0 + k * kScanNs, config), LifecycleDecision::kKeep);
+    EXPECT_EQ(Step(once, false, t0 + k * kScanNs, config), LifecycleDecision::kKeep);
   }
   EXPECT_EQ(once.status, TrackStatus::kDormant);
-  // On probation when delete_after has passed since its last hit before
-  // dormancy: deleted, as it would have been without the new hit.
-  Track late = NewTrack();
-  late.status = TrackStatus::kDormant;
-  Resurrect(late, filter::ImmState{});
-  RecordStep(late, true, 98 * kScanNs);
-  EXPECT_EQ(AdvanceLifecycle(late, 98 * kScanNs, config), LifecycleDecision::kKeep);
-  RecordStep(late, false, 99 * kScanNs);
-  EXPECT_EQ(AdvanceLifecycle(late, 99 * kScanNs, config), LifecycleDecision::kKeep);
-  RecordStep(late, false, 100 * kScanNs);
-  EXPECT_EQ(AdvanceLifecycle(late, 100 * kScanNs, config), LifecycleDecision::kDelete);  // 10 s
   // With 1, the detection that finds it confirms it.
   config.set_resurrection_confirm_hits(1);
-  Track at_once = NewTrack();
-  at_once.status = TrackStatus::kDormant;
-  Resurrect(at_once, filter::ImmState{});
-  RecordStep(at_once, true, t0);
-  EXPECT_EQ(AdvanceLifecycle(at_once, t0, config), LifecycleDecision::kKeep);
-  EXPECT_EQ(at_once.status, TrackStatus::kConfirmed);
+  EXPECT_EQ(FoundAgain(t0, config).status, TrackStatus::kConfirmed);
+}
+
+TEST(TrackLifecycleTest, ProbationDoesNotExtendALostTracksLife) {
+  const v1::ManagementConfig config;  // deleted after 10 s
+  // On probation when delete_after has passed since its last hit before
+  // dormancy: deleted, as it would have been without the new hit.
+  Track late = FoundAgain(98 * kScanNs, config);
+  EXPECT_EQ(Step(late, false, 99 * kScanNs, config), LifecycleDecision::kKeep);
+  EXPECT_EQ(Step(late, false, 100 * kScanNs, config), LifecycleDecision::kDelete);  // 10 s
 }
 
 // A confirmed track whose fused position covariance is `variance` I (each
