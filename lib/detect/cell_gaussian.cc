@@ -24,7 +24,13 @@ void CellGaussian::Add(const Eigen::Vector3f& x, float max_weight) {
   ++pending_;
   const Eigen::Vector3f delta = x - mean_;
   mean_ += delta / weight_;
-  scatter_ += delta * (x - mean_).transpose();
+  const Eigen::Vector3f after = x - mean_;
+  // Element by element, the same products and sums as the outer-product
+  // expression, which GCC compiled through a store to the stack and a wider
+  // load back (a stalled store forwarding at every return learned).
+  for (int c = 0; c < 3; ++c) {
+    for (int r = 0; r < 3; ++r) scatter_(r, c) += delta[r] * after[c];
+  }
 }
 
 void CellGaussian::Update(const CellShapeOptions& options) {

@@ -31,7 +31,8 @@ void RangeImage::Build(absl::Span<const Eigen::Vector3f> points, const Pose& pos
   for (const Eigen::Vector3f& p : points) {
     const float range = p.norm();
     float& nearest = nearest_[BinOf(rotation * p)];
-    if (nearest == 0.0f || range < nearest) nearest = range;
+    // A select, not a branch: which return of a bin comes first is random.
+    nearest = nearest == 0.0f || range < nearest ? range : nearest;
   }
 }
 

@@ -92,9 +92,19 @@ void StaticSceneMap::Locate(ScanReturns& returns) const {
   returns.cells.assign(n, kNoCell);
   for (size_t i = 0; i < n; ++i) {
     const std::optional<uint64_t> key = KeyOf(returns.points[i]);
-    if (!key) continue;
-    returns.keys[i] = *key;
-    const auto it = index_.find(*key);
+    if (key) returns.keys[i] = *key;
+  }
+  // The keys first, then the lookups with the index's slots for the key
+  // kPrefetchAhead returns on requested in advance: successive returns fall
+  // in unrelated cells, and the lookups, each waiting for memory, were a
+  // sixth of the detector's time (bench/README.md).
+  constexpr size_t kPrefetchAhead = 8;
+  for (size_t i = 0; i < n; ++i) {
+    if (i + kPrefetchAhead < n && returns.keys[i + kPrefetchAhead] != kNoKey) {
+      index_.prefetch(returns.keys[i + kPrefetchAhead]);
+    }
+    if (returns.keys[i] == kNoKey) continue;
+    const auto it = index_.find(returns.keys[i]);
     if (it != index_.end()) returns.cells[i] = it->second;
   }
 }
@@ -173,8 +183,9 @@ void StaticSceneMap::Hit(Cell& c, const Eigen::Vector3d& p, int64_t t_ns) {
   // learn_sigmas of sigma_floor, not of the cell's own spread: a spread
   // widened by the stray returns it let in would widen the gate for more,
   // and a UAV hovering a metre from the wall for minutes would be absorbed.
+  const Eigen::Vector3f local = Local(c, p);
   if (c.state == State::kStatic && c.shape.surface() &&
-      c.shape.AcrossDistance(Local(c, p)) > static_cast<float>(config_.learn_sigmas() * config_.sigma_floor())) {
+      c.shape.AcrossDistance(local) > static_cast<float>(config_.learn_sigmas() * config_.sigma_floor())) {
     return;
   }
   if (c.last_hit_ns != t_ns) {  // the scan's first learned return in the cell
@@ -183,7 +194,7 @@ void StaticSceneMap::Hit(Cell& c, const Eigen::Vector3d& p, int64_t t_ns) {
     c.free_checks = 0;
     touched_.push_back(c.key);
   }
-  c.shape.Add(Local(c, p), static_cast<float>(config_.max_weight()));
+  c.shape.Add(local, static_cast<float>(config_.max_weight()));
 }
 
 uint64_t StaticSceneMap::PooledSlots(uint64_t key, int64_t t_ns, SlotWindow Cell::*window,
