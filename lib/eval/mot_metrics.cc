@@ -276,7 +276,8 @@ void AddIdentityMetrics(const std::map<std::pair<int64_t, int64_t>, int64_t>& ov
 
 absl::StatusOr<MotMetrics> EvaluateMot(const std::vector<TargetTruth>& truth,
                                        const std::vector<TrackEstimate>& tracks,
-                                       const MotOptions& options) {
+                                       const MotOptions& options,
+                                       std::vector<MotCorrespondence>* correspondences) {
   const double threshold = options.threshold_m;
   if (!std::isfinite(threshold) || !(threshold > 0.0)) {
     return absl::InvalidArgumentError(
@@ -292,6 +293,7 @@ absl::StatusOr<MotMetrics> EvaluateMot(const std::vector<TargetTruth>& truth,
   }
 
   const std::map<int64_t, Frame> frames = GroupFrames(truth, tracks, options);
+  if (correspondences != nullptr) correspondences->clear();
   Accumulator acc;
   acc.metrics.frames = static_cast<int64_t>(frames.size());
   for (const auto& [t_ns, frame] : frames) {
@@ -301,6 +303,11 @@ absl::StatusOr<MotMetrics> EvaluateMot(const std::vector<TargetTruth>& truth,
     KeepCorrespondences(frame, distance, threshold, acc.previous_mapping, matching);
     MatchTheRest(distance, threshold, matching);
     ScoreFrame(frame, distance, matching, acc);
+    if (correspondences == nullptr) continue;
+    for (size_t i = 0; i < frame.truth.size(); ++i) {
+      if (matching.track_of[i] == assign::kUnassigned) continue;
+      correspondences->push_back({t_ns, frame.truth[i]->target_id, frame.tracks[matching.track_of[i]]->track_id});
+    }
   }
   FinishClearMot(acc);
   AddIdentityMetrics(acc.overlap, acc.track_rows, acc.metrics);

@@ -74,12 +74,22 @@ struct MotMetrics {
   double idf1 = 0.0;  // 2 IDTP / (2 IDTP + IDFP + IDFN); 0 when both sets are empty
 };
 
+// A target and the track CLEAR MOT's matching gave it in one frame.
+struct MotCorrespondence {
+  int64_t t_ns = 0;
+  int64_t target_id = 0;
+  int64_t track_id = 0;
+};
+
 // `truth` and `tracks` in any order. InvalidArgument for a threshold that is
 // not finite and > 0, a non-finite position, or a target or track id that
 // appears twice in one frame (checked on every row, counted or not).
+// `correspondences`, when given, is replaced by every frame's matched
+// pairs, by time and then by the target's order in the frame (its id).
 absl::StatusOr<MotMetrics> EvaluateMot(const std::vector<TargetTruth>& truth,
                                        const std::vector<TrackEstimate>& tracks,
-                                       const MotOptions& options = {});
+                                       const MotOptions& options = {},
+                                       std::vector<MotCorrespondence>* correspondences = nullptr);
 
 // The metrics as "key value" lines, one per field, in declaration order, the
 // key the field's name: "mota 0.750000". Counts as integers, the rest with

@@ -81,11 +81,12 @@ absl::Status Track(const FamilyRunOptions& options, const std::vector<int64_t>& 
       config.set_association(method);
       UAVTRACK_ASSIGN_OR_RETURN(const eval::TrackerReplay replay,
                                 eval::ReplayTracker(scan_times, detection.detections, config));
-      UAVTRACK_ASSIGN_OR_RETURN(tracking.mot, eval::EvaluateMot(truth, replay.tracks, options.mot));
+      std::vector<eval::MotCorrespondence> correspondences;
+      UAVTRACK_ASSIGN_OR_RETURN(tracking.mot, eval::EvaluateMot(truth, replay.tracks, options.mot, &correspondences));
       tracking.false_tracks =
           CountFalseTracks(truth, replay.tracks, options.mot.threshold_m, &tracking.confirmed_tracks);
       for (const HoverInterval& hover : options.hovers) {
-        tracking.hovers.push_back(ScoreHover(hover, scan_times.front(), truth, replay.tracks, options.mot.threshold_m));
+        tracking.hovers.push_back(ScoreHover(hover, scan_times.front(), truth, correspondences));
       }
       run.tracking.push_back(std::move(tracking));
     }
@@ -131,28 +132,26 @@ int64_t CountFalseTracks(const std::vector<TargetTruth>& truth, const std::vecto
 }
 
 HoverOutcome ScoreHover(const HoverInterval& hover, int64_t first_t_ns, const std::vector<TargetTruth>& truth,
-                        const std::vector<TrackEstimate>& tracks, double threshold_m) {
+                        const std::vector<eval::MotCorrespondence>& correspondences) {
   HoverOutcome outcome;
   outcome.hover = hover;
   const auto during = [&](int64_t t_ns) {
     const double t_s = static_cast<double>(t_ns - first_t_ns) * 1e-9;
     return t_s >= hover.start_s && t_s < hover.start_s + hover.duration_s;
   };
-  absl::flat_hash_map<int64_t, Eigen::Vector3d> target_at;  // t_ns -> the target's position
+  std::set<int64_t> scans;
   for (const TargetTruth& t : truth) {
-    if (t.target_id == hover.target_id && during(t.t_ns)) target_at[t.t_ns] = t.position;
+    if (t.target_id == hover.target_id && during(t.t_ns)) scans.insert(t.t_ns);
   }
   std::set<int64_t> ids;
   std::set<int64_t> covered;
-  for (const TrackEstimate& e : tracks) {
-    const auto it = target_at.find(e.t_ns);
-    if (e.status != TrackStatus::kConfirmed || it == target_at.end()) continue;
-    if ((e.position - it->second).norm() > threshold_m) continue;
-    ids.insert(e.track_id);
-    covered.insert(e.t_ns);
+  for (const eval::MotCorrespondence& c : correspondences) {
+    if (c.target_id != hover.target_id || scans.count(c.t_ns) == 0) continue;
+    ids.insert(c.track_id);
+    covered.insert(c.t_ns);
   }
   outcome.track_ids = static_cast<int>(ids.size());
-  outcome.covered = target_at.empty() ? 0.0 : static_cast<double>(covered.size()) / target_at.size();
+  outcome.covered = scans.empty() ? 0.0 : static_cast<double>(covered.size()) / scans.size();
   return outcome;
 }
 

@@ -48,8 +48,9 @@ struct FamilyRunOptions {
 };
 
 // How the tracker held a hovering target: over the scans of the hover, the
-// distinct confirmed tracks that came within the MOT threshold of it, and
-// the share of those scans in which one did.
+// distinct tracks CLEAR MOT's matching gave the target, and the share of
+// those scans in which it had one. The matching, not mere proximity: another
+// target's track passing within the threshold stays that target's.
 struct HoverOutcome {
   HoverInterval hover;
   int track_ids = 0;
@@ -106,9 +107,11 @@ absl::StatusOr<FamilyRun> RunFamilyScenario(sim::ScenarioSpec spec, const Family
 int64_t CountFalseTracks(const std::vector<TargetTruth>& truth, const std::vector<TrackEstimate>& tracks,
                          double threshold_m, int64_t* confirmed_tracks);
 
-// The HoverOutcome of `hover` (times from `first_t_ns`).
+// The HoverOutcome of `hover` (times from `first_t_ns`): its scans are the
+// target's rows of `truth` within it, its matches those of
+// `correspondences` (EvaluateMot's, on the same truth).
 HoverOutcome ScoreHover(const HoverInterval& hover, int64_t first_t_ns, const std::vector<TargetTruth>& truth,
-                        const std::vector<TrackEstimate>& tracks, double threshold_m);
+                        const std::vector<eval::MotCorrespondence>& correspondences);
 
 }  // namespace uavtrack::experiment
 

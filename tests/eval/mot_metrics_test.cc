@@ -159,6 +159,22 @@ TEST(MotMetricsTest, IdentitySwapAtACrossing) {
   EXPECT_EQ(m.mostly_tracked, 2);
   ExpectIdentity(m, 6, 4, 4, 0.6);
 
+  // The frames' matches, as EvaluateMot hands them out: 1-11 and 2-12
+  // until the crossing, 1-12 and 2-11 after it.
+  std::vector<MotCorrespondence> pairs;
+  ASSERT_TRUE(EvaluateMot(truth, tracks, {}, &pairs).ok());
+  ASSERT_EQ(pairs.size(), 10u);
+  for (int t = 1; t <= 5; ++t) {
+    const MotCorrespondence& first = pairs[2 * (t - 1)];
+    const MotCorrespondence& second = pairs[2 * (t - 1) + 1];
+    EXPECT_EQ(first.t_ns, t);
+    EXPECT_EQ(first.target_id, 1);
+    EXPECT_EQ(first.track_id, t <= 2 ? 11 : 12) << "frame " << t;
+    EXPECT_EQ(second.t_ns, t);
+    EXPECT_EQ(second.target_id, 2);
+    EXPECT_EQ(second.track_id, t <= 2 ? 12 : 11) << "frame " << t;
+  }
+
   // The input's order does not matter.
   std::mt19937 rng(7);
   for (int k = 0; k < 5; ++k) {
@@ -363,6 +379,7 @@ TEST(MotMetricsTest, ACorrespondenceIsNotCarriedAcrossAFrameWithoutTheTarget) {
 struct ReferenceClear {
   int64_t matches = 0, fp = 0, fn = 0, idsw = 0;
   double distance_sum = 0.0;
+  std::vector<MotCorrespondence> pairs;  // by frame, then target id
 };
 
 struct Point {
@@ -441,6 +458,7 @@ ReferenceClear ReferenceClearMot(const std::vector<std::vector<Point>>& truth_fr
       ++r.matches;
       --r.fp;
       r.distance_sum += Distance(targets[i], track);
+      r.pairs.push_back({static_cast<int64_t>(t), targets[i].id, track.id});
       const auto last = last_ever.find(targets[i].id);
       if (last != last_ever.end() && last->second != track.id) ++r.idsw;
       last_ever[targets[i].id] = track.id;
@@ -475,7 +493,16 @@ TEST(MotMetricsTest, RandomSequencesAgreeWithABruteForceReference) {
       }
     }
     const ReferenceClear want = ReferenceClearMot(truth_frames, track_frames, 2.0);
-    const MotMetrics got = Evaluate(truth, tracks);
+    std::vector<MotCorrespondence> pairs;
+    const absl::StatusOr<MotMetrics> evaluated = EvaluateMot(truth, tracks, {}, &pairs);
+    ASSERT_TRUE(evaluated.ok()) << evaluated.status();
+    const MotMetrics& got = *evaluated;
+    ASSERT_EQ(pairs.size(), want.pairs.size()) << "sequence " << sequence;
+    for (size_t k = 0; k < pairs.size(); ++k) {
+      EXPECT_EQ(pairs[k].t_ns, want.pairs[k].t_ns) << "sequence " << sequence << " pair " << k;
+      EXPECT_EQ(pairs[k].target_id, want.pairs[k].target_id) << "sequence " << sequence << " pair " << k;
+      EXPECT_EQ(pairs[k].track_id, want.pairs[k].track_id) << "sequence " << sequence << " pair " << k;
+    }
     EXPECT_EQ(got.matches, want.matches) << "sequence " << sequence;
     EXPECT_EQ(got.false_positives, want.fp) << "sequence " << sequence;
     EXPECT_EQ(got.misses, want.fn) << "sequence " << sequence;

@@ -1,6 +1,7 @@
 #include "lib/experiment/family_run.h"
 
 #include <string>
+#include <vector>
 
 #include "gtest/gtest.h"
 #include "lib/config/detector_config.h"
@@ -39,6 +40,66 @@ TEST(FamilyRunTest, ATargetHoveringForSixtySecondsKeepsOneTrackThroughout) {
     EXPECT_EQ(tracking.hovers[0].track_ids, 1) << v1::AssociationMethod_Name(tracking.association);
     EXPECT_GE(tracking.hovers[0].covered, 0.95) << v1::AssociationMethod_Name(tracking.association);
   }
+}
+
+// ScoreHover on hand-made rows, 10 scans of 100 ms from t = 0, target 1
+// hovering at the origin over scans 2-9 (the interval 0.15-1.05 s).
+std::vector<TargetTruth> HoverTruth(bool with_passer) {
+  std::vector<TargetTruth> truth;
+  for (int k = 0; k < 10; ++k) {
+    truth.push_back({k * 100'000'000LL, 1, Eigen::Vector3d::Zero(), true});
+    // Target 2 flies past along x, 0.5 m beside the hover at scan 5.
+    if (with_passer) truth.push_back({k * 100'000'000LL, 2, Eigen::Vector3d(k - 5.0, 0.5, 0.0), true});
+  }
+  return truth;
+}
+
+std::vector<TrackEstimate> TrackOn(const std::vector<TargetTruth>& truth, int64_t target, int64_t track, int from,
+                                   int to) {
+  std::vector<TrackEstimate> rows;
+  for (const TargetTruth& t : truth) {
+    const int scan = static_cast<int>(t.t_ns / 100'000'000LL);
+    if (t.target_id != target || scan < from || scan > to) continue;
+    TrackEstimate e;
+    e.t_ns = t.t_ns;
+    e.track_id = track;
+    e.position = t.position + Eigen::Vector3d(0.1, 0.0, 0.0);
+    e.status = TrackStatus::kConfirmed;
+    rows.push_back(e);
+  }
+  return rows;
+}
+
+HoverOutcome Score(const std::vector<TargetTruth>& truth, const std::vector<TrackEstimate>& tracks) {
+  std::vector<eval::MotCorrespondence> pairs;
+  EXPECT_TRUE(eval::EvaluateMot(truth, tracks, {}, &pairs).ok());
+  return ScoreHover(HoverInterval{1, 0.15, 0.9}, 0, truth, pairs);
+}
+
+TEST(FamilyRunTest, AnotherTargetsTrackPassingByIsNotTheHoversIdentity) {
+  // Track 11 on the hover throughout, track 12 on target 2, which passes
+  // within 2 m of the hover in scans 4-6 (1.0, 0.5 and 1.2 m from it): the
+  // hover keeps one identity.
+  const std::vector<TargetTruth> truth = HoverTruth(/*with_passer=*/true);
+  std::vector<TrackEstimate> tracks = TrackOn(truth, 1, 11, 0, 9);
+  for (const TrackEstimate& e : TrackOn(truth, 2, 12, 0, 9)) tracks.push_back(e);
+  const HoverOutcome held = Score(truth, tracks);
+  EXPECT_EQ(held.track_ids, 1);
+  EXPECT_DOUBLE_EQ(held.covered, 1.0);
+}
+
+TEST(FamilyRunTest, AHoverLostForAWhileOrTakenOverByANewTrackIsNotHeld) {
+  const std::vector<TargetTruth> truth = HoverTruth(/*with_passer=*/false);
+  // Track 11 over scans 0-5, then nothing: 4 of the hover's 8 scans covered.
+  const HoverOutcome lost = Score(truth, TrackOn(truth, 1, 11, 0, 5));
+  EXPECT_EQ(lost.track_ids, 1);
+  EXPECT_DOUBLE_EQ(lost.covered, 0.5);
+  // Track 11 over scans 0-5, track 13 from scan 6 on: covered, two ids.
+  std::vector<TrackEstimate> handed = TrackOn(truth, 1, 11, 0, 5);
+  for (const TrackEstimate& e : TrackOn(truth, 1, 13, 6, 9)) handed.push_back(e);
+  const HoverOutcome switched = Score(truth, handed);
+  EXPECT_EQ(switched.track_ids, 2);
+  EXPECT_DOUBLE_EQ(switched.covered, 1.0);
 }
 
 // Mast tuning seed 13: targets against the sky that loiter, as the recorded
