@@ -96,8 +96,8 @@ void StaticSceneMap::Locate(ScanReturns& returns) const {
   }
   // The keys first, then the lookups with the index's slots for the key
   // kPrefetchAhead returns on requested in advance: successive returns fall
-  // in unrelated cells, and the lookups, each waiting for memory, were a
-  // sixth of the detector's time (bench/README.md).
+  // in unrelated cells, so a lookup not requested early waits for memory
+  // (bench/README.md has the figures).
   constexpr size_t kPrefetchAhead = 8;
   for (size_t i = 0; i < n; ++i) {
     if (i + kPrefetchAhead < n && returns.keys[i + kPrefetchAhead] != kNoKey) {

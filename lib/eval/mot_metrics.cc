@@ -278,6 +278,7 @@ absl::StatusOr<MotMetrics> EvaluateMot(const std::vector<TargetTruth>& truth,
                                        const std::vector<TrackEstimate>& tracks,
                                        const MotOptions& options,
                                        std::vector<MotCorrespondence>* correspondences) {
+  if (correspondences != nullptr) correspondences->clear();
   const double threshold = options.threshold_m;
   if (!std::isfinite(threshold) || !(threshold > 0.0)) {
     return absl::InvalidArgumentError(
@@ -293,7 +294,6 @@ absl::StatusOr<MotMetrics> EvaluateMot(const std::vector<TargetTruth>& truth,
   }
 
   const std::map<int64_t, Frame> frames = GroupFrames(truth, tracks, options);
-  if (correspondences != nullptr) correspondences->clear();
   Accumulator acc;
   acc.metrics.frames = static_cast<int64_t>(frames.size());
   for (const auto& [t_ns, frame] : frames) {

@@ -84,8 +84,8 @@ struct MotCorrespondence {
 // `truth` and `tracks` in any order. InvalidArgument for a threshold that is
 // not finite and > 0, a non-finite position, or a target or track id that
 // appears twice in one frame (checked on every row, counted or not).
-// `correspondences`, when given, is replaced by every frame's matched
-// pairs, by time and then by the target's order in the frame (its id).
+// `correspondences`, when given, is cleared first and then, on success,
+// holds every frame's matched pairs, by time and then by target id.
 absl::StatusOr<MotMetrics> EvaluateMot(const std::vector<TargetTruth>& truth,
                                        const std::vector<TrackEstimate>& tracks,
                                        const MotOptions& options = {},

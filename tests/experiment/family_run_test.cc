@@ -77,9 +77,10 @@ HoverOutcome Score(const std::vector<TargetTruth>& truth, const std::vector<Trac
 }
 
 TEST(FamilyRunTest, AnotherTargetsTrackPassingByIsNotTheHoversIdentity) {
-  // Track 11 on the hover throughout, track 12 on target 2, which passes
-  // within 2 m of the hover in scans 4-6 (1.0, 0.5 and 1.2 m from it): the
-  // hover keeps one identity.
+  // Track 11 on the hover throughout, track 12 on target 2 (0.1 m ahead of
+  // it in x), which passes the hover: track 12 is within 2 m of the hover
+  // in scans 3-6 (1.96, 1.03, 0.51 and 1.21 m from it). The hover keeps one
+  // identity.
   const std::vector<TargetTruth> truth = HoverTruth(/*with_passer=*/true);
   std::vector<TrackEstimate> tracks = TrackOn(truth, 1, 11, 0, 9);
   for (const TrackEstimate& e : TrackOn(truth, 2, 12, 0, 9)) tracks.push_back(e);
