@@ -16,6 +16,13 @@
 
 namespace uavtrack::client {
 
+// Why the station no longer follows a session.
+enum class FollowEnd {
+  kEnded,    // the session ended (closed or expired)
+  kFailed,   // following it failed; the station says why
+  kStopped,  // the station was stopped (a signal): the session may go on
+};
+
 class FrameSink {
  public:
   virtual ~FrameSink() = default;
@@ -39,8 +46,10 @@ class FrameSink {
   // About twice a second, frames or not: for what shows staleness or is
   // written periodically. `now` is the wall clock.
   virtual absl::Status Tick(const TrackBoard& /*board*/, absl::Time /*now*/) { return absl::OkStatus(); }
-  // The session ended (closed or expired), or its following failed.
-  virtual absl::Status Ended(const std::string& /*session*/, const TrackBoard& /*board*/) { return absl::OkStatus(); }
+  // The station no longer follows the session, for the reason `why`.
+  virtual absl::Status Ended(const std::string& /*session*/, FollowEnd /*why*/, const TrackBoard& /*board*/) {
+    return absl::OkStatus();
+  }
   // A line the station says to the user: on stdout when `announce` (for
   // scripts that wait for it), else on stderr. An output that draws on the
   // terminal shows it in its own area, and returns true when the station

@@ -19,6 +19,7 @@ absl::Status GroundStation::Follow(const std::string& ticket_path) {
   if (absl::Status opened = follower.Open(); !opened.ok()) return opened;
   Register(&follower);
   absl::Status result = absl::OkStatus();
+  FollowEnd why = FollowEnd::kStopped;
   while (true) {
     grpc::ClientContext context;
     Authorize(context, follower.ticket());
@@ -27,13 +28,18 @@ absl::Status GroundStation::Follow(const std::string& ticket_path) {
     Untrack(&context);
     const SessionFollower::Decision next = follower.After(status, context);
     if (next.next == SessionFollower::Next::kRetry) continue;
-    if (next.next == SessionFollower::Next::kFail) result = next.error;
+    if (next.next == SessionFollower::Next::kFail) {
+      result = next.error;
+      why = FollowEnd::kFailed;
+    } else if (!follower.stopped()) {
+      why = FollowEnd::kEnded;
+    }
     break;
   }
   Unregister(&follower);
   absl::MutexLock lock(&mutex_);
   for (const std::unique_ptr<FrameSink>& output : outputs_) {
-    Report(output->Ended(follower.ticket().session_id, board_));
+    Report(output->Ended(follower.ticket().session_id, why, board_));
   }
   return result;
 }

@@ -111,7 +111,7 @@ class MavlinkOutput : public FrameSink {
     return Send(mavlink::kHeartbeatId, mavlink::PackHeartbeat(heartbeat), mavlink::kHeartbeatCrcExtra);
   }
 
-  absl::Status Ended(const std::string& session, const TrackBoard& /*board*/) override {
+  absl::Status Ended(const std::string& session, FollowEnd /*why*/, const TrackBoard& /*board*/) override {
     const auto it = prefix_owners_.find(Fnv1a32(session) >> 24);
     if (it != prefix_owners_.end() && it->second == session) prefix_owners_.erase(it);
     return absl::OkStatus();

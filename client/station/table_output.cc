@@ -42,8 +42,9 @@ class TableOutput : public FrameSink {
     Draw(board, now);
     return absl::OkStatus();
   }
-  absl::Status Ended(const std::string& session, const TrackBoard& board) override {
-    sessions_[session].ended = true;
+  absl::Status Ended(const std::string& session, FollowEnd why, const TrackBoard& board) override {
+    SessionLiveness& liveness = sessions_[session];
+    (why == FollowEnd::kStopped ? liveness.unfollowed : liveness.ended) = true;
     Draw(board, options_.now());
     return absl::OkStatus();
   }

@@ -131,17 +131,22 @@ std::string Cut(std::string line, int width) {
 std::string StatusLine(const std::string& session, const SessionLiveness& liveness, size_t tracks, absl::Time now,
                        int width) {
   const std::string ago = absl::StrFormat("last frame %.1f s ago", absl::ToDoubleSeconds(now - liveness.last_frame));
-  const std::string stale = !liveness.ended && now - liveness.last_frame > kStaleAfter ? "  STALE" : "";
   const std::string count = absl::StrCat(", ", tracks, tracks == 1 ? " track" : " tracks");
-  std::vector<std::string> choices;
-  for (const std::string& id : {session, LocalId(session)}) {
-    if (liveness.ended) {
-      choices.push_back(absl::StrCat("session ", id, ": ended, ", ago));
-    } else {
-      choices.push_back(absl::StrCat("session ", id, ": ", ago, count, stale));
+  const std::string local = LocalId(session);
+  std::vector<std::string> choices;  // the first that fits
+  if (liveness.ended) {
+    for (const std::string& id : {session, local}) choices.push_back(absl::StrCat("session ", id, ": ended, ", ago));
+  } else if (liveness.unfollowed) {
+    for (const std::string& id : {session, local}) {
+      choices.push_back(absl::StrCat("session ", id, ": not followed (station stopped), ", ago, count));
     }
+    choices.push_back(absl::StrCat("session ", local, ": not followed, ", ago, count));
+    choices.push_back(absl::StrCat("session ", local, ": not followed", count));
+  } else {
+    const std::string stale = now - liveness.last_frame > kStaleAfter ? "  STALE" : "";
+    for (const std::string& id : {session, local}) choices.push_back(absl::StrCat("session ", id, ": ", ago, count, stale));
+    choices.push_back(absl::StrCat("session ", local, ": ", ago, stale));
   }
-  if (!liveness.ended) choices.push_back(absl::StrCat("session ", LocalId(session), ": ", ago, stale));
   for (const std::string& line : choices) {
     if (static_cast<int>(line.size()) <= width) return line;
   }

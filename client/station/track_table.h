@@ -32,7 +32,8 @@ namespace uavtrack::client {
 // What the table shows of a session besides its tracks.
 struct SessionLiveness {
   absl::Time last_frame = absl::InfinitePast();  // wall clock at its latest frame's arrival
-  bool ended = false;
+  bool ended = false;       // the session ended, or following it failed
+  bool unfollowed = false;  // the station stopped: the session may go on
 };
 
 // A session whose latest frame arrived longer ago than this is STALE: its
@@ -55,7 +56,11 @@ struct TableScreen {
 //  - a status line per session: "session S: last frame 0.4 s ago, 3 tracks",
 //    then "  STALE" when that is over kStaleAfter, or "session S: ended,
 //    last frame ..." (the id without its owner, then without the track
-//    count, when the line is too long);
+//    count, when the line is too long); a session the station stopped
+//    following keeps its tracks, with "session S: not followed (station
+//    stopped), last frame ..., 3 tracks" and no STALE, since its feed may
+//    go on (shorter: the id without its owner, then "not followed, last
+//    frame ...", then "not followed, 3 tracks");
 //  - `messages`, the station's latest lines to the user.
 // When the rows are too few, the track rows are cut first, with a last line
 // "... and N more tracks", then the messages.

@@ -62,7 +62,10 @@ class WebMapOutput : public FrameSink {
     if (!browsers_.empty()) Publish("heartbeat", state_.Heartbeat(now));
     return absl::OkStatus();
   }
-  absl::Status Ended(const std::string& session, const TrackBoard&) override {
+  absl::Status Ended(const std::string& session, FollowEnd why, const TrackBoard&) override {
+    // A station that stops closes the map's connections: the browsers show
+    // the map as disconnected, not the session as ended.
+    if (why == FollowEnd::kStopped) return absl::OkStatus();
     absl::MutexLock lock(&mutex_);
     Publish("ended", state_.End(session));
     return absl::OkStatus();

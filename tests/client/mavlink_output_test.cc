@@ -166,7 +166,7 @@ TEST(MavlinkOutputTest, SessionsSharingAnAddressPrefixAreSaid) {
   EXPECT_THAT(std::string(shared.message()), HasSubstr(second));
   EXPECT_TRUE(link.Next().has_value());
   EXPECT_TRUE(link.Next().has_value());  // sent all the same
-  ASSERT_TRUE(link.output->Ended(first, link.board).ok());
+  ASSERT_TRUE(link.output->Ended(first, FollowEnd::kEnded, link.board).ok());
   EXPECT_TRUE(link.output->Took(second, frame, link.board).ok());
 }
 

@@ -143,10 +143,25 @@ TEST_F(TableOutputTest, EachDrawingLeavesExactlyTheTableOnTheScreen) {
   EXPECT_THAT(text, StartsWith("\x1b[H"));
   EXPECT_EQ(screen.Shown(), TableLines(board_, {{"s1", {now_, false}}}, {}, now_, TableScreen{80, 24}));
   EXPECT_TRUE(table_->Shows("session s1 ended (closed): closed", /*announce=*/false, board_));
-  ASSERT_TRUE(table_->Ended("s1", board_).ok());
+  ASSERT_TRUE(table_->Ended("s1", FollowEnd::kEnded, board_).ok());
   screen.Apply(Written());
   EXPECT_THAT(screen.Shown(), ElementsAre(HasSubstr("session"), "session s1: ended, last frame 0.0 s ago",
                                           "session s1 ended (closed): closed"));
+}
+
+// A station stopped by a signal has not seen its sessions end: the last
+// table keeps their tracks, says they are no longer followed, and never
+// turns STALE.
+TEST_F(TableOutputTest, AStationStoppedKeepsTheRowsOfASessionThatMayGoOn) {
+  Screen screen(24);
+  Frame("s1", FrameAt(1'000'000'000, 3));
+  screen.Apply(Written());
+  ASSERT_TRUE(table_->Ended("s1", FollowEnd::kStopped, board_).ok());
+  now_ += absl::Seconds(3);
+  ASSERT_TRUE(table_->Tick(board_, now_).ok());
+  screen.Apply(Written());
+  EXPECT_EQ(screen.Shown().size(), 5u);  // header, 3 tracks, status
+  EXPECT_EQ(screen.Shown().back(), "session s1: not followed (station stopped), last frame 3.0 s ago, 3 tracks");
 }
 
 TEST_F(TableOutputTest, ATickRedrawsWithoutFramesSoAStoppedFeedShowsStale) {

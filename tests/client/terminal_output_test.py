@@ -10,7 +10,9 @@ values, as many rows as the status lines count (nothing left of a drawing
 with more tracks; with more than the pane holds, the rows shown and the
 "... and N more tracks" line add up to it), confirmed tracks first, STALE
 once a feed stops, a session's rows gone when it ends, and after the
-station exits only its final table on the normal screen.
+station exits only its final table on the normal screen; a station
+stopped by Ctrl-C says it no longer follows a session that goes on, not
+that the session ended.
 The bar stays on one line redrawn in place and leaves one final line.
 
 Every wait is for something the panes show, polled a bounded number of
@@ -30,7 +32,9 @@ import uuid
 POLLS = 300  # of 50 ms: 15 s at most for one condition
 MORE = re.compile(r"^\.\.\. and (\d+) more tracks$")
 RANK = {"confirmed": 0, "dormant": 1, "tentative": 2}
-STATUS = re.compile(r"^session (\S+): (ended, last frame|last frame) [0-9.]+ s ago(, (\d+) tracks?)?(  STALE)?$")
+STATUS = re.compile(r"^session (\S+): (?P<state>ended, last frame [0-9.]+ s ago|"
+                    r"not followed( \(station stopped\))?(, last frame [0-9.]+ s ago)?|last frame [0-9.]+ s ago)"
+                    r"(, (?P<count>\d+) tracks?)?(  STALE)?$")
 
 
 def fail(message, screen=None):
@@ -138,7 +142,7 @@ def table_parts(lines, screen):
     messages = lines[i:]
     if not status or len(messages) > 3 or any(not m for m in messages):
         fail("status lines then at most 3 messages expected", screen)
-    counted = sum(int(s.group(4)) for s in status if s.group(4))
+    counted = sum(int(s.group("count")) for s in status if s.group("count"))
     if counted != len(rows) + more:
         fail("%d rows and %d cut for %d tracks in the status lines: a leftover or a missing row" %
              (len(rows), more, counted), screen)
@@ -214,10 +218,39 @@ def check_width(tmux, bins, address, log, work, width):
         fail("lines after the station's exit", "\n".join(final))
     final = final[:-1]
     rows, status, _ = table_parts(final, "\n".join(final))
-    if rows or len(status) != 2 or not all(s.group(2).startswith("ended") for s in status):
+    if rows or len(status) != 2 or not all(s.group("state").startswith("ended") for s in status):
         fail("the final table: both sessions ended, no rows", "\n".join(final))
     check_fits(tmux, station, width, history=True)
     show("station at %d columns, exited" % width, final)
+
+
+def check_interrupt(tmux, bins, address, log, work, width):
+    """Ctrl-C in the station's pane: its final table keeps the session's
+    rows and says the station stopped following it, and the session is
+    still open on the server."""
+    server_arg = "--server=" + address
+    ticket = os.path.join(work, "c%d.ticket" % width)
+    session = command([bins["session"], server_arg, "--create", ticket]).split()[2]
+    station = "interrupted%d" % width
+    tmux.start(station, width, 40, [bins["station"], server_arg, "--ticket=" + ticket, "--table=on"])
+    tmux.wait_for(station, lambda l: any("subscribed to session " + session in x for x in l), "the subscription")
+    command([bins["replay"], server_arg, "--ticket=" + ticket, "--log=" + log, "--speed=0", "--keep_session"])
+    tmux.wait_for(station, lambda l: any(STATUS.match(x) and STATUS.match(x).group("count") for x in l), "tracks")
+    tmux.run("send-keys", "-t", station, "C-c")
+    tmux.wait_for(station, lambda l: any(x.startswith("exited ") for x in l), "the station's exit")
+    final = tmux.capture(station, history=True)
+    if final[-1] != "exited 0":
+        fail("the station did not exit 0 on Ctrl-C", "\n".join(final))
+    final = final[:-1]
+    rows, status, _ = table_parts(final, "\n".join(final))
+    if len(status) != 1 or not status[0].group("state").startswith("not followed") or not rows:
+        fail("the final table after Ctrl-C: the session not followed, its rows kept", "\n".join(final))
+    check_fits(tmux, station, width, history=True)
+    listed = command([bins["session"], server_arg, "--list"])
+    if session.split("@")[0] not in listed:
+        fail("the session did not outlive the station's Ctrl-C: " + listed)
+    command([bins["session"], server_arg, "--close", ticket])
+    show("station at %d columns, after Ctrl-C" % width, final)
 
 
 def main(argv):
@@ -236,11 +269,12 @@ def main(argv):
                 fail("the server said %r" % line)
             for width in (60, 80):
                 check_width(tmux, bins, "127.0.0.1:" + port.group(1), log, work, width)
+                check_interrupt(tmux, bins, "127.0.0.1:" + port.group(1), log, work, width)
         finally:
             tmux.close()
             server.terminate()
             server.wait()
-    print("ok: table and bar at 60 and 80 columns")
+    print("ok: table and bar at 60 and 80 columns, and the table after Ctrl-C")
 
 
 if __name__ == "__main__":

@@ -236,8 +236,12 @@ TEST(WebMapOutputTest, EventsStartWithTheSnapshotFollowTheStationAndEndAtClose) 
   stats.set_scans(2);
   ASSERT_TRUE(map.output->Stats("s1", stats).ok());
   ASSERT_TRUE(map.output->Tick(map.board, absl::Now()).ok());
-  ASSERT_TRUE(map.output->Ended("s1", map.board).ok());
+  // A station that stops has not seen the session end: no event (the map's
+  // connections close instead); one that saw it end says so.
+  ASSERT_TRUE(map.output->Ended("s1", FollowEnd::kStopped, map.board).ok());
+  ASSERT_TRUE(map.output->Ended("s1", FollowEnd::kEnded, map.board).ok());
   ASSERT_TRUE(browser.ReadUntil("event: ended\ndata: {\"session\":\"s1\"}", after_snapshot)) << browser.received();
+  EXPECT_EQ(browser.received().find("event: ended"), browser.received().rfind("event: ended"));
   const std::string events = browser.received().substr(after_snapshot);
   const size_t frame = events.find("event: frame\ndata: {\"session\":\"s1\",\"t_ns\":\"200\"");
   const size_t counters = events.find("event: stats\ndata: {\"session\":\"s1\",\"stats\":{\"scans\":2,");
