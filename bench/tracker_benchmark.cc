@@ -8,6 +8,7 @@
 // enumerated) up to 6 x 6.
 // Figures: bench/README.md.
 #include <algorithm>
+#include <cmath>
 #include <random>
 #include <chrono>
 #include <memory>
@@ -18,6 +19,7 @@
 #include "lib/sim/point_targets.h"
 #include "lib/track/jipda_associator.h"
 #include "lib/track/tracker.h"
+#include "lib/track/unresolved_jpda.h"
 
 namespace uavtrack {
 namespace {
@@ -123,6 +125,36 @@ void BM_JipdaCluster(benchmark::State& state, bool best_permutation) {
 }
 BENCHMARK_CAPTURE(BM_JipdaCluster, exact, false)->Arg(4)->Arg(8)->Arg(10)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_JipdaCluster, star, true)->DenseRange(2, 6)->Unit(benchmark::kMicrosecond);
+
+// One cluster of n tracks in n / 2 unresolved pairs and n + 2 detections,
+// every pair and every track gating every detection, through the
+// enumeration of track::EnumerateUnresolvedJpda: the worst case of a dense
+// group, against the JPDA associator's cap on enumerated events.
+void BM_UnresolvedCluster(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0)), m = n + 2;
+  std::mt19937 rng(5 + n);
+  std::uniform_real_distribution<double> log10_ratio(1.0, 4.0);
+  assign::JpdaProblem problem;
+  problem.weight.resize(n, m);
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < m; ++j) problem.weight(i, j) = std::pow(10.0, log10_ratio(rng));
+  }
+  problem.miss = Eigen::VectorXd::Constant(n, 0.3);
+  std::vector<track::ClusterPair> pairs;
+  for (int a = 0; a + 1 < n; a += 2) {
+    track::ClusterPair pair;
+    pair.row_a = a;
+    pair.row_b = a + 1;
+    pair.probability = 0.5;
+    pair.miss = 0.3;
+    pair.weight.resize(m);
+    for (int j = 0; j < m; ++j) pair.weight(j) = std::pow(10.0, log10_ratio(rng));
+    pairs.push_back(pair);
+  }
+  for (auto _ : state) benchmark::DoNotOptimize(track::EnumerateUnresolvedJpda(problem, pairs));
+  state.counters["events_bound"] = std::pow(m + 1.0, n);
+}
+BENCHMARK(BM_UnresolvedCluster)->DenseRange(2, 6, 2)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace uavtrack

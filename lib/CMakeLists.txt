@@ -140,6 +140,7 @@ uavtrack_library(uavtrack_track
     track/data_associator.cc
     track/hungarian_associator.cc
     track/jpda_associator.cc
+    track/unresolved_jpda.cc
     track/jipda_associator.cc
     track/clutter_map.cc
     track/range_detection_probability.cc

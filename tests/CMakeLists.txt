@@ -144,6 +144,7 @@ uavtrack_test(track_test
     track/hypothesiser_test.cc
     track/hungarian_associator_test.cc
     track/jpda_associator_test.cc
+    track/unresolved_jpda_test.cc
     track/jipda_associator_test.cc
     track/jipda_models_test.cc
     track/proximity_test.cc

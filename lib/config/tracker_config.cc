@@ -139,6 +139,7 @@ absl::Status ValidateAssociation(const TrackerConfig& c) {
       CheckInRange("jpda.detection_probability", j.detection_probability(), 1e-6, 1.0 - 1e-6));
   UAVTRACK_RETURN_IF_ERROR(CheckInRange("jpda.clutter_density", j.clutter_density(), 1e-12, 1e6));
   UAVTRACK_RETURN_IF_ERROR(CheckIntInRange("jpda.max_exact_side", j.max_exact_side(), 1, 20));
+  UAVTRACK_RETURN_IF_ERROR(CheckInRange("jpda.unresolved_distance", j.unresolved_distance(), 0.0, 100.0));
   return ValidateJipda(c.jipda());
 }
 

@@ -9,6 +9,8 @@
 #include <memory>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "absl/status/statusor.h"
 #include "lib/track/hypothesis.h"
 #include "uavtrack/v1/tracker_config.pb.h"
@@ -18,6 +20,9 @@ namespace uavtrack::track {
 struct DetectionWeight {
   int detection = 0;
   double probability = 0.0;  // beta_ij
+  // The track is updated at the detection's position plus this: zero but
+  // for a detection taken as an unresolved pair's (UnresolvedPair).
+  Eigen::Vector3d shift = Eigen::Vector3d::Zero();
 };
 
 struct Association {

@@ -8,6 +8,8 @@
 
 #include <vector>
 
+#include <Eigen/Core>
+
 namespace uavtrack::track {
 
 struct Hypothesis {
@@ -26,6 +28,21 @@ struct Hypothesis {
   double velocity_mismatch = 0.0;
 };
 
+// Two live tracks that may give one detection between them (an unresolved
+// pair, JpdaConfig::unresolved_distance), and the detections gated as theirs.
+struct UnresolvedPair {
+  int track_a = 0, track_b = 0;  // track_a < track_b
+  // P(the pair gives one detection, when detected): 1 - d / unresolved_distance.
+  double probability = 0.0;
+  // (z_hat_a - z_hat_b) / 2: a detection taken as the pair's updates track_a
+  // at z + half_separation and track_b at z - half_separation.
+  Eigen::Vector3d half_separation = Eigen::Vector3d::Zero();
+  // Detections gated as the pair's midpoint, each gated to both tracks too,
+  // and ln N(z; (z_hat_a + z_hat_b) / 2, (S_a + S_b) / 4 + R / 2).
+  std::vector<int> detections;
+  std::vector<double> log_likelihoods;
+};
+
 struct HypothesisTable {
   int tracks = 0;
   int detections = 0;
@@ -40,6 +57,8 @@ struct HypothesisTable {
   std::vector<double> clutter_density;
   // Only the gated pairs, ordered by track, then detection.
   std::vector<Hypothesis> gated;
+  // Disjoint: a track is in at most one. Empty unless JPDA asks for them.
+  std::vector<UnresolvedPair> unresolved;
 };
 
 }  // namespace uavtrack::track

@@ -1,10 +1,38 @@
 #include "lib/track/hypothesis_check.h"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "absl/strings/str_cat.h"
 
 namespace uavtrack::track {
+
+namespace {
+
+// Tracks in range and in one pair at most, a probability, detections in
+// range, ascending, each with a finite log likelihood.
+absl::Status CheckUnresolvedPairs(const HypothesisTable& table) {
+  std::vector<char> paired(std::max(table.tracks, 0), 0);
+  for (size_t k = 0; k < table.unresolved.size(); ++k) {
+    const UnresolvedPair& u = table.unresolved[k];
+    const bool tracks_ok = u.track_a >= 0 && u.track_a < u.track_b && u.track_b < table.tracks &&
+                           !paired[u.track_a] && !paired[u.track_b];
+    bool detections_ok = u.detections.size() == u.log_likelihoods.size() && u.half_separation.allFinite();
+    for (size_t i = 0; detections_ok && i < u.detections.size(); ++i) {
+      detections_ok = u.detections[i] >= 0 && u.detections[i] < table.detections &&
+                      (i == 0 || u.detections[i] > u.detections[i - 1]) && std::isfinite(u.log_likelihoods[i]);
+    }
+    if (!tracks_ok || !detections_ok || !(u.probability >= 0.0 && u.probability <= 1.0)) {
+      return absl::InvalidArgumentError(absl::StrCat("hypothesis table: unresolved pair ", k, " (tracks ",
+                                                     u.track_a, ", ", u.track_b, ") is malformed"));
+    }
+    paired[u.track_a] = paired[u.track_b] = 1;
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
 
 absl::Status CheckHypothesisTable(const HypothesisTable& table) {
   if (table.tracks < 0 || table.detections < 0 ||
@@ -67,7 +95,7 @@ absl::Status CheckHypothesisTable(const HypothesisTable& table) {
                                                      h.detection, ") has a non-finite statistic"));
     }
   }
-  return absl::OkStatus();
+  return CheckUnresolvedPairs(table);
 }
 
 }  // namespace uavtrack::track

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <vector>
 #include <utility>
 #include <optional>
@@ -78,7 +79,60 @@ HypothesisTable Hypothesiser::Gate(int64_t t_ns, absl::Span<const Track* const> 
       table.gated.push_back(h);
     }
   }
+  if (config_.association() == v1::ASSOCIATION_JPDA && config_.jpda().unresolved_distance() > 0.0) {
+    table.unresolved = UnresolvedPairs(predictions, detections, table.gated);
+  }
   return table;
+}
+
+// Pairs of live tracks closer than unresolved_distance, nearest first, each
+// track in one pair at most; the detections gated to both tracks, scored
+// against the pair's midpoint: z = (x_a + x_b) / 2 + v has the covariance
+// (P_a + P_b) / 4 + R = (S_a + S_b) / 4 + R / 2 (the two estimates taken as
+// independent).
+std::vector<UnresolvedPair> Hypothesiser::UnresolvedPairs(absl::Span<const filter::ImmPrediction> predictions,
+                                                          absl::Span<const Eigen::Vector3d> detections,
+                                                          const std::vector<Hypothesis>& gated) const {
+  const double distance = config_.jpda().unresolved_distance();
+  std::vector<std::pair<double, std::pair<int, int>>> close;
+  const int n = static_cast<int>(predictions.size());
+  for (int a = 0; a < n; ++a) {
+    for (int b = a + 1; b < n; ++b) {
+      const double d =
+          (predictions[a].fused_measurement.z_hat - predictions[b].fused_measurement.z_hat).norm();
+      if (d < distance) close.push_back({d, {a, b}});
+    }
+  }
+  std::sort(close.begin(), close.end());
+  std::vector<std::vector<int>> gated_to(n);
+  for (const Hypothesis& h : gated) gated_to[h.track].push_back(h.detection);  // ascending
+  std::vector<char> paired(n, 0);
+  std::vector<UnresolvedPair> pairs;
+  for (const auto& [d, ab] : close) {
+    const auto [a, b] = ab;
+    if (paired[a] || paired[b]) continue;
+    paired[a] = paired[b] = 1;
+    const filter::MeasurementPrediction& pa = predictions[a].fused_measurement;
+    const filter::MeasurementPrediction& pb = predictions[b].fused_measurement;
+    UnresolvedPair pair;
+    pair.track_a = a;
+    pair.track_b = b;
+    pair.probability = 1.0 - d / distance;
+    pair.half_separation = 0.5 * (pa.z_hat - pb.z_hat);
+    const Eigen::Vector3d mid = 0.5 * (pa.z_hat + pb.z_hat);
+    const Eigen::Matrix3d s = 0.25 * (pa.innovation_covariance + pb.innovation_covariance) + 0.5 * measurement_noise_;
+    const Eigen::Matrix3d s_inverse = s.inverse();
+    const double log_det = std::log(s.determinant());
+    std::vector<int> both;
+    std::set_intersection(gated_to[a].begin(), gated_to[a].end(), gated_to[b].begin(), gated_to[b].end(),
+                          std::back_inserter(both));
+    for (int j : both) {
+      pair.detections.push_back(j);
+      pair.log_likelihoods.push_back(GaussianLogDensity(detections[j] - mid, s_inverse, log_det));
+    }
+    pairs.push_back(std::move(pair));
+  }
+  return pairs;
 }
 
 HypothesisTable Hypothesiser::GateDormant(int64_t t_ns, absl::Span<const Track* const> tracks,

@@ -54,6 +54,10 @@ class Hypothesiser {
   static Eigen::Matrix3d FloorCovariance(const Eigen::Matrix3d& s, double floor_sigma);
 
  private:
+  std::vector<UnresolvedPair> UnresolvedPairs(absl::Span<const filter::ImmPrediction> predictions,
+                                              absl::Span<const Eigen::Vector3d> detections,
+                                              const std::vector<Hypothesis>& gated) const;
+
   v1::TrackerConfig config_;
   double gate_;
   double dormant_gate_;

@@ -27,6 +27,88 @@ assign::JpdaProblem JpdaAssociator::MakeProblem(const HypothesisTable& table,
   return problem;
 }
 
+namespace {
+
+// Weight of a pair's own event: ln(P_D N_mid / lambda), capped as MakeProblem's.
+double EventWeight(double pd, double log_likelihood, double clutter_density) {
+  return std::exp(std::min(std::log(pd) + log_likelihood - std::log(clutter_density), 600.0));
+}
+
+// Past this bound on its joint events a cluster with unresolved pairs is
+// solved as plain JPDA: enumeration costs about 4 ns per event of the bound
+// (bench/tracker_benchmark.cc, BM_UnresolvedCluster), 0.2 ms here.
+constexpr double kMaxEnumeratedEvents = 5e4;
+
+int PositionIn(const std::vector<int>& sorted, int value) {
+  const auto it = std::lower_bound(sorted.begin(), sorted.end(), value);
+  return it != sorted.end() && *it == value ? static_cast<int>(it - sorted.begin()) : -1;
+}
+
+}  // namespace
+
+std::vector<ClusterPair> JpdaAssociator::ClusterPairs(const HypothesisTable& table,
+                                                      const HypothesisCluster& cluster,
+                                                      const v1::JpdaConfig& config) {
+  std::vector<ClusterPair> pairs;
+  for (const UnresolvedPair& u : table.unresolved) {
+    const int row_a = PositionIn(cluster.tracks, u.track_a);
+    const int row_b = PositionIn(cluster.tracks, u.track_b);
+    if (row_a < 0 || row_b < 0 || u.detections.empty()) continue;
+    ClusterPair pair;
+    pair.row_a = row_a;
+    pair.row_b = row_b;
+    pair.probability = u.probability;
+    pair.weight = Eigen::VectorXd::Zero(static_cast<int>(cluster.detections.size()));
+    for (size_t k = 0; k < u.detections.size(); ++k) {
+      const int col = PositionIn(cluster.detections, u.detections[k]);
+      if (col >= 0) {
+        pair.weight(col) = EventWeight(config.detection_probability(), u.log_likelihoods[k], config.clutter_density());
+      }
+    }
+    pair.miss = 1.0 - config.detection_probability() *
+                          0.5 * (table.gate_probability[u.track_a] + table.gate_probability[u.track_b]);
+    pairs.push_back(std::move(pair));
+  }
+  return pairs;
+}
+
+void JpdaAssociator::AddMarginals(const HypothesisCluster& cluster, const Eigen::MatrixXd& beta,
+                                  Association& out) {
+  for (size_t a = 0; a < cluster.tracks.size(); ++a) {
+    for (size_t b = 0; b < cluster.detections.size(); ++b) {
+      const double p = beta(a, b);
+      if (p <= 0.0) continue;
+      const int j = cluster.detections[b];
+      out.track_weights[cluster.tracks[a]].push_back({j, p});
+      out.claimed[j] += p;
+    }
+  }
+}
+
+// A detection the pair took updates each of its tracks at the detection
+// shifted by that track's half of the predicted separation; it is claimed
+// once.
+void JpdaAssociator::AddPairMarginals(const HypothesisTable& table, const HypothesisCluster& cluster,
+                                      const std::vector<ClusterPair>& pairs, const UnresolvedMarginals& marginals,
+                                      Association& out) {
+  for (size_t p = 0; p < pairs.size(); ++p) {
+    const int track_a = cluster.tracks[pairs[p].row_a];
+    const int track_b = cluster.tracks[pairs[p].row_b];
+    Eigen::Vector3d half = Eigen::Vector3d::Zero();
+    for (const UnresolvedPair& u : table.unresolved) {
+      if (u.track_a == track_a && u.track_b == track_b) half = u.half_separation;
+    }
+    for (size_t b = 0; b < cluster.detections.size(); ++b) {
+      const double beta = marginals.paired[p](b);
+      if (beta <= 0.0) continue;
+      const int j = cluster.detections[b];
+      out.track_weights[track_a].push_back({j, beta, half});
+      out.track_weights[track_b].push_back({j, beta, -half});
+      out.claimed[j] += beta;
+    }
+  }
+}
+
 absl::StatusOr<Association> JpdaAssociator::Associate(const HypothesisTable& table) const {
   UAVTRACK_RETURN_IF_ERROR(CheckHypothesisTable(table));
   assign::JpdaOptions options;
@@ -35,18 +117,16 @@ absl::StatusOr<Association> JpdaAssociator::Associate(const HypothesisTable& tab
   out.track_weights.resize(table.tracks);
   out.claimed.assign(table.detections, 0.0);
   for (const HypothesisCluster& cluster : ClusterHypotheses(table)) {
-    UAVTRACK_ASSIGN_OR_RETURN(
-        const assign::JpdaMarginals marginals,
-        assign::ComputeJpdaMarginals(MakeProblem(table, cluster, config_), options));
-    for (size_t a = 0; a < cluster.tracks.size(); ++a) {
-      for (size_t b = 0; b < cluster.detections.size(); ++b) {
-        const double beta = marginals.beta(a, b);
-        if (beta <= 0.0) continue;
-        const int j = cluster.detections[b];
-        out.track_weights[cluster.tracks[a]].push_back({j, beta});
-        out.claimed[j] += beta;
-      }
+    const assign::JpdaProblem problem = MakeProblem(table, cluster, config_);
+    const std::vector<ClusterPair> pairs = ClusterPairs(table, cluster, config_);
+    if (!pairs.empty() && EnumerationFits(problem, kMaxEnumeratedEvents)) {
+      UAVTRACK_ASSIGN_OR_RETURN(const UnresolvedMarginals marginals, EnumerateUnresolvedJpda(problem, pairs));
+      AddMarginals(cluster, marginals.beta, out);
+      AddPairMarginals(table, cluster, pairs, marginals, out);
+      continue;
     }
+    UAVTRACK_ASSIGN_OR_RETURN(const assign::JpdaMarginals marginals, assign::ComputeJpdaMarginals(problem, options));
+    AddMarginals(cluster, marginals.beta, out);
     out.error_bound = std::max(out.error_bound, marginals.error_bound);
     out.approximated_clusters += marginals.approximated_clusters;
   }

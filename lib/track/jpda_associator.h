@@ -8,13 +8,17 @@
 // where N_ij is the track's predicted (IMM mixture) likelihood of the
 // detection, so that every IMM model's likelihood enters the association.
 // The marginals come from lib/assign/jpda_marginals (exact per independent
-// cluster; larger clusters approximated with a reported bound).
+// cluster; larger clusters approximated with a reported bound). A cluster
+// holding unresolved pairs (HypothesisTable::unresolved) is solved by
+// enumeration with the pairs' events (unresolved_jpda.h) when it is small
+// enough, as plain JPDA otherwise.
 #ifndef UAVTRACK_TRACK_JPDA_ASSOCIATOR_H_
 #define UAVTRACK_TRACK_JPDA_ASSOCIATOR_H_
 
 #include "lib/assign/jpda_marginals.h"
 #include "lib/track/data_associator.h"
 #include "lib/track/hypothesis_clusters.h"
+#include "lib/track/unresolved_jpda.h"
 #include "uavtrack/v1/tracker_config.pb.h"
 
 namespace uavtrack::track {
@@ -30,7 +34,17 @@ class JpdaAssociator : public DataAssociator {
                                          const HypothesisCluster& cluster,
                                          const v1::JpdaConfig& config);
 
+  // The unresolved pairs of `table` inside `cluster`, as rows of its problem.
+  static std::vector<ClusterPair> ClusterPairs(const HypothesisTable& table, const HypothesisCluster& cluster,
+                                               const v1::JpdaConfig& config);
+
  private:
+  // Adds a cluster's marginals to `out`.
+  static void AddMarginals(const HypothesisCluster& cluster, const Eigen::MatrixXd& beta, Association& out);
+  static void AddPairMarginals(const HypothesisTable& table, const HypothesisCluster& cluster,
+                               const std::vector<ClusterPair>& pairs, const UnresolvedMarginals& marginals,
+                               Association& out);
+
   v1::JpdaConfig config_;
 };
 

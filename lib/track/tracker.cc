@@ -234,12 +234,14 @@ void Tracker::UpdateTrack(int i, const HypothesisTable& table, StepWork& work) c
   std::vector<filter::WeightedMeasurement> measurements;
   double total = 0.0, best = 0.0;
   int best_detection = -1;
+  Eigen::Vector3d best_shift = Eigen::Vector3d::Zero();
   for (const DetectionWeight& w : work.association.track_weights[i]) {
-    measurements.push_back({work.z[w.detection], w.probability});
+    measurements.push_back({work.z[w.detection] + w.shift, w.probability});
     total += w.probability;
     if (w.probability > best) {
       best = w.probability;
       best_detection = w.detection;
+      best_shift = w.shift;
     }
   }
   absl::StatusOr<filter::ImmState> updated = filter::ImmUpdate(work.predictions[i], measurements, imm_);
@@ -252,7 +254,7 @@ void Tracker::UpdateTrack(int i, const HypothesisTable& table, StepWork& work) c
   if (best_detection >= 0 && best >= management.confident_probability()) {
     const Hypothesis* pair = FindPair(table, i, best_detection);
     if (pair != nullptr && pair->mahalanobis_squared <= confident_gate_) {
-      track.anchor_position = work.z[best_detection];
+      track.anchor_position = work.z[best_detection] + best_shift;
       track.anchor_t_ns = work.t_ns;
     }
   }

@@ -51,6 +51,41 @@ TEST(HypothesiserTest, FloorRaisesOnlySmallEigenvalues) {
   EXPECT_EQ(Hypothesiser::FloorCovariance(s, 0.0), s);
 }
 
+// Unresolved pairs: the nearest two tracks closer than unresolved_distance
+// (the third, nearer to one of them than that, pairs with nobody: a track
+// is in one pair at most), with the probability 1 - d / distance, the half
+// separation, and the detections gated to both scored at their midpoint.
+TEST(HypothesiserTest, PairsTheNearestTracksCloserThanTheUnresolvedDistance) {
+  v1::TrackerConfig config;  // JPDA, unresolved_distance 1 m
+  const Hypothesiser hypothesiser(config);
+  const Fixture a = MakeTrack(config, Eigen::Vector3d(10, 0, 10), Eigen::Vector3d::Zero(), 0.1, 0.0);
+  const Fixture b = MakeTrack(config, Eigen::Vector3d(10.4, 0, 10), Eigen::Vector3d::Zero(), 0.1, 0.0);
+  const Fixture c = MakeTrack(config, Eigen::Vector3d(10.4, 0.7, 10), Eigen::Vector3d::Zero(), 0.1, 0.0);
+  const std::vector<const Track*> tracks = {&a.track, &b.track, &c.track};
+  const std::vector<filter::ImmPrediction> predictions = {a.prediction, b.prediction, c.prediction};
+  const std::vector<Eigen::Vector3d> detections = {Eigen::Vector3d(10.2, 0, 10), Eigen::Vector3d(10, 5, 10)};
+  const HypothesisTable table = hypothesiser.Gate(0, tracks, predictions, detections);
+  ASSERT_EQ(table.unresolved.size(), 1u);
+  const UnresolvedPair& pair = table.unresolved[0];
+  EXPECT_EQ(pair.track_a, 0);
+  EXPECT_EQ(pair.track_b, 1);
+  EXPECT_NEAR(pair.probability, 0.6, 1e-12);
+  EXPECT_TRUE(pair.half_separation.isApprox(Eigen::Vector3d(-0.2, 0, 0), 1e-12));
+  ASSERT_EQ(pair.detections, std::vector<int>{0});
+  // At the midpoint: ln N(0; 0, S) with S = (S_a + S_b) / 4 + R / 2.
+  const Eigen::Matrix3d s = 0.25 * (a.prediction.fused_measurement.innovation_covariance +
+                                    b.prediction.fused_measurement.innovation_covariance) +
+                            0.5 * ImmParametersFromConfig(config).measurement_noise;
+  EXPECT_NEAR(pair.log_likelihoods[0], -0.5 * (std::log(s.determinant()) + 3.0 * std::log(2.0 * M_PI)), 1e-9);
+
+  v1::TrackerConfig plain = config;
+  plain.mutable_jpda()->set_unresolved_distance(0.0);
+  EXPECT_TRUE(Hypothesiser(plain).Gate(0, tracks, predictions, detections).unresolved.empty());
+  v1::TrackerConfig hungarian = config;
+  hungarian.set_association(v1::ASSOCIATION_HUNGARIAN);
+  EXPECT_TRUE(Hypothesiser(hungarian).Gate(0, tracks, predictions, detections).unresolved.empty());
+}
+
 TEST(HypothesiserTest, GatesOnMahalanobisDistance) {
   v1::TrackerConfig config;
   config.mutable_gating()->set_min_innovation_sigma(0.0);

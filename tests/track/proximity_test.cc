@@ -6,6 +6,7 @@
 #include <cmath>
 #include <iostream>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "gmock/gmock.h"
@@ -82,9 +83,7 @@ struct Outcome {
   int coalesced_steps = 0;
 };
 
-Outcome RunPair(v1::AssociationMethod method, uint64_t seed) {
-  v1::TrackerConfig config;
-  config.set_association(method);
+Outcome RunPair(const v1::TrackerConfig& config, uint64_t seed) {
   absl::StatusOr<std::unique_ptr<Tracker>> tracker = Tracker::Create(config);
   EXPECT_THAT(tracker, IsOk());
   std::vector<TargetTruth> truth;
@@ -113,31 +112,60 @@ Outcome RunPair(v1::AssociationMethod method, uint64_t seed) {
   return out;
 }
 
+struct Variant {
+  std::string name;
+  v1::TrackerConfig config;
+};
+
+std::vector<Variant> Variants() {
+  std::vector<Variant> variants;
+  for (const auto method : {v1::ASSOCIATION_HUNGARIAN, v1::ASSOCIATION_JPDA, v1::ASSOCIATION_JPDA,
+                            v1::ASSOCIATION_JIPDA, v1::ASSOCIATION_JIPDA_STAR}) {
+    Variant v;
+    v.config.set_association(method);
+    v.name = std::string(config::AssociationMethodName(method));
+    variants.push_back(v);
+  }
+  // The second JPDA without unresolved pairs.
+  variants[2].config.mutable_jpda()->set_unresolved_distance(0.0);
+  variants[2].name = "jpda without unresolved pairs";
+  return variants;
+}
+
 TEST(ProximityTest, TwoCloseTargetsKeepTwoTracksAndTheirIdentities) {
   constexpr int kSeeds = 10;
-  const std::vector<v1::AssociationMethod> methods = {v1::ASSOCIATION_HUNGARIAN, v1::ASSOCIATION_JPDA,
-                                                      v1::ASSOCIATION_JIPDA, v1::ASSOCIATION_JIPDA_STAR};
-  std::vector<int64_t> switches(methods.size(), 0), coalesced(methods.size(), 0);
-  std::vector<double> mota(methods.size(), 0.0);
-  for (size_t k = 0; k < methods.size(); ++k) {
+  const std::vector<Variant> variants = Variants();
+  enum { kHungarian, kJpda, kPlainJpda, kJipda, kJipdaStar };
+  std::vector<int64_t> switches(variants.size(), 0), coalesced(variants.size(), 0);
+  std::vector<double> mota(variants.size(), 0.0);
+  for (size_t k = 0; k < variants.size(); ++k) {
     for (uint64_t seed = 1; seed <= kSeeds; ++seed) {
-      const Outcome o = RunPair(methods[k], seed);
+      const Outcome o = RunPair(variants[k].config, seed);
       switches[k] += o.mot.id_switches;
       coalesced[k] += o.coalesced_steps;
       mota[k] += o.mot.mota / kSeeds;
     }
-    std::cout << config::AssociationMethodName(methods[k]) << ": identity switches " << switches[k] << ", coalesced steps "
-              << coalesced[k] << ", mean MOTA " << mota[k] << " (" << kSeeds << " runs of 80 s)\n";
+    std::cout << variants[k].name << ": identity switches " << switches[k] << ", coalesced steps " << coalesced[k]
+              << ", mean MOTA " << mota[k] << " (" << kSeeds << " runs of 80 s)\n";
   }
+  // The default JPDA weighs the merged detection as the unresolved pair's:
+  // fewer switches than Hungarian, at most 0.01 of MOTA below it, and far
+  // less coalescence than JPDA without the pairs.
+  EXPECT_LT(switches[kJpda], switches[kHungarian]);
+  EXPECT_GE(mota[kJpda], mota[kHungarian] - 0.01);
+  EXPECT_LT(2 * switches[kJpda], switches[kPlainJpda]);
+  EXPECT_LT(coalesced[kJpda], coalesced[kPlainJpda]);
   // JIPDA* prunes the permutations that pull two tracks onto the mean of
-  // their detections: it coalesces and switches less than JPDA and JIPDA.
-  EXPECT_LT(coalesced[3], coalesced[1]);
-  EXPECT_LT(coalesced[3], coalesced[2]);
-  EXPECT_LT(switches[3], switches[1]);
-  EXPECT_LT(switches[3], switches[2]);
-  // Hungarian, with its anchor and velocity terms and one detection per
-  // track, coalesces least of all (docs/tracking.md, "Sustained proximity").
-  EXPECT_LT(coalesced[0], coalesced[3]);
+  // their detections: it coalesces and switches less than plain JPDA and
+  // JIPDA.
+  EXPECT_LT(coalesced[kJipdaStar], coalesced[kPlainJpda]);
+  EXPECT_LT(coalesced[kJipdaStar], coalesced[kJipda]);
+  EXPECT_LT(switches[kJipdaStar], switches[kPlainJpda]);
+  EXPECT_LT(switches[kJipdaStar], switches[kJipda]);
+  // Hungarian, with one detection per track, coalesces least of all
+  // (docs/tracking.md, "Sustained proximity").
+  EXPECT_LT(coalesced[kHungarian], coalesced[kJpda]);
+  EXPECT_LT(coalesced[kHungarian], coalesced[kJipdaStar]);
 }
 
 }  // namespace
