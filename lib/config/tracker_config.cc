@@ -140,6 +140,7 @@ absl::Status ValidateAssociation(const TrackerConfig& c) {
   UAVTRACK_RETURN_IF_ERROR(CheckInRange("jpda.clutter_density", j.clutter_density(), 1e-12, 1e6));
   UAVTRACK_RETURN_IF_ERROR(CheckIntInRange("jpda.max_exact_side", j.max_exact_side(), 1, 20));
   UAVTRACK_RETURN_IF_ERROR(CheckInRange("jpda.unresolved_distance", j.unresolved_distance(), 0.0, 100.0));
+  UAVTRACK_RETURN_IF_ERROR(CheckInRange("jpda.unresolved_anchor_age", j.unresolved_anchor_age(), 0.0, 1e5));
   return ValidateJipda(c.jipda());
 }
 

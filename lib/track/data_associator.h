@@ -23,6 +23,9 @@ struct DetectionWeight {
   // The track is updated at the detection's position plus this: zero but
   // for a detection taken as an unresolved pair's (UnresolvedPair).
   Eigen::Vector3d shift = Eigen::Vector3d::Zero();
+  // The detection taken as an unresolved pair's: it moves the track but is
+  // not the track's own, so it never becomes its anchor.
+  bool unresolved = false;
 };
 
 struct Association {

@@ -29,7 +29,8 @@ struct Hypothesis {
 };
 
 // Two live tracks that may give one detection between them (an unresolved
-// pair, JpdaConfig::unresolved_distance), and the detections gated as theirs.
+// pair, JpdaConfig::unresolved_distance and unresolved_anchor_age), and the
+// detections gated as theirs.
 struct UnresolvedPair {
   int track_a = 0, track_b = 0;  // track_a < track_b
   // P(the pair gives one detection, when detected): 1 - d / unresolved_distance.

@@ -80,24 +80,29 @@ HypothesisTable Hypothesiser::Gate(int64_t t_ns, absl::Span<const Track* const> 
     }
   }
   if (config_.association() == v1::ASSOCIATION_JPDA && config_.jpda().unresolved_distance() > 0.0) {
-    table.unresolved = UnresolvedPairs(predictions, detections, table.gated);
+    table.unresolved = UnresolvedPairs(t_ns, tracks, predictions, detections, table.gated);
   }
   return table;
 }
 
-// Pairs of live tracks closer than unresolved_distance, nearest first, each
-// track in one pair at most; the detections gated to both tracks, scored
+// Pairs of live tracks closer than unresolved_distance, each with an anchor
+// (a confident detection of its own) at most unresolved_anchor_age old,
+// nearest first, each track in one pair at most; the detections gated to both tracks, scored
 // against the pair's midpoint: z = (x_a + x_b) / 2 + v has the covariance
 // (P_a + P_b) / 4 + R = (S_a + S_b) / 4 + R / 2 (the two estimates taken as
 // independent).
-std::vector<UnresolvedPair> Hypothesiser::UnresolvedPairs(absl::Span<const filter::ImmPrediction> predictions,
+std::vector<UnresolvedPair> Hypothesiser::UnresolvedPairs(int64_t t_ns, absl::Span<const Track* const> tracks,
+                                                          absl::Span<const filter::ImmPrediction> predictions,
                                                           absl::Span<const Eigen::Vector3d> detections,
                                                           const std::vector<Hypothesis>& gated) const {
   const double distance = config_.jpda().unresolved_distance();
+  const double max_anchor_age = config_.jpda().unresolved_anchor_age();
   std::vector<std::pair<double, std::pair<int, int>>> close;
   const int n = static_cast<int>(predictions.size());
   for (int a = 0; a < n; ++a) {
+    if (SecondsSince(tracks[a]->anchor_t_ns, t_ns) > max_anchor_age) continue;
     for (int b = a + 1; b < n; ++b) {
+      if (SecondsSince(tracks[b]->anchor_t_ns, t_ns) > max_anchor_age) continue;
       const double d =
           (predictions[a].fused_measurement.z_hat - predictions[b].fused_measurement.z_hat).norm();
       if (d < distance) close.push_back({d, {a, b}});

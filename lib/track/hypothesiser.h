@@ -54,7 +54,8 @@ class Hypothesiser {
   static Eigen::Matrix3d FloorCovariance(const Eigen::Matrix3d& s, double floor_sigma);
 
  private:
-  std::vector<UnresolvedPair> UnresolvedPairs(absl::Span<const filter::ImmPrediction> predictions,
+  std::vector<UnresolvedPair> UnresolvedPairs(int64_t t_ns, absl::Span<const Track* const> tracks,
+                                              absl::Span<const filter::ImmPrediction> predictions,
                                               absl::Span<const Eigen::Vector3d> detections,
                                               const std::vector<Hypothesis>& gated) const;
 

@@ -102,8 +102,8 @@ void JpdaAssociator::AddPairMarginals(const HypothesisTable& table, const Hypoth
       const double beta = marginals.paired[p](b);
       if (beta <= 0.0) continue;
       const int j = cluster.detections[b];
-      out.track_weights[track_a].push_back({j, beta, half});
-      out.track_weights[track_b].push_back({j, beta, -half});
+      out.track_weights[track_a].push_back({j, beta, half, true});
+      out.track_weights[track_b].push_back({j, beta, -half, true});
       out.claimed[j] += beta;
     }
   }

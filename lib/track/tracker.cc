@@ -234,14 +234,12 @@ void Tracker::UpdateTrack(int i, const HypothesisTable& table, StepWork& work) c
   std::vector<filter::WeightedMeasurement> measurements;
   double total = 0.0, best = 0.0;
   int best_detection = -1;
-  Eigen::Vector3d best_shift = Eigen::Vector3d::Zero();
   for (const DetectionWeight& w : work.association.track_weights[i]) {
     measurements.push_back({work.z[w.detection] + w.shift, w.probability});
     total += w.probability;
-    if (w.probability > best) {
+    if (w.probability > best && !w.unresolved) {
       best = w.probability;
       best_detection = w.detection;
-      best_shift = w.shift;
     }
   }
   absl::StatusOr<filter::ImmState> updated = filter::ImmUpdate(work.predictions[i], measurements, imm_);
@@ -254,7 +252,7 @@ void Tracker::UpdateTrack(int i, const HypothesisTable& table, StepWork& work) c
   if (best_detection >= 0 && best >= management.confident_probability()) {
     const Hypothesis* pair = FindPair(table, i, best_detection);
     if (pair != nullptr && pair->mahalanobis_squared <= confident_gate_) {
-      track.anchor_position = work.z[best_detection] + best_shift;
+      track.anchor_position = work.z[best_detection];
       track.anchor_t_ns = work.t_ns;
     }
   }
@@ -270,7 +268,7 @@ void Tracker::UpdateTrack(int i, const HypothesisTable& table, StepWork& work) c
   // Below 1: the table refuses visible existence 1, which would leave a miss
   // no weight.
   track.existence.visible = std::min(track.existence.visible, kMaxVisibleExistence);
-  if (work.hit[work.live[i]]) track.last_range = work.range(best_detection);
+  if (work.hit[work.live[i]] && best_detection >= 0) track.last_range = work.range(best_detection);
 }
 
 absl::Status Tracker::ResurrectDormant(StepWork& work) const {

@@ -78,6 +78,17 @@ TEST(HypothesiserTest, PairsTheNearestTracksCloserThanTheUnresolvedDistance) {
                             0.5 * ImmParametersFromConfig(config).measurement_noise;
   EXPECT_NEAR(pair.log_likelihoods[0], -0.5 * (std::log(s.determinant()) + 3.0 * std::log(2.0 * M_PI)), 1e-9);
 
+  // A track without a confident detection of its own for longer than
+  // unresolved_anchor_age pairs with nobody: b's anchor 2.5 s old leaves
+  // the pair to a and c.
+  Fixture stale = b;
+  stale.track.anchor_t_ns = -2'500'000'000;
+  const std::vector<const Track*> with_stale = {&a.track, &stale.track, &c.track};
+  const HypothesisTable without_b = hypothesiser.Gate(0, with_stale, predictions, detections);
+  ASSERT_EQ(without_b.unresolved.size(), 1u);
+  EXPECT_EQ(without_b.unresolved[0].track_a, 0);
+  EXPECT_EQ(without_b.unresolved[0].track_b, 2);
+
   v1::TrackerConfig plain = config;
   plain.mutable_jpda()->set_unresolved_distance(0.0);
   EXPECT_TRUE(Hypothesiser(plain).Gate(0, tracks, predictions, detections).unresolved.empty());
