@@ -87,10 +87,10 @@ HypothesisTable Hypothesiser::Gate(int64_t t_ns, absl::Span<const Track* const> 
 
 // Pairs of live tracks closer than unresolved_distance, each with an anchor
 // (a confident detection of its own) at most unresolved_anchor_age old,
-// nearest first, each track in one pair at most; the detections gated to both tracks, scored
-// against the pair's midpoint: z = (x_a + x_b) / 2 + v has the covariance
-// (P_a + P_b) / 4 + R = (S_a + S_b) / 4 + R / 2 (the two estimates taken as
-// independent).
+// nearest first, each track in one pair at most; and the detections gated
+// to both tracks, scored against the pair's midpoint: z = (x_a + x_b) / 2 + v
+// has the covariance (P_a + P_b) / 4 + R = (S_a + S_b) / 4 + R / 2 (the two
+// estimates taken as independent).
 std::vector<UnresolvedPair> Hypothesiser::UnresolvedPairs(int64_t t_ns, absl::Span<const Track* const> tracks,
                                                           absl::Span<const filter::ImmPrediction> predictions,
                                                           absl::Span<const Eigen::Vector3d> detections,
