@@ -46,9 +46,10 @@ int PositionIn(const std::vector<int>& sorted, int value) {
 
 }  // namespace
 
-std::vector<ClusterPair> JpdaAssociator::ClusterPairs(const HypothesisTable& table,
-                                                      const HypothesisCluster& cluster,
-                                                      const v1::JpdaConfig& config) {
+std::vector<ClusterPair> JpdaAssociator::UnresolvedPairsIn(const HypothesisTable& table,
+                                                           const HypothesisCluster& cluster,
+                                                           const v1::JpdaConfig& config,
+                                                           std::vector<const UnresolvedPair*>* sources) {
   std::vector<ClusterPair> pairs;
   for (const UnresolvedPair& u : table.unresolved) {
     const int row_a = PositionIn(cluster.tracks, u.track_a);
@@ -68,6 +69,7 @@ std::vector<ClusterPair> JpdaAssociator::ClusterPairs(const HypothesisTable& tab
     pair.miss = 1.0 - config.detection_probability() *
                           0.5 * (table.gate_probability[u.track_a] + table.gate_probability[u.track_b]);
     pairs.push_back(std::move(pair));
+    sources->push_back(&u);
   }
   return pairs;
 }
@@ -88,16 +90,12 @@ void JpdaAssociator::AddMarginals(const HypothesisCluster& cluster, const Eigen:
 // A detection the pair took updates each of its tracks at the detection
 // shifted by that track's half of the predicted separation; it is claimed
 // once.
-void JpdaAssociator::AddPairMarginals(const HypothesisTable& table, const HypothesisCluster& cluster,
-                                      const std::vector<ClusterPair>& pairs, const UnresolvedMarginals& marginals,
-                                      Association& out) {
-  for (size_t p = 0; p < pairs.size(); ++p) {
-    const int track_a = cluster.tracks[pairs[p].row_a];
-    const int track_b = cluster.tracks[pairs[p].row_b];
-    Eigen::Vector3d half = Eigen::Vector3d::Zero();
-    for (const UnresolvedPair& u : table.unresolved) {
-      if (u.track_a == track_a && u.track_b == track_b) half = u.half_separation;
-    }
+void JpdaAssociator::AddPairMarginals(const HypothesisCluster& cluster, const std::vector<const UnresolvedPair*>& sources,
+                                      const UnresolvedMarginals& marginals, Association& out) {
+  for (size_t p = 0; p < sources.size(); ++p) {
+    const int track_a = sources[p]->track_a;
+    const int track_b = sources[p]->track_b;
+    const Eigen::Vector3d& half = sources[p]->half_separation;
     for (size_t b = 0; b < cluster.detections.size(); ++b) {
       const double beta = marginals.paired[p](b);
       if (beta <= 0.0) continue;
@@ -118,11 +116,12 @@ absl::StatusOr<Association> JpdaAssociator::Associate(const HypothesisTable& tab
   out.claimed.assign(table.detections, 0.0);
   for (const HypothesisCluster& cluster : ClusterHypotheses(table)) {
     const assign::JpdaProblem problem = MakeProblem(table, cluster, config_);
-    const std::vector<ClusterPair> pairs = ClusterPairs(table, cluster, config_);
-    if (!pairs.empty() && EnumerationFits(problem, kMaxEnumeratedEvents)) {
+    std::vector<const UnresolvedPair*> sources;
+    const std::vector<ClusterPair> pairs = UnresolvedPairsIn(table, cluster, config_, &sources);
+    if (!pairs.empty() && EnumerationFits(problem, pairs, kMaxEnumeratedEvents)) {
       UAVTRACK_ASSIGN_OR_RETURN(const UnresolvedMarginals marginals, EnumerateUnresolvedJpda(problem, pairs));
       AddMarginals(cluster, marginals.beta, out);
-      AddPairMarginals(table, cluster, pairs, marginals, out);
+      AddPairMarginals(cluster, sources, marginals, out);
       continue;
     }
     UAVTRACK_ASSIGN_OR_RETURN(const assign::JpdaMarginals marginals, assign::ComputeJpdaMarginals(problem, options));

@@ -34,16 +34,19 @@ class JpdaAssociator : public DataAssociator {
                                          const HypothesisCluster& cluster,
                                          const v1::JpdaConfig& config);
 
-  // The unresolved pairs of `table` inside `cluster`, as rows of its problem.
-  static std::vector<ClusterPair> ClusterPairs(const HypothesisTable& table, const HypothesisCluster& cluster,
-                                               const v1::JpdaConfig& config);
+  // The unresolved pairs of `table` inside `cluster` that have a detection
+  // gated to both tracks, as rows of the cluster's problem; `sources` gets
+  // the table's pair of each, in order. A pair without such a detection is
+  // left out: it could only explain a miss, and is solved as two tracks.
+  static std::vector<ClusterPair> UnresolvedPairsIn(const HypothesisTable& table, const HypothesisCluster& cluster,
+                                                    const v1::JpdaConfig& config,
+                                                    std::vector<const UnresolvedPair*>* sources);
 
  private:
   // Adds a cluster's marginals to `out`.
   static void AddMarginals(const HypothesisCluster& cluster, const Eigen::MatrixXd& beta, Association& out);
-  static void AddPairMarginals(const HypothesisTable& table, const HypothesisCluster& cluster,
-                               const std::vector<ClusterPair>& pairs, const UnresolvedMarginals& marginals,
-                               Association& out);
+  static void AddPairMarginals(const HypothesisCluster& cluster, const std::vector<const UnresolvedPair*>& sources,
+                               const UnresolvedMarginals& marginals, Association& out);
 
   v1::JpdaConfig config_;
 };

@@ -9,8 +9,9 @@ namespace {
 
 constexpr int kMiss = -1;
 
-// Depth-first over the rows; `choice[row]` is its detection, kMiss, or for a
-// pair's first row the pair's (then the second row is `consumed`).
+// Depth-first over the rows. `choice_[row]` is the detection a row took
+// alone, or kMiss; a pair that acted as one source marks its second row
+// `consumed_` and keeps its detection (or kMiss) in `paired_choice_`.
 class Enumerator {
  public:
   Enumerator(const assign::JpdaProblem& problem, const std::vector<ClusterPair>& pairs)
@@ -93,13 +94,21 @@ class Enumerator {
 
 }  // namespace
 
-bool EnumerationFits(const assign::JpdaProblem& problem, double max_events) {
+bool EnumerationFits(const assign::JpdaProblem& problem, const std::vector<ClusterPair>& pairs,
+                     double max_events) {
+  const int n = static_cast<int>(problem.weight.rows());
+  auto options = [&](int row) { return 1.0 + static_cast<double>((problem.weight.row(row).array() > 0.0).count()); };
+  std::vector<char> in_pair(n, 0);
   double events = 1.0;
-  for (int row = 0; row < problem.weight.rows(); ++row) {
-    events *= 1.0 + static_cast<double>((problem.weight.row(row).array() > 0.0).count());
-    if (events > max_events) return false;
+  for (const ClusterPair& pair : pairs) {
+    if (pair.row_a < 0 || pair.row_b < 0 || pair.row_a >= n || pair.row_b >= n) return false;
+    in_pair[pair.row_a] = in_pair[pair.row_b] = 1;
+    events *= options(pair.row_a) * options(pair.row_b) + 1.0 + static_cast<double>((pair.weight.array() > 0.0).count());
   }
-  return true;
+  for (int row = 0; row < n && events <= max_events; ++row) {
+    if (!in_pair[row]) events *= options(row);
+  }
+  return events <= max_events;
 }
 
 absl::StatusOr<UnresolvedMarginals> EnumerateUnresolvedJpda(const assign::JpdaProblem& problem,

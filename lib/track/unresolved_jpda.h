@@ -25,7 +25,9 @@ namespace uavtrack::track {
 struct ClusterPair {
   int row_a = 0, row_b = 0;  // rows of the two tracks, row_a < row_b
   double probability = 0.0;  // u, in [0, 1]
-  Eigen::VectorXd weight;    // per column: u's event weight without u (0: not gated)
+  // Per column: P_D N_mid / lambda, the weight of the pair taking that
+  // detection, before the factor u (0: not gated to the pair).
+  Eigen::VectorXd weight;
   double miss = 1.0;         // 1 - P_D P_G: the pair gave no detection
 };
 
@@ -34,9 +36,11 @@ struct UnresolvedMarginals {
   std::vector<Eigen::VectorXd> paired;  // per pair, per column: the pair took detection j
 };
 
-// Whether enumerating `problem` with `pairs` stays below `max_events` joint
-// events (a bound: the product over rows of 1 + their gated detections).
-bool EnumerationFits(const assign::JpdaProblem& problem, double max_events);
+// Whether enumerating `problem` with `pairs` stays within `max_events` joint
+// events, by a bound: the product over the rows outside pairs of 1 + their
+// gated detections, and over the pairs of (1 + g_a)(1 + g_b) + 1 + g_pair.
+bool EnumerationFits(const assign::JpdaProblem& problem, const std::vector<ClusterPair>& pairs,
+                     double max_events);
 
 // The exact marginals by enumeration. Each row in at most one pair.
 // InvalidArgument for a malformed problem (pairs out of range or sharing a

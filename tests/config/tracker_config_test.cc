@@ -97,6 +97,14 @@ TEST(TrackerConfigTest, RejectsInconsistentLifeCycle) {
   EXPECT_THAT(ValidateTrackerConfig(c),
               StatusIs(StatusCode::kInvalidArgument, "jpda.detection_probability"));
   c = TrackerConfig();
+  c.mutable_jpda()->set_unresolved_distance(-1.0);
+  EXPECT_THAT(ValidateTrackerConfig(c),
+              StatusIs(StatusCode::kInvalidArgument, "jpda.unresolved_distance"));
+  c = TrackerConfig();
+  c.mutable_jpda()->set_unresolved_anchor_age(std::nan(""));
+  EXPECT_THAT(ValidateTrackerConfig(c),
+              StatusIs(StatusCode::kInvalidArgument, "jpda.unresolved_anchor_age"));
+  c = TrackerConfig();
   c.mutable_management()->set_dormant_after(0.0);
   EXPECT_THAT(ValidateTrackerConfig(c),
               StatusIs(StatusCode::kInvalidArgument, "management.dormant_after"));

@@ -221,6 +221,44 @@ TEST(TrackerTest, ACoastingTrackIsReportedOnlyWhileItsPredictionIsCertainEnough)
   EXPECT_NEAR(CoastUntilDormant(clock_only, 5).back().time_since_update_s, 3.0, 1e-9);
 }
 
+// Two targets start 2 m apart (two tracks: new ones must be 1.5 m from
+// each other), close in to 0.6 m over 2 s, hover there, seen apart, for
+// 3 s, then give one detection at their midpoint for 1 s. The default JPDA
+// takes that detection as the unresolved pair's and moves both tracks by
+// it, so they keep their separation; plain JPDA pulls both onto it.
+double SeparationAfterMerging(const v1::TrackerConfig& config) {
+  auto tracker = MakeTracker(config);
+  const Eigen::Vector3d centre(10, 0, 10), side(0, 1, 0);
+  int k = 0;
+  for (; k < 10; ++k) MustStep(*tracker, k * kScanNs, {At(centre - side), At(centre + side)});
+  for (int j = 1; j <= 20; ++j, ++k) {
+    const double half = 1.0 - 0.035 * j;  // 0.965 m .. 0.3 m
+    MustStep(*tracker, k * kScanNs, {At(centre - half * side), At(centre + half * side)});
+  }
+  for (; k < 60; ++k) MustStep(*tracker, k * kScanNs, {At(centre - 0.3 * side), At(centre + 0.3 * side)});
+  std::vector<TrackEstimate> out;
+  for (; k < 70; ++k) out = MustStep(*tracker, k * kScanNs, {At(centre)});
+  std::vector<Eigen::Vector3d> confirmed;
+  for (const TrackEstimate& e : out) {
+    if (e.status == TrackStatus::kConfirmed) confirmed.push_back(e.position);
+  }
+  EXPECT_EQ(confirmed.size(), 2u);
+  return confirmed.size() == 2 ? (confirmed[0] - confirmed[1]).norm() : 0.0;
+}
+
+TEST(TrackerTest, AnUnresolvedPairKeepsItsSeparationThroughAMergedDetection) {
+  const v1::TrackerConfig with_pairs;  // JPDA, unresolved_distance 1 m
+  v1::TrackerConfig plain;
+  plain.mutable_jpda()->set_unresolved_distance(0.0);
+  const double kept = SeparationAfterMerging(with_pairs);
+  const double pulled = SeparationAfterMerging(plain);
+  // 0.6 m before the merge: the pair's tracks end 0.42 m apart (the small
+  // weight left to "one of them took it" pulls them in a little), plain
+  // JPDA's 0.05 m.
+  EXPECT_GT(kept, 0.35) << "pulled " << pulled;
+  EXPECT_LT(pulled, 0.1) << "kept " << kept;
+}
+
 TEST(TrackerTest, ADormantTrackIsResurrectedWithItsId) {
   auto tracker = MakeTracker();
   const Eigen::Vector3d p(10, 0, 10);

@@ -155,8 +155,11 @@ TEST(UnresolvedJpdaTest, EqualsTheMixtureOfPlainProblemsOnRandomClusters) {
   for (int trial = 0; trial < 300; ++trial) {
     const int n = 2 + trial % 4, m = trial % 5;
     const assign::JpdaProblem p = RandomProblem(rng, n, m);
-    std::vector<ClusterPair> pairs = {RandomPair(rng, 0, 1, m)};
-    if (n >= 4 && trial % 2 == 0) pairs.push_back(RandomPair(rng, 2, n - 1, m));
+    // Pairs of adjacent rows and of rows with another row between them.
+    std::vector<ClusterPair> pairs = {n >= 3 && trial % 3 == 0 ? RandomPair(rng, 0, 2, m) : RandomPair(rng, 0, 1, m)};
+    if (n >= 4 && trial % 2 == 0) {
+      pairs.push_back(pairs[0].row_b == 2 ? RandomPair(rng, 1, 3, m) : RandomPair(rng, 2, n - 1, m));
+    }
     absl::StatusOr<UnresolvedMarginals> got = EnumerateUnresolvedJpda(p, pairs);
     ASSERT_THAT(got, IsOk());
     const UnresolvedMarginals reference = Mixture(p, pairs);
