@@ -143,6 +143,11 @@ absl::Status Run() {
       static_cast<long long>(s.dropped_non_finite), static_cast<long long>(s.dropped_by_track_limit),
       static_cast<long long>(s.filter_failures), static_cast<long long>(s.jpda_approximated_clusters),
       s.jpda_max_error_bound);
+  if (config.association() == v1::ASSOCIATION_JPDA) {
+    std::printf("JPDA: %lld clusters solved with unresolved pairs, %lld with pairs too large to enumerate (as plain JPDA)\n",
+                static_cast<long long>(s.jpda_unresolved_clusters),
+                static_cast<long long>(s.jpda_unresolved_too_large));
+  }
   if (config.association() == v1::ASSOCIATION_JIPDA_STAR) {
     std::printf("JIPDA*: %lld clusters too large to enumerate, solved as JIPDA\n",
                 static_cast<long long>(s.jipda_unpruned_clusters));

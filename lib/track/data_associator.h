@@ -41,6 +41,10 @@ struct Association {
   std::vector<double> existence;
   // JIPDA*: clusters too large to enumerate, solved as JIPDA.
   int unpruned_clusters = 0;
+  // JPDA: clusters solved with unresolved pairs, and clusters with pairs
+  // too large to enumerate, solved as plain JPDA.
+  int unresolved_clusters = 0;
+  int unresolved_too_large = 0;
   // JPDA and JIPDA: the error bound of approximated clusters (0 when exact) and
   // their number.
   double error_bound = 0.0;

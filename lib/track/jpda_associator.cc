@@ -118,7 +118,9 @@ absl::StatusOr<Association> JpdaAssociator::Associate(const HypothesisTable& tab
     const assign::JpdaProblem problem = MakeProblem(table, cluster, config_);
     std::vector<const UnresolvedPair*> sources;
     const std::vector<ClusterPair> pairs = UnresolvedPairsIn(table, cluster, config_, &sources);
-    if (!pairs.empty() && EnumerationFits(problem, pairs, kMaxEnumeratedEvents)) {
+    const bool enumerated = !pairs.empty() && EnumerationFits(problem, pairs, kMaxEnumeratedEvents);
+    if (!pairs.empty()) ++(enumerated ? out.unresolved_clusters : out.unresolved_too_large);
+    if (enumerated) {
       UAVTRACK_ASSIGN_OR_RETURN(const UnresolvedMarginals marginals, EnumerateUnresolvedJpda(problem, pairs));
       AddMarginals(cluster, marginals.beta, out);
       AddPairMarginals(cluster, sources, marginals, out);

@@ -222,6 +222,8 @@ absl::Status Tracker::AssociateAndUpdate(StepWork& work) const {
   work.stats.jpda_approximated_clusters += work.association.approximated_clusters;
   work.stats.jpda_max_error_bound = std::max(work.stats.jpda_max_error_bound, work.association.error_bound);
   work.stats.jipda_unpruned_clusters += work.association.unpruned_clusters;
+  work.stats.jpda_unresolved_clusters += work.association.unresolved_clusters;
+  work.stats.jpda_unresolved_too_large += work.association.unresolved_too_large;
   for (size_t i = 0; i < work.live.size(); ++i) UpdateTrack(static_cast<int>(i), table, work);
   return absl::OkStatus();
 }

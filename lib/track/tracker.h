@@ -62,6 +62,10 @@ struct TrackerStats {
   int64_t jpda_approximated_clusters = 0;
   double jpda_max_error_bound = 0.0;
   int64_t jipda_unpruned_clusters = 0;  // JIPDA*: clusters solved as JIPDA
+  // JPDA: clusters solved with unresolved pairs, and clusters that had
+  // pairs but too many joint events, solved as plain JPDA.
+  int64_t jpda_unresolved_clusters = 0;
+  int64_t jpda_unresolved_too_large = 0;
 };
 
 class Tracker {

@@ -99,6 +99,8 @@ void SaveStats(const TrackerStats& s, v1::TrackerStatsState* out) {
   out->set_jpda_approximated_clusters(s.jpda_approximated_clusters);
   out->set_jpda_max_error_bound(s.jpda_max_error_bound);
   out->set_jipda_unpruned_clusters(s.jipda_unpruned_clusters);
+  out->set_jpda_unresolved_clusters(s.jpda_unresolved_clusters);
+  out->set_jpda_unresolved_too_large(s.jpda_unresolved_too_large);
 }
 
 TrackerStats RestoreStats(const v1::TrackerStatsState& in) {
@@ -115,6 +117,8 @@ TrackerStats RestoreStats(const v1::TrackerStatsState& in) {
   s.jpda_approximated_clusters = in.jpda_approximated_clusters();
   s.jpda_max_error_bound = in.jpda_max_error_bound();
   s.jipda_unpruned_clusters = in.jipda_unpruned_clusters();
+  s.jpda_unresolved_clusters = in.jpda_unresolved_clusters();
+  s.jpda_unresolved_too_large = in.jpda_unresolved_too_large();
   return s;
 }
 

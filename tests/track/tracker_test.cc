@@ -226,7 +226,7 @@ TEST(TrackerTest, ACoastingTrackIsReportedOnlyWhileItsPredictionIsCertainEnough)
 // 3 s, then give one detection at their midpoint for 1 s. The default JPDA
 // takes that detection as the unresolved pair's and moves both tracks by
 // it, so they keep their separation; plain JPDA pulls both onto it.
-double SeparationAfterMerging(const v1::TrackerConfig& config) {
+double SeparationAfterMerging(const v1::TrackerConfig& config, int64_t* unresolved_clusters) {
   auto tracker = MakeTracker(config);
   const Eigen::Vector3d centre(10, 0, 10), side(0, 1, 0);
   int k = 0;
@@ -243,6 +243,8 @@ double SeparationAfterMerging(const v1::TrackerConfig& config) {
     if (e.status == TrackStatus::kConfirmed) confirmed.push_back(e.position);
   }
   EXPECT_EQ(confirmed.size(), 2u);
+  EXPECT_EQ(tracker->stats().jpda_unresolved_too_large, 0);
+  *unresolved_clusters = tracker->stats().jpda_unresolved_clusters;
   return confirmed.size() == 2 ? (confirmed[0] - confirmed[1]).norm() : 0.0;
 }
 
@@ -250,8 +252,12 @@ TEST(TrackerTest, AnUnresolvedPairKeepsItsSeparationThroughAMergedDetection) {
   const v1::TrackerConfig with_pairs;  // JPDA, unresolved_distance 1 m
   v1::TrackerConfig plain;
   plain.mutable_jpda()->set_unresolved_distance(0.0);
-  const double kept = SeparationAfterMerging(with_pairs);
-  const double pulled = SeparationAfterMerging(plain);
+  int64_t with_pairs_clusters = 0, plain_clusters = 0;
+  const double kept = SeparationAfterMerging(with_pairs, &with_pairs_clusters);
+  const double pulled = SeparationAfterMerging(plain, &plain_clusters);
+  // Counted: pairs were formed at least through the 10 merged scans.
+  EXPECT_GE(with_pairs_clusters, 10);
+  EXPECT_EQ(plain_clusters, 0);
   // 0.6 m before the merge: the pair's tracks end 0.42 m apart (the small
   // weight left to "one of them took it" pulls them in a little), plain
   // JPDA's 0.05 m.

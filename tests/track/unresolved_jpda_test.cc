@@ -281,6 +281,43 @@ TEST(UnresolvedJpdaTest, TheAssociatorGivesThePairsDetectionToBothTracksShifted)
   EXPECT_NEAR(a->claimed[0], u * 300.0 / z + 2 * (1 - u) * 60.0 * miss / z, 1e-12);
 }
 
+// A cluster with a pair but too many joint events to enumerate is solved as
+// plain JPDA, and counted.
+TEST(UnresolvedJpdaTest, AClusterTooLargeToEnumerateIsSolvedAsPlainJpda) {
+  const int n = 8, m = 10;
+  HypothesisTable table;
+  table.tracks = n;
+  table.detections = m;
+  table.gate_probability.assign(n, 0.99);
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < m; ++j) table.gated.push_back(Pair(i, j, -0.1 * (i + j)));
+  }
+  HypothesisTable with_pair = table;
+  UnresolvedPair pair;
+  pair.track_a = 0;
+  pair.track_b = 1;
+  pair.probability = 0.9;
+  for (int j = 0; j < m; ++j) {
+    pair.detections.push_back(j);
+    pair.log_likelihoods.push_back(0.0);
+  }
+  with_pair.unresolved = {pair};
+  const JpdaAssociator associator{v1::JpdaConfig()};
+  absl::StatusOr<Association> plain = associator.Associate(table);
+  absl::StatusOr<Association> got = associator.Associate(with_pair);
+  ASSERT_THAT(plain, IsOk());
+  ASSERT_THAT(got, IsOk());
+  EXPECT_EQ(got->unresolved_too_large, 1);
+  EXPECT_EQ(got->unresolved_clusters, 0);
+  for (int i = 0; i < n; ++i) {
+    ASSERT_EQ(got->track_weights[i].size(), plain->track_weights[i].size());
+    for (size_t k = 0; k < plain->track_weights[i].size(); ++k) {
+      EXPECT_EQ(got->track_weights[i][k].probability, plain->track_weights[i][k].probability);
+      EXPECT_FALSE(got->track_weights[i][k].unresolved);
+    }
+  }
+}
+
 TEST(UnresolvedJpdaTest, TheAssociatorRefusesAMalformedUnresolvedPair) {
   HypothesisTable table;
   table.tracks = 2;
