@@ -108,6 +108,7 @@ std::vector<UnresolvedPair> Hypothesiser::UnresolvedPairs(int64_t t_ns, absl::Sp
       if (d < distance) close.push_back({d, {a, b}});
     }
   }
+  if (close.empty()) return {};
   std::sort(close.begin(), close.end());
   std::vector<std::vector<int>> gated_to(n);
   for (const Hypothesis& h : gated) gated_to[h.track].push_back(h.detection);  // ascending

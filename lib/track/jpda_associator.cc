@@ -7,6 +7,16 @@
 #include "lib/track/hypothesis_check.h"
 
 namespace uavtrack::track {
+namespace {
+
+// P_D N / lambda from ln N, the weight of a detection taken by a track or
+// by an unresolved pair, kept below the double range: a likelihood ratio of
+// e^600 is already certainty against anything else in the cluster.
+double LikelihoodRatio(double pd, double log_likelihood, double clutter_density) {
+  return std::exp(std::min(std::log(pd) + log_likelihood - std::log(clutter_density), 600.0));
+}
+
+}  // namespace
 
 assign::JpdaProblem JpdaAssociator::MakeProblem(const HypothesisTable& table,
                                                 const HypothesisCluster& cluster,
@@ -19,20 +29,12 @@ assign::JpdaProblem JpdaAssociator::MakeProblem(const HypothesisTable& table,
   problem.miss.resize(n);
   for (int a = 0; a < n; ++a) problem.miss(a) = 1.0 - pd * table.gate_probability[cluster.tracks[a]];
   for (const ClusterCell& cell : ClusterCells(table, cluster)) {
-    // ln(P_D N / lambda), kept below the double range: a likelihood ratio of
-    // e^600 is already certainty against anything else in the cluster.
-    const double log_ratio = std::log(pd) + cell.pair->log_likelihood - std::log(config.clutter_density());
-    problem.weight(cell.row, cell.col) = std::exp(std::min(log_ratio, 600.0));
+    problem.weight(cell.row, cell.col) = LikelihoodRatio(pd, cell.pair->log_likelihood, config.clutter_density());
   }
   return problem;
 }
 
 namespace {
-
-// Weight of a pair's own event: ln(P_D N_mid / lambda), capped as MakeProblem's.
-double EventWeight(double pd, double log_likelihood, double clutter_density) {
-  return std::exp(std::min(std::log(pd) + log_likelihood - std::log(clutter_density), 600.0));
-}
 
 // Past this bound on its joint events a cluster with unresolved pairs is
 // solved as plain JPDA: enumeration costs about 4 ns per event of the bound
@@ -63,7 +65,8 @@ std::vector<ClusterPair> JpdaAssociator::UnresolvedPairsIn(const HypothesisTable
     for (size_t k = 0; k < u.detections.size(); ++k) {
       const int col = PositionIn(cluster.detections, u.detections[k]);
       if (col >= 0) {
-        pair.weight(col) = EventWeight(config.detection_probability(), u.log_likelihoods[k], config.clutter_density());
+        pair.weight(col) =
+            LikelihoodRatio(config.detection_probability(), u.log_likelihoods[k], config.clutter_density());
       }
     }
     pair.miss = 1.0 - config.detection_probability() *

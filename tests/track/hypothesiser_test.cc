@@ -63,7 +63,7 @@ TEST(HypothesiserTest, PairsTheNearestTracksCloserThanTheUnresolvedDistance) {
   const Fixture c = MakeTrack(config, Eigen::Vector3d(10.4, 0.7, 10), Eigen::Vector3d::Zero(), 0.1, 0.0);
   const std::vector<const Track*> tracks = {&a.track, &b.track, &c.track};
   const std::vector<filter::ImmPrediction> predictions = {a.prediction, b.prediction, c.prediction};
-  const std::vector<Eigen::Vector3d> detections = {Eigen::Vector3d(10.2, 0, 10), Eigen::Vector3d(10, 5, 10)};
+  const std::vector<Eigen::Vector3d> detections = {Eigen::Vector3d(10.2, 0.05, 10), Eigen::Vector3d(10, 5, 10)};
   const HypothesisTable table = hypothesiser.Gate(0, tracks, predictions, detections);
   ASSERT_EQ(table.unresolved.size(), 1u);
   const UnresolvedPair& pair = table.unresolved[0];
@@ -72,11 +72,13 @@ TEST(HypothesiserTest, PairsTheNearestTracksCloserThanTheUnresolvedDistance) {
   EXPECT_NEAR(pair.probability, 0.6, 1e-12);
   EXPECT_TRUE(pair.half_separation.isApprox(Eigen::Vector3d(-0.2, 0, 0), 1e-12));
   ASSERT_EQ(pair.detections, std::vector<int>{0});
-  // At the midpoint: ln N(0; 0, S) with S = (S_a + S_b) / 4 + R / 2.
+  // 0.05 m off the midpoint: ln N(y; 0, S) with S = (S_a + S_b) / 4 + R / 2.
   const Eigen::Matrix3d s = 0.25 * (a.prediction.fused_measurement.innovation_covariance +
                                     b.prediction.fused_measurement.innovation_covariance) +
                             0.5 * ImmParametersFromConfig(config).measurement_noise;
-  EXPECT_NEAR(pair.log_likelihoods[0], -0.5 * (std::log(s.determinant()) + 3.0 * std::log(2.0 * M_PI)), 1e-9);
+  const Eigen::Vector3d y(0.0, 0.05, 0.0);
+  EXPECT_NEAR(pair.log_likelihoods[0],
+              -0.5 * (y.dot(s.inverse() * y) + std::log(s.determinant()) + 3.0 * std::log(2.0 * M_PI)), 1e-9);
 
   // A track without a confident detection of its own for longer than
   // unresolved_anchor_age pairs with nobody: b's anchor 2.5 s old leaves
